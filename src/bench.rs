@@ -1,0 +1,94 @@
+//! `posegrasp bench`: wall-clock medians of the hot stages on the bundled scenes and on a dense
+//! mesh, and how the filter's time grows with the number of points and of triangles.
+
+use anyhow::Result;
+use nalgebra::{Point3, Vector3};
+use posegrasp::estimation::{scaling_series, ScalingSeriesParams};
+use posegrasp::geometry::{mesh::blob_mesh, ObjectModel, Shape};
+use posegrasp::math::pose;
+use posegrasp::perception::simulate_stereo_cloud;
+use posegrasp::scene::Scene;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+#[derive(Serialize)]
+struct Row {
+    case: String,
+    points: usize,
+    triangles: usize,
+    median_ms: f64,
+    min_ms: f64,
+    particles: usize,
+}
+
+fn time<F: FnMut() -> usize>(reps: usize, mut f: F) -> (f64, f64, usize) {
+    let mut ts = Vec::new();
+    let mut n = 0;
+    for _ in 0..reps {
+        let t = Instant::now();
+        n = f();
+        ts.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    ts.sort_by(f64::total_cmp);
+    (ts[ts.len() / 2], ts[0], n)
+}
+
+fn scene_cloud(scene: &Scene, points: usize, seed: u64) -> Vec<Vector3<f64>> {
+    let mut s = scene.file.sensor.clone();
+    s.points = points;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), &s, &mut rng).expect("bundled scene is visible").points
+}
+
+pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
+    let reps = if quick { 3 } else { 9 };
+    let params = ScalingSeriesParams::default();
+    let mut rows = Vec::new();
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let push = |rows: &mut Vec<Row>, case: &str, model: &ObjectModel, cloud: &[Vector3<f64>], view: Vector3<f64>, p: &ScalingSeriesParams| {
+        let (median, min, n) = time(reps, || scaling_series(cloud, model, Some(view), p, 1, None).expect("bench input is valid").particles.len());
+        let tris = match &model.shape {
+            Shape::Mesh(m) => m.triangles.len(),
+            _ => 0,
+        };
+        eprintln!("{case:<40} {:>6} pts {:>6} tris  median {median:>8.1} ms  min {min:>8.1} ms  {n} particles", cloud.len(), tris);
+        rows.push(Row { case: case.into(), points: cloud.len(), triangles: tris, median_ms: median, min_ms: min, particles: n });
+    };
+    for name in ["box_front", "cylinder_front", "ball", "mesh_object"] {
+        let sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
+        let cloud = scene_cloud(&sc, sc.file.sensor.points, 1);
+        push(&mut rows, &format!("scaling_series {name}"), &sc.model, &cloud, sc.rig.viewpoint(), &params);
+    }
+    let boxs = Scene::load(&scenes.join("box_front.toml"))?;
+    for n in [10, 20, 40, 80] {
+        let cloud = scene_cloud(&boxs, n, 2);
+        let p = ScalingSeriesParams { max_points: n, ..params.clone() };
+        push(&mut rows, "points scaling (box)", &boxs.model, &cloud, boxs.rig.viewpoint(), &p);
+    }
+    // Dense meshes: the same blob at growing resolution, 20 points and 10,000 points.
+    let view = boxs.rig.viewpoint();
+    let truth = pose(Vector3::new(0.3, 0.0, 0.05), nalgebra::UnitQuaternion::identity());
+    for (rings, segs) in [(10, 8), (25, 30), (50, 100), (100, 250)] {
+        let mesh = Arc::new(blob_mesh(0.04, rings, segs));
+        let model = ObjectModel::new(Shape::Mesh(mesh.clone()));
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let sampled: Vec<Vector3<f64>> = (0..20_000)
+            .map(|_| model.shape.sample_surface(&mut rng))
+            .filter(|s| (truth.rotation * s.normal).dot(&(view - truth.translation.vector)) > 0.0)
+            .map(|s| (truth * Point3::from(s.point)).coords)
+            .collect();
+        push(&mut rows, "triangles scaling (20 points)", &model, &sampled[..20], view, &params);
+        if rings == 100 {
+            let big = &sampled[..10_000.min(sampled.len())];
+            push(&mut rows, "10k-point cloud, dense mesh", &model, big, view, &params);
+        }
+    }
+    if let Some(path) = out {
+        std::fs::write(path, serde_json::to_string_pretty(&rows)?)?;
+    }
+    Ok(())
+}

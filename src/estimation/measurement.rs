@@ -1,0 +1,124 @@
+//! The proximity measurement model with the visible-surface constraint (paper Eq. 4–6).
+//!
+//! For a pose hypothesis X and a measured point dᵢ (world frame), x₀ᵢ is the surface point of the
+//! model at X closest to dᵢ among those whose normal faces the viewpoint (Eq. 4; switchable off for
+//! tactile data). Each measurement contributes eᵢᵀ C⁻¹ eᵢ with eᵢ = dᵢ − x₀ᵢ and C = diag(σ²) the
+//! sensor noise covariance (σ = 5 mm per axis by default: the paper writes C = 0.005·I₃ and calls it
+//! "5 mm", which we read as the standard deviation), expressed in the world frame. The *data
+//! potential* (Eq. 6) is their sum; the trimmed potential keeps only the best `inlier_fraction`
+//! (80 %) of the terms, the paper's outlier ("median") filter. The likelihood is
+//! exp(−½·potential/T) with the annealing temperature T (Eq. 5); the constant of Eq. 4 cancels on
+//! normalisation.
+
+use crate::geometry::ObjectModel;
+use crate::math::Pose;
+use nalgebra::Vector3;
+
+/// Evaluates the (trimmed) data potential of pose hypotheses for one cloud.
+#[derive(Debug, Clone)]
+pub struct MeasurementModel<'a> {
+    model: &'a ObjectModel,
+    points: &'a [Vector3<f64>],
+    viewpoint: Option<Vector3<f64>>,
+    inv_var: Vector3<f64>,
+    keep: usize,
+}
+
+impl<'a> MeasurementModel<'a> {
+    /// `viewpoint`: the sensor position (world) for the visibility constraint, `None` to switch it
+    /// off. `sigma`: per-axis noise standard deviation (m). `inlier_fraction` in (0, 1].
+    pub fn new(
+        model: &'a ObjectModel,
+        points: &'a [Vector3<f64>],
+        viewpoint: Option<Vector3<f64>>,
+        sigma: [f64; 3],
+        inlier_fraction: f64,
+    ) -> Self {
+        let keep = ((points.len() as f64 * inlier_fraction).ceil() as usize).clamp(1, points.len().max(1));
+        let inv_var = Vector3::new(1.0 / (sigma[0] * sigma[0]), 1.0 / (sigma[1] * sigma[1]), 1.0 / (sigma[2] * sigma[2]));
+        Self { model, points, viewpoint, inv_var, keep }
+    }
+
+    /// Number of measurements kept by the trimmed potential.
+    pub fn kept(&self) -> usize {
+        self.keep
+    }
+
+    /// Per-measurement terms eᵢᵀC⁻¹eᵢ for pose `x`, written into `terms`.
+    pub fn terms(&self, x: &Pose, terms: &mut Vec<f64>) {
+        terms.clear();
+        // World → model: dl = Rᵀ(d − t); one rotation matrix per pose instead of a quaternion
+        // product per point.
+        let r = x.rotation.to_rotation_matrix().into_inner();
+        let rt = r.transpose();
+        let t = x.translation.vector;
+        let view = self.viewpoint.map(|v| rt * (v - t));
+        for d in self.points {
+            let dl = rt * (d - t);
+            let sp = self.model.closest_visible_point(&dl, view.as_ref());
+            let e = r * (dl - sp.point);
+            terms.push(e.component_mul(&e).dot(&self.inv_var));
+        }
+    }
+
+    /// Trimmed data potential (Eq. 6 over the best `inlier_fraction` of the measurements).
+    pub fn potential(&self, x: &Pose, scratch: &mut Vec<f64>) -> f64 {
+        self.terms(x, scratch);
+        if self.keep < scratch.len() {
+            scratch.select_nth_unstable_by(self.keep - 1, |a, b| a.total_cmp(b));
+        }
+        scratch[..self.keep].iter().sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Shape;
+    use crate::math::pose;
+    use nalgebra::UnitQuaternion;
+
+    #[test]
+    fn potential_is_zero_at_truth_and_grows_with_offset() {
+        let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.04, 0.05) });
+        let truth = pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::identity());
+        // Points on the front face (normal −x), viewed from the origin side.
+        let pts: Vec<_> = (0..10).map(|i| Vector3::new(0.28, -0.03 + 0.006 * i as f64, 0.05)).collect();
+        let m = MeasurementModel::new(&model, &pts, Some(Vector3::new(0.0, 0.0, 0.25)), [0.005; 3], 1.0);
+        let mut s = Vec::new();
+        assert!(m.potential(&truth, &mut s) < 1e-18);
+        let off = pose(Vector3::new(0.305, 0.0, 0.05), UnitQuaternion::identity());
+        // 5 mm = 1σ per point → potential = number of points.
+        assert!((m.potential(&off, &mut s) - 10.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn visibility_constraint_rejects_the_back_face_fit() {
+        // A thin box: points measured on the front face also lie 4 cm from the back face. Shifting
+        // the box forward so the points lie on its *back* face fits perfectly without visibility,
+        // but not with it.
+        let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.04, 0.05) });
+        let pts: Vec<_> = (0..10).map(|i| Vector3::new(0.28, -0.03 + 0.006 * i as f64, 0.05)).collect();
+        let back = pose(Vector3::new(0.26, 0.0, 0.05), UnitQuaternion::identity());
+        let mut s = Vec::new();
+        let blind = MeasurementModel::new(&model, &pts, None, [0.005; 3], 1.0);
+        let seeing = MeasurementModel::new(&model, &pts, Some(Vector3::new(0.0, 0.0, 0.25)), [0.005; 3], 1.0);
+        assert!(blind.potential(&back, &mut s) < 1e-18);
+        assert!(seeing.potential(&back, &mut s) > 100.0);
+    }
+
+    #[test]
+    fn trimming_ignores_the_worst_fifth() {
+        let model = ObjectModel::new(Shape::Sphere { radius: 0.03 });
+        let mut pts: Vec<_> = (0..8).map(|i| {
+            let a = i as f64 * 0.3;
+            Vector3::new(0.03 * a.cos(), 0.03 * a.sin(), 0.0)
+        }).collect();
+        pts.push(Vector3::new(0.5, 0.0, 0.0));
+        pts.push(Vector3::new(0.0, 0.5, 0.0));
+        let m = MeasurementModel::new(&model, &pts, None, [0.005; 3], 0.8);
+        let mut s = Vec::new();
+        assert_eq!(m.kept(), 8);
+        assert!(m.potential(&Pose::identity(), &mut s) < 1e-18);
+    }
+}

@@ -1,0 +1,461 @@
+//! The Scaling Series annealed particle filter (Petrovskaya & Khatib 2011; paper Alg. 2 and
+//! Appendix A).
+//!
+//! How it works. The uncertainty region starts as V₀, one δ₀-neighbourhood centred on the cloud's
+//! barycentre and the identity orientation, with δ₀ = (√3·0.1 m, π). Over N iterations the radius
+//! shrinks geometrically from δ₀ to the terminal δ* = (√3·1 mm, 0.1°), each component on its own:
+//! δₙ = δ₀·(δ*/δ₀)^(n/N). At iteration n:
+//! 1. *even density cover*: M poses are drawn uniformly in each δₙ₋₁-neighbourhood of the current
+//!    centres; a draw lying in k neighbourhoods is kept with probability 1/k, so the union Vₙ₋₁ is
+//!    covered with even density (≈ M per neighbourhood volume) whatever the overlap;
+//! 2. *weights*: wᵢ ∝ exp(−½·Uᵢ/Tₙ) with Uᵢ the trimmed data potential (Eq. 6, see
+//!    [`super::measurement`]) and the annealing temperature Tₙ = (δₙ,pos/δ*,pos)², which makes the
+//!    likelihood as flat as the sampling resolution requires and reaches 1 at the last iteration;
+//!    weights are normalised (log-sum-exp);
+//! 3. *prune*: systematic importance resampling of min(count, `max_neighbourhoods`) draws keeps the
+//!    heavy particles (each at most once) as the next centres — "keep the best particles" of Alg. 2;
+//!    the cap bounds the work when the posterior is wide compared with δ (a 0.1° terminal radius on a
+//!    face-normal rotation that is uncertain by tens of degrees would otherwise need 10⁵ centres);
+//! 4. Vₙ is the union of the δₙ-neighbourhoods of the kept centres.
+//!
+//! Finally VN is covered once more and weighted at T = 1: the result is the weighted particle set.
+//! Clouds larger than `max_points` are reduced by farthest-point sampling first (documented cost
+//! control for depth cameras: fewer measurements give a wider, conservative posterior).
+//!
+//! Determinism: each neighbourhood draws from its own ChaCha stream seeded by (seed, iteration,
+//! centre index); weights are computed in parallel (rayon) but summed in a fixed order, and the
+//! resampling stream is sequential, so the result does not depend on the number of threads.
+
+use super::measurement::MeasurementModel;
+use crate::geometry::ObjectModel;
+use crate::math::{derive_seed, pose, sample_in_neighbourhood, Delta, Pose};
+use crate::params::{count_in_range, in_range_open_low, ParamError};
+use nalgebra::{UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Scaling Series parameters (`[filter]` in a scene). Defaults are the paper's (Appendix A).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ScalingSeriesParams {
+    /// Number of iterations N.
+    pub iterations: usize,
+    /// Particles sampled per δ-neighbourhood M.
+    pub particles_per_neighbourhood: usize,
+    /// Position radius of V₀ (m): √3 × 0.1 m.
+    pub initial_radius_m: f64,
+    /// Orientation radius of V₀ (degrees): 180 = every orientation.
+    pub initial_radius_deg: f64,
+    /// Terminal position radius δ*,pos (m): √3 × 1 mm.
+    pub final_radius_m: f64,
+    /// Terminal orientation radius δ*,rot (degrees): 0.1°.
+    pub final_radius_deg: f64,
+    /// Sensor noise standard deviation per world axis (m), the diagonal of C^{1/2}.
+    pub noise_sigma_m: [f64; 3],
+    /// Fraction of the measurements kept by the trimmed likelihood (the paper's 80 %).
+    pub inlier_fraction: f64,
+    /// Visible-surface constraint of Eq. 4 (off e.g. for tactile data).
+    pub visibility: bool,
+    /// Most neighbourhoods kept by pruning at each iteration (bounds the cost).
+    pub max_neighbourhoods: usize,
+    /// Clouds larger than this are reduced by farthest-point sampling.
+    pub max_points: usize,
+    /// Centre of V₀ (world, m); default: the cloud's barycentre.
+    pub initial_position: Option<[f64; 3]>,
+}
+
+impl Default for ScalingSeriesParams {
+    fn default() -> Self {
+        Self {
+            iterations: 35,
+            particles_per_neighbourhood: 15,
+            initial_radius_m: 3f64.sqrt() * 0.1,
+            initial_radius_deg: 180.0,
+            final_radius_m: 3f64.sqrt() * 0.001,
+            final_radius_deg: 0.1,
+            noise_sigma_m: [0.005; 3],
+            inlier_fraction: 0.8,
+            visibility: true,
+            max_neighbourhoods: 150,
+            max_points: 64,
+            initial_position: None,
+        }
+    }
+}
+
+impl ScalingSeriesParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        count_in_range("filter.iterations", self.iterations, 1, 1000)?;
+        count_in_range("filter.particles_per_neighbourhood", self.particles_per_neighbourhood, 1, 10_000)?;
+        in_range_open_low("filter.initial_radius_m", self.initial_radius_m, 0.0, 10.0)?;
+        in_range_open_low("filter.initial_radius_deg", self.initial_radius_deg, 0.0, 180.0)?;
+        in_range_open_low("filter.final_radius_m", self.final_radius_m, 0.0, self.initial_radius_m)?;
+        in_range_open_low("filter.final_radius_deg", self.final_radius_deg, 0.0, self.initial_radius_deg)?;
+        for (k, s) in self.noise_sigma_m.iter().enumerate() {
+            in_range_open_low(&format!("filter.noise_sigma_m[{k}]"), *s, 0.0, 1.0)?;
+        }
+        in_range_open_low("filter.inlier_fraction", self.inlier_fraction, 0.0, 1.0)?;
+        count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;
+        count_in_range("filter.max_points", self.max_points, 3, 10_000_000)?;
+        if let Some(p) = self.initial_position {
+            crate::params::finite_vec("filter.initial_position", &p)?;
+        }
+        Ok(())
+    }
+
+    fn delta(&self, n: usize) -> Delta {
+        let s = n as f64 / self.iterations as f64;
+        let d0 = Delta { pos: self.initial_radius_m, rot: self.initial_radius_deg.to_radians() };
+        let d1 = Delta { pos: self.final_radius_m, rot: self.final_radius_deg.to_radians() };
+        Delta { pos: d0.pos * (d1.pos / d0.pos).powf(s), rot: d0.rot * (d1.rot / d0.rot).powf(s) }
+    }
+}
+
+/// One weighted pose hypothesis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Particle {
+    pub pose: Pose,
+    /// Normalised weight (the particles' weights sum to 1).
+    pub weight: f64,
+    /// Trimmed data potential (Eq. 6) of this pose.
+    pub potential: f64,
+}
+
+/// What one iteration did (for reports and tuning).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IterationStats {
+    pub iteration: usize,
+    pub delta_pos_m: f64,
+    pub delta_rot_deg: f64,
+    pub temperature: f64,
+    pub particles: usize,
+    pub neighbourhoods_kept: usize,
+    pub best_potential: f64,
+    /// Largest standard deviation of the kept centres' positions (m).
+    pub centres_position_std_m: f64,
+    /// RMS angle of the kept centres to their mean orientation (degrees).
+    pub centres_rotation_rms_deg: f64,
+}
+
+/// The filter's result.
+#[derive(Debug, Clone)]
+pub struct Estimate {
+    /// Final weighted particle set.
+    pub particles: Vec<Particle>,
+    /// Index of the heaviest particle.
+    pub most_likely: usize,
+    /// The measurements actually used (after farthest-point reduction).
+    pub points_used: Vec<Vector3<f64>>,
+    /// Per-iteration statistics.
+    pub iterations: Vec<IterationStats>,
+    /// Wall time of the filter (ms).
+    pub wall_ms: f64,
+}
+
+/// Why the filter cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EstimationError {
+    #[error("the point cloud is empty")]
+    EmptyCloud,
+    #[error("the point cloud has {count} points; at least 3 are needed to constrain a 6-D pose")]
+    TooFewPoints { count: usize },
+    #[error("point {index} of the cloud has a non-finite coordinate")]
+    NonFinite { index: usize },
+    #[error("the point cloud is degenerate: all points lie within {spread_m:.2e} m of each other")]
+    Degenerate { spread_m: f64 },
+    #[error("viewpoint has a non-finite coordinate")]
+    BadViewpoint,
+    #[error(transparent)]
+    Param(#[from] ParamError),
+}
+
+/// Checks a cloud for the filter and ICP: enough finite, non-coincident points.
+pub fn validate_cloud(cloud: &[Vector3<f64>]) -> Result<(), EstimationError> {
+    if cloud.is_empty() {
+        return Err(EstimationError::EmptyCloud);
+    }
+    if let Some(index) = cloud.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return Err(EstimationError::NonFinite { index });
+    }
+    if cloud.len() < 3 {
+        return Err(EstimationError::TooFewPoints { count: cloud.len() });
+    }
+    let c = barycentre(cloud);
+    let spread = cloud.iter().map(|p| (p - c).norm()).fold(0.0, f64::max);
+    if spread < 1e-6 {
+        return Err(EstimationError::Degenerate { spread_m: spread });
+    }
+    Ok(())
+}
+
+/// Mean of the points.
+pub fn barycentre(cloud: &[Vector3<f64>]) -> Vector3<f64> {
+    cloud.iter().sum::<Vector3<f64>>() / cloud.len().max(1) as f64
+}
+
+/// Deterministic farthest-point sampling of `k` points, starting from the point nearest the
+/// barycentre.
+pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f64>> {
+    if cloud.len() <= k {
+        return cloud.to_vec();
+    }
+    let c = barycentre(cloud);
+    let first = (0..cloud.len()).min_by(|&a, &b| (cloud[a] - c).norm_squared().total_cmp(&(cloud[b] - c).norm_squared())).unwrap_or(0);
+    let mut dist: Vec<f64> = cloud.iter().map(|p| (p - cloud[first]).norm_squared()).collect();
+    let mut out = vec![cloud[first]];
+    while out.len() < k {
+        let (i, _) = dist.iter().enumerate().fold((0, -1.0), |acc, (i, &d)| if d > acc.1 { (i, d) } else { acc });
+        out.push(cloud[i]);
+        let p = cloud[i];
+        dist.par_iter_mut().zip(cloud.par_iter()).for_each(|(d, q)| *d = d.min((q - p).norm_squared()));
+    }
+    out
+}
+
+/// Uniform grid over the centres' positions (cell = δ_pos), so that counting the neighbourhoods
+/// containing a draw only looks at the 27 surrounding cells.
+struct CentreGrid {
+    cell: f64,
+    cells: std::collections::HashMap<[i64; 3], Vec<u32>>,
+}
+
+impl CentreGrid {
+    fn new(centres: &[Pose], cell: f64) -> Self {
+        let mut cells: std::collections::HashMap<[i64; 3], Vec<u32>> = Default::default();
+        for (i, c) in centres.iter().enumerate() {
+            cells.entry(Self::key(&c.translation.vector, cell)).or_default().push(i as u32);
+        }
+        Self { cell, cells }
+    }
+    fn key(p: &Vector3<f64>, cell: f64) -> [i64; 3] {
+        [(p.x / cell).floor() as i64, (p.y / cell).floor() as i64, (p.z / cell).floor() as i64]
+    }
+    /// Number of δ-neighbourhoods of `centres` that contain `x`.
+    fn count(&self, centres: &[Pose], x: &Pose, r2: f64, cos_half: f64) -> usize {
+        let k = Self::key(&x.translation.vector, self.cell);
+        let mut n = 0;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    if let Some(ids) = self.cells.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
+                        n += ids
+                            .iter()
+                            .filter(|&&i| {
+                                let o = &centres[i as usize];
+                                (o.translation.vector - x.translation.vector).norm_squared() <= r2
+                                    && o.rotation.coords.dot(&x.rotation.coords).abs() >= cos_half
+                            })
+                            .count();
+                    }
+                }
+            }
+        }
+        n
+    }
+}
+
+/// Even density cover of the union of δ-neighbourhoods of `centres` with M draws each.
+fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, iteration: usize) -> Vec<Pose> {
+    let cos_half = (delta.rot.min(std::f64::consts::PI) / 2.0).cos();
+    let r2 = delta.pos * delta.pos;
+    let grid = CentreGrid::new(centres, delta.pos.max(1e-9));
+    let per_centre: Vec<Vec<Pose>> = centres
+        .par_iter()
+        .enumerate()
+        .map(|(j, c)| {
+            let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, iteration as u64 + 1, j as u64));
+            let mut kept = Vec::with_capacity(m);
+            for _ in 0..m {
+                let x = sample_in_neighbourhood(&mut rng, c, delta);
+                let k = grid.count(centres, &x, r2, cos_half).max(1);
+                if k == 1 || rng.random::<f64>() * (k as f64) < 1.0 {
+                    kept.push(x);
+                }
+            }
+            kept
+        })
+        .collect();
+    per_centre.into_iter().flatten().collect()
+}
+
+/// Spread of a set of poses: largest positional standard deviation and RMS angle to the mean
+/// orientation (degrees).
+fn spread(poses: &[Pose]) -> (f64, f64) {
+    let w = vec![1.0; poses.len()];
+    let pos: Vec<Vector3<f64>> = poses.iter().map(|p| p.translation.vector).collect();
+    let rot: Vec<UnitQuaternion<f64>> = poses.iter().map(|p| p.rotation).collect();
+    let q = crate::math::weighted_quaternion_mean(&rot, &w);
+    let rms = (rot.iter().map(|r| crate::math::rotation_angle(r, &q).powi(2)).sum::<f64>() / rot.len().max(1) as f64).sqrt();
+    (crate::math::weighted_pca(&pos, &w).std[0], rms.to_degrees())
+}
+
+/// Normalised weights exp(−½(U−U_min)/T).
+fn normalised_weights(potentials: &[f64], temperature: f64) -> Vec<f64> {
+    let umin = potentials.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut w: Vec<f64> = potentials.iter().map(|u| (-(u - umin) / (2.0 * temperature)).exp()).collect();
+    let s: f64 = w.iter().sum();
+    w.iter_mut().for_each(|x| *x /= s);
+    w
+}
+
+/// Systematic resampling of `k` draws; returns the distinct drawn indices in increasing order.
+fn prune(weights: &[f64], k: usize, rng: &mut ChaCha8Rng) -> Vec<usize> {
+    let step = 1.0 / k as f64;
+    let mut u = rng.random::<f64>() * step;
+    let mut out = Vec::with_capacity(k);
+    let mut acc = 0.0;
+    for (i, w) in weights.iter().enumerate() {
+        acc += w;
+        let mut taken = false;
+        while u < acc && out.len() < k {
+            if !taken {
+                out.push(i);
+                taken = true;
+            }
+            u += step;
+        }
+    }
+    if out.is_empty() {
+        out.push(0);
+    }
+    out
+}
+
+/// Runs the Scaling Series filter on `cloud` (world frame) for `model`. `viewpoint` is the sensor
+/// position used by the visibility constraint when `params.visibility` is on. `progress` is called
+/// after each iteration with (done, total).
+pub fn scaling_series(
+    cloud: &[Vector3<f64>],
+    model: &ObjectModel,
+    viewpoint: Option<Vector3<f64>>,
+    params: &ScalingSeriesParams,
+    seed: u64,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<Estimate, EstimationError> {
+    let start = std::time::Instant::now();
+    params.validate()?;
+    validate_cloud(cloud)?;
+    if viewpoint.is_some_and(|v| !v.iter().all(|c| c.is_finite())) {
+        return Err(EstimationError::BadViewpoint);
+    }
+    let points = farthest_point_subset(cloud, params.max_points);
+    let view = if params.visibility { viewpoint } else { None };
+    let mm = MeasurementModel::new(model, &points, view, params.noise_sigma_m, params.inlier_fraction);
+    let evaluate = |poses: &[Pose]| -> Vec<f64> {
+        poses
+            .par_iter()
+            .map_init(Vec::new, |scratch, x| mm.potential(x, scratch))
+            .collect()
+    };
+    let centre0 = params.initial_position.map(Vector3::from).unwrap_or_else(|| barycentre(&points));
+    let mut centres = vec![pose(centre0, UnitQuaternion::identity())];
+    let mut prune_rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, 0, u64::MAX));
+    let mut stats = Vec::with_capacity(params.iterations);
+    let m = params.particles_per_neighbourhood;
+    let lever = model.shape.bounding_radius();
+    for n in 1..=params.iterations {
+        let d_prev = params.delta(n - 1);
+        let d_n = params.delta(n);
+        let temperature = (d_n.pos.min(lever * d_n.rot) / params.final_radius_m).powi(2).max(1.0);
+        let particles = even_density_cover(&centres, d_prev, m, seed, n);
+        let potentials = evaluate(&particles);
+        let weights = normalised_weights(&potentials, temperature);
+        let k = particles.len().min(params.max_neighbourhoods);
+        let kept = prune(&weights, k, &mut prune_rng);
+        let (pos_std, rot_rms) = spread(&kept.iter().map(|&i| particles[i]).collect::<Vec<_>>());
+        stats.push(IterationStats {
+            iteration: n,
+            delta_pos_m: d_n.pos,
+            delta_rot_deg: d_n.rot.to_degrees(),
+            temperature,
+            particles: particles.len(),
+            neighbourhoods_kept: kept.len(),
+            best_potential: potentials.iter().copied().fold(f64::INFINITY, f64::min),
+            centres_position_std_m: pos_std,
+            centres_rotation_rms_deg: rot_rms,
+        });
+        centres = kept.into_iter().map(|i| particles[i]).collect();
+        if let Some(p) = progress {
+            p(n, params.iterations);
+        }
+    }
+    let final_poses = even_density_cover(&centres, params.delta(params.iterations), m, seed, params.iterations + 1);
+    let potentials = evaluate(&final_poses);
+    let weights = normalised_weights(&potentials, 1.0);
+    let particles: Vec<Particle> = final_poses
+        .into_iter()
+        .zip(weights)
+        .zip(potentials)
+        .map(|((pose, weight), potential)| Particle { pose, weight, potential })
+        .collect();
+    let most_likely = (0..particles.len())
+        .max_by(|&a, &b| particles[a].weight.total_cmp(&particles[b].weight).then(b.cmp(&a)))
+        .unwrap_or(0);
+    Ok(Estimate {
+        particles,
+        most_likely,
+        points_used: points,
+        iterations: stats,
+        wall_ms: start.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn schedule_runs_from_initial_to_terminal_radius() {
+        let p = ScalingSeriesParams::default();
+        let d0 = p.delta(0);
+        let dn = p.delta(p.iterations);
+        assert!((d0.pos - p.initial_radius_m).abs() < 1e-12);
+        assert!((d0.rot - std::f64::consts::PI).abs() < 1e-12);
+        assert!((dn.pos - p.final_radius_m).abs() < 1e-12);
+        assert!((dn.rot.to_degrees() - 0.1).abs() < 1e-9);
+    }
+
+    #[test]
+    fn systematic_prune_keeps_heavy_particles() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let w = [0.0, 0.5, 0.0, 0.5, 0.0];
+        assert_eq!(prune(&w, 5, &mut rng), vec![1, 3]);
+        let flat = [0.25; 4];
+        assert_eq!(prune(&flat, 4, &mut rng), vec![0, 1, 2, 3]);
+        assert_eq!(prune(&flat, 2, &mut rng).len(), 2);
+    }
+
+    #[test]
+    fn even_density_cover_is_even_over_overlaps() {
+        // Two identical centres: the union is one ball, so about M particles survive, not 2M.
+        let c = Pose::identity();
+        let delta = Delta { pos: 0.01, rot: 0.1 };
+        let n: usize = (0..200).map(|it| even_density_cover(&[c, c], delta, 20, 3, it).len()).sum();
+        let mean = n as f64 / 200.0;
+        assert!((mean - 20.0).abs() < 1.5, "mean {mean}");
+    }
+
+    #[test]
+    fn farthest_point_subset_spreads() {
+        let cloud: Vec<_> = (0..100).map(|i| Vector3::new(i as f64 * 0.001, 0.0, 0.0)).collect();
+        let s = farthest_point_subset(&cloud, 3);
+        assert_eq!(s.len(), 3);
+        assert!(s.contains(&cloud[0]) && s.contains(&cloud[99]));
+    }
+
+    #[test]
+    fn bad_clouds_are_rejected() {
+        let model = ObjectModel::new(crate::geometry::Shape::Sphere { radius: 0.02 });
+        let p = ScalingSeriesParams::default();
+        let run = |c: &[Vector3<f64>]| scaling_series(c, &model, None, &p, 1, None).map(|_| ());
+        assert_eq!(run(&[]), Err(EstimationError::EmptyCloud));
+        assert_eq!(run(&[Vector3::zeros(), Vector3::x()]), Err(EstimationError::TooFewPoints { count: 2 }));
+        assert_eq!(run(&[Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 0.0), Vector3::x()]), Err(EstimationError::NonFinite { index: 1 }));
+        assert!(matches!(run(&[Vector3::x(); 5]), Err(EstimationError::Degenerate { .. })));
+        let bad = ScalingSeriesParams { iterations: 0, ..Default::default() };
+        let err = scaling_series(&[Vector3::zeros(), Vector3::x(), Vector3::y()], &model, None, &bad, 1, None).unwrap_err();
+        assert!(err.to_string().contains("filter.iterations"), "{err}");
+    }
+}

@@ -1,0 +1,443 @@
+//! Triangle-mesh object model with a bounding-volume hierarchy.
+//!
+//! The BVH is a binary tree of axis-aligned boxes built by splitting the triangles at the median
+//! of their centroids along the longest axis, with at most [`LEAF_SIZE`] triangles per leaf, stored
+//! flat. A closest-point query descends depth-first, nearer child first, and skips every node whose
+//! box is farther than the best distance found so far. The visible-surface query (paper Eq. 4)
+//! additionally skips triangles whose outward normal does not face the viewpoint
+//! (`n · (v − a) ≤ 0`, back-face culling): exact for convex meshes, the paper's approximation for
+//! the others. Ray casts (used by the simulated sensor for self-occlusion) use the same tree with
+//! slab tests and Möller–Trumbore intersection. Triangles must be wound counter-clockwise seen from
+//! outside, as in the usual mesh formats.
+
+use super::SurfacePoint;
+use nalgebra::Vector3;
+use rand::Rng;
+
+/// Maximum triangles in a BVH leaf.
+pub const LEAF_SIZE: usize = 4;
+
+#[derive(Debug, Clone, Copy)]
+struct Aabb {
+    min: Vector3<f64>,
+    max: Vector3<f64>,
+}
+
+impl Aabb {
+    fn empty() -> Self {
+        Self { min: Vector3::repeat(f64::INFINITY), max: Vector3::repeat(f64::NEG_INFINITY) }
+    }
+    fn grow(&mut self, p: &Vector3<f64>) {
+        self.min = self.min.inf(p);
+        self.max = self.max.sup(p);
+    }
+    fn dist2(&self, p: &Vector3<f64>) -> f64 {
+        let d = (self.min - p).sup(&(p - self.max)).sup(&Vector3::zeros());
+        d.norm_squared()
+    }
+    fn ray_hit(&self, o: &Vector3<f64>, inv_d: &Vector3<f64>, tmax: f64) -> bool {
+        let mut t0 = 0.0f64;
+        let mut t1 = tmax;
+        for k in 0..3 {
+            let a = (self.min[k] - o[k]) * inv_d[k];
+            let b = (self.max[k] - o[k]) * inv_d[k];
+            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+            t0 = t0.max(lo);
+            t1 = t1.min(hi);
+            if t0 > t1 {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Node {
+    bounds: Aabb,
+    /// Leaf: first triangle index into `order`; inner: index of the right child (left is next).
+    start_or_right: u32,
+    /// Leaf: number of triangles (> 0); inner: 0.
+    count: u32,
+}
+
+/// A triangle mesh with per-face normals, a surface-sampling table and a BVH.
+#[derive(Debug, Clone)]
+pub struct TriMesh {
+    /// Vertex positions (model frame, metres).
+    pub vertices: Vec<Vector3<f64>>,
+    /// Triangles as vertex indices, counter-clockwise seen from outside.
+    pub triangles: Vec<[u32; 3]>,
+    /// Outward unit normal of each triangle.
+    pub normals: Vec<Vector3<f64>>,
+    area_cdf: Vec<f64>,
+    nodes: Vec<Node>,
+    order: Vec<u32>,
+}
+
+/// Why a triangle list cannot make a mesh.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MeshError {
+    #[error("the mesh has no triangles")]
+    Empty,
+    #[error("vertex {index} has a non-finite coordinate")]
+    NonFinite { index: usize },
+    #[error("triangle {triangle} refers to vertex {vertex}, but there are only {count} vertices")]
+    BadIndex { triangle: usize, vertex: u32, count: usize },
+    #[error("all triangles are degenerate (zero total area)")]
+    ZeroArea,
+}
+
+impl TriMesh {
+    /// Builds the mesh and its BVH; degenerate (zero-area) triangles are dropped.
+    pub fn new(vertices: Vec<Vector3<f64>>, triangles: Vec<[u32; 3]>) -> Result<Self, MeshError> {
+        if triangles.is_empty() {
+            return Err(MeshError::Empty);
+        }
+        if let Some(index) = vertices.iter().position(|v| !v.iter().all(|c| c.is_finite())) {
+            return Err(MeshError::NonFinite { index });
+        }
+        for (t, tri) in triangles.iter().enumerate() {
+            if let Some(&vertex) = tri.iter().find(|&&i| i as usize >= vertices.len()) {
+                return Err(MeshError::BadIndex { triangle: t, vertex, count: vertices.len() });
+            }
+        }
+        let mut tris = Vec::with_capacity(triangles.len());
+        let mut normals = Vec::with_capacity(triangles.len());
+        let mut area_cdf = Vec::with_capacity(triangles.len());
+        let mut total = 0.0;
+        for tri in triangles {
+            let [a, b, c] = tri.map(|i| vertices[i as usize]);
+            let n = (b - a).cross(&(c - a));
+            let area = 0.5 * n.norm();
+            if area <= 1e-18 {
+                continue;
+            }
+            total += area;
+            tris.push(tri);
+            normals.push(n.normalize());
+            area_cdf.push(total);
+        }
+        if tris.is_empty() {
+            return Err(MeshError::ZeroArea);
+        }
+        let mut mesh = Self { vertices, triangles: tris, normals, area_cdf, nodes: Vec::new(), order: Vec::new() };
+        mesh.build_bvh();
+        Ok(mesh)
+    }
+
+    /// Total surface area (m²).
+    pub fn area(&self) -> f64 {
+        *self.area_cdf.last().unwrap_or(&0.0)
+    }
+
+    /// The three corners of triangle `t`.
+    pub fn corners(&self, t: usize) -> [Vector3<f64>; 3] {
+        self.triangles[t].map(|i| self.vertices[i as usize])
+    }
+
+    /// Axis-aligned bounds (min, max) of the vertices.
+    pub fn bounds(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let b = self.nodes[0].bounds;
+        (b.min, b.max)
+    }
+
+    fn build_bvh(&mut self) {
+        let n = self.triangles.len();
+        let centroids: Vec<Vector3<f64>> = (0..n).map(|t| {
+            let [a, b, c] = self.corners(t);
+            (a + b + c) / 3.0
+        }).collect();
+        self.order = (0..n as u32).collect();
+        self.nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 2);
+        self.build_node(&centroids, 0, n);
+    }
+
+    fn build_node(&mut self, centroids: &[Vector3<f64>], start: usize, end: usize) -> usize {
+        let mut bounds = Aabb::empty();
+        let mut cb = Aabb::empty();
+        for &t in &self.order[start..end] {
+            for c in self.corners(t as usize) {
+                bounds.grow(&c);
+            }
+            cb.grow(&centroids[t as usize]);
+        }
+        let index = self.nodes.len();
+        self.nodes.push(Node { bounds, start_or_right: start as u32, count: (end - start) as u32 });
+        if end - start <= LEAF_SIZE {
+            return index;
+        }
+        let ext = cb.max - cb.min;
+        let axis = if ext.x >= ext.y && ext.x >= ext.z { 0 } else if ext.y >= ext.z { 1 } else { 2 };
+        let mid = (start + end) / 2;
+        self.order[start..end].select_nth_unstable_by(mid - start, |&a, &b| {
+            centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis])
+        });
+        self.build_node(centroids, start, mid);
+        let right = self.build_node(centroids, mid, end);
+        self.nodes[index].start_or_right = right as u32;
+        self.nodes[index].count = 0;
+        index
+    }
+
+    /// Closest surface point to `p`; with `view`, only among triangles facing `view`.
+    /// `None` when no triangle faces the viewpoint.
+    pub fn closest_point(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
+        let mut best_d2 = f64::INFINITY;
+        let mut best: Option<SurfacePoint> = None;
+        let mut stack: Vec<u32> = Vec::with_capacity(64);
+        stack.push(0);
+        while let Some(ni) = stack.pop() {
+            let node = &self.nodes[ni as usize];
+            if node.bounds.dist2(p) >= best_d2 {
+                continue;
+            }
+            if node.count > 0 {
+                let s = node.start_or_right as usize;
+                for &t in &self.order[s..s + node.count as usize] {
+                    let t = t as usize;
+                    let [a, b, c] = self.corners(t);
+                    let n = self.normals[t];
+                    if let Some(v) = view {
+                        if n.dot(&(v - a)) <= 0.0 {
+                            continue;
+                        }
+                    }
+                    let x = closest_on_triangle(p, &a, &b, &c);
+                    let d2 = (x - p).norm_squared();
+                    if d2 < best_d2 {
+                        best_d2 = d2;
+                        best = Some(SurfacePoint { point: x, normal: n });
+                    }
+                }
+            } else {
+                let left = ni + 1;
+                let right = node.start_or_right;
+                let dl = self.nodes[left as usize].bounds.dist2(p);
+                let dr = self.nodes[right as usize].bounds.dist2(p);
+                if dl < dr {
+                    stack.push(right);
+                    stack.push(left);
+                } else {
+                    stack.push(left);
+                    stack.push(right);
+                }
+            }
+        }
+        best
+    }
+
+    /// Smallest ray parameter t in (ε, tmax) where `origin + t·dir` hits a triangle.
+    pub fn ray_cast(&self, origin: &Vector3<f64>, dir: &Vector3<f64>, tmax: f64) -> Option<f64> {
+        let inv_d = dir.map(|c| if c.abs() > 1e-300 { 1.0 / c } else { 1e300_f64.copysign(c) });
+        let mut best = tmax;
+        let mut hit = false;
+        let mut stack: Vec<u32> = vec![0];
+        while let Some(ni) = stack.pop() {
+            let node = &self.nodes[ni as usize];
+            if !node.bounds.ray_hit(origin, &inv_d, best) {
+                continue;
+            }
+            if node.count > 0 {
+                let s = node.start_or_right as usize;
+                for &t in &self.order[s..s + node.count as usize] {
+                    let [a, b, c] = self.corners(t as usize);
+                    if let Some(tt) = ray_triangle(origin, dir, &a, &b, &c) {
+                        if tt > 1e-9 && tt < best {
+                            best = tt;
+                            hit = true;
+                        }
+                    }
+                }
+            } else {
+                stack.push(ni + 1);
+                stack.push(node.start_or_right);
+            }
+        }
+        hit.then_some(best)
+    }
+
+    /// A point drawn uniformly (by area) on the surface.
+    pub fn sample_surface<R: Rng + ?Sized>(&self, rng: &mut R) -> SurfacePoint {
+        let u = rng.random_range(0.0..self.area());
+        let t = self.area_cdf.partition_point(|&c| c < u).min(self.triangles.len() - 1);
+        let [a, b, c] = self.corners(t);
+        let (mut r1, mut r2): (f64, f64) = (rng.random(), rng.random());
+        if r1 + r2 > 1.0 {
+            r1 = 1.0 - r1;
+            r2 = 1.0 - r2;
+        }
+        SurfacePoint { point: a + (b - a) * r1 + (c - a) * r2, normal: self.normals[t] }
+    }
+}
+
+/// Closest point to `p` on triangle `abc` (Ericson, *Real-Time Collision Detection*, §5.1.5).
+pub fn closest_on_triangle(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>) -> Vector3<f64> {
+    let ab = b - a;
+    let ac = c - a;
+    let ap = p - a;
+    let d1 = ab.dot(&ap);
+    let d2 = ac.dot(&ap);
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return *a;
+    }
+    let bp = p - b;
+    let d3 = ab.dot(&bp);
+    let d4 = ac.dot(&bp);
+    if d3 >= 0.0 && d4 <= d3 {
+        return *b;
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        return a + ab * (d1 / (d1 - d3));
+    }
+    let cp = p - c;
+    let d5 = ab.dot(&cp);
+    let d6 = ac.dot(&cp);
+    if d6 >= 0.0 && d5 <= d6 {
+        return *c;
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        return a + ac * (d2 / (d2 - d6));
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+    }
+    let denom = 1.0 / (va + vb + vc);
+    a + ab * (vb * denom) + ac * (vc * denom)
+}
+
+/// Möller–Trumbore ray/triangle intersection: the ray parameter of the hit.
+fn ray_triangle(o: &Vector3<f64>, d: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>) -> Option<f64> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let pv = d.cross(&e2);
+    let det = e1.dot(&pv);
+    if det.abs() < 1e-18 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let tv = o - a;
+    let u = tv.dot(&pv) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let qv = tv.cross(&e1);
+    let v = d.dot(&qv) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    Some(e2.dot(&qv) * inv)
+}
+
+/// A closed axis-aligned box as 12 outward-wound triangles (used by tests and generators).
+pub fn box_mesh(half: Vector3<f64>) -> TriMesh {
+    let mut v = Vec::new();
+    for i in 0..8 {
+        v.push(Vector3::new(
+            if i & 1 == 0 { -half.x } else { half.x },
+            if i & 2 == 0 { -half.y } else { half.y },
+            if i & 4 == 0 { -half.z } else { half.z },
+        ));
+    }
+    let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let mut t = Vec::new();
+    for q in quads {
+        t.push([q[0], q[1], q[2]]);
+        t.push([q[0], q[2], q[3]]);
+    }
+    TriMesh::new(v, t).expect("box mesh is valid")
+}
+
+/// A closed, star-shaped bumpy blob (a latitude–longitude grid of `2·rings·segments` triangles
+/// around the poles) — a dense non-convex mesh for benchmarks and tests.
+pub fn blob_mesh(radius: f64, rings: usize, segments: usize) -> TriMesh {
+    let rings = rings.max(2);
+    let segments = segments.max(3);
+    let r_at = |th: f64, ph: f64| radius * (1.0 + 0.15 * (3.0 * th).sin() * (4.0 * ph).cos() + 0.05 * (7.0 * ph).sin());
+    let mut v = vec![Vector3::new(0.0, 0.0, r_at(0.0, 0.0))];
+    for i in 1..rings {
+        let th = std::f64::consts::PI * i as f64 / rings as f64;
+        for j in 0..segments {
+            let ph = 2.0 * std::f64::consts::PI * j as f64 / segments as f64;
+            let r = r_at(th, ph);
+            v.push(Vector3::new(r * th.sin() * ph.cos(), r * th.sin() * ph.sin(), r * th.cos()));
+        }
+    }
+    v.push(Vector3::new(0.0, 0.0, -r_at(std::f64::consts::PI, 0.0)));
+    let south = (v.len() - 1) as u32;
+    let idx = |i: usize, j: usize| (1 + (i - 1) * segments + j % segments) as u32;
+    let mut t = Vec::new();
+    for j in 0..segments {
+        t.push([0, idx(1, j), idx(1, j + 1)]);
+        t.push([south, idx(rings - 1, j + 1), idx(rings - 1, j)]);
+    }
+    for i in 1..rings - 1 {
+        for j in 0..segments {
+            t.push([idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)]);
+            t.push([idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)]);
+        }
+    }
+    TriMesh::new(v, t).expect("blob mesh is valid")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn brute(mesh: &TriMesh, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<f64> {
+        (0..mesh.triangles.len())
+            .filter(|&t| view.is_none_or(|v| mesh.normals[t].dot(&(v - mesh.corners(t)[0])) > 0.0))
+            .map(|t| {
+                let [a, b, c] = mesh.corners(t);
+                (closest_on_triangle(p, &a, &b, &c) - p).norm()
+            })
+            .reduce(f64::min)
+    }
+
+    #[test]
+    fn bvh_query_equals_brute_force() {
+        let mesh = blob_mesh(0.04, 20, 30);
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..300 {
+            let p = crate::math::sample_unit_ball(&mut rng) * 0.1;
+            let v = crate::math::sample_unit_vector(&mut rng) * 0.4;
+            for view in [None, Some(&v)] {
+                let got = mesh.closest_point(&p, view).map(|s| (s.point - p).norm());
+                let want = brute(&mesh, &p, view);
+                match (got, want) {
+                    (Some(g), Some(w)) => assert!((g - w).abs() < 1e-12, "{g} vs {w}"),
+                    (g, w) => assert_eq!(g.is_some(), w.is_some()),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn box_mesh_is_outward_and_ray_cast_hits_it() {
+        let m = box_mesh(Vector3::new(0.01, 0.02, 0.03));
+        for t in 0..m.triangles.len() {
+            let c = m.corners(t).iter().sum::<Vector3<f64>>() / 3.0;
+            assert!(m.normals[t].dot(&c) > 0.0, "triangle {t} wound inward");
+        }
+        let hit = m.ray_cast(&Vector3::new(-1.0, 0.0, 0.0), &Vector3::x(), 10.0).unwrap();
+        assert!((hit - 0.99).abs() < 1e-12);
+        assert!(m.ray_cast(&Vector3::new(-1.0, 0.5, 0.0), &Vector3::x(), 10.0).is_none());
+        assert!((m.area() - 2.0 * (0.02 * 0.04 + 0.02 * 0.06 + 0.04 * 0.06)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_meshes_are_rejected() {
+        assert_eq!(TriMesh::new(vec![], vec![]).unwrap_err(), MeshError::Empty);
+        let v = vec![Vector3::zeros(), Vector3::x(), Vector3::y()];
+        assert!(matches!(TriMesh::new(v.clone(), vec![[0, 1, 5]]), Err(MeshError::BadIndex { .. })));
+        assert_eq!(TriMesh::new(v.clone(), vec![[0, 1, 1]]).unwrap_err(), MeshError::ZeroArea);
+        let mut bad = v;
+        bad[1].x = f64::NAN;
+        assert!(matches!(TriMesh::new(bad, vec![[0, 1, 2]]), Err(MeshError::NonFinite { index: 1 })));
+    }
+}

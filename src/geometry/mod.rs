@@ -1,0 +1,175 @@
+//! Object models: analytic primitives and triangle meshes, their visible-surface closest point
+//! (paper Eq. 4), surface sampling, symmetries, and the mesh / point-cloud file formats.
+//!
+//! Every model lives in its own frame (the model file's frame for meshes, the centre for
+//! primitives); queries take points in that frame. [`ObjectModel::closest_visible_point`] is the
+//! `x₀ᵢ` of Eq. 4: the surface point closest to a measurement among those whose normal faces the
+//! sensor. When nothing faces the viewpoint (it lies inside the object), the plain closest point is
+//! used, so the likelihood stays defined.
+
+pub mod cloud_io;
+pub mod mesh;
+pub mod mesh_io;
+pub mod primitives;
+pub mod symmetry;
+
+pub use mesh::TriMesh;
+pub use symmetry::Symmetry;
+
+use nalgebra::Vector3;
+use rand::Rng;
+use std::sync::Arc;
+
+/// A surface point with its outward unit normal (model frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfacePoint {
+    pub point: Vector3<f64>,
+    pub normal: Vector3<f64>,
+}
+
+/// The geometry of an object model.
+#[derive(Debug, Clone)]
+pub enum Shape {
+    /// Box centred on the origin with the given half extents (m).
+    Box { half: Vector3<f64> },
+    /// Closed cylinder about the z axis, centred on the origin.
+    Cylinder { radius: f64, half_height: f64 },
+    /// Sphere centred on the origin.
+    Sphere { radius: f64 },
+    /// Triangle mesh in its file's frame.
+    Mesh(Arc<TriMesh>),
+}
+
+impl Shape {
+    /// Closest surface point, optionally only among the points visible from `view`.
+    pub fn closest(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
+        match self {
+            Shape::Box { half } => primitives::box_closest(half, p, view),
+            Shape::Cylinder { radius, half_height } => primitives::cylinder_closest(*radius, *half_height, p, view),
+            Shape::Sphere { radius } => primitives::sphere_closest(*radius, p, view),
+            Shape::Mesh(m) => m.closest_point(p, view),
+        }
+    }
+
+    /// Surface area (m²).
+    pub fn area(&self) -> f64 {
+        use std::f64::consts::PI;
+        match self {
+            Shape::Box { half: h } => 8.0 * (h.x * h.y + h.y * h.z + h.x * h.z),
+            Shape::Cylinder { radius: r, half_height: hh } => 2.0 * PI * r * r + 4.0 * PI * r * hh,
+            Shape::Sphere { radius: r } => 4.0 * PI * r * r,
+            Shape::Mesh(m) => m.area(),
+        }
+    }
+
+    /// A point drawn uniformly (by area) on the surface, with its normal.
+    pub fn sample_surface<R: Rng + ?Sized>(&self, rng: &mut R) -> SurfacePoint {
+        match self {
+            Shape::Box { half: h } => {
+                let areas = [h.y * h.z, h.x * h.z, h.x * h.y];
+                let total: f64 = areas.iter().sum();
+                let u = rng.random_range(0.0..total);
+                let k = if u < areas[0] { 0 } else if u < areas[0] + areas[1] { 1 } else { 2 };
+                let s = if rng.random::<bool>() { 1.0 } else { -1.0 };
+                let mut p = Vector3::new(
+                    rng.random_range(-h.x..=h.x),
+                    rng.random_range(-h.y..=h.y),
+                    rng.random_range(-h.z..=h.z),
+                );
+                p[k] = s * h[k];
+                let mut n = Vector3::zeros();
+                n[k] = s;
+                SurfacePoint { point: p, normal: n }
+            }
+            Shape::Cylinder { radius: r, half_height: hh } => {
+                let side = 2.0 * r * hh * 2.0;
+                let cap = r * r;
+                let u = rng.random_range(0.0..side + 2.0 * cap);
+                let phi = rng.random_range(0.0..std::f64::consts::TAU);
+                if u < side {
+                    let n = Vector3::new(phi.cos(), phi.sin(), 0.0);
+                    SurfacePoint { point: Vector3::new(r * n.x, r * n.y, rng.random_range(-hh..=*hh)), normal: n }
+                } else {
+                    let s = if u < side + cap { 1.0 } else { -1.0 };
+                    let rad = r * rng.random::<f64>().sqrt();
+                    SurfacePoint {
+                        point: Vector3::new(rad * phi.cos(), rad * phi.sin(), s * hh),
+                        normal: Vector3::new(0.0, 0.0, s),
+                    }
+                }
+            }
+            Shape::Sphere { radius } => {
+                let n = crate::math::sample_unit_vector(rng);
+                SurfacePoint { point: n * *radius, normal: n }
+            }
+            Shape::Mesh(m) => m.sample_surface(rng),
+        }
+    }
+
+    /// Radius of a ball about the origin containing the shape.
+    pub fn bounding_radius(&self) -> f64 {
+        match self {
+            Shape::Box { half } => half.norm(),
+            Shape::Cylinder { radius, half_height } => radius.hypot(*half_height),
+            Shape::Sphere { radius } => *radius,
+            Shape::Mesh(m) => m.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max),
+        }
+    }
+
+    /// Whether the facing test is an exact visibility test (convex shapes).
+    pub fn is_convex(&self) -> bool {
+        !matches!(self, Shape::Mesh(_))
+    }
+
+    /// First hit of a ray (model frame) with the surface, for occlusion tests. Convex primitives
+    /// answer only for meshes; for them self-occlusion is the facing test.
+    pub fn ray_cast(&self, origin: &Vector3<f64>, dir: &Vector3<f64>, tmax: f64) -> Option<f64> {
+        match self {
+            Shape::Mesh(m) => m.ray_cast(origin, dir, tmax),
+            _ => None,
+        }
+    }
+
+    /// Short human-readable description.
+    pub fn describe(&self) -> String {
+        match self {
+            Shape::Box { half } => format!("box {:.4}×{:.4}×{:.4} m", 2.0 * half.x, 2.0 * half.y, 2.0 * half.z),
+            Shape::Cylinder { radius, half_height } => format!("cylinder r={radius:.4} m h={:.4} m", 2.0 * half_height),
+            Shape::Sphere { radius } => format!("sphere r={radius:.4} m"),
+            Shape::Mesh(m) => format!("mesh of {} triangles", m.triangles.len()),
+        }
+    }
+}
+
+/// An object model: its shape and its symmetries.
+#[derive(Debug, Clone)]
+pub struct ObjectModel {
+    pub shape: Shape,
+    pub symmetry: Symmetry,
+}
+
+impl ObjectModel {
+    /// A model with the shape's natural symmetry (none for a mesh).
+    pub fn new(shape: Shape) -> Self {
+        let symmetry = match &shape {
+            Shape::Box { .. } => Symmetry::box_like(),
+            Shape::Cylinder { .. } => Symmetry::cylinder_like(),
+            Shape::Sphere { .. } => Symmetry::sphere_like(),
+            Shape::Mesh(_) => Symmetry::none(),
+        };
+        Self { shape, symmetry }
+    }
+
+    /// `x₀` of Eq. 4: the closest surface point among those visible from `view` (model frame);
+    /// the plain closest point when `view` is `None` (visibility off) or nothing faces it.
+    pub fn closest_visible_point(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> SurfacePoint {
+        view.and_then(|v| self.shape.closest(p, Some(v)))
+            .or_else(|| self.shape.closest(p, None))
+            .expect("a validated model always has a closest point")
+    }
+
+    /// The plain closest surface point (visibility off).
+    pub fn closest_point(&self, p: &Vector3<f64>) -> SurfacePoint {
+        self.closest_visible_point(p, None)
+    }
+}

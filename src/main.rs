@@ -1,0 +1,196 @@
+//! `posegrasp` command line: run a scene headless, estimate a pose on user data, benchmark.
+
+mod bench;
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use nalgebra::Vector3;
+use posegrasp::estimation::ScalingSeriesParams;
+use posegrasp::geometry::{cloud_io, mesh_io, ObjectModel, Shape, Symmetry};
+use posegrasp::pipeline;
+use posegrasp::scene::Scene;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+#[derive(Parser)]
+#[command(name = "posegrasp", version, about = "Grasping objects localized from uncertain point clouds (Saut et al. 2014)")]
+struct Cli {
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run every stage on a scene and write report.json and particles.csv into --out.
+    Run {
+        scene: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Override the scene's seed.
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+    /// Estimate the pose distribution of a model from a point cloud file (stages 3–4).
+    Estimate {
+        /// Mesh file (obj, stl, ply, off) or primitive: box:X,Y,Z | cylinder:R,H | sphere:R (metres).
+        #[arg(long)]
+        model: String,
+        /// Point cloud (ply, pcd, xyz, csv, txt, off), same frame and unit (metres) as the model's pose.
+        #[arg(long)]
+        cloud: PathBuf,
+        /// Sensor position for the visible-surface constraint.
+        #[arg(long, value_parser = parse_vec3, conflicts_with = "no_visibility")]
+        viewpoint: Option<Vector3<f64>>,
+        /// Switch the visibility constraint off (e.g. tactile data).
+        #[arg(long)]
+        no_visibility: bool,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Mesh scale (e.g. 0.001 for millimetres).
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+        /// Declare a continuous symmetry axis of a mesh (model frame), e.g. 0,0,1.
+        #[arg(long, value_parser = parse_vec3)]
+        symmetry_axis: Option<Vector3<f64>>,
+        /// TOML file with [filter] and/or [analysis] tables overriding the defaults.
+        #[arg(long)]
+        params: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Time the hot stages and print how they scale.
+    Bench {
+        /// Fewer repetitions (for a smoke test).
+        #[arg(long)]
+        quick: bool,
+        /// Also write the numbers as JSON.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {
+    let v: Vec<f64> = s.split(',').map(|t| t.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| format!("{s:?}: expected x,y,z"))?;
+    if v.len() != 3 || !v.iter().all(|c| c.is_finite()) {
+        return Err(format!("{s:?}: expected three finite numbers x,y,z"));
+    }
+    Ok(Vector3::new(v[0], v[1], v[2]))
+}
+
+fn progress_bar(total: u64) -> indicatif::ProgressBar {
+    let pb = indicatif::ProgressBar::new(total);
+    pb.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    pb.set_style(indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} iterations").unwrap().progress_chars("=> "));
+    pb
+}
+
+#[derive(serde::Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct ParamsFile {
+    #[serde(default)]
+    filter: ScalingSeriesParams,
+    #[serde(default)]
+    analysis: posegrasp::analysis::AnalysisParams,
+}
+
+fn load_model(spec: &str, scale: f64, axis: Option<Vector3<f64>>) -> Result<ObjectModel> {
+    let mut model = if Path::new(spec).exists() || !spec.contains(':') {
+        let mesh = mesh_io::load_mesh(Path::new(spec), scale)?;
+        ObjectModel::new(Shape::Mesh(Arc::new(mesh)))
+    } else {
+        posegrasp::scene::parse_primitive(spec)?
+    };
+    if let Some(a) = axis {
+        if a.norm() < 1e-9 {
+            bail!("--symmetry-axis must be a non-zero vector");
+        }
+        model.symmetry = Symmetry::custom(&[], Some(a));
+    }
+    Ok(model)
+}
+
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            bail!("--threads must be ≥ 1");
+        }
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
+    }
+    match cli.command {
+        Command::Run { scene, out, seed } => {
+            let mut sc = Scene::load(&scene)?;
+            if let Some(s) = seed {
+                sc.file.seed = s;
+            }
+            std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+            let pb = progress_bar(sc.file.filter.iterations as u64);
+            pb.set_message(format!("{} scaling series", sc.name));
+            let tick = |n: usize, _| pb.set_position(n as u64);
+            let (report, est, an) = pipeline::run_scene(&sc, Some(&tick))?;
+            pb.finish_and_clear();
+            pipeline::write_json(&out.join("report.json"), &report)?;
+            pipeline::write_particles_csv(&out.join("particles.csv"), &est, &an)?;
+            let pts: Vec<Vector3<f64>> = report.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+            cloud_io::write_xyz(&out.join("cloud.xyz"), &pts)?;
+            let e = &report.evaluation;
+            let v = &report.estimation.verdict;
+            eprintln!(
+                "{}: {} points, {} particles in {} clusters, filter {:.0} ms; mean pose error {:.1} mm / {:.1}°; verdict: {}{}",
+                sc.name,
+                pts.len(),
+                est.particles.len(),
+                an.clusters.len(),
+                est.wall_ms,
+                e.mean_position_error_m * 1e3,
+                e.mean_rotation_error_deg,
+                v.decision,
+                if v.reasons.is_empty() { String::new() } else { format!(" ({})", v.reasons.join("; ")) }
+            );
+            for i in &report.icp {
+                eprintln!("  ICP {:?}: error {:.1} mm / {:.1}° after {} iterations", i.result.variant, i.position_error_m * 1e3, i.rotation_error_deg, i.result.iterations);
+            }
+            eprintln!("wrote {}", out.join("report.json").display());
+        }
+        Command::Estimate { model, cloud, viewpoint, no_visibility, seed, scale, symmetry_axis, params, out } => {
+            let m = load_model(&model, scale, symmetry_axis)?;
+            let pts = cloud_io::load_cloud(&cloud)?;
+            let pf: ParamsFile = match &params {
+                Some(p) => {
+                    let text = std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?;
+                    toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?
+                }
+                None => ParamsFile::default(),
+            };
+            let mut filter = pf.filter;
+            if no_visibility {
+                filter.visibility = false;
+            } else if viewpoint.is_none() {
+                bail!("give --viewpoint x,y,z (the sensor position, for the visible-surface constraint) or --no-visibility");
+            }
+            let pb = progress_bar(filter.iterations as u64);
+            pb.set_message("scaling series");
+            let tick = |n: usize, _| pb.set_position(n as u64);
+            let (est, an) = pipeline::estimate_and_analyse(&pts, &m, viewpoint, &filter, &pf.analysis, seed, Some(&tick))?;
+            pb.finish_and_clear();
+            let rep = pipeline::estimation_report(&est, &an, viewpoint, &filter, &pf.analysis, seed);
+            if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+            }
+            pipeline::write_json(&out, &rep)?;
+            eprintln!(
+                "{} particles, {} clusters, {:.0} ms; verdict: {}; wrote {}",
+                est.particles.len(),
+                an.clusters.len(),
+                rep.wall_ms,
+                rep.verdict.decision,
+                out.display()
+            );
+        }
+        Command::Bench { quick, out } => bench::run(quick, out.as_deref())?,
+    }
+    Ok(())
+}

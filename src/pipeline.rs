@@ -1,0 +1,326 @@
+//! The headless pipeline: sensor (or cloud file) → Scaling Series → analysis → ICP baseline, with
+//! the report objects that `posegrasp run` and `posegrasp estimate` write.
+//!
+//! Each stage is a pure function of its inputs, its parameters and the scene seed; stage seeds are
+//! derived from the scene seed so that changing one stage's parameters does not reshuffle another's
+//! random draws.
+
+use crate::analysis::{analyse, pose_error, Analysis, AnalysisParams, Cluster, Verdict};
+use crate::estimation::icp::barycentre_guess;
+use crate::estimation::{icp, scaling_series, Estimate, EstimationError, IcpParams, IcpResult, IcpVariant, IterationStats, ScalingSeriesParams};
+use crate::geometry::{cloud_io, mesh_io::FileError, ObjectModel};
+use crate::math::{derive_seed, Pose};
+use crate::params::ParamError;
+use crate::perception::stereo_sim::{simulate_stereo_cloud, SensorError};
+use crate::report::{ms_since, serialize_pose, PoseJson};
+use crate::scene::Scene;
+use nalgebra::Vector3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+/// Stage seeds derived from the scene seed.
+pub mod stage_seed {
+    pub const SENSOR: u64 = 1;
+    pub const FILTER: u64 = 3;
+}
+
+/// Why a pipeline run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PipelineError {
+    #[error("sensor: {0}")]
+    Sensor(#[from] SensorError),
+    #[error("point cloud: {0}")]
+    Cloud(#[from] FileError),
+    #[error("estimation: {0}")]
+    Estimation(#[from] EstimationError),
+    #[error("analysis: {0}")]
+    Analysis(#[from] ParamError),
+    #[error("{path}: {source}")]
+    Write { path: String, source: std::io::Error },
+}
+
+/// A particle as reported.
+#[derive(Debug, Clone, Serialize)]
+pub struct ParticleJson {
+    pub pose: PoseJson,
+    pub weight: f64,
+}
+
+/// Position principal axes as reported.
+#[derive(Debug, Clone, Serialize)]
+pub struct PositionAxesJson {
+    /// Unit axes (world), largest spread first.
+    pub axes: [[f64; 3]; 3],
+    /// Standard deviation along each (m).
+    pub std_m: [f64; 3],
+}
+
+/// Orientation principal axes as reported.
+#[derive(Debug, Clone, Serialize)]
+pub struct OrientationAxesJson {
+    /// Unit rotation axes (world, tangent space at the mean), largest spread first.
+    pub axes: [[f64; 3]; 3],
+    /// Standard deviation of the rotation angle about each (degrees).
+    pub std_deg: [f64; 3],
+    /// Whether the axis is a continuous symmetry axis of the object (left out of the verdict).
+    pub symmetry_axis: [bool; 3],
+}
+
+/// Both PCAs.
+#[derive(Debug, Clone, Serialize)]
+pub struct PrincipalAxesJson {
+    pub position: PositionAxesJson,
+    pub orientation: OrientationAxesJson,
+}
+
+/// The estimation object: top level of `estimate`'s file, `estimation` in `report.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct EstimationReport {
+    pub most_likely: PoseJson,
+    pub mean: PoseJson,
+    pub particles: Vec<ParticleJson>,
+    pub clusters: Vec<Cluster>,
+    /// Index into `clusters` of the main group's representative.
+    pub main_cluster: usize,
+    pub principal_axes: PrincipalAxesJson,
+    pub verdict: Verdict,
+    /// Filter + analysis wall time (ms).
+    pub wall_ms: f64,
+    pub filter_wall_ms: f64,
+    pub analysis_wall_ms: f64,
+    /// Measurements used by the filter (after reduction), world frame.
+    pub points_used: Vec<[f64; 3]>,
+    /// Viewpoint of the visibility constraint, if on.
+    pub viewpoint: Option<[f64; 3]>,
+    pub seed: u64,
+    pub filter_params: ScalingSeriesParams,
+    pub analysis_params: AnalysisParams,
+    pub iterations: Vec<IterationStats>,
+}
+
+fn v3(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// Runs stages 3–4 (filter and analysis) on a cloud.
+pub fn estimate_and_analyse(
+    cloud: &[Vector3<f64>],
+    model: &ObjectModel,
+    viewpoint: Option<Vector3<f64>>,
+    filter: &ScalingSeriesParams,
+    analysis: &AnalysisParams,
+    seed: u64,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<(Estimate, Analysis), PipelineError> {
+    analysis.validate()?;
+    let est = scaling_series(cloud, model, viewpoint, filter, derive_seed(seed, stage_seed::FILTER, 0), progress)?;
+    let an = analyse(&est.particles, &model.symmetry, analysis)?;
+    Ok((est, an))
+}
+
+/// Builds the estimation report object.
+pub fn estimation_report(
+    est: &Estimate,
+    an: &Analysis,
+    viewpoint: Option<Vector3<f64>>,
+    filter: &ScalingSeriesParams,
+    analysis: &AnalysisParams,
+    seed: u64,
+) -> EstimationReport {
+    let pa = &an.principal_axes;
+    EstimationReport {
+        most_likely: PoseJson::from(&est.particles[est.most_likely].pose),
+        mean: PoseJson::from(&an.mean),
+        particles: est.particles.iter().map(|p| ParticleJson { pose: PoseJson::from(&p.pose), weight: p.weight }).collect(),
+        clusters: an.clusters.clone(),
+        main_cluster: an.main_cluster,
+        principal_axes: PrincipalAxesJson {
+            position: PositionAxesJson { axes: pa.position.axes.map(|a| v3(&a)), std_m: pa.position.std },
+            orientation: OrientationAxesJson {
+                axes: pa.orientation.axes.map(|a| v3(&a)),
+                std_deg: pa.orientation_std_deg,
+                symmetry_axis: pa.orientation_is_symmetry_axis,
+            },
+        },
+        verdict: an.verdict.clone(),
+        wall_ms: est.wall_ms + an.wall_ms,
+        filter_wall_ms: est.wall_ms,
+        analysis_wall_ms: an.wall_ms,
+        points_used: est.points_used.iter().map(v3).collect(),
+        viewpoint: viewpoint.filter(|_| filter.visibility).map(|v| v3(&v)),
+        seed,
+        filter_params: filter.clone(),
+        analysis_params: analysis.clone(),
+        iterations: est.iterations.clone(),
+    }
+}
+
+/// Stage 2 output as reported.
+#[derive(Debug, Clone, Serialize)]
+pub struct SensorReport {
+    /// `"simulated_stereo"` or the cloud file.
+    pub source: String,
+    pub points: Vec<[f64; 3]>,
+    pub outlier: Vec<bool>,
+    /// RMS distance of the measurements to the true surface points behind them (m), simulated only.
+    pub rms_error_m: Option<f64>,
+    pub wall_ms: f64,
+}
+
+/// One ICP variant as reported, with its error against the truth.
+#[derive(Debug, Clone, Serialize)]
+pub struct IcpReport {
+    #[serde(flatten)]
+    pub result: IcpResult,
+    pub position_error_m: f64,
+    pub rotation_error_deg: f64,
+}
+
+/// The errors of the estimates against the true pose (modulo the object's symmetries).
+#[derive(Debug, Clone, Serialize)]
+pub struct Evaluation {
+    pub mean_position_error_m: f64,
+    pub mean_rotation_error_deg: f64,
+    pub most_likely_position_error_m: f64,
+    pub most_likely_rotation_error_deg: f64,
+    /// Distance from the truth to the nearest particle (position m, rotation degrees, modulo
+    /// symmetry, nearest by the sum of position/1 cm and rotation/10°).
+    pub nearest_particle_position_m: f64,
+    pub nearest_particle_rotation_deg: f64,
+}
+
+/// Everything `posegrasp run` writes to `report.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunReport {
+    pub scene: String,
+    pub scene_file: Option<String>,
+    pub seed: u64,
+    pub object: String,
+    #[serde(serialize_with = "serialize_pose")]
+    pub true_pose: Pose,
+    pub parameters: crate::scene::SceneFile,
+    pub sensor: SensorReport,
+    pub estimation: EstimationReport,
+    pub icp: Vec<IcpReport>,
+    pub evaluation: Evaluation,
+    pub wall_ms: f64,
+}
+
+/// Errors of `est` against the truth.
+pub fn evaluate(est: &Estimate, an: &Analysis, truth: &Pose, model: &ObjectModel) -> Evaluation {
+    let sym = &model.symmetry;
+    let (mp, mr) = pose_error(&an.mean, truth, sym);
+    let (lp, lr) = pose_error(&est.particles[est.most_likely].pose, truth, sym);
+    let (np, nr) = est
+        .particles
+        .iter()
+        .map(|p| pose_error(&p.pose, truth, sym))
+        .min_by(|a, b| (a.0 / 0.01 + a.1.to_degrees() / 10.0).total_cmp(&(b.0 / 0.01 + b.1.to_degrees() / 10.0)))
+        .unwrap_or((f64::INFINITY, f64::INFINITY));
+    Evaluation {
+        mean_position_error_m: mp,
+        mean_rotation_error_deg: mr.to_degrees(),
+        most_likely_position_error_m: lp,
+        most_likely_rotation_error_deg: lr.to_degrees(),
+        nearest_particle_position_m: np,
+        nearest_particle_rotation_deg: nr.to_degrees(),
+    }
+}
+
+/// Runs ICP (both variants) from the paper's initial guess.
+pub fn run_icp(cloud: &[Vector3<f64>], model: &ObjectModel, params: &IcpParams, truth: &Pose) -> Result<Vec<IcpReport>, PipelineError> {
+    let init = barycentre_guess(cloud);
+    [IcpVariant::PointToPoint, IcpVariant::PointToPlane]
+        .into_iter()
+        .map(|v| {
+            let result = icp(cloud, model, &init, v, params)?;
+            let (e, r) = pose_error(&result.pose, truth, &model.symmetry);
+            Ok(IcpReport { result, position_error_m: e, rotation_error_deg: r.to_degrees() })
+        })
+        .collect()
+}
+
+/// Acquires the scene's cloud: from its file, or from the simulated stereo sensor.
+pub fn acquire_cloud(scene: &Scene) -> Result<SensorReport, PipelineError> {
+    let t = Instant::now();
+    if let Some(path) = &scene.cloud_path {
+        let points = cloud_io::load_cloud(path)?;
+        return Ok(SensorReport {
+            source: path.display().to_string(),
+            outlier: vec![false; points.len()],
+            points: points.iter().map(v3).collect(),
+            rms_error_m: None,
+            wall_ms: ms_since(t),
+        });
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(scene.file.seed, stage_seed::SENSOR, 0));
+    let sim = simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), &scene.file.sensor, &mut rng)?;
+    let inl: Vec<f64> = sim.points.iter().zip(&sim.true_points).zip(&sim.outlier).filter(|(_, o)| !**o).map(|((p, q), _)| (p - q).norm_squared()).collect();
+    let rms = (!inl.is_empty()).then(|| (inl.iter().sum::<f64>() / inl.len() as f64).sqrt());
+    Ok(SensorReport {
+        source: "simulated_stereo".into(),
+        points: sim.points.iter().map(v3).collect(),
+        outlier: sim.outlier,
+        rms_error_m: rms,
+        wall_ms: ms_since(t),
+    })
+}
+
+/// Runs every stage that exists on a scene.
+pub fn run_scene(scene: &Scene, progress: Option<&(dyn Fn(usize, usize) + Sync)>) -> Result<(RunReport, Estimate, Analysis), PipelineError> {
+    let t = Instant::now();
+    let f = &scene.file;
+    let sensor = acquire_cloud(scene)?;
+    let cloud: Vec<Vector3<f64>> = sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+    let view = Some(scene.rig.viewpoint());
+    let (est, an) = estimate_and_analyse(&cloud, &scene.model, view, &f.filter, &f.analysis, f.seed, progress)?;
+    let estimation = estimation_report(&est, &an, view, &f.filter, &f.analysis, f.seed);
+    let icp = run_icp(&cloud, &scene.model, &f.icp, &scene.true_pose)?;
+    let evaluation = evaluate(&est, &an, &scene.true_pose, &scene.model);
+    let report = RunReport {
+        scene: scene.name.clone(),
+        scene_file: scene.path.as_ref().map(|p| p.display().to_string()),
+        seed: f.seed,
+        object: scene.model.shape.describe(),
+        true_pose: scene.true_pose,
+        parameters: f.clone(),
+        sensor,
+        estimation,
+        icp,
+        evaluation,
+        wall_ms: ms_since(t),
+    };
+    Ok((report, est, an))
+}
+
+/// Writes the particles as CSV: index, pose, weight, potential, cluster, main-group flag.
+pub fn write_particles_csv(path: &Path, est: &Estimate, an: &Analysis) -> Result<(), PipelineError> {
+    use std::fmt::Write;
+    let mut cluster_of = vec![0usize; est.particles.len()];
+    for (c, cl) in an.clusters.iter().enumerate() {
+        for &i in &cl.members {
+            cluster_of[i] = c;
+        }
+    }
+    let mut s = String::from("index,x,y,z,qw,qx,qy,qz,weight,potential,cluster,main_group\n");
+    for (i, p) in est.particles.iter().enumerate() {
+        let t = p.pose.translation.vector;
+        let q = p.pose.rotation;
+        let main = an.clusters[cluster_of[i]].merged_into == an.main_cluster;
+        let _ = writeln!(
+            s,
+            "{i},{},{},{},{},{},{},{},{:e},{},{},{}",
+            t.x, t.y, t.z, q.w, q.i, q.j, q.k, p.weight, p.potential, cluster_of[i], main as u8
+        );
+    }
+    std::fs::write(path, s).map_err(|source| PipelineError::Write { path: path.display().to_string(), source })
+}
+
+/// Writes a JSON value pretty-printed.
+pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), PipelineError> {
+    let text = serde_json::to_string_pretty(value).expect("reports serialise");
+    std::fs::write(path, text).map_err(|source| PipelineError::Write { path: path.display().to_string(), source })
+}

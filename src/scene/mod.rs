@@ -1,0 +1,344 @@
+//! Scene files (`scenes/*.toml`): the object (shape or mesh, true pose, symmetries), the table,
+//! the stereo cameras, and every stage's parameters, plus the seed that fixes every result.
+//!
+//! Parsing is strict (`deny_unknown_fields`: a misspelt key is an error, not a silent default) and
+//! every value is validated; errors name the file, the field and the allowed range. Lengths are in
+//! metres, angles in degrees. The world frame has z up. Relative paths (mesh, cloud) are resolved
+//! against the scene file's directory.
+
+use crate::analysis::AnalysisParams;
+use crate::estimation::{IcpParams, ScalingSeriesParams};
+use crate::geometry::{mesh_io, ObjectModel, Shape, Symmetry};
+use crate::math::{pose, rotation_from_rpy_deg, Pose};
+use crate::params::{finite_vec, in_range, in_range_open_low, ParamError};
+use crate::perception::{Intrinsics, SensorParams, StereoRig};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A scene file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// Display name (default: the file stem).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Seed of every random draw of the run.
+    pub seed: u64,
+    pub object: ObjectSpec,
+    #[serde(default)]
+    pub table: TableSpec,
+    #[serde(default)]
+    pub cameras: CameraSpec,
+    #[serde(default)]
+    pub sensor: SensorParams,
+    #[serde(default)]
+    pub filter: ScalingSeriesParams,
+    #[serde(default)]
+    pub analysis: AnalysisParams,
+    #[serde(default)]
+    pub icp: IcpParams,
+}
+
+/// Kind of object model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    Box,
+    Cylinder,
+    Sphere,
+    Mesh,
+}
+
+/// `[object]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// `box`, `cylinder` (axis = model z), `sphere` or `mesh`.
+    pub shape: ShapeKind,
+    /// Box: full extents along x, y, z (m).
+    #[serde(default)]
+    pub size: Option<[f64; 3]>,
+    /// Cylinder or sphere radius (m).
+    #[serde(default)]
+    pub radius: Option<f64>,
+    /// Cylinder height (m).
+    #[serde(default)]
+    pub height: Option<f64>,
+    /// Mesh file (obj, stl, ply, off), relative to the scene file.
+    #[serde(default)]
+    pub mesh: Option<String>,
+    /// Scale applied to the mesh's coordinates (e.g. 0.001 for a file in millimetres).
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// True position of the model frame's origin (world, m).
+    pub position: [f64; 3],
+    /// True orientation as roll, pitch, yaw (degrees, extrinsic x-y-z).
+    #[serde(default)]
+    pub rotation_rpy_deg: [f64; 3],
+    /// Symmetries to declare for a mesh (primitives know theirs).
+    #[serde(default)]
+    pub symmetry: Option<SymmetrySpec>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `[object.symmetry]`: discrete turns and an optional continuous axis (model frame, through the
+/// origin).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SymmetrySpec {
+    #[serde(default)]
+    pub turns: Vec<TurnSpec>,
+    #[serde(default)]
+    pub continuous_axis: Option<[f64; 3]>,
+}
+
+/// A symmetry turn: `angle_deg` about `axis`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurnSpec {
+    pub axis: [f64; 3],
+    pub angle_deg: f64,
+}
+
+/// `[table]`: a box whose top face is at `top_z`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TableSpec {
+    /// Whether there is a table (it hides the object's resting face).
+    pub enabled: bool,
+    /// Height of the table top (world z, m).
+    pub top_z: f64,
+    /// Centre of the top face in x, y (m).
+    pub centre_xy: [f64; 2],
+    /// Extents in x, y and thickness (m).
+    pub size: [f64; 3],
+}
+
+impl Default for TableSpec {
+    fn default() -> Self {
+        Self { enabled: true, top_z: 0.0, centre_xy: [0.35, 0.0], size: [0.5, 0.8, 0.03] }
+    }
+}
+
+/// `[cameras]`: the stereo rig (the iCub's eyes by default).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CameraSpec {
+    pub intrinsics: Intrinsics,
+    /// Midpoint between the optical centres (world, m).
+    pub position: [f64; 3],
+    /// Point the rig looks at (world, m).
+    pub look_at: [f64; 3],
+    /// World direction that appears up in the images.
+    pub up: [f64; 3],
+    /// Distance between the optical centres (m).
+    pub baseline: f64,
+}
+
+impl Default for CameraSpec {
+    fn default() -> Self {
+        Self {
+            intrinsics: Intrinsics { width: 640, height: 480, fx: 470.0, fy: 470.0, cx: 319.5, cy: 239.5 },
+            position: [0.0, 0.0, 0.25],
+            look_at: [0.3, 0.0, 0.05],
+            up: [0.0, 0.0, 1.0],
+            baseline: 0.068,
+        }
+    }
+}
+
+/// A validated scene, ready to run.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    pub name: String,
+    /// Where it was read from (for resolving paths and for reports).
+    pub path: Option<PathBuf>,
+    pub file: SceneFile,
+    pub model: ObjectModel,
+    pub true_pose: Pose,
+    pub rig: StereoRig,
+    /// Cloud file to use instead of the simulated sensor, resolved.
+    pub cloud_path: Option<PathBuf>,
+}
+
+/// Why a scene cannot be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("{path}: cannot read the scene: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {message}")]
+    Parse { path: PathBuf, message: String },
+    #[error("{path}: {source}")]
+    Invalid { path: PathBuf, source: ParamError },
+    #[error("{path}: object mesh: {source}")]
+    Mesh { path: PathBuf, source: mesh_io::FileError },
+}
+
+impl Scene {
+    /// Reads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.into(), source })?;
+        let file: SceneFile = toml::from_str(&text).map_err(|e| SceneError::Parse { path: path.into(), message: e.to_string() })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let mut scene = Scene::from_file(file, dir).map_err(|e| match e {
+            SceneError::Invalid { source, .. } => SceneError::Invalid { path: path.into(), source },
+            SceneError::Mesh { source, .. } => SceneError::Mesh { path: path.into(), source },
+            other => other,
+        })?;
+        if scene.file.name.is_none() {
+            scene.name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("scene").to_string();
+        }
+        scene.path = Some(path.to_path_buf());
+        Ok(scene)
+    }
+
+    /// Validates a parsed scene; `dir` resolves relative paths.
+    pub fn from_file(file: SceneFile, dir: &Path) -> Result<Scene, SceneError> {
+        let here = PathBuf::from("<scene>");
+        let invalid = |source: ParamError| SceneError::Invalid { path: here.clone(), source };
+        let model = build_model(&file.object, dir).map_err(|e| match e {
+            ModelError::Param(p) => invalid(p),
+            ModelError::File(f) => SceneError::Mesh { path: here.clone(), source: f },
+        })?;
+        let o = &file.object;
+        finite_vec("object.position", &o.position).map_err(invalid)?;
+        finite_vec("object.rotation_rpy_deg", &o.rotation_rpy_deg).map_err(invalid)?;
+        let true_pose = pose(Vector3::from(o.position), rotation_from_rpy_deg(o.rotation_rpy_deg));
+        let t = &file.table;
+        finite_vec("table.centre_xy", &t.centre_xy).map_err(invalid)?;
+        in_range("table.top_z", t.top_z, -10.0, 10.0).map_err(invalid)?;
+        for (k, s) in t.size.iter().enumerate() {
+            in_range_open_low(&format!("table.size[{k}]"), *s, 0.0, 20.0).map_err(invalid)?;
+        }
+        let c = &file.cameras;
+        let k = &c.intrinsics;
+        crate::params::count_in_range("cameras.intrinsics.width", k.width as usize, 16, 16384).map_err(invalid)?;
+        crate::params::count_in_range("cameras.intrinsics.height", k.height as usize, 16, 16384).map_err(invalid)?;
+        in_range_open_low("cameras.intrinsics.fx", k.fx, 0.0, 1e6).map_err(invalid)?;
+        in_range_open_low("cameras.intrinsics.fy", k.fy, 0.0, 1e6).map_err(invalid)?;
+        in_range("cameras.intrinsics.cx", k.cx, 0.0, k.width as f64).map_err(invalid)?;
+        in_range("cameras.intrinsics.cy", k.cy, 0.0, k.height as f64).map_err(invalid)?;
+        finite_vec("cameras.position", &c.position).map_err(invalid)?;
+        finite_vec("cameras.look_at", &c.look_at).map_err(invalid)?;
+        finite_vec("cameras.up", &c.up).map_err(invalid)?;
+        in_range_open_low("cameras.baseline", c.baseline, 0.0, 5.0).map_err(invalid)?;
+        let rig = StereoRig::looking_at(*k, Vector3::from(c.position), Vector3::from(c.look_at), Vector3::from(c.up), c.baseline)
+            .ok_or_else(|| invalid(ParamError::new("cameras.look_at", format!("{:?}", c.look_at), "distinct from cameras.position and not along cameras.up")))?;
+        file.sensor.validate().map_err(invalid)?;
+        file.filter.validate().map_err(invalid)?;
+        file.analysis.validate().map_err(invalid)?;
+        file.icp.validate().map_err(invalid)?;
+        let cloud_path = file.sensor.cloud.as_ref().map(|c| dir.join(c));
+        Ok(Scene {
+            name: file.name.clone().unwrap_or_else(|| "scene".into()),
+            path: None,
+            file,
+            model,
+            true_pose,
+            rig,
+            cloud_path,
+        })
+    }
+
+    /// Table top height, when there is a table.
+    pub fn table_top(&self) -> Option<f64> {
+        self.file.table.enabled.then_some(self.file.table.top_z)
+    }
+}
+
+/// Why an object model cannot be built.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    #[error(transparent)]
+    File(#[from] mesh_io::FileError),
+}
+
+/// Builds the object model of an `[object]` section.
+pub fn build_model(o: &ObjectSpec, dir: &Path) -> Result<ObjectModel, ModelError> {
+    let need = |field: &str, v: Option<f64>| -> Result<f64, ParamError> {
+        let v = v.ok_or_else(|| ParamError::new(field, "missing", format!("given for shape {:?}", o.shape)))?;
+        in_range_open_low(field, v, 0.0, 10.0)?;
+        Ok(v)
+    };
+    let shape = match o.shape {
+        ShapeKind::Box => {
+            let s = o.size.ok_or_else(|| ParamError::new("object.size", "missing", "[x, y, z] extents for a box"))?;
+            for (k, v) in s.iter().enumerate() {
+                in_range_open_low(&format!("object.size[{k}]"), *v, 0.0, 10.0)?;
+            }
+            Shape::Box { half: Vector3::from(s) / 2.0 }
+        }
+        ShapeKind::Cylinder => Shape::Cylinder { radius: need("object.radius", o.radius)?, half_height: need("object.height", o.height)? / 2.0 },
+        ShapeKind::Sphere => Shape::Sphere { radius: need("object.radius", o.radius)? },
+        ShapeKind::Mesh => {
+            let m = o.mesh.as_ref().ok_or_else(|| ParamError::new("object.mesh", "missing", "a mesh file path for shape \"mesh\""))?;
+            in_range_open_low("object.scale", o.scale, 0.0, 1e6)?;
+            Shape::Mesh(Arc::new(mesh_io::load_mesh(&dir.join(m), o.scale)?))
+        }
+    };
+    let mut model = ObjectModel::new(shape);
+    if let Some(s) = &o.symmetry {
+        let mut turns = Vec::new();
+        for (i, t) in s.turns.iter().enumerate() {
+            finite_vec(&format!("object.symmetry.turns[{i}].axis"), &t.axis)?;
+            if Vector3::from(t.axis).norm() < 1e-9 {
+                return Err(ParamError::new(format!("object.symmetry.turns[{i}].axis"), format!("{:?}", t.axis), "a non-zero vector").into());
+            }
+            in_range_open_low(&format!("object.symmetry.turns[{i}].angle_deg"), t.angle_deg, 0.0, 360.0)?;
+            turns.push((Vector3::from(t.axis), t.angle_deg.to_radians()));
+        }
+        let axis = match s.continuous_axis {
+            Some(a) => {
+                finite_vec("object.symmetry.continuous_axis", &a)?;
+                if Vector3::from(a).norm() < 1e-9 {
+                    return Err(ParamError::new("object.symmetry.continuous_axis", format!("{a:?}"), "a non-zero vector").into());
+                }
+                Some(Vector3::from(a))
+            }
+            None => None,
+        };
+        model.symmetry = Symmetry::custom(&turns, axis);
+    }
+    Ok(model)
+}
+
+/// Parses a primitive spec for the CLI: `box:0.04,0.08,0.1`, `cylinder:R,H`, `sphere:R`.
+pub fn parse_primitive(spec: &str) -> Result<ObjectModel, ParamError> {
+    let (kind, args) = spec.split_once(':').ok_or_else(|| ParamError::new("--model", spec, "a mesh file or box:X,Y,Z | cylinder:R,H | sphere:R (metres)"))?;
+    let nums: Vec<f64> = args
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| ParamError::new("--model", spec, "comma-separated numbers after the colon"))?;
+    let o = ObjectSpec {
+        shape: match kind {
+            "box" => ShapeKind::Box,
+            "cylinder" => ShapeKind::Cylinder,
+            "sphere" => ShapeKind::Sphere,
+            _ => return Err(ParamError::new("--model", spec, "box:X,Y,Z | cylinder:R,H | sphere:R")),
+        },
+        size: (kind == "box" && nums.len() == 3).then(|| [nums[0], nums[1], nums[2]]),
+        radius: nums.first().copied().filter(|_| kind != "box"),
+        height: nums.get(1).copied().filter(|_| kind == "cylinder"),
+        mesh: None,
+        scale: 1.0,
+        position: [0.0; 3],
+        rotation_rpy_deg: [0.0; 3],
+        symmetry: None,
+    };
+    let expected = match kind { "box" => 3, "cylinder" => 2, _ => 1 };
+    if nums.len() != expected {
+        return Err(ParamError::new("--model", spec, format!("exactly {expected} number(s) for {kind}")));
+    }
+    build_model(&o, Path::new(".")).map_err(|e| match e {
+        ModelError::Param(p) => p,
+        ModelError::File(f) => ParamError::new("--model", spec, f.to_string()),
+    })
+}
