@@ -7,7 +7,7 @@ fn main() {
     let rep = posegrasp::pipeline::acquire_cloud(&sc).unwrap();
     let pts: Vec<Vector3<f64>> = rep.points.iter().map(|p| Vector3::from(*p)).collect();
     let mm = MeasurementModel::new(&sc.model, &pts, Some(sc.rig.viewpoint()), [0.005; 3], 0.8);
-    let mut s = vec![];
+    let mut s = posegrasp::estimation::measurement::Scratch::default();
     for ax in [Vector3::x_axis(), Vector3::y_axis(), Vector3::z_axis()] {
         let row: Vec<String> = [-20.0f64, -10.0, -5.0, -2.0, 0.0, 2.0, 5.0, 10.0, 20.0].iter().map(|a| {
             let mut p = sc.true_pose;

@@ -11,7 +11,7 @@ fn main() {
         let (rep, est, an) = posegrasp::pipeline::run_scene(&sc, None).unwrap();
         let pts: Vec<Vector3<f64>> = rep.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
         let mm = MeasurementModel::new(&sc.model, &pts, Some(sc.rig.viewpoint()), [0.005; 3], 0.8);
-        let tp = mm.potential(&sc.true_pose, &mut vec![]);
+        let tp = mm.potential(&sc.true_pose, &mut Default::default());
         let bp = est.particles[est.most_likely].potential;
         let e = &rep.evaluation;
         let pa = &an.principal_axes;

@@ -5,7 +5,8 @@
 //! How it works:
 //! 1. *Clusters* are the connected components of a neighbourhood graph on SE(3): two particles are
 //!    linked when their positions are within `cluster_radius_m` and their orientations within
-//!    `cluster_radius_deg` (union–find over all pairs).
+//!    `cluster_radius_deg` (union–find over all pairs), orientations compared modulo a continuous
+//!    symmetry (a cylinder's twist about its axis cannot separate clusters).
 //! 2. *Symmetry merge*: clusters are visited heaviest first; one whose weighted mean pose lies
 //!    within `merge_radius_m` / `merge_radius_deg` of a heavier cluster's mean **modulo the object's
 //!    symmetries** is merged into it — the paper keeps "only the most populated" of clusters that are
@@ -159,18 +160,29 @@ fn find(parent: &mut [usize], mut i: usize) -> usize {
 }
 
 /// Connected components of the neighbourhood graph, as lists of particle indices, in order of
-/// their smallest index.
-pub fn neighbourhood_clusters(poses: &[Pose], radius_m: f64, radius_rad: f64) -> Vec<Vec<usize>> {
+/// their smallest index. Orientations are compared modulo the *continuous* part of the symmetry
+/// only (for a cylinder, the direction of its axis; nothing for a sphere): turns about a
+/// continuous axis leave the object where it was, so they cannot separate clusters, while
+/// discrete symmetries are handled by the merge step.
+pub fn neighbourhood_clusters(poses: &[Pose], symmetry: &Symmetry, radius_m: f64, radius_rad: f64) -> Vec<Vec<usize>> {
     let n = poses.len();
     let mut parent: Vec<usize> = (0..n).collect();
     let r2 = radius_m * radius_m;
     let cos_half = (radius_rad.min(std::f64::consts::PI) / 2.0).cos();
+    let cos_full = radius_rad.min(std::f64::consts::PI).cos();
+    let axes: Option<Vec<Vector3<f64>>> = symmetry.continuous_axis.map(|a| poses.iter().map(|p| p.rotation * a).collect());
+    let close_rot = |i: usize, j: usize| {
+        if symmetry.all_rotations {
+            true
+        } else if let Some(ax) = &axes {
+            ax[i].dot(&ax[j]) >= cos_full
+        } else {
+            poses[i].rotation.coords.dot(&poses[j].rotation.coords).abs() >= cos_half
+        }
+    };
     for i in 0..n {
         for j in i + 1..n {
-            let (a, b) = (&poses[i], &poses[j]);
-            if (a.translation.vector - b.translation.vector).norm_squared() <= r2
-                && a.rotation.coords.dot(&b.rotation.coords).abs() >= cos_half
-            {
+            if (poses[i].translation.vector - poses[j].translation.vector).norm_squared() <= r2 && close_rot(i, j) {
                 let (ri, rj) = (find(&mut parent, i), find(&mut parent, j));
                 if ri != rj {
                     parent[ri.max(rj)] = ri.min(rj);
@@ -201,7 +213,7 @@ pub fn analyse(particles: &[Particle], symmetry: &Symmetry, params: &AnalysisPar
         return Err(ParamError::new("particles", 0, "a non-empty particle set"));
     }
     let poses: Vec<Pose> = particles.iter().map(|p| p.pose).collect();
-    let comps = neighbourhood_clusters(&poses, params.cluster_radius_m, params.cluster_radius_deg.to_radians());
+    let comps = neighbourhood_clusters(&poses, symmetry, params.cluster_radius_m, params.cluster_radius_deg.to_radians());
     let mut clusters: Vec<Cluster> = comps
         .into_iter()
         .map(|members| {

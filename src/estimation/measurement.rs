@@ -10,7 +10,7 @@
 //! exp(−½·potential/T) with the annealing temperature T (Eq. 5); the constant of Eq. 4 cancels on
 //! normalisation.
 
-use crate::geometry::ObjectModel;
+use crate::geometry::{ObjectModel, Shape};
 use crate::math::Pose;
 use nalgebra::Vector3;
 
@@ -44,31 +44,54 @@ impl<'a> MeasurementModel<'a> {
         self.keep
     }
 
-    /// Per-measurement terms eᵢᵀC⁻¹eᵢ for pose `x`, written into `terms`.
-    pub fn terms(&self, x: &Pose, terms: &mut Vec<f64>) {
-        terms.clear();
+    /// Per-measurement terms eᵢᵀC⁻¹eᵢ for pose `x`, written into `scratch.terms`.
+    pub fn terms(&self, x: &Pose, scratch: &mut Scratch) {
+        scratch.terms.clear();
         // World → model: dl = Rᵀ(d − t); one rotation matrix per pose instead of a quaternion
         // product per point.
         let r = x.rotation.to_rotation_matrix().into_inner();
         let rt = r.transpose();
         let t = x.translation.vector;
         let view = self.viewpoint.map(|v| rt * (v - t));
+        // Small meshes: test every triangle's facing once per pose rather than once per visit.
+        let mesh = match (&self.model.shape, &view) {
+            (Shape::Mesh(m), Some(v)) if m.triangles.len() <= MASK_TRIANGLES_PER_POINT * self.points.len() => {
+                m.facing_mask(v, &mut scratch.mask);
+                scratch.mask.iter().any(|&b| b).then_some(m)
+            }
+            _ => None,
+        };
         for d in self.points {
             let dl = rt * (d - t);
-            let sp = self.model.closest_visible_point(&dl, view.as_ref());
+            let sp = match mesh {
+                Some(m) => m.closest_point_masked(&dl, view.as_ref().expect("mask implies a viewpoint"), &scratch.mask).expect("mask has a facing triangle"),
+                None => self.model.closest_visible_point(&dl, view.as_ref()),
+            };
             let e = r * (dl - sp.point);
-            terms.push(e.component_mul(&e).dot(&self.inv_var));
+            scratch.terms.push(e.component_mul(&e).dot(&self.inv_var));
         }
     }
 
     /// Trimmed data potential (Eq. 6 over the best `inlier_fraction` of the measurements).
-    pub fn potential(&self, x: &Pose, scratch: &mut Vec<f64>) -> f64 {
+    pub fn potential(&self, x: &Pose, scratch: &mut Scratch) -> f64 {
         self.terms(x, scratch);
-        if self.keep < scratch.len() {
-            scratch.select_nth_unstable_by(self.keep - 1, |a, b| a.total_cmp(b));
+        let terms = &mut scratch.terms;
+        if self.keep < terms.len() {
+            terms.select_nth_unstable_by(self.keep - 1, |a, b| a.total_cmp(b));
         }
-        scratch[..self.keep].iter().sum()
+        terms[..self.keep].iter().sum()
     }
+}
+
+/// A mesh's facing mask is computed per pose when it has at most this many triangles per
+/// measured point; larger meshes test facing during the BVH descent.
+const MASK_TRIANGLES_PER_POINT: usize = 16;
+
+/// Per-thread buffers of the measurement model.
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    pub terms: Vec<f64>,
+    mask: Vec<bool>,
 }
 
 #[cfg(test)]
@@ -85,7 +108,7 @@ mod tests {
         // Points on the front face (normal −x), viewed from the origin side.
         let pts: Vec<_> = (0..10).map(|i| Vector3::new(0.28, -0.03 + 0.006 * i as f64, 0.05)).collect();
         let m = MeasurementModel::new(&model, &pts, Some(Vector3::new(0.0, 0.0, 0.25)), [0.005; 3], 1.0);
-        let mut s = Vec::new();
+        let mut s = Scratch::default();
         assert!(m.potential(&truth, &mut s) < 1e-18);
         let off = pose(Vector3::new(0.305, 0.0, 0.05), UnitQuaternion::identity());
         // 5 mm = 1σ per point → potential = number of points.
@@ -100,7 +123,7 @@ mod tests {
         let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.04, 0.05) });
         let pts: Vec<_> = (0..10).map(|i| Vector3::new(0.28, -0.03 + 0.006 * i as f64, 0.05)).collect();
         let back = pose(Vector3::new(0.26, 0.0, 0.05), UnitQuaternion::identity());
-        let mut s = Vec::new();
+        let mut s = Scratch::default();
         let blind = MeasurementModel::new(&model, &pts, None, [0.005; 3], 1.0);
         let seeing = MeasurementModel::new(&model, &pts, Some(Vector3::new(0.0, 0.0, 0.25)), [0.005; 3], 1.0);
         assert!(blind.potential(&back, &mut s) < 1e-18);
@@ -117,7 +140,7 @@ mod tests {
         pts.push(Vector3::new(0.5, 0.0, 0.0));
         pts.push(Vector3::new(0.0, 0.5, 0.0));
         let m = MeasurementModel::new(&model, &pts, None, [0.005; 3], 0.8);
-        let mut s = Vec::new();
+        let mut s = Scratch::default();
         assert_eq!(m.kept(), 8);
         assert!(m.potential(&Pose::identity(), &mut s) < 1e-18);
     }

@@ -26,7 +26,7 @@
 //! centre index); weights are computed in parallel (rayon) but summed in a fixed order, and the
 //! resampling stream is sequential, so the result does not depend on the number of threads.
 
-use super::measurement::MeasurementModel;
+use super::measurement::{MeasurementModel, Scratch};
 use crate::geometry::ObjectModel;
 use crate::math::{derive_seed, pose, sample_in_neighbourhood, Delta, Pose};
 use crate::params::{count_in_range, in_range_open_low, ParamError};
@@ -137,6 +137,8 @@ pub struct IterationStats {
     pub centres_position_std_m: f64,
     /// RMS angle of the kept centres to their mean orientation (degrees).
     pub centres_rotation_rms_deg: f64,
+    /// Wall time of the iteration (ms).
+    pub wall_ms: f64,
 }
 
 /// The filter's result.
@@ -214,53 +216,27 @@ pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f6
     out
 }
 
-/// Uniform grid over the centres' positions (cell = δ_pos), so that counting the neighbourhoods
-/// containing a draw only looks at the 27 surrounding cells.
-struct CentreGrid {
-    cell: f64,
-    cells: std::collections::HashMap<[i64; 3], Vec<u32>>,
-}
-
-impl CentreGrid {
-    fn new(centres: &[Pose], cell: f64) -> Self {
-        let mut cells: std::collections::HashMap<[i64; 3], Vec<u32>> = Default::default();
-        for (i, c) in centres.iter().enumerate() {
-            cells.entry(Self::key(&c.translation.vector, cell)).or_default().push(i as u32);
-        }
-        Self { cell, cells }
-    }
-    fn key(p: &Vector3<f64>, cell: f64) -> [i64; 3] {
-        [(p.x / cell).floor() as i64, (p.y / cell).floor() as i64, (p.z / cell).floor() as i64]
-    }
-    /// Number of δ-neighbourhoods of `centres` that contain `x`.
-    fn count(&self, centres: &[Pose], x: &Pose, r2: f64, cos_half: f64) -> usize {
-        let k = Self::key(&x.translation.vector, self.cell);
-        let mut n = 0;
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    if let Some(ids) = self.cells.get(&[k[0] + dx, k[1] + dy, k[2] + dz]) {
-                        n += ids
-                            .iter()
-                            .filter(|&&i| {
-                                let o = &centres[i as usize];
-                                (o.translation.vector - x.translation.vector).norm_squared() <= r2
-                                    && o.rotation.coords.dot(&x.rotation.coords).abs() >= cos_half
-                            })
-                            .count();
-                    }
-                }
-            }
-        }
-        n
-    }
-}
-
 /// Even density cover of the union of δ-neighbourhoods of `centres` with M draws each.
+///
+/// A draw from centre j can only lie in the neighbourhoods of centres within 2δ of j (in position
+/// and in orientation), so those lists are built once per iteration and the count of covering
+/// neighbourhoods only scans them.
 fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, iteration: usize) -> Vec<Pose> {
     let cos_half = (delta.rot.min(std::f64::consts::PI) / 2.0).cos();
+    let cos_full = delta.rot.min(std::f64::consts::FRAC_PI_2).cos();
     let r2 = delta.pos * delta.pos;
-    let grid = CentreGrid::new(centres, delta.pos.max(1e-9));
+    let near: Vec<Vec<u32>> = centres
+        .par_iter()
+        .map(|c| {
+            (0..centres.len() as u32)
+                .filter(|&i| {
+                    let o = &centres[i as usize];
+                    (o.translation.vector - c.translation.vector).norm_squared() <= 4.0 * r2
+                        && o.rotation.coords.dot(&c.rotation.coords).abs() >= cos_full
+                })
+                .collect()
+        })
+        .collect();
     let per_centre: Vec<Vec<Pose>> = centres
         .par_iter()
         .enumerate()
@@ -269,7 +245,15 @@ fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, itera
             let mut kept = Vec::with_capacity(m);
             for _ in 0..m {
                 let x = sample_in_neighbourhood(&mut rng, c, delta);
-                let k = grid.count(centres, &x, r2, cos_half).max(1);
+                let k = near[j]
+                    .iter()
+                    .filter(|&&i| {
+                        let o = &centres[i as usize];
+                        (o.translation.vector - x.translation.vector).norm_squared() <= r2
+                            && o.rotation.coords.dot(&x.rotation.coords).abs() >= cos_half
+                    })
+                    .count()
+                    .max(1);
                 if k == 1 || rng.random::<f64>() * (k as f64) < 1.0 {
                     kept.push(x);
                 }
@@ -346,7 +330,7 @@ pub fn scaling_series(
     let evaluate = |poses: &[Pose]| -> Vec<f64> {
         poses
             .par_iter()
-            .map_init(Vec::new, |scratch, x| mm.potential(x, scratch))
+            .map_init(Scratch::default, |scratch, x| mm.potential(x, scratch))
             .collect()
     };
     let centre0 = params.initial_position.map(Vector3::from).unwrap_or_else(|| barycentre(&points));
@@ -356,6 +340,7 @@ pub fn scaling_series(
     let m = params.particles_per_neighbourhood;
     let lever = model.shape.bounding_radius();
     for n in 1..=params.iterations {
+        let t_iter = std::time::Instant::now();
         let d_prev = params.delta(n - 1);
         let d_n = params.delta(n);
         let temperature = (d_n.pos.min(lever * d_n.rot) / params.final_radius_m).powi(2).max(1.0);
@@ -375,6 +360,7 @@ pub fn scaling_series(
             best_potential: potentials.iter().copied().fold(f64::INFINITY, f64::min),
             centres_position_std_m: pos_std,
             centres_rotation_rms_deg: rot_rms,
+            wall_ms: t_iter.elapsed().as_secs_f64() * 1e3,
         });
         centres = kept.into_iter().map(|i| particles[i]).collect();
         if let Some(p) = progress {

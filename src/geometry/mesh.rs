@@ -59,6 +59,36 @@ struct Node {
     start_or_right: u32,
     /// Leaf: number of triangles (> 0); inner: 0.
     count: u32,
+    /// Normal cone of the node's triangles: unit axis and the cosine and sine of its half angle
+    /// (half angle ≥ π/2 is stored as cos = −1: never culled).
+    cone_axis: Vector3<f64>,
+    cone_cos: f64,
+    cone_sin: f64,
+    /// Centre and radius of a sphere bounding the node's triangles.
+    centre: Vector3<f64>,
+    radius: f64,
+}
+
+impl Node {
+    /// True when every triangle of the node faces away from `v` (back-face cone test: for all
+    /// normals n in the cone and points x in the bounding sphere, n·(v − x) ≤ 0).
+    #[inline]
+    fn all_back_facing(&self, v: &Vector3<f64>) -> bool {
+        if self.cone_cos <= -1.0 {
+            return false;
+        }
+        let d = v - self.centre;
+        let dn = d.norm();
+        if dn <= self.radius {
+            return false;
+        }
+        // β = angle(axis, d); need β − α > π/2 with |d|·sin(β − α − π/2) ≥ ρ, i.e.
+        // −cos(β − α) ≥ ρ/|d|.
+        let cb = self.cone_axis.dot(&d) / dn;
+        let sb = (1.0 - cb * cb).max(0.0).sqrt();
+        let cos_b_minus_a = cb * self.cone_cos + sb * self.cone_sin;
+        -cos_b_minus_a >= self.radius / dn
+    }
 }
 
 /// A triangle mesh with per-face normals, a surface-sampling table and a BVH.
@@ -73,6 +103,18 @@ pub struct TriMesh {
     area_cdf: Vec<f64>,
     nodes: Vec<Node>,
     order: Vec<u32>,
+    /// Triangle corners and bounding spheres in BVH leaf order (contiguous per leaf).
+    leaf_tris: Vec<LeafTri>,
+}
+
+/// A triangle as stored in the leaves: corners, a bounding sphere for a quick distance lower
+/// bound, and its index in `triangles`.
+#[derive(Debug, Clone)]
+struct LeafTri {
+    corners: [Vector3<f64>; 3],
+    centre: Vector3<f64>,
+    radius: f64,
+    id: u32,
 }
 
 /// Why a triangle list cannot make a mesh.
@@ -121,7 +163,7 @@ impl TriMesh {
         if tris.is_empty() {
             return Err(MeshError::ZeroArea);
         }
-        let mut mesh = Self { vertices, triangles: tris, normals, area_cdf, nodes: Vec::new(), order: Vec::new() };
+        let mut mesh = Self { vertices, triangles: tris, normals, area_cdf, nodes: Vec::new(), order: Vec::new(), leaf_tris: Vec::new() };
         mesh.build_bvh();
         Ok(mesh)
     }
@@ -151,6 +193,16 @@ impl TriMesh {
         self.order = (0..n as u32).collect();
         self.nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 2);
         self.build_node(&centroids, 0, n);
+        self.leaf_tris = self
+            .order
+            .iter()
+            .map(|&t| {
+                let corners = self.corners(t as usize);
+                let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
+                let radius = corners.iter().map(|c| (c - centre).norm()).fold(0.0, f64::max);
+                LeafTri { corners, centre, radius, id: t }
+            })
+            .collect();
     }
 
     fn build_node(&mut self, centroids: &[Vector3<f64>], start: usize, end: usize) -> usize {
@@ -163,7 +215,14 @@ impl TriMesh {
             cb.grow(&centroids[t as usize]);
         }
         let index = self.nodes.len();
-        self.nodes.push(Node { bounds, start_or_right: start as u32, count: (end - start) as u32 });
+        let (cone_axis, cone_cos, cone_sin) = self.normal_cone(start, end);
+        let centre = (bounds.min + bounds.max) / 2.0;
+        let radius = self.order[start..end]
+            .iter()
+            .flat_map(|&t| self.corners(t as usize))
+            .map(|c| (c - centre).norm())
+            .fold(0.0, f64::max);
+        self.nodes.push(Node { bounds, start_or_right: start as u32, count: (end - start) as u32, cone_axis, cone_cos, cone_sin, centre, radius });
         if end - start <= LEAF_SIZE {
             return index;
         }
@@ -180,34 +239,74 @@ impl TriMesh {
         index
     }
 
+    fn normal_cone(&self, start: usize, end: usize) -> (Vector3<f64>, f64, f64) {
+        let sum: Vector3<f64> = self.order[start..end].iter().map(|&t| self.normals[t as usize]).sum();
+        let Some(axis) = sum.try_normalize(1e-9) else { return (Vector3::z(), -1.0, 0.0) };
+        let c = self.order[start..end].iter().map(|&t| self.normals[t as usize].dot(&axis)).fold(1.0, f64::min);
+        if c <= 1e-6 {
+            return (axis, -1.0, 0.0);
+        }
+        (axis, c, (1.0 - c * c).max(0.0).sqrt())
+    }
+
     /// Closest surface point to `p`; with `view`, only among triangles facing `view`.
     /// `None` when no triangle faces the viewpoint.
     pub fn closest_point(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
+        match view {
+            None => self.closest_filtered(p, None, |_| true),
+            Some(v) => self.closest_filtered(p, Some(v), |t| self.faces(t, v)),
+        }
+    }
+
+    /// Whether triangle `t` faces the viewpoint `v` (back-face test).
+    #[inline]
+    pub fn faces(&self, t: usize, v: &Vector3<f64>) -> bool {
+        self.normals[t].dot(&(v - self.vertices[self.triangles[t][0] as usize])) > 0.0
+    }
+
+    /// Marks in `mask` the triangles facing `v` (one pass, reused for many queries from the same
+    /// viewpoint).
+    pub fn facing_mask(&self, v: &Vector3<f64>, mask: &mut Vec<bool>) {
+        mask.clear();
+        mask.extend((0..self.triangles.len()).map(|t| self.faces(t, v)));
+    }
+
+    /// Closest point among the triangles set in `mask`, which must be [`Self::facing_mask`] for
+    /// the viewpoint `v`.
+    pub fn closest_point_masked(&self, p: &Vector3<f64>, v: &Vector3<f64>, mask: &[bool]) -> Option<SurfacePoint> {
+        self.closest_filtered(p, Some(v), |t| mask[t])
+    }
+
+    fn closest_filtered(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>, keep: impl Fn(usize) -> bool) -> Option<SurfacePoint> {
         let mut best_d2 = f64::INFINITY;
         let mut best: Option<SurfacePoint> = None;
-        let mut stack: Vec<u32> = Vec::with_capacity(64);
-        stack.push(0);
-        while let Some(ni) = stack.pop() {
+        // The tree is balanced (median splits), so its depth is ≤ log2(n) + 1 < 64.
+        let mut stack = [0u32; 64];
+        let mut top = 1usize;
+        while top > 0 {
+            top -= 1;
+            let ni = stack[top];
             let node = &self.nodes[ni as usize];
-            if node.bounds.dist2(p) >= best_d2 {
+            if node.bounds.dist2(p) >= best_d2 || view.is_some_and(|v| node.all_back_facing(v)) {
                 continue;
             }
             if node.count > 0 {
                 let s = node.start_or_right as usize;
-                for &t in &self.order[s..s + node.count as usize] {
-                    let t = t as usize;
-                    let [a, b, c] = self.corners(t);
-                    let n = self.normals[t];
-                    if let Some(v) = view {
-                        if n.dot(&(v - a)) <= 0.0 {
-                            continue;
-                        }
+                for lt in &self.leaf_tris[s..s + node.count as usize] {
+                    let t = lt.id as usize;
+                    let dc = (p - lt.centre).norm() - lt.radius;
+                    if dc > 0.0 && dc * dc >= best_d2 {
+                        continue;
                     }
-                    let x = closest_on_triangle(p, &a, &b, &c);
+                    if !keep(t) {
+                        continue;
+                    }
+                    let [a, b, c] = &lt.corners;
+                    let x = closest_on_triangle(p, a, b, c);
                     let d2 = (x - p).norm_squared();
                     if d2 < best_d2 {
                         best_d2 = d2;
-                        best = Some(SurfacePoint { point: x, normal: n });
+                        best = Some(SurfacePoint { point: x, normal: self.normals[t] });
                     }
                 }
             } else {
@@ -215,13 +314,10 @@ impl TriMesh {
                 let right = node.start_or_right;
                 let dl = self.nodes[left as usize].bounds.dist2(p);
                 let dr = self.nodes[right as usize].bounds.dist2(p);
-                if dl < dr {
-                    stack.push(right);
-                    stack.push(left);
-                } else {
-                    stack.push(left);
-                    stack.push(right);
-                }
+                let (near, far) = if dl < dr { (left, right) } else { (right, left) };
+                stack[top] = far;
+                stack[top + 1] = near;
+                top += 2;
             }
         }
         best

@@ -19,25 +19,31 @@ use std::f64::consts::PI;
 /// Closest point on an axis-aligned box of half extents `h`, optionally only on faces visible
 /// from `view`. `None` when no face is visible (viewpoint inside the box).
 pub fn box_closest(h: &Vector3<f64>, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
-    let mut best: Option<(f64, SurfacePoint)> = None;
+    // Clamp once; the closest point on face (k, s) is the clamp with coordinate k set to s·h_k, at
+    // squared distance |c − p|² − (c_k − p_k)² + (s·h_k − p_k)².
+    let c = Vector3::new(p.x.clamp(-h.x, h.x), p.y.clamp(-h.y, h.y), p.z.clamp(-h.z, h.z));
+    let base = (c - p).norm_squared();
+    let mut best = (f64::INFINITY, 0usize, 0.0f64);
     for k in 0..3 {
         for s in [-1.0, 1.0] {
-            if let Some(v) = view {
-                if s * v[k] <= h[k] {
-                    continue;
-                }
+            if view.is_some_and(|v| s * v[k] <= h[k]) {
+                continue;
             }
-            let mut x = Vector3::new(p.x.clamp(-h.x, h.x), p.y.clamp(-h.y, h.y), p.z.clamp(-h.z, h.z));
-            x[k] = s * h[k];
-            let d = (x - p).norm_squared();
-            if best.as_ref().is_none_or(|b| d < b.0) {
-                let mut n = Vector3::zeros();
-                n[k] = s;
-                best = Some((d, SurfacePoint { point: x, normal: n }));
+            let d = base - (c[k] - p[k]).powi(2) + (s * h[k] - p[k]).powi(2);
+            if d < best.0 {
+                best = (d, k, s);
             }
         }
     }
-    best.map(|b| b.1)
+    if best.0 == f64::INFINITY {
+        return None;
+    }
+    let (_, k, s) = best;
+    let mut x = c;
+    x[k] = s * h[k];
+    let mut n = Vector3::zeros();
+    n[k] = s;
+    Some(SurfacePoint { point: x, normal: n })
 }
 
 fn wrap_angle(a: f64) -> f64 {

@@ -1,0 +1,101 @@
+//! The paper's §3 / §5.3 pose-distribution results on the bundled scenes, measured over seeded
+//! runs against the true pose each scene constructs.
+
+mod common;
+
+use common::{load, run_seed};
+use nalgebra::Vector3;
+
+const SEEDS: std::ops::Range<u64> = 100..120;
+
+#[test]
+fn box_front_mean_is_accurate_and_spread_lies_in_the_front_face() {
+    let scene = load("box_front");
+    let view_centre = scene.rig.viewpoint();
+    let (mut pos_ok, mut rot_ok, mut support, mut aniso, mut optimum) = (0, 0, 0, 0, 0);
+    for seed in SEEDS {
+        let (rep, est, an) = run_seed(&scene, seed);
+        let e = &rep.evaluation;
+        pos_ok += (e.mean_position_error_m < 0.01) as u32;
+        rot_ok += (e.mean_rotation_error_deg < 15.0) as u32;
+        // The truth lies inside the support of the particle set: some particle is within 5 mm and
+        // 10° of it (modulo the box's symmetries).
+        support += (e.nearest_particle_position_m < 0.005 && e.nearest_particle_rotation_deg < 10.0) as u32;
+        // Fig. 2: the particles spread in the plane of the front face, so the axis of least
+        // positional spread is close to the viewing direction.
+        let view = (scene.true_pose.translation.vector - view_centre).normalize();
+        let smallest = an.principal_axes.position.axes[2];
+        aniso += (smallest.dot(&view).abs().acos().to_degrees() < 30.0) as u32;
+        assert!(an.principal_axes.position.std[0] > 2.0 * an.principal_axes.position.std[2], "seed {seed}: no anisotropy");
+        // The filter finds a hypothesis at least as good as the truth (within 1 unit of potential).
+        let cloud: Vec<Vector3<f64>> = rep.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+        let mm = posegrasp::estimation::MeasurementModel::new(&scene.model, &cloud, Some(view_centre), [0.005; 3], 0.8);
+        let truth_u = mm.potential(&scene.true_pose, &mut Default::default());
+        optimum += (est.particles[est.most_likely].potential <= truth_u + 1.0) as u32;
+        let wsum: f64 = est.particles.iter().map(|p| p.weight).sum();
+        assert!((wsum - 1.0).abs() < 1e-9);
+    }
+    eprintln!("box_front over 20 seeds: mean within 1 cm {pos_ok}, rotation within 15° {rot_ok}, truth in support {support}, small axis within 30° of view {aniso}, optimum found {optimum}");
+    assert!(pos_ok >= 14, "mean within 1 cm in only {pos_ok}/20 runs");
+    assert!(rot_ok >= 11, "rotation within 15° in only {rot_ok}/20 runs");
+    assert!(support >= 12, "truth inside the support in only {support}/20 runs");
+    assert!(aniso >= 18, "smallest axis near the viewing direction in only {aniso}/20 runs");
+    assert!(optimum >= 18, "optimum found in only {optimum}/20 runs");
+}
+
+#[test]
+fn cylinder_front_spreads_along_its_axis_and_merges_the_flipped_cluster() {
+    let scene = load("cylinder_front");
+    let true_axis = scene.true_pose.rotation * Vector3::z();
+    let (mut along_axis, mut flip_merged, mut sym_flagged) = (0, 0, 0);
+    for seed in SEEDS {
+        let (_, _, an) = run_seed(&scene, seed);
+        let pa = &an.principal_axes;
+        along_axis += (pa.position.axes[0].dot(&true_axis).abs() > 30f64.to_radians().cos()) as u32;
+        // A cluster whose axis points the other way was merged into the representative.
+        let rep = &an.clusters[an.main_cluster];
+        let rep_axis = rep.mean.rotation * Vector3::z();
+        flip_merged += an
+            .clusters
+            .iter()
+            .any(|c| c.merged_into == an.main_cluster && (c.mean.rotation * Vector3::z()).dot(&rep_axis) < -0.9) as u32;
+        // The largest orientation spread is the twist about the axis, flagged as a symmetry.
+        sym_flagged += (pa.orientation_is_symmetry_axis[0] && pa.orientation.axes[0].dot(&true_axis).abs() > 0.9) as u32;
+    }
+    eprintln!("cylinder_front over 20 seeds: largest spread along the axis {along_axis}, flipped cluster merged {flip_merged}, twist flagged {sym_flagged}");
+    assert!(along_axis >= 18, "largest spread along the axis in only {along_axis}/20 runs");
+    assert!(flip_merged >= 10, "flipped cluster merged in only {flip_merged}/20 runs");
+    assert!(sym_flagged >= 18, "twist flagged as symmetry in only {sym_flagged}/20 runs");
+}
+
+#[test]
+fn ball_has_no_dominant_axis_unlike_the_box() {
+    let ball = load("ball");
+    let boxs = load("box_front");
+    let (mut ball_iso, mut box_aniso) = (0, 0);
+    for seed in SEEDS {
+        let (rep, _, an) = run_seed(&ball, seed);
+        let s = an.principal_axes.position.std;
+        ball_iso += (s[0] < 2.5 * s[2]) as u32;
+        assert!(an.principal_axes.orientation_is_symmetry_axis.iter().all(|&f| f), "every rotation of a sphere is a symmetry");
+        assert!(rep.evaluation.mean_position_error_m < 0.01, "seed {seed}: ball centre off by {} m", rep.evaluation.mean_position_error_m);
+        let (_, _, an) = run_seed(&boxs, seed);
+        let s = an.principal_axes.position.std;
+        box_aniso += (s[0] > 3.0 * s[2]) as u32;
+    }
+    eprintln!("over 20 seeds: ball σ1/σ3 < 2.5 in {ball_iso}, box σ1/σ3 > 3 in {box_aniso}");
+    assert!(ball_iso >= 17, "ball isotropic in only {ball_iso}/20 runs");
+    assert!(box_aniso >= 17, "box anisotropic in only {box_aniso}/20 runs");
+}
+
+#[test]
+fn mesh_object_is_localised() {
+    let scene = load("mesh_object");
+    let mut pos_ok = 0;
+    for seed in 100..106 {
+        let (rep, est, _) = run_seed(&scene, seed);
+        pos_ok += (rep.evaluation.mean_position_error_m < 0.01) as u32;
+        assert!(!est.particles.is_empty());
+    }
+    assert!(pos_ok >= 5, "brick position within 1 cm in only {pos_ok}/6 runs");
+}
