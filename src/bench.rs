@@ -41,7 +41,9 @@ fn scene_cloud(scene: &Scene, points: usize, seed: u64) -> Vec<Vector3<f64>> {
     let mut s = scene.file.sensor.clone();
     s.points = points;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), &s, &mut rng).expect("bundled scene is visible").points
+    simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), &s, &mut rng)
+        .expect("bundled scene is visible")
+        .points
 }
 
 pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
@@ -49,14 +51,32 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
     let params = ScalingSeriesParams::default();
     let mut rows = Vec::new();
     let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let push = |rows: &mut Vec<Row>, case: &str, model: &ObjectModel, cloud: &[Vector3<f64>], view: Vector3<f64>, p: &ScalingSeriesParams| {
-        let (median, min, n) = time(reps, || scaling_series(cloud, model, Some(view), p, 1, None).expect("bench input is valid").particles.len());
+    let push = |rows: &mut Vec<Row>,
+                case: &str,
+                model: &ObjectModel,
+                cloud: &[Vector3<f64>],
+                view: Vector3<f64>,
+                p: &ScalingSeriesParams| {
+        let (median, min, n) = time(reps, || {
+            scaling_series(cloud, model, Some(view), p, 1, None).expect("bench input is valid").particles.len()
+        });
         let tris = match &model.shape {
             Shape::Mesh(m) => m.triangles.len(),
             _ => 0,
         };
-        eprintln!("{case:<40} {:>6} pts {:>6} tris  median {median:>8.1} ms  min {min:>8.1} ms  {n} particles", cloud.len(), tris);
-        rows.push(Row { case: case.into(), points: cloud.len(), triangles: tris, median_ms: median, min_ms: min, particles: n });
+        eprintln!(
+            "{case:<40} {:>6} pts {:>6} tris  median {median:>8.1} ms  min {min:>8.1} ms  {n} particles",
+            cloud.len(),
+            tris
+        );
+        rows.push(Row {
+            case: case.into(),
+            points: cloud.len(),
+            triangles: tris,
+            median_ms: median,
+            min_ms: min,
+            particles: n,
+        });
     };
     for name in ["box_front", "cylinder_front", "ball", "mesh_object"] {
         let sc = Scene::load(&scenes.join(format!("{name}.toml")))?;

@@ -13,7 +13,11 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 #[derive(Parser)]
-#[command(name = "posegrasp", version, about = "Grasping objects localized from uncertain point clouds (Saut et al. 2014)")]
+#[command(
+    name = "posegrasp",
+    version,
+    about = "Grasping objects localized from uncertain point clouds (Saut et al. 2014)"
+)]
 struct Cli {
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, global = true)]
@@ -73,7 +77,11 @@ enum Command {
 }
 
 fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {
-    let v: Vec<f64> = s.split(',').map(|t| t.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| format!("{s:?}: expected x,y,z"))?;
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("{s:?}: expected x,y,z"))?;
     if v.len() != 3 || !v.iter().all(|c| c.is_finite()) {
         return Err(format!("{s:?}: expected three finite numbers x,y,z"));
     }
@@ -83,7 +91,11 @@ fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {
 fn progress_bar(total: u64) -> indicatif::ProgressBar {
     let pb = indicatif::ProgressBar::new(total);
     pb.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-    pb.set_style(indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} iterations").unwrap().progress_chars("=> "));
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} iterations")
+            .unwrap()
+            .progress_chars("=> "),
+    );
     pb
 }
 
@@ -126,7 +138,8 @@ fn main() -> Result<()> {
             if let Some(s) = seed {
                 sc.file.seed = s;
             }
-            std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+            std::fs::create_dir_all(&out)
+                .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
             let pb = progress_bar(sc.file.filter.iterations as u64);
             pb.set_message(format!("{} scaling series", sc.name));
             let tick = |n: usize, _| pb.set_position(n as u64);
@@ -151,7 +164,13 @@ fn main() -> Result<()> {
                 if v.reasons.is_empty() { String::new() } else { format!(" ({})", v.reasons.join("; ")) }
             );
             for i in &report.icp {
-                eprintln!("  ICP {:?}: error {:.1} mm / {:.1}° after {} iterations", i.result.variant, i.position_error_m * 1e3, i.rotation_error_deg, i.result.iterations);
+                eprintln!(
+                    "  ICP {:?}: error {:.1} mm / {:.1}° after {} iterations",
+                    i.result.variant,
+                    i.position_error_m * 1e3,
+                    i.rotation_error_deg,
+                    i.result.iterations
+                );
             }
             eprintln!("wrote {}", out.join("report.json").display());
         }
@@ -174,7 +193,8 @@ fn main() -> Result<()> {
             let pb = progress_bar(filter.iterations as u64);
             pb.set_message("scaling series");
             let tick = |n: usize, _| pb.set_position(n as u64);
-            let (est, an) = pipeline::estimate_and_analyse(&pts, &m, viewpoint, &filter, &pf.analysis, seed, Some(&tick))?;
+            let (est, an) =
+                pipeline::estimate_and_analyse(&pts, &m, viewpoint, &filter, &pf.analysis, seed, Some(&tick))?;
             pb.finish_and_clear();
             let rep = pipeline::estimation_report(&est, &an, viewpoint, &filter, &pf.analysis, seed);
             if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {

@@ -7,7 +7,10 @@
 
 use crate::analysis::{analyse, pose_error, Analysis, AnalysisParams, Cluster, Verdict};
 use crate::estimation::icp::barycentre_guess;
-use crate::estimation::{icp, scaling_series, Estimate, EstimationError, IcpParams, IcpResult, IcpVariant, IterationStats, ScalingSeriesParams};
+use crate::estimation::{
+    icp, scaling_series, Estimate, EstimationError, IcpParams, IcpResult, IcpVariant, IterationStats,
+    ScalingSeriesParams,
+};
 use crate::geometry::{cloud_io, mesh_io::FileError, ObjectModel};
 use crate::math::{derive_seed, Pose};
 use crate::params::ParamError;
@@ -134,7 +137,11 @@ pub fn estimation_report(
     EstimationReport {
         most_likely: PoseJson::from(&est.particles[est.most_likely].pose),
         mean: PoseJson::from(&an.mean),
-        particles: est.particles.iter().map(|p| ParticleJson { pose: PoseJson::from(&p.pose), weight: p.weight }).collect(),
+        particles: est
+            .particles
+            .iter()
+            .map(|p| ParticleJson { pose: PoseJson::from(&p.pose), weight: p.weight })
+            .collect(),
         clusters: an.clusters.clone(),
         main_cluster: an.main_cluster,
         principal_axes: PrincipalAxesJson {
@@ -231,7 +238,12 @@ pub fn evaluate(est: &Estimate, an: &Analysis, truth: &Pose, model: &ObjectModel
 }
 
 /// Runs ICP (both variants) from the paper's initial guess.
-pub fn run_icp(cloud: &[Vector3<f64>], model: &ObjectModel, params: &IcpParams, truth: &Pose) -> Result<Vec<IcpReport>, PipelineError> {
+pub fn run_icp(
+    cloud: &[Vector3<f64>],
+    model: &ObjectModel,
+    params: &IcpParams,
+    truth: &Pose,
+) -> Result<Vec<IcpReport>, PipelineError> {
     let init = barycentre_guess(cloud);
     [IcpVariant::PointToPoint, IcpVariant::PointToPlane]
         .into_iter()
@@ -257,8 +269,22 @@ pub fn acquire_cloud(scene: &Scene) -> Result<SensorReport, PipelineError> {
         });
     }
     let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(scene.file.seed, stage_seed::SENSOR, 0));
-    let sim = simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), &scene.file.sensor, &mut rng)?;
-    let inl: Vec<f64> = sim.points.iter().zip(&sim.true_points).zip(&sim.outlier).filter(|(_, o)| !**o).map(|((p, q), _)| (p - q).norm_squared()).collect();
+    let sim = simulate_stereo_cloud(
+        &scene.model,
+        &scene.true_pose,
+        &scene.rig,
+        scene.table_top(),
+        &scene.file.sensor,
+        &mut rng,
+    )?;
+    let inl: Vec<f64> = sim
+        .points
+        .iter()
+        .zip(&sim.true_points)
+        .zip(&sim.outlier)
+        .filter(|(_, o)| !**o)
+        .map(|((p, q), _)| (p - q).norm_squared())
+        .collect();
     let rms = (!inl.is_empty()).then(|| (inl.iter().sum::<f64>() / inl.len() as f64).sqrt());
     Ok(SensorReport {
         source: "simulated_stereo".into(),
@@ -270,7 +296,10 @@ pub fn acquire_cloud(scene: &Scene) -> Result<SensorReport, PipelineError> {
 }
 
 /// Runs every stage that exists on a scene.
-pub fn run_scene(scene: &Scene, progress: Option<&(dyn Fn(usize, usize) + Sync)>) -> Result<(RunReport, Estimate, Analysis), PipelineError> {
+pub fn run_scene(
+    scene: &Scene,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<(RunReport, Estimate, Analysis), PipelineError> {
     let t = Instant::now();
     let f = &scene.file;
     let sensor = acquire_cloud(scene)?;

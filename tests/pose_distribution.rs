@@ -26,7 +26,10 @@ fn box_front_mean_is_accurate_and_spread_lies_in_the_front_face() {
         let view = (scene.true_pose.translation.vector - view_centre).normalize();
         let smallest = an.principal_axes.position.axes[2];
         aniso += (smallest.dot(&view).abs().acos().to_degrees() < 30.0) as u32;
-        assert!(an.principal_axes.position.std[0] > 2.0 * an.principal_axes.position.std[2], "seed {seed}: no anisotropy");
+        assert!(
+            an.principal_axes.position.std[0] > 2.0 * an.principal_axes.position.std[2],
+            "seed {seed}: no anisotropy"
+        );
         // The filter finds a hypothesis at least as good as the truth (within 1 unit of potential).
         let cloud: Vec<Vector3<f64>> = rep.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
         let mm = posegrasp::estimation::MeasurementModel::new(&scene.model, &cloud, Some(view_centre), [0.005; 3], 0.8);
@@ -58,9 +61,11 @@ fn cylinder_front_spreads_along_its_axis_and_merges_the_flipped_cluster() {
         flip_merged += an
             .clusters
             .iter()
-            .any(|c| c.merged_into == an.main_cluster && (c.mean.rotation * Vector3::z()).dot(&rep_axis) < -0.9) as u32;
+            .any(|c| c.merged_into == an.main_cluster && (c.mean.rotation * Vector3::z()).dot(&rep_axis) < -0.9)
+            as u32;
         // The largest orientation spread is the twist about the axis, flagged as a symmetry.
-        sym_flagged += (pa.orientation_is_symmetry_axis[0] && pa.orientation.axes[0].dot(&true_axis).abs() > 0.9) as u32;
+        sym_flagged +=
+            (pa.orientation_is_symmetry_axis[0] && pa.orientation.axes[0].dot(&true_axis).abs() > 0.9) as u32;
     }
     eprintln!("cylinder_front over 20 seeds: largest spread along the axis {along_axis}, flipped cluster merged {flip_merged}, twist flagged {sym_flagged}");
     assert!(along_axis >= 18, "largest spread along the axis in only {along_axis}/20 runs");
@@ -77,8 +82,15 @@ fn ball_has_no_dominant_axis_unlike_the_box() {
         let (rep, _, an) = run_seed(&ball, seed);
         let s = an.principal_axes.position.std;
         ball_iso += (s[0] < 2.5 * s[2]) as u32;
-        assert!(an.principal_axes.orientation_is_symmetry_axis.iter().all(|&f| f), "every rotation of a sphere is a symmetry");
-        assert!(rep.evaluation.mean_position_error_m < 0.01, "seed {seed}: ball centre off by {} m", rep.evaluation.mean_position_error_m);
+        assert!(
+            an.principal_axes.orientation_is_symmetry_axis.iter().all(|&f| f),
+            "every rotation of a sphere is a symmetry"
+        );
+        assert!(
+            rep.evaluation.mean_position_error_m < 0.01,
+            "seed {seed}: ball centre off by {} m",
+            rep.evaluation.mean_position_error_m
+        );
         let (_, _, an) = run_seed(&boxs, seed);
         let s = an.principal_axes.position.std;
         box_aniso += (s[0] > 3.0 * s[2]) as u32;

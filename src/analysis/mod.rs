@@ -170,7 +170,8 @@ pub fn neighbourhood_clusters(poses: &[Pose], symmetry: &Symmetry, radius_m: f64
     let r2 = radius_m * radius_m;
     let cos_half = (radius_rad.min(std::f64::consts::PI) / 2.0).cos();
     let cos_full = radius_rad.min(std::f64::consts::PI).cos();
-    let axes: Option<Vec<Vector3<f64>>> = symmetry.continuous_axis.map(|a| poses.iter().map(|p| p.rotation * a).collect());
+    let axes: Option<Vec<Vector3<f64>>> =
+        symmetry.continuous_axis.map(|a| poses.iter().map(|p| p.rotation * a).collect());
     let close_rot = |i: usize, j: usize| {
         if symmetry.all_rotations {
             true
@@ -213,7 +214,8 @@ pub fn analyse(particles: &[Particle], symmetry: &Symmetry, params: &AnalysisPar
         return Err(ParamError::new("particles", 0, "a non-empty particle set"));
     }
     let poses: Vec<Pose> = particles.iter().map(|p| p.pose).collect();
-    let comps = neighbourhood_clusters(&poses, symmetry, params.cluster_radius_m, params.cluster_radius_deg.to_radians());
+    let comps =
+        neighbourhood_clusters(&poses, symmetry, params.cluster_radius_m, params.cluster_radius_deg.to_radians());
     let mut clusters: Vec<Cluster> = comps
         .into_iter()
         .map(|members| {
@@ -273,7 +275,11 @@ pub fn analyse(particles: &[Particle], symmetry: &Symmetry, params: &AnalysisPar
     let rot2 = free.get(1).copied().unwrap_or(0.0);
     let mut reasons = Vec::new();
     if position.std[0] > params.max_position_std_m {
-        reasons.push(format!("position std {:.1} mm > {:.1} mm", position.std[0] * 1e3, params.max_position_std_m * 1e3));
+        reasons.push(format!(
+            "position std {:.1} mm > {:.1} mm",
+            position.std[0] * 1e3,
+            params.max_position_std_m * 1e3
+        ));
     }
     if rot1 > params.max_rotation_std_1_deg {
         reasons.push(format!("orientation std (1st axis) {rot1:.1}° > {:.1}°", params.max_rotation_std_1_deg));
@@ -302,7 +308,12 @@ pub fn analyse(particles: &[Particle], symmetry: &Symmetry, params: &AnalysisPar
         main_cluster: main,
         main_particles,
         mean,
-        principal_axes: PrincipalAxes { position, orientation, orientation_std_deg, orientation_is_symmetry_axis: flags },
+        principal_axes: PrincipalAxes {
+            position,
+            orientation,
+            orientation_std_deg,
+            orientation_is_symmetry_axis: flags,
+        },
         verdict,
         wall_ms: start.elapsed().as_secs_f64() * 1e3,
     })
@@ -332,7 +343,11 @@ mod tests {
     fn blob(centre: Pose, n: usize, seed: u64, weight: f64) -> Vec<Particle> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         (0..n)
-            .map(|_| Particle { pose: sample_in_neighbourhood(&mut rng, &centre, Delta { pos: 0.003, rot: 0.05 }), weight, potential: 0.0 })
+            .map(|_| Particle {
+                pose: sample_in_neighbourhood(&mut rng, &centre, Delta { pos: 0.003, rot: 0.05 }),
+                weight,
+                potential: 0.0,
+            })
             .collect()
     }
 

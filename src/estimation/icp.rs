@@ -98,7 +98,9 @@ pub fn icp(
             IcpVariant::PointToPlane => point_to_plane_step(&pairs),
         };
         x = update * x;
-        if update.translation.vector.norm() < params.tolerance_m && update.rotation.angle().to_degrees() < params.tolerance_deg {
+        if update.translation.vector.norm() < params.tolerance_m
+            && update.rotation.angle().to_degrees() < params.tolerance_deg
+        {
             converged = true;
             break;
         }
@@ -175,8 +177,12 @@ mod tests {
         let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.04, 0.05) });
         let truth = pose(Vector3::new(0.3, 0.01, 0.05), rotation_from_rpy_deg([0.0, 0.0, 10.0]));
         let mut rng = ChaCha8Rng::seed_from_u64(5);
-        let cloud: Vec<_> = (0..60).map(|_| (truth * Point3::from(model.shape.sample_surface(&mut rng).point)).coords).collect();
-        let init = pose(truth.translation.vector + Vector3::new(0.004, -0.003, 0.002), rotation_from_rpy_deg([3.0, -2.0, 14.0]));
+        let cloud: Vec<_> =
+            (0..60).map(|_| (truth * Point3::from(model.shape.sample_surface(&mut rng).point)).coords).collect();
+        let init = pose(
+            truth.translation.vector + Vector3::new(0.004, -0.003, 0.002),
+            rotation_from_rpy_deg([3.0, -2.0, 14.0]),
+        );
         for v in [IcpVariant::PointToPoint, IcpVariant::PointToPlane] {
             let r = icp(&cloud, &model, &init, v, &IcpParams::default()).unwrap();
             assert!((r.pose.translation.vector - truth.translation.vector).norm() < 1e-4, "{v:?}: {r:?}");

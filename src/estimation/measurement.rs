@@ -35,7 +35,8 @@ impl<'a> MeasurementModel<'a> {
         inlier_fraction: f64,
     ) -> Self {
         let keep = ((points.len() as f64 * inlier_fraction).ceil() as usize).clamp(1, points.len().max(1));
-        let inv_var = Vector3::new(1.0 / (sigma[0] * sigma[0]), 1.0 / (sigma[1] * sigma[1]), 1.0 / (sigma[2] * sigma[2]));
+        let inv_var =
+            Vector3::new(1.0 / (sigma[0] * sigma[0]), 1.0 / (sigma[1] * sigma[1]), 1.0 / (sigma[2] * sigma[2]));
         Self { model, points, viewpoint, inv_var, keep }
     }
 
@@ -64,7 +65,9 @@ impl<'a> MeasurementModel<'a> {
         for d in self.points {
             let dl = rt * (d - t);
             let sp = match mesh {
-                Some(m) => m.closest_point_masked(&dl, view.as_ref().expect("mask implies a viewpoint"), &scratch.mask).expect("mask has a facing triangle"),
+                Some(m) => m
+                    .closest_point_masked(&dl, view.as_ref().expect("mask implies a viewpoint"), &scratch.mask)
+                    .expect("mask has a facing triangle"),
                 None => self.model.closest_visible_point(&dl, view.as_ref()),
             };
             let e = r * (dl - sp.point);
@@ -133,10 +136,12 @@ mod tests {
     #[test]
     fn trimming_ignores_the_worst_fifth() {
         let model = ObjectModel::new(Shape::Sphere { radius: 0.03 });
-        let mut pts: Vec<_> = (0..8).map(|i| {
-            let a = i as f64 * 0.3;
-            Vector3::new(0.03 * a.cos(), 0.03 * a.sin(), 0.0)
-        }).collect();
+        let mut pts: Vec<_> = (0..8)
+            .map(|i| {
+                let a = i as f64 * 0.3;
+                Vector3::new(0.03 * a.cos(), 0.03 * a.sin(), 0.0)
+            })
+            .collect();
         pts.push(Vector3::new(0.5, 0.0, 0.0));
         pts.push(Vector3::new(0.0, 0.5, 0.0));
         let m = MeasurementModel::new(&model, &pts, None, [0.005; 3], 0.8);

@@ -204,7 +204,9 @@ pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f6
         return cloud.to_vec();
     }
     let c = barycentre(cloud);
-    let first = (0..cloud.len()).min_by(|&a, &b| (cloud[a] - c).norm_squared().total_cmp(&(cloud[b] - c).norm_squared())).unwrap_or(0);
+    let first = (0..cloud.len())
+        .min_by(|&a, &b| (cloud[a] - c).norm_squared().total_cmp(&(cloud[b] - c).norm_squared()))
+        .unwrap_or(0);
     let mut dist: Vec<f64> = cloud.iter().map(|p| (p - cloud[first]).norm_squared()).collect();
     let mut out = vec![cloud[first]];
     while out.len() < k {
@@ -271,7 +273,8 @@ fn spread(poses: &[Pose]) -> (f64, f64) {
     let pos: Vec<Vector3<f64>> = poses.iter().map(|p| p.translation.vector).collect();
     let rot: Vec<UnitQuaternion<f64>> = poses.iter().map(|p| p.rotation).collect();
     let q = crate::math::weighted_quaternion_mean(&rot, &w);
-    let rms = (rot.iter().map(|r| crate::math::rotation_angle(r, &q).powi(2)).sum::<f64>() / rot.len().max(1) as f64).sqrt();
+    let rms =
+        (rot.iter().map(|r| crate::math::rotation_angle(r, &q).powi(2)).sum::<f64>() / rot.len().max(1) as f64).sqrt();
     (crate::math::weighted_pca(&pos, &w).std[0], rms.to_degrees())
 }
 
@@ -328,10 +331,7 @@ pub fn scaling_series(
     let view = if params.visibility { viewpoint } else { None };
     let mm = MeasurementModel::new(model, &points, view, params.noise_sigma_m, params.inlier_fraction);
     let evaluate = |poses: &[Pose]| -> Vec<f64> {
-        poses
-            .par_iter()
-            .map_init(Scratch::default, |scratch, x| mm.potential(x, scratch))
-            .collect()
+        poses.par_iter().map_init(Scratch::default, |scratch, x| mm.potential(x, scratch)).collect()
     };
     let centre0 = params.initial_position.map(Vector3::from).unwrap_or_else(|| barycentre(&points));
     let mut centres = vec![pose(centre0, UnitQuaternion::identity())];
@@ -438,10 +438,14 @@ mod tests {
         let run = |c: &[Vector3<f64>]| scaling_series(c, &model, None, &p, 1, None).map(|_| ());
         assert_eq!(run(&[]), Err(EstimationError::EmptyCloud));
         assert_eq!(run(&[Vector3::zeros(), Vector3::x()]), Err(EstimationError::TooFewPoints { count: 2 }));
-        assert_eq!(run(&[Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 0.0), Vector3::x()]), Err(EstimationError::NonFinite { index: 1 }));
+        assert_eq!(
+            run(&[Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 0.0), Vector3::x()]),
+            Err(EstimationError::NonFinite { index: 1 })
+        );
         assert!(matches!(run(&[Vector3::x(); 5]), Err(EstimationError::Degenerate { .. })));
         let bad = ScalingSeriesParams { iterations: 0, ..Default::default() };
-        let err = scaling_series(&[Vector3::zeros(), Vector3::x(), Vector3::y()], &model, None, &bad, 1, None).unwrap_err();
+        let err =
+            scaling_series(&[Vector3::zeros(), Vector3::x(), Vector3::y()], &model, None, &bad, 1, None).unwrap_err();
         assert!(err.to_string().contains("filter.iterations"), "{err}");
     }
 }

@@ -21,7 +21,11 @@ pub fn load_cloud(path: &Path) -> Result<Vec<Vector3<f64>>, FileError> {
             parse_off(path, &text, false)?.0
         }
         ext => {
-            return Err(FileError::Extension { path: path.into(), ext: ext.into(), allowed: "ply, pcd, xyz, csv, txt, pts, off" })
+            return Err(FileError::Extension {
+                path: path.into(),
+                ext: ext.into(),
+                allowed: "ply, pcd, xyz, csv, txt, pts, off",
+            })
         }
     };
     if points.is_empty() {
@@ -42,21 +46,32 @@ pub fn parse_xyz(path: &Path, text: &str) -> Result<Vec<Vector3<f64>>, FileError
         if line.is_empty() {
             continue;
         }
-        let toks: Vec<&str> = line.split(|c: char| c == ',' || c == ';' || c.is_whitespace()).filter(|t| !t.is_empty()).collect();
+        let toks: Vec<&str> =
+            line.split(|c: char| c == ',' || c == ';' || c.is_whitespace()).filter(|t| !t.is_empty()).collect();
         let nums: Result<Vec<f64>, _> = toks.iter().take(3).map(|t| t.parse::<f64>()).collect();
         match nums {
             Ok(v) if v.len() == 3 => {
                 if !v.iter().all(|c| c.is_finite()) {
-                    return Err(FileError::malformed(path, format!("line {}: non-finite coordinate in {line:?}", i + 1)));
+                    return Err(FileError::malformed(
+                        path,
+                        format!("line {}: non-finite coordinate in {line:?}", i + 1),
+                    ));
                 }
                 out.push(Vector3::new(v[0], v[1], v[2]));
                 seen_data = true;
             }
-            _ if !seen_data && out.is_empty() && toks.iter().any(|t| t.parse::<f64>().is_err()) && i == first_content_line(text) => {
+            _ if !seen_data
+                && out.is_empty()
+                && toks.iter().any(|t| t.parse::<f64>().is_err())
+                && i == first_content_line(text) =>
+            {
                 // A header such as "x,y,z".
             }
             _ => {
-                return Err(FileError::malformed(path, format!("line {}: expected three numbers x y z, found {line:?}", i + 1)));
+                return Err(FileError::malformed(
+                    path,
+                    format!("line {}: expected three numbers x y z, found {line:?}", i + 1),
+                ));
             }
         }
     }

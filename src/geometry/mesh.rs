@@ -163,7 +163,15 @@ impl TriMesh {
         if tris.is_empty() {
             return Err(MeshError::ZeroArea);
         }
-        let mut mesh = Self { vertices, triangles: tris, normals, area_cdf, nodes: Vec::new(), order: Vec::new(), leaf_tris: Vec::new() };
+        let mut mesh = Self {
+            vertices,
+            triangles: tris,
+            normals,
+            area_cdf,
+            nodes: Vec::new(),
+            order: Vec::new(),
+            leaf_tris: Vec::new(),
+        };
         mesh.build_bvh();
         Ok(mesh)
     }
@@ -186,10 +194,12 @@ impl TriMesh {
 
     fn build_bvh(&mut self) {
         let n = self.triangles.len();
-        let centroids: Vec<Vector3<f64>> = (0..n).map(|t| {
-            let [a, b, c] = self.corners(t);
-            (a + b + c) / 3.0
-        }).collect();
+        let centroids: Vec<Vector3<f64>> = (0..n)
+            .map(|t| {
+                let [a, b, c] = self.corners(t);
+                (a + b + c) / 3.0
+            })
+            .collect();
         self.order = (0..n as u32).collect();
         self.nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 2);
         self.build_node(&centroids, 0, n);
@@ -222,12 +232,27 @@ impl TriMesh {
             .flat_map(|&t| self.corners(t as usize))
             .map(|c| (c - centre).norm())
             .fold(0.0, f64::max);
-        self.nodes.push(Node { bounds, start_or_right: start as u32, count: (end - start) as u32, cone_axis, cone_cos, cone_sin, centre, radius });
+        self.nodes.push(Node {
+            bounds,
+            start_or_right: start as u32,
+            count: (end - start) as u32,
+            cone_axis,
+            cone_cos,
+            cone_sin,
+            centre,
+            radius,
+        });
         if end - start <= LEAF_SIZE {
             return index;
         }
         let ext = cb.max - cb.min;
-        let axis = if ext.x >= ext.y && ext.x >= ext.z { 0 } else if ext.y >= ext.z { 1 } else { 2 };
+        let axis = if ext.x >= ext.y && ext.x >= ext.z {
+            0
+        } else if ext.y >= ext.z {
+            1
+        } else {
+            2
+        };
         let mid = (start + end) / 2;
         self.order[start..end].select_nth_unstable_by(mid - start, |&a, &b| {
             centroids[a as usize][axis].total_cmp(&centroids[b as usize][axis])
@@ -277,7 +302,12 @@ impl TriMesh {
         self.closest_filtered(p, Some(v), |t| mask[t])
     }
 
-    fn closest_filtered(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>, keep: impl Fn(usize) -> bool) -> Option<SurfacePoint> {
+    fn closest_filtered(
+        &self,
+        p: &Vector3<f64>,
+        view: Option<&Vector3<f64>>,
+        keep: impl Fn(usize) -> bool,
+    ) -> Option<SurfacePoint> {
         let mut best_d2 = f64::INFINITY;
         let mut best: Option<SurfacePoint> = None;
         // The tree is balanced (median splits), so its depth is ≤ log2(n) + 1 < 64.
@@ -406,7 +436,13 @@ pub fn closest_on_triangle(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>,
 }
 
 /// Möller–Trumbore ray/triangle intersection: the ray parameter of the hit.
-fn ray_triangle(o: &Vector3<f64>, d: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>) -> Option<f64> {
+fn ray_triangle(
+    o: &Vector3<f64>,
+    d: &Vector3<f64>,
+    a: &Vector3<f64>,
+    b: &Vector3<f64>,
+    c: &Vector3<f64>,
+) -> Option<f64> {
     let e1 = b - a;
     let e2 = c - a;
     let pv = d.cross(&e2);

@@ -6,6 +6,9 @@ use super::mesh::TriMesh;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
+/// Vertices and triangles as read from a file, before validation.
+pub(crate) type RawMesh = (Vec<Vector3<f64>>, Vec<[u32; 3]>);
+
 /// Why a mesh or point file could not be read. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum FileError {
@@ -35,17 +38,15 @@ pub fn load_mesh(path: &Path, scale: f64) -> Result<TriMesh, FileError> {
     let (vertices, triangles) = match extension(path).as_str() {
         "obj" => read_obj(path)?,
         "stl" => read_stl(path)?,
-        "ply" => read_ply(path)?,
+        "ply" => read_ply_raw(path)?,
         "off" => read_off(path)?,
-        ext => {
-            return Err(FileError::Extension { path: path.into(), ext: ext.into(), allowed: "obj, stl, ply, off" })
-        }
+        ext => return Err(FileError::Extension { path: path.into(), ext: ext.into(), allowed: "obj, stl, ply, off" }),
     };
     let vertices = vertices.into_iter().map(|v| v * scale).collect();
     TriMesh::new(vertices, triangles).map_err(|e| FileError::malformed(path, e.to_string()))
 }
 
-fn read_obj(path: &Path) -> Result<(Vec<Vector3<f64>>, Vec<[u32; 3]>), FileError> {
+fn read_obj(path: &Path) -> Result<RawMesh, FileError> {
     if !path.exists() {
         return Err(FileError::io(path, std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")));
     }
@@ -66,7 +67,7 @@ fn read_obj(path: &Path) -> Result<(Vec<Vector3<f64>>, Vec<[u32; 3]>), FileError
     Ok((vertices, triangles))
 }
 
-fn read_stl(path: &Path) -> Result<(Vec<Vector3<f64>>, Vec<[u32; 3]>), FileError> {
+fn read_stl(path: &Path) -> Result<RawMesh, FileError> {
     let mut f = std::fs::File::open(path).map_err(|e| FileError::io(path, e))?;
     let mesh = stl_io::read_stl(&mut f).map_err(|e| FileError::malformed(path, format!("STL: {e}")))?;
     let vertices = mesh.vertices.iter().map(|v| Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect();
@@ -81,7 +82,7 @@ fn fan(poly: &[u32], out: &mut Vec<[u32; 3]>) {
 }
 
 /// Reads an OFF file: `OFF`, counts, vertices, then faces (`n i₁ … iₙ`).
-pub(crate) fn parse_off(path: &Path, text: &str, want_faces: bool) -> Result<(Vec<Vector3<f64>>, Vec<[u32; 3]>), FileError> {
+pub(crate) fn parse_off(path: &Path, text: &str, want_faces: bool) -> Result<RawMesh, FileError> {
     let mut lines = text
         .lines()
         .enumerate()
@@ -99,35 +100,50 @@ pub(crate) fn parse_off(path: &Path, text: &str, want_faces: bool) -> Result<(Ve
     } else {
         (ln, rest_of_header)
     };
-    let counts: Vec<usize> = counts_line
-        .1
-        .split_whitespace()
-        .map(|t| t.parse::<usize>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| FileError::malformed(path, format!("line {}: bad counts {:?}", counts_line.0, counts_line.1)))?;
+    let counts: Vec<usize> =
+        counts_line.1.split_whitespace().map(|t| t.parse::<usize>()).collect::<Result<_, _>>().map_err(|_| {
+            FileError::malformed(path, format!("line {}: bad counts {:?}", counts_line.0, counts_line.1))
+        })?;
     if counts.len() < 2 {
         return Err(FileError::malformed(path, format!("line {}: expected vertex and face counts", counts_line.0)));
     }
     let (nv, nf) = (counts[0], counts[1]);
     let mut vertices = Vec::with_capacity(nv);
     for _ in 0..nv {
-        let (ln, l) = lines.next().ok_or_else(|| FileError::malformed(path, format!("expected {nv} vertices, file ends after {}", vertices.len())))?;
-        let v: Vec<f64> = l.split_whitespace().take(3).map(|t| t.parse::<f64>()).collect::<Result<_, _>>()
+        let (ln, l) = lines.next().ok_or_else(|| {
+            FileError::malformed(path, format!("expected {nv} vertices, file ends after {}", vertices.len()))
+        })?;
+        let v: Vec<f64> = l
+            .split_whitespace()
+            .take(3)
+            .map(|t| t.parse::<f64>())
+            .collect::<Result<_, _>>()
             .map_err(|_| FileError::malformed(path, format!("line {ln}: bad vertex {l:?}")))?;
         if v.len() < 3 || !v.iter().all(|c| c.is_finite()) {
-            return Err(FileError::malformed(path, format!("line {ln}: a vertex needs three finite coordinates, found {l:?}")));
+            return Err(FileError::malformed(
+                path,
+                format!("line {ln}: a vertex needs three finite coordinates, found {l:?}"),
+            ));
         }
         vertices.push(Vector3::new(v[0], v[1], v[2]));
     }
     let mut triangles = Vec::new();
     if want_faces {
         for f in 0..nf {
-            let (ln, l) = lines.next().ok_or_else(|| FileError::malformed(path, format!("expected {nf} faces, file ends after {f}")))?;
-            let ids: Vec<u32> = l.split_whitespace().map(|t| t.parse::<u32>()).collect::<Result<_, _>>()
+            let (ln, l) = lines
+                .next()
+                .ok_or_else(|| FileError::malformed(path, format!("expected {nf} faces, file ends after {f}")))?;
+            let ids: Vec<u32> = l
+                .split_whitespace()
+                .map(|t| t.parse::<u32>())
+                .collect::<Result<_, _>>()
                 .map_err(|_| FileError::malformed(path, format!("line {ln}: bad face {l:?}")))?;
             let n = *ids.first().unwrap_or(&0) as usize;
             if n < 3 || ids.len() < n + 1 {
-                return Err(FileError::malformed(path, format!("line {ln}: a face needs a count ≥ 3 and that many indices, found {l:?}")));
+                return Err(FileError::malformed(
+                    path,
+                    format!("line {ln}: a face needs a count ≥ 3 and that many indices, found {l:?}"),
+                ));
             }
             fan(&ids[1..=n], &mut triangles);
         }
@@ -135,7 +151,7 @@ pub(crate) fn parse_off(path: &Path, text: &str, want_faces: bool) -> Result<(Ve
     Ok((vertices, triangles))
 }
 
-fn read_off(path: &Path) -> Result<(Vec<Vector3<f64>>, Vec<[u32; 3]>), FileError> {
+fn read_off(path: &Path) -> Result<RawMesh, FileError> {
     let text = std::fs::read_to_string(path).map_err(|e| FileError::io(path, e))?;
     parse_off(path, &text, true)
 }
@@ -170,7 +186,7 @@ fn ply_index_list(p: &ply_rs_bw::ply::Property) -> Option<Vec<u32>> {
 }
 
 /// Vertices (and faces when present) of a PLY file, ascii or binary.
-pub(crate) fn read_ply_raw(path: &Path) -> Result<(Vec<Vector3<f64>>, Vec<[u32; 3]>), FileError> {
+pub(crate) fn read_ply_raw(path: &Path) -> Result<RawMesh, FileError> {
     let mut f = std::fs::File::open(path).map_err(|e| FileError::io(path, e))?;
     let parser = ply_rs_bw::parser::Parser::<ply_rs_bw::ply::DefaultElement>::new();
     let ply = parser.read_ply(&mut f).map_err(|e| FileError::malformed(path, format!("PLY: {e}")))?;
@@ -179,7 +195,9 @@ pub(crate) fn read_ply_raw(path: &Path) -> Result<(Vec<Vector3<f64>>, Vec<[u32; 
     for (i, v) in verts.iter().enumerate() {
         let c = |k: &str| v.get(k).and_then(ply_number);
         match (c("x"), c("y"), c("z")) {
-            (Some(x), Some(y), Some(z)) if x.is_finite() && y.is_finite() && z.is_finite() => vertices.push(Vector3::new(x, y, z)),
+            (Some(x), Some(y), Some(z)) if x.is_finite() && y.is_finite() && z.is_finite() => {
+                vertices.push(Vector3::new(x, y, z))
+            }
             _ => return Err(FileError::malformed(path, format!("PLY: vertex {i} lacks finite x, y, z"))),
         }
     }
@@ -198,10 +216,6 @@ pub(crate) fn read_ply_raw(path: &Path) -> Result<(Vec<Vector3<f64>>, Vec<[u32; 
         }
     }
     Ok((vertices, triangles))
-}
-
-fn read_ply(path: &Path) -> Result<(Vec<Vector3<f64>>, Vec<[u32; 3]>), FileError> {
-    read_ply_raw(path)
 }
 
 /// Writes a mesh as Wavefront OBJ (used to export models and by tests).

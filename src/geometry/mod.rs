@@ -69,7 +69,13 @@ impl Shape {
                 let areas = [h.y * h.z, h.x * h.z, h.x * h.y];
                 let total: f64 = areas.iter().sum();
                 let u = rng.random_range(0.0..total);
-                let k = if u < areas[0] { 0 } else if u < areas[0] + areas[1] { 1 } else { 2 };
+                let k = if u < areas[0] {
+                    0
+                } else if u < areas[0] + areas[1] {
+                    1
+                } else {
+                    2
+                };
                 let s = if rng.random::<bool>() { 1.0 } else { -1.0 };
                 let mut p = Vector3::new(
                     rng.random_range(-h.x..=h.x),

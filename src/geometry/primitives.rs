@@ -114,7 +114,11 @@ pub fn sphere_closest(r: f64, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> 
                 dir
             } else {
                 let perp = dir - vh * dir.dot(&vh);
-                let w = if perp.norm() > 1e-12 { perp.normalize() } else { vh.cross(&Vector3::x()).try_normalize(1e-9).unwrap_or(Vector3::y()) };
+                let w = if perp.norm() > 1e-12 {
+                    perp.normalize()
+                } else {
+                    vh.cross(&Vector3::x()).try_normalize(1e-9).unwrap_or(Vector3::y())
+                };
                 vh * cos_a + w * (1.0 - cos_a * cos_a).sqrt()
             }
         }

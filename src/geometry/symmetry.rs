@@ -87,10 +87,7 @@ impl Symmetry {
         if self.all_rotations {
             return 0.0;
         }
-        self.discrete
-            .iter()
-            .map(|s| self.element_distance(qa, s, qb))
-            .fold(f64::INFINITY, f64::min)
+        self.discrete.iter().map(|s| self.element_distance(qa, s, qb)).fold(f64::INFINITY, f64::min)
     }
 
     /// The discrete equivalent `q·s` of `q` closest to `reference` (continuous turns are left

@@ -43,20 +43,16 @@ pub fn pose(position: Vector3<f64>, rotation: UnitQuaternion<f64>) -> Pose {
     Isometry3::from_parts(Translation3::from(position), rotation)
 }
 
-/// Geodesic angle between two rotations, in [0, π].
+/// Geodesic angle between two rotations, in [0, π] (atan2 form: accurate near 0 and π).
 pub fn rotation_angle(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
-    let d = a.coords.dot(&b.coords).abs().min(1.0);
-    2.0 * d.acos()
+    let d = a.inverse() * b;
+    2.0 * d.imag().norm().atan2(d.w.abs())
 }
 
 /// A point drawn uniformly in the unit ball.
 pub fn sample_unit_ball<R: Rng + ?Sized>(rng: &mut R) -> Vector3<f64> {
     loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..=1.0),
-            rng.random_range(-1.0..=1.0),
-            rng.random_range(-1.0..=1.0),
-        );
+        let v = Vector3::new(rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0));
         if v.norm_squared() <= 1.0 {
             return v;
         }
@@ -121,11 +117,11 @@ pub fn weighted_quaternion_mean(quats: &[UnitQuaternion<f64>], weights: &[f64]) 
         m += v * v.transpose() * *w;
     }
     let eig = SymmetricEigen::new(m);
-    let (imax, _) = eig
-        .eigenvalues
-        .iter()
-        .enumerate()
-        .fold((0, f64::NEG_INFINITY), |acc, (i, &v)| if v > acc.1 { (i, v) } else { acc });
+    let (imax, _) =
+        eig.eigenvalues
+            .iter()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |acc, (i, &v)| if v > acc.1 { (i, v) } else { acc });
     let v = eig.eigenvectors.column(imax).into_owned();
     let q = nalgebra::Quaternion::new(v[3], v[0], v[1], v[2]);
     let mut u = UnitQuaternion::from_quaternion(q);
@@ -247,9 +243,8 @@ mod tests {
     fn pca_finds_known_axes() {
         let mut rng = ChaCha8Rng::seed_from_u64(4);
         let dir = Vector3::new(1.0, 1.0, 0.0).normalize();
-        let pts: Vec<_> = (0..5000)
-            .map(|_| dir * rng.random_range(-3.0..3.0) + sample_unit_ball(&mut rng) * 0.1)
-            .collect();
+        let pts: Vec<_> =
+            (0..5000).map(|_| dir * rng.random_range(-3.0..3.0) + sample_unit_ball(&mut rng) * 0.1).collect();
         let w = vec![1.0; pts.len()];
         let pca = weighted_pca(&pts, &w);
         assert!(pca.axes[0].dot(&dir).abs() > 0.999);

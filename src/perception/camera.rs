@@ -76,7 +76,8 @@ impl StereoRig {
         let z = (target - centre).try_normalize(1e-9)?;
         let x = z.cross(&up).try_normalize(1e-9)?;
         let y = z.cross(&x);
-        let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])));
+        let rot =
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])));
         let cam = |offset: f64| Camera { intrinsics, pose: crate::math::pose(centre + x * offset, rot) };
         Some(Self { left: cam(-baseline / 2.0), right: cam(baseline / 2.0) })
     }
@@ -119,7 +120,8 @@ mod tests {
 
     fn rig() -> StereoRig {
         let k = Intrinsics { width: 640, height: 480, fx: 470.0, fy: 470.0, cx: 319.5, cy: 239.5 };
-        StereoRig::looking_at(k, Vector3::new(0.0, 0.0, 0.25), Vector3::new(0.3, 0.0, 0.05), Vector3::z(), 0.068).unwrap()
+        StereoRig::looking_at(k, Vector3::new(0.0, 0.0, 0.25), Vector3::new(0.3, 0.0, 0.05), Vector3::z(), 0.068)
+            .unwrap()
     }
 
     #[test]

@@ -74,10 +74,20 @@ impl SensorParams {
                 crate::params::finite_vec("sensor.texture_min", &lo)?;
                 crate::params::finite_vec("sensor.texture_max", &hi)?;
                 if (0..3).any(|k| lo[k] > hi[k]) {
-                    return Err(ParamError::new("sensor.texture_max", format!("{hi:?}"), format!("≥ texture_min {lo:?} component-wise")));
+                    return Err(ParamError::new(
+                        "sensor.texture_max",
+                        format!("{hi:?}"),
+                        format!("≥ texture_min {lo:?} component-wise"),
+                    ));
                 }
             }
-            _ => return Err(ParamError::new("sensor.texture_min", "only one corner", "given together with sensor.texture_max")),
+            _ => {
+                return Err(ParamError::new(
+                    "sensor.texture_min",
+                    "only one corner",
+                    "given together with sensor.texture_max",
+                ))
+            }
         }
         Ok(())
     }

@@ -183,7 +183,8 @@ impl Scene {
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.into(), source })?;
-        let file: SceneFile = toml::from_str(&text).map_err(|e| SceneError::Parse { path: path.into(), message: e.to_string() })?;
+        let file: SceneFile =
+            toml::from_str(&text).map_err(|e| SceneError::Parse { path: path.into(), message: e.to_string() })?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let mut scene = Scene::from_file(file, dir).map_err(|e| match e {
             SceneError::Invalid { source, .. } => SceneError::Invalid { path: path.into(), source },
@@ -227,8 +228,20 @@ impl Scene {
         finite_vec("cameras.look_at", &c.look_at).map_err(invalid)?;
         finite_vec("cameras.up", &c.up).map_err(invalid)?;
         in_range_open_low("cameras.baseline", c.baseline, 0.0, 5.0).map_err(invalid)?;
-        let rig = StereoRig::looking_at(*k, Vector3::from(c.position), Vector3::from(c.look_at), Vector3::from(c.up), c.baseline)
-            .ok_or_else(|| invalid(ParamError::new("cameras.look_at", format!("{:?}", c.look_at), "distinct from cameras.position and not along cameras.up")))?;
+        let rig = StereoRig::looking_at(
+            *k,
+            Vector3::from(c.position),
+            Vector3::from(c.look_at),
+            Vector3::from(c.up),
+            c.baseline,
+        )
+        .ok_or_else(|| {
+            invalid(ParamError::new(
+                "cameras.look_at",
+                format!("{:?}", c.look_at),
+                "distinct from cameras.position and not along cameras.up",
+            ))
+        })?;
         file.sensor.validate().map_err(invalid)?;
         file.filter.validate().map_err(invalid)?;
         file.analysis.validate().map_err(invalid)?;
@@ -275,10 +288,16 @@ pub fn build_model(o: &ObjectSpec, dir: &Path) -> Result<ObjectModel, ModelError
             }
             Shape::Box { half: Vector3::from(s) / 2.0 }
         }
-        ShapeKind::Cylinder => Shape::Cylinder { radius: need("object.radius", o.radius)?, half_height: need("object.height", o.height)? / 2.0 },
+        ShapeKind::Cylinder => Shape::Cylinder {
+            radius: need("object.radius", o.radius)?,
+            half_height: need("object.height", o.height)? / 2.0,
+        },
         ShapeKind::Sphere => Shape::Sphere { radius: need("object.radius", o.radius)? },
         ShapeKind::Mesh => {
-            let m = o.mesh.as_ref().ok_or_else(|| ParamError::new("object.mesh", "missing", "a mesh file path for shape \"mesh\""))?;
+            let m = o
+                .mesh
+                .as_ref()
+                .ok_or_else(|| ParamError::new("object.mesh", "missing", "a mesh file path for shape \"mesh\""))?;
             in_range_open_low("object.scale", o.scale, 0.0, 1e6)?;
             Shape::Mesh(Arc::new(mesh_io::load_mesh(&dir.join(m), o.scale)?))
         }
@@ -289,7 +308,12 @@ pub fn build_model(o: &ObjectSpec, dir: &Path) -> Result<ObjectModel, ModelError
         for (i, t) in s.turns.iter().enumerate() {
             finite_vec(&format!("object.symmetry.turns[{i}].axis"), &t.axis)?;
             if Vector3::from(t.axis).norm() < 1e-9 {
-                return Err(ParamError::new(format!("object.symmetry.turns[{i}].axis"), format!("{:?}", t.axis), "a non-zero vector").into());
+                return Err(ParamError::new(
+                    format!("object.symmetry.turns[{i}].axis"),
+                    format!("{:?}", t.axis),
+                    "a non-zero vector",
+                )
+                .into());
             }
             in_range_open_low(&format!("object.symmetry.turns[{i}].angle_deg"), t.angle_deg, 0.0, 360.0)?;
             turns.push((Vector3::from(t.axis), t.angle_deg.to_radians()));
@@ -298,7 +322,12 @@ pub fn build_model(o: &ObjectSpec, dir: &Path) -> Result<ObjectModel, ModelError
             Some(a) => {
                 finite_vec("object.symmetry.continuous_axis", &a)?;
                 if Vector3::from(a).norm() < 1e-9 {
-                    return Err(ParamError::new("object.symmetry.continuous_axis", format!("{a:?}"), "a non-zero vector").into());
+                    return Err(ParamError::new(
+                        "object.symmetry.continuous_axis",
+                        format!("{a:?}"),
+                        "a non-zero vector",
+                    )
+                    .into());
                 }
                 Some(Vector3::from(a))
             }
@@ -311,7 +340,9 @@ pub fn build_model(o: &ObjectSpec, dir: &Path) -> Result<ObjectModel, ModelError
 
 /// Parses a primitive spec for the CLI: `box:0.04,0.08,0.1`, `cylinder:R,H`, `sphere:R`.
 pub fn parse_primitive(spec: &str) -> Result<ObjectModel, ParamError> {
-    let (kind, args) = spec.split_once(':').ok_or_else(|| ParamError::new("--model", spec, "a mesh file or box:X,Y,Z | cylinder:R,H | sphere:R (metres)"))?;
+    let (kind, args) = spec.split_once(':').ok_or_else(|| {
+        ParamError::new("--model", spec, "a mesh file or box:X,Y,Z | cylinder:R,H | sphere:R (metres)")
+    })?;
     let nums: Vec<f64> = args
         .split(',')
         .map(|t| t.trim().parse::<f64>())
@@ -333,7 +364,11 @@ pub fn parse_primitive(spec: &str) -> Result<ObjectModel, ParamError> {
         rotation_rpy_deg: [0.0; 3],
         symmetry: None,
     };
-    let expected = match kind { "box" => 3, "cylinder" => 2, _ => 1 };
+    let expected = match kind {
+        "box" => 3,
+        "cylinder" => 2,
+        _ => 1,
+    };
     if nums.len() != expected {
         return Err(ParamError::new("--model", spec, format!("exactly {expected} number(s) for {kind}")));
     }

@@ -1,3 +1,6 @@
+//! Seed sweep: runs a scene over N seeds and prints, per run, the errors of the estimate against
+//! the truth, the spread of the particle set and its anisotropy, then the success counts.
+//! `cargo run --release --example seed_sweep -- scenes/box_front.toml 20`
 use nalgebra::Vector3;
 use posegrasp::estimation::MeasurementModel;
 use posegrasp::scene::Scene;
@@ -17,8 +20,19 @@ fn main() {
         let pa = &an.principal_axes;
         let view = (sc.true_pose.translation.vector - sc.rig.viewpoint()).normalize();
         let ang = pa.position.axes[2].dot(&view).abs().acos().to_degrees();
-        let dv = an.mean.translation.vector - sc.true_pose.translation.vector; let ml = est.particles[est.most_likely].pose.translation.vector - sc.true_pose.translation.vector;
-        println!("  err vec mean [{:.1} {:.1} {:.1}] ml [{:.1} {:.1} {:.1}] mm, clusters {} main size {}", dv.x*1e3, dv.y*1e3, dv.z*1e3, ml.x*1e3, ml.y*1e3, ml.z*1e3, an.clusters.len(), an.main_particles.len());
+        let dv = an.mean.translation.vector - sc.true_pose.translation.vector;
+        let ml = est.particles[est.most_likely].pose.translation.vector - sc.true_pose.translation.vector;
+        println!(
+            "  err vec mean [{:.1} {:.1} {:.1}] ml [{:.1} {:.1} {:.1}] mm, clusters {} main size {}",
+            dv.x * 1e3,
+            dv.y * 1e3,
+            dv.z * 1e3,
+            ml.x * 1e3,
+            ml.y * 1e3,
+            ml.z * 1e3,
+            an.clusters.len(),
+            an.main_particles.len()
+        );
         println!("seed {seed:2}: mean err {:5.1} mm {:5.1}°  nearest {:4.1} mm {:4.1}°  best U {:5.2} truth U {:5.2}  pos std {:?} mm rot std {:?}°  small-axis∠view {:4.1}°  {:.0} ms {}",
             e.mean_position_error_m*1e3, e.mean_rotation_error_deg, e.nearest_particle_position_m*1e3, e.nearest_particle_rotation_deg, bp, tp,
             pa.position.std.map(|x| (x*1e4).round()/10.0), pa.orientation_std_deg.map(|x| x.round()), ang, est.wall_ms, an.verdict.decision);

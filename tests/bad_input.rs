@@ -1,0 +1,253 @@
+//! Every bad input gets a clear error that names the file, field or range — never a panic.
+
+mod common;
+
+use common::temp_dir;
+use nalgebra::Vector3;
+use posegrasp::estimation::{scaling_series, EstimationError, ScalingSeriesParams};
+use posegrasp::geometry::{cloud_io::load_cloud, mesh_io::load_mesh, ObjectModel, Shape};
+use posegrasp::scene::Scene;
+use std::path::Path;
+use std::process::Command;
+
+fn scene_err(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    let e = Scene::load(&p).expect_err("scene must be rejected").to_string();
+    assert!(e.contains(name), "error does not name the file: {e}");
+    e
+}
+
+const BASE: &str = "seed = 1\n[object]\nshape = \"box\"\nsize = [0.04, 0.06, 0.1]\nposition = [0.3, 0.0, 0.05]\n";
+
+#[test]
+fn scene_errors_name_the_field_and_range() {
+    let d = temp_dir("bad_scenes");
+    let e = scene_err(&d, "unknown.toml", &format!("{BASE}[filter]\niteratons = 3\n"));
+    assert!(e.contains("iteratons"), "{e}");
+    let e = scene_err(&d, "iters.toml", &format!("{BASE}[filter]\niterations = 0\n"));
+    assert!(e.contains("filter.iterations") && e.contains("[1, 1000]"), "{e}");
+    let e = scene_err(&d, "nan.toml", &format!("{BASE}[filter]\nnoise_sigma_m = [0.005, nan, 0.005]\n"));
+    assert!(e.contains("filter.noise_sigma_m[1]"), "{e}");
+    let e = scene_err(
+        &d,
+        "neg.toml",
+        "seed = 1\n[object]\nshape = \"box\"\nsize = [0.04, -0.06, 0.1]\nposition = [0.3, 0.0, 0.05]\n",
+    );
+    assert!(e.contains("object.size[1]"), "{e}");
+    let e = scene_err(
+        &d,
+        "nosize.toml",
+        "seed = 1\n[object]\nshape = \"cylinder\"\nradius = 0.01\nposition = [0.3, 0.0, 0.05]\n",
+    );
+    assert!(e.contains("object.height"), "{e}");
+    let e = scene_err(&d, "inlier.toml", &format!("{BASE}[filter]\ninlier_fraction = 1.5\n"));
+    assert!(e.contains("filter.inlier_fraction") && e.contains("(0, 1]"), "{e}");
+    let e = scene_err(&d, "final.toml", &format!("{BASE}[filter]\nfinal_radius_m = 1.0\n"));
+    assert!(e.contains("filter.final_radius_m"), "{e}");
+    let e = scene_err(
+        &d,
+        "cam.toml",
+        &format!("{BASE}[cameras]\nlook_at = [0.0, 0.0, 0.25]\nposition = [0.0, 0.0, 0.25]\n"),
+    );
+    assert!(e.contains("cameras.look_at"), "{e}");
+    let e = scene_err(
+        &d,
+        "fx.toml",
+        &format!(
+            "{BASE}[cameras.intrinsics]\nwidth = 640\nheight = 480\nfx = -1.0\nfy = 470.0\ncx = 320.0\ncy = 240.0\n"
+        ),
+    );
+    assert!(e.contains("cameras.intrinsics.fx"), "{e}");
+    let e = scene_err(&d, "outl.toml", &format!("{BASE}[sensor]\noutlier_fraction = 0.9\n"));
+    assert!(e.contains("sensor.outlier_fraction") && e.contains("0.5"), "{e}");
+    let e = scene_err(
+        &d,
+        "mesh.toml",
+        "seed = 1\n[object]\nshape = \"mesh\"\nmesh = \"nowhere.obj\"\nposition = [0.3, 0.0, 0.05]\n",
+    );
+    assert!(e.contains("nowhere.obj"), "{e}");
+    let e = scene_err(&d, "syntax.toml", "seed = [\n");
+    assert!(!e.is_empty());
+    let e = scene_err(&d, "noseed.toml", "[object]\nshape = \"sphere\"\nradius = 0.02\nposition = [0.3, 0.0, 0.05]\n");
+    assert!(e.contains("seed"), "{e}");
+    assert!(Scene::load(&d.join("missing.toml")).unwrap_err().to_string().contains("missing.toml"));
+}
+
+#[test]
+fn invisible_object_is_a_clear_error() {
+    let d = temp_dir("invisible");
+    let p = d.join("behind.toml");
+    // Cameras looking away from the object.
+    std::fs::write(&p, format!("{BASE}[cameras]\nposition = [0.0, 0.0, 0.25]\nlook_at = [-1.0, 0.0, 0.25]\n")).unwrap();
+    let scene = Scene::load(&p).unwrap();
+    let e = posegrasp::pipeline::run_scene(&scene, None).unwrap_err().to_string();
+    assert!(e.contains("visible"), "{e}");
+}
+
+fn write(dir: &Path, name: &str, bytes: &[u8]) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+#[test]
+fn malformed_meshes_are_rejected_with_the_file_name() {
+    let d = temp_dir("bad_meshes");
+    let cases: Vec<(&str, &[u8])> = vec![
+        ("empty.obj", b""),
+        ("badidx.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"),
+        ("nan.off", b"OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"),
+        ("short.off", b"OFF\n3 1 0\n0 0 0\n1 0 0\n"),
+        ("notoff.off", b"hello\n"),
+        ("degenerate.off", b"OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"),
+        ("garbage.stl", b"solid x\nfacet normal 0 0 1\n outer loop\n vertex 0 0\n"),
+        ("garbage.ply", b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n1\n"),
+        ("mesh.xyz", b"0 0 0\n"),
+    ];
+    for (name, bytes) in cases {
+        let p = write(&d, name, bytes);
+        let e = load_mesh(&p, 1.0).expect_err(name).to_string();
+        assert!(e.contains(name), "{name}: {e}");
+    }
+    let e = load_mesh(&d.join("absent.stl"), 1.0).unwrap_err().to_string();
+    assert!(e.contains("absent.stl"), "{e}");
+}
+
+#[test]
+fn malformed_clouds_are_rejected_with_the_file_and_line() {
+    let d = temp_dir("bad_clouds");
+    let cases: Vec<(&str, &[u8], &str)> = vec![
+        ("empty.xyz", b"# nothing\n", "no points"),
+        ("short.xyz", b"0 0 0\n1 2\n", "line 2"),
+        ("nan.csv", b"x,y,z\n0,0,0\n1,nan,0\n", "line 3"),
+        ("inf.xyz", b"0 0 0\n1 inf 0\n", "line 2"),
+        ("words.txt", b"0 0 0\nfoo bar baz\n", "line 2"),
+        ("bad.pcd", b"VERSION 0.7\nFIELDS x y\n", "PCD"),
+        ("noz.pcd", b"VERSION 0.7\nFIELDS x y w\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n", "x, y, z"),
+        ("bad.ply", b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n", "x, y, z"),
+        ("cloud.obj", b"v 0 0 0\n", "extension"),
+    ];
+    for (name, bytes, needle) in cases {
+        let p = write(&d, name, bytes);
+        let e = load_cloud(&p).expect_err(name).to_string();
+        assert!(e.contains(name) && e.contains(needle), "{name}: {e}");
+    }
+}
+
+#[test]
+fn degenerate_clouds_and_impossible_parameters_are_errors() {
+    let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.03, 0.05) });
+    let p = ScalingSeriesParams::default();
+    let run = |c: &[Vector3<f64>], p: &ScalingSeriesParams| {
+        scaling_series(c, &model, Some(Vector3::zeros()), p, 0, None).map(|_| ())
+    };
+    let good = [Vector3::new(0.3, 0.0, 0.0), Vector3::new(0.3, 0.01, 0.0), Vector3::new(0.3, 0.0, 0.01)];
+    assert_eq!(run(&[], &p), Err(EstimationError::EmptyCloud));
+    assert!(matches!(run(&[Vector3::new(0.3, 0.0, 0.0); 10], &p), Err(EstimationError::Degenerate { .. })));
+    let bad = ScalingSeriesParams { particles_per_neighbourhood: 0, ..p.clone() };
+    assert!(run(&good, &bad).unwrap_err().to_string().contains("filter.particles_per_neighbourhood"));
+    let bad = ScalingSeriesParams { final_radius_deg: f64::NAN, ..p.clone() };
+    assert!(run(&good, &bad).unwrap_err().to_string().contains("filter.final_radius_deg"));
+    let e = scaling_series(&good, &model, Some(Vector3::new(f64::NAN, 0.0, 0.0)), &p, 0, None).unwrap_err();
+    assert_eq!(e, EstimationError::BadViewpoint);
+}
+
+fn cli(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_posegrasp")).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn cli_reports_errors_without_panicking() {
+    let d = temp_dir("bad_cli");
+    let cloud = write(&d, "c.xyz", b"0.3 0 0\n0.3 0.01 0\n0.3 0 0.01\n0.31 0.01 0.01\n");
+    let out = d.join("o.json");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "estimate",
+                "--model",
+                "box:0.04,0.06",
+                "--cloud",
+                cloud.to_str().unwrap(),
+                "--no-visibility",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "exactly 3",
+        ),
+        (
+            vec![
+                "estimate",
+                "--model",
+                "cone:1",
+                "--cloud",
+                cloud.to_str().unwrap(),
+                "--no-visibility",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "--model",
+        ),
+        (
+            vec![
+                "estimate",
+                "--model",
+                "sphere:0.02",
+                "--cloud",
+                "/nonexistent/c.ply",
+                "--no-visibility",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "c.ply",
+        ),
+        (
+            vec![
+                "estimate",
+                "--model",
+                "sphere:0.02",
+                "--cloud",
+                cloud.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "--viewpoint",
+        ),
+        (
+            vec![
+                "estimate",
+                "--model",
+                "sphere:0.02",
+                "--cloud",
+                cloud.to_str().unwrap(),
+                "--viewpoint",
+                "1,2",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "x,y,z",
+        ),
+        (
+            vec![
+                "estimate",
+                "--model",
+                "missing_mesh.stl",
+                "--cloud",
+                cloud.to_str().unwrap(),
+                "--no-visibility",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "missing_mesh.stl",
+        ),
+        (vec!["run", "/nonexistent/scene.toml", "--out", d.to_str().unwrap()], "scene.toml"),
+    ];
+    for (args, needle) in cases {
+        let (code, err) = cli(&args);
+        assert!(code == 1 || code == 2, "{args:?}: exit {code}: {err}");
+        assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

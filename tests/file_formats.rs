@@ -1,0 +1,118 @@
+//! Point clouds and meshes read back from every supported format, written by the test itself.
+
+mod common;
+
+use common::temp_dir;
+use nalgebra::Vector3;
+use posegrasp::geometry::{
+    cloud_io::load_cloud,
+    mesh::box_mesh,
+    mesh_io::{load_mesh, write_obj},
+};
+
+fn pts() -> Vec<Vector3<f64>> {
+    (0..7).map(|i| Vector3::new(0.3 + 0.01 * i as f64, -0.02 * i as f64, 0.05 + 0.001 * (i * i) as f64)).collect()
+}
+
+fn assert_same(a: &[Vector3<f64>], b: &[Vector3<f64>], tol: f64) {
+    assert_eq!(a.len(), b.len());
+    for (p, q) in a.iter().zip(b) {
+        assert!((p - q).norm() < tol, "{p:?} vs {q:?}");
+    }
+}
+
+fn f32_le(v: &[Vector3<f64>]) -> Vec<u8> {
+    v.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).flat_map(|c| c.to_le_bytes()).collect()
+}
+
+#[test]
+fn clouds_read_from_every_format() {
+    let d = temp_dir("clouds");
+    let p = pts();
+    let n = p.len();
+    let text: String = p.iter().map(|q| format!("{} {} {}\n", q.x, q.y, q.z)).collect();
+    std::fs::write(d.join("a.xyz"), format!("# a comment\n{text}")).unwrap();
+    let csv: String = p.iter().map(|q| format!("{},{},{},255\n", q.x, q.y, q.z)).collect();
+    std::fs::write(d.join("a.csv"), format!("x,y,z,intensity\n{csv}")).unwrap();
+    std::fs::write(d.join("a.ply"), format!("ply\nformat ascii 1.0\nelement vertex {n}\nproperty double x\nproperty double y\nproperty double z\nend_header\n{text}")).unwrap();
+    let mut bin = format!("ply\nformat binary_little_endian 1.0\nelement vertex {n}\nproperty float x\nproperty float y\nproperty float z\nend_header\n").into_bytes();
+    bin.extend(f32_le(&p));
+    std::fs::write(d.join("b.ply"), bin).unwrap();
+    let pcd_head = |kind: &str| {
+        format!("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH {n}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {n}\nDATA {kind}\n")
+    };
+    std::fs::write(d.join("a.pcd"), format!("{}{text}", pcd_head("ascii"))).unwrap();
+    let mut pcdb = pcd_head("binary").into_bytes();
+    pcdb.extend(f32_le(&p));
+    std::fs::write(d.join("b.pcd"), pcdb).unwrap();
+    std::fs::write(d.join("a.off"), format!("OFF\n{n} 0 0\n{text}")).unwrap();
+    for (name, tol) in [
+        ("a.xyz", 1e-12),
+        ("a.csv", 1e-12),
+        ("a.ply", 1e-12),
+        ("b.ply", 1e-6),
+        ("a.pcd", 1e-6),
+        ("b.pcd", 1e-6),
+        ("a.off", 1e-12),
+    ] {
+        let got = load_cloud(&d.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_same(&got, &p, tol);
+    }
+}
+
+#[test]
+fn meshes_read_from_every_format_with_the_same_geometry() {
+    let d = temp_dir("meshes");
+    let m = box_mesh(Vector3::new(0.01, 0.02, 0.03));
+    write_obj(&d.join("box.obj"), &m).unwrap();
+    let verts: String = m.vertices.iter().map(|v| format!("{} {} {}\n", v.x, v.y, v.z)).collect();
+    let faces: String = m.triangles.iter().map(|t| format!("3 {} {} {}\n", t[0], t[1], t[2])).collect();
+    let (nv, nf) = (m.vertices.len(), m.triangles.len());
+    std::fs::write(d.join("box.off"), format!("OFF\n{nv} {nf} 0\n{verts}{faces}")).unwrap();
+    std::fs::write(
+        d.join("box.ply"),
+        format!("ply\nformat ascii 1.0\nelement vertex {nv}\nproperty float x\nproperty float y\nproperty float z\nelement face {nf}\nproperty list uchar int vertex_indices\nend_header\n{verts}{faces}"),
+    )
+    .unwrap();
+    // Binary STL: 80-byte header, count, then normal + 3 vertices + attribute per triangle.
+    let mut stl = vec![0u8; 80];
+    stl.extend((nf as u32).to_le_bytes());
+    for (t, n) in m.triangles.iter().zip(&m.normals) {
+        let corners: Vec<Vector3<f64>> = t.iter().map(|&i| m.vertices[i as usize]).collect();
+        stl.extend(f32_le(&[*n]));
+        stl.extend(f32_le(&corners));
+        stl.extend([0u8, 0u8]);
+    }
+    std::fs::write(d.join("box.stl"), stl).unwrap();
+    for name in ["box.obj", "box.off", "box.ply", "box.stl"] {
+        let got = load_mesh(&d.join(name), 1.0).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(got.triangles.len(), 12, "{name}");
+        assert!((got.area() - m.area()).abs() < 1e-9, "{name}: area {} vs {}", got.area(), m.area());
+        let q = Vector3::new(0.05, 0.0, 0.0);
+        let a = got.closest_point(&q, None).unwrap().point;
+        assert!((a - Vector3::new(0.01, 0.0, 0.0)).norm() < 1e-6, "{name}: {a:?}");
+    }
+    // Scale: a file in millimetres.
+    let mm = load_mesh(&d.join("box.obj"), 1000.0).unwrap();
+    assert!((mm.area() - m.area() * 1e6).abs() < 1e-3);
+}
+
+#[test]
+fn bundled_brick_mesh_is_outward_wound_with_about_150_triangles() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/objects/brick.obj");
+    let m = load_mesh(&path, 1.0).unwrap();
+    assert_eq!(m.triangles.len(), 148);
+    // Outward winding: the signed volume (divergence theorem) is body + studs; the studs are open
+    // at their base, where they stand on the body's top face, which adds hz·A/3 per stud.
+    let vol: f64 = m
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| m.vertices[i as usize]);
+            a.dot(&b.cross(&c)) / 6.0
+        })
+        .sum();
+    let stud_area = 0.5 * 12.0 * 0.0048f64.powi(2) * (std::f64::consts::TAU / 12.0).sin();
+    let expected = 0.032 * 0.032 * 0.019 + 4.0 * 0.0034 * stud_area + 4.0 * 0.0095 * stud_area / 3.0;
+    assert!((vol - expected).abs() < 0.02 * expected, "volume {vol} vs {expected}");
+}

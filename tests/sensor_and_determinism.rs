@@ -1,0 +1,158 @@
+//! The simulated stereo sensor has a stereo rig's error structure; every result is fixed by the
+//! seed whatever the number of threads; the CLI writes the documented report.
+
+mod common;
+
+use common::{load, scene_path, temp_dir};
+use nalgebra::Vector3;
+use posegrasp::perception::simulate_stereo_cloud;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+#[test]
+fn stereo_depth_error_exceeds_lateral_error_and_front_face_dominates() {
+    let scene = load("box_front");
+    let mut params = scene.file.sensor.clone();
+    params.points = 2000;
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let sim = simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), &params, &mut rng)
+        .unwrap();
+    assert_eq!(sim.points.len(), 2000);
+    let eye = scene.rig.viewpoint();
+    let (mut depth2, mut lat2) = (0.0, 0.0);
+    let mut front = 0;
+    for (m, t) in sim.points.iter().zip(&sim.true_points) {
+        let ray = (t - eye).normalize();
+        let e = m - t;
+        let along = e.dot(&ray);
+        depth2 += along * along;
+        lat2 += (e - ray * along).norm_squared() / 2.0;
+        // Front face: x = 0.30 − 0.02 in the world.
+        front += ((t.x - 0.28).abs() < 1e-6) as usize;
+        assert!(t.z > 0.0, "a point below the table top was produced");
+    }
+    let (sd, sl) = ((depth2 / 2000.0).sqrt(), (lat2 / 2000.0).sqrt());
+    eprintln!("depth σ {:.2} mm, lateral σ {:.2} mm, front face {front}/2000", sd * 1e3, sl * 1e3);
+    assert!(sd > 3.0 * sl, "depth error {sd} not ≫ lateral {sl}");
+    assert!(front > 1400, "only {front}/2000 points on the front face");
+}
+
+#[test]
+fn outliers_and_texture_region_are_honoured() {
+    let scene = load("cylinder_front");
+    let mut params = scene.file.sensor.clone();
+    params.points = 500;
+    params.outlier_fraction = 0.2;
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let sim = simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), &params, &mut rng)
+        .unwrap();
+    assert_eq!(sim.outlier.iter().filter(|&&o| o).count(), 100);
+    for (t, o) in sim.true_points.iter().zip(&sim.outlier) {
+        if !o {
+            let local = scene.true_pose.inverse_transform_point(&(*t).into());
+            assert!(local.z.abs() <= 0.025 + 1e-9, "feature outside the textured band: {local:?}");
+        }
+    }
+}
+
+fn run_with_threads(threads: usize) -> Vec<(Vector3<f64>, [f64; 4], f64)> {
+    let scene = load("box_front");
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        let (_, est, _) = posegrasp::pipeline::run_scene(&scene, None).unwrap();
+        est.particles.iter().map(|p| (p.pose.translation.vector, p.pose.rotation.coords.into(), p.weight)).collect()
+    })
+}
+
+#[test]
+fn same_seed_same_particles_whatever_the_thread_count() {
+    let one = run_with_threads(1);
+    let two = run_with_threads(2);
+    let four = run_with_threads(4);
+    assert_eq!(one, two);
+    assert_eq!(one, four);
+    let scene = load("box_front");
+    let mut other = scene.clone();
+    other.file.seed += 1;
+    let (_, est, _) = posegrasp::pipeline::run_scene(&other, None).unwrap();
+    assert_ne!(
+        est.particles.len() as f64 + est.particles[0].weight,
+        one.len() as f64 + one[0].2,
+        "another seed gives another result"
+    );
+}
+
+#[test]
+fn cli_run_and_estimate_write_the_documented_json() {
+    let d = temp_dir("cli_run");
+    let exe = env!("CARGO_BIN_EXE_posegrasp");
+    let st = std::process::Command::new(exe)
+        .args(["run", scene_path("box_front").to_str().unwrap(), "--out", d.to_str().unwrap()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let rep: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("report.json")).unwrap()).unwrap();
+    let est = &rep["estimation"];
+    for key in ["most_likely", "mean", "particles", "clusters", "principal_axes", "verdict", "wall_ms"] {
+        assert!(!est[key].is_null(), "estimation.{key} missing");
+    }
+    for key in ["sensor", "icp", "evaluation", "parameters", "true_pose", "wall_ms"] {
+        assert!(!rep[key].is_null(), "{key} missing");
+    }
+    let q = &est["mean"]["rotation"];
+    let norm: f64 = ["w", "x", "y", "z"].iter().map(|k| q[k].as_f64().unwrap().powi(2)).sum();
+    assert!((norm - 1.0).abs() < 1e-9);
+    let wsum: f64 = est["particles"].as_array().unwrap().iter().map(|p| p["weight"].as_f64().unwrap()).sum();
+    assert!((wsum - 1.0).abs() < 1e-9);
+    let csv = std::fs::read_to_string(d.join("particles.csv")).unwrap();
+    assert_eq!(csv.lines().count(), est["particles"].as_array().unwrap().len() + 1);
+    // estimate on the cloud the run wrote, with the box as a primitive.
+    let out = d.join("est.json");
+    let st = std::process::Command::new(exe)
+        .args([
+            "estimate",
+            "--model",
+            "box:0.04,0.065,0.12",
+            "--cloud",
+            d.join("cloud.xyz").to_str().unwrap(),
+            "--viewpoint",
+            "0,0,0.2",
+            "--seed",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let e: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let p = e["mean"]["position"].as_array().unwrap();
+    let pos = Vector3::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap());
+    assert!((pos - Vector3::new(0.30, 0.0, 0.06)).norm() < 0.02, "estimate far from the box: {pos:?}");
+}
+
+#[test]
+fn core_is_free_of_gpu_and_ui_imports() {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut stack = vec![src];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                if !p.ends_with("render") && !p.ends_with("app") {
+                    stack.push(p);
+                }
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                let text = std::fs::read_to_string(&p).unwrap();
+                for banned in ["wgpu", "winit", "egui"] {
+                    assert!(
+                        !text.contains(&format!("use {banned}")) && !text.contains(&format!("{banned}::")),
+                        "{} imports {banned}",
+                        p.display()
+                    );
+                }
+            }
+        }
+    }
+}
