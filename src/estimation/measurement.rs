@@ -54,24 +54,41 @@ impl<'a> MeasurementModel<'a> {
         let rt = r.transpose();
         let t = x.translation.vector;
         let view = self.viewpoint.map(|v| rt * (v - t));
-        // Small meshes: test every triangle's facing once per pose rather than once per visit.
-        let mesh = match (&self.model.shape, &view) {
-            (Shape::Mesh(m), Some(v)) if m.triangles.len() <= MASK_TRIANGLES_PER_POINT * self.points.len() => {
-                m.facing_mask(v, &mut scratch.mask);
-                scratch.mask.iter().any(|&b| b).then_some(m)
+        match &self.model.shape {
+            Shape::Mesh(m) => {
+                // Small meshes: test every triangle's facing once per pose rather than once per
+                // visit. Each point's previous answer (from the pose this thread evaluated just
+                // before, usually in the same δ-neighbourhood) seeds the search; it changes the
+                // speed, never the answer.
+                let use_mask = view.is_some() && m.triangles.len() <= MASK_TRIANGLES_PER_POINT * self.points.len();
+                if use_mask {
+                    m.facing_mask(view.as_ref().expect("checked"), &mut scratch.mask);
+                }
+                scratch.hints.resize(self.points.len(), u32::MAX);
+                for (i, d) in self.points.iter().enumerate() {
+                    let dl = rt * (d - t);
+                    let mask = use_mask.then_some(scratch.mask.as_slice());
+                    let hint = Some(scratch.hints[i]).filter(|&h| h != u32::MAX);
+                    let sp = match m.closest_point_hinted(&dl, view.as_ref(), mask, hint) {
+                        Some((sp, tri)) => {
+                            scratch.hints[i] = tri;
+                            sp
+                        }
+                        // Nothing faces the viewpoint: the plain closest point.
+                        None => m.closest_point(&dl, None).expect("a mesh has triangles"),
+                    };
+                    let e = r * (dl - sp.point);
+                    scratch.terms.push(e.component_mul(&e).dot(&self.inv_var));
+                }
             }
-            _ => None,
-        };
-        for d in self.points {
-            let dl = rt * (d - t);
-            let sp = match mesh {
-                Some(m) => m
-                    .closest_point_masked(&dl, view.as_ref().expect("mask implies a viewpoint"), &scratch.mask)
-                    .expect("mask has a facing triangle"),
-                None => self.model.closest_visible_point(&dl, view.as_ref()),
-            };
-            let e = r * (dl - sp.point);
-            scratch.terms.push(e.component_mul(&e).dot(&self.inv_var));
+            _ => {
+                for d in self.points {
+                    let dl = rt * (d - t);
+                    let sp = self.model.closest_visible_point(&dl, view.as_ref());
+                    let e = r * (dl - sp.point);
+                    scratch.terms.push(e.component_mul(&e).dot(&self.inv_var));
+                }
+            }
         }
     }
 
@@ -95,6 +112,7 @@ const MASK_TRIANGLES_PER_POINT: usize = 16;
 pub struct Scratch {
     pub terms: Vec<f64>,
     mask: Vec<bool>,
+    hints: Vec<u32>,
 }
 
 #[cfg(test)]

@@ -78,16 +78,15 @@ impl Node {
             return false;
         }
         let d = v - self.centre;
-        let dn = d.norm();
-        if dn <= self.radius {
+        // With β = angle(axis, d) and α the cone's half angle, every normal faces away from
+        // every point of the bounding sphere iff |d|·(−cos(β − α)) ≥ ρ, i.e.
+        // −(a·d)·cos α − |a × d|·sin α ≥ ρ, which needs a·d < 0.
+        let ad = self.cone_axis.dot(&d);
+        if ad >= 0.0 {
             return false;
         }
-        // β = angle(axis, d); need β − α > π/2 with |d|·sin(β − α − π/2) ≥ ρ, i.e.
-        // −cos(β − α) ≥ ρ/|d|.
-        let cb = self.cone_axis.dot(&d) / dn;
-        let sb = (1.0 - cb * cb).max(0.0).sqrt();
-        let cos_b_minus_a = cb * self.cone_cos + sb * self.cone_sin;
-        -cos_b_minus_a >= self.radius / dn
+        let cross = (d.norm_squared() - ad * ad).max(0.0).sqrt();
+        -ad * self.cone_cos - cross * self.cone_sin >= self.radius
     }
 }
 
@@ -114,6 +113,9 @@ struct LeafTri {
     corners: [Vector3<f64>; 3],
     centre: Vector3<f64>,
     radius: f64,
+    /// Unit normal and plane offset n·a: |n·p − offset| is a lower bound of the distance.
+    normal: Vector3<f64>,
+    offset: f64,
     id: u32,
 }
 
@@ -210,7 +212,8 @@ impl TriMesh {
                 let corners = self.corners(t as usize);
                 let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
                 let radius = corners.iter().map(|c| (c - centre).norm()).fold(0.0, f64::max);
-                LeafTri { corners, centre, radius, id: t }
+                let normal = self.normals[t as usize];
+                LeafTri { corners, centre, radius, normal, offset: normal.dot(&corners[0]), id: t }
             })
             .collect();
     }
@@ -277,10 +280,7 @@ impl TriMesh {
     /// Closest surface point to `p`; with `view`, only among triangles facing `view`.
     /// `None` when no triangle faces the viewpoint.
     pub fn closest_point(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
-        match view {
-            None => self.closest_filtered(p, None, |_| true),
-            Some(v) => self.closest_filtered(p, Some(v), |t| self.faces(t, v)),
-        }
+        self.closest_point_hinted(p, view, None, None).map(|(sp, _)| sp)
     }
 
     /// Whether triangle `t` faces the viewpoint `v` (back-face test).
@@ -296,20 +296,39 @@ impl TriMesh {
         mask.extend((0..self.triangles.len()).map(|t| self.faces(t, v)));
     }
 
-    /// Closest point among the triangles set in `mask`, which must be [`Self::facing_mask`] for
-    /// the viewpoint `v`.
-    pub fn closest_point_masked(&self, p: &Vector3<f64>, v: &Vector3<f64>, mask: &[bool]) -> Option<SurfacePoint> {
-        self.closest_filtered(p, Some(v), |t| mask[t])
-    }
-
-    fn closest_filtered(
+    /// The full query: closest point to `p` and its triangle, among the triangles facing `view`
+    /// when given (`mask`, if given, must be [`Self::facing_mask`] of `view` and saves the facing
+    /// tests). `hint` is a triangle likely to be the answer (e.g. the answer for a nearby pose):
+    /// it only seeds the search bound, so the answer does not depend on it. Ties are broken by the
+    /// smaller triangle index and pruning keeps near-ties, so the answer is the lexicographic
+    /// minimum of (distance, index) whatever the traversal order.
+    pub fn closest_point_hinted(
         &self,
         p: &Vector3<f64>,
         view: Option<&Vector3<f64>>,
-        keep: impl Fn(usize) -> bool,
-    ) -> Option<SurfacePoint> {
+        mask: Option<&[bool]>,
+        hint: Option<u32>,
+    ) -> Option<(SurfacePoint, u32)> {
+        let keep = |t: usize| match (mask, view) {
+            (Some(m), _) => m[t],
+            (None, Some(v)) => self.faces(t, v),
+            (None, None) => true,
+        };
         let mut best_d2 = f64::INFINITY;
-        let mut best: Option<SurfacePoint> = None;
+        let mut best: Option<(SurfacePoint, u32)> = None;
+        let consider = |t: usize, x: Vector3<f64>, best_d2: &mut f64, best: &mut Option<(SurfacePoint, u32)>| {
+            let d2 = (x - p).norm_squared();
+            if d2 < *best_d2 || (d2 == *best_d2 && best.as_ref().is_some_and(|b| (t as u32) < b.1)) {
+                *best_d2 = d2;
+                *best = Some((SurfacePoint { point: x, normal: self.normals[t] }, t as u32));
+            }
+        };
+        if let Some(h) = hint.map(|h| h as usize).filter(|&h| h < self.triangles.len() && keep(h)) {
+            let [a, b, c] = self.corners(h);
+            consider(h, closest_on_triangle(p, &a, &b, &c), &mut best_d2, &mut best);
+        }
+        // Prune only what is clearly farther than the best, so near-ties are always compared.
+        let bound = |d2: f64| d2 * (1.0 + 1e-9) + 1e-30;
         // The tree is balanced (median splits), so its depth is ≤ log2(n) + 1 < 64.
         let mut stack = [0u32; 64];
         let mut top = 1usize;
@@ -317,7 +336,7 @@ impl TriMesh {
             top -= 1;
             let ni = stack[top];
             let node = &self.nodes[ni as usize];
-            if node.bounds.dist2(p) >= best_d2 || view.is_some_and(|v| node.all_back_facing(v)) {
+            if node.bounds.dist2(p) > bound(best_d2) || view.is_some_and(|v| node.all_back_facing(v)) {
                 continue;
             }
             if node.count > 0 {
@@ -325,19 +344,19 @@ impl TriMesh {
                 for lt in &self.leaf_tris[s..s + node.count as usize] {
                     let t = lt.id as usize;
                     let dc = (p - lt.centre).norm() - lt.radius;
-                    if dc > 0.0 && dc * dc >= best_d2 {
+                    let lim = bound(best_d2);
+                    if dc > 0.0 && dc * dc > lim {
+                        continue;
+                    }
+                    let plane = lt.normal.dot(p) - lt.offset;
+                    if plane * plane > lim {
                         continue;
                     }
                     if !keep(t) {
                         continue;
                     }
                     let [a, b, c] = &lt.corners;
-                    let x = closest_on_triangle(p, a, b, c);
-                    let d2 = (x - p).norm_squared();
-                    if d2 < best_d2 {
-                        best_d2 = d2;
-                        best = Some(SurfacePoint { point: x, normal: self.normals[t] });
-                    }
+                    consider(t, closest_on_triangle(p, a, b, c), &mut best_d2, &mut best);
                 }
             } else {
                 let left = ni + 1;
