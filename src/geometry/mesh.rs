@@ -329,14 +329,18 @@ impl TriMesh {
         }
         // Prune only what is clearly farther than the best, so near-ties are always compared.
         let bound = |d2: f64| d2 * (1.0 + 1e-9) + 1e-30;
-        // The tree is balanced (median splits), so its depth is ≤ log2(n) + 1 < 64.
-        let mut stack = [0u32; 64];
+        // The tree is balanced (median splits), so its depth is ≤ log2(n) + 1 < 64. Each stack
+        // entry carries its box distance, computed when its parent was expanded.
+        let mut stack = [(0u32, 0.0f64); 64];
         let mut top = 1usize;
         while top > 0 {
             top -= 1;
-            let ni = stack[top];
+            let (ni, box_d2) = stack[top];
+            if box_d2 > bound(best_d2) {
+                continue;
+            }
             let node = &self.nodes[ni as usize];
-            if node.bounds.dist2(p) > bound(best_d2) || view.is_some_and(|v| node.all_back_facing(v)) {
+            if view.is_some_and(|v| node.all_back_facing(v)) {
                 continue;
             }
             if node.count > 0 {
@@ -363,10 +367,16 @@ impl TriMesh {
                 let right = node.start_or_right;
                 let dl = self.nodes[left as usize].bounds.dist2(p);
                 let dr = self.nodes[right as usize].bounds.dist2(p);
-                let (near, far) = if dl < dr { (left, right) } else { (right, left) };
-                stack[top] = far;
-                stack[top + 1] = near;
-                top += 2;
+                let lim = bound(best_d2);
+                let (near, far) = if dl < dr { ((left, dl), (right, dr)) } else { ((right, dr), (left, dl)) };
+                if far.1 <= lim {
+                    stack[top] = far;
+                    top += 1;
+                }
+                if near.1 <= lim {
+                    stack[top] = near;
+                    top += 1;
+                }
             }
         }
         best
