@@ -56,22 +56,30 @@ impl<'a> MeasurementModel<'a> {
         let view = self.viewpoint.map(|v| rt * (v - t));
         match &self.model.shape {
             Shape::Mesh(m) => {
-                // Small meshes: test every triangle's facing once per pose rather than once per
-                // visit. Each point's previous answer (from the pose this thread evaluated just
-                // before, usually in the same δ-neighbourhood) seeds the search; it changes the
-                // speed, never the answer.
-                let use_mask = view.is_some() && m.triangles.len() <= MASK_TRIANGLES_PER_POINT * self.points.len();
-                if use_mask {
-                    m.facing_mask(view.as_ref().expect("checked"), &mut scratch.mask);
-                }
+                // Small meshes: list the triangles facing the sensor once per pose and scan that
+                // list for every point; large ones descend the tree. Each point's previous answer
+                // (from the pose this thread evaluated just before, usually in the same
+                // δ-neighbourhood) seeds the search; it changes the speed, never the answer.
+                let small = m.triangles.len() <= MASK_TRIANGLES_PER_POINT * self.points.len();
+                let use_list = match (&view, small) {
+                    (Some(v), true) => {
+                        m.facing_set(v, &mut scratch.facing);
+                        !scratch.facing.is_empty()
+                    }
+                    _ => false,
+                };
                 scratch.hints.resize(self.points.len(), u32::MAX);
                 for (i, d) in self.points.iter().enumerate() {
                     let dl = rt * (d - t);
-                    let mask = use_mask.then_some(scratch.mask.as_slice());
                     let hint = Some(scratch.hints[i]).filter(|&h| h != u32::MAX);
-                    let sp = match m.closest_point_hinted(&dl, view.as_ref(), mask, hint) {
-                        Some((sp, tri)) => {
-                            scratch.hints[i] = tri;
+                    let found = if use_list {
+                        m.closest_point_in(&dl, &scratch.facing, hint)
+                    } else {
+                        m.closest_point_hinted(&dl, view.as_ref(), None, hint)
+                    };
+                    let sp = match found {
+                        Some((sp, token)) => {
+                            scratch.hints[i] = token;
                             sp
                         }
                         // Nothing faces the viewpoint: the plain closest point.
@@ -103,15 +111,15 @@ impl<'a> MeasurementModel<'a> {
     }
 }
 
-/// A mesh's facing mask is computed per pose when it has at most this many triangles per
-/// measured point; larger meshes test facing during the BVH descent.
+/// A mesh's facing list is made per pose when it has at most this many triangles per measured
+/// point; larger meshes test facing during the tree descent.
 const MASK_TRIANGLES_PER_POINT: usize = 16;
 
 /// Per-thread buffers of the measurement model.
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
     pub terms: Vec<f64>,
-    mask: Vec<bool>,
+    facing: crate::geometry::mesh::FacingSet,
     hints: Vec<u32>,
 }
 

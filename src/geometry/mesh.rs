@@ -106,6 +106,29 @@ pub struct TriMesh {
     leaf_tris: Vec<LeafTri>,
 }
 
+/// Distance bounds of one facing triangle, packed for a linear scan.
+#[derive(Debug, Clone, Copy)]
+struct TriBound {
+    centre: [f64; 3],
+    radius: f64,
+    normal: [f64; 3],
+    offset: f64,
+}
+
+/// The triangles of a mesh that face one viewpoint (see [`TriMesh::facing_set`]).
+#[derive(Debug, Clone, Default)]
+pub struct FacingSet {
+    tokens: Vec<u32>,
+    bounds: Vec<TriBound>,
+}
+
+impl FacingSet {
+    /// Whether no triangle faces the viewpoint.
+    pub fn is_empty(&self) -> bool {
+        self.tokens.is_empty()
+    }
+}
+
 /// A triangle as stored in the leaves: corners, a bounding sphere for a quick distance lower
 /// bound, and its index in `triangles`.
 #[derive(Debug, Clone)]
@@ -275,6 +298,71 @@ impl TriMesh {
             return (axis, -1.0, 0.0);
         }
         (axis, c, (1.0 - c * c).max(0.0).sqrt())
+    }
+
+    /// Collects the triangles facing `v` (in leaf order, which is spatially coherent) with their
+    /// distance bounds packed contiguously, for [`Self::closest_point_in`].
+    pub fn facing_set(&self, v: &Vector3<f64>, out: &mut FacingSet) {
+        out.tokens.clear();
+        out.bounds.clear();
+        for (i, lt) in self.leaf_tris.iter().enumerate() {
+            if self.faces(lt.id as usize, v) {
+                out.tokens.push(i as u32);
+                out.bounds.push(TriBound {
+                    centre: lt.centre.into(),
+                    radius: lt.radius,
+                    normal: lt.normal.into(),
+                    offset: lt.offset,
+                });
+            }
+        }
+    }
+
+    /// Closest point to `p` among the triangles of `set` (from [`Self::facing_set`]) by a linear
+    /// scan with bounding-sphere and plane lower bounds — faster than the tree for small meshes,
+    /// where one set serves every point of a pose. `hint` (a token returned earlier) seeds the
+    /// bound; ties go to the smaller token, so the answer does not depend on the hint.
+    pub fn closest_point_in(
+        &self,
+        p: &Vector3<f64>,
+        set: &FacingSet,
+        hint: Option<u32>,
+    ) -> Option<(SurfacePoint, u32)> {
+        let mut best_d2 = f64::INFINITY;
+        let mut best: Option<(SurfacePoint, u32)> = None;
+        let test = |i: u32, best_d2: &mut f64, best: &mut Option<(SurfacePoint, u32)>| {
+            let lt = &self.leaf_tris[i as usize];
+            let [a, b, c] = &lt.corners;
+            let x = closest_on_triangle(p, a, b, c);
+            let d2 = (x - p).norm_squared();
+            if d2 < *best_d2 || (d2 == *best_d2 && best.as_ref().is_some_and(|b| i < b.1)) {
+                *best_d2 = d2;
+                *best = Some((SurfacePoint { point: x, normal: lt.normal }, i));
+            }
+        };
+        if let Some(h) = hint.filter(|h| set.tokens.binary_search(h).is_ok()) {
+            test(h, &mut best_d2, &mut best);
+        }
+        // The bound and its square root change only when the best improves.
+        let mut lim = best_d2 * (1.0 + 1e-9) + 1e-30;
+        let mut root = lim.sqrt();
+        let (px, py, pz) = (p.x, p.y, p.z);
+        for (k, b) in set.bounds.iter().enumerate() {
+            // Sphere bound without a square root: |p − c| − r > √lim ⇔ |p − c|² > (r + √lim)².
+            let (dx, dy, dz) = (px - b.centre[0], py - b.centre[1], pz - b.centre[2]);
+            let reach = b.radius + root;
+            if dx * dx + dy * dy + dz * dz > reach * reach {
+                continue;
+            }
+            let plane = b.normal[0] * px + b.normal[1] * py + b.normal[2] * pz - b.offset;
+            if plane * plane > lim {
+                continue;
+            }
+            test(set.tokens[k], &mut best_d2, &mut best);
+            lim = best_d2 * (1.0 + 1e-9) + 1e-30;
+            root = lim.sqrt();
+        }
+        best
     }
 
     /// Closest surface point to `p`; with `view`, only among triangles facing `view`.
@@ -547,7 +635,7 @@ pub fn blob_mesh(radius: f64, rings: usize, segments: usize) -> TriMesh {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::SeedableRng;
+    use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     fn brute(mesh: &TriMesh, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<f64> {
@@ -574,6 +662,32 @@ mod tests {
                     (Some(g), Some(w)) => assert!((g - w).abs() < 1e-12, "{g} vs {w}"),
                     (g, w) => assert_eq!(g.is_some(), w.is_some()),
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn facing_set_scan_and_hinted_queries_equal_brute_force_whatever_the_hint() {
+        let mesh = blob_mesh(0.03, 8, 10);
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let mut set = FacingSet::default();
+        for _ in 0..300 {
+            let p = crate::math::sample_unit_ball(&mut rng) * 0.06;
+            let v = crate::math::sample_unit_vector(&mut rng) * 0.4;
+            mesh.facing_set(&v, &mut set);
+            let want = brute(&mesh, &p, Some(&v)).unwrap();
+            let plain = mesh.closest_point_in(&p, &set, None).unwrap();
+            assert!(((plain.0.point - p).norm() - want).abs() < 1e-12);
+            let tree = mesh.closest_point_hinted(&p, Some(&v), None, None).unwrap();
+            assert!(((tree.0.point - p).norm() - want).abs() < 1e-12);
+            for _ in 0..3 {
+                let h = rng.random_range(0..mesh.triangles.len() as u32);
+                assert_eq!(mesh.closest_point_in(&p, &set, Some(h)).unwrap(), plain, "scan answer depends on the hint");
+                assert_eq!(
+                    mesh.closest_point_hinted(&p, Some(&v), None, Some(h)).unwrap(),
+                    tree,
+                    "tree answer depends on the hint"
+                );
             }
         }
     }
