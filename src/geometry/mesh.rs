@@ -31,10 +31,6 @@ impl Aabb {
         self.min = self.min.inf(p);
         self.max = self.max.sup(p);
     }
-    fn dist2(&self, p: &Vector3<f64>) -> f64 {
-        let d = (self.min - p).sup(&(p - self.max)).sup(&Vector3::zeros());
-        d.norm_squared()
-    }
     fn ray_hit(&self, o: &Vector3<f64>, inv_d: &Vector3<f64>, tmax: f64) -> bool {
         let mut t0 = 0.0f64;
         let mut t1 = tmax;
@@ -52,41 +48,92 @@ impl Aabb {
     }
 }
 
-#[derive(Debug, Clone)]
+/// A BVH node, packed in 32 bytes so that a descent touches few cache lines: its box in f32
+/// (rounded outwards, so it still contains the triangles) and its children or triangles.
+#[derive(Debug, Clone, Copy)]
 struct Node {
-    bounds: Aabb,
-    /// Leaf: first triangle index into `order`; inner: index of the right child (left is next).
+    min: [f32; 3],
+    max: [f32; 3],
+    /// Leaf: first triangle index into `leaf_tris`; inner: index of the right child (left is next).
     start_or_right: u32,
     /// Leaf: number of triangles (> 0); inner: 0.
     count: u32,
-    /// Normal cone of the node's triangles: unit axis and the cosine and sine of its half angle
-    /// (half angle ≥ π/2 is stored as cos = −1: never culled).
-    cone_axis: Vector3<f64>,
-    cone_cos: f64,
-    cone_sin: f64,
-    /// Centre and radius of a sphere bounding the node's triangles.
+}
+
+impl Node {
+    fn new(b: &Aabb, start_or_right: u32, count: u32) -> Self {
+        let down = |x: f64| {
+            let f = x as f32;
+            if f as f64 > x {
+                f.next_down()
+            } else {
+                f
+            }
+        };
+        let up = |x: f64| {
+            let f = x as f32;
+            if (f as f64) < x {
+                f.next_up()
+            } else {
+                f
+            }
+        };
+        Self {
+            min: [down(b.min.x), down(b.min.y), down(b.min.z)],
+            max: [up(b.max.x), up(b.max.y), up(b.max.z)],
+            start_or_right,
+            count,
+        }
+    }
+
+    fn aabb(&self) -> Aabb {
+        Aabb { min: self.min.map(|c| c as f64).into(), max: self.max.map(|c| c as f64).into() }
+    }
+
+    /// Squared distance from `p` to the box (0 inside).
+    #[inline]
+    fn dist2(&self, p: &Vector3<f64>) -> f64 {
+        let mut d2 = 0.0;
+        for k in 0..3 {
+            let lo = self.min[k] as f64 - p[k];
+            let hi = p[k] - self.max[k] as f64;
+            let d = lo.max(hi).max(0.0);
+            d2 += d * d;
+        }
+        d2
+    }
+}
+
+/// Normal cone and bounding sphere of a node's triangles, for back-face culling of whole
+/// subtrees (only read by visible-surface queries).
+#[derive(Debug, Clone, Copy)]
+struct Cone {
+    /// Unit axis, and the cosine and sine of the half angle (cos = −1: never culled).
+    axis: Vector3<f64>,
+    cos: f64,
+    sin: f64,
     centre: Vector3<f64>,
     radius: f64,
 }
 
-impl Node {
+impl Cone {
     /// True when every triangle of the node faces away from `v` (back-face cone test: for all
     /// normals n in the cone and points x in the bounding sphere, n·(v − x) ≤ 0).
     #[inline]
     fn all_back_facing(&self, v: &Vector3<f64>) -> bool {
-        if self.cone_cos <= -1.0 {
+        if self.cos <= -1.0 {
             return false;
         }
         let d = v - self.centre;
         // With β = angle(axis, d) and α the cone's half angle, every normal faces away from
         // every point of the bounding sphere iff |d|·(−cos(β − α)) ≥ ρ, i.e.
         // −(a·d)·cos α − |a × d|·sin α ≥ ρ, which needs a·d < 0.
-        let ad = self.cone_axis.dot(&d);
+        let ad = self.axis.dot(&d);
         if ad >= 0.0 {
             return false;
         }
         let cross = (d.norm_squared() - ad * ad).max(0.0).sqrt();
-        -ad * self.cone_cos - cross * self.cone_sin >= self.radius
+        -ad * self.cos - cross * self.sin >= self.radius
     }
 }
 
@@ -101,6 +148,7 @@ pub struct TriMesh {
     pub normals: Vec<Vector3<f64>>,
     area_cdf: Vec<f64>,
     nodes: Vec<Node>,
+    cones: Vec<Cone>,
     order: Vec<u32>,
     /// Triangle corners and bounding spheres in BVH leaf order (contiguous per leaf).
     leaf_tris: Vec<LeafTri>,
@@ -194,6 +242,7 @@ impl TriMesh {
             normals,
             area_cdf,
             nodes: Vec::new(),
+            cones: Vec::new(),
             order: Vec::new(),
             leaf_tris: Vec::new(),
         };
@@ -213,7 +262,7 @@ impl TriMesh {
 
     /// Axis-aligned bounds (min, max) of the vertices.
     pub fn bounds(&self) -> (Vector3<f64>, Vector3<f64>) {
-        let b = self.nodes[0].bounds;
+        let b = self.nodes[0].aabb();
         (b.min, b.max)
     }
 
@@ -258,16 +307,8 @@ impl TriMesh {
             .flat_map(|&t| self.corners(t as usize))
             .map(|c| (c - centre).norm())
             .fold(0.0, f64::max);
-        self.nodes.push(Node {
-            bounds,
-            start_or_right: start as u32,
-            count: (end - start) as u32,
-            cone_axis,
-            cone_cos,
-            cone_sin,
-            centre,
-            radius,
-        });
+        self.nodes.push(Node::new(&bounds, start as u32, (end - start) as u32));
+        self.cones.push(Cone { axis: cone_axis, cos: cone_cos, sin: cone_sin, centre, radius });
         if end - start <= LEAF_SIZE {
             return index;
         }
@@ -428,7 +469,7 @@ impl TriMesh {
                 continue;
             }
             let node = &self.nodes[ni as usize];
-            if view.is_some_and(|v| node.all_back_facing(v)) {
+            if view.is_some_and(|v| self.cones[ni as usize].all_back_facing(v)) {
                 continue;
             }
             if node.count > 0 {
@@ -453,8 +494,8 @@ impl TriMesh {
             } else {
                 let left = ni + 1;
                 let right = node.start_or_right;
-                let dl = self.nodes[left as usize].bounds.dist2(p);
-                let dr = self.nodes[right as usize].bounds.dist2(p);
+                let dl = self.nodes[left as usize].dist2(p);
+                let dr = self.nodes[right as usize].dist2(p);
                 let lim = bound(best_d2);
                 let (near, far) = if dl < dr { ((left, dl), (right, dr)) } else { ((right, dr), (left, dl)) };
                 if far.1 <= lim {
@@ -478,7 +519,7 @@ impl TriMesh {
         let mut stack: Vec<u32> = vec![0];
         while let Some(ni) = stack.pop() {
             let node = &self.nodes[ni as usize];
-            if !node.bounds.ray_hit(origin, &inv_d, best) {
+            if !node.aabb().ray_hit(origin, &inv_d, best) {
                 continue;
             }
             if node.count > 0 {
