@@ -29,4 +29,5 @@ pub mod params;
 pub mod perception;
 pub mod pipeline;
 pub mod report;
+pub mod robot;
 pub mod scene;

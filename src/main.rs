@@ -65,6 +65,16 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Load a URDF and print its joints and every link's world pose at a configuration (JSON).
+    Robot {
+        urdf: PathBuf,
+        /// Roots searched for `package://name/…` meshes (repeatable).
+        #[arg(long = "package-path")]
+        package_path: Vec<PathBuf>,
+        /// Joint values, `name=value,…` (rad or m); unspecified joints are 0.
+        #[arg(long, default_value = "")]
+        joints: String,
+    },
     /// Time the hot stages and print how they scale.
     Bench {
         /// Fewer repetitions (for a smoke test).
@@ -211,6 +221,23 @@ fn main() -> Result<()> {
             );
         }
         Command::Bench { quick, out } => bench::run(quick, out.as_deref())?,
+        Command::Robot { urdf, package_path, joints } => {
+            let robot = posegrasp::robot::RobotModel::load(&urdf, &package_path)?;
+            let mut named = Vec::new();
+            for item in joints.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+                let (n, v) = item.split_once('=').with_context(|| format!("--joints: `{item}` is not name=value"))?;
+                let v: f64 =
+                    v.trim().parse().with_context(|| format!("--joints: `{item}`: the value is not a number"))?;
+                if !v.is_finite() {
+                    bail!("--joints: `{item}`: the value must be finite");
+                }
+                named.push((n.trim().to_string(), v));
+            }
+            let q = robot.configuration(&named)?;
+            let poses = robot.forward(&posegrasp::math::Pose::identity(), &q);
+            let report = posegrasp::robot::model::describe(&robot, &q, &poses);
+            println!("{}", serde_json::to_string_pretty(&report)?);
+        }
     }
     Ok(())
 }

@@ -1,0 +1,8 @@
+//! Robots from URDF: the kinematic tree, forward kinematics of every link, chains with their
+//! geometric Jacobian, and damped-least-squares inverse kinematics (paper §4.1.1, Buss 2004).
+
+pub mod ik;
+pub mod model;
+
+pub use ik::{solve_ik, IkParams, IkResult};
+pub use model::{Chain, GeometrySpec, JointKind, RobotError, RobotModel, ShapeSpec};
