@@ -211,7 +211,7 @@ fn robot_command_prints_joints_and_link_poses() {
     let exe = env!("CARGO_BIN_EXE_posegrasp");
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/icub_upper_body.urdf");
     let out = std::process::Command::new(exe)
-        .args(["robot", urdf.to_str().unwrap(), "--joints", "r_elbow=1.5708"])
+        .args(["robot", urdf.to_str().unwrap(), "--joints", "r_elbow=1.25"])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
