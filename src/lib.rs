@@ -24,6 +24,7 @@
 pub mod analysis;
 pub mod estimation;
 pub mod geometry;
+pub mod grasp;
 pub mod math;
 pub mod params;
 pub mod perception;
