@@ -163,88 +163,21 @@ fn cli_reports_errors_without_panicking() {
     let d = temp_dir("bad_cli");
     let cloud = write(&d, "c.xyz", b"0.3 0 0\n0.3 0.01 0\n0.3 0 0.01\n0.31 0.01 0.01\n");
     let out = d.join("o.json");
-    let cases: Vec<(Vec<&str>, &str)> = vec![
-        (
-            vec![
-                "estimate",
-                "--model",
-                "box:0.04,0.06",
-                "--cloud",
-                cloud.to_str().unwrap(),
-                "--no-visibility",
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            "exactly 3",
-        ),
-        (
-            vec![
-                "estimate",
-                "--model",
-                "cone:1",
-                "--cloud",
-                cloud.to_str().unwrap(),
-                "--no-visibility",
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            "--model",
-        ),
-        (
-            vec![
-                "estimate",
-                "--model",
-                "sphere:0.02",
-                "--cloud",
-                "/nonexistent/c.ply",
-                "--no-visibility",
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            "c.ply",
-        ),
-        (
-            vec![
-                "estimate",
-                "--model",
-                "sphere:0.02",
-                "--cloud",
-                cloud.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            "--viewpoint",
-        ),
-        (
-            vec![
-                "estimate",
-                "--model",
-                "sphere:0.02",
-                "--cloud",
-                cloud.to_str().unwrap(),
-                "--viewpoint",
-                "1,2",
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            "x,y,z",
-        ),
-        (
-            vec![
-                "estimate",
-                "--model",
-                "missing_mesh.stl",
-                "--cloud",
-                cloud.to_str().unwrap(),
-                "--no-visibility",
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            "missing_mesh.stl",
-        ),
-        (vec!["run", "/nonexistent/scene.toml", "--out", d.to_str().unwrap()], "scene.toml"),
+    let (c, o) = (cloud.to_str().unwrap(), out.to_str().unwrap());
+    let est = |model: &str, cloud: &str, rest: &[&str]| -> Vec<String> {
+        ["estimate", "--model", model, "--cloud", cloud].iter().chain(rest).map(|s| s.to_string()).collect()
+    };
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (est("box:0.04,0.06", c, &["--no-visibility", "--out", o]), "exactly 3"),
+        (est("cone:1", c, &["--no-visibility", "--out", o]), "--model"),
+        (est("sphere:0.02", "/nonexistent/c.ply", &["--no-visibility", "--out", o]), "c.ply"),
+        (est("sphere:0.02", c, &["--out", o]), "--viewpoint"),
+        (est("sphere:0.02", c, &["--viewpoint", "1,2", "--out", o]), "x,y,z"),
+        (est("missing_mesh.stl", c, &["--no-visibility", "--out", o]), "missing_mesh.stl"),
+        (["run", "/nonexistent/scene.toml", "--out", o].map(String::from).to_vec(), "scene.toml"),
     ];
     for (args, needle) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let (code, err) = cli(&args);
         assert!(code == 1 || code == 2, "{args:?}: exit {code}: {err}");
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");

@@ -229,3 +229,22 @@ fn robot_command_prints_joints_and_link_poses() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("nope"));
 }
+
+#[test]
+fn parallel_gripper_jaws_open_symmetrically() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf");
+    let g = RobotModel::load(&p, &[]).unwrap();
+    let q = g.configuration(&[("left_finger_joint".into(), 0.03)]).unwrap();
+    let poses = g.forward(&Pose::identity(), &q);
+    let l = poses[g.link_index("left_finger").unwrap()].translation.vector;
+    let r = poses[g.link_index("right_finger").unwrap()].translation.vector;
+    assert!((l.y - 0.03).abs() < 1e-12 && (r.y + 0.03).abs() < 1e-12, "{l:?} {r:?}");
+    let chain = g.chain("gripper_base", "right_finger").unwrap();
+    assert_eq!(
+        chain.dofs,
+        vec![g.joint_index("left_finger_joint").unwrap()],
+        "the right jaw is driven by the left joint"
+    );
+    let j = &g.joints[g.joint_index("left_finger_joint").unwrap()];
+    assert_eq!((j.lower, j.upper), (0.0, 0.045));
+}

@@ -119,9 +119,11 @@ pub fn solve_ik(
             }
         }
         robot.apply_mimic(&mut q);
-        for _ in 0..params.max_iterations {
+        let (mut ep, mut er) = (f64::INFINITY, f64::INFINITY);
+        for it in 0..=params.max_iterations {
             let (mut jac, cur) = chain.jacobian(robot, base, &q, tool);
-            let (e, ep, er) = errors(target, &cur, params.orientation_scale_m);
+            let (e, p_err, r_err) = errors(target, &cur, params.orientation_scale_m);
+            (ep, er) = (p_err, r_err);
             if ep <= params.position_tolerance_m && er <= tol_rot {
                 return Ok(IkResult {
                     success: true,
@@ -131,6 +133,9 @@ pub fn solve_ik(
                     attempts: attempt + 1,
                     reason: None,
                 });
+            }
+            if it == params.max_iterations {
+                break;
             }
             for r in 3..6 {
                 for c in 0..jac.ncols() {
@@ -147,18 +152,6 @@ pub fn solve_ik(
                 q[d] = (q[d] + dq[c] * scale).clamp(j.lower, j.upper);
             }
             robot.apply_mimic(&mut q);
-        }
-        let cur = chain.tip_pose(robot, base, &q, tool);
-        let (_, ep, er) = errors(target, &cur, params.orientation_scale_m);
-        if ep <= params.position_tolerance_m && er <= tol_rot {
-            return Ok(IkResult {
-                success: true,
-                q,
-                position_error_m: ep,
-                rotation_error_deg: er.to_degrees(),
-                attempts: attempt + 1,
-                reason: None,
-            });
         }
         let score = ep + params.orientation_scale_m * er;
         if best
