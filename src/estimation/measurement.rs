@@ -75,7 +75,7 @@ impl<'a> MeasurementModel<'a> {
                     let found = if use_list {
                         m.closest_point_in(&dl, &scratch.facing, hint)
                     } else {
-                        m.closest_point_hinted(&dl, view.as_ref(), None, hint)
+                        m.closest_point_hinted(&dl, view.as_ref(), hint)
                     };
                     let sp = match found {
                         Some((sp, token)) => {

@@ -2,13 +2,18 @@
 //!
 //! The BVH is a binary tree of axis-aligned boxes built by splitting the triangles at the median
 //! of their centroids along the longest axis, with at most [`LEAF_SIZE`] triangles per leaf, stored
-//! flat. A closest-point query descends depth-first, nearer child first, and skips every node whose
-//! box is farther than the best distance found so far. The visible-surface query (paper Eq. 4)
-//! additionally skips triangles whose outward normal does not face the viewpoint
-//! (`n · (v − a) ≤ 0`, back-face culling): exact for convex meshes, the paper's approximation for
-//! the others. Ray casts (used by the simulated sensor for self-occlusion) use the same tree with
-//! slab tests and Möller–Trumbore intersection. Triangles must be wound counter-clockwise seen from
-//! outside, as in the usual mesh formats.
+//! flat with 32-byte nodes (f32 boxes rounded outwards). A closest-point query descends
+//! depth-first, nearer child first, and skips every node whose box is farther than the best
+//! distance so far; inside a leaf, a triangle's bounding sphere and plane give cheap lower bounds
+//! before the exact point–triangle test. The visible-surface query (paper Eq. 4) also skips
+//! triangles whose outward normal does not face the viewpoint (`n · (v − a) ≤ 0`: exact for convex
+//! meshes, the paper's approximation for the others), and whole subtrees whose normal cone faces
+//! away. For small meshes, [`TriMesh::facing_set`] lists the facing triangles once per pose and
+//! [`TriMesh::closest_point_in`] scans them, which beats the tree when one pose serves many
+//! points. Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
+//! bound; ties are broken by index and near-ties are never pruned, so answers do not depend on the
+//! hint or the traversal order. Ray casts (self-occlusion in the simulated sensor) use slab tests
+//! and Möller–Trumbore. Triangles must be wound counter-clockwise seen from outside.
 
 use super::SurfacePoint;
 use nalgebra::Vector3;
@@ -409,7 +414,7 @@ impl TriMesh {
     /// Closest surface point to `p`; with `view`, only among triangles facing `view`.
     /// `None` when no triangle faces the viewpoint.
     pub fn closest_point(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
-        self.closest_point_hinted(p, view, None, None).map(|(sp, _)| sp)
+        self.closest_point_hinted(p, view, None).map(|(sp, _)| sp)
     }
 
     /// Whether triangle `t` faces the viewpoint `v` (back-face test).
@@ -418,16 +423,8 @@ impl TriMesh {
         self.normals[t].dot(&(v - self.vertices[self.triangles[t][0] as usize])) > 0.0
     }
 
-    /// Marks in `mask` the triangles facing `v` (one pass, reused for many queries from the same
-    /// viewpoint).
-    pub fn facing_mask(&self, v: &Vector3<f64>, mask: &mut Vec<bool>) {
-        mask.clear();
-        mask.extend((0..self.triangles.len()).map(|t| self.faces(t, v)));
-    }
-
-    /// The full query: closest point to `p` and its triangle, among the triangles facing `view`
-    /// when given (`mask`, if given, must be [`Self::facing_mask`] of `view` and saves the facing
-    /// tests). `hint` is a triangle likely to be the answer (e.g. the answer for a nearby pose):
+    /// The full query: closest point to `p` and a token of its triangle, among the triangles
+    /// facing `view` when given. `hint` is a triangle likely to be the answer (e.g. the answer for a nearby pose):
     /// it only seeds the search bound, so the answer does not depend on it. Ties are broken by the
     /// smaller triangle index and pruning keeps near-ties, so the answer is the lexicographic
     /// minimum of (distance, index) whatever the traversal order.
@@ -435,14 +432,9 @@ impl TriMesh {
         &self,
         p: &Vector3<f64>,
         view: Option<&Vector3<f64>>,
-        mask: Option<&[bool]>,
         hint: Option<u32>,
     ) -> Option<(SurfacePoint, u32)> {
-        let keep = |t: usize| match (mask, view) {
-            (Some(m), _) => m[t],
-            (None, Some(v)) => self.faces(t, v),
-            (None, None) => true,
-        };
+        let keep = |t: usize| view.is_none_or(|v| self.faces(t, v));
         let mut best_d2 = f64::INFINITY;
         let mut best: Option<(SurfacePoint, u32)> = None;
         let consider = |t: usize, x: Vector3<f64>, best_d2: &mut f64, best: &mut Option<(SurfacePoint, u32)>| {
@@ -719,13 +711,13 @@ mod tests {
             let want = brute(&mesh, &p, Some(&v)).unwrap();
             let plain = mesh.closest_point_in(&p, &set, None).unwrap();
             assert!(((plain.0.point - p).norm() - want).abs() < 1e-12);
-            let tree = mesh.closest_point_hinted(&p, Some(&v), None, None).unwrap();
+            let tree = mesh.closest_point_hinted(&p, Some(&v), None).unwrap();
             assert!(((tree.0.point - p).norm() - want).abs() < 1e-12);
             for _ in 0..3 {
                 let h = rng.random_range(0..mesh.triangles.len() as u32);
                 assert_eq!(mesh.closest_point_in(&p, &set, Some(h)).unwrap(), plain, "scan answer depends on the hint");
                 assert_eq!(
-                    mesh.closest_point_hinted(&p, Some(&v), None, Some(h)).unwrap(),
+                    mesh.closest_point_hinted(&p, Some(&v), Some(h)).unwrap(),
                     tree,
                     "tree answer depends on the hint"
                 );
