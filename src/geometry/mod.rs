@@ -178,4 +178,19 @@ impl ObjectModel {
     pub fn closest_point(&self, p: &Vector3<f64>) -> SurfacePoint {
         self.closest_visible_point(p, None)
     }
+
+    /// Signed distance of `p` (model frame) to the surface — negative inside — with the closest
+    /// surface point. Exact for the primitives; for a mesh the sign is that of `(p − x)·n` at the
+    /// closest point x (exact away from edges of non-convex parts).
+    pub fn signed_distance(&self, p: &Vector3<f64>) -> (f64, SurfacePoint) {
+        let sp = self.closest_point(p);
+        let d = (p - sp.point).norm();
+        let inside = match &self.shape {
+            Shape::Box { half } => (0..3).all(|k| p[k].abs() < half[k]),
+            Shape::Cylinder { radius, half_height } => p.x.hypot(p.y) < *radius && p.z.abs() < *half_height,
+            Shape::Sphere { radius } => p.norm() < *radius,
+            Shape::Mesh(_) => (p - sp.point).dot(&sp.normal) < 0.0,
+        };
+        (if inside { -d } else { d }, sp)
+    }
 }

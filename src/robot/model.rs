@@ -351,6 +351,33 @@ impl RobotModel {
         poses
     }
 
+    /// World poses of the links in the subtree of link `root` (placed at `base`); other links are
+    /// `None`.
+    pub fn forward_from(&self, root: usize, base: &Pose, q: &[f64]) -> Vec<Option<Pose>> {
+        let mut poses: Vec<Option<Pose>> = vec![None; self.links.len()];
+        poses[root] = Some(*base);
+        for (i, j) in self.joints.iter().enumerate() {
+            if let Some(parent) = poses[j.parent] {
+                poses[j.child] = Some(parent * j.origin * Self::motion(j, q[i]));
+            }
+        }
+        poses
+    }
+
+    /// The joints of the subtree below link `root`, in topological order.
+    pub fn subtree_joints(&self, root: usize) -> Vec<usize> {
+        let mut inside = vec![false; self.links.len()];
+        inside[root] = true;
+        let mut out = Vec::new();
+        for (i, j) in self.joints.iter().enumerate() {
+            if inside[j.parent] {
+                inside[j.child] = true;
+                out.push(i);
+            }
+        }
+        out
+    }
+
     /// The chain of joints from `base` to `tip`.
     pub fn chain(&self, base: &str, tip: &str) -> Result<Chain, RobotError> {
         let (b, t) = (self.link_index(base)?, self.link_index(tip)?);

@@ -1,0 +1,336 @@
+//! The hand model and the finger-closing simulation of the paper's §4.1.2.
+//!
+//! How it works: a hand is the subtree of a robot below its palm link. Each joint leaving the palm
+//! starts a *finger* (its whole subtree) if some joint in it moves between `q_open` and
+//! `q_closed`; the other links belong to the palm. The collision shapes of the hand's links are
+//! sampled into surface points once (boxes on a grid of each face, cylinders on rings, spheres on a
+//! Fibonacci lattice; mesh collision shapes are not sampled yet). To evaluate a grasp on one object
+//! pose: (a) with the hand open, no sample may be inside the object (signed distance < 0); then
+//! every finger closes *independently* along the straight line from `q_open` to `q_closed`
+//! (parameter t ∈ [0, 1], mimic joints included) until one of its samples reaches the object
+//! surface: the first step of `closing_steps` where the smallest signed distance is ≤ 0, refined
+//! by bisection. Its samples within `contact_tolerance_m` of the surface at that t are its contacts
+//! (point on the surface, inward normal). (b) The contacts of all fingers must be force-closed
+//! ([`super::force_closure`]), and (c) every finger must touch, at parameters within
+//! `max_contact_spread` (0.05) of each other. Finger–finger collisions are not simulated yet.
+
+use super::force_closure::{force_closure, Contact, ForceClosure, ForceClosureParams};
+use crate::geometry::ObjectModel;
+use crate::math::Pose;
+use crate::params::{count_in_range, in_range, in_range_open_low, ParamError};
+use crate::robot::{RobotError, RobotModel, ShapeSpec};
+use nalgebra::{Point3, Unit, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the closing simulation and success test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HandParams {
+    /// Steps of the closing scan before bisection.
+    pub closing_steps: usize,
+    /// Samples this close to the surface at the contact parameter are contacts (m).
+    pub contact_tolerance_m: f64,
+    /// Largest allowed difference between the fingers' contact parameters (paper: 0.05).
+    pub max_contact_spread: f64,
+    /// Most contacts kept per finger (the nearest to the surface).
+    pub max_contacts_per_finger: usize,
+    /// Sample spacing on the collision shapes (m).
+    pub sample_spacing_m: f64,
+    pub force_closure: ForceClosureParams,
+}
+
+impl Default for HandParams {
+    fn default() -> Self {
+        Self {
+            closing_steps: 100,
+            contact_tolerance_m: 0.001,
+            max_contact_spread: 0.05,
+            max_contacts_per_finger: 6,
+            sample_spacing_m: 0.004,
+            force_closure: ForceClosureParams::default(),
+        }
+    }
+}
+
+impl HandParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        count_in_range("hand.closing_steps", self.closing_steps, 2, 100_000)?;
+        in_range_open_low("hand.contact_tolerance_m", self.contact_tolerance_m, 0.0, 0.1)?;
+        in_range("hand.max_contact_spread", self.max_contact_spread, 0.0, 1.0)?;
+        count_in_range("hand.max_contacts_per_finger", self.max_contacts_per_finger, 1, 1000)?;
+        in_range_open_low("hand.sample_spacing_m", self.sample_spacing_m, 1e-4, 0.1)?;
+        self.force_closure.validate()
+    }
+}
+
+/// A finger: the joints and links of one subtree leaving the palm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finger {
+    pub name: String,
+    pub joints: Vec<usize>,
+    pub links: Vec<usize>,
+}
+
+/// A hand: a robot subtree, its open and closed configurations and sampled collision surfaces.
+#[derive(Debug, Clone)]
+pub struct HandModel {
+    pub robot: RobotModel,
+    pub palm: usize,
+    pub fingers: Vec<Finger>,
+    pub q_open: Vec<f64>,
+    pub q_closed: Vec<f64>,
+    /// Surface samples of each link's collision shapes (link frame).
+    samples: Vec<Vec<Vector3<f64>>>,
+    /// Links of the hand (palm and fingers).
+    hand_links: Vec<usize>,
+}
+
+/// One finger's contact.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FingerContact {
+    /// Interpolation parameter at contact.
+    pub t: f64,
+    pub contacts: Vec<Contact>,
+}
+
+/// The outcome of closing the hand on one object pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspOutcome {
+    pub success: bool,
+    /// Why it failed.
+    pub reason: Option<String>,
+    /// Per finger: its contact, or `None` if it closed without touching.
+    pub fingers: Vec<Option<FingerContact>>,
+    pub force_closure: Option<ForceClosure>,
+}
+
+fn grid(n: f64, spacing: f64) -> usize {
+    ((n / spacing).ceil() as usize).max(1) + 1
+}
+
+/// Surface samples of one collision shape, in its link frame.
+fn sample_shape(shape: &ShapeSpec, origin: &Pose, spacing: f64) -> Vec<Vector3<f64>> {
+    let mut local = Vec::new();
+    match shape {
+        ShapeSpec::Box { size } => {
+            let h = Vector3::from(*size) / 2.0;
+            for k in 0..3 {
+                let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+                let (na, nb) = (grid(size[a], spacing), grid(size[b], spacing));
+                for s in [-1.0, 1.0] {
+                    for i in 0..na {
+                        for j in 0..nb {
+                            let mut p = Vector3::zeros();
+                            p[k] = s * h[k];
+                            p[a] = -h[a] + size[a] * i as f64 / (na - 1) as f64;
+                            p[b] = -h[b] + size[b] * j as f64 / (nb - 1) as f64;
+                            local.push(p);
+                        }
+                    }
+                }
+            }
+        }
+        ShapeSpec::Cylinder { radius, length } | ShapeSpec::Capsule { radius, length } => {
+            let rings = grid(*length, spacing);
+            let around = grid(std::f64::consts::TAU * radius, spacing).max(6);
+            for i in 0..rings {
+                let z = -length / 2.0 + length * i as f64 / (rings - 1) as f64;
+                for j in 0..around {
+                    let a = std::f64::consts::TAU * j as f64 / around as f64;
+                    local.push(Vector3::new(radius * a.cos(), radius * a.sin(), z));
+                }
+            }
+            let capsule = matches!(shape, ShapeSpec::Capsule { .. });
+            for s in [-1.0, 1.0] {
+                if capsule {
+                    local.push(Vector3::new(0.0, 0.0, s * (length / 2.0 + radius)));
+                } else {
+                    local.push(Vector3::new(0.0, 0.0, s * length / 2.0));
+                    for j in 0..around {
+                        let a = std::f64::consts::TAU * j as f64 / around as f64;
+                        local.push(Vector3::new(0.5 * radius * a.cos(), 0.5 * radius * a.sin(), s * length / 2.0));
+                    }
+                }
+            }
+        }
+        ShapeSpec::Sphere { radius } => {
+            let n = ((4.0 * std::f64::consts::PI * radius * radius) / (spacing * spacing)).ceil().max(12.0) as usize;
+            let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+            for i in 0..n {
+                let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+                let r = (1.0 - z * z).sqrt();
+                let a = golden * i as f64;
+                local.push(Vector3::new(r * a.cos(), r * a.sin(), z) * *radius);
+            }
+        }
+        ShapeSpec::Mesh { .. } => {}
+    }
+    local.into_iter().map(|p| (origin * Point3::from(p)).coords).collect()
+}
+
+/// Up to `k` of the touching samples, spread over the contact patch (farthest-point order from the
+/// deepest), so that a pad's contacts are not all on one line.
+fn spread_out(near: &[(f64, Vector3<f64>, Vector3<f64>)], k: usize) -> Vec<(f64, Vector3<f64>, Vector3<f64>)> {
+    if near.len() <= k {
+        return near.to_vec();
+    }
+    let mut chosen = vec![0usize];
+    let mut dist: Vec<f64> = near.iter().map(|s| (s.1 - near[0].1).norm_squared()).collect();
+    while chosen.len() < k {
+        let (i, _) = dist.iter().enumerate().fold((0, -1.0), |acc, (i, &d)| if d > acc.1 { (i, d) } else { acc });
+        chosen.push(i);
+        for (d, s) in dist.iter_mut().zip(near) {
+            *d = d.min((s.1 - near[i].1).norm_squared());
+        }
+    }
+    chosen.into_iter().map(|i| near[i]).collect()
+}
+
+impl HandModel {
+    /// Builds the hand below link `palm` of `robot`; `open` and `closed` give finger joint values
+    /// (others 0), mimic joints following.
+    pub fn new(
+        robot: RobotModel,
+        palm: &str,
+        open: &[(String, f64)],
+        closed: &[(String, f64)],
+        spacing: f64,
+    ) -> Result<Self, RobotError> {
+        let palm = robot.link_index(palm)?;
+        let q_open = robot.configuration(open)?;
+        let q_closed = robot.configuration(closed)?;
+        let subtree = robot.subtree_joints(palm);
+        let mut hand_links = vec![palm];
+        hand_links.extend(subtree.iter().map(|&j| robot.joints[j].child));
+        let mut fingers = Vec::new();
+        for &j in subtree.iter().filter(|&&j| robot.joints[j].parent == palm) {
+            let top = robot.joints[j].child;
+            let mut joints = vec![j];
+            joints.extend(robot.subtree_joints(top));
+            if joints.iter().all(|&k| q_open[k] == q_closed[k]) {
+                continue;
+            }
+            let mut links = vec![top];
+            links.extend(robot.subtree_joints(top).iter().map(|&k| robot.joints[k].child));
+            fingers.push(Finger { name: robot.joints[j].name.clone(), joints, links });
+        }
+        let samples = robot
+            .links
+            .iter()
+            .map(|l| l.collisions.iter().flat_map(|g| sample_shape(&g.shape, &g.origin, spacing)).collect())
+            .collect();
+        Ok(Self { robot, palm, fingers, q_open, q_closed, samples, hand_links })
+    }
+
+    /// Configuration with finger `f` at closing parameter `t` (others open).
+    fn config(&self, f: usize, t: f64) -> Vec<f64> {
+        let mut q = self.q_open.clone();
+        for &j in &self.fingers[f].joints {
+            q[j] = self.q_open[j] + t * (self.q_closed[j] - self.q_open[j]);
+        }
+        q
+    }
+
+    /// Smallest signed distance of the samples of `links` to the object, with the samples.
+    fn signed_samples(
+        &self,
+        links: &[usize],
+        poses: &[Option<Pose>],
+        object: &ObjectModel,
+        object_pose: &Pose,
+    ) -> Vec<(f64, Vector3<f64>, Vector3<f64>)> {
+        let mut out = Vec::new();
+        for &l in links {
+            let Some(lp) = poses[l] else { continue };
+            for s in &self.samples[l] {
+                let w = lp * Point3::from(*s);
+                let local = object_pose.inverse_transform_point(&w).coords;
+                let (d, sp) = object.signed_distance(&local);
+                out.push((d, (object_pose * Point3::from(sp.point)).coords, object_pose.rotation * sp.normal));
+            }
+        }
+        out
+    }
+
+    fn min_distance(&self, f: usize, t: f64, hand_pose: &Pose, object: &ObjectModel, object_pose: &Pose) -> f64 {
+        let poses = self.robot.forward_from(self.palm, hand_pose, &self.config(f, t));
+        self.signed_samples(&self.fingers[f].links, &poses, object, object_pose)
+            .iter()
+            .map(|s| s.0)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Closes the hand placed at `hand_pose` (pose of the palm link) on `object` at `object_pose`.
+    pub fn close(
+        &self,
+        hand_pose: &Pose,
+        object: &ObjectModel,
+        object_pose: &Pose,
+        params: &HandParams,
+    ) -> Result<GraspOutcome, ParamError> {
+        params.validate()?;
+        let fail = |reason: String, fingers: Vec<Option<FingerContact>>| GraspOutcome {
+            success: false,
+            reason: Some(reason),
+            fingers,
+            force_closure: None,
+        };
+        let open_poses = self.robot.forward_from(self.palm, hand_pose, &self.q_open);
+        let open = self.signed_samples(&self.hand_links, &open_poses, object, object_pose);
+        if open.iter().any(|s| s.0 < 0.0) {
+            return Ok(fail("the open hand interpenetrates the object".into(), vec![None; self.fingers.len()]));
+        }
+        let mut fingers = Vec::with_capacity(self.fingers.len());
+        for f in 0..self.fingers.len() {
+            let n = params.closing_steps;
+            let hit =
+                (1..=n).find(|&s| self.min_distance(f, s as f64 / n as f64, hand_pose, object, object_pose) <= 0.0);
+            let Some(s) = hit else {
+                fingers.push(None);
+                continue;
+            };
+            let (mut lo, mut hi) = ((s - 1) as f64 / n as f64, s as f64 / n as f64);
+            for _ in 0..12 {
+                let mid = 0.5 * (lo + hi);
+                if self.min_distance(f, mid, hand_pose, object, object_pose) <= 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let poses = self.robot.forward_from(self.palm, hand_pose, &self.config(f, hi));
+            let mut near = self.signed_samples(&self.fingers[f].links, &poses, object, object_pose);
+            near.retain(|s| s.0 <= params.contact_tolerance_m);
+            near.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let near = spread_out(&near, params.max_contacts_per_finger);
+            let contacts = near
+                .iter()
+                .filter_map(|(_, p, n)| Unit::try_new(-*n, 1e-9).map(|normal| Contact { point: *p, normal }))
+                .collect();
+            fingers.push(Some(FingerContact { t: hi, contacts }));
+        }
+        if let Some(f) = fingers.iter().position(|c| c.is_none()) {
+            return Ok(fail(format!("finger `{}` closed without touching the object", self.fingers[f].name), fingers));
+        }
+        let ts: Vec<f64> = fingers.iter().flatten().map(|c| c.t).collect();
+        let spread =
+            ts.iter().copied().fold(f64::NEG_INFINITY, f64::max) - ts.iter().copied().fold(f64::INFINITY, f64::min);
+        if spread > params.max_contact_spread {
+            return Ok(fail(
+                format!("contact parameters differ by {spread:.3} > {}", params.max_contact_spread),
+                fingers,
+            ));
+        }
+        let contacts: Vec<Contact> = fingers.iter().flatten().flat_map(|c| c.contacts.iter().copied()).collect();
+        let fc = force_closure(&contacts, &object_pose.translation.vector, &params.force_closure)?;
+        if !fc.closed {
+            return Ok(GraspOutcome {
+                success: false,
+                reason: Some("the contacts are not force-closed".into()),
+                fingers,
+                force_closure: Some(fc),
+            });
+        }
+        Ok(GraspOutcome { success: true, reason: None, fingers, force_closure: Some(fc) })
+    }
+}

@@ -1,0 +1,98 @@
+//! The finger-closing simulation and the success test of §4.1.2 on grasps whose outcome the test
+//! constructs: a centred parallel-jaw grasp succeeds; an off-centre one fails on contact timing; a
+//! box wider than the opening fails on interpenetration; no object fails on contact; no friction
+//! fails force closure.
+
+use nalgebra::{UnitQuaternion, Vector3};
+use posegrasp::geometry::{ObjectModel, Shape};
+use posegrasp::grasp::{ForceClosureParams, HandModel, HandParams};
+use posegrasp::math::{pose, Pose};
+use posegrasp::robot::RobotModel;
+use std::path::Path;
+
+fn gripper() -> HandModel {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf");
+    let robot = RobotModel::load(&p, &[]).unwrap();
+    let open = [("left_finger_joint".to_string(), 0.045)];
+    let closed = [("left_finger_joint".to_string(), 0.0)];
+    HandModel::new(robot, "gripper_base", &open, &closed, 0.004).unwrap()
+}
+
+fn small_box() -> ObjectModel {
+    ObjectModel::new(Shape::Box { half: Vector3::new(0.015, 0.02, 0.025) })
+}
+
+fn at(y: f64) -> Pose {
+    pose(Vector3::new(0.0, y, 0.048), UnitQuaternion::identity())
+}
+
+#[test]
+fn centred_parallel_jaw_grasp_succeeds_with_simultaneous_contacts() {
+    let hand = gripper();
+    assert_eq!(hand.fingers.len(), 2, "two jaws, each closing on its own");
+    let out = hand.close(&Pose::identity(), &small_box(), &at(0.0), &HandParams::default()).unwrap();
+    assert!(out.success, "{:?}", out.reason);
+    for f in out.fingers.iter().flatten() {
+        // Jaw faces start 45 mm from the centre and touch the 20 mm faces at t = 25/45.
+        assert!((f.t - 25.0 / 45.0).abs() < 0.01 + 1e-9, "t = {}", f.t);
+        assert!(f.contacts.len() >= 3);
+        for c in &f.contacts {
+            assert!((c.point.y.abs() - 0.02).abs() < 1e-9, "contact off the face: {:?}", c.point);
+            assert!(c.normal.y * c.point.y < 0.0, "normal must point into the box");
+        }
+    }
+    assert!(out.force_closure.unwrap().epsilon > 0.0);
+}
+
+#[test]
+fn off_centre_box_fails_on_contact_timing() {
+    let hand = gripper();
+    // 6 mm off centre: the jaws touch at t = 19/45 and 31/45, 0.27 apart.
+    let out = hand.close(&Pose::identity(), &small_box(), &at(0.006), &HandParams::default()).unwrap();
+    assert!(!out.success);
+    assert!(out.reason.unwrap().contains("contact parameters"));
+    // 0.5 mm off centre is within the 0.05 tolerance (Δt ≈ 0.022).
+    assert!(hand.close(&Pose::identity(), &small_box(), &at(0.0005), &HandParams::default()).unwrap().success);
+}
+
+#[test]
+fn too_wide_box_interpenetrates_the_open_hand() {
+    let hand = gripper();
+    let wide = ObjectModel::new(Shape::Box { half: Vector3::new(0.015, 0.05, 0.025) });
+    let out = hand.close(&Pose::identity(), &wide, &at(0.0), &HandParams::default()).unwrap();
+    assert!(!out.success);
+    assert!(out.reason.unwrap().contains("interpenetrates"));
+}
+
+#[test]
+fn missing_object_and_frictionless_contacts_fail() {
+    let hand = gripper();
+    let far = pose(Vector3::new(1.0, 0.0, 0.0), UnitQuaternion::identity());
+    let out = hand.close(&Pose::identity(), &small_box(), &far, &HandParams::default()).unwrap();
+    assert!(!out.success && out.reason.unwrap().contains("without touching"));
+    let slippery =
+        HandParams { force_closure: ForceClosureParams { friction: 0.0, ..Default::default() }, ..Default::default() };
+    let out = hand.close(&Pose::identity(), &small_box(), &at(0.0), &slippery).unwrap();
+    assert!(!out.success && out.reason.unwrap().contains("force-closed"));
+}
+
+#[test]
+fn icub_hand_has_three_fingers_and_pinches_a_small_ball() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/icub_upper_body.urdf");
+    let robot = RobotModel::load(&p, &[]).unwrap();
+    let open: Vec<(String, f64)> = vec![("r_thumb_opposition".into(), 0.0)];
+    let closed: Vec<(String, f64)> =
+        ["r_index_proximal", "r_middle_proximal", "r_thumb_proximal"].iter().map(|n| (n.to_string(), 1.5)).collect();
+    let hand = HandModel::new(robot, "r_hand", &open, &closed, 0.003).unwrap();
+    assert_eq!(hand.fingers.len(), 3);
+    let names: Vec<&str> = hand.fingers.iter().map(|f| f.name.as_str()).collect();
+    assert!(names.contains(&"r_thumb_opposition") && names.contains(&"r_index_proximal"));
+    // Every finger touches a ball held in front of the palm (the closing itself is what is tested
+    // here; whether this particular pinch is force-closed depends on the hand design).
+    let ball = ObjectModel::new(Shape::Sphere { radius: 0.015 });
+    let ball_pose = pose(Vector3::new(0.03, 0.0, 0.028), UnitQuaternion::identity());
+    let out = hand
+        .close(&Pose::identity(), &ball, &ball_pose, &HandParams { max_contact_spread: 1.0, ..Default::default() })
+        .unwrap();
+    assert!(out.fingers.iter().all(|f| f.is_some()), "{:?}", out.reason);
+}
