@@ -28,6 +28,7 @@ use std::time::Instant;
 pub mod stage_seed {
     pub const SENSOR: u64 = 1;
     pub const FILTER: u64 = 3;
+    pub const GRASP: u64 = 5;
 }
 
 /// Why a pipeline run failed.
@@ -213,6 +214,8 @@ pub struct RunReport {
     pub estimation: EstimationReport,
     pub icp: Vec<IcpReport>,
     pub evaluation: Evaluation,
+    /// Stage 5: candidates, scores (Eq. 7), the best one.
+    pub grasp: crate::grasp::GraspReport,
     pub wall_ms: f64,
 }
 
@@ -309,6 +312,14 @@ pub fn run_scene(
     let estimation = estimation_report(&est, &an, view, &f.filter, &f.analysis, f.seed);
     let icp = run_icp(&cloud, &scene.model, &f.icp, &scene.true_pose)?;
     let evaluation = evaluate(&est, &an, &scene.true_pose, &scene.model);
+    let grasp = crate::grasp::rank_grasps(
+        &scene.grasp_setup,
+        &scene.model,
+        &est.particles,
+        &est.particles[est.most_likely].pose,
+        &f.grasp,
+        derive_seed(f.seed, stage_seed::GRASP, 0),
+    )?;
     let report = RunReport {
         scene: scene.name.clone(),
         scene_file: scene.path.as_ref().map(|p| p.display().to_string()),
@@ -320,6 +331,7 @@ pub fn run_scene(
         estimation,
         icp,
         evaluation,
+        grasp,
         wall_ms: ms_since(t),
     };
     Ok((report, est, an))

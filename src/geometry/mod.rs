@@ -122,6 +122,16 @@ impl Shape {
         }
     }
 
+    /// Half extents along the model axes (for a mesh: the largest |coordinate| per axis).
+    pub fn half_extents(&self) -> Vector3<f64> {
+        match self {
+            Shape::Box { half } => *half,
+            Shape::Cylinder { radius, half_height } => Vector3::new(*radius, *radius, *half_height),
+            Shape::Sphere { radius } => Vector3::repeat(*radius),
+            Shape::Mesh(m) => m.vertices.iter().fold(Vector3::zeros(), |acc, v| acc.sup(&v.abs())),
+        }
+    }
+
     /// Whether the facing test is an exact visibility test (convex shapes).
     pub fn is_convex(&self) -> bool {
         !matches!(self, Shape::Mesh(_))

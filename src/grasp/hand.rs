@@ -109,7 +109,7 @@ fn grid(n: f64, spacing: f64) -> usize {
 }
 
 /// Surface samples of one collision shape, in its link frame.
-fn sample_shape(shape: &ShapeSpec, origin: &Pose, spacing: f64) -> Vec<Vector3<f64>> {
+pub(crate) fn sample_shape(shape: &ShapeSpec, origin: &Pose, spacing: f64) -> Vec<Vector3<f64>> {
     let mut local = Vec::new();
     match shape {
         ShapeSpec::Box { size } => {
@@ -220,6 +220,14 @@ impl HandModel {
             .map(|l| l.collisions.iter().flat_map(|g| sample_shape(&g.shape, &g.origin, spacing)).collect())
             .collect();
         Ok(Self { robot, palm, fingers, q_open, q_closed, samples, hand_links })
+    }
+
+    /// World positions of every collision sample of the hand for link poses `poses`.
+    pub fn sample_points<'a>(&'a self, poses: &'a [Option<Pose>]) -> impl Iterator<Item = Vector3<f64>> + 'a {
+        self.hand_links
+            .iter()
+            .filter_map(move |&l| poses[l].map(|p| (l, p)))
+            .flat_map(move |(l, p)| self.samples[l].iter().map(move |s| (p * Point3::from(*s)).coords))
     }
 
     /// Configuration with finger `f` at closing parameter `t` (others open).

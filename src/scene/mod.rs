@@ -39,6 +39,88 @@ pub struct SceneFile {
     pub analysis: AnalysisParams,
     #[serde(default)]
     pub icp: IcpParams,
+    #[serde(default)]
+    pub robot: RobotSpec,
+    #[serde(default)]
+    pub hand: HandSpec,
+    #[serde(default)]
+    pub grasp: crate::grasp::GraspParams,
+}
+
+/// The bundled robot.
+pub const DEFAULT_ROBOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/robots/icub_upper_body.urdf");
+/// The bundled parallel-jaw gripper.
+pub const DEFAULT_GRIPPER: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/robots/parallel_gripper.urdf");
+
+/// `[robot]`: the robot, where it stands, and the chain that places the hand.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RobotSpec {
+    /// URDF file (relative to the scene); default: the bundled iCub-like upper body.
+    pub urdf: Option<String>,
+    /// Roots searched for `package://` meshes.
+    pub package_path: Vec<String>,
+    /// Pose of the robot's root link in the world (m, degrees).
+    pub base_position: [f64; 3],
+    pub base_rpy_deg: [f64; 3],
+    /// The chain moved by IK (torso + arm: 10 DoF by default).
+    pub chain_base: String,
+    pub chain_tip: String,
+    /// Start configuration (joint name → value, rad or m); other joints 0.
+    pub start: std::collections::BTreeMap<String, f64>,
+}
+
+impl Default for RobotSpec {
+    fn default() -> Self {
+        Self {
+            urdf: None,
+            package_path: vec![],
+            // The waist 15.5 cm below the table top and 7 cm behind the eyes' default position.
+            base_position: [0.0, 0.0, -0.03],
+            base_rpy_deg: [0.0; 3],
+            chain_base: "base_link".into(),
+            chain_tip: "r_hand".into(),
+            start: [("r_shoulder_pitch", -0.8), ("r_shoulder_roll", 0.3), ("r_elbow", 1.2)]
+                .into_iter()
+                .map(|(k, v)| (k.to_string(), v))
+                .collect(),
+        }
+    }
+}
+
+/// `[hand]`: which hand closes on the object and how.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HandSpec {
+    /// URDF of the hand (relative to the scene), `"robot"` for the robot's own hand below
+    /// `palm_link`; default: the bundled parallel-jaw gripper mounted on the chain tip.
+    pub urdf: Option<String>,
+    /// Palm link of the hand (the root of its subtree).
+    pub palm_link: String,
+    /// Pose of the palm frame in the chain tip frame (m, degrees).
+    pub mount_xyz: [f64; 3],
+    pub mount_rpy_deg: [f64; 3],
+    /// Finger joint values when open and closed (name → value); others 0.
+    pub open: std::collections::BTreeMap<String, f64>,
+    pub closed: std::collections::BTreeMap<String, f64>,
+    /// Grasp centre line (x, y in the palm frame) and the palm face's z (m).
+    pub centre_xy: [f64; 2],
+    pub palm_face_m: f64,
+}
+
+impl Default for HandSpec {
+    fn default() -> Self {
+        Self {
+            urdf: None,
+            palm_link: "gripper_base".into(),
+            mount_xyz: [0.0; 3],
+            mount_rpy_deg: [0.0; 3],
+            open: [("left_finger_joint".to_string(), 0.045)].into_iter().collect(),
+            closed: [("left_finger_joint".to_string(), 0.0)].into_iter().collect(),
+            centre_xy: [0.0, 0.0],
+            palm_face_m: 0.02,
+        }
+    }
 }
 
 /// Kind of object model.
@@ -164,6 +246,8 @@ pub struct Scene {
     pub rig: StereoRig,
     /// Cloud file to use instead of the simulated sensor, resolved.
     pub cloud_path: Option<PathBuf>,
+    /// Robot, chain and hand for grasp ranking.
+    pub grasp_setup: crate::grasp::GraspSetup,
 }
 
 /// Why a scene cannot be loaded.
@@ -177,6 +261,8 @@ pub enum SceneError {
     Invalid { path: PathBuf, source: ParamError },
     #[error("{path}: object mesh: {source}")]
     Mesh { path: PathBuf, source: mesh_io::FileError },
+    #[error("{path}: robot or hand: {source}")]
+    Robot { path: PathBuf, source: Box<crate::robot::RobotError> },
 }
 
 impl Scene {
@@ -189,6 +275,7 @@ impl Scene {
         let mut scene = Scene::from_file(file, dir).map_err(|e| match e {
             SceneError::Invalid { source, .. } => SceneError::Invalid { path: path.into(), source },
             SceneError::Mesh { source, .. } => SceneError::Mesh { path: path.into(), source },
+            SceneError::Robot { source, .. } => SceneError::Robot { path: path.into(), source },
             other => other,
         })?;
         if scene.file.name.is_none() {
@@ -246,8 +333,14 @@ impl Scene {
         file.filter.validate().map_err(invalid)?;
         file.analysis.validate().map_err(invalid)?;
         file.icp.validate().map_err(invalid)?;
+        file.grasp.validate().map_err(invalid)?;
         let cloud_path = file.sensor.cloud.as_ref().map(|c| dir.join(c));
+        let grasp_setup = build_grasp_setup(&file, dir).map_err(|e| match e {
+            SetupError::Param(p) => invalid(p),
+            SetupError::Robot(r) => SceneError::Robot { path: here.clone(), source: Box::new(r) },
+        })?;
         Ok(Scene {
+            grasp_setup,
             name: file.name.clone().unwrap_or_else(|| "scene".into()),
             path: None,
             file,
@@ -262,6 +355,86 @@ impl Scene {
     pub fn table_top(&self) -> Option<f64> {
         self.file.table.enabled.then_some(self.file.table.top_z)
     }
+}
+
+enum SetupError {
+    Param(ParamError),
+    Robot(crate::robot::RobotError),
+}
+
+impl From<ParamError> for SetupError {
+    fn from(p: ParamError) -> Self {
+        SetupError::Param(p)
+    }
+}
+
+impl From<crate::robot::RobotError> for SetupError {
+    fn from(r: crate::robot::RobotError) -> Self {
+        SetupError::Robot(r)
+    }
+}
+
+fn named(map: &std::collections::BTreeMap<String, f64>, field: &str) -> Result<Vec<(String, f64)>, ParamError> {
+    map.iter()
+        .map(|(k, v)| {
+            if v.is_finite() {
+                Ok((k.clone(), *v))
+            } else {
+                Err(ParamError::new(format!("{field}.{k}"), v, "a finite number"))
+            }
+        })
+        .collect()
+}
+
+/// Loads the robot and the hand and places them.
+fn build_grasp_setup(file: &SceneFile, dir: &Path) -> Result<crate::grasp::GraspSetup, SetupError> {
+    use crate::robot::RobotModel;
+    let r = &file.robot;
+    let packages: Vec<PathBuf> = r.package_path.iter().map(|p| dir.join(p)).collect();
+    let robot_path = r.urdf.as_ref().map(|u| dir.join(u)).unwrap_or_else(|| PathBuf::from(DEFAULT_ROBOT));
+    let robot = RobotModel::load(&robot_path, &packages)?;
+    finite_vec("robot.base_position", &r.base_position)?;
+    finite_vec("robot.base_rpy_deg", &r.base_rpy_deg)?;
+    let base = pose(Vector3::from(r.base_position), rotation_from_rpy_deg(r.base_rpy_deg));
+    let chain = robot.chain(&r.chain_base, &r.chain_tip)?;
+    let start = robot.configuration(&named(&r.start, "robot.start")?)?;
+    let h = &file.hand;
+    let hand_robot = match h.urdf.as_deref() {
+        Some("robot") => robot.clone(),
+        Some(u) => RobotModel::load(&dir.join(u), &packages)?,
+        None => RobotModel::load(Path::new(DEFAULT_GRIPPER), &packages)?,
+    };
+    finite_vec("hand.mount_xyz", &h.mount_xyz)?;
+    finite_vec("hand.mount_rpy_deg", &h.mount_rpy_deg)?;
+    finite_vec("hand.centre_xy", &h.centre_xy)?;
+    in_range("hand.palm_face_m", h.palm_face_m, -1.0, 1.0)?;
+    let hand = crate::grasp::HandModel::new(
+        hand_robot,
+        &h.palm_link,
+        &named(&h.open, "hand.open")?,
+        &named(&h.closed, "hand.closed")?,
+        file.grasp.hand.sample_spacing_m,
+    )?;
+    if hand.fingers.is_empty() {
+        return Err(ParamError::new(
+            "hand.closed",
+            format!("{:?}", h.closed),
+            "joint values that move at least one finger away from hand.open",
+        )
+        .into());
+    }
+    let t = &file.table;
+    let table = t.enabled.then(|| crate::grasp::ranking::table_box(t.top_z, t.centre_xy, t.size));
+    Ok(crate::grasp::GraspSetup {
+        robot,
+        base,
+        chain,
+        start,
+        hand,
+        mount: pose(Vector3::from(h.mount_xyz), rotation_from_rpy_deg(h.mount_rpy_deg)),
+        frame: crate::grasp::HandFrame { centre_xy: h.centre_xy, palm_face_m: h.palm_face_m },
+        table,
+    })
 }
 
 /// Why an object model cannot be built.

@@ -1,0 +1,281 @@
+//! Robust grasp ranking (paper §4.1, Eq. 7–8).
+//!
+//! How it works: candidate hand poses ([`super::candidates`]) are built around the most likely
+//! object pose. A candidate is dropped, with the reason, when the open hand at that pose reaches
+//! into the table, when damped-least-squares IK of the arm chain cannot place the hand there, or
+//! when the arm at the IK configuration reaches into the table (collision shapes sampled into
+//! points, tested against the table box). Each kept candidate is scored by Eq. 7,
+//! p(S | T) = Σᵢ p(Xᵢ) p(S | T, Xᵢ), with the binary success of Eq. 8 from the finger-closing
+//! simulation ([`super::hand`]) on each pose hypothesis Xᵢ. The hypotheses are the particles
+//! merged into representatives (poses within `merge_radius_m` / `merge_radius_deg` of a heavier
+//! one add their weight to it — the final particle set comes in tight clumps of M around each
+//! neighbourhood centre), heaviest first until `weight_share` of the weight is covered or
+//! `max_hypotheses` are taken; their weights are renormalised. Candidates are evaluated in
+//! parallel (rayon); each IK draws from its own seeded stream, so results do not depend on the
+//! thread count.
+
+use super::candidates::{candidate_poses, Candidate, HandFrame};
+use super::hand::{sample_shape, HandModel, HandParams};
+use crate::estimation::Particle;
+use crate::geometry::{ObjectModel, Shape};
+use crate::math::{derive_seed, rotation_angle, Pose};
+use crate::params::{count_in_range, in_range, in_range_open_low, ParamError};
+use crate::robot::{solve_ik, Chain, IkParams, RobotModel};
+use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Grasp-ranking parameters (`[grasp]` in a scene).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GraspParams {
+    /// Hand orientations about each approach direction.
+    pub rolls: usize,
+    /// Offset of the candidate poses along the object's main axes (m).
+    pub offset_m: f64,
+    /// Gap between the palm face and the object's extent along the approach (m).
+    pub standoff_m: f64,
+    /// Share of the particle weight the hypotheses must cover.
+    pub weight_share: f64,
+    /// Most pose hypotheses scored.
+    pub max_hypotheses: usize,
+    /// Particles this close to a heavier one are merged into it (m, degrees).
+    pub merge_radius_m: f64,
+    pub merge_radius_deg: f64,
+    /// Closing simulation and success test.
+    pub hand: HandParams,
+    /// Inverse kinematics.
+    pub ik: IkParams,
+}
+
+impl Default for GraspParams {
+    fn default() -> Self {
+        Self {
+            rolls: 4,
+            offset_m: 0.01,
+            standoff_m: 0.005,
+            weight_share: 0.99,
+            max_hypotheses: 150,
+            merge_radius_m: 0.003,
+            merge_radius_deg: 1.0,
+            hand: HandParams { closing_steps: 20, ..Default::default() },
+            ik: IkParams { restarts: 8, ..Default::default() },
+        }
+    }
+}
+
+impl GraspParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        count_in_range("grasp.rolls", self.rolls, 1, 64)?;
+        in_range("grasp.offset_m", self.offset_m, 0.0, 1.0)?;
+        in_range("grasp.standoff_m", self.standoff_m, 0.0, 1.0)?;
+        in_range_open_low("grasp.weight_share", self.weight_share, 0.0, 1.0)?;
+        count_in_range("grasp.max_hypotheses", self.max_hypotheses, 1, 1_000_000)?;
+        in_range("grasp.merge_radius_m", self.merge_radius_m, 0.0, 1.0)?;
+        in_range("grasp.merge_radius_deg", self.merge_radius_deg, 0.0, 180.0)?;
+        self.hand.validate()?;
+        self.ik.validate()
+    }
+}
+
+/// A weighted pose hypothesis scored by Eq. 7.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hypothesis {
+    pub pose: Pose,
+    pub weight: f64,
+}
+
+/// Merges particles into weighted representatives (heaviest first) covering `share` of the weight.
+pub fn representative_hypotheses(
+    particles: &[Particle],
+    share: f64,
+    max: usize,
+    radius_m: f64,
+    radius_rad: f64,
+) -> (Vec<Hypothesis>, f64) {
+    let mut order: Vec<usize> = (0..particles.len()).collect();
+    order.sort_by(|&a, &b| particles[b].weight.total_cmp(&particles[a].weight).then(a.cmp(&b)));
+    let mut reps: Vec<Hypothesis> = Vec::new();
+    let mut covered = 0.0;
+    for i in order {
+        if covered >= share {
+            break;
+        }
+        let p = &particles[i];
+        let near = reps.iter().position(|r| {
+            (r.pose.translation.vector - p.pose.translation.vector).norm() <= radius_m
+                && rotation_angle(&r.pose.rotation, &p.pose.rotation) <= radius_rad
+        });
+        match near {
+            Some(r) => reps[r].weight += p.weight,
+            None if reps.len() < max => reps.push(Hypothesis { pose: p.pose, weight: p.weight }),
+            None => continue,
+        }
+        covered += p.weight;
+    }
+    let total: f64 = reps.iter().map(|r| r.weight).sum();
+    reps.iter_mut().for_each(|r| r.weight /= total.max(1e-300));
+    (reps, covered)
+}
+
+/// The robot, its arm chain and its hand, placed in the world.
+#[derive(Debug, Clone)]
+pub struct GraspSetup {
+    pub robot: RobotModel,
+    /// Pose of the robot's root link in the world.
+    pub base: Pose,
+    pub chain: Chain,
+    /// Start configuration of the robot (IK starts here; other joints stay).
+    pub start: Vec<f64>,
+    pub hand: HandModel,
+    /// Pose of the hand's palm frame in the chain's tip frame.
+    pub mount: Pose,
+    pub frame: HandFrame,
+    /// The table (a box, world frame), if any.
+    pub table: Option<(ObjectModel, Pose)>,
+}
+
+/// Everything reported about one candidate.
+#[derive(Debug, Clone, Serialize)]
+pub struct CandidateReport {
+    #[serde(flatten)]
+    pub candidate: Candidate,
+    /// Eq. 7 score (0 when dropped).
+    pub score: f64,
+    /// `"ok"` or why the candidate was dropped.
+    pub status: String,
+    /// Success on each hypothesis (empty when dropped).
+    pub outcomes: Vec<bool>,
+    /// Joint values of the chain (its actuated joints, in chain order) at the IK solution.
+    pub ik: Option<Vec<f64>>,
+}
+
+/// The `grasp` object of the report.
+#[derive(Debug, Clone, Serialize)]
+pub struct GraspReport {
+    pub candidates: Vec<CandidateReport>,
+    /// Index of the best candidate (highest score; first on ties), if any was kept.
+    pub best: Option<usize>,
+    pub chain_joints: Vec<String>,
+    /// Number of pose hypotheses scored and the particle weight they cover.
+    pub hypotheses: usize,
+    pub weight_covered: f64,
+    pub wall_ms: f64,
+}
+
+fn below_table(points: impl Iterator<Item = Vector3<f64>>, table: &Option<(ObjectModel, Pose)>) -> bool {
+    let Some((model, pose)) = table else { return false };
+    points.into_iter().any(|w| model.signed_distance(&pose.inverse_transform_point(&Point3::from(w)).coords).0 < 0.0)
+}
+
+/// Ranks the grasps of `object` given its particle set.
+pub fn rank_grasps(
+    setup: &GraspSetup,
+    object: &ObjectModel,
+    particles: &[Particle],
+    most_likely: &Pose,
+    params: &GraspParams,
+    seed: u64,
+) -> Result<GraspReport, ParamError> {
+    let start = std::time::Instant::now();
+    params.validate()?;
+    let half = object.shape.half_extents();
+    let candidates =
+        candidate_poses(most_likely, &half, &setup.frame, params.standoff_m, params.rolls, params.offset_m);
+    let (hyps, covered) = representative_hypotheses(
+        particles,
+        params.weight_share,
+        params.max_hypotheses,
+        params.merge_radius_m,
+        params.merge_radius_deg.to_radians(),
+    );
+    let hand = &setup.hand;
+    let robot_samples: Vec<Vec<Vector3<f64>>> = setup
+        .robot
+        .links
+        .iter()
+        .map(|l| l.collisions.iter().flat_map(|g| sample_shape(&g.shape, &g.origin, 0.01)).collect())
+        .collect();
+    let reports: Vec<Result<CandidateReport, ParamError>> = candidates
+        .into_par_iter()
+        .enumerate()
+        .map(|(k, cand)| {
+            let dropped = |status: String, ik: Option<Vec<f64>>| CandidateReport {
+                candidate: cand.clone(),
+                score: 0.0,
+                status,
+                outcomes: vec![],
+                ik,
+            };
+            // The open hand against the table.
+            let open = hand.robot.forward_from(hand.palm, &cand.pose, &hand.q_open);
+            if below_table(hand.sample_points(&open), &setup.table) {
+                return Ok(dropped("the open hand collides with the table".into(), None));
+            }
+            let target = cand.pose * setup.mount.inverse();
+            let ik = solve_ik(
+                &setup.robot,
+                &setup.chain,
+                &setup.base,
+                &nalgebra::Isometry3::identity(),
+                &target,
+                &setup.start,
+                &params.ik,
+                derive_seed(seed, 5, k as u64),
+            )?;
+            let chain_q: Vec<f64> = setup.chain.dofs.iter().map(|&d| ik.q[d]).collect();
+            if !ik.success {
+                return Ok(dropped(format!("unreachable: {}", ik.reason.unwrap_or_default()), None));
+            }
+            let poses = setup.robot.forward(&setup.base, &ik.q);
+            let poses = &poses;
+            let arm_points = setup
+                .chain
+                .joints
+                .iter()
+                .map(|&j| setup.robot.joints[j].child)
+                .flat_map(|l| robot_samples[l].iter().map(move |s| (poses[l] * Point3::from(*s)).coords));
+            if below_table(arm_points, &setup.table) {
+                return Ok(dropped("the arm collides with the table".into(), Some(chain_q)));
+            }
+            let mut score = 0.0;
+            let mut outcomes = Vec::with_capacity(hyps.len());
+            for h in &hyps {
+                let ok = hand.close(&cand.pose, object, &h.pose, &params.hand)?.success;
+                if ok {
+                    score += h.weight;
+                }
+                outcomes.push(ok);
+            }
+            Ok(CandidateReport { candidate: cand, score, status: "ok".into(), outcomes, ik: Some(chain_q) })
+        })
+        .collect();
+    let candidates: Vec<CandidateReport> = reports.into_iter().collect::<Result<_, _>>()?;
+    let best = candidates
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.status == "ok")
+        .fold(None::<(usize, f64)>, |acc, (i, c)| match acc {
+            Some((_, s)) if s >= c.score => acc,
+            _ => Some((i, c.score)),
+        })
+        .map(|(i, _)| i);
+    Ok(GraspReport {
+        candidates,
+        best,
+        chain_joints: setup.chain.dofs.iter().map(|&d| setup.robot.joints[d].name.clone()).collect(),
+        hypotheses: hyps.len(),
+        weight_covered: covered,
+        wall_ms: start.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+/// A table box as an object model and its pose (top face at `top_z`).
+pub fn table_box(top_z: f64, centre_xy: [f64; 2], size: [f64; 3]) -> (ObjectModel, Pose) {
+    let model = ObjectModel::new(Shape::Box { half: Vector3::from(size) / 2.0 });
+    let pose = crate::math::pose(
+        Vector3::new(centre_xy[0], centre_xy[1], top_z - size[2] / 2.0),
+        nalgebra::UnitQuaternion::identity(),
+    );
+    (model, pose)
+}

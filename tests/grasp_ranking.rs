@@ -1,0 +1,111 @@
+//! Eq. 7 ranking on constructed uncertainty, and the grasp stage of the bundled scenes.
+
+mod common;
+
+use common::{load, run_seed};
+use nalgebra::{UnitQuaternion, Vector3};
+use posegrasp::estimation::Particle;
+use posegrasp::geometry::{ObjectModel, Shape};
+use posegrasp::grasp::{rank_grasps, GraspParams, GraspSetup, HandFrame, HandModel};
+use posegrasp::math::{pose, Pose};
+use posegrasp::robot::RobotModel;
+use std::path::Path;
+
+/// A free-flying 6-DoF "arm" (three slides, three turns) so that IK reaches every candidate and
+/// the test isolates the score.
+const FLYER: &str = r#"<robot name="flyer">
+  <link name="world"/><link name="px"/><link name="py"/><link name="pz"/><link name="rz"/><link name="ry"/><link name="tip"/>
+  <joint name="x" type="prismatic"><parent link="world"/><child link="px"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="y" type="prismatic"><parent link="px"/><child link="py"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="z" type="prismatic"><parent link="py"/><child link="pz"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="a" type="continuous"><parent link="pz"/><child link="rz"/><axis xyz="0 0 1"/></joint>
+  <joint name="b" type="continuous"><parent link="rz"/><child link="ry"/><axis xyz="0 1 0"/></joint>
+  <joint name="c" type="continuous"><parent link="ry"/><child link="tip"/><axis xyz="1 0 0"/></joint>
+</robot>"#;
+
+fn flyer_setup() -> GraspSetup {
+    let robot = RobotModel::from_str(FLYER, Path::new("flyer.urdf"), &[]).unwrap();
+    let chain = robot.chain("world", "tip").unwrap();
+    let start = vec![0.0; robot.joints.len()];
+    let g = RobotModel::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf"), &[])
+        .unwrap();
+    let hand = HandModel::new(
+        g,
+        "gripper_base",
+        &[("left_finger_joint".into(), 0.045)],
+        &[("left_finger_joint".into(), 0.0)],
+        0.004,
+    )
+    .unwrap();
+    GraspSetup {
+        robot,
+        base: Pose::identity(),
+        chain,
+        start,
+        hand,
+        mount: Pose::identity(),
+        frame: HandFrame { centre_xy: [0.0, 0.0], palm_face_m: 0.02 },
+        table: None,
+    }
+}
+
+#[test]
+fn grasp_closing_across_the_certain_axis_wins() {
+    // A 4 × 4 × 8 cm box whose position is exactly known along x but uncertain by ±6 mm along y.
+    let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.02, 0.04) });
+    let centre = Vector3::new(0.3, 0.0, 0.1);
+    let n = 25;
+    let particles: Vec<Particle> = (0..n)
+        .map(|i| {
+            let dy = -0.006 + 0.012 * i as f64 / (n - 1) as f64;
+            Particle {
+                pose: pose(centre + Vector3::new(0.0, dy, 0.0), UnitQuaternion::identity()),
+                weight: 1.0 / n as f64,
+                potential: 0.0,
+            }
+        })
+        .collect();
+    let most_likely = pose(centre, UnitQuaternion::identity());
+    let params = GraspParams { merge_radius_m: 0.0, ..Default::default() };
+    let rep = rank_grasps(&flyer_setup(), &model, &particles, &most_likely, &params, 1).unwrap();
+    assert_eq!(rep.candidates.len(), 144);
+    assert_eq!(rep.hypotheses, n);
+    let jaw_dir = |c: &posegrasp::grasp::ranking::CandidateReport| c.candidate.pose.rotation * Vector3::y();
+    let best = &rep.candidates[rep.best.unwrap()];
+    // The jaws of the best grasp close along x or z, where the pose is certain (the box fits the
+    // 90 mm opening both ways): it succeeds on every hypothesis.
+    assert!(jaw_dir(best).y.abs() < 1e-6, "best jaws along {:?}", jaw_dir(best));
+    assert!((best.score - 1.0).abs() < 1e-9, "best score {}", best.score);
+    // Centred grasps closing along y succeed only on the hypotheses within ≈ 1 mm of the centre.
+    for c in rep.candidates.iter().filter(|c| c.status == "ok" && c.candidate.offset == 0 && jaw_dir(c).y.abs() > 0.99)
+    {
+        assert!(c.score < 0.3, "a y-closing grasp scored {}", c.score);
+    }
+    // Scores are Eq. 7 sums of the hypotheses' weights where the grasp succeeds.
+    for c in rep.candidates.iter().filter(|c| c.status == "ok") {
+        let s: f64 = c.outcomes.iter().filter(|&&o| o).count() as f64 / n as f64;
+        assert!((c.score - s).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn scene_grasp_stage_reports_every_candidate_with_a_status() {
+    let scene = load("box_front");
+    let (rep, _, _) = run_seed(&scene, 3);
+    let g = &rep.grasp;
+    assert_eq!(g.candidates.len(), 144);
+    let ok: Vec<_> = g.candidates.iter().filter(|c| c.status == "ok").collect();
+    assert!(!ok.is_empty(), "no reachable grasp");
+    for c in &g.candidates {
+        assert!((0.0..=1.0 + 1e-9).contains(&c.score));
+        if c.status != "ok" {
+            assert_eq!(c.score, 0.0);
+        }
+        // Approaching from below the table is never kept.
+        if c.candidate.approach[2] > 0.9 {
+            assert_ne!(c.status, "ok");
+        }
+    }
+    let best = g.best.unwrap();
+    assert!(ok.iter().all(|c| c.score <= g.candidates[best].score));
+}
