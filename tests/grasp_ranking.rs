@@ -109,3 +109,52 @@ fn scene_grasp_stage_reports_every_candidate_with_a_status() {
     let best = g.best.unwrap();
     assert!(ok.iter().all(|c| c.score <= g.candidates[best].score));
 }
+
+/// Best score among kept candidates whose approach satisfies `f` (−1 when none is kept).
+fn best_where(g: &posegrasp::grasp::GraspReport, f: impl Fn(&[f64; 3]) -> bool) -> f64 {
+    g.candidates.iter().filter(|c| c.status == "ok" && f(&c.candidate.approach)).map(|c| c.score).fold(-1.0, f64::max)
+}
+
+fn top(a: &[f64; 3]) -> bool {
+    a[2] < -0.9
+}
+fn front(a: &[f64; 3]) -> bool {
+    a[0] > 0.9
+}
+fn horizontal(a: &[f64; 3]) -> bool {
+    a[2].abs() < 0.3
+}
+
+const GRASP_SEEDS: std::ops::Range<u64> = 1..5;
+
+#[test]
+fn box_front_top_grasp_outranks_the_front_grasp() {
+    let scene = load("box_front");
+    let mut wins = 0;
+    for seed in GRASP_SEEDS {
+        let (rep, _, _) = run_seed(&scene, seed);
+        let (t, f) = (best_where(&rep.grasp, top), best_where(&rep.grasp, front));
+        eprintln!("box_front seed {seed}: best top {t:.3}, best front {f:.3}");
+        wins += (t > f) as u32;
+    }
+    assert!(wins >= 3, "top beat front in only {wins}/4 runs");
+}
+
+#[test]
+fn cylinder_front_best_grasp_is_from_the_side() {
+    let scene = load("cylinder_front");
+    let mut side = 0;
+    for seed in GRASP_SEEDS {
+        let (rep, _, _) = run_seed(&scene, seed);
+        let g = &rep.grasp;
+        let best = &g.candidates[g.best.expect("a kept grasp")];
+        eprintln!(
+            "cylinder_front seed {seed}: best approach {:?} score {:.3}, best top {:.3}",
+            best.candidate.approach,
+            best.score,
+            best_where(g, top)
+        );
+        side += horizontal(&best.candidate.approach) as u32;
+    }
+    assert!(side >= 3, "side grasp best in only {side}/4 runs");
+}

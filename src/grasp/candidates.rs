@@ -30,6 +30,27 @@ pub struct Candidate {
     pub offset: usize,
 }
 
+/// The frame whose axes the candidates follow: the most likely pose, with the orientation about
+/// a continuous symmetry axis (a cylinder's twist), which the estimate cannot know, chosen so that
+/// the other axes point along the world's x and y as far as possible; a sphere (every rotation a
+/// symmetry) uses the world axes.
+pub fn candidate_frame(most_likely: &Pose, symmetry: &crate::geometry::Symmetry) -> Pose {
+    if symmetry.all_rotations {
+        return Pose::from_parts(most_likely.translation, UnitQuaternion::identity());
+    }
+    let Some(axis) = symmetry.continuous_axis else { return *most_likely };
+    let Some(k) = (0..3).find(|&k| (axis[k].abs() - 1.0).abs() < 1e-9) else { return *most_likely };
+    let a = most_likely.rotation * Vector3::ith(k, 1.0) * axis[k].signum();
+    let reference = if a.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let u = (reference - a * reference.dot(&a)).normalize();
+    let mut cols = [Vector3::zeros(); 3];
+    cols[k] = a * axis[k].signum();
+    cols[(k + 1) % 3] = u;
+    cols[(k + 2) % 3] = cols[k].cross(&u);
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&cols)));
+    Pose::from_parts(most_likely.translation, rot)
+}
+
 /// Where a hand grasps, in its palm frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HandFrame {
@@ -89,6 +110,21 @@ pub fn candidate_poses(
 mod tests {
     use super::*;
     use crate::math::{pose, rotation_from_rpy_deg};
+
+    #[test]
+    fn symmetric_frames_are_aligned_with_the_world() {
+        use crate::geometry::Symmetry;
+        let tilted = pose(Vector3::new(0.3, 0.0, 0.06), rotation_from_rpy_deg([5.0, 0.0, 73.0]));
+        let f = candidate_frame(&tilted, &Symmetry::cylinder_like());
+        let z = f.rotation * Vector3::z();
+        assert!((z - tilted.rotation * Vector3::z()).norm() < 1e-12, "the cylinder axis is kept");
+        let x = f.rotation * Vector3::x();
+        assert!(x.dot(&Vector3::x()) > 0.99, "twist chosen towards world x: {x:?}");
+        let ball = candidate_frame(&tilted, &Symmetry::sphere_like());
+        assert_eq!(ball.rotation, UnitQuaternion::identity());
+        let boxed = candidate_frame(&tilted, &Symmetry::box_like());
+        assert_eq!(boxed, tilted);
+    }
 
     #[test]
     fn box_gets_144_candidates_aligned_with_its_axes() {

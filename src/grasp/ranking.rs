@@ -1,7 +1,7 @@
 //! Robust grasp ranking (paper §4.1, Eq. 7–8).
 //!
 //! How it works: candidate hand poses ([`super::candidates`]) are built around the most likely
-//! object pose. A candidate is dropped, with the reason, when the open hand at that pose reaches
+//! object pose (its twist about a continuous symmetry axis chosen along the world axes). A candidate is dropped, with the reason, when the open hand at that pose reaches
 //! into the table, when damped-least-squares IK of the arm chain cannot place the hand there, or
 //! when the arm at the IK configuration reaches into the table (collision shapes sampled into
 //! points, tested against the table box). Each kept candidate is scored by Eq. 7,
@@ -180,8 +180,8 @@ pub fn rank_grasps(
     let start = std::time::Instant::now();
     params.validate()?;
     let half = object.shape.half_extents();
-    let candidates =
-        candidate_poses(most_likely, &half, &setup.frame, params.standoff_m, params.rolls, params.offset_m);
+    let frame = super::candidates::candidate_frame(most_likely, &object.symmetry);
+    let candidates = candidate_poses(&frame, &half, &setup.frame, params.standoff_m, params.rolls, params.offset_m);
     let (hyps, covered) = representative_hypotheses(
         particles,
         params.weight_share,

@@ -114,7 +114,7 @@ impl Default for HandSpec {
             urdf: None,
             palm_link: "gripper_base".into(),
             mount_xyz: [0.0; 3],
-            mount_rpy_deg: [0.0; 3],
+            mount_rpy_deg: [0.0, 0.0, 90.0],
             open: [("left_finger_joint".to_string(), 0.045)].into_iter().collect(),
             closed: [("left_finger_joint".to_string(), 0.0)].into_iter().collect(),
             centre_xy: [0.0, 0.0],
