@@ -107,6 +107,33 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
             push(&mut rows, "10k-point cloud, dense mesh", &model, big, view, &params);
         }
     }
+    // Grasp ranking (stage 5) on the bundled box: IK + table checks + Eq. 7 over the hypotheses.
+    for name in ["box_front", "cylinder_front"] {
+        let sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
+        let cloud = scene_cloud(&sc, sc.file.sensor.points, 1);
+        let est = scaling_series(&cloud, &sc.model, Some(sc.rig.viewpoint()), &params, 1, None)?;
+        let ml = est.particles[est.most_likely].pose;
+        for (label, share, max) in [("grasp ranking", 0.99, 150usize), ("grasp ranking, 50 hypotheses", 0.99, 50)] {
+            let gp =
+                posegrasp::grasp::GraspParams { weight_share: share, max_hypotheses: max, ..sc.file.grasp.clone() };
+            let mut kept = 0;
+            let (median, min, n) = time(reps.min(3), || {
+                let r = posegrasp::grasp::rank_grasps(&sc.grasp_setup, &sc.model, &est.particles, &ml, &gp, 1)
+                    .expect("valid");
+                kept = r.candidates.iter().filter(|c| c.status == "ok").count();
+                r.hypotheses
+            });
+            eprintln!("{label} {name:<20} 144 candidates ({kept} kept) × {n} hypotheses  median {median:>8.1} ms  min {min:>8.1} ms");
+            rows.push(Row {
+                case: format!("{label} {name}"),
+                points: n,
+                triangles: 0,
+                median_ms: median,
+                min_ms: min,
+                particles: kept,
+            });
+        }
+    }
     if let Some(path) = out {
         std::fs::write(path, serde_json::to_string_pretty(&rows)?)?;
     }

@@ -30,7 +30,9 @@ fn at(y: f64) -> Pose {
 fn centred_parallel_jaw_grasp_succeeds_with_simultaneous_contacts() {
     let hand = gripper();
     assert_eq!(hand.fingers.len(), 2, "two jaws, each closing on its own");
-    let out = hand.close(&Pose::identity(), &small_box(), &at(0.0), &HandParams::default()).unwrap();
+    let params =
+        HandParams { force_closure: ForceClosureParams { epsilon: true, ..Default::default() }, ..Default::default() };
+    let out = hand.close(&Pose::identity(), &small_box(), &at(0.0), &params).unwrap();
     assert!(out.success, "{:?}", out.reason);
     for f in out.fingers.iter().flatten() {
         // Jaw faces start 45 mm from the centre and touch the 20 mm faces at t = 25/45.

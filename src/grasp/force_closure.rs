@@ -38,11 +38,13 @@ pub struct ForceClosureParams {
     pub cone_edges: usize,
     /// Torque scale ρ (m); `None`: the largest distance from a contact to the centre.
     pub torque_scale_m: Option<f64>,
+    /// Also estimate the Ferrari–Canny ε (costly; the closure test does not need it).
+    pub epsilon: bool,
 }
 
 impl Default for ForceClosureParams {
     fn default() -> Self {
-        Self { friction: 0.5, cone_edges: 8, torque_scale_m: None }
+        Self { friction: 0.5, cone_edges: 8, torque_scale_m: None, epsilon: true }
     }
 }
 
@@ -62,7 +64,7 @@ impl ForceClosureParams {
 pub struct ForceClosure {
     /// Origin strictly inside the hull of the contact wrenches.
     pub closed: bool,
-    /// Ferrari–Canny ε estimate (0 when not closed).
+    /// Ferrari–Canny ε estimate (0 when not closed or not requested).
     pub epsilon: f64,
     /// The LP's margin t* (smallest convex weight of a wrench; > 0 iff closed, given full rank).
     pub margin: f64,
@@ -121,7 +123,7 @@ pub fn force_closure(
     if margin <= 1e-9 {
         return Ok(ForceClosure { closed: false, epsilon: 0.0, margin: margin.max(0.0) });
     }
-    Ok(ForceClosure { closed: true, epsilon: ferrari_canny(&w), margin })
+    Ok(ForceClosure { closed: true, epsilon: if params.epsilon { ferrari_canny(&w) } else { 0.0 }, margin })
 }
 
 /// max t s.t. Σλᵢwᵢ = 0, Σλᵢ = 1, λᵢ ≥ t (t ≤ 1/n); −1 when infeasible.

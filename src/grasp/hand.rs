@@ -8,8 +8,10 @@
 //! pose: (a) with the hand open, no sample may be inside the object (signed distance < 0); then
 //! every finger closes *independently* along the straight line from `q_open` to `q_closed`
 //! (parameter t ∈ [0, 1], mimic joints included) until one of its samples reaches the object
-//! surface: the first step of `closing_steps` where the smallest signed distance is ≤ 0, refined
-//! by bisection. Its samples within `contact_tolerance_m` of the surface at that t are its contacts
+//! surface, found by conservative advancement: with d the smallest signed distance of the
+//! finger's samples and v a bound on their speed (|Δq| for slides, |Δq| × the reach below the
+//! joint for turns), t advances by d / v, which cannot step over a contact, until d falls below
+//! `contact_precision_m`. Its samples within `contact_tolerance_m` of the surface at that t are its contacts
 //! (point on the surface, inward normal). (b) The contacts of all fingers must be force-closed
 //! ([`super::force_closure`]), and (c) every finger must touch, at parameters within
 //! `max_contact_spread` (0.05) of each other. Finger–finger collisions are not simulated yet.
@@ -26,8 +28,10 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct HandParams {
-    /// Steps of the closing scan before bisection.
+    /// Most conservative-advancement steps of one finger's closing.
     pub closing_steps: usize,
+    /// A finger has touched when its samples are this close to the surface (m).
+    pub contact_precision_m: f64,
     /// Samples this close to the surface at the contact parameter are contacts (m).
     pub contact_tolerance_m: f64,
     /// Largest allowed difference between the fingers' contact parameters (paper: 0.05).
@@ -42,12 +46,13 @@ pub struct HandParams {
 impl Default for HandParams {
     fn default() -> Self {
         Self {
-            closing_steps: 100,
+            closing_steps: 200,
+            contact_precision_m: 1e-4,
             contact_tolerance_m: 0.001,
             max_contact_spread: 0.05,
             max_contacts_per_finger: 6,
             sample_spacing_m: 0.004,
-            force_closure: ForceClosureParams::default(),
+            force_closure: ForceClosureParams { epsilon: false, ..Default::default() },
         }
     }
 }
@@ -55,6 +60,7 @@ impl Default for HandParams {
 impl HandParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         count_in_range("hand.closing_steps", self.closing_steps, 2, 100_000)?;
+        in_range_open_low("hand.contact_precision_m", self.contact_precision_m, 0.0, self.contact_tolerance_m)?;
         in_range_open_low("hand.contact_tolerance_m", self.contact_tolerance_m, 0.0, 0.1)?;
         in_range("hand.max_contact_spread", self.max_contact_spread, 0.0, 1.0)?;
         count_in_range("hand.max_contacts_per_finger", self.max_contacts_per_finger, 1, 1000)?;
@@ -83,6 +89,10 @@ pub struct HandModel {
     samples: Vec<Vec<Vector3<f64>>>,
     /// Links of the hand (palm and fingers).
     hand_links: Vec<usize>,
+    /// Per finger, a bound on how fast any of its samples moves (m per unit of t).
+    speed: Vec<f64>,
+    /// Per link, a sphere (centre, radius; link frame) around its samples.
+    bounds: Vec<(Vector3<f64>, f64)>,
 }
 
 /// One finger's contact.
@@ -214,12 +224,54 @@ impl HandModel {
             links.extend(robot.subtree_joints(top).iter().map(|&k| robot.joints[k].child));
             fingers.push(Finger { name: robot.joints[j].name.clone(), joints, links });
         }
-        let samples = robot
+        let samples: Vec<Vec<Vector3<f64>>> = robot
             .links
             .iter()
             .map(|l| l.collisions.iter().flat_map(|g| sample_shape(&g.shape, &g.origin, spacing)).collect())
             .collect();
-        Ok(Self { robot, palm, fingers, q_open, q_closed, samples, hand_links })
+        let speed = fingers.iter().map(|f| Self::speed_bound(&robot, f, &q_open, &q_closed, &samples)).collect();
+        let bounds = samples
+            .iter()
+            .map(|ss| {
+                if ss.is_empty() {
+                    return (Vector3::zeros(), 0.0);
+                }
+                let c = ss.iter().sum::<Vector3<f64>>() / ss.len() as f64;
+                (c, ss.iter().map(|s| (s - c).norm()).fold(0.0, f64::max))
+            })
+            .collect();
+        Ok(Self { robot, palm, fingers, q_open, q_closed, samples, hand_links, speed, bounds })
+    }
+
+    /// Σ over the finger's joints of |Δq| × (1 for a slide; for a turn, a bound on the distance from
+    /// the joint to any sample below it: the joint offsets down the path plus the sample's radius
+    /// in its link — true in every configuration).
+    fn speed_bound(robot: &RobotModel, f: &Finger, open: &[f64], closed: &[f64], samples: &[Vec<Vector3<f64>>]) -> f64 {
+        f.joints
+            .iter()
+            .map(|&j| {
+                let dq = (closed[j] - open[j]).abs();
+                if dq == 0.0 {
+                    return 0.0;
+                }
+                if robot.joints[j].kind == crate::robot::JointKind::Prismatic {
+                    return dq;
+                }
+                // Reach of every link below joint j from the joint's frame origin.
+                let mut reach: std::collections::HashMap<usize, f64> =
+                    [(robot.joints[j].child, 0.0)].into_iter().collect();
+                for k in robot.subtree_joints(robot.joints[j].child) {
+                    let jk = &robot.joints[k];
+                    let r = reach[&jk.parent] + jk.origin.translation.vector.norm();
+                    reach.insert(jk.child, r);
+                }
+                let r = reach
+                    .iter()
+                    .map(|(&l, &r)| r + samples[l].iter().map(|s| s.norm()).fold(0.0, f64::max))
+                    .fold(0.0, f64::max);
+                dq * r
+            })
+            .sum::<f64>()
     }
 
     /// World positions of every collision sample of the hand for link poses `poses`.
@@ -260,12 +312,36 @@ impl HandModel {
         out
     }
 
+    /// Smallest signed distance of the samples of `links`; a link whose samples' bounding sphere
+    /// is farther from the object's bounding sphere than the best so far is skipped (its samples
+    /// cannot be nearer).
+    fn min_signed_distance(
+        &self,
+        links: &[usize],
+        poses: &[Option<Pose>],
+        object: &ObjectModel,
+        object_pose: &Pose,
+    ) -> f64 {
+        let reach = object.shape.bounding_radius();
+        let mut best = f64::INFINITY;
+        for &l in links {
+            let Some(lp) = poses[l] else { continue };
+            let (c, r) = self.bounds[l];
+            let gap = ((lp * Point3::from(c)).coords - object_pose.translation.vector).norm() - reach - r;
+            if gap >= best {
+                continue;
+            }
+            for s in &self.samples[l] {
+                let local = object_pose.inverse_transform_point(&(lp * Point3::from(*s)));
+                best = best.min(object.signed_distance(&local.coords).0);
+            }
+        }
+        best
+    }
+
     fn min_distance(&self, f: usize, t: f64, hand_pose: &Pose, object: &ObjectModel, object_pose: &Pose) -> f64 {
         let poses = self.robot.forward_from(self.palm, hand_pose, &self.config(f, t));
-        self.signed_samples(&self.fingers[f].links, &poses, object, object_pose)
-            .iter()
-            .map(|s| s.0)
-            .fold(f64::INFINITY, f64::min)
+        self.min_signed_distance(&self.fingers[f].links, &poses, object, object_pose)
     }
 
     /// Closes the hand placed at `hand_pose` (pose of the palm link) on `object` at `object_pose`.
@@ -284,28 +360,31 @@ impl HandModel {
             force_closure: None,
         };
         let open_poses = self.robot.forward_from(self.palm, hand_pose, &self.q_open);
-        let open = self.signed_samples(&self.hand_links, &open_poses, object, object_pose);
-        if open.iter().any(|s| s.0 < 0.0) {
+        if self.min_signed_distance(&self.hand_links, &open_poses, object, object_pose) < 0.0 {
             return Ok(fail("the open hand interpenetrates the object".into(), vec![None; self.fingers.len()]));
         }
         let mut fingers = Vec::with_capacity(self.fingers.len());
         for f in 0..self.fingers.len() {
-            let n = params.closing_steps;
-            let hit =
-                (1..=n).find(|&s| self.min_distance(f, s as f64 / n as f64, hand_pose, object, object_pose) <= 0.0);
-            let Some(s) = hit else {
+            // Conservative advancement: no sample moves faster than `speed` (m per unit of t), so
+            // with the smallest signed distance d nothing can reach the surface before t + d/speed.
+            let speed = self.speed[f].max(1e-12);
+            let mut t = 0.0;
+            let mut hit = None;
+            for _ in 0..params.closing_steps {
+                let d = self.min_distance(f, t, hand_pose, object, object_pose);
+                if d <= params.contact_precision_m {
+                    hit = Some(t);
+                    break;
+                }
+                if t >= 1.0 {
+                    break;
+                }
+                t = (t + d / speed).min(1.0);
+            }
+            let Some(hi) = hit else {
                 fingers.push(None);
                 continue;
             };
-            let (mut lo, mut hi) = ((s - 1) as f64 / n as f64, s as f64 / n as f64);
-            for _ in 0..12 {
-                let mid = 0.5 * (lo + hi);
-                if self.min_distance(f, mid, hand_pose, object, object_pose) <= 0.0 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
             let poses = self.robot.forward_from(self.palm, hand_pose, &self.config(f, hi));
             let mut near = self.signed_samples(&self.fingers[f].links, &poses, object, object_pose);
             near.retain(|s| s.0 <= params.contact_tolerance_m);
