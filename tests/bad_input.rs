@@ -71,6 +71,14 @@ fn scene_errors_name_the_field_and_range() {
     assert!(!e.is_empty());
     let e = scene_err(&d, "noseed.toml", "[object]\nshape = \"sphere\"\nradius = 0.02\nposition = [0.3, 0.0, 0.05]\n");
     assert!(e.contains("seed"), "{e}");
+    let e = scene_err(&d, "joint.toml", &format!("{BASE}[robot]\nstart = {{ nope = 1.0 }}\n"));
+    assert!(e.contains("nope"), "{e}");
+    let e = scene_err(&d, "urdf.toml", &format!("{BASE}[robot]\nurdf = \"absent.urdf\"\n"));
+    assert!(e.contains("absent.urdf"), "{e}");
+    let e = scene_err(&d, "hand.toml", &format!("{BASE}[hand]\nclosed = {{ left_finger_joint = 0.045 }}\n"));
+    assert!(e.contains("hand.closed"), "{e}");
+    let e = scene_err(&d, "rolls.toml", &format!("{BASE}[grasp]\nrolls = 0\n"));
+    assert!(e.contains("grasp.rolls"), "{e}");
     assert!(Scene::load(&d.join("missing.toml")).unwrap_err().to_string().contains("missing.toml"));
 }
 

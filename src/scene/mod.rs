@@ -75,7 +75,8 @@ impl Default for RobotSpec {
         Self {
             urdf: None,
             package_path: vec![],
-            // The waist 15.5 cm below the table top and 7 cm behind the eyes' default position.
+            // The waist 3 cm below the table top, 10 cm behind its front edge: the shoulders are
+            // 14.5 cm above the table. (The robot's eye cameras are not the scene's [cameras].)
             base_position: [0.0, 0.0, -0.03],
             base_rpy_deg: [0.0; 3],
             chain_base: "base_link".into(),
