@@ -182,6 +182,19 @@ fn main() -> Result<()> {
                     i.result.iterations
                 );
             }
+            let g = &report.grasp;
+            let kept = g.candidates.iter().filter(|c| c.status == "ok").count();
+            match g.best {
+                Some(b) => {
+                    let c = &g.candidates[b];
+                    let a = c.candidate.approach;
+                    eprintln!(
+                        "  grasp: {kept}/{} candidates kept, best #{b} approaching along [{:.2}, {:.2}, {:.2}] with score {:.3} over {} hypotheses ({:.0} ms)",
+                        g.candidates.len(), a[0], a[1], a[2], c.score, g.hypotheses, g.wall_ms
+                    );
+                }
+                None => eprintln!("  grasp: no candidate kept of {} ({:.0} ms)", g.candidates.len(), g.wall_ms),
+            }
             eprintln!("wrote {}", out.join("report.json").display());
         }
         Command::Estimate { model, cloud, viewpoint, no_visibility, seed, scale, symmetry_axis, params, out } => {
