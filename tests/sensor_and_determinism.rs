@@ -55,17 +55,25 @@ fn outliers_and_texture_region_are_honoured() {
     }
 }
 
-fn run_with_threads(threads: usize) -> Vec<(Vector3<f64>, [f64; 4], f64)> {
+type RunDigest = (Vec<(Vector3<f64>, [f64; 4], f64)>, Vec<(String, f64, Vec<bool>)>);
+
+fn run_with_threads(threads: usize) -> RunDigest {
     let scene = load("box_front");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
-        let (_, est, _) = posegrasp::pipeline::run_scene(&scene, None).unwrap();
-        est.particles.iter().map(|p| (p.pose.translation.vector, p.pose.rotation.coords.into(), p.weight)).collect()
+        let (rep, est, _) = posegrasp::pipeline::run_scene(&scene, None).unwrap();
+        let particles = est
+            .particles
+            .iter()
+            .map(|p| (p.pose.translation.vector, p.pose.rotation.coords.into(), p.weight))
+            .collect();
+        let grasps = rep.grasp.candidates.iter().map(|c| (c.status.clone(), c.score, c.outcomes.clone())).collect();
+        (particles, grasps)
     })
 }
 
 #[test]
-fn same_seed_same_particles_whatever_the_thread_count() {
+fn same_seed_same_particles_and_grasp_scores_whatever_the_thread_count() {
     let one = run_with_threads(1);
     let two = run_with_threads(2);
     let four = run_with_threads(4);
@@ -77,7 +85,7 @@ fn same_seed_same_particles_whatever_the_thread_count() {
     let (_, est, _) = posegrasp::pipeline::run_scene(&other, None).unwrap();
     assert_ne!(
         est.particles.len() as f64 + est.particles[0].weight,
-        one.len() as f64 + one[0].2,
+        one.0.len() as f64 + one.0[0].2,
         "another seed gives another result"
     );
 }
