@@ -134,6 +134,40 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
             });
         }
     }
+    // Eq. 10 cost evaluations (planning's inner loop) at random configurations of the chain.
+    {
+        use rand::Rng;
+        let sc = Scene::load(&scenes.join("box_front.toml"))?;
+        let cloud = scene_cloud(&sc, sc.file.sensor.points, 1);
+        let est = scaling_series(&cloud, &sc.model, Some(sc.rig.viewpoint()), &params, 1, None)?;
+        let field =
+            posegrasp::planning::CostField::new(&sc.grasp_setup, &sc.model, &est.particles, &Default::default())?;
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let robot = &sc.grasp_setup.robot;
+        let configs: Vec<Vec<f64>> = (0..1000)
+            .map(|_| {
+                let mut q = sc.grasp_setup.start.clone();
+                for &d in &sc.grasp_setup.chain.dofs {
+                    q[d] = rng.random_range(robot.joints[d].lower..=robot.joints[d].upper);
+                }
+                q
+            })
+            .collect();
+        let (median, min, valid) = time(reps.min(3), || configs.iter().filter(|q| field.cost(q).is_some()).count());
+        eprintln!(
+            "planning cost (Eq. 10), {} hypotheses: {:.1} µs per configuration ({valid}/1000 collision-free)",
+            field.hypotheses.len(),
+            median * 1e3 / 1000.0
+        );
+        rows.push(Row {
+            case: "planning cost per 1000 configurations".into(),
+            points: field.hypotheses.len(),
+            triangles: 0,
+            median_ms: median,
+            min_ms: min,
+            particles: valid,
+        });
+    }
     if let Some(path) = out {
         std::fs::write(path, serde_json::to_string_pretty(&rows)?)?;
     }

@@ -56,6 +56,7 @@ pub mod math;
 pub mod params;
 pub mod perception;
 pub mod pipeline;
+pub mod planning;
 pub mod report;
 pub mod robot;
 pub mod scene;

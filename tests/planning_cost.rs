@@ -1,0 +1,109 @@
+//! The Eq. 10 cost field: values against distances the test controls, collisions as invalid
+//! configurations, and the bundled scene's start versus grasp configurations.
+
+mod common;
+
+use common::{load, run_seed};
+use nalgebra::{UnitQuaternion, Vector3};
+use posegrasp::estimation::Particle;
+use posegrasp::geometry::{ObjectModel, Shape};
+use posegrasp::grasp::{GraspSetup, HandFrame, HandModel};
+use posegrasp::math::{pose, Pose};
+use posegrasp::planning::{CostField, CostParams};
+use posegrasp::robot::RobotModel;
+use std::path::Path;
+
+const SLIDER: &str = r#"<robot name="slider">
+  <link name="world"/><link name="px"/><link name="py"/><link name="tip"/>
+  <joint name="x" type="prismatic"><parent link="world"/><child link="px"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="y" type="prismatic"><parent link="px"/><child link="py"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="z" type="prismatic"><parent link="py"/><child link="tip"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+</robot>"#;
+
+/// A gripper carried by three slides, pointing down (+z of the gripper = −z of the world), above a
+/// table whose top is at z = 0.
+fn setup() -> GraspSetup {
+    let robot = RobotModel::from_str(SLIDER, Path::new("slider.urdf"), &[]).unwrap();
+    let chain = robot.chain("world", "tip").unwrap();
+    let g = RobotModel::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf"), &[])
+        .unwrap();
+    let hand = HandModel::new(
+        g,
+        "gripper_base",
+        &[("left_finger_joint".into(), 0.045)],
+        &[("left_finger_joint".into(), 0.0)],
+        0.004,
+    )
+    .unwrap();
+    GraspSetup {
+        start: vec![0.0; robot.joints.len()],
+        robot,
+        base: Pose::identity(),
+        chain,
+        hand,
+        mount: pose(Vector3::zeros(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)),
+        frame: HandFrame { centre_xy: [0.0, 0.0], palm_face_m: 0.02 },
+        table: Some(posegrasp::grasp::ranking::table_box(0.0, [0.0, 0.0], [2.0, 2.0, 0.05])),
+    }
+}
+
+fn at(x: f64, y: f64, z: f64) -> Vec<f64> {
+    vec![x, y, z]
+}
+
+#[test]
+fn cost_follows_equation_10_and_collisions_are_invalid() {
+    let ball = ObjectModel::new(Shape::Sphere { radius: 0.03 });
+    let particles = vec![
+        Particle { pose: pose(Vector3::new(0.3, 0.0, 0.03), UnitQuaternion::identity()), weight: 0.25, potential: 0.0 },
+        Particle { pose: pose(Vector3::new(0.3, 0.2, 0.03), UnitQuaternion::identity()), weight: 0.75, potential: 0.0 },
+    ];
+    let params = CostParams { weight_share: 1.0, ..Default::default() };
+    let field = CostField::new(&setup(), &ball, &particles, &params).unwrap();
+    assert_eq!(field.hypotheses.len(), 2);
+    // High above the table, far from both hypotheses.
+    let far = at(-0.3, 0.0, 0.4);
+    let d = field.distances(&far);
+    let c = field.cost_of(&d).unwrap();
+    // Hypotheses come heaviest first.
+    assert!((field.hypotheses[0].weight - 0.75).abs() < 1e-12);
+    let by_hand = (0.75 / d.hypotheses[0] + 0.25 / d.hypotheses[1]).max(1.0 / d.obstacles[0]);
+    assert!((c - by_hand).abs() < 1e-12);
+    // Closer to the heavier hypothesis: the cost grows.
+    let near = at(0.3, 0.2, 0.2);
+    assert!(field.cost(&near).unwrap() > c);
+    // The gripper's lowest points are 6.5 cm below its frame (pads): at z = 0.03 they are inside
+    // the table. Over the ball, the open jaws straddle it at z = 0.1, but at z = 0.07 the palm
+    // (2 cm thick) dips into the ball's top.
+    assert!(field.cost(&at(-0.5, 0.5, 0.03)).is_none(), "hand in the table must be invalid");
+    assert!(field.cost(&at(0.3, 0.0, 0.1)).is_some(), "open jaws around the ball are free");
+    assert!(field.cost(&at(0.3, 0.0, 0.07)).is_none(), "palm in the object must be invalid");
+    // Over the lighter hypothesis only.
+    let over_light = field.distances(&at(0.3, 0.0, 0.2));
+    let over_heavy = field.distances(&at(0.3, 0.2, 0.2));
+    assert!(over_light.hypotheses[1] < over_light.hypotheses[0]);
+    assert!(
+        field.cost_of(&over_heavy).unwrap() > field.cost_of(&over_light).unwrap(),
+        "the heavier hypothesis weighs more"
+    );
+}
+
+#[test]
+fn bundled_scene_start_is_free_and_the_grasp_is_costlier() {
+    let scene = load("box_front");
+    let (rep, est, _) = run_seed(&scene, 1);
+    let field = CostField::new(&scene.grasp_setup, &scene.model, &est.particles, &CostParams::default()).unwrap();
+    let start_cost = field.cost(&scene.grasp_setup.start).expect("the start configuration is collision-free");
+    let best = &rep.grasp.candidates[rep.grasp.best.unwrap()];
+    let mut q = scene.grasp_setup.start.clone();
+    for (k, &d) in scene.grasp_setup.chain.dofs.iter().enumerate() {
+        q[d] = best.ik.as_ref().unwrap()[k];
+    }
+    scene.grasp_setup.robot.apply_mimic(&mut q);
+    let d = field.distances(&q);
+    let nearest = d.hypotheses.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(nearest < 0.02, "at the grasp the hand is near the object ({nearest} m)");
+    if let Some(c) = field.cost_of(&d) {
+        assert!(c > start_cost, "grasp cost {c} vs start {start_cost}");
+    }
+}
