@@ -61,12 +61,36 @@ pub struct Distances {
     pub hypotheses: Vec<f64>,
 }
 
+/// Surface samples of one robot part with a sphere around them.
+#[derive(Debug, Clone)]
+struct SampleGroup {
+    points: Vec<Vector3<f64>>,
+    centre: Vector3<f64>,
+    radius: f64,
+}
+
+impl SampleGroup {
+    fn new(points: Vec<Vector3<f64>>) -> Self {
+        let centre = points.iter().sum::<Vector3<f64>>() / points.len().max(1) as f64;
+        let radius = points.iter().map(|p| (p - centre).norm()).fold(0.0, f64::max);
+        Self { points, centre, radius }
+    }
+
+    fn moved(&self, pose: &Pose) -> Self {
+        Self {
+            points: self.points.iter().map(|p| (pose * Point3::from(*p)).coords).collect(),
+            centre: (pose * Point3::from(self.centre)).coords,
+            radius: self.radius,
+        }
+    }
+}
+
 /// Eq. 10 for one robot, its hand, the obstacles and the object's hypotheses.
 #[derive(Debug, Clone)]
 pub struct CostField {
     setup: GraspSetup,
-    /// Links moved by the chain with their samples (link frame) and a sphere around them.
-    arm: Vec<(usize, Vec<Vector3<f64>>, Vector3<f64>, f64)>,
+    /// Links moved by the chain with their samples (link frame).
+    arm: Vec<(usize, SampleGroup)>,
     obstacles: Vec<(ObjectModel, Pose)>,
     object: ObjectModel,
     pub hypotheses: Vec<Hypothesis>,
@@ -92,9 +116,7 @@ impl CostField {
                 .flat_map(|g| sample_shape(&g.shape, &g.origin, params.sample_spacing_m))
                 .collect();
             if !pts.is_empty() {
-                let c = pts.iter().sum::<Vector3<f64>>() / pts.len() as f64;
-                let r = pts.iter().map(|p| (p - c).norm()).fold(0.0, f64::max);
-                arm.push((l, pts, c, r));
+                arm.push((l, SampleGroup::new(pts)));
             }
         }
         let (hypotheses, _) =
@@ -116,44 +138,32 @@ impl CostField {
 
     /// The robot's samples at configuration `q`, in groups (one per arm link, one for the open
     /// hand), each with a bounding sphere (world centre, radius).
-    fn robot_groups(&self, q: &[f64]) -> Vec<(Vec<Vector3<f64>>, Vector3<f64>, f64)> {
+    fn robot_groups(&self, q: &[f64]) -> Vec<SampleGroup> {
         let s = &self.setup;
         let poses = s.robot.forward(&s.base, q);
-        let mut groups: Vec<(Vec<Vector3<f64>>, Vector3<f64>, f64)> = self
-            .arm
-            .iter()
-            .map(|(l, ss, c, r)| {
-                (
-                    ss.iter().map(|p| (poses[*l] * Point3::from(*p)).coords).collect(),
-                    (poses[*l] * Point3::from(*c)).coords,
-                    *r,
-                )
-            })
-            .collect();
+        let mut groups: Vec<SampleGroup> = self.arm.iter().map(|(l, g)| g.moved(&poses[*l])).collect();
         let palm = poses[s.chain.tip] * s.mount;
         let hand_poses = s.hand.robot.forward_from(s.hand.palm, &palm, &s.hand.q_open);
         let hand: Vec<Vector3<f64>> = s.hand.sample_points(&hand_poses).collect();
         if !hand.is_empty() {
-            let c = hand.iter().sum::<Vector3<f64>>() / hand.len() as f64;
-            let r = hand.iter().map(|p| (p - c).norm()).fold(0.0, f64::max);
-            groups.push((hand, c, r));
+            groups.push(SampleGroup::new(hand));
         }
         groups
     }
 
     /// World positions of the robot's samples (arm links and the open hand) at configuration `q`.
     pub fn robot_points(&self, q: &[f64]) -> Vec<Vector3<f64>> {
-        self.robot_groups(q).into_iter().flat_map(|g| g.0).collect()
+        self.robot_groups(q).into_iter().flat_map(|g| g.points).collect()
     }
 
     /// Smallest signed distance of the groups' samples to a shape, nearest sphere first; once a
     /// group's sphere is farther than the best so far, none of the rest can be nearer.
-    fn min_distance(groups: &[(Vec<Vector3<f64>>, Vector3<f64>, f64)], model: &ObjectModel, pose: &Pose) -> f64 {
+    fn min_distance(groups: &[SampleGroup], model: &ObjectModel, pose: &Pose) -> f64 {
         let reach = model.shape.bounding_radius();
         let mut order: Vec<(f64, usize)> = groups
             .iter()
             .enumerate()
-            .map(|(i, (_, c, r))| ((c - pose.translation.vector).norm() - reach - r, i))
+            .map(|(i, g)| ((g.centre - pose.translation.vector).norm() - reach - g.radius, i))
             .collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut best = f64::INFINITY;
@@ -161,7 +171,7 @@ impl CostField {
             if gap >= best {
                 break;
             }
-            let pts = &groups[i].0;
+            let pts = &groups[i].points;
             for w in pts {
                 best = best.min(model.signed_distance(&pose.inverse_transform_point(&Point3::from(*w)).coords).0);
             }
