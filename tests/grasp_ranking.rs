@@ -6,7 +6,7 @@ use common::{load, run_seed};
 use nalgebra::{UnitQuaternion, Vector3};
 use posegrasp::estimation::Particle;
 use posegrasp::geometry::{ObjectModel, Shape};
-use posegrasp::grasp::{rank_grasps, GraspParams, GraspSetup, HandFrame, HandModel};
+use posegrasp::grasp::{rank_grasps, GraspParams, GraspSetup, HandFrame};
 use posegrasp::math::{pose, Pose};
 use posegrasp::robot::RobotModel;
 use std::path::Path;
@@ -27,16 +27,7 @@ fn flyer_setup() -> GraspSetup {
     let robot = RobotModel::from_str(FLYER, Path::new("flyer.urdf"), &[]).unwrap();
     let chain = robot.chain("world", "tip").unwrap();
     let start = vec![0.0; robot.joints.len()];
-    let g = RobotModel::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf"), &[])
-        .unwrap();
-    let hand = HandModel::new(
-        g,
-        "gripper_base",
-        &[("left_finger_joint".into(), 0.045)],
-        &[("left_finger_joint".into(), 0.0)],
-        0.004,
-    )
-    .unwrap();
+    let hand = common::gripper_hand();
     GraspSetup {
         robot,
         base: Pose::identity(),

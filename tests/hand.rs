@@ -3,20 +3,14 @@
 //! box wider than the opening fails on interpenetration; no object fails on contact; no friction
 //! fails force closure.
 
+mod common;
+
 use nalgebra::{UnitQuaternion, Vector3};
 use posegrasp::geometry::{ObjectModel, Shape};
 use posegrasp::grasp::{ForceClosureParams, HandModel, HandParams};
 use posegrasp::math::{pose, Pose};
 use posegrasp::robot::RobotModel;
 use std::path::Path;
-
-fn gripper() -> HandModel {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf");
-    let robot = RobotModel::load(&p, &[]).unwrap();
-    let open = [("left_finger_joint".to_string(), 0.045)];
-    let closed = [("left_finger_joint".to_string(), 0.0)];
-    HandModel::new(robot, "gripper_base", &open, &closed, 0.004).unwrap()
-}
 
 fn small_box() -> ObjectModel {
     ObjectModel::new(Shape::Box { half: Vector3::new(0.015, 0.02, 0.025) })
@@ -28,7 +22,7 @@ fn at(y: f64) -> Pose {
 
 #[test]
 fn centred_parallel_jaw_grasp_succeeds_with_simultaneous_contacts() {
-    let hand = gripper();
+    let hand = common::gripper_hand();
     assert_eq!(hand.fingers.len(), 2, "two jaws, each closing on its own");
     let params =
         HandParams { force_closure: ForceClosureParams { epsilon: true, ..Default::default() }, ..Default::default() };
@@ -48,7 +42,7 @@ fn centred_parallel_jaw_grasp_succeeds_with_simultaneous_contacts() {
 
 #[test]
 fn off_centre_box_fails_on_contact_timing() {
-    let hand = gripper();
+    let hand = common::gripper_hand();
     // 6 mm off centre: the jaws touch at t = 19/45 and 31/45, 0.27 apart.
     let out = hand.close(&Pose::identity(), &small_box(), &at(0.006), &HandParams::default()).unwrap();
     assert!(!out.success);
@@ -59,7 +53,7 @@ fn off_centre_box_fails_on_contact_timing() {
 
 #[test]
 fn too_wide_box_interpenetrates_the_open_hand() {
-    let hand = gripper();
+    let hand = common::gripper_hand();
     let wide = ObjectModel::new(Shape::Box { half: Vector3::new(0.015, 0.05, 0.025) });
     let out = hand.close(&Pose::identity(), &wide, &at(0.0), &HandParams::default()).unwrap();
     assert!(!out.success);
@@ -68,7 +62,7 @@ fn too_wide_box_interpenetrates_the_open_hand() {
 
 #[test]
 fn missing_object_and_frictionless_contacts_fail() {
-    let hand = gripper();
+    let hand = common::gripper_hand();
     let far = pose(Vector3::new(1.0, 0.0, 0.0), UnitQuaternion::identity());
     let out = hand.close(&Pose::identity(), &small_box(), &far, &HandParams::default()).unwrap();
     assert!(!out.success && out.reason.unwrap().contains("without touching"));

@@ -7,7 +7,7 @@ use common::{load, run_seed};
 use nalgebra::{UnitQuaternion, Vector3};
 use posegrasp::estimation::Particle;
 use posegrasp::geometry::{ObjectModel, Shape};
-use posegrasp::grasp::{GraspSetup, HandFrame, HandModel};
+use posegrasp::grasp::{GraspSetup, HandFrame};
 use posegrasp::math::{pose, Pose};
 use posegrasp::planning::{CostField, CostParams};
 use posegrasp::robot::RobotModel;
@@ -25,16 +25,7 @@ const SLIDER: &str = r#"<robot name="slider">
 fn setup() -> GraspSetup {
     let robot = RobotModel::from_str(SLIDER, Path::new("slider.urdf"), &[]).unwrap();
     let chain = robot.chain("world", "tip").unwrap();
-    let g = RobotModel::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf"), &[])
-        .unwrap();
-    let hand = HandModel::new(
-        g,
-        "gripper_base",
-        &[("left_finger_joint".into(), 0.045)],
-        &[("left_finger_joint".into(), 0.0)],
-        0.004,
-    )
-    .unwrap();
+    let hand = common::gripper_hand();
     GraspSetup {
         start: vec![0.0; robot.joints.len()],
         robot,

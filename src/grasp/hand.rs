@@ -230,16 +230,7 @@ impl HandModel {
             .map(|l| l.collisions.iter().flat_map(|g| sample_shape(&g.shape, &g.origin, spacing)).collect())
             .collect();
         let speed = fingers.iter().map(|f| Self::speed_bound(&robot, f, &q_open, &q_closed, &samples)).collect();
-        let bounds = samples
-            .iter()
-            .map(|ss| {
-                if ss.is_empty() {
-                    return (Vector3::zeros(), 0.0);
-                }
-                let c = ss.iter().sum::<Vector3<f64>>() / ss.len() as f64;
-                (c, ss.iter().map(|s| (s - c).norm()).fold(0.0, f64::max))
-            })
-            .collect();
+        let bounds = samples.iter().map(|ss| crate::math::bounding_sphere(ss)).collect();
         Ok(Self { robot, palm, fingers, q_open, q_closed, samples, hand_links, speed, bounds })
     }
 

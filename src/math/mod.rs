@@ -131,6 +131,15 @@ pub fn weighted_quaternion_mean(quats: &[UnitQuaternion<f64>], weights: &[f64]) 
     u
 }
 
+/// A sphere around points: their centroid and the largest distance to it (zero for none).
+pub fn bounding_sphere(points: &[Vector3<f64>]) -> (Vector3<f64>, f64) {
+    if points.is_empty() {
+        return (Vector3::zeros(), 0.0);
+    }
+    let centre = points.iter().sum::<Vector3<f64>>() / points.len() as f64;
+    (centre, points.iter().map(|p| (p - centre).norm()).fold(0.0, f64::max))
+}
+
 /// Principal component analysis of weighted 3-vectors: axes sorted by decreasing spread.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Pca {

@@ -71,8 +71,7 @@ struct SampleGroup {
 
 impl SampleGroup {
     fn new(points: Vec<Vector3<f64>>) -> Self {
-        let centre = points.iter().sum::<Vector3<f64>>() / points.len().max(1) as f64;
-        let radius = points.iter().map(|p| (p - centre).norm()).fold(0.0, f64::max);
+        let (centre, radius) = crate::math::bounding_sphere(&points);
         Self { points, centre, radius }
     }
 

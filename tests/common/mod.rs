@@ -29,3 +29,12 @@ pub fn temp_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// The bundled parallel-jaw gripper as a hand: jaws 45 mm open, closing to 0, 4 mm samples.
+pub fn gripper_hand() -> posegrasp::grasp::HandModel {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf");
+    let robot = posegrasp::robot::RobotModel::load(&p, &[]).unwrap();
+    let open = [("left_finger_joint".to_string(), 0.045)];
+    let closed = [("left_finger_joint".to_string(), 0.0)];
+    posegrasp::grasp::HandModel::new(robot, "gripper_base", &open, &closed, 0.004).unwrap()
+}
