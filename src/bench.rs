@@ -15,13 +15,16 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
-#[derive(Serialize)]
+#[derive(Serialize, Default)]
 struct Row {
     case: String,
     points: usize,
     triangles: usize,
     median_ms: f64,
     min_ms: f64,
+    /// 90th percentile over seeded runs (planning).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    p90_ms: Option<f64>,
     particles: usize,
 }
 
@@ -75,6 +78,7 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
             triangles: tris,
             median_ms: median,
             min_ms: min,
+            p90_ms: None,
             particles: n,
         });
     };
@@ -130,6 +134,7 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
                 triangles: 0,
                 median_ms: median,
                 min_ms: min,
+                p90_ms: None,
                 particles: kept,
             });
         }
@@ -165,8 +170,51 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
             triangles: 0,
             median_ms: median,
             min_ms: min,
+            p90_ms: None,
             particles: valid,
         });
+    }
+    // Reaching: T-RRT from the start to the best grasp over seeded runs, and how it grows with the
+    // number of pose hypotheses in the cost.
+    for name in ["box_front", "cylinder_front"] {
+        let mut sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
+        sc.file.planning.enabled = false;
+        let (rep, est, _) = posegrasp::pipeline::run_scene(&sc, None)?;
+        let Some(b) = rep.grasp.best else { continue };
+        let best = &rep.grasp.candidates[b];
+        let runs = if reps <= 3 { 10 } else { 30 };
+        for hyps in [1usize, 10, 30, 100] {
+            if hyps != 30 && name != "box_front" {
+                continue;
+            }
+            let mut params = sc.file.planning.clone();
+            params.baseline = false;
+            params.cost.max_hypotheses = hyps;
+            params.cost.weight_share = if hyps == 30 { params.cost.weight_share } else { 1.0 };
+            let field = posegrasp::planning::CostField::new(&sc.grasp_setup, &sc.model, &est.particles, &params.cost)?;
+            let mut ts = Vec::new();
+            let mut ok = 0;
+            for seed in 0..runs {
+                let r = posegrasp::planning::plan_reach(&field, best, &params, seed)?;
+                ok += r.result.success as usize;
+                ts.push(r.result.wall_ms);
+            }
+            ts.sort_by(f64::total_cmp);
+            let (median, p90) = (ts[ts.len() / 2], ts[ts.len() * 9 / 10]);
+            eprintln!(
+                "planning {name} (T-RRT, {} hypotheses): median {median:.0} ms, 90th percentile {p90:.0} ms, {ok}/{runs} succeeded",
+                field.hypotheses.len()
+            );
+            rows.push(Row {
+                case: format!("planning {name} (T-RRT), hypotheses in `points`, successes in `particles`"),
+                points: field.hypotheses.len(),
+                median_ms: median,
+                min_ms: ts[0],
+                p90_ms: Some(p90),
+                particles: ok,
+                ..Default::default()
+            });
+        }
     }
     if let Some(path) = out {
         std::fs::write(path, serde_json::to_string_pretty(&rows)?)?;

@@ -195,6 +195,28 @@ fn main() -> Result<()> {
                 }
                 None => eprintln!("  grasp: no candidate kept of {} ({:.0} ms)", g.candidates.len(), g.wall_ms),
             }
+            if let Some(p) = &report.planning {
+                let line = |label: &str, r: &posegrasp::planning::PathReport| {
+                    if r.success {
+                        eprintln!(
+                            "  {label}: {} points, min clearance {:.1} mm, max cost {:.1}, integral {:.1}, trees {}+{} ({:.0} ms)",
+                            r.path.len(),
+                            r.min_clearance_m * 1e3,
+                            r.max_cost,
+                            r.integral_cost,
+                            r.tree_sizes[0],
+                            r.tree_sizes[1],
+                            r.wall_ms
+                        );
+                    } else {
+                        eprintln!("  {label}: failed: {}", r.reason.as_deref().unwrap_or("?"));
+                    }
+                };
+                line("planning (T-RRT)", &p.result);
+                if let Some(b) = &p.baseline {
+                    line("baseline (RRT-Connect)", b);
+                }
+            }
             eprintln!("wrote {}", out.join("report.json").display());
         }
         Command::Estimate { model, cloud, viewpoint, no_visibility, seed, scale, symmetry_axis, params, out } => {

@@ -29,6 +29,7 @@ pub mod stage_seed {
     pub const SENSOR: u64 = 1;
     pub const FILTER: u64 = 3;
     pub const GRASP: u64 = 5;
+    pub const PLANNING: u64 = 6;
 }
 
 /// Why a pipeline run failed.
@@ -216,6 +217,9 @@ pub struct RunReport {
     pub evaluation: Evaluation,
     /// Stage 5: candidates, scores (Eq. 7), the best one.
     pub grasp: crate::grasp::GraspReport,
+    /// Stage 6: the reach to the best grasp (T-RRT on Eq. 10) and the RRT-Connect baseline;
+    /// `null` when planning is disabled.
+    pub planning: Option<crate::planning::PlanningReport>,
     pub wall_ms: f64,
 }
 
@@ -320,6 +324,7 @@ pub fn run_scene(
         &f.grasp,
         derive_seed(f.seed, stage_seed::GRASP, 0),
     )?;
+    let planning = plan_best(scene, &est, &grasp)?;
     let report = RunReport {
         scene: scene.name.clone(),
         scene_file: scene.path.as_ref().map(|p| p.display().to_string()),
@@ -332,9 +337,30 @@ pub fn run_scene(
         icp,
         evaluation,
         grasp,
+        planning,
         wall_ms: ms_since(t),
     };
     Ok((report, est, an))
+}
+
+/// Plans the reach to the best grasp, when planning is enabled (a report saying why when there is
+/// no grasp to reach).
+pub fn plan_best(
+    scene: &Scene,
+    est: &Estimate,
+    grasp: &crate::grasp::GraspReport,
+) -> Result<Option<crate::planning::PlanningReport>, PipelineError> {
+    let f = &scene.file;
+    if !f.planning.enabled {
+        return Ok(None);
+    }
+    let field = crate::planning::CostField::new(&scene.grasp_setup, &scene.model, &est.particles, &f.planning.cost)?;
+    let seed = derive_seed(f.seed, stage_seed::PLANNING, 0);
+    let report = match grasp.best {
+        Some(b) => crate::planning::plan_reach(&field, &grasp.candidates[b], &f.planning, seed)?,
+        None => crate::planning::reach::no_grasp(&field),
+    };
+    Ok(Some(report))
 }
 
 /// Writes the particles as CSV: index, pose, weight, potential, cluster, main-group flag.

@@ -7,35 +7,12 @@ use common::{load, run_seed};
 use nalgebra::{UnitQuaternion, Vector3};
 use posegrasp::estimation::Particle;
 use posegrasp::geometry::{ObjectModel, Shape};
-use posegrasp::grasp::{GraspSetup, HandFrame};
-use posegrasp::math::{pose, Pose};
+use posegrasp::grasp::GraspSetup;
+use posegrasp::math::pose;
 use posegrasp::planning::{CostField, CostParams};
-use posegrasp::robot::RobotModel;
-use std::path::Path;
 
-const SLIDER: &str = r#"<robot name="slider">
-  <link name="world"/><link name="px"/><link name="py"/><link name="tip"/>
-  <joint name="x" type="prismatic"><parent link="world"/><child link="px"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-  <joint name="y" type="prismatic"><parent link="px"/><child link="py"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-  <joint name="z" type="prismatic"><parent link="py"/><child link="tip"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-</robot>"#;
-
-/// A gripper carried by three slides, pointing down (+z of the gripper = −z of the world), above a
-/// table whose top is at z = 0.
 fn setup() -> GraspSetup {
-    let robot = RobotModel::from_str(SLIDER, Path::new("slider.urdf"), &[]).unwrap();
-    let chain = robot.chain("world", "tip").unwrap();
-    let hand = common::gripper_hand();
-    GraspSetup {
-        start: vec![0.0; robot.joints.len()],
-        robot,
-        base: Pose::identity(),
-        chain,
-        hand,
-        mount: pose(Vector3::zeros(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)),
-        frame: HandFrame { centre_xy: [0.0, 0.0], palm_face_m: 0.02 },
-        table: Some(posegrasp::grasp::ranking::table_box(0.0, [0.0, 0.0], [2.0, 2.0, 0.05])),
-    }
+    common::slider_setup()
 }
 
 fn at(x: f64, y: f64, z: f64) -> Vec<f64> {
@@ -96,5 +73,24 @@ fn bundled_scene_start_is_free_and_the_grasp_is_costlier() {
     assert!(nearest < 0.02, "at the grasp the hand is near the object ({nearest} m)");
     if let Some(c) = field.cost_of(&d) {
         assert!(c > start_cost, "grasp cost {c} vs start {start_cost}");
+    }
+}
+
+#[test]
+fn exact_distances_between_boxes_with_parallel_axes() {
+    // Ground truth: for axis-aligned boxes the distance is the norm of the per-axis gaps.
+    use parry3d_f64::math::Isometry;
+    use parry3d_f64::shape::{Cuboid, SharedShape};
+    use posegrasp::planning::collision::shape_distance;
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let mut v = |lo: f64, hi: f64| -> [f64; 3] { std::array::from_fn(|_| rng.random_range(lo..hi)) };
+    for _ in 0..2000 {
+        let (h1, h2, c1, c2) = (v(0.001, 0.5), v(0.001, 0.5), v(-1.0, 1.0), v(-1.0, 1.0));
+        let exact = (0..3).map(|k| ((c1[k] - c2[k]).abs() - h1[k] - h2[k]).max(0.0).powi(2)).sum::<f64>().sqrt();
+        let (s1, s2) = (SharedShape::new(Cuboid::new(h1.into())), SharedShape::new(Cuboid::new(h2.into())));
+        let at = |c: [f64; 3]| Isometry::translation(c[0], c[1], c[2]);
+        let d = shape_distance(&at(c1), &s1, &at(c2), &s2).unwrap();
+        assert!((d - exact).abs() < 1e-9, "{d} vs {exact}");
     }
 }

@@ -266,6 +266,11 @@ impl HandModel {
     }
 
     /// World positions of every collision sample of the hand for link poses `poses`.
+    /// The hand's links (palm first, then the fingers' links).
+    pub fn links(&self) -> &[usize] {
+        &self.hand_links
+    }
+
     pub fn sample_points<'a>(&'a self, poses: &'a [Option<Pose>]) -> impl Iterator<Item = Vector3<f64>> + 'a {
         self.hand_links
             .iter()

@@ -3,26 +3,34 @@
 //!                Σᵢ p(Xᵢ)/d(robot(q), object(Xᵢ)) ),
 //! where Xᵢ are the object's pose hypotheses with their probabilities.
 //!
-//! How it works: the collision shapes of the links moved by the arm chain and of the hand are
-//! sampled into surface points once; for a configuration q, forward kinematics places them, and
-//! the distance from the robot to a shape is the smallest signed distance of those points to it
-//! (exact for the analytic shapes, up to the sample spacing for the robot's surfaces). A negative
-//! distance is a collision: the configuration is invalid and has no cost. The hypotheses are the
-//! particles merged into weighted representatives, heaviest first, until `weight_share` of the
-//! weight is covered (at most `max_hypotheses`), as for grasp ranking. Distances are floored at
-//! `min_distance_m` so the cost stays finite at contact.
+//! How it works: the robot is every collision shape moved by the chain — the links below the
+//! chain's first joint (torso, arm, and what rides on them such as the head), except what hangs
+//! below the chain's tip, which the mounted hand replaces — plus the hand's own shapes at its open
+//! configuration. For a configuration q, forward kinematics places them and the distance from the
+//! robot to a shape is the exact smallest distance over the robot's shapes (parry3d, see
+//! [`collision`](super::collision)). A distance of 0 is a collision: the configuration is invalid
+//! and has no cost. The hypotheses are the particles merged into weighted representatives,
+//! heaviest first, until `weight_share` of the weight is covered (at most `max_hypotheses`), as for
+//! grasp ranking. Distances are floored at `min_distance_m` so the cost stays finite.
+//!
+//! The robot's links are not tested against each other (no self-collision), and the hand rides
+//! open: the planner moves the arm, not the fingers.
+//!
+//! [`CostField::motion_bound`] gives, for a straight joint-space segment, a bound on how far any
+//! robot point can move along it (each joint's lever arm times its change); the planner uses it to
+//! certify whole segments collision-free from the clearance at their ends.
 
+use super::collision::{min_distance, object_shape, Body, Placed, Target};
 use crate::estimation::Particle;
 use crate::geometry::ObjectModel;
-use crate::grasp::hand::sample_shape;
 use crate::grasp::ranking::{representative_hypotheses, Hypothesis};
 use crate::grasp::GraspSetup;
 use crate::math::Pose;
 use crate::params::{count_in_range, in_range_open_low, ParamError};
-use nalgebra::{Point3, Vector3};
+use crate::robot::model::JointKind;
 use serde::{Deserialize, Serialize};
 
-/// Parameters of the cost field (`[planning]` in a scene, later).
+/// Parameters of the cost field (part of `[planning]` in a scene).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CostParams {
@@ -30,24 +38,21 @@ pub struct CostParams {
     pub weight_share: f64,
     /// Most object hypotheses in the cost.
     pub max_hypotheses: usize,
-    /// Spacing of the robot's surface samples (m).
-    pub sample_spacing_m: f64,
     /// Distances below this count as this (m).
     pub min_distance_m: f64,
 }
 
 impl Default for CostParams {
     fn default() -> Self {
-        Self { weight_share: 0.9, max_hypotheses: 30, sample_spacing_m: 0.01, min_distance_m: 1e-3 }
+        Self { weight_share: 0.9, max_hypotheses: 30, min_distance_m: 1e-3 }
     }
 }
 
 impl CostParams {
     pub fn validate(&self) -> Result<(), ParamError> {
-        in_range_open_low("planning.weight_share", self.weight_share, 0.0, 1.0)?;
-        count_in_range("planning.max_hypotheses", self.max_hypotheses, 1, 100_000)?;
-        in_range_open_low("planning.sample_spacing_m", self.sample_spacing_m, 1e-4, 0.5)?;
-        in_range_open_low("planning.min_distance_m", self.min_distance_m, 0.0, 1.0)?;
+        in_range_open_low("planning.cost.weight_share", self.weight_share, 0.0, 1.0)?;
+        count_in_range("planning.cost.max_hypotheses", self.max_hypotheses, 1, 100_000)?;
+        in_range_open_low("planning.cost.min_distance_m", self.min_distance_m, 0.0, 1.0)?;
         Ok(())
     }
 }
@@ -55,45 +60,39 @@ impl CostParams {
 /// The distances behind one cost evaluation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Distances {
-    /// Smallest distance to each known obstacle (m; negative: collision).
+    /// Smallest distance to each known obstacle (m; 0: collision).
     pub obstacles: Vec<f64>,
-    /// Smallest distance to the object at each hypothesis (m; negative: collision).
+    /// Smallest distance to the object at each hypothesis (m; 0: collision).
     pub hypotheses: Vec<f64>,
 }
 
-/// Surface samples of one robot part with a sphere around them.
-#[derive(Debug, Clone)]
-struct SampleGroup {
-    points: Vec<Vector3<f64>>,
-    centre: Vector3<f64>,
-    radius: f64,
-}
-
-impl SampleGroup {
-    fn new(points: Vec<Vector3<f64>>) -> Self {
-        let (centre, radius) = crate::math::bounding_sphere(&points);
-        Self { points, centre, radius }
-    }
-
-    fn moved(&self, pose: &Pose) -> Self {
-        Self {
-            points: self.points.iter().map(|p| (pose * Point3::from(*p)).coords).collect(),
-            centre: (pose * Point3::from(self.centre)).coords,
-            radius: self.radius,
-        }
+impl Distances {
+    /// The smallest of all distances.
+    pub fn clearance(&self) -> f64 {
+        self.obstacles.iter().chain(&self.hypotheses).copied().fold(f64::INFINITY, f64::min)
     }
 }
 
 /// Eq. 10 for one robot, its hand, the obstacles and the object's hypotheses.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct CostField {
     setup: GraspSetup,
-    /// Links moved by the chain with their samples (link frame).
-    arm: Vec<(usize, SampleGroup)>,
-    obstacles: Vec<(ObjectModel, Pose)>,
-    object: ObjectModel,
+    /// Robot links moved by the chain, with their bodies.
+    arm: Vec<(usize, Vec<Body>)>,
+    /// The open hand's bodies in the palm frame.
+    hand: Vec<Body>,
+    obstacles: Vec<Target>,
+    targets: Vec<Target>,
     pub hypotheses: Vec<Hypothesis>,
     params: CostParams,
+    /// Per chain dof, a bound on the distance of any robot point from its axis (m; 1 for slides).
+    levers: Vec<f64>,
+}
+
+impl std::fmt::Debug for CostField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CostField").field("hypotheses", &self.hypotheses).field("params", &self.params).finish()
+    }
 }
 
 impl CostField {
@@ -106,90 +105,177 @@ impl CostField {
     ) -> Result<Self, ParamError> {
         params.validate()?;
         let robot = &setup.robot;
-        let mut arm = Vec::new();
-        for &j in &setup.chain.joints {
-            let l = robot.joints[j].child;
-            let pts: Vec<Vector3<f64>> = robot.links[l]
-                .collisions
+        let chain = &setup.chain;
+        let below_tip: Vec<usize> = robot.subtree_joints(chain.tip).iter().map(|&j| robot.joints[j].child).collect();
+        let first = chain.joints.first().map(|&j| robot.joints[j].child).unwrap_or(chain.tip);
+        let mut moved = vec![first];
+        moved.extend(robot.subtree_joints(first).iter().map(|&j| robot.joints[j].child));
+        let bodies = |link: &crate::robot::model::Link| -> Result<Vec<Body>, ParamError> {
+            link.collisions
                 .iter()
-                .flat_map(|g| sample_shape(&g.shape, &g.origin, params.sample_spacing_m))
-                .collect();
-            if !pts.is_empty() {
-                arm.push((l, SampleGroup::new(pts)));
+                .map(|g| Body::from_spec(&g.shape, &g.origin))
+                .collect::<Result<_, _>>()
+                .map_err(|e| ParamError::new(format!("robot link {} collision", link.name), e, "a readable mesh"))
+        };
+        let mut arm = Vec::new();
+        for l in moved.into_iter().filter(|l| !below_tip.contains(l)) {
+            let b = bodies(&robot.links[l])?;
+            if !b.is_empty() {
+                arm.push((l, b));
+            }
+        }
+        let hand_poses = setup.hand.robot.forward_from(setup.hand.palm, &Pose::identity(), &setup.hand.q_open);
+        let mut hand = Vec::new();
+        for &l in setup.hand.links() {
+            if let Some(p) = hand_poses[l] {
+                for mut b in bodies(&setup.hand.robot.links[l])? {
+                    b.local = p * b.local;
+                    hand.push(b);
+                }
             }
         }
         let (hypotheses, _) =
             representative_hypotheses(particles, params.weight_share, params.max_hypotheses, 0.003, 1f64.to_radians());
-        Ok(Self {
-            setup: setup.clone(),
-            arm,
-            obstacles: setup.table.iter().cloned().collect(),
-            object: object.clone(),
-            hypotheses,
-            params: params.clone(),
-        })
+        let shape = object_shape(object);
+        let targets = hypotheses.iter().map(|h| Target::new(object, &shape, &h.pose)).collect();
+        let obstacles = setup.table.iter().map(|(m, p)| Target::new(m, &object_shape(m), p)).collect::<Vec<Target>>();
+        let levers = Self::lever_bounds(setup, &arm, &hand);
+        Ok(Self { setup: setup.clone(), arm, hand, obstacles, targets, hypotheses, params: params.clone(), levers })
+    }
+
+    /// Per chain dof, the farthest any robot body can be from that joint's origin: the chain's
+    /// offsets beyond it plus the farthest body on the links it moves (conservative, pose-free).
+    fn lever_bounds(setup: &GraspSetup, arm: &[(usize, Vec<Body>)], hand: &[Body]) -> Vec<f64> {
+        let robot = &setup.robot;
+        let chain = &setup.chain;
+        let reach = |b: &Body| b.local.translation.vector.norm() + b.radius;
+        // Per chain joint (in order), the farthest body carried by its child link, from that link.
+        let on_link: Vec<f64> = chain
+            .joints
+            .iter()
+            .map(|&j| {
+                let l = robot.joints[j].child;
+                let own =
+                    arm.iter().filter(|(al, _)| *al == l).flat_map(|(_, b)| b.iter().map(reach)).fold(0.0, f64::max);
+                // Links hanging off the chain here (e.g. the head on the chest): their subtree,
+                // from this link, bounded by the sum of offsets and bodies below.
+                let off: f64 = robot
+                    .subtree_joints(l)
+                    .iter()
+                    .map(|&k| robot.joints[k].child)
+                    .filter(|c| !chain.joints.iter().any(|&cj| robot.joints[cj].child == *c))
+                    .map(|c| {
+                        let depth: f64 = Self::path_length(robot, l, c);
+                        depth
+                            + arm
+                                .iter()
+                                .filter(|(al, _)| *al == c)
+                                .flat_map(|(_, b)| b.iter().map(reach))
+                                .fold(0.0, f64::max)
+                    })
+                    .fold(0.0, f64::max);
+                own.max(off)
+            })
+            .collect();
+        let hand_reach = setup.mount.translation.vector.norm() + hand.iter().map(reach).fold(0.0, f64::max);
+        let mut levers = Vec::new();
+        for (i, &j) in chain.joints.iter().enumerate() {
+            if !chain.dofs.contains(&j) {
+                continue;
+            }
+            if robot.joints[j].kind == JointKind::Prismatic {
+                levers.push(1.0);
+                continue;
+            }
+            let mut best = on_link[i];
+            let mut along = 0.0;
+            for (k, &jk) in chain.joints.iter().enumerate().skip(i + 1) {
+                along += robot.joints[jk].origin.translation.vector.norm();
+                best = best.max(along + on_link[k]);
+            }
+            levers.push(best.max(along + hand_reach));
+        }
+        levers
+    }
+
+    /// Sum of joint offsets from link `from` down to its descendant `to`.
+    fn path_length(robot: &crate::robot::RobotModel, from: usize, to: usize) -> f64 {
+        let mut len = 0.0;
+        let mut l = to;
+        while l != from {
+            match robot.joints.iter().find(|j| j.child == l) {
+                Some(j) => {
+                    len += j.origin.translation.vector.norm();
+                    l = j.parent;
+                }
+                None => break,
+            }
+        }
+        len
     }
 
     /// Adds a known obstacle.
     pub fn add_obstacle(&mut self, model: ObjectModel, pose: Pose) {
-        self.obstacles.push((model, pose));
+        self.obstacles.push(Target::new(&model, &object_shape(&model), &pose));
     }
 
-    /// The robot's samples at configuration `q`, in groups (one per arm link, one for the open
-    /// hand), each with a bounding sphere (world centre, radius).
-    fn robot_groups(&self, q: &[f64]) -> Vec<SampleGroup> {
+    /// The setup the field was built for.
+    pub fn setup(&self) -> &GraspSetup {
+        &self.setup
+    }
+
+    /// Bound on how far any robot point moves along the straight segment between chain vectors
+    /// `a` and `b` (m).
+    pub fn motion_bound(&self, a: &[f64], b: &[f64]) -> f64 {
+        self.levers.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (x - y).abs()).sum()
+    }
+
+    /// The robot's bodies placed at configuration `q` (a full joint vector).
+    fn placed(&self, q: &[f64]) -> Vec<Placed> {
         let s = &self.setup;
         let poses = s.robot.forward(&s.base, q);
-        let mut groups: Vec<SampleGroup> = self.arm.iter().map(|(l, g)| g.moved(&poses[*l])).collect();
-        let palm = poses[s.chain.tip] * s.mount;
-        let hand_poses = s.hand.robot.forward_from(s.hand.palm, &palm, &s.hand.q_open);
-        let hand: Vec<Vector3<f64>> = s.hand.sample_points(&hand_poses).collect();
-        if !hand.is_empty() {
-            groups.push(SampleGroup::new(hand));
-        }
-        groups
-    }
-
-    /// World positions of the robot's samples (arm links and the open hand) at configuration `q`.
-    pub fn robot_points(&self, q: &[f64]) -> Vec<Vector3<f64>> {
-        self.robot_groups(q).into_iter().flat_map(|g| g.points).collect()
-    }
-
-    /// Smallest signed distance of the groups' samples to a shape, nearest sphere first; once a
-    /// group's sphere is farther than the best so far, none of the rest can be nearer.
-    fn min_distance(groups: &[SampleGroup], model: &ObjectModel, pose: &Pose) -> f64 {
-        let reach = model.shape.bounding_radius();
-        let mut order: Vec<(f64, usize)> = groups
+        let mut out: Vec<Placed> = self
+            .arm
             .iter()
-            .enumerate()
-            .map(|(i, g)| ((g.centre - pose.translation.vector).norm() - reach - g.radius, i))
+            .flat_map(|(l, bs)| bs.iter().map(|b| Placed::new(b, &poses[*l])).collect::<Vec<_>>())
             .collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let palm = poses[s.chain.tip] * s.mount;
+        out.extend(self.hand.iter().map(|b| Placed::new(b, &palm)));
+        out
+    }
+
+    /// The distances at configuration `q` (a full joint vector).
+    pub fn distances(&self, q: &[f64]) -> Distances {
+        let bodies = self.placed(q);
+        Distances {
+            obstacles: self.obstacles.iter().map(|t| min_distance(&bodies, t, 0.0)).collect(),
+            hypotheses: self.targets.iter().map(|t| min_distance(&bodies, t, 0.0)).collect(),
+        }
+    }
+
+    /// The smallest distance to any obstacle or hypothesis at `q` (0 in collision); exact above
+    /// `floor`, and some value ≤ `floor` once it is known to be that small.
+    pub fn clearance(&self, q: &[f64], floor: f64) -> f64 {
+        let bodies = self.placed(q);
         let mut best = f64::INFINITY;
-        for (gap, i) in order {
-            if gap >= best {
+        for t in self.obstacles.iter().chain(&self.targets) {
+            best = best.min(min_distance(&bodies, t, floor));
+            if best <= floor {
                 break;
-            }
-            let pts = &groups[i].points;
-            for w in pts {
-                best = best.min(model.signed_distance(&pose.inverse_transform_point(&Point3::from(*w)).coords).0);
             }
         }
         best
     }
 
-    /// The distances at configuration `q`.
-    pub fn distances(&self, q: &[f64]) -> Distances {
-        let groups = self.robot_groups(q);
-        Distances {
-            obstacles: self.obstacles.iter().map(|(m, p)| Self::min_distance(&groups, m, p)).collect(),
-            hypotheses: self.hypotheses.iter().map(|h| Self::min_distance(&groups, &self.object, &h.pose)).collect(),
-        }
+    /// Distances restricted to the obstacles (the approach to the grasp ignores the hypotheses).
+    pub fn obstacle_clearance(&self, q: &[f64]) -> f64 {
+        let bodies = self.placed(q);
+        self.obstacles.iter().map(|t| min_distance(&bodies, t, 0.0)).fold(f64::INFINITY, f64::min)
     }
 
-    /// Eq. 10 from distances; `None` when any distance is negative (collision).
+    /// Eq. 10 from distances; `None` when any distance is 0 (collision).
     pub fn cost_of(&self, d: &Distances) -> Option<f64> {
-        if d.obstacles.iter().chain(&d.hypotheses).any(|&x| x < 0.0) {
+        if d.obstacles.iter().chain(&d.hypotheses).any(|&x| x <= 0.0) {
             return None;
         }
         let floor = |x: f64| x.max(self.params.min_distance_m);

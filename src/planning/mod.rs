@@ -1,6 +1,13 @@
-//! Reaching motion (paper §4.2). So far: the configuration-space cost field of Eq. 10 and the
-//! collision test it implies; the bidirectional T-RRT that explores it is the next step.
+//! Reaching motion (paper §4.2): the configuration-space cost of Eq. 10 over exact robot–shape
+//! distances, the bidirectional T-RRT that explores it, the RRT-Connect baseline, path
+//! post-processing and the planning stage that joins them to the chosen grasp.
 
+pub mod bi_trrt;
+pub mod collision;
 pub mod cost;
+pub mod path;
+pub mod reach;
 
+pub use bi_trrt::{Algorithm, Search, SearchParams, SearchResult};
 pub use cost::{CostField, CostParams, Distances};
+pub use reach::{plan_reach, PathReport, PlanningParams, PlanningReport};

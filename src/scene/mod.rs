@@ -45,6 +45,8 @@ pub struct SceneFile {
     pub hand: HandSpec,
     #[serde(default)]
     pub grasp: crate::grasp::GraspParams,
+    #[serde(default)]
+    pub planning: crate::planning::PlanningParams,
 }
 
 /// The bundled robot.
@@ -335,6 +337,7 @@ impl Scene {
         file.analysis.validate().map_err(invalid)?;
         file.icp.validate().map_err(invalid)?;
         file.grasp.validate().map_err(invalid)?;
+        file.planning.validate().map_err(invalid)?;
         let cloud_path = file.sensor.cloud.as_ref().map(|c| dir.join(c));
         let grasp_setup = build_grasp_setup(&file, dir).map_err(|e| match e {
             SetupError::Param(p) => invalid(p),

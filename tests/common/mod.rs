@@ -15,11 +15,39 @@ pub fn load(name: &str) -> Scene {
     Scene::load(&scene_path(name)).expect("bundled scene loads")
 }
 
-/// Runs a bundled scene with another seed.
+/// Runs a bundled scene with another seed, up to the grasp (planning off: the planning tests
+/// run it themselves).
 pub fn run_seed(scene: &Scene, seed: u64) -> (RunReport, Estimate, Analysis) {
     let mut s = scene.clone();
     s.file.seed = seed;
+    s.file.planning.enabled = false;
     run_scene(&s, None).expect("bundled scene runs")
+}
+
+const SLIDER: &str = r#"<robot name="slider">
+  <link name="world"/><link name="px"/><link name="py"/><link name="tip"/>
+  <joint name="x" type="prismatic"><parent link="world"/><child link="px"/><axis xyz="1 0 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="y" type="prismatic"><parent link="px"/><child link="py"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="z" type="prismatic"><parent link="py"/><child link="tip"/><axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+</robot>"#;
+
+/// A gripper carried by three slides (x, y, z: the configuration is the position), pointing down
+/// (+z of the gripper = −z of the world), above a table whose top is at z = 0.
+pub fn slider_setup() -> posegrasp::grasp::GraspSetup {
+    use nalgebra::{UnitQuaternion, Vector3};
+    use posegrasp::math::{pose, Pose};
+    let robot = posegrasp::robot::RobotModel::from_str(SLIDER, std::path::Path::new("slider.urdf"), &[]).unwrap();
+    let chain = robot.chain("world", "tip").unwrap();
+    posegrasp::grasp::GraspSetup {
+        start: vec![0.0; robot.joints.len()],
+        robot,
+        base: Pose::identity(),
+        chain,
+        hand: gripper_hand(),
+        mount: pose(Vector3::zeros(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)),
+        frame: posegrasp::grasp::HandFrame { centre_xy: [0.0, 0.0], palm_face_m: 0.02 },
+        table: Some(posegrasp::grasp::ranking::table_box(0.0, [0.0, 0.0], [2.0, 2.0, 0.05])),
+    }
 }
 
 /// A fresh temporary directory under the target folder.

@@ -1,0 +1,188 @@
+//! Exact distances between the robot's collision shapes and the scene's shapes (parry3d).
+//!
+//! How it works: every `<collision>` element of a link becomes a parry shape once — boxes,
+//! cylinders (parry's axis is y, the URDF's is z: a fixed quarter turn about x is folded into the
+//! element's origin), capsules, spheres and meshes (their convex hull) — with a bounding sphere.
+//! Object models become parry shapes too (a mesh object as a triangle mesh). The distance from a
+//! set of placed robot bodies to one placed shape is the smallest GJK/EPA distance over the bodies,
+//! visited nearest bounding sphere first: once a body's sphere gap is no smaller than the best
+//! distance so far, none of the remaining bodies can be nearer, so most pairs are never tested.
+//! Touching or overlapping bodies have distance 0 (a collision). A body wholly inside a mesh
+//! object is caught by the mesh's signed distance at the body's centre.
+//!
+//! This is the only place that speaks parry3d; poses cross as nalgebra 0.35 `Isometry3`, turned
+//! into parry's own nalgebra type component by component.
+
+use crate::geometry::{mesh_io, ObjectModel, Shape};
+use crate::math::Pose;
+use crate::robot::model::ShapeSpec;
+use nalgebra::{Point3, Vector3};
+use parry3d_f64::math::{Isometry as PIso, Point as PPoint, Vector as PVec};
+use parry3d_f64::na::{Quaternion as PQuat, Translation3 as PTrans, UnitQuaternion as PUQuat};
+use parry3d_f64::shape::SharedShape;
+use std::sync::Arc;
+
+/// parry's isometry for one of ours.
+pub(crate) fn to_parry(p: &Pose) -> PIso<f64> {
+    let t = p.translation.vector;
+    let q = p.rotation.quaternion();
+    PIso::from_parts(PTrans::new(t.x, t.y, t.z), PUQuat::new_unchecked(PQuat::new(q.w, q.i, q.j, q.k)))
+}
+
+fn pvec(v: &Vector3<f64>) -> PVec<f64> {
+    PVec::new(v.x, v.y, v.z)
+}
+
+/// One collision shape in the frame of the link that carries it.
+#[derive(Clone)]
+pub struct Body {
+    pub shape: SharedShape,
+    /// Pose of the shape in the link frame (parry's axis convention folded in).
+    pub local: Pose,
+    /// Radius of a sphere about `local`'s origin that holds the shape.
+    pub radius: f64,
+}
+
+impl std::fmt::Debug for Body {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Body").field("local", &self.local).field("radius", &self.radius).finish()
+    }
+}
+
+/// Quarter turn that takes parry's y axis onto our z axis.
+fn y_to_z() -> nalgebra::UnitQuaternion<f64> {
+    nalgebra::UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2)
+}
+
+impl Body {
+    /// The parry body for a URDF collision element; a mesh becomes its convex hull.
+    pub fn from_spec(spec: &ShapeSpec, origin: &Pose) -> Result<Self, String> {
+        Ok(match spec {
+            ShapeSpec::Box { size } => {
+                let h = Vector3::from(*size) / 2.0;
+                Self { shape: SharedShape::cuboid(h.x, h.y, h.z), local: *origin, radius: h.norm() }
+            }
+            ShapeSpec::Cylinder { radius, length } => Self {
+                shape: SharedShape::cylinder(length / 2.0, *radius),
+                local: origin * Pose::from_parts(Default::default(), y_to_z()),
+                radius: radius.hypot(length / 2.0),
+            },
+            ShapeSpec::Capsule { radius, length } => Self {
+                shape: SharedShape::capsule_z(length / 2.0, *radius),
+                local: *origin,
+                radius: length / 2.0 + radius,
+            },
+            ShapeSpec::Sphere { radius } => Self { shape: SharedShape::ball(*radius), local: *origin, radius: *radius },
+            ShapeSpec::Mesh { path, scale } => {
+                let mesh = mesh_io::load_mesh(path, 1.0).map_err(|e| e.to_string())?;
+                let pts: Vec<PPoint<f64>> =
+                    mesh.vertices.iter().map(|v| PPoint::new(v.x * scale[0], v.y * scale[1], v.z * scale[2])).collect();
+                let radius = pts.iter().map(|p| p.coords.norm()).fold(0.0, f64::max);
+                let shape = SharedShape::convex_hull(&pts)
+                    .ok_or_else(|| format!("{}: the mesh has no convex hull (flat or empty)", path.display()))?;
+                Self { shape, local: *origin, radius }
+            }
+        })
+    }
+}
+
+/// An object model as a parry shape.
+pub fn object_shape(model: &ObjectModel) -> SharedShape {
+    match &model.shape {
+        Shape::Box { half } => SharedShape::cuboid(half.x, half.y, half.z),
+        // Our cylinder's axis is z; the quarter turn is applied in `Target::new`.
+        Shape::Cylinder { radius, half_height } => SharedShape::cylinder(*half_height, *radius),
+        Shape::Sphere { radius } => SharedShape::ball(*radius),
+        Shape::Mesh(m) => {
+            let v = m.vertices.iter().map(|p| PPoint::from(pvec(p))).collect();
+            // Our meshes are validated on load (finite, indexed, non-empty), which is all parry asks.
+            SharedShape::trimesh(v, m.triangles.clone()).unwrap_or_else(|_| SharedShape::ball(m_radius(m)))
+        }
+    }
+}
+
+fn m_radius(m: &crate::geometry::TriMesh) -> f64 {
+    m.vertices.iter().map(|v| v.norm()).fold(0.0, f64::max)
+}
+
+/// A shape of the scene (an obstacle or the object at one hypothesis) ready for queries.
+#[derive(Clone)]
+pub struct Target {
+    shape: SharedShape,
+    iso: PIso<f64>,
+    centre: Vector3<f64>,
+    radius: f64,
+    /// For mesh objects: the model and its pose, to catch bodies wholly inside.
+    inside: Option<(Arc<ObjectModel>, Pose)>,
+}
+
+impl Target {
+    pub fn new(model: &ObjectModel, shape: &SharedShape, pose: &Pose) -> Self {
+        let placed = match model.shape {
+            Shape::Cylinder { .. } => pose * Pose::from_parts(Default::default(), y_to_z()),
+            _ => *pose,
+        };
+        let inside = matches!(model.shape, Shape::Mesh(_)).then(|| (Arc::new(model.clone()), *pose));
+        Self {
+            shape: shape.clone(),
+            iso: to_parry(&placed),
+            centre: pose.translation.vector,
+            radius: model.shape.bounding_radius(),
+            inside,
+        }
+    }
+}
+
+/// A robot body placed in the world.
+#[derive(Clone)]
+pub struct Placed {
+    shape: SharedShape,
+    iso: PIso<f64>,
+    centre: Vector3<f64>,
+    radius: f64,
+}
+
+impl Placed {
+    pub fn new(body: &Body, link_pose: &Pose) -> Self {
+        let world = link_pose * body.local;
+        Self { shape: body.shape.clone(), iso: to_parry(&world), centre: world.translation.vector, radius: body.radius }
+    }
+}
+
+/// parry's distance between two placed shapes. Two cuboids go through GJK: parry 0.25's dedicated
+/// cuboid–cuboid routine returns wrong distances for boxes with parallel axes (tested in
+/// `tests/planning_cost.rs`).
+pub fn shape_distance(iso1: &PIso<f64>, s1: &SharedShape, iso2: &PIso<f64>, s2: &SharedShape) -> Option<f64> {
+    if let (Some(c1), Some(c2)) = (s1.as_cuboid(), s2.as_cuboid()) {
+        let pos12 = iso1.inv_mul(iso2);
+        return Some(parry3d_f64::query::details::distance_support_map_support_map(&pos12, c1, c2));
+    }
+    parry3d_f64::query::distance(iso1, s1.as_ref(), iso2, s2.as_ref()).ok()
+}
+
+/// Smallest distance from the placed bodies to the target (0: touching or overlapping), nearest
+/// bounding sphere first; stops early once it is known to be below `stop_below`.
+pub fn min_distance(bodies: &[Placed], target: &Target, stop_below: f64) -> f64 {
+    let mut order: Vec<(f64, usize)> = bodies
+        .iter()
+        .enumerate()
+        .map(|(i, b)| (((b.centre - target.centre).norm() - b.radius - target.radius).max(0.0), i))
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut best = f64::INFINITY;
+    for (gap, i) in order {
+        if gap >= best || best <= stop_below {
+            break;
+        }
+        let b = &bodies[i];
+        let d = shape_distance(&b.iso, &b.shape, &target.iso, &target.shape).unwrap_or(gap);
+        best = best.min(d.max(0.0));
+        if let Some((model, pose)) = &target.inside {
+            let c = pose.inverse_transform_point(&Point3::from(b.centre)).coords;
+            if model.signed_distance(&c).0 < 0.0 {
+                best = 0.0;
+            }
+        }
+    }
+    best
+}

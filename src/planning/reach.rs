@@ -1,0 +1,301 @@
+//! The reaching stage (SPEC stage 6): from the robot's start configuration to the chosen grasp.
+//!
+//! How it works: the grasp configuration (the candidate's IK solution) puts the open hand around
+//! the object, where Eq. 10's cost is at its highest and the hypotheses may even touch the hand, so
+//! the final approach is handled explicitly. Walking back from the grasp along −approach in steps
+//! of `approach_step_m`, each hand pose solved by IK from the previous configuration, gives the
+//! *pre-grasp* configuration `pregrasp_distance_m` back and a straight Cartesian approach. The
+//! approach is checked against the known obstacles only (certified like any segment; the object's
+//! hypotheses are what the hand is meant to reach). Bidirectional T-RRT then plans from the start
+//! to the pre-grasp on the cost of Eq. 10 with every obstacle and hypothesis as a collision; the
+//! path is shortcut without raising its maximum or integral cost, re-sampled at `output_step_rad`
+//! and followed by the approach. RRT-Connect on the same problem, shortcut for length, is the
+//! cost-blind baseline reported beside it.
+
+use super::bi_trrt::{Algorithm, Search, SearchParams};
+use super::cost::{CostField, CostParams};
+use super::path::{length, profile, resample, shortcut};
+use crate::grasp::ranking::CandidateReport;
+use crate::math::derive_seed;
+use crate::params::{count_in_range, in_range_open_low, ParamError};
+use crate::robot::{solve_ik, IkParams};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// `[planning]` of a scene (nested: `[planning.cost]`, `[planning.search]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlanningParams {
+    /// Plan at all (the stage is skipped when false).
+    pub enabled: bool,
+    pub cost: CostParams,
+    pub search: SearchParams,
+    /// Distance of the pre-grasp pose back along the approach (m).
+    pub pregrasp_distance_m: f64,
+    /// Cartesian step of the straight approach (m).
+    pub approach_step_m: f64,
+    /// Shortcut attempts.
+    pub shortcut_iterations: usize,
+    /// Joint step of the points the shortcutting compares costs on (rad).
+    pub shortcut_step_rad: f64,
+    /// Joint step of the reported path (rad).
+    pub output_step_rad: f64,
+    /// Also run the RRT-Connect baseline.
+    pub baseline: bool,
+}
+
+impl Default for PlanningParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            cost: CostParams::default(),
+            search: SearchParams::default(),
+            pregrasp_distance_m: 0.08,
+            approach_step_m: 0.005,
+            shortcut_iterations: 60,
+            shortcut_step_rad: 0.05,
+            output_step_rad: 0.02,
+            baseline: true,
+        }
+    }
+}
+
+impl PlanningParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.cost.validate()?;
+        self.search.validate()?;
+        in_range_open_low("planning.pregrasp_distance_m", self.pregrasp_distance_m, 0.0, 1.0)?;
+        in_range_open_low("planning.approach_step_m", self.approach_step_m, 0.0, 0.1)?;
+        count_in_range("planning.shortcut_iterations", self.shortcut_iterations, 0, 1_000_000)?;
+        in_range_open_low("planning.shortcut_step_rad", self.shortcut_step_rad, 0.0, 1.0)?;
+        in_range_open_low("planning.output_step_rad", self.output_step_rad, 0.0, 1.0)?;
+        Ok(())
+    }
+}
+
+/// One planner's result.
+#[derive(Debug, Clone, Serialize)]
+pub struct PathReport {
+    pub success: bool,
+    pub reason: Option<String>,
+    /// Chain configurations (rad), start first, grasp last, `output_step_rad` apart up to the
+    /// pre-grasp, then the approach.
+    pub path: Vec<Vec<f64>>,
+    /// Index in `path` of the pre-grasp configuration, where the straight approach begins.
+    pub approach_start: usize,
+    /// Palm position at each path point (world, m).
+    pub end_effector: Vec<[f64; 3]>,
+    /// Eq. 10 cost at each path point (`null` on the approach where the open hand touches a
+    /// hypothesis of the object, as it is meant to).
+    pub cost: Vec<Option<f64>>,
+    /// Smallest distance to any object hypothesis or obstacle from the start to the pre-grasp (m).
+    pub min_clearance_m: f64,
+    /// Smallest distance to an object hypothesis over the same stretch (m).
+    pub min_object_clearance_m: f64,
+    /// Largest and integral cost (over joint arc length) from the start to the pre-grasp.
+    pub max_cost: f64,
+    pub integral_cost: f64,
+    /// Joint-space length from the start to the pre-grasp (rad).
+    pub length_rad: f64,
+    /// Nodes of the start and goal trees.
+    pub tree_sizes: [usize; 2],
+    pub iterations: usize,
+    pub wall_ms: f64,
+}
+
+impl PathReport {
+    fn failed(reason: String, tree_sizes: [usize; 2], iterations: usize, wall_ms: f64) -> Self {
+        Self {
+            success: false,
+            reason: Some(reason),
+            path: vec![],
+            approach_start: 0,
+            end_effector: vec![],
+            cost: vec![],
+            min_clearance_m: f64::NAN,
+            min_object_clearance_m: f64::NAN,
+            max_cost: f64::NAN,
+            integral_cost: f64::NAN,
+            length_rad: f64::NAN,
+            tree_sizes,
+            iterations,
+            wall_ms,
+        }
+    }
+}
+
+/// The `planning` object of the report.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanningReport {
+    #[serde(flatten)]
+    pub result: PathReport,
+    pub joint_names: Vec<String>,
+    /// Object hypotheses in the cost.
+    pub hypotheses: usize,
+    /// Pre-grasp configuration (chain values), when the approach could be built.
+    pub pregrasp: Option<Vec<f64>>,
+    /// The RRT-Connect baseline on the same problem.
+    pub baseline: Option<PathReport>,
+    pub wall_ms: f64,
+}
+
+/// The straight approach, pre-grasp first and grasp last (chain values), or why there is none.
+fn approach(
+    search: &Search,
+    field: &CostField,
+    grasp: &CandidateReport,
+    grasp_q: &[f64],
+    params: &PlanningParams,
+) -> Result<Vec<Vec<f64>>, String> {
+    let s = field.setup();
+    let ik = IkParams { restarts: 0, max_iterations: 100, ..Default::default() };
+    let dir = nalgebra::Vector3::from(grasp.candidate.approach);
+    let n = (params.pregrasp_distance_m / params.approach_step_m).ceil().max(1.0) as usize;
+    let mut walk = vec![grasp_q.to_vec()];
+    for k in 1..=n {
+        let back = params.pregrasp_distance_m * k as f64 / n as f64;
+        let mut hand = grasp.candidate.pose;
+        hand.translation.vector -= dir * back;
+        let target = hand * s.mount.inverse();
+        let prev = search.full(walk.last().expect("non-empty"));
+        let r = solve_ik(&s.robot, &s.chain, &s.base, &nalgebra::Isometry3::identity(), &target, &prev, &ik, 0)
+            .map_err(|e| e.to_string())?;
+        if !r.success {
+            return Err(format!("no straight approach: IK fails {:.0} mm back from the grasp", back * 1e3));
+        }
+        walk.push(s.chain.dofs.iter().map(|&d| r.q[d]).collect());
+    }
+    let clear = |x: &[f64]| field.obstacle_clearance(&search.full(x));
+    let cl: Vec<f64> = walk.iter().map(|x| clear(x)).collect();
+    if cl[0] <= 0.0 {
+        return Err("the grasp configuration collides with an obstacle".into());
+    }
+    for (w, c) in walk.windows(2).zip(cl.windows(2)) {
+        if !search.segment_free_with(&w[0], c[0], &w[1], c[1], &clear) {
+            return Err("the straight approach collides with an obstacle".into());
+        }
+    }
+    walk.reverse();
+    Ok(walk)
+}
+
+/// Runs one planner from `start` to the pre-grasp and appends the approach.
+fn plan_one(
+    field: &CostField,
+    params: &PlanningParams,
+    algorithm: Algorithm,
+    start: &[f64],
+    approach: &[Vec<f64>],
+    seed: u64,
+) -> PathReport {
+    let t0 = Instant::now();
+    let mut search = Search::new(field, &params.search, algorithm);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let res = search.run(start, &approach[0], &mut rng);
+    let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
+    if !res.success {
+        return PathReport::failed(res.reason.unwrap_or_default(), res.tree_sizes, res.iterations, ms(t0));
+    }
+    let cost_aware = algorithm == Algorithm::BiTrrt;
+    let Some(short) =
+        shortcut(&search, &res.path, params.shortcut_step_rad, params.shortcut_iterations, cost_aware, &mut rng)
+    else {
+        return PathReport::failed("a path point is in collision".into(), res.tree_sizes, res.iterations, ms(t0));
+    };
+    let free = resample(&short, params.output_step_rad);
+    let s = field.setup();
+    let mut cost = Vec::new();
+    let (mut min_clear, mut min_obj) = (f64::INFINITY, f64::INFINITY);
+    for x in &free {
+        let d = field.distances(&search.full(x));
+        cost.push(field.cost_of(&d));
+        min_clear = min_clear.min(d.clearance());
+        min_obj = min_obj.min(d.hypotheses.iter().copied().fold(f64::INFINITY, f64::min));
+    }
+    let free_costs: Vec<f64> = cost.iter().map(|c| c.unwrap_or(f64::INFINITY)).collect();
+    let (max_cost, integral_cost) = profile(&free, &free_costs);
+    let approach_start = free.len() - 1;
+    let mut path = free.clone();
+    path.extend(approach.iter().skip(1).cloned());
+    for x in &approach[1..] {
+        cost.push(field.cost(&search.full(x)));
+    }
+    let end_effector = path
+        .iter()
+        .map(|x| {
+            let p = (s.robot.forward(&s.base, &search.full(x))[s.chain.tip] * s.mount).translation.vector;
+            [p.x, p.y, p.z]
+        })
+        .collect();
+    PathReport {
+        success: true,
+        reason: None,
+        length_rad: length(&free),
+        path,
+        approach_start,
+        end_effector,
+        cost,
+        min_clearance_m: min_clear,
+        min_object_clearance_m: min_obj,
+        max_cost,
+        integral_cost,
+        tree_sizes: res.tree_sizes,
+        iterations: res.iterations,
+        wall_ms: ms(t0),
+    }
+}
+
+/// The report when no grasp was kept: nothing to reach.
+pub fn no_grasp(field: &CostField) -> PlanningReport {
+    let s = field.setup();
+    PlanningReport {
+        result: PathReport::failed("no grasp candidate was kept: nothing to reach".into(), [0, 0], 0, 0.0),
+        joint_names: s.chain.dofs.iter().map(|&d| s.robot.joints[d].name.clone()).collect(),
+        hypotheses: field.hypotheses.len(),
+        pregrasp: None,
+        baseline: None,
+        wall_ms: 0.0,
+    }
+}
+
+/// Plans the reach to `grasp` (a kept candidate with its IK solution) on `field`.
+pub fn plan_reach(
+    field: &CostField,
+    grasp: &CandidateReport,
+    params: &PlanningParams,
+    seed: u64,
+) -> Result<PlanningReport, ParamError> {
+    params.validate()?;
+    let t0 = Instant::now();
+    let s = field.setup();
+    let joint_names = s.chain.dofs.iter().map(|&d| s.robot.joints[d].name.clone()).collect();
+    let search = Search::new(field, &params.search, Algorithm::BiTrrt);
+    let start: Vec<f64> = s.chain.dofs.iter().map(|&d| s.start[d]).collect();
+    let report = |result: PathReport, pregrasp: Option<Vec<f64>>, baseline: Option<PathReport>| PlanningReport {
+        result,
+        joint_names,
+        hypotheses: field.hypotheses.len(),
+        pregrasp,
+        baseline,
+        wall_ms: t0.elapsed().as_secs_f64() * 1e3,
+    };
+    let Some(grasp_q) = grasp.ik.clone().filter(|_| grasp.status == "ok") else {
+        let why = format!("the grasp cannot be reached: {}", grasp.status);
+        return Ok(report(PathReport::failed(why, [0, 0], 0, 0.0), None, None));
+    };
+    let approach = match approach(&search, field, grasp, &grasp_q, params) {
+        Ok(a) => a,
+        Err(why) => return Ok(report(PathReport::failed(why, [0, 0], 0, 0.0), None, None)),
+    };
+    if search.evaluate(&approach[0]).is_none() {
+        let why = "the pre-grasp configuration (the goal of the search) is in collision".to_string();
+        return Ok(report(PathReport::failed(why, [0, 0], 0, 0.0), Some(approach[0].clone()), None));
+    }
+    let main = plan_one(field, params, Algorithm::BiTrrt, &start, &approach, derive_seed(seed, 6, 0));
+    let baseline = params
+        .baseline
+        .then(|| plan_one(field, params, Algorithm::RrtConnect, &start, &approach, derive_seed(seed, 6, 1)));
+    Ok(report(main, Some(approach[0].clone()), baseline))
+}

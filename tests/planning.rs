@@ -1,0 +1,208 @@
+//! Reaching (paper §4.2): bidirectional T-RRT on Eq. 10 against RRT-Connect, over many seeded
+//! runs on the bundled scenes; certified collision checks; a path that must go through a known
+//! gap; clean failures.
+//!
+//! `POSEGRASP_PLANNING_RUNS` sets the number of seeded runs per scene (default 100).
+
+mod common;
+
+use common::{load, run_seed, slider_setup};
+use nalgebra::{UnitQuaternion, Vector3};
+use posegrasp::estimation::Particle;
+use posegrasp::geometry::{ObjectModel, Shape};
+use posegrasp::grasp::ranking::CandidateReport;
+use posegrasp::math::pose;
+use posegrasp::planning::{plan_reach, Algorithm, CostField, PlanningParams, PlanningReport, Search};
+use posegrasp::scene::Scene;
+use rand::SeedableRng;
+use rayon::prelude::*;
+
+fn runs() -> u64 {
+    std::env::var("POSEGRASP_PLANNING_RUNS").ok().and_then(|v| v.parse().ok()).unwrap_or(100)
+}
+
+/// The bundled scene's particles (its own seed), cost field and best grasp.
+fn problem(name: &str) -> (Scene, CostField, CandidateReport) {
+    let scene = load(name);
+    let (rep, est, _) = run_seed(&scene, scene.file.seed);
+    let field = CostField::new(&scene.grasp_setup, &scene.model, &est.particles, &scene.file.planning.cost).unwrap();
+    let best = rep.grasp.candidates[rep.grasp.best.expect("a grasp is kept")].clone();
+    (scene, field, best)
+}
+
+/// Checks a successful plan: starts at the start, ends at the grasp, and is collision-free at a
+/// joint step of 2 mrad (everything before the pre-grasp; the obstacles on the approach).
+fn check_path(field: &CostField, params: &PlanningParams, grasp: &CandidateReport, r: &PlanningReport) {
+    let s = field.setup();
+    let search = Search::new(field, &params.search, Algorithm::BiTrrt);
+    let p = &r.result.path;
+    let start: Vec<f64> = s.chain.dofs.iter().map(|&d| s.start[d]).collect();
+    assert_eq!(p[0], start, "the path starts at the start");
+    assert_eq!(p.last().unwrap(), grasp.ik.as_ref().unwrap(), "the path ends at the grasp");
+    for (k, w) in p.windows(2).enumerate() {
+        let n = (w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / 0.002).ceil() as usize;
+        for i in 0..=n.max(1) {
+            let t = i as f64 / n.max(1) as f64;
+            let x: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + t * (b - a)).collect();
+            if k < r.result.approach_start {
+                assert!(search.evaluate(&x).is_some(), "collision at segment {k}, t = {t}");
+            } else {
+                assert!(field.obstacle_clearance(&search.full(&x)) > 0.0, "approach hits an obstacle at {k}");
+            }
+        }
+    }
+}
+
+fn hundred_runs(name: &str) {
+    let (_, field, best) = problem(name);
+    let params = PlanningParams { baseline: false, ..load(name).file.planning };
+    let results: Vec<PlanningReport> =
+        (0..runs()).into_par_iter().map(|seed| plan_reach(&field, &best, &params, seed).unwrap()).collect();
+    let ok: Vec<&PlanningReport> = results.iter().filter(|r| r.result.success).collect();
+    let mut times: Vec<f64> = results.iter().map(|r| r.result.wall_ms).collect();
+    times.sort_by(f64::total_cmp);
+    eprintln!(
+        "{name}: {}/{} succeeded; median {:.0} ms, 90th percentile {:.0} ms; failures: {:?}",
+        ok.len(),
+        results.len(),
+        times[times.len() / 2],
+        times[times.len() * 9 / 10],
+        results.iter().filter_map(|r| r.result.reason.clone()).collect::<Vec<_>>()
+    );
+    assert!(ok.len() as f64 >= 0.97 * results.len() as f64, "{name}: {} of {} runs succeeded", ok.len(), results.len());
+    for r in ok {
+        check_path(&field, &params, &best, r);
+    }
+}
+
+#[test]
+fn box_scene_plans_in_97_of_100_runs_collision_free() {
+    hundred_runs("box_front");
+}
+
+#[test]
+fn cylinder_scene_plans_in_97_of_100_runs_collision_free() {
+    hundred_runs("cylinder_front");
+}
+
+#[test]
+fn trrt_keeps_farther_from_the_object_and_costs_less_than_rrt_connect() {
+    for name in ["box_front", "cylinder_front"] {
+        let (_, field, best) = problem(name);
+        let params = load(name).file.planning;
+        let n = runs().min(30);
+        let rs: Vec<PlanningReport> =
+            (0..n).into_par_iter().map(|seed| plan_reach(&field, &best, &params, 1000 + seed).unwrap()).collect();
+        let pairs: Vec<(&_, &_)> = rs
+            .iter()
+            .filter_map(|r| r.baseline.as_ref().filter(|b| b.success && r.result.success).map(|b| (&r.result, b)))
+            .collect();
+        assert!(pairs.len() as u64 >= n - 2, "{name}: both planners succeed");
+        let mean = |f: &dyn Fn(&(&posegrasp::planning::PathReport, &posegrasp::planning::PathReport)) -> f64| {
+            pairs.iter().map(f).sum::<f64>() / pairs.len() as f64
+        };
+        let (ct, cb) = (mean(&|p| p.0.min_object_clearance_m), mean(&|p| p.1.min_object_clearance_m));
+        let (it, ib) = (mean(&|p| p.0.integral_cost), mean(&|p| p.1.integral_cost));
+        let (mt, mb) = (mean(&|p| p.0.max_cost), mean(&|p| p.1.max_cost));
+        eprintln!(
+            "{name}: mean min clearance to the hypotheses T-RRT {:.1} mm vs RRT-Connect {:.1} mm; \
+             integral cost {it:.1} vs {ib:.1}; max cost {mt:.1} vs {mb:.1}",
+            ct * 1e3,
+            cb * 1e3
+        );
+        assert!(ct > cb, "{name}: T-RRT keeps farther from the object");
+        assert!(it < ib, "{name}: T-RRT has the lower integral cost");
+    }
+}
+
+#[test]
+fn same_seed_same_path() {
+    let (_, field, best) = problem("box_front");
+    let params = load("box_front").file.planning;
+    let a = plan_reach(&field, &best, &params, 3).unwrap();
+    let b = plan_reach(&field, &best, &params, 3).unwrap();
+    assert_eq!(a.result.path, b.result.path);
+    assert_eq!(a.baseline.unwrap().path, b.baseline.unwrap().path);
+}
+
+/// The slider's gripper hangs 10 cm above the table: the configuration is its position.
+fn wall_field() -> CostField {
+    let setup = slider_setup();
+    let ball = ObjectModel::new(Shape::Sphere { radius: 0.02 });
+    let far =
+        Particle { pose: pose(Vector3::new(1.5, 1.5, 0.02), UnitQuaternion::identity()), weight: 1.0, potential: 0.0 };
+    let mut field = CostField::new(&setup, &ball, &[far], &Default::default()).unwrap();
+    // A wall 2 mm thick across x = 0, from y = −2 to y = 0.3 and from the table up to z = 2.
+    let wall = ObjectModel::new(Shape::Box { half: Vector3::new(0.001, 1.15, 1.0) });
+    field.add_obstacle(wall, pose(Vector3::new(0.0, -0.85, 1.0), UnitQuaternion::identity()));
+    field
+}
+
+#[test]
+fn certified_segments_never_cross_a_thin_wall() {
+    let field = wall_field();
+    let params = PlanningParams::default();
+    let search = Search::new(&field, &params.search, Algorithm::BiTrrt);
+    let (a, b) = (vec![-0.3, 0.0, 0.3], vec![0.3, 0.0, 0.3]);
+    let (ca, cb) = (field.clearance(&search.full(&a), 0.0), field.clearance(&search.full(&b), 0.0));
+    assert!(ca > 0.1 && cb > 0.1, "both ends are free ({ca}, {cb})");
+    assert!(!search.segment_free(&a, ca, &b, cb), "the segment through the wall is not certified");
+    let (c, d) = (vec![-0.3, 0.6, 0.3], vec![0.3, 0.6, 0.3]);
+    let (cc, cd) = (field.clearance(&search.full(&c), 0.0), field.clearance(&search.full(&d), 0.0));
+    assert!(search.segment_free(&c, cc, &d, cd), "past the wall's end the segment is free");
+}
+
+#[test]
+fn both_planners_go_around_a_wall_through_the_known_gap() {
+    let field = wall_field();
+    let params = PlanningParams::default();
+    for algorithm in [Algorithm::BiTrrt, Algorithm::RrtConnect] {
+        for seed in 0..10 {
+            let mut search = Search::new(&field, &params.search, algorithm);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let r = search.run(&[-0.3, 0.0, 0.3], &[0.3, 0.0, 0.3], &mut rng);
+            assert!(r.success, "{algorithm:?} seed {seed}: {:?}", r.reason);
+            // Where the path crosses x = 0 it must be past the wall's end (y > 0.3 + the hand).
+            let crossing = r.path.windows(2).find(|w| w[0][0] < 0.0 && w[1][0] >= 0.0).expect("it crosses");
+            let t = -crossing[0][0] / (crossing[1][0] - crossing[0][0]);
+            let y = crossing[0][1] + t * (crossing[1][1] - crossing[0][1]);
+            assert!(y > 0.3, "{algorithm:?} seed {seed}: crosses the wall plane at y = {y}");
+        }
+    }
+}
+
+#[test]
+fn unreachable_or_colliding_goals_fail_with_the_reason() {
+    let (_, field, best) = problem("box_front");
+    let params = load("box_front").file.planning;
+    // A candidate that IK could not reach.
+    let mut dropped = best.clone();
+    dropped.status = "unreachable: no configuration".into();
+    dropped.ik = None;
+    let r = plan_reach(&field, &dropped, &params, 1).unwrap();
+    assert!(!r.result.success);
+    assert!(r.result.reason.as_deref().unwrap().contains("cannot be reached"), "{:?}", r.result.reason);
+    // A hand pose half a metre from the arm's configuration: the approach cannot be built.
+    let mut far = best.clone();
+    far.candidate.pose.translation.vector += Vector3::new(0.5, 0.0, 0.5);
+    let r = plan_reach(&field, &far, &params, 1).unwrap();
+    assert!(!r.result.success);
+    assert!(r.result.reason.as_deref().unwrap().contains("IK fails"), "{:?}", r.result.reason);
+    // An obstacle where the pre-grasp is: the approach or the goal collides.
+    let mut blocked = field.clone();
+    let dir = Vector3::from(best.candidate.approach);
+    let pre = best.candidate.pose.translation.vector - dir * params.pregrasp_distance_m;
+    blocked.add_obstacle(ObjectModel::new(Shape::Sphere { radius: 0.03 }), pose(pre, UnitQuaternion::identity()));
+    let r = plan_reach(&blocked, &best, &params, 1).unwrap();
+    assert!(!r.result.success);
+    assert!(r.result.reason.as_deref().unwrap().contains("collides"), "{:?}", r.result.reason);
+    // A search whose goal is in collision says so.
+    let search_params = params.search.clone();
+    let mut search = Search::new(&blocked, &search_params, Algorithm::BiTrrt);
+    let s = blocked.setup();
+    let start: Vec<f64> = s.chain.dofs.iter().map(|&d| s.start[d]).collect();
+    let pregrasp = plan_reach(&field, &best, &params, 1).unwrap().pregrasp.unwrap();
+    let r = search.run(&start, &pregrasp, &mut rand_chacha::ChaCha8Rng::seed_from_u64(0));
+    assert!(!r.success);
+    assert_eq!(r.reason.as_deref(), Some("the goal configuration is in collision"));
+}
