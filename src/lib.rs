@@ -14,7 +14,13 @@
 //!              estimation::icp               (§5.2 baseline: one pose)
 //!                    │
 //!                    ▼
-//!              report (JSON / CSV)
+//!              grasp        (§4.1, Eq. 7–8: candidates, finger closing, force closure, scores)
+//!                    │ best grasp + its IK configuration
+//!                    ▼
+//!              planning     (§4.2, Eq. 9–10: bidirectional T-RRT, RRT-Connect baseline)
+//!                    │
+//!                    ▼
+//!              report (JSON / CSV)    render (wgpu: captures, stereo and 3-D figures)
 //! ```
 //!
 //! ## Example: the pose distribution of a ball from eight points
@@ -44,7 +50,8 @@
 //! assert!((best - centre).norm() < 0.005, "centre found within 5 mm");
 //! ```
 //!
-//! Everything in this crate is the pure, deterministic core: no GPU or UI code. A scene's seed
+//! Everything but [`render`] is the pure, deterministic core: no GPU or UI code (a test checks
+//! that only `render` imports wgpu). A scene's seed
 //! fixes every random draw, and parallel work derives its random streams from that seed per task,
 //! so results do not depend on the number of threads.
 
@@ -57,6 +64,7 @@ pub mod params;
 pub mod perception;
 pub mod pipeline;
 pub mod planning;
+pub mod render;
 pub mod report;
 pub mod robot;
 pub mod scene;

@@ -36,6 +36,32 @@ enum Command {
         /// Override the scene's seed.
         #[arg(long)]
         seed: Option<u64>,
+        /// Do not write the figures (stereo.png, overview.png, …).
+        #[arg(long)]
+        no_figures: bool,
+        /// Graphics backend for the figures: gl, vulkan or all (default: the scene's, WGPU_BACKEND, all).
+        #[arg(long)]
+        backend: Option<String>,
+    },
+    /// Run a scene and render one view of it offscreen into a PNG.
+    Render {
+        scene: PathBuf,
+        /// stereo | left | right | 3d | particles | grasps | path
+        #[arg(long, default_value = "3d")]
+        view: String,
+        /// Image size WxH of the 3-D views (the stereo views use the cameras' size).
+        #[arg(long, value_parser = parse_size)]
+        size: Option<(u32, u32)>,
+        /// Only the raw camera capture (left/right), and its depth as <out>.depth.png (16-bit mm).
+        #[arg(long)]
+        raw: bool,
+        #[arg(long)]
+        seed: Option<u64>,
+        /// gl, vulkan or all (default: the scene's, WGPU_BACKEND, all).
+        #[arg(long)]
+        backend: Option<String>,
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Estimate the pose distribution of a model from a point cloud file (stages 3–4).
     Estimate {
@@ -98,6 +124,48 @@ fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {
     Ok(Vector3::new(v[0], v[1], v[2]))
 }
 
+fn run_view<'a>(
+    report: &'a pipeline::RunReport,
+    est: &'a posegrasp::estimation::Estimate,
+    an: &'a posegrasp::analysis::Analysis,
+    cloud: &'a [Vector3<f64>],
+) -> posegrasp::render::views::RunView<'a> {
+    posegrasp::render::views::RunView {
+        particles: &est.particles,
+        most_likely: Some(est.most_likely),
+        cloud,
+        analysis: Some(an),
+        grasp: Some(&report.grasp),
+        planning: report.planning.as_ref(),
+    }
+}
+
+/// The standard figure set of a run.
+fn figures(
+    sc: &Scene,
+    report: &pipeline::RunReport,
+    est: &posegrasp::estimation::Estimate,
+    an: &posegrasp::analysis::Analysis,
+    backend: Option<&str>,
+    out: &Path,
+) -> Result<Vec<PathBuf>> {
+    let backend = backend.map(str::to_string).or(sc.file.render.backend.clone());
+    let ctx = posegrasp::render::RenderContext::headless(backend.as_deref())?;
+    let figs = posegrasp::render::views::Figures::new(&ctx, sc)?;
+    let cloud: Vec<Vector3<f64>> = report.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+    Ok(figs.write_set(sc, &run_view(report, est, an, &cloud), out)?)
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("{s:?}: expected WIDTHxHEIGHT, e.g. 1280x720"))?;
+    let w: u32 = w.trim().parse().map_err(|_| format!("{s:?}: the width is not a whole number"))?;
+    let h: u32 = h.trim().parse().map_err(|_| format!("{s:?}: the height is not a whole number"))?;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(format!("{s:?}: width and height must be 16 to 8192 pixels"));
+    }
+    Ok((w, h))
+}
+
 fn progress_bar(total: u64) -> indicatif::ProgressBar {
     let pb = indicatif::ProgressBar::new(total);
     pb.set_draw_target(indicatif::ProgressDrawTarget::stderr());
@@ -143,7 +211,7 @@ fn main() -> Result<()> {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
     }
     match cli.command {
-        Command::Run { scene, out, seed } => {
+        Command::Run { scene, out, seed, no_figures, backend } => {
             let mut sc = Scene::load(&scene)?;
             if let Some(s) = seed {
                 sc.file.seed = s;
@@ -218,6 +286,45 @@ fn main() -> Result<()> {
                 }
             }
             eprintln!("wrote {}", out.join("report.json").display());
+            if !no_figures && sc.file.render.figures {
+                let t = std::time::Instant::now();
+                let written = figures(&sc, &report, &est, &an, backend.as_deref(), &out);
+                match written {
+                    Ok(files) => eprintln!("wrote {} figures into {} ({:.0} ms)", files.len(), out.display(), t.elapsed().as_secs_f64() * 1e3),
+                    Err(e) => eprintln!("warning: no figures: {e:#}"),
+                }
+            }
+        }
+        Command::Render { scene, view, size, raw, seed, backend, out } => {
+            let mut sc = Scene::load(&scene)?;
+            if let Some(s) = seed {
+                sc.file.seed = s;
+            }
+            let view = posegrasp::render::views::View::parse(&view)?;
+            let backend = backend.or(sc.file.render.backend.clone());
+            let ctx = posegrasp::render::RenderContext::headless(backend.as_deref())?;
+            let figs = posegrasp::render::views::Figures::new(&ctx, &sc)?;
+            use posegrasp::render::views::{Eye, View};
+            let img = if raw {
+                let eye = match view {
+                    View::Left => Eye::Left,
+                    View::Right => Eye::Right,
+                    _ => bail!("--raw renders a camera capture: use --view left or --view right"),
+                };
+                let r = figs.capture(&sc, eye)?;
+                let depth = out.with_extension("depth.png");
+                posegrasp::render::views::write_depth_png(&depth, &r)?;
+                eprintln!("wrote {}", depth.display());
+                r.image
+            } else {
+                let (report, est, an) = pipeline::run_scene(&sc, None)?;
+                let (w, h) = size.unwrap_or((sc.file.render.width, sc.file.render.height));
+                let cloud: Vec<Vector3<f64>> = report.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+                let run = run_view(&report, &est, &an, &cloud);
+                figs.view(&sc, &run, view, w, h)?
+            };
+            img.save(&out).with_context(|| format!("{}: cannot write the image", out.display()))?;
+            eprintln!("wrote {} ({}×{}, {})", out.display(), img.width(), img.height(), ctx.describe());
         }
         Command::Estimate { model, cloud, viewpoint, no_visibility, seed, scale, symmetry_axis, params, out } => {
             let m = load_model(&model, scale, symmetry_axis)?;

@@ -47,6 +47,66 @@ pub struct SceneFile {
     pub grasp: crate::grasp::GraspParams,
     #[serde(default)]
     pub planning: crate::planning::PlanningParams,
+    #[serde(default)]
+    pub render: RenderSpec,
+}
+
+/// `[render]`: how figures are made (framing defaults fit what each view shows).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RenderSpec {
+    /// Write the figure set with `posegrasp run`.
+    pub figures: bool,
+    /// Size of the 3-D figures (pixels).
+    pub width: u32,
+    pub height: u32,
+    /// Vertical field of view of the 3-D views (degrees).
+    pub fov_y_deg: f64,
+    /// Direction from the framed centre towards the eye (world); default front-right, above.
+    pub view_from: Option<[f64; 3]>,
+    /// A fixed eye and target instead of the automatic framing (both or neither).
+    pub eye: Option<[f64; 3]>,
+    pub look_at: Option<[f64; 3]>,
+    /// `gl`, `vulkan` or `all`; default `WGPU_BACKEND`, else all.
+    pub backend: Option<String>,
+}
+
+impl Default for RenderSpec {
+    fn default() -> Self {
+        Self { figures: true, width: 1280, height: 720, fov_y_deg: 35.0, view_from: None, eye: None, look_at: None, backend: None }
+    }
+}
+
+impl RenderSpec {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        crate::params::count_in_range("render.width", self.width as usize, 16, 8192)?;
+        crate::params::count_in_range("render.height", self.height as usize, 16, 8192)?;
+        crate::params::in_range_open_low("render.fov_y_deg", self.fov_y_deg, 1.0, 170.0)?;
+        for (name, v) in [("render.view_from", &self.view_from), ("render.eye", &self.eye), ("render.look_at", &self.look_at)] {
+            if let Some(v) = v {
+                crate::params::finite_vec(name, v)?;
+            }
+        }
+        if let Some(v) = self.view_from {
+            if Vector3::from(v).norm() < 1e-9 {
+                return Err(ParamError::new("render.view_from", format!("{v:?}"), "a non-zero direction"));
+            }
+        }
+        if self.eye.is_some() != self.look_at.is_some() {
+            return Err(ParamError::new("render.eye", format!("{:?}", self.eye), "given together with render.look_at"));
+        }
+        if let (Some(e), Some(t)) = (self.eye, self.look_at) {
+            if (Vector3::from(e) - Vector3::from(t)).norm() < 1e-9 {
+                return Err(ParamError::new("render.look_at", format!("{t:?}"), "a point other than render.eye"));
+            }
+        }
+        if let Some(b) = &self.backend {
+            if !["gl", "vulkan", "all"].contains(&b.as_str()) {
+                return Err(ParamError::new("render.backend", b, "gl, vulkan or all"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The bundled robot.
@@ -338,6 +398,7 @@ impl Scene {
         file.icp.validate().map_err(invalid)?;
         file.grasp.validate().map_err(invalid)?;
         file.planning.validate().map_err(invalid)?;
+        file.render.validate().map_err(invalid)?;
         let cloud_path = file.sensor.cloud.as_ref().map(|c| dir.join(c));
         let grasp_setup = build_grasp_setup(&file, dir).map_err(|e| match e {
             SetupError::Param(p) => invalid(p),

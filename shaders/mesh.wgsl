@@ -1,0 +1,90 @@
+// Lit, instanced triangle meshes: robot links, table, object (optionally textured within a box
+// of the model frame, by triplanar projection), translucent ghosts. Two-sided lighting: the
+// normal is turned towards the viewer, so winding and culling do not matter.
+
+struct Globals {
+    view_proj: mat4x4<f32>,
+    eye: vec4<f32>,
+    light_dir: vec4<f32>,
+    viewport: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> g: Globals;
+@group(1) @binding(0) var tex: texture_2d<f32>;
+@group(1) @binding(1) var samp: sampler;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) m0: vec4<f32>,
+    @location(3) m1: vec4<f32>,
+    @location(4) m2: vec4<f32>,
+    @location(5) m3: vec4<f32>,
+    @location(6) colour: vec4<f32>,
+    @location(7) tex_min: vec4<f32>,
+    @location(8) tex_max: vec4<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) local: vec3<f32>,
+    @location(3) local_normal: vec3<f32>,
+    @location(4) colour: vec4<f32>,
+    @location(5) tex_min: vec4<f32>,
+    @location(6) tex_max: vec4<f32>,
+    // Camera depth Z: clip.w under the pinhole projection (see render/camera.rs).
+    @location(7) view_depth: f32,
+};
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
+    let world = model * vec4<f32>(v.position, 1.0);
+    var out: VertexOut;
+    out.clip = g.view_proj * world;
+    out.world = world.xyz;
+    out.normal = (model * vec4<f32>(v.normal, 0.0)).xyz;
+    out.local = v.position;
+    out.local_normal = v.normal;
+    out.colour = v.colour;
+    out.tex_min = v.tex_min;
+    out.tex_max = v.tex_max;
+    out.view_depth = out.clip.w;
+    return out;
+}
+
+@fragment
+fn fs_main(i: VertexOut) -> @location(0) vec4<f32> {
+    var n = normalize(i.normal);
+    let to_eye = g.eye.xyz - i.world;
+    if (dot(n, to_eye) < 0.0) {
+        n = -n;
+    }
+    // Triplanar texture coordinates from the dominant axis of the model-frame normal.
+    let an = abs(i.local_normal);
+    var uv = i.local.xy;
+    if (an.x >= an.y && an.x >= an.z) {
+        uv = i.local.yz;
+    } else if (an.y >= an.z) {
+        uv = i.local.xz;
+    }
+    let texel = textureSample(tex, samp, uv * i.tex_max.w).rgb;
+    let inside = all(i.local >= i.tex_min.xyz) && all(i.local <= i.tex_max.xyz);
+    var base = i.colour.rgb;
+    if (i.tex_min.w > 0.5 && inside) {
+        base = texel;
+    }
+    let ambient = g.light_dir.w;
+    let diffuse = max(dot(n, normalize(g.light_dir.xyz)), 0.0);
+    return vec4<f32>(base * (ambient + (1.0 - ambient) * diffuse), i.colour.a);
+}
+
+// Depth pass of the captures: camera depth Z as a 24-bit fixed-point fraction of the far plane
+// (g.viewport.z) packed into r, g, b of an Rgba8Unorm target; a = 1 marks a hit.
+@fragment
+fn fs_depth(i: VertexOut) -> @location(0) vec4<f32> {
+    let v = u32(round(clamp(i.view_depth / g.viewport.z, 0.0, 1.0) * 16777215.0));
+    return vec4<f32>(f32(v & 255u), f32((v >> 8u) & 255u), f32((v >> 16u) & 255u), 255.0) / 255.0;
+}

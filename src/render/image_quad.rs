@@ -1,0 +1,35 @@
+//! The image renderer: a full-screen image behind everything else (a captured camera image under
+//! the stereo overlays); see `shaders/image.wgsl`.
+
+use super::pipeline::{depth, render_pipeline, shader, PipelineSpec};
+
+pub struct ImageRenderer {
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl ImageRenderer {
+    pub fn new(device: &wgpu::Device, texture: &wgpu::BindGroupLayout, samples: u32) -> Self {
+        let module = shader(device, "image.wgsl");
+        let pipeline = render_pipeline(
+            device,
+            PipelineSpec {
+                label: "image",
+                shader: &module,
+                layouts: &[Some(texture)],
+                buffers: &[],
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                depth: depth(false, false),
+                blend: false,
+                samples,
+                fragment: None,
+            },
+        );
+        Self { pipeline }
+    }
+
+    pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>, image: &wgpu::BindGroup) {
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, image, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}

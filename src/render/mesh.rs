@@ -1,0 +1,105 @@
+//! The mesh renderer: lit triangle meshes, one instanced draw per mesh (a robot link, the table,
+//! the object, or thousands of particle ghosts), opaque or translucent; see `shaders/mesh.wgsl`.
+
+use super::gpu::{MeshInstance, MeshVertex};
+use super::pipeline::{buffer, depth, instance_attributes, render_pipeline, shader, PipelineSpec};
+
+pub struct MeshRenderer {
+    opaque: wgpu::RenderPipeline,
+    translucent: wgpu::RenderPipeline,
+    /// Packed camera depth into [`DEPTH_PACKED_FORMAT`] (captures; single sample).
+    depth: wgpu::RenderPipeline,
+}
+
+/// Format of the packed-depth target (plain bytes: no sRGB conversion).
+pub const DEPTH_PACKED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// GPU buffers of one batch, ready to paint.
+pub struct MeshDrawData {
+    vertices: wgpu::Buffer,
+    vertex_count: u32,
+    instances: wgpu::Buffer,
+    instance_count: u32,
+    pub translucent: bool,
+}
+
+impl MeshRenderer {
+    pub fn new(
+        device: &wgpu::Device,
+        globals: &wgpu::BindGroupLayout,
+        texture: &wgpu::BindGroupLayout,
+        samples: u32,
+    ) -> Self {
+        let module = shader(device, "mesh.wgsl");
+        let vattrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let iattrs = instance_attributes(2, 3);
+        let buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &vattrs,
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<MeshInstance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &iattrs,
+            }),
+        ];
+        let make = |label, translucent: bool, fragment: Option<(&str, wgpu::TextureFormat)>| {
+            render_pipeline(
+                device,
+                PipelineSpec {
+                    label,
+                    shader: &module,
+                    layouts: &[Some(globals), Some(texture)],
+                    buffers: &buffers,
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    depth: depth(!translucent, true),
+                    blend: translucent,
+                    samples: if fragment.is_some() { 1 } else { samples },
+                    fragment,
+                },
+            )
+        };
+        Self {
+            opaque: make("mesh", false, None),
+            translucent: make("mesh translucent", true, None),
+            depth: make("mesh depth", false, Some(("fs_depth", DEPTH_PACKED_FORMAT))),
+        }
+    }
+
+    pub fn prepare(
+        device: &wgpu::Device,
+        vertices: &[MeshVertex],
+        instances: &[MeshInstance],
+        translucent: bool,
+    ) -> Option<MeshDrawData> {
+        if vertices.is_empty() || instances.is_empty() {
+            return None;
+        }
+        Some(MeshDrawData {
+            vertices: buffer(device, "mesh vertices", vertices, wgpu::BufferUsages::VERTEX),
+            vertex_count: vertices.len() as u32,
+            instances: buffer(device, "mesh instances", instances, wgpu::BufferUsages::VERTEX),
+            instance_count: instances.len() as u32,
+            translucent,
+        })
+    }
+
+    pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>, data: &MeshDrawData) {
+        pass.set_pipeline(if data.translucent { &self.translucent } else { &self.opaque });
+        Self::draw(pass, data);
+    }
+
+    /// Paints packed camera depth (opaque batches only).
+    pub fn paint_depth(&self, pass: &mut wgpu::RenderPass<'_>, data: &MeshDrawData) {
+        pass.set_pipeline(&self.depth);
+        Self::draw(pass, data);
+    }
+
+    fn draw(pass: &mut wgpu::RenderPass<'_>, data: &MeshDrawData) {
+        pass.set_vertex_buffer(0, data.vertices.slice(..));
+        pass.set_vertex_buffer(1, data.instances.slice(..));
+        pass.draw(0..data.vertex_count, 0..data.instance_count);
+    }
+}

@@ -1,0 +1,349 @@
+//! One frame: a plain description ([`Frame`]) turned into draw calls into an offscreen target and
+//! read back into an [`image::RgbaImage`] (and, for captures, a depth image).
+//!
+//! Draw order: background image, opaque meshes, depth-tested lines, points, translucent meshes
+//! (depth-tested, not written: ghosts never hide each other), lines on top. Figures use 4×
+//! multisampling where the adapter has it; captures use one sample and a second pass that writes
+//! each pixel's camera depth Z as 24-bit fixed point (of the far plane) into an RGBA8 target —
+//! GL backends cannot copy depth textures to buffers, colour targets they can.
+//! Validation errors of a frame come back as [`RenderError`], not as a panic.
+
+use super::camera::{to_gpu, view_proj};
+use super::context::{RenderContext, RenderError};
+use super::geometry::MeshData;
+use super::gpu::{Globals, LineInstance, LineVertex, MeshInstance, PointInstance};
+use super::image_quad::ImageRenderer;
+use super::lines::LineRenderer;
+use super::mesh::MeshRenderer;
+use super::pipeline::{buffer, globals_layout, image_bind_group, texture_layout};
+use super::points::PointRenderer;
+use crate::perception::Camera;
+use nalgebra::Vector3;
+use std::sync::Arc;
+
+/// Instances of one mesh.
+#[derive(Debug, Clone)]
+pub struct MeshBatch {
+    pub mesh: Arc<MeshData>,
+    pub instances: Vec<MeshInstance>,
+    pub translucent: bool,
+}
+
+/// Instances of one line set.
+#[derive(Debug, Clone)]
+pub struct LineBatch {
+    pub vertices: Arc<Vec<LineVertex>>,
+    pub instances: Vec<LineInstance>,
+    /// Drawn over everything (no depth test).
+    pub on_top: bool,
+}
+
+/// Everything to draw in one image.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    pub camera: Camera,
+    pub near: f64,
+    pub far: f64,
+    /// Linear RGBA.
+    pub clear: [f64; 4],
+    /// An image stretched over the whole frame, under everything else.
+    pub background: Option<image::RgbaImage>,
+    pub meshes: Vec<MeshBatch>,
+    pub lines: Vec<LineBatch>,
+    pub points: Vec<PointInstance>,
+    /// Direction towards the light (world) and the ambient share of the shading.
+    pub light_dir: Vector3<f64>,
+    pub ambient: f64,
+}
+
+impl Frame {
+    pub fn new(camera: Camera) -> Self {
+        Self {
+            camera,
+            near: 0.01,
+            far: 20.0,
+            clear: [1.0, 1.0, 1.0, 1.0],
+            background: None,
+            meshes: vec![],
+            lines: vec![],
+            points: vec![],
+            light_dir: Vector3::new(0.3, -0.4, 1.0),
+            ambient: 0.35,
+        }
+    }
+}
+
+/// A rendered image, with camera depth (m, +∞ where nothing was drawn) when asked for.
+#[derive(Debug, Clone)]
+pub struct Rendered {
+    pub image: image::RgbaImage,
+    /// Row-major, width × height.
+    pub depth: Option<Vec<f32>>,
+}
+
+/// The long-lived renderers of one context and sample count.
+pub struct Renderer {
+    samples: u32,
+    globals_layout: wgpu::BindGroupLayout,
+    texture_layout: wgpu::BindGroupLayout,
+    object_texture: wgpu::BindGroup,
+    mesh: MeshRenderer,
+    points: PointRenderer,
+    lines: LineRenderer,
+    image: ImageRenderer,
+}
+
+fn padded(width: u32, bytes: u32) -> u32 {
+    let row = width * bytes;
+    row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
+}
+
+impl Renderer {
+    /// Renderers for `samples` (1 or the MSAA count the context supports).
+    pub fn new(ctx: &RenderContext, samples: u32) -> Self {
+        let device = &ctx.device;
+        let samples = ctx.sample_count(samples);
+        let globals_layout = globals_layout(device);
+        let texture_layout = texture_layout(device);
+        let object_texture =
+            image_bind_group(device, &ctx.queue, &texture_layout, &super::texture::object_texture(), true);
+        Self {
+            samples,
+            mesh: MeshRenderer::new(device, &globals_layout, &texture_layout, samples),
+            points: PointRenderer::new(device, &globals_layout, samples),
+            lines: LineRenderer::new(device, &globals_layout, samples),
+            image: ImageRenderer::new(device, &texture_layout, samples),
+            globals_layout,
+            texture_layout,
+            object_texture,
+        }
+    }
+
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// Renders `frame`; with `want_depth` (one sample only) also reads the depth back.
+    pub fn render(&self, ctx: &RenderContext, frame: &Frame, want_depth: bool) -> Result<Rendered, RenderError> {
+        let device = &ctx.device;
+        let (w, h) = (frame.camera.intrinsics.width, frame.camera.intrinsics.height);
+        let max = device.limits().max_texture_dimension_2d;
+        if w == 0 || h == 0 || w > max || h > max {
+            return Err(RenderError::Invalid(format!("image size {w}×{h}: allowed 1 to {max} pixels per side")));
+        }
+        if want_depth && self.samples != 1 {
+            return Err(RenderError::Invalid("depth is read back from single-sample renders only".into()));
+        }
+        let size = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
+        let texture = |label, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let resolved = texture(
+            "colour",
+            super::COLOR_FORMAT,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let msaa = (self.samples > 1).then(|| {
+            texture("colour msaa", super::COLOR_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
+        });
+        let depth = texture("depth", super::DEPTH_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
+        let packed = want_depth.then(|| {
+            texture(
+                "packed depth",
+                super::mesh::DEPTH_PACKED_FORMAT,
+                1,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            )
+        });
+        let resolved_view = resolved.create_view(&Default::default());
+        let msaa_view = msaa.as_ref().map(|t| t.create_view(&Default::default()));
+        let depth_view = depth.create_view(&Default::default());
+
+        let eye = frame.camera.centre();
+        let l = frame.light_dir.try_normalize(1e-12).unwrap_or(Vector3::z());
+        let globals = Globals {
+            view_proj: to_gpu(&view_proj(&frame.camera, frame.near, frame.far)),
+            eye: [eye.x as f32, eye.y as f32, eye.z as f32, 1.0],
+            light_dir: [l.x as f32, l.y as f32, l.z as f32, frame.ambient as f32],
+            viewport: [w as f32, h as f32, frame.far as f32, 0.0],
+        };
+        let globals_buffer =
+            buffer(device, "globals", &[globals], wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST);
+        let globals_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &self.globals_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals_buffer.as_entire_binding() }],
+        });
+        let background =
+            frame.background.as_ref().map(|img| image_bind_group(device, &ctx.queue, &self.texture_layout, img, false));
+        let meshes: Vec<_> = frame
+            .meshes
+            .iter()
+            .filter_map(|b| MeshRenderer::prepare(device, &b.mesh.vertices, &b.instances, b.translucent))
+            .collect();
+        let lines: Vec<_> =
+            frame.lines.iter().filter_map(|b| LineRenderer::prepare(device, &b.vertices, &b.instances, b.on_top)).collect();
+        let points = PointRenderer::prepare(device, &frame.points);
+
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let c = frame.clear;
+            let (view, resolve) = match &msaa_view {
+                Some(m) => (m, Some(&resolved_view)),
+                None => (&resolved_view, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: resolve,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r: c[0], g: c[1], b: c[2], a: c[3] }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if let Some(bg) = &background {
+                self.image.paint(&mut pass, bg);
+            }
+            pass.set_bind_group(0, &globals_group, &[]);
+            pass.set_bind_group(1, &self.object_texture, &[]);
+            for m in meshes.iter().filter(|m| !m.translucent) {
+                self.mesh.paint(&mut pass, m);
+            }
+            for l in lines.iter().filter(|l| !l.on_top) {
+                self.lines.paint(&mut pass, l);
+            }
+            if let Some(p) = &points {
+                self.points.paint(&mut pass, p);
+            }
+            for m in meshes.iter().filter(|m| m.translucent) {
+                self.mesh.paint(&mut pass, m);
+            }
+            for l in lines.iter().filter(|l| l.on_top) {
+                self.lines.paint(&mut pass, l);
+            }
+        }
+        let colour_row = padded(w, 4);
+        let colour_buf = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("colour readback"),
+            size: (colour_row * h) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            resolved.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &colour_buf,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(colour_row), rows_per_image: Some(h) },
+            },
+            size,
+        );
+        let packed_buf = packed.as_ref().map(|t| {
+            let view = t.create_view(&Default::default());
+            {
+                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("depth"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+                    })],
+                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                        view: &depth_view,
+                        depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                        stencil_ops: None,
+                    }),
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                });
+                pass.set_bind_group(0, &globals_group, &[]);
+                pass.set_bind_group(1, &self.object_texture, &[]);
+                for m in meshes.iter().filter(|m| !m.translucent) {
+                    self.mesh.paint_depth(&mut pass, m);
+                }
+            }
+            let b = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("depth readback"),
+                size: (colour_row * h) as u64,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            });
+            encoder.copy_texture_to_buffer(
+                t.as_image_copy(),
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &b,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(colour_row),
+                        rows_per_image: Some(h),
+                    },
+                },
+                size,
+            );
+            b
+        });
+        ctx.queue.submit([encoder.finish()]);
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(RenderError::Invalid(format!("the GPU rejected the frame: {e}")));
+        }
+        let colour = read_buffer(ctx, &colour_buf)?;
+        let mut image = image::RgbaImage::new(w, h);
+        for y in 0..h {
+            let row = &colour[(y * colour_row) as usize..(y * colour_row + w * 4) as usize];
+            image.as_mut()[(y * w * 4) as usize..((y + 1) * w * 4) as usize].copy_from_slice(row);
+        }
+        let depth = match packed_buf {
+            Some(b) => {
+                let raw = read_buffer(ctx, &b)?;
+                let mut out = Vec::with_capacity((w * h) as usize);
+                for y in 0..h {
+                    let row = &raw[(y * colour_row) as usize..(y * colour_row + w * 4) as usize];
+                    for px in row.chunks_exact(4) {
+                        let v = px[0] as u32 | (px[1] as u32) << 8 | (px[2] as u32) << 16;
+                        out.push(if px[3] == 0 { f32::INFINITY } else { (v as f64 / 16_777_215.0 * frame.far) as f32 });
+                    }
+                }
+                Some(out)
+            }
+            None => None,
+        };
+        Ok(Rendered { image, depth })
+    }
+}
+
+fn read_buffer(ctx: &RenderContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+        let _ = tx.send(r);
+    });
+    ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    let data = buffer.get_mapped_range(..).map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
+    buffer.unmap();
+    Ok(data)
+}

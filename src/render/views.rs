@@ -1,0 +1,599 @@
+//! From a scene and a run's outputs to frames: the stereo captures (stage 1), the stereo view
+//! with the particles reprojected, and the 3-D views (the paper's Fig. 2–7, 13–20).
+//!
+//! How it works: [`SceneGraphics`] tessellates once what a scene draws — the object model, the
+//! table, every robot link's `<visual>` elements and the open hand. A capture renders the table
+//! and the textured object (textured only inside the scene's `texture_min`/`texture_max` box, as
+//! the simulated sensor assumes) from one of the scene's cameras with its exact intrinsics, one
+//! sample per pixel, and keeps the depth. The stereo view draws a capture as background, the
+//! object's contour at its true pose in red (the boundary of its silhouette mask, found on the
+//! CPU), each particle's frame coloured by likelihood from red (low) to blue (high), and the
+//! measured points. The 3-D view draws the table, the robot at its start configuration, the
+//! object at its true pose and (translucent) at its most likely pose, the cloud, the particles as
+//! frames, the principal axes of positions (3σ) and orientations, the 3σ position ellipsoid, the
+//! grasp candidates as hand ghosts coloured by score (the best one opaque), and the reaching
+//! path: palm trail and robot ghosts along it. A colour bar (red → blue) is painted in a corner.
+
+use super::camera::{framing, look_at, model_matrix};
+use super::context::{RenderContext, RenderError};
+use super::geometry::{frame_lines, polyline, MeshData};
+use super::gpu::{LineInstance, MeshInstance, PointInstance, IDENTITY};
+use super::renderer::{Frame, LineBatch, MeshBatch, Rendered, Renderer};
+use super::{red_to_blue, srgb};
+use crate::analysis::Analysis;
+use crate::estimation::Particle;
+use crate::grasp::GraspReport;
+use crate::math::Pose;
+use crate::perception::Camera;
+use crate::planning::PlanningReport;
+use crate::scene::Scene;
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+use std::sync::Arc;
+
+/// Which camera of the rig.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Eye {
+    Left,
+    Right,
+}
+
+/// Which picture of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum View {
+    /// Left and right images side by side, with the overlays.
+    Stereo,
+    Left,
+    Right,
+    /// The whole scene.
+    Overview,
+    /// Close-up of the particles, principal axes and ellipsoid.
+    Particles,
+    /// Close-up of the grasp candidates.
+    Grasps,
+    /// The robot and its reaching path.
+    Path,
+}
+
+impl View {
+    pub fn parse(s: &str) -> Result<Self, RenderError> {
+        Ok(match s {
+            "stereo" => View::Stereo,
+            "left" => View::Left,
+            "right" => View::Right,
+            "3d" | "overview" => View::Overview,
+            "particles" => View::Particles,
+            "grasps" => View::Grasps,
+            "path" => View::Path,
+            _ => {
+                return Err(RenderError::Invalid(format!(
+                    "view '{s}': allowed stereo, left, right, 3d (overview), particles, grasps, path"
+                )))
+            }
+        })
+    }
+}
+
+/// What a run produced, as the views need it (any part may be missing).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RunView<'a> {
+    pub particles: &'a [Particle],
+    pub most_likely: Option<usize>,
+    pub cloud: &'a [Vector3<f64>],
+    pub analysis: Option<&'a Analysis>,
+    pub grasp: Option<&'a GraspReport>,
+    pub planning: Option<&'a PlanningReport>,
+}
+
+/// A scene's drawable geometry, tessellated once.
+pub struct SceneGraphics {
+    object: Arc<MeshData>,
+    table: Option<(Arc<MeshData>, Pose)>,
+    /// Per robot link, its visuals (link frame).
+    links: Vec<Option<Arc<MeshData>>>,
+    /// The open hand in the palm frame.
+    hand: Arc<MeshData>,
+    texture: Option<([f64; 3], [f64; 3])>,
+    object_radius: f64,
+}
+
+const TABLE: (u8, u8, u8) = (170, 170, 166);
+const ROBOT: (u8, u8, u8) = (200, 204, 212);
+const OBJECT: (u8, u8, u8) = (226, 214, 190);
+
+fn inst(pose: &Pose, colour: [f32; 4]) -> MeshInstance {
+    MeshInstance { model: model_matrix(pose, Vector3::repeat(1.0)), colour, tex_min: [0.0; 4], tex_max: [0.0; 4] }
+}
+
+impl SceneGraphics {
+    pub fn new(scene: &Scene) -> Result<Self, RenderError> {
+        let setup = &scene.grasp_setup;
+        let links = setup
+            .robot
+            .links
+            .iter()
+            .map(|l| {
+                let mut m = MeshData::default();
+                for v in &l.visuals {
+                    let part = MeshData::from_spec(&v.shape, &Pose::identity()).map_err(RenderError::Invalid)?;
+                    m.append(&part, &v.origin);
+                }
+                Ok((!m.vertices.is_empty()).then(|| Arc::new(m)))
+            })
+            .collect::<Result<Vec<_>, RenderError>>()?;
+        let hand_robot = &setup.hand.robot;
+        let poses = hand_robot.forward_from(setup.hand.palm, &Pose::identity(), &setup.hand.q_open);
+        let mut hand = MeshData::default();
+        for &l in setup.hand.links() {
+            if let Some(p) = poses[l] {
+                for v in &hand_robot.links[l].visuals {
+                    let part = MeshData::from_spec(&v.shape, &Pose::identity()).map_err(RenderError::Invalid)?;
+                    hand.append(&part, &(p * v.origin));
+                }
+            }
+        }
+        let table = setup.table.as_ref().map(|(m, p)| (Arc::new(MeshData::from_shape(&m.shape)), *p));
+        let s = &scene.file.sensor;
+        let texture = match (s.texture_min, s.texture_max) {
+            (Some(a), Some(b)) => Some((a, b)),
+            _ => None,
+        };
+        Ok(Self {
+            object: Arc::new(MeshData::from_shape(&scene.model.shape)),
+            table,
+            links,
+            hand: Arc::new(hand),
+            texture,
+            object_radius: scene.model.shape.bounding_radius(),
+        })
+    }
+
+    fn object_instance(&self, pose: &Pose, textured: bool, alpha: f32) -> MeshInstance {
+        let (a, b) = self.texture.unwrap_or(([-1e3; 3], [1e3; 3]));
+        let mut i = inst(pose, srgb(OBJECT.0, OBJECT.1, OBJECT.2, alpha));
+        if textured {
+            // One 8 × 8-patch texture tile per 12 cm: 1.5 cm patches on the object.
+            i.tex_min = [a[0] as f32, a[1] as f32, a[2] as f32, 1.0];
+            i.tex_max = [b[0] as f32, b[1] as f32, b[2] as f32, 1.0 / 0.12];
+        }
+        i
+    }
+
+    fn table_batch(&self) -> Option<MeshBatch> {
+        self.table.as_ref().map(|(m, p)| MeshBatch {
+            mesh: m.clone(),
+            instances: vec![inst(p, srgb(TABLE.0, TABLE.1, TABLE.2, 1.0))],
+            translucent: false,
+        })
+    }
+
+    /// The robot's links at configuration `q` (one batch per link); with `arm_only`, only the
+    /// links along the chain (for ghosts along a path).
+    fn robot_batches(&self, scene: &Scene, q: &[f64], colour: [f32; 4], translucent: bool, arm_only: bool) -> Vec<MeshBatch> {
+        let s = &scene.grasp_setup;
+        let poses = s.robot.forward(&s.base, q);
+        let chain_links: Vec<usize> = s.chain.joints.iter().map(|&j| s.robot.joints[j].child).collect();
+        let mut out: Vec<MeshBatch> = self
+            .links
+            .iter()
+            .zip(&poses)
+            .enumerate()
+            .filter(|(l, _)| !arm_only || chain_links.contains(l))
+            .filter_map(|(_, (m, p))| m.as_ref().map(|m| MeshBatch { mesh: m.clone(), instances: vec![inst(p, colour)], translucent }))
+            .collect();
+        out.push(MeshBatch {
+            mesh: self.hand.clone(),
+            instances: vec![inst(&(poses[s.chain.tip] * s.mount), colour)],
+            translucent,
+        });
+        out
+    }
+}
+
+/// Likelihood of each particle relative to the likeliest (weight / largest weight, in [0, 1]).
+pub fn likelihood_levels(particles: &[Particle]) -> Vec<f64> {
+    let max = particles.iter().map(|p| p.weight).fold(0.0, f64::max);
+    particles.iter().map(|p| if max > 0.0 { (p.weight / max).clamp(0.0, 1.0) } else { 1.0 }).collect()
+}
+
+/// Particle frames (one instanced draw), `size` m long, coloured by likelihood.
+fn particle_frames(particles: &[Particle], size: f64, on_top: bool) -> LineBatch {
+    let levels = likelihood_levels(particles);
+    let mut order: Vec<usize> = (0..particles.len()).collect();
+    // Draw the likeliest last so they stay visible.
+    order.sort_by(|&a, &b| levels[a].total_cmp(&levels[b]).then(a.cmp(&b)));
+    let white = frame_lines().iter().map(|v| super::gpu::LineVertex { colour: [1.0; 4], ..*v }).collect();
+    LineBatch {
+        vertices: Arc::new(white),
+        instances: order
+            .into_iter()
+            .map(|i| LineInstance { model: model_matrix(&particles[i].pose, Vector3::repeat(size)), colour: red_to_blue(levels[i]) })
+            .collect(),
+        on_top,
+    }
+}
+
+fn points_batch(cloud: &[Vector3<f64>], size_px: f32, colour: [f32; 4]) -> Vec<PointInstance> {
+    cloud
+        .iter()
+        .map(|p| PointInstance { position: [p.x as f32, p.y as f32, p.z as f32], size_px, colour })
+        .collect()
+}
+
+/// A unit cube instance stretched into a bar from `a` to `b`, `thick` wide.
+fn bar(a: Vector3<f64>, b: Vector3<f64>, thick: f64, colour: [f32; 4]) -> MeshInstance {
+    let d = b - a;
+    let len = d.norm().max(1e-9);
+    let rot = UnitQuaternion::rotation_between(&Vector3::x(), &d).unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));
+    let pose = Pose::from_parts(((a + b) / 2.0).into(), rot);
+    MeshInstance { model: model_matrix(&pose, Vector3::new(len, thick, thick)), colour, tex_min: [0.0; 4], tex_max: [0.0; 4] }
+}
+
+/// Beads (small spheres) at the points of a trail.
+fn beads(points: &[Vector3<f64>], radius: f64, colour: [f32; 4]) -> Vec<MeshInstance> {
+    points
+        .iter()
+        .map(|p| MeshInstance {
+            model: model_matrix(&Pose::from_parts((*p).into(), UnitQuaternion::identity()), Vector3::repeat(radius)),
+            colour,
+            tex_min: [0.0; 4],
+            tex_max: [0.0; 4],
+        })
+        .collect()
+}
+
+fn lines(vertices: Vec<super::gpu::LineVertex>, on_top: bool) -> LineBatch {
+    LineBatch { vertices: Arc::new(vertices), instances: vec![LineInstance { model: IDENTITY, colour: [1.0; 4] }], on_top }
+}
+
+/// The capture of one camera: textured object on the table, with depth.
+pub fn capture(ctx: &RenderContext, r1: &Renderer, g: &SceneGraphics, scene: &Scene, eye: Eye) -> Result<Rendered, RenderError> {
+    let cam = match eye {
+        Eye::Left => scene.rig.left,
+        Eye::Right => scene.rig.right,
+    };
+    let mut f = Frame::new(cam);
+    let c = srgb(60, 64, 72, 1.0);
+    f.clear = [c[0] as f64, c[1] as f64, c[2] as f64, 1.0];
+    f.light_dir = Vector3::new(-0.4, 0.2, 1.0);
+    f.ambient = 0.45;
+    f.meshes.extend(g.table_batch());
+    f.meshes.push(MeshBatch { mesh: g.object.clone(), instances: vec![g.object_instance(&scene.true_pose, true, 1.0)], translucent: false });
+    r1.render(ctx, &f, true)
+}
+
+/// The object's silhouette at `pose` seen by `cam` (true where the object is drawn).
+pub fn silhouette(ctx: &RenderContext, r1: &Renderer, g: &SceneGraphics, cam: &Camera, pose: &Pose) -> Result<Vec<bool>, RenderError> {
+    let mut f = Frame::new(*cam);
+    f.clear = [0.0, 0.0, 0.0, 1.0];
+    f.ambient = 1.0;
+    f.meshes.push(MeshBatch { mesh: g.object.clone(), instances: vec![inst(pose, [1.0; 4])], translucent: false });
+    let r = r1.render(ctx, &f, false)?;
+    Ok(r.image.pixels().map(|p| p[0] > 127).collect())
+}
+
+/// Paints the boundary of `mask` (pixels inside with a neighbour outside), `width` pixels thick.
+fn paint_contour(img: &mut image::RgbaImage, mask: &[bool], colour: [u8; 3], width: i32) {
+    let (w, h) = (img.width() as i32, img.height() as i32);
+    let at = |x: i32, y: i32| x >= 0 && y >= 0 && x < w && y < h && mask[(y * w + x) as usize];
+    for y in 0..h {
+        for x in 0..w {
+            if !at(x, y) {
+                continue;
+            }
+            let edge = (-width..=width).any(|d| !at(x + d, y) || !at(x, y + d));
+            if edge {
+                img.put_pixel(x as u32, y as u32, image::Rgba([colour[0], colour[1], colour[2], 255]));
+            }
+        }
+    }
+}
+
+/// A red → blue colour bar in the lower right corner (low values red, high blue).
+fn paint_colour_bar(img: &mut image::RgbaImage) {
+    let (w, h) = (img.width(), img.height());
+    let (bw, bh) = ((w / 5).max(20), (h / 40).max(6));
+    let (x0, y0) = (w.saturating_sub(bw + 12), h.saturating_sub(bh + 12));
+    for x in 0..bw {
+        let c = red_to_blue(x as f64 / (bw - 1).max(1) as f64);
+        let to = |v: f32| (if v <= 0.0031308 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 } * 255.0).round() as u8;
+        for y in 0..bh {
+            img.put_pixel(x0 + x, y0 + y, image::Rgba([to(c[0]), to(c[1]), to(c[2]), 255]));
+        }
+    }
+    for x in 0..bw + 2 {
+        for y in [y0 - 1, y0 + bh] {
+            img.put_pixel(x0 + x - 1, y, image::Rgba([20, 20, 20, 255]));
+        }
+    }
+}
+
+/// One camera's image with the overlays of the stereo view.
+pub fn stereo_image(
+    ctx: &RenderContext,
+    r1: &Renderer,
+    rf: &Renderer,
+    g: &SceneGraphics,
+    scene: &Scene,
+    run: &RunView,
+    eye: Eye,
+) -> Result<image::RgbaImage, RenderError> {
+    let cam = match eye {
+        Eye::Left => scene.rig.left,
+        Eye::Right => scene.rig.right,
+    };
+    let background = capture(ctx, r1, g, scene, eye)?.image;
+    let mut f = Frame::new(cam);
+    f.background = Some(background);
+    if !run.particles.is_empty() {
+        f.lines.push(particle_frames(run.particles, 0.25 * g.object_radius, true));
+    }
+    f.points = points_batch(run.cloud, 5.0, srgb(255, 235, 59, 1.0));
+    let mut img = rf.render(ctx, &f, false)?.image;
+    let mask = silhouette(ctx, r1, g, &cam, &scene.true_pose)?;
+    paint_contour(&mut img, &mask, [230, 20, 20], 1);
+    paint_colour_bar(&mut img);
+    Ok(img)
+}
+
+/// Left and right side by side.
+pub fn side_by_side(a: &image::RgbaImage, b: &image::RgbaImage) -> image::RgbaImage {
+    let mut out = image::RgbaImage::from_pixel(a.width() + b.width() + 8, a.height().max(b.height()), image::Rgba([255; 4]));
+    image::imageops::overlay(&mut out, a, 0, 0);
+    image::imageops::overlay(&mut out, b, (a.width() + 8) as i64, 0);
+    out
+}
+
+/// A camera for a 3-D view: the scene's `[render]` settings when given, else framing `centre`,
+/// `radius` from the front-right, above.
+pub fn view_camera(scene: &Scene, centre: Vector3<f64>, radius: f64, width: u32, height: u32) -> Camera {
+    let r = &scene.file.render;
+    match (r.eye, r.look_at) {
+        (Some(e), Some(t)) => look_at(Vector3::from(e), Vector3::from(t), Vector3::z(), r.fov_y_deg, width, height),
+        _ => {
+            let from = r.view_from.map(Vector3::from).unwrap_or(Vector3::new(0.9, -0.8, 0.65));
+            framing(centre, radius, from, r.fov_y_deg, width, height)
+        }
+    }
+}
+
+/// Everything of a run in 3-D, framed for `view`.
+#[allow(clippy::too_many_arguments)]
+pub fn view_3d(
+    ctx: &RenderContext,
+    rf: &Renderer,
+    g: &SceneGraphics,
+    scene: &Scene,
+    run: &RunView,
+    view: View,
+    width: u32,
+    height: u32,
+) -> Result<image::RgbaImage, RenderError> {
+    let setup = &scene.grasp_setup;
+    let obj = scene.true_pose.translation.vector;
+    let ml = run.most_likely.map(|i| run.particles[i].pose);
+    // Framing.
+    let path_pts: Vec<Vector3<f64>> = run
+        .planning
+        .filter(|p| p.result.success)
+        .map(|p| p.result.end_effector.iter().map(|e| Vector3::from(*e)).collect())
+        .unwrap_or_default();
+    let (centre, radius) = match view {
+        View::Particles => {
+            let pts: Vec<Vector3<f64>> = run.particles.iter().map(|p| p.pose.translation.vector).collect();
+            let (c, r) = if pts.is_empty() { (obj, 0.0) } else { crate::math::bounding_sphere(&pts) };
+            (c, r + 1.5 * g.object_radius)
+        }
+        View::Grasps => (obj, 3.0 * g.object_radius + 0.08),
+        View::Path | View::Overview => {
+            let mut pts = path_pts.clone();
+            pts.push(obj);
+            pts.push(setup.base.translation.vector + Vector3::new(0.0, 0.0, 0.25));
+            let (c, r) = crate::math::bounding_sphere(&pts);
+            (c, r + 0.08)
+        }
+        View::Stereo | View::Left | View::Right => {
+            return Err(RenderError::Invalid("the stereo views are not 3-D views".into()))
+        }
+    };
+    let cam = view_camera(scene, centre, radius, width, height);
+    let mut f = Frame::new(cam);
+    f.far = 50.0;
+    f.meshes.extend(g.table_batch());
+    let robot_colour = srgb(ROBOT.0, ROBOT.1, ROBOT.2, 1.0);
+    if matches!(view, View::Overview | View::Path) {
+        f.meshes.extend(g.robot_batches(scene, &setup.start, robot_colour, false, false));
+    }
+    // In the particle close-up the true object is see-through, so that the particles inside show.
+    let see_through = view == View::Particles;
+    f.meshes.push(MeshBatch {
+        mesh: g.object.clone(),
+        instances: vec![g.object_instance(&scene.true_pose, !see_through, if see_through { 0.3 } else { 1.0 })],
+        translucent: see_through,
+    });
+    if let Some(ml) = ml {
+        let mut i = inst(&ml, srgb(40, 180, 90, 0.35));
+        i.tex_min = [0.0; 4];
+        f.meshes.push(MeshBatch { mesh: g.object.clone(), instances: vec![i], translucent: true });
+    }
+    f.points = points_batch(run.cloud, if view == View::Overview { 4.0 } else { 7.0 }, srgb(250, 210, 30, 1.0));
+    if matches!(view, View::Overview | View::Particles) && !run.particles.is_empty() {
+        let size = if view == View::Particles { 0.3 } else { 0.2 } * g.object_radius;
+        f.lines.push(particle_frames(run.particles, size, false));
+    }
+    if let (Some(an), true) = (run.analysis, matches!(view, View::Particles | View::Overview)) {
+        let m = an.mean.translation.vector;
+        let pa = &an.principal_axes;
+        // Position axes: bars of ±3σ (magenta, violet, cyan: largest first); orientation axes:
+        // dark bars from the mean, 1 cm per 10° of 3σ (grey along a symmetry axis).
+        let thick = 0.0015 * (radius / 0.1).clamp(0.5, 4.0);
+        let mut bars = Vec::new();
+        for k in 0..3 {
+            let len = (3.0 * pa.position.std[k]).max(0.004);
+            let c = [srgb(230, 30, 160, 1.0), srgb(140, 40, 230, 1.0), srgb(30, 170, 230, 1.0)][k];
+            bars.push(bar(m - pa.position.axes[k] * len, m + pa.position.axes[k] * len, thick, c));
+            let olen = (pa.orientation_std_deg[k] * 3.0 / 10.0 * 0.01).max(0.004);
+            let oc = if pa.orientation_is_symmetry_axis[k] { srgb(150, 150, 150, 1.0) } else { srgb(30, 30, 30, 1.0) };
+            bars.push(bar(m, m + pa.orientation.axes[k] * olen, thick * 0.7, oc));
+        }
+        f.meshes.push(MeshBatch { mesh: Arc::new(MeshData::cuboid(Vector3::repeat(0.5))), instances: bars, translucent: false });
+        // The 3σ position ellipsoid.
+        let axes = Matrix3::from_columns(&pa.position.axes);
+        let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(if axes.determinant() < 0.0 {
+            Matrix3::from_columns(&[pa.position.axes[0], pa.position.axes[1], -pa.position.axes[2]])
+        } else {
+            axes
+        }));
+        let scale = Vector3::from(pa.position.std.map(|s| (3.0 * s).max(1e-4)));
+        let sphere = Arc::new(MeshData::sphere(1.0, 0.0, 32));
+        f.meshes.push(MeshBatch {
+            mesh: sphere,
+            instances: vec![MeshInstance {
+                model: model_matrix(&Pose::from_parts(m.into(), rot), scale),
+                colour: srgb(120, 60, 200, 0.18),
+                tex_min: [0.0; 4],
+                tex_max: [0.0; 4],
+            }],
+            translucent: true,
+        });
+    }
+    if let (Some(gr), true) = (run.grasp, matches!(view, View::Grasps | View::Overview)) {
+        let max = gr.candidates.iter().map(|c| c.score).fold(0.0, f64::max).max(1e-12);
+        let mut ghosts = Vec::new();
+        let mut dropped = Vec::new();
+        let mut ranked: Vec<usize> = (0..gr.candidates.len()).filter(|&k| gr.candidates[k].status == "ok").collect();
+        ranked.sort_by(|&a, &b| gr.candidates[b].score.total_cmp(&gr.candidates[a].score).then(a.cmp(&b)));
+        let shown: Vec<usize> = if view == View::Overview { ranked.into_iter().take(6).collect() } else { ranked };
+        for (k, c) in gr.candidates.iter().enumerate() {
+            if Some(k) == gr.best {
+                continue;
+            }
+            if c.status == "ok" && shown.contains(&k) {
+                let mut col = red_to_blue(c.score / max);
+                col[3] = 0.45;
+                ghosts.push(inst(&c.candidate.pose, col));
+            } else if view == View::Grasps {
+                dropped.push(inst(&c.candidate.pose, srgb(150, 150, 150, 0.05)));
+            }
+        }
+        f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: dropped, translucent: true });
+        f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: ghosts, translucent: true });
+        if let Some(b) = gr.best {
+            let c = &gr.candidates[b];
+            f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: vec![inst(&c.candidate.pose, red_to_blue(c.score / max))], translucent: false });
+            let p = c.candidate.pose.translation.vector;
+            let a = Vector3::from(c.candidate.approach);
+            f.lines.push(lines(polyline(&[p - a * 0.1, p], [0.05, 0.05, 0.05, 1.0]), true));
+        }
+    }
+    if let (Some(pl), true) = (run.planning, matches!(view, View::Path | View::Overview)) {
+        if pl.result.success {
+            // Palm trails: T-RRT in blue, the RRT-Connect baseline in orange.
+            let ball = Arc::new(MeshData::sphere(1.0, 0.0, 12));
+            f.meshes.push(MeshBatch { mesh: ball.clone(), instances: beads(&path_pts, 0.003, srgb(20, 80, 240, 1.0)), translucent: false });
+            f.lines.push(lines(polyline(&path_pts, srgb(20, 80, 240, 1.0)), false));
+            if let Some(b) = pl.baseline.as_ref().filter(|b| b.success) {
+                let pts: Vec<Vector3<f64>> = b.end_effector.iter().map(|e| Vector3::from(*e)).collect();
+                f.meshes.push(MeshBatch { mesh: ball, instances: beads(&pts, 0.002, srgb(240, 120, 20, 1.0)), translucent: false });
+                f.lines.push(lines(polyline(&pts, srgb(240, 120, 20, 1.0)), false));
+            }
+            if view == View::Path {
+                let n = pl.result.path.len();
+                for k in 1..=5 {
+                    let x = &pl.result.path[(k * (n - 1)) / 5];
+                    let mut q = setup.start.clone();
+                    for (i, &d) in setup.chain.dofs.iter().enumerate() {
+                        q[d] = x[i];
+                    }
+                    setup.robot.apply_mimic(&mut q);
+                    f.meshes.extend(g.robot_batches(scene, &q, srgb(90, 140, 230, 0.25), true, true));
+                }
+            }
+        }
+    }
+    let mut img = rf.render(ctx, &f, false)?.image;
+    paint_colour_bar(&mut img);
+    Ok(img)
+}
+
+/// Renders one view of a run at `width` × `height` (the stereo views at the cameras' size).
+#[allow(clippy::too_many_arguments)]
+pub fn render_view(
+    ctx: &RenderContext,
+    r1: &Renderer,
+    rf: &Renderer,
+    g: &SceneGraphics,
+    scene: &Scene,
+    run: &RunView,
+    view: View,
+    width: u32,
+    height: u32,
+) -> Result<image::RgbaImage, RenderError> {
+    match view {
+        View::Left => stereo_image(ctx, r1, rf, g, scene, run, Eye::Left),
+        View::Right => stereo_image(ctx, r1, rf, g, scene, run, Eye::Right),
+        View::Stereo => Ok(side_by_side(
+            &stereo_image(ctx, r1, rf, g, scene, run, Eye::Left)?,
+            &stereo_image(ctx, r1, rf, g, scene, run, Eye::Right)?,
+        )),
+        _ => view_3d(ctx, rf, g, scene, run, view, width, height),
+    }
+}
+
+/// Renderers for captures (one sample) and figures (multisampled) on one context.
+pub struct Figures<'a> {
+    pub ctx: &'a RenderContext,
+    pub capture: Renderer,
+    pub figure: Renderer,
+    pub graphics: SceneGraphics,
+}
+
+impl<'a> Figures<'a> {
+    pub fn new(ctx: &'a RenderContext, scene: &Scene) -> Result<Self, RenderError> {
+        Ok(Self { ctx, capture: Renderer::new(ctx, 1), figure: Renderer::new(ctx, 4), graphics: SceneGraphics::new(scene)? })
+    }
+
+    pub fn view(&self, scene: &Scene, run: &RunView, view: View, width: u32, height: u32) -> Result<image::RgbaImage, RenderError> {
+        render_view(self.ctx, &self.capture, &self.figure, &self.graphics, scene, run, view, width, height)
+    }
+
+    pub fn capture(&self, scene: &Scene, eye: Eye) -> Result<Rendered, RenderError> {
+        capture(self.ctx, &self.capture, &self.graphics, scene, eye)
+    }
+
+    /// Writes the standard figure set into `dir`: `stereo.png`, `overview.png`, `particles.png`,
+    /// `grasps.png`, `path.png`, the raw captures `left.png`, `right.png` and their depth images
+    /// `left_depth.png`, `right_depth.png` (16-bit, millimetres, 0 where nothing was hit).
+    pub fn write_set(&self, scene: &Scene, run: &RunView, dir: &std::path::Path) -> Result<Vec<std::path::PathBuf>, RenderError> {
+        let (w, h) = (scene.file.render.width, scene.file.render.height);
+        let mut written = Vec::new();
+        let mut save = |name: &str, img: &image::RgbaImage| -> Result<(), RenderError> {
+            let p = dir.join(name);
+            img.save(&p).map_err(|e| RenderError::Write { path: p.display().to_string(), detail: e.to_string() })?;
+            written.push(p);
+            Ok(())
+        };
+        save("stereo.png", &self.view(scene, run, View::Stereo, w, h)?)?;
+        for (name, v) in [("overview.png", View::Overview), ("particles.png", View::Particles), ("grasps.png", View::Grasps), ("path.png", View::Path)] {
+            save(name, &self.view(scene, run, v, w, h)?)?;
+        }
+        for (eye, name) in [(Eye::Left, "left"), (Eye::Right, "right")] {
+            let r = self.capture(scene, eye)?;
+            save(&format!("{name}.png"), &r.image)?;
+            let p = dir.join(format!("{name}_depth.png"));
+            write_depth_png(&p, &r)?;
+        }
+        written.extend([Eye::Left, Eye::Right].map(|e| dir.join(format!("{}_depth.png", if e == Eye::Left { "left" } else { "right" }))));
+        Ok(written)
+    }
+}
+
+/// A depth image as 16-bit PNG in millimetres (0 where nothing was drawn).
+pub fn write_depth_png(path: &std::path::Path, r: &Rendered) -> Result<(), RenderError> {
+    let depth = r.depth.as_ref().ok_or_else(|| RenderError::Invalid("no depth was rendered".into()))?;
+    let (w, h) = (r.image.width(), r.image.height());
+    let img = image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_fn(w, h, |x, y| {
+        let d = depth[(y * w + x) as usize];
+        image::Luma([if d.is_finite() { (d * 1000.0).round().clamp(0.0, 65535.0) as u16 } else { 0 }])
+    });
+    img.save(path).map_err(|e| RenderError::Write { path: path.display().to_string(), detail: e.to_string() })
+}
