@@ -216,6 +216,69 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
             });
         }
     }
+    // Rendering (llvmpipe here): one 1280×720 3-D frame with the robot, 5,000 particle frames and
+    // 144 grasp ghosts, read back; and the capture of both 640×480 camera images.
+    match posegrasp::render::RenderContext::headless(None) {
+        Err(e) => eprintln!("render: skipped ({e})"),
+        Ok(ctx) => {
+            let mut sc = Scene::load(&scenes.join("box_front.toml"))?;
+            sc.file.planning.baseline = false;
+            let (mut rep, est, an) = posegrasp::pipeline::run_scene(&sc, None)?;
+            let mut particles = est.particles.clone();
+            let mut k = 0;
+            while particles.len() < 5000 {
+                let mut p = est.particles[k % est.particles.len()].clone();
+                p.pose.translation.vector.z += 0.001 * ((k / est.particles.len()) as f64 + 1.0);
+                particles.push(p);
+                k += 1;
+            }
+            for (i, c) in rep.grasp.candidates.iter_mut().enumerate() {
+                c.status = "ok".into();
+                c.score = (i as f64 * 0.37).fract();
+            }
+            let cloud: Vec<Vector3<f64>> = rep.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+            let run = posegrasp::render::views::RunView {
+                particles: &particles,
+                most_likely: Some(est.most_likely),
+                cloud: &cloud,
+                analysis: Some(&an),
+                grasp: Some(&rep.grasp),
+                planning: rep.planning.as_ref(),
+                overview_grasps: rep.grasp.candidates.len(),
+            };
+            let figs = posegrasp::render::views::Figures::new(&ctx, &sc)?;
+            let view = posegrasp::render::views::View::Overview;
+            let (median, min, _) =
+                time(reps, || figs.view(&sc, &run, view, 1280, 720).map(|i| i.width() as usize).unwrap_or(0));
+            eprintln!(
+                "render 3-D frame 1280×720, robot + {} particle frames + {} grasp ghosts ({}, {}× MSAA): median {median:.1} ms, min {min:.1} ms",
+                particles.len(),
+                rep.grasp.candidates.len(),
+                ctx.describe(),
+                figs.figure.samples()
+            );
+            rows.push(Row {
+                case: "render 3-D frame 1280x720 (particles, grasp ghosts)".into(),
+                points: particles.len(),
+                triangles: rep.grasp.candidates.len(),
+                median_ms: median,
+                min_ms: min,
+                p90_ms: None,
+                particles: 0,
+            });
+            let eyes = [posegrasp::render::views::Eye::Left, posegrasp::render::views::Eye::Right];
+            let (median, min, _) = time(reps, || eyes.iter().filter(|&&e| figs.capture(&sc, e).is_ok()).count());
+            eprintln!(
+                "render capture of both 640×480 camera images with depth: median {median:.1} ms, min {min:.1} ms"
+            );
+            rows.push(Row {
+                case: "render capture left+right 640x480 with depth".into(),
+                median_ms: median,
+                min_ms: min,
+                ..Default::default()
+            });
+        }
+    }
     if let Some(path) = out {
         std::fs::write(path, serde_json::to_string_pretty(&rows)?)?;
     }

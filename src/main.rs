@@ -137,6 +137,7 @@ fn run_view<'a>(
         analysis: Some(an),
         grasp: Some(&report.grasp),
         planning: report.planning.as_ref(),
+        overview_grasps: 0,
     }
 }
 
@@ -290,7 +291,12 @@ fn main() -> Result<()> {
                 let t = std::time::Instant::now();
                 let written = figures(&sc, &report, &est, &an, backend.as_deref(), &out);
                 match written {
-                    Ok(files) => eprintln!("wrote {} figures into {} ({:.0} ms)", files.len(), out.display(), t.elapsed().as_secs_f64() * 1e3),
+                    Ok(files) => eprintln!(
+                        "wrote {} figures into {} ({:.0} ms)",
+                        files.len(),
+                        out.display(),
+                        t.elapsed().as_secs_f64() * 1e3
+                    ),
                     Err(e) => eprintln!("warning: no figures: {e:#}"),
                 }
             }

@@ -27,11 +27,19 @@ pub fn view_proj(cam: &Camera, near: f64, far: f64) -> Matrix4<f32> {
 
 /// A camera at `eye` looking at `target`, with world `up` appearing up, `fov_y_deg` vertical field
 /// of view and a `width` × `height` image.
-pub fn look_at(eye: Vector3<f64>, target: Vector3<f64>, up: Vector3<f64>, fov_y_deg: f64, width: u32, height: u32) -> Camera {
+pub fn look_at(
+    eye: Vector3<f64>,
+    target: Vector3<f64>,
+    up: Vector3<f64>,
+    fov_y_deg: f64,
+    width: u32,
+    height: u32,
+) -> Camera {
     let z = (target - eye).try_normalize(1e-12).unwrap_or(Vector3::x());
     let x = z.cross(&up).try_normalize(1e-9).unwrap_or_else(|| z.cross(&Vector3::x()).normalize());
     let y = z.cross(&x);
-    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])));
+    let rot =
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])));
     let f = height as f64 / 2.0 / (fov_y_deg.to_radians() / 2.0).tan();
     Camera {
         intrinsics: Intrinsics {
@@ -48,8 +56,16 @@ pub fn look_at(eye: Vector3<f64>, target: Vector3<f64>, up: Vector3<f64>, fov_y_
 
 /// A camera looking at the bounding sphere (`centre`, `radius`) from direction `from` (a vector
 /// from the centre towards the eye), at a distance that fits the sphere in the view.
-pub fn framing(centre: Vector3<f64>, radius: f64, from: Vector3<f64>, fov_y_deg: f64, width: u32, height: u32) -> Camera {
-    let half = (fov_y_deg.to_radians() / 2.0).min((fov_y_deg.to_radians() / 2.0).tan().atan() * width as f64 / height as f64);
+pub fn framing(
+    centre: Vector3<f64>,
+    radius: f64,
+    from: Vector3<f64>,
+    fov_y_deg: f64,
+    width: u32,
+    height: u32,
+) -> Camera {
+    let half =
+        (fov_y_deg.to_radians() / 2.0).min((fov_y_deg.to_radians() / 2.0).tan().atan() * width as f64 / height as f64);
     let dist = radius.max(1e-3) / half.sin() * 1.05;
     let eye = centre + from.try_normalize(1e-12).unwrap_or(Vector3::new(-1.0, -1.0, 1.0).normalize()) * dist;
     look_at(eye, centre, Vector3::z(), fov_y_deg, width, height)

@@ -174,8 +174,6 @@ pub fn frame_lines() -> Vec<LineVertex> {
 pub fn polyline(points: &[Vector3<f64>], colour: [f32; 4]) -> Vec<LineVertex> {
     points
         .windows(2)
-        .flat_map(|w| {
-            [w[0], w[1]].map(|p| LineVertex { position: [p.x as f32, p.y as f32, p.z as f32], colour })
-        })
+        .flat_map(|w| [w[0], w[1]].map(|p| LineVertex { position: [p.x as f32, p.y as f32, p.z as f32], colour }))
         .collect()
 }

@@ -153,9 +153,8 @@ impl Renderer {
             1,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         );
-        let msaa = (self.samples > 1).then(|| {
-            texture("colour msaa", super::COLOR_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
-        });
+        let msaa = (self.samples > 1)
+            .then(|| texture("colour msaa", super::COLOR_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT));
         let depth = texture("depth", super::DEPTH_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
         let packed = want_depth.then(|| {
             texture(
@@ -191,8 +190,11 @@ impl Renderer {
             .iter()
             .filter_map(|b| MeshRenderer::prepare(device, &b.mesh.vertices, &b.instances, b.translucent))
             .collect();
-        let lines: Vec<_> =
-            frame.lines.iter().filter_map(|b| LineRenderer::prepare(device, &b.vertices, &b.instances, b.on_top)).collect();
+        let lines: Vec<_> = frame
+            .lines
+            .iter()
+            .filter_map(|b| LineRenderer::prepare(device, &b.vertices, &b.instances, b.on_top))
+            .collect();
         let points = PointRenderer::prepare(device, &frame.points);
 
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -255,7 +257,11 @@ impl Renderer {
             resolved.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
                 buffer: &colour_buf,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(colour_row), rows_per_image: Some(h) },
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(colour_row),
+                    rows_per_image: Some(h),
+                },
             },
             size,
         );
@@ -268,11 +274,17 @@ impl Renderer {
                         view: &view,
                         depth_slice: None,
                         resolve_target: None,
-                        ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT), store: wgpu::StoreOp::Store },
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                            store: wgpu::StoreOp::Store,
+                        },
                     })],
                     depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                         view: &depth_view,
-                        depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                        depth_ops: Some(wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(1.0),
+                            store: wgpu::StoreOp::Discard,
+                        }),
                         stencil_ops: None,
                     }),
                     timestamp_writes: None,
@@ -340,9 +352,7 @@ fn read_buffer(ctx: &RenderContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, Re
         let _ = tx.send(r);
     });
     ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    rx.recv().map_err(|e| RenderError::Readback(e.to_string()))?.map_err(|e| RenderError::Readback(e.to_string()))?;
     let data = buffer.get_mapped_range(..).map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
     buffer.unmap();
     Ok(data)

@@ -14,7 +14,13 @@ pub fn object_texture() -> image::RgbaImage {
         let (dx, dy) = (x % 32, y % 32);
         let dot = (dx as i32 - 16).pow(2) + (dy as i32 - 16).pow(2) < 25;
         let stripe = (dx + 2 * dy) % 16 < 2;
-        let f = if dot { 0.2 } else if stripe { 0.6 } else { 1.0 };
+        let f = if dot {
+            0.2
+        } else if stripe {
+            0.6
+        } else {
+            1.0
+        };
         image::Rgba([(c[0] as f32 * f) as u8, (c[1] as f32 * f) as u8, (c[2] as f32 * f) as u8, 255])
     })
 }

@@ -82,6 +82,8 @@ pub struct RunView<'a> {
     pub analysis: Option<&'a Analysis>,
     pub grasp: Option<&'a GraspReport>,
     pub planning: Option<&'a PlanningReport>,
+    /// How many of the best grasp candidates the overview shows as ghosts (0: the default, 6).
+    pub overview_grasps: usize,
 }
 
 /// A scene's drawable geometry, tessellated once.
@@ -168,7 +170,14 @@ impl SceneGraphics {
 
     /// The robot's links at configuration `q` (one batch per link); with `arm_only`, only the
     /// links along the chain (for ghosts along a path).
-    fn robot_batches(&self, scene: &Scene, q: &[f64], colour: [f32; 4], translucent: bool, arm_only: bool) -> Vec<MeshBatch> {
+    fn robot_batches(
+        &self,
+        scene: &Scene,
+        q: &[f64],
+        colour: [f32; 4],
+        translucent: bool,
+        arm_only: bool,
+    ) -> Vec<MeshBatch> {
         let s = &scene.grasp_setup;
         let poses = s.robot.forward(&s.base, q);
         let chain_links: Vec<usize> = s.chain.joints.iter().map(|&j| s.robot.joints[j].child).collect();
@@ -178,7 +187,9 @@ impl SceneGraphics {
             .zip(&poses)
             .enumerate()
             .filter(|(l, _)| !arm_only || chain_links.contains(l))
-            .filter_map(|(_, (m, p))| m.as_ref().map(|m| MeshBatch { mesh: m.clone(), instances: vec![inst(p, colour)], translucent }))
+            .filter_map(|(_, (m, p))| {
+                m.as_ref().map(|m| MeshBatch { mesh: m.clone(), instances: vec![inst(p, colour)], translucent })
+            })
             .collect();
         out.push(MeshBatch {
             mesh: self.hand.clone(),
@@ -206,26 +217,32 @@ fn particle_frames(particles: &[Particle], size: f64, on_top: bool) -> LineBatch
         vertices: Arc::new(white),
         instances: order
             .into_iter()
-            .map(|i| LineInstance { model: model_matrix(&particles[i].pose, Vector3::repeat(size)), colour: red_to_blue(levels[i]) })
+            .map(|i| LineInstance {
+                model: model_matrix(&particles[i].pose, Vector3::repeat(size)),
+                colour: red_to_blue(levels[i]),
+            })
             .collect(),
         on_top,
     }
 }
 
 fn points_batch(cloud: &[Vector3<f64>], size_px: f32, colour: [f32; 4]) -> Vec<PointInstance> {
-    cloud
-        .iter()
-        .map(|p| PointInstance { position: [p.x as f32, p.y as f32, p.z as f32], size_px, colour })
-        .collect()
+    cloud.iter().map(|p| PointInstance { position: [p.x as f32, p.y as f32, p.z as f32], size_px, colour }).collect()
 }
 
 /// A unit cube instance stretched into a bar from `a` to `b`, `thick` wide.
 fn bar(a: Vector3<f64>, b: Vector3<f64>, thick: f64, colour: [f32; 4]) -> MeshInstance {
     let d = b - a;
     let len = d.norm().max(1e-9);
-    let rot = UnitQuaternion::rotation_between(&Vector3::x(), &d).unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));
+    let rot = UnitQuaternion::rotation_between(&Vector3::x(), &d)
+        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));
     let pose = Pose::from_parts(((a + b) / 2.0).into(), rot);
-    MeshInstance { model: model_matrix(&pose, Vector3::new(len, thick, thick)), colour, tex_min: [0.0; 4], tex_max: [0.0; 4] }
+    MeshInstance {
+        model: model_matrix(&pose, Vector3::new(len, thick, thick)),
+        colour,
+        tex_min: [0.0; 4],
+        tex_max: [0.0; 4],
+    }
 }
 
 /// Beads (small spheres) at the points of a trail.
@@ -242,11 +259,21 @@ fn beads(points: &[Vector3<f64>], radius: f64, colour: [f32; 4]) -> Vec<MeshInst
 }
 
 fn lines(vertices: Vec<super::gpu::LineVertex>, on_top: bool) -> LineBatch {
-    LineBatch { vertices: Arc::new(vertices), instances: vec![LineInstance { model: IDENTITY, colour: [1.0; 4] }], on_top }
+    LineBatch {
+        vertices: Arc::new(vertices),
+        instances: vec![LineInstance { model: IDENTITY, colour: [1.0; 4] }],
+        on_top,
+    }
 }
 
 /// The capture of one camera: textured object on the table, with depth.
-pub fn capture(ctx: &RenderContext, r1: &Renderer, g: &SceneGraphics, scene: &Scene, eye: Eye) -> Result<Rendered, RenderError> {
+pub fn capture(
+    ctx: &RenderContext,
+    r1: &Renderer,
+    g: &SceneGraphics,
+    scene: &Scene,
+    eye: Eye,
+) -> Result<Rendered, RenderError> {
     let cam = match eye {
         Eye::Left => scene.rig.left,
         Eye::Right => scene.rig.right,
@@ -257,12 +284,22 @@ pub fn capture(ctx: &RenderContext, r1: &Renderer, g: &SceneGraphics, scene: &Sc
     f.light_dir = Vector3::new(-0.4, 0.2, 1.0);
     f.ambient = 0.45;
     f.meshes.extend(g.table_batch());
-    f.meshes.push(MeshBatch { mesh: g.object.clone(), instances: vec![g.object_instance(&scene.true_pose, true, 1.0)], translucent: false });
+    f.meshes.push(MeshBatch {
+        mesh: g.object.clone(),
+        instances: vec![g.object_instance(&scene.true_pose, true, 1.0)],
+        translucent: false,
+    });
     r1.render(ctx, &f, true)
 }
 
 /// The object's silhouette at `pose` seen by `cam` (true where the object is drawn).
-pub fn silhouette(ctx: &RenderContext, r1: &Renderer, g: &SceneGraphics, cam: &Camera, pose: &Pose) -> Result<Vec<bool>, RenderError> {
+pub fn silhouette(
+    ctx: &RenderContext,
+    r1: &Renderer,
+    g: &SceneGraphics,
+    cam: &Camera,
+    pose: &Pose,
+) -> Result<Vec<bool>, RenderError> {
     let mut f = Frame::new(*cam);
     f.clear = [0.0, 0.0, 0.0, 1.0];
     f.ambient = 1.0;
@@ -295,7 +332,8 @@ fn paint_colour_bar(img: &mut image::RgbaImage) {
     let (x0, y0) = (w.saturating_sub(bw + 12), h.saturating_sub(bh + 12));
     for x in 0..bw {
         let c = red_to_blue(x as f64 / (bw - 1).max(1) as f64);
-        let to = |v: f32| (if v <= 0.0031308 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 } * 255.0).round() as u8;
+        let to =
+            |v: f32| (if v <= 0.0031308 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 } * 255.0).round() as u8;
         for y in 0..bh {
             img.put_pixel(x0 + x, y0 + y, image::Rgba([to(c[0]), to(c[1]), to(c[2]), 255]));
         }
@@ -337,7 +375,8 @@ pub fn stereo_image(
 
 /// Left and right side by side.
 pub fn side_by_side(a: &image::RgbaImage, b: &image::RgbaImage) -> image::RgbaImage {
-    let mut out = image::RgbaImage::from_pixel(a.width() + b.width() + 8, a.height().max(b.height()), image::Rgba([255; 4]));
+    let mut out =
+        image::RgbaImage::from_pixel(a.width() + b.width() + 8, a.height().max(b.height()), image::Rgba([255; 4]));
     image::imageops::overlay(&mut out, a, 0, 0);
     image::imageops::overlay(&mut out, b, (a.width() + 8) as i64, 0);
     out
@@ -435,14 +474,19 @@ pub fn view_3d(
             let oc = if pa.orientation_is_symmetry_axis[k] { srgb(150, 150, 150, 1.0) } else { srgb(30, 30, 30, 1.0) };
             bars.push(bar(m, m + pa.orientation.axes[k] * olen, thick * 0.7, oc));
         }
-        f.meshes.push(MeshBatch { mesh: Arc::new(MeshData::cuboid(Vector3::repeat(0.5))), instances: bars, translucent: false });
+        f.meshes.push(MeshBatch {
+            mesh: Arc::new(MeshData::cuboid(Vector3::repeat(0.5))),
+            instances: bars,
+            translucent: false,
+        });
         // The 3σ position ellipsoid.
         let axes = Matrix3::from_columns(&pa.position.axes);
-        let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(if axes.determinant() < 0.0 {
-            Matrix3::from_columns(&[pa.position.axes[0], pa.position.axes[1], -pa.position.axes[2]])
-        } else {
-            axes
-        }));
+        let rot =
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(if axes.determinant() < 0.0 {
+                Matrix3::from_columns(&[pa.position.axes[0], pa.position.axes[1], -pa.position.axes[2]])
+            } else {
+                axes
+            }));
         let scale = Vector3::from(pa.position.std.map(|s| (3.0 * s).max(1e-4)));
         let sphere = Arc::new(MeshData::sphere(1.0, 0.0, 32));
         f.meshes.push(MeshBatch {
@@ -462,7 +506,8 @@ pub fn view_3d(
         let mut dropped = Vec::new();
         let mut ranked: Vec<usize> = (0..gr.candidates.len()).filter(|&k| gr.candidates[k].status == "ok").collect();
         ranked.sort_by(|&a, &b| gr.candidates[b].score.total_cmp(&gr.candidates[a].score).then(a.cmp(&b)));
-        let shown: Vec<usize> = if view == View::Overview { ranked.into_iter().take(6).collect() } else { ranked };
+        let keep = if run.overview_grasps == 0 { 6 } else { run.overview_grasps };
+        let shown: Vec<usize> = if view == View::Overview { ranked.into_iter().take(keep).collect() } else { ranked };
         for (k, c) in gr.candidates.iter().enumerate() {
             if Some(k) == gr.best {
                 continue;
@@ -479,7 +524,11 @@ pub fn view_3d(
         f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: ghosts, translucent: true });
         if let Some(b) = gr.best {
             let c = &gr.candidates[b];
-            f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: vec![inst(&c.candidate.pose, red_to_blue(c.score / max))], translucent: false });
+            f.meshes.push(MeshBatch {
+                mesh: g.hand.clone(),
+                instances: vec![inst(&c.candidate.pose, red_to_blue(c.score / max))],
+                translucent: false,
+            });
             let p = c.candidate.pose.translation.vector;
             let a = Vector3::from(c.candidate.approach);
             f.lines.push(lines(polyline(&[p - a * 0.1, p], [0.05, 0.05, 0.05, 1.0]), true));
@@ -489,11 +538,19 @@ pub fn view_3d(
         if pl.result.success {
             // Palm trails: T-RRT in blue, the RRT-Connect baseline in orange.
             let ball = Arc::new(MeshData::sphere(1.0, 0.0, 12));
-            f.meshes.push(MeshBatch { mesh: ball.clone(), instances: beads(&path_pts, 0.003, srgb(20, 80, 240, 1.0)), translucent: false });
+            f.meshes.push(MeshBatch {
+                mesh: ball.clone(),
+                instances: beads(&path_pts, 0.003, srgb(20, 80, 240, 1.0)),
+                translucent: false,
+            });
             f.lines.push(lines(polyline(&path_pts, srgb(20, 80, 240, 1.0)), false));
             if let Some(b) = pl.baseline.as_ref().filter(|b| b.success) {
                 let pts: Vec<Vector3<f64>> = b.end_effector.iter().map(|e| Vector3::from(*e)).collect();
-                f.meshes.push(MeshBatch { mesh: ball, instances: beads(&pts, 0.002, srgb(240, 120, 20, 1.0)), translucent: false });
+                f.meshes.push(MeshBatch {
+                    mesh: ball,
+                    instances: beads(&pts, 0.002, srgb(240, 120, 20, 1.0)),
+                    translucent: false,
+                });
                 f.lines.push(lines(polyline(&pts, srgb(240, 120, 20, 1.0)), false));
             }
             if view == View::Path {
@@ -549,10 +606,22 @@ pub struct Figures<'a> {
 
 impl<'a> Figures<'a> {
     pub fn new(ctx: &'a RenderContext, scene: &Scene) -> Result<Self, RenderError> {
-        Ok(Self { ctx, capture: Renderer::new(ctx, 1), figure: Renderer::new(ctx, 4), graphics: SceneGraphics::new(scene)? })
+        Ok(Self {
+            ctx,
+            capture: Renderer::new(ctx, 1),
+            figure: Renderer::new(ctx, 4),
+            graphics: SceneGraphics::new(scene)?,
+        })
     }
 
-    pub fn view(&self, scene: &Scene, run: &RunView, view: View, width: u32, height: u32) -> Result<image::RgbaImage, RenderError> {
+    pub fn view(
+        &self,
+        scene: &Scene,
+        run: &RunView,
+        view: View,
+        width: u32,
+        height: u32,
+    ) -> Result<image::RgbaImage, RenderError> {
         render_view(self.ctx, &self.capture, &self.figure, &self.graphics, scene, run, view, width, height)
     }
 
@@ -563,7 +632,12 @@ impl<'a> Figures<'a> {
     /// Writes the standard figure set into `dir`: `stereo.png`, `overview.png`, `particles.png`,
     /// `grasps.png`, `path.png`, the raw captures `left.png`, `right.png` and their depth images
     /// `left_depth.png`, `right_depth.png` (16-bit, millimetres, 0 where nothing was hit).
-    pub fn write_set(&self, scene: &Scene, run: &RunView, dir: &std::path::Path) -> Result<Vec<std::path::PathBuf>, RenderError> {
+    pub fn write_set(
+        &self,
+        scene: &Scene,
+        run: &RunView,
+        dir: &std::path::Path,
+    ) -> Result<Vec<std::path::PathBuf>, RenderError> {
         let (w, h) = (scene.file.render.width, scene.file.render.height);
         let mut written = Vec::new();
         let mut save = |name: &str, img: &image::RgbaImage| -> Result<(), RenderError> {
@@ -573,7 +647,12 @@ impl<'a> Figures<'a> {
             Ok(())
         };
         save("stereo.png", &self.view(scene, run, View::Stereo, w, h)?)?;
-        for (name, v) in [("overview.png", View::Overview), ("particles.png", View::Particles), ("grasps.png", View::Grasps), ("path.png", View::Path)] {
+        for (name, v) in [
+            ("overview.png", View::Overview),
+            ("particles.png", View::Particles),
+            ("grasps.png", View::Grasps),
+            ("path.png", View::Path),
+        ] {
             save(name, &self.view(scene, run, v, w, h)?)?;
         }
         for (eye, name) in [(Eye::Left, "left"), (Eye::Right, "right")] {
@@ -582,7 +661,10 @@ impl<'a> Figures<'a> {
             let p = dir.join(format!("{name}_depth.png"));
             write_depth_png(&p, &r)?;
         }
-        written.extend([Eye::Left, Eye::Right].map(|e| dir.join(format!("{}_depth.png", if e == Eye::Left { "left" } else { "right" }))));
+        written.extend(
+            [Eye::Left, Eye::Right]
+                .map(|e| dir.join(format!("{}_depth.png", if e == Eye::Left { "left" } else { "right" }))),
+        );
         Ok(written)
     }
 }

@@ -73,7 +73,16 @@ pub struct RenderSpec {
 
 impl Default for RenderSpec {
     fn default() -> Self {
-        Self { figures: true, width: 1280, height: 720, fov_y_deg: 35.0, view_from: None, eye: None, look_at: None, backend: None }
+        Self {
+            figures: true,
+            width: 1280,
+            height: 720,
+            fov_y_deg: 35.0,
+            view_from: None,
+            eye: None,
+            look_at: None,
+            backend: None,
+        }
     }
 }
 
@@ -82,7 +91,9 @@ impl RenderSpec {
         crate::params::count_in_range("render.width", self.width as usize, 16, 8192)?;
         crate::params::count_in_range("render.height", self.height as usize, 16, 8192)?;
         crate::params::in_range_open_low("render.fov_y_deg", self.fov_y_deg, 1.0, 170.0)?;
-        for (name, v) in [("render.view_from", &self.view_from), ("render.eye", &self.eye), ("render.look_at", &self.look_at)] {
+        for (name, v) in
+            [("render.view_from", &self.view_from), ("render.eye", &self.eye), ("render.look_at", &self.look_at)]
+        {
             if let Some(v) = v {
                 crate::params::finite_vec(name, v)?;
             }

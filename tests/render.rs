@@ -1,0 +1,252 @@
+//! The renderer: shaders validated by naga, captures checked
+//! against the pinhole model and the object's texture, and snapshot images of the bundled scenes.
+//!
+//! The GPU tests run on the GL backend (Mesa's llvmpipe on a machine without a GPU), pinned so
+//! that the snapshots do not depend on what else is installed. `POSEGRASP_UPDATE_SNAPSHOTS=1`
+//! rewrites the references in `tests/snapshots/`; on a mismatch the new image and a difference
+//! image are written next to the test binary's temporary folder.
+
+mod common;
+
+use common::{load, run_seed};
+use nalgebra::{Point2, Vector3};
+use posegrasp::render::views::{likelihood_levels, silhouette, Eye, Figures, RunView, View};
+use posegrasp::render::RenderContext;
+use std::path::{Path, PathBuf};
+
+const BACKEND: &str = "gl";
+
+fn context() -> RenderContext {
+    RenderContext::headless(Some(BACKEND)).unwrap_or_else(|e| panic!("the render tests need a GL adapter: {e}"))
+}
+
+#[test]
+fn every_shader_is_valid_wgsl() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("wgsl") {
+            continue;
+        }
+        let src = std::fs::read_to_string(&path).unwrap();
+        let module = naga::front::wgsl::parse_str(&src)
+            .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&src)));
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+        n += 1;
+    }
+    assert_eq!(n, posegrasp::render::pipeline::SHADERS.len(), "every bundled shader is in shaders/");
+}
+
+/// Pixels where two images differ.
+fn differs(a: &image::RgbaImage, b: &image::RgbaImage) -> Vec<bool> {
+    a.pixels().zip(b.pixels()).map(|(p, q)| (0..3).any(|k| p[k].abs_diff(q[k]) > 2)).collect()
+}
+
+fn chroma(p: &image::Rgba<u8>) -> u8 {
+    p[0].max(p[1]).max(p[2]) - p[0].min(p[1]).min(p[2])
+}
+
+#[test]
+fn a_particle_at_the_true_pose_lands_on_the_captured_silhouette() {
+    let ctx = context();
+    let scene = load("box_front");
+    let figs = Figures::new(&ctx, &scene).unwrap();
+    let cap = figs.capture(&scene, Eye::Left).unwrap();
+    // The object's pixels: where the capture differs from the same capture without the object
+    // (the object moved 10 m away).
+    let mut empty = scene.clone();
+    empty.true_pose.translation.vector += Vector3::new(0.0, 0.0, -10.0);
+    let bare = figs.capture(&empty, Eye::Left).unwrap();
+    let object = differs(&cap.image, &bare.image);
+    let cam = scene.rig.left;
+    let particle = silhouette(&ctx, &figs.capture, &figs.graphics, &cam, &scene.true_pose).unwrap();
+    let inter = object.iter().zip(&particle).filter(|(a, b)| **a && **b).count();
+    let union = object.iter().zip(&particle).filter(|(a, b)| **a || **b).count();
+    assert!(union > 2000, "the box covers a good part of the image ({union} px)");
+    let iou = inter as f64 / union as f64;
+    assert!(iou > 0.98, "silhouette of the particle at the true pose vs the captured object: IoU {iou:.3}");
+    // Independently of the GPU: the box's corners projected by the pinhole model lie on (within
+    // 1.5 px of) the captured object.
+    let (w, h) = (cam.intrinsics.width as i64, cam.intrinsics.height as i64);
+    let posegrasp::geometry::Shape::Box { half } = scene.model.shape else { panic!("a box") };
+    for corner in 0..8 {
+        let s = Vector3::new([-1.0, 1.0][corner & 1], [-1.0, 1.0][(corner >> 1) & 1], [-1.0, 1.0][(corner >> 2) & 1]);
+        let world = scene.true_pose * nalgebra::Point3::from(half.component_mul(&s));
+        let Some(px) = cam.project(&world.coords) else { continue };
+        let near = (-2..=2).any(|dy: i64| {
+            (-2..=2).any(|dx: i64| {
+                let (x, y) = (px.x.round() as i64 + dx, px.y.round() as i64 + dy);
+                x >= 0 && y >= 0 && x < w && y < h && object[(y * w + x) as usize]
+            })
+        });
+        assert!(near, "corner {corner} projects to {px:?}, off the captured box");
+    }
+    // Depth: at the pixel of the front face's centre, the depth is its distance along the view.
+    let front = scene.true_pose * nalgebra::Point3::new(-half.x, 0.0, 0.0);
+    let px: Point2<f64> = cam.project(&front.coords).unwrap();
+    let z_true = cam.pose.inverse_transform_point(&front).z;
+    let depth =
+        cap.depth.as_ref().unwrap()[(px.y.round() as u32 * cam.intrinsics.width + px.x.round() as u32) as usize];
+    assert!((depth as f64 - z_true).abs() < 0.002, "depth {depth} m vs {z_true} m at the front face's centre");
+    // Nothing drawn above the horizon: infinite depth in the top-left corner.
+    assert!(cap.depth.as_ref().unwrap()[0].is_infinite());
+}
+
+#[test]
+fn captured_object_pixels_come_from_its_texture_and_only_inside_the_textured_region() {
+    let ctx = context();
+    for name in ["box_front", "cylinder_front"] {
+        let scene = load(name);
+        let figs = Figures::new(&ctx, &scene).unwrap();
+        let cam = scene.rig.left;
+        let cap = figs.capture(&scene, Eye::Left).unwrap();
+        let mask = silhouette(&ctx, &figs.capture, &figs.graphics, &cam, &scene.true_pose).unwrap();
+        let depth = cap.depth.as_ref().unwrap();
+        let w = cam.intrinsics.width;
+        let (lo, hi) = (scene.file.sensor.texture_min, scene.file.sensor.texture_max);
+        let (mut tex, mut tex_sat, mut plain, mut plain_sat, mut table, mut table_sat) = (0, 0, 0, 0, 0, 0);
+        for (i, p) in cap.image.pixels().enumerate() {
+            let (x, y) = ((i as u32 % w) as f64, (i as u32 / w) as f64);
+            let d = depth[i] as f64;
+            if !d.is_finite() {
+                continue;
+            }
+            // Back-project the pixel to the surface point it shows, in the model frame.
+            let ray = cam.ray(&Point2::new(x, y));
+            let along = ray.dot(&cam.pose.transform_vector(&Vector3::z()));
+            let world = cam.centre() + ray * (d / along);
+            let local = scene.true_pose.inverse_transform_point(&world.into()).coords;
+            let in_band = match (lo, hi) {
+                (Some(a), Some(b)) => (0..3).all(|k| local[k] >= a[k] + 0.002 && local[k] <= b[k] - 0.002),
+                _ => true,
+            };
+            let sat = chroma(p) > 60;
+            if mask[i] && in_band {
+                tex += 1;
+                tex_sat += sat as usize;
+            } else if mask[i] {
+                let near_edge = match (lo, hi) {
+                    (Some(a), Some(b)) => {
+                        (0..3).any(|k| (local[k] - a[k]).abs() < 0.003 || (local[k] - b[k]).abs() < 0.003)
+                    }
+                    _ => false,
+                };
+                if !near_edge {
+                    plain += 1;
+                    plain_sat += sat as usize;
+                }
+            } else {
+                table += 1;
+                table_sat += (chroma(p) > 15) as usize;
+            }
+        }
+        eprintln!("{name}: textured {tex_sat}/{tex} saturated, plain {plain_sat}/{plain}, table {table_sat}/{table}");
+        assert!(tex > 1000, "{name}: the textured region is in view");
+        assert!(tex_sat as f64 > 0.8 * tex as f64, "{name}: the textured region shows the texture");
+        assert!((table_sat as f64) < 0.01 * table as f64, "{name}: the table is uniform grey");
+        if plain > 0 {
+            assert!(
+                (plain_sat as f64) < 0.02 * plain as f64,
+                "{name}: outside the textured region the object is plain"
+            );
+        }
+    }
+}
+
+/// Compares with `tests/snapshots/<name>.png` (or writes it when asked to).
+fn snapshot(name: &str, img: &image::RgbaImage) {
+    let refs = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    let path = refs.join(format!("{name}.png"));
+    if std::env::var("POSEGRASP_UPDATE_SNAPSHOTS").is_ok_and(|v| v == "1")
+        || !path.exists() && std::env::var("CI").is_err()
+    {
+        std::fs::create_dir_all(&refs).unwrap();
+        img.save(&path).unwrap();
+        eprintln!("wrote the reference {}", path.display());
+        return;
+    }
+    let reference = image::open(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (regenerate with POSEGRASP_UPDATE_SNAPSHOTS=1)", path.display()))
+        .to_rgba8();
+    assert_eq!(reference.dimensions(), img.dimensions(), "{name}: size");
+    let tolerance = 24u8;
+    let mut diff = image::RgbaImage::new(img.width(), img.height());
+    let mut bad = 0usize;
+    for (x, y, p) in img.enumerate_pixels() {
+        let q = reference.get_pixel(x, y);
+        let d = (0..3).map(|k| p[k].abs_diff(q[k])).max().unwrap();
+        if d > tolerance {
+            bad += 1;
+        }
+        diff.put_pixel(x, y, image::Rgba([d.saturating_mul(4), if d > tolerance { 255 } else { 0 }, 0, 255]));
+    }
+    let allowed = (img.width() * img.height()) as usize / 200;
+    if bad > allowed {
+        let out = Path::new(env!("CARGO_TARGET_TMPDIR"));
+        img.save(out.join(format!("{name}.new.png"))).unwrap();
+        diff.save(out.join(format!("{name}.diff.png"))).unwrap();
+        panic!(
+            "{name}: {bad} pixels differ by more than {tolerance} (allowed {allowed}); see {}/{name}.new.png and .diff.png",
+            out.display()
+        );
+    }
+}
+
+#[test]
+fn snapshots_of_the_bundled_scenes() {
+    let ctx = context();
+    for name in ["box_front", "cylinder_front"] {
+        let scene = load(name);
+        let (rep, est, an) = {
+            let mut s = scene.clone();
+            s.file.seed = scene.file.seed;
+            posegrasp::pipeline::run_scene(&s, None).unwrap()
+        };
+        let cloud: Vec<Vector3<f64>> = rep.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+        let run = RunView {
+            particles: &est.particles,
+            most_likely: Some(est.most_likely),
+            cloud: &cloud,
+            analysis: Some(&an),
+            grasp: Some(&rep.grasp),
+            planning: rep.planning.as_ref(),
+            overview_grasps: 0,
+        };
+        let figs = Figures::new(&ctx, &scene).unwrap();
+        snapshot(&format!("{name}_left"), &figs.view(&scene, &run, View::Left, 0, 0).unwrap());
+        snapshot(&format!("{name}_overview"), &figs.view(&scene, &run, View::Overview, 480, 270).unwrap());
+        // The same scene renders to the same image.
+        let again = figs.view(&scene, &run, View::Overview, 480, 270).unwrap();
+        assert_eq!(again, figs.view(&scene, &run, View::Overview, 480, 270).unwrap(), "{name}: deterministic");
+    }
+}
+
+#[test]
+fn likelihood_colours_run_from_red_to_blue() {
+    let scene = load("ball");
+    let (_, est, _) = run_seed(&scene, 1);
+    let levels = likelihood_levels(&est.particles);
+    assert!((levels[est.most_likely] - 1.0).abs() < 1e-12, "the likeliest particle is at the blue end");
+    assert!(levels.iter().all(|l| (0.0..=1.0).contains(l)));
+    let red = posegrasp::render::red_to_blue(0.0);
+    let blue = posegrasp::render::red_to_blue(1.0);
+    assert!(red[0] > 0.9 && red[2] < 0.01 && blue[2] > 0.9 && blue[0] < 0.01);
+}
+
+#[test]
+fn unknown_backend_and_bad_view_are_clear_errors() {
+    let e = RenderContext::headless(Some("metal3000")).unwrap_err().to_string();
+    assert!(e.contains("metal3000") && e.contains("allowed"), "{e}");
+    let e = View::parse("side").unwrap_err().to_string();
+    assert!(e.contains("side") && e.contains("stereo"), "{e}");
+    // A scene whose [render] section is out of range names the field.
+    let text = std::fs::read_to_string(common::scene_path("ball")).unwrap() + "\n[render]\nfov_y_deg = 500.0\n";
+    let dir = common::temp_dir("bad_render");
+    let p = dir.join("bad.toml");
+    std::fs::write(&p, text).unwrap();
+    let e = posegrasp::scene::Scene::load(&p).unwrap_err().to_string();
+    assert!(e.contains("render.fov_y_deg"), "{e}");
+}
