@@ -68,6 +68,30 @@ impl RenderContext {
         Self::from_adapter(instance, adapter)
     }
 
+    /// A context whose adapter presents to `window`, with that window's surface. `display` is the
+    /// windowing system's display (winit's `OwnedDisplayHandle`; GL needs it to present).
+    pub fn with_window(
+        backend: Option<&str>,
+        display: impl wgpu::rwh::HasDisplayHandle + fmt::Debug + Send + Sync + 'static,
+        window: impl Into<wgpu::SurfaceTarget<'static>>,
+    ) -> Result<(Self, wgpu::Surface<'static>), RenderError> {
+        let backends = backends_for(backend)?;
+        let desc = wgpu::InstanceDescriptor {
+            backends,
+            ..wgpu::InstanceDescriptor::new_with_display_handle(Box::new(display))
+        };
+        let instance = wgpu::Instance::new(desc);
+        let surface =
+            instance.create_surface(window).map_err(|e| RenderError::Device(format!("no window surface: {e}")))?;
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            compatible_surface: Some(&surface),
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::NoAdapter { backends: format!("{backends:?}"), detail: e.to_string() })?;
+        Ok((Self::from_adapter(instance, adapter)?, surface))
+    }
+
     /// A context on a given adapter (e.g. one compatible with a window's surface).
     pub fn from_adapter(instance: wgpu::Instance, adapter: wgpu::Adapter) -> Result<Self, RenderError> {
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {

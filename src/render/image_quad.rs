@@ -8,7 +8,12 @@ pub struct ImageRenderer {
 }
 
 impl ImageRenderer {
-    pub fn new(device: &wgpu::Device, texture: &wgpu::BindGroupLayout, samples: u32) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        texture: &wgpu::BindGroupLayout,
+        samples: u32,
+        format: wgpu::TextureFormat,
+    ) -> Self {
         let module = shader(device, "image.wgsl");
         let pipeline = render_pipeline(
             device,
@@ -21,7 +26,8 @@ impl ImageRenderer {
                 depth: depth(false, false),
                 blend: false,
                 samples,
-                fragment: None,
+                entry: "fs_main",
+                format,
             },
         );
         Self { pipeline }

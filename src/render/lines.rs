@@ -19,7 +19,12 @@ pub struct LineDrawData {
 }
 
 impl LineRenderer {
-    pub fn new(device: &wgpu::Device, globals: &wgpu::BindGroupLayout, samples: u32) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        globals: &wgpu::BindGroupLayout,
+        samples: u32,
+        format: wgpu::TextureFormat,
+    ) -> Self {
         let module = shader(device, "lines.wgsl");
         let vattrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
         let iattrs = instance_attributes(2, 1);
@@ -47,7 +52,8 @@ impl LineRenderer {
                     depth: depth(!on_top, !on_top),
                     blend: true,
                     samples,
-                    fragment: None,
+                    entry: "fs_main",
+                    format,
                 },
             )
         };

@@ -29,6 +29,7 @@ impl MeshRenderer {
         globals: &wgpu::BindGroupLayout,
         texture: &wgpu::BindGroupLayout,
         samples: u32,
+        format: wgpu::TextureFormat,
     ) -> Self {
         let module = shader(device, "mesh.wgsl");
         let vattrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
@@ -45,7 +46,8 @@ impl MeshRenderer {
                 attributes: &iattrs,
             }),
         ];
-        let make = |label, translucent: bool, fragment: Option<(&str, wgpu::TextureFormat)>| {
+        let make = |label, translucent: bool, fragment: Option<(&'static str, wgpu::TextureFormat)>| {
+            let (entry, format) = fragment.unwrap_or(("fs_main", format));
             render_pipeline(
                 device,
                 PipelineSpec {
@@ -57,7 +59,8 @@ impl MeshRenderer {
                     depth: depth(!translucent, true),
                     blend: translucent,
                     samples: if fragment.is_some() { 1 } else { samples },
-                    fragment,
+                    entry,
+                    format,
                 },
             )
         };

@@ -156,8 +156,10 @@ pub struct PipelineSpec<'a> {
     pub depth: Option<wgpu::DepthStencilState>,
     pub blend: bool,
     pub samples: u32,
-    /// Fragment entry point and colour format (default `fs_main`, [`super::COLOR_FORMAT`]).
-    pub fragment: Option<(&'a str, wgpu::TextureFormat)>,
+    /// Fragment entry point.
+    pub entry: &'a str,
+    /// Colour target format.
+    pub format: wgpu::TextureFormat,
 }
 
 pub fn render_pipeline(device: &wgpu::Device, spec: PipelineSpec) -> wgpu::RenderPipeline {
@@ -166,7 +168,6 @@ pub fn render_pipeline(device: &wgpu::Device, spec: PipelineSpec) -> wgpu::Rende
         bind_group_layouts: spec.layouts,
         immediate_size: 0,
     });
-    let (entry, format) = spec.fragment.unwrap_or(("fs_main", super::COLOR_FORMAT));
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(spec.label),
         layout: Some(&layout),
@@ -181,9 +182,9 @@ pub fn render_pipeline(device: &wgpu::Device, spec: PipelineSpec) -> wgpu::Rende
         multisample: wgpu::MultisampleState { count: spec.samples, ..Default::default() },
         fragment: Some(wgpu::FragmentState {
             module: spec.shader,
-            entry_point: Some(entry),
+            entry_point: Some(spec.entry),
             compilation_options: Default::default(),
-            targets: &colour_target(format, spec.blend),
+            targets: &colour_target(spec.format, spec.blend),
         }),
         multiview_mask: None,
         cache: None,

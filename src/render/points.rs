@@ -14,7 +14,12 @@ pub struct PointDrawData {
 }
 
 impl PointRenderer {
-    pub fn new(device: &wgpu::Device, globals: &wgpu::BindGroupLayout, samples: u32) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        globals: &wgpu::BindGroupLayout,
+        samples: u32,
+        format: wgpu::TextureFormat,
+    ) -> Self {
         let module = shader(device, "points.wgsl");
         let attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32, 2 => Float32x4];
         let buffers = [Some(wgpu::VertexBufferLayout {
@@ -33,7 +38,8 @@ impl PointRenderer {
                 depth: depth(true, true),
                 blend: true,
                 samples,
-                fragment: None,
+                entry: "fs_main",
+                format,
             },
         );
         Self { pipeline }

@@ -81,9 +81,10 @@ pub struct Rendered {
     pub depth: Option<Vec<f32>>,
 }
 
-/// The long-lived renderers of one context and sample count.
+/// The long-lived renderers of one context, colour format and sample count.
 pub struct Renderer {
     samples: u32,
+    format: wgpu::TextureFormat,
     globals_layout: wgpu::BindGroupLayout,
     texture_layout: wgpu::BindGroupLayout,
     object_texture: wgpu::BindGroup,
@@ -98,9 +99,23 @@ fn padded(width: u32, bytes: u32) -> u32 {
     row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
 }
 
+/// What one frame's encoding keeps alive until submission.
+struct Encoded {
+    globals: wgpu::BindGroup,
+    meshes: Vec<super::mesh::MeshDrawData>,
+    depth_view: wgpu::TextureView,
+    _buffers: Vec<wgpu::Buffer>,
+    _textures: Vec<wgpu::Texture>,
+}
+
 impl Renderer {
-    /// Renderers for `samples` (1 or the MSAA count the context supports).
+    /// Renderers for offscreen images (`samples`: 1, or the MSAA count the context supports).
     pub fn new(ctx: &RenderContext, samples: u32) -> Self {
+        Self::with_format(ctx, samples, super::COLOR_FORMAT)
+    }
+
+    /// Renderers for another colour format (a window surface's).
+    pub fn with_format(ctx: &RenderContext, samples: u32, format: wgpu::TextureFormat) -> Self {
         let device = &ctx.device;
         let samples = ctx.sample_count(samples);
         let globals_layout = globals_layout(device);
@@ -109,10 +124,11 @@ impl Renderer {
             image_bind_group(device, &ctx.queue, &texture_layout, &super::texture::object_texture(), true);
         Self {
             samples,
-            mesh: MeshRenderer::new(device, &globals_layout, &texture_layout, samples),
-            points: PointRenderer::new(device, &globals_layout, samples),
-            lines: LineRenderer::new(device, &globals_layout, samples),
-            image: ImageRenderer::new(device, &texture_layout, samples),
+            format,
+            mesh: MeshRenderer::new(device, &globals_layout, &texture_layout, samples, format),
+            points: PointRenderer::new(device, &globals_layout, samples, format),
+            lines: LineRenderer::new(device, &globals_layout, samples, format),
+            image: ImageRenderer::new(device, &texture_layout, samples, format),
             globals_layout,
             texture_layout,
             object_texture,
@@ -123,48 +139,62 @@ impl Renderer {
         self.samples
     }
 
-    /// Renders `frame`; with `want_depth` (one sample only) also reads the depth back.
-    pub fn render(&self, ctx: &RenderContext, frame: &Frame, want_depth: bool) -> Result<Rendered, RenderError> {
-        let device = &ctx.device;
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    fn check_size(ctx: &RenderContext, frame: &Frame) -> Result<wgpu::Extent3d, RenderError> {
         let (w, h) = (frame.camera.intrinsics.width, frame.camera.intrinsics.height);
-        let max = device.limits().max_texture_dimension_2d;
+        let max = ctx.device.limits().max_texture_dimension_2d;
         if w == 0 || h == 0 || w > max || h > max {
             return Err(RenderError::Invalid(format!("image size {w}×{h}: allowed 1 to {max} pixels per side")));
         }
-        if want_depth && self.samples != 1 {
-            return Err(RenderError::Invalid("depth is read back from single-sample renders only".into()));
-        }
-        let size = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
-        let texture = |label, format, samples, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let resolved = texture(
-            "colour",
-            super::COLOR_FORMAT,
-            1,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        );
-        let msaa = (self.samples > 1)
-            .then(|| texture("colour msaa", super::COLOR_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT));
-        let depth = texture("depth", super::DEPTH_FORMAT, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT);
-        let packed = want_depth.then(|| {
-            texture(
-                "packed depth",
-                super::mesh::DEPTH_PACKED_FORMAT,
-                1,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            )
+        Ok(wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 })
+    }
+
+    fn texture(
+        ctx: &RenderContext,
+        size: wgpu::Extent3d,
+        label: &str,
+        format: wgpu::TextureFormat,
+        samples: u32,
+        usage: wgpu::TextureUsages,
+    ) -> wgpu::Texture {
+        ctx.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size,
+            mip_level_count: 1,
+            sample_count: samples,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        })
+    }
+
+    /// Encodes the frame's main pass into `target` (single-sample, this renderer's format, the
+    /// frame's size).
+    fn encode(
+        &self,
+        ctx: &RenderContext,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &Frame,
+        size: wgpu::Extent3d,
+        target: &wgpu::TextureView,
+    ) -> Encoded {
+        let device = &ctx.device;
+        let (w, h) = (size.width, size.height);
+        let msaa = (self.samples > 1).then(|| {
+            Self::texture(ctx, size, "colour msaa", self.format, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
         });
-        let resolved_view = resolved.create_view(&Default::default());
+        let depth = Self::texture(
+            ctx,
+            size,
+            "depth",
+            super::DEPTH_FORMAT,
+            self.samples,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        );
         let msaa_view = msaa.as_ref().map(|t| t.create_view(&Default::default()));
         let depth_view = depth.create_view(&Default::default());
 
@@ -196,14 +226,11 @@ impl Renderer {
             .filter_map(|b| LineRenderer::prepare(device, &b.vertices, &b.instances, b.on_top))
             .collect();
         let points = PointRenderer::prepare(device, &frame.points);
-
-        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let mut encoder = device.create_command_encoder(&Default::default());
         {
             let c = frame.clear;
             let (view, resolve) = match &msaa_view {
-                Some(m) => (m, Some(&resolved_view)),
-                None => (&resolved_view, None),
+                Some(m) => (m, Some(target)),
+                None => (target, None),
             };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("frame"),
@@ -246,25 +273,82 @@ impl Renderer {
                 self.lines.paint(&mut pass, l);
             }
         }
-        let colour_row = padded(w, 4);
-        let colour_buf = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("colour readback"),
-            size: (colour_row * h) as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        encoder.copy_texture_to_buffer(
-            resolved.as_image_copy(),
-            wgpu::TexelCopyBufferInfo {
-                buffer: &colour_buf,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(colour_row),
-                    rows_per_image: Some(h),
-                },
-            },
+        let mut textures = vec![depth];
+        textures.extend(msaa);
+        Encoded { globals: globals_group, meshes, depth_view, _buffers: vec![globals_buffer], _textures: textures }
+    }
+
+    /// Draws `frame` into `target` — e.g. a window surface's texture, whose format this renderer
+    /// was made for — and submits; nothing is read back.
+    pub fn paint(&self, ctx: &RenderContext, frame: &Frame, target: &wgpu::TextureView) -> Result<(), RenderError> {
+        let size = Self::check_size(ctx, frame)?;
+        let scope = ctx.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+        let encoded = self.encode(ctx, &mut encoder, frame, size, target);
+        ctx.queue.submit([encoder.finish()]);
+        drop(encoded);
+        match pollster::block_on(scope.pop()) {
+            Some(e) => Err(RenderError::Invalid(format!("the GPU rejected the frame: {e}"))),
+            None => Ok(()),
+        }
+    }
+
+    /// Renders `frame` offscreen and reads it back; with `want_depth` (one sample only) also the
+    /// camera depth of every pixel.
+    pub fn render(&self, ctx: &RenderContext, frame: &Frame, want_depth: bool) -> Result<Rendered, RenderError> {
+        let device = &ctx.device;
+        let size = Self::check_size(ctx, frame)?;
+        let (w, h) = (size.width, size.height);
+        if want_depth && self.samples != 1 {
+            return Err(RenderError::Invalid("depth is read back from single-sample renders only".into()));
+        }
+        let resolved = Self::texture(
+            ctx,
             size,
+            "colour",
+            self.format,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         );
+        let resolved_view = resolved.create_view(&Default::default());
+        let packed = want_depth.then(|| {
+            Self::texture(
+                ctx,
+                size,
+                "packed depth",
+                super::mesh::DEPTH_PACKED_FORMAT,
+                1,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            )
+        });
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let encoded = self.encode(ctx, &mut encoder, frame, size, &resolved_view);
+        let row = padded(w, 4);
+        let readback = |label| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: (row * h) as u64,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            })
+        };
+        let copy = |encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture, buffer: &wgpu::Buffer| {
+            encoder.copy_texture_to_buffer(
+                texture.as_image_copy(),
+                wgpu::TexelCopyBufferInfo {
+                    buffer,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(row),
+                        rows_per_image: Some(h),
+                    },
+                },
+                size,
+            );
+        };
+        let colour_buf = readback("colour readback");
+        copy(&mut encoder, &resolved, &colour_buf);
         let packed_buf = packed.as_ref().map(|t| {
             let view = t.create_view(&Default::default());
             {
@@ -280,7 +364,7 @@ impl Renderer {
                         },
                     })],
                     depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                        view: &depth_view,
+                        view: &encoded.depth_view,
                         depth_ops: Some(wgpu::Operations {
                             load: wgpu::LoadOp::Clear(1.0),
                             store: wgpu::StoreOp::Discard,
@@ -291,49 +375,39 @@ impl Renderer {
                     occlusion_query_set: None,
                     multiview_mask: None,
                 });
-                pass.set_bind_group(0, &globals_group, &[]);
+                pass.set_bind_group(0, &encoded.globals, &[]);
                 pass.set_bind_group(1, &self.object_texture, &[]);
-                for m in meshes.iter().filter(|m| !m.translucent) {
+                for m in encoded.meshes.iter().filter(|m| !m.translucent) {
                     self.mesh.paint_depth(&mut pass, m);
                 }
             }
-            let b = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("depth readback"),
-                size: (colour_row * h) as u64,
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            });
-            encoder.copy_texture_to_buffer(
-                t.as_image_copy(),
-                wgpu::TexelCopyBufferInfo {
-                    buffer: &b,
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(colour_row),
-                        rows_per_image: Some(h),
-                    },
-                },
-                size,
-            );
+            let b = readback("depth readback");
+            copy(&mut encoder, t, &b);
             b
         });
         ctx.queue.submit([encoder.finish()]);
+        drop(encoded);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(RenderError::Invalid(format!("the GPU rejected the frame: {e}")));
         }
         let colour = read_buffer(ctx, &colour_buf)?;
         let mut image = image::RgbaImage::new(w, h);
         for y in 0..h {
-            let row = &colour[(y * colour_row) as usize..(y * colour_row + w * 4) as usize];
-            image.as_mut()[(y * w * 4) as usize..((y + 1) * w * 4) as usize].copy_from_slice(row);
+            let src = &colour[(y * row) as usize..(y * row + w * 4) as usize];
+            image.as_mut()[(y * w * 4) as usize..((y + 1) * w * 4) as usize].copy_from_slice(src);
+        }
+        if matches!(self.format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb) {
+            for p in image.pixels_mut() {
+                p.0.swap(0, 2);
+            }
         }
         let depth = match packed_buf {
             Some(b) => {
                 let raw = read_buffer(ctx, &b)?;
                 let mut out = Vec::with_capacity((w * h) as usize);
                 for y in 0..h {
-                    let row = &raw[(y * colour_row) as usize..(y * colour_row + w * 4) as usize];
-                    for px in row.chunks_exact(4) {
+                    let src = &raw[(y * row) as usize..(y * row + w * 4) as usize];
+                    for px in src.chunks_exact(4) {
                         let v = px[0] as u32 | (px[1] as u32) << 8 | (px[2] as u32) << 16;
                         out.push(if px[3] == 0 { f32::INFINITY } else { (v as f64 / 16_777_215.0 * frame.far) as f32 });
                     }

@@ -395,7 +395,7 @@ pub fn view_camera(scene: &Scene, centre: Vector3<f64>, radius: f64, width: u32,
     }
 }
 
-/// Everything of a run in 3-D, framed for `view`.
+/// Everything of a run in 3-D, framed for `view`, rendered with a colour bar.
 #[allow(clippy::too_many_arguments)]
 pub fn view_3d(
     ctx: &RenderContext,
@@ -407,6 +407,22 @@ pub fn view_3d(
     width: u32,
     height: u32,
 ) -> Result<image::RgbaImage, RenderError> {
+    let f = frame_3d(g, scene, run, view, width, height, None)?;
+    let mut img = rf.render(ctx, &f, false)?.image;
+    paint_colour_bar(&mut img);
+    Ok(img)
+}
+
+/// The frame of a 3-D view (for an offscreen image or a window); `camera` overrides the framing.
+pub fn frame_3d(
+    g: &SceneGraphics,
+    scene: &Scene,
+    run: &RunView,
+    view: View,
+    width: u32,
+    height: u32,
+    camera: Option<Camera>,
+) -> Result<Frame, RenderError> {
     let setup = &scene.grasp_setup;
     let obj = scene.true_pose.translation.vector;
     let ml = run.most_likely.map(|i| run.particles[i].pose);
@@ -434,7 +450,7 @@ pub fn view_3d(
             return Err(RenderError::Invalid("the stereo views are not 3-D views".into()))
         }
     };
-    let cam = view_camera(scene, centre, radius, width, height);
+    let cam = camera.unwrap_or_else(|| view_camera(scene, centre, radius, width, height));
     let mut f = Frame::new(cam);
     f.far = 50.0;
     f.meshes.extend(g.table_batch());
@@ -567,9 +583,7 @@ pub fn view_3d(
             }
         }
     }
-    let mut img = rf.render(ctx, &f, false)?.image;
-    paint_colour_bar(&mut img);
-    Ok(img)
+    Ok(f)
 }
 
 /// Renders one view of a run at `width` × `height` (the stereo views at the cameras' size).
