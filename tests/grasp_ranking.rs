@@ -149,3 +149,23 @@ fn cylinder_front_best_grasp_is_from_the_side() {
     }
     assert!(side >= 3, "side grasp best in only {side}/4 runs");
 }
+
+#[test]
+fn ball_reachable_grasps_score_alike() {
+    // §5.3: on a ball every direction is as good as any other, so the reachable centred grasps
+    // score alike (the box's best top and front grasps differ by a factor of two). Off-centre
+    // candidates can fail outright: one jaw touches long before the other (criterion (c)).
+    let scene = load("ball");
+    for seed in 1..=4 {
+        let (rep, _, _) = run_seed(&scene, seed);
+        let kept: Vec<_> = rep.grasp.candidates.iter().filter(|c| c.status == "ok").collect();
+        let centred: Vec<f64> = kept.iter().filter(|c| c.candidate.offset == 0).map(|c| c.score).collect();
+        assert!(!centred.is_empty(), "seed {seed}: a centred grasp is reachable");
+        assert!(centred.iter().all(|&s| s > 0.3), "seed {seed}: every centred grasp succeeds often: {centred:?}");
+        let scoring: Vec<f64> = kept.iter().map(|c| c.score).filter(|&s| s > 0.0).collect();
+        assert!(scoring.len() >= 3, "seed {seed}: several grasps score");
+        let spread =
+            scoring.iter().copied().fold(f64::MIN, f64::max) - scoring.iter().copied().fold(f64::MAX, f64::min);
+        assert!(spread <= 0.05, "seed {seed}: scores {scoring:?} spread by {spread:.3}");
+    }
+}

@@ -92,3 +92,30 @@ fn icub_hand_has_three_fingers_and_pinches_a_small_ball() {
         .unwrap();
     assert!(out.fingers.iter().all(|f| f.is_some()), "{:?}", out.reason);
 }
+
+#[test]
+fn a_finger_stops_where_it_meets_another_finger() {
+    // The gripper with jaws allowed to close 5 mm past the centre, and nothing to grasp: the left
+    // jaw closes fully (past the centre), then the right jaw meets the left jaw's face at y = −5 mm,
+    // i.e. at q = 5 mm of its 45 → −5 mm stroke: t = 0.8.
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf");
+    let text = std::fs::read_to_string(&p).unwrap().replace("lower=\"0\"", "lower=\"-0.01\"");
+    let robot = RobotModel::from_str(&text, &p, &[]).unwrap();
+    let open = [("left_finger_joint".to_string(), 0.045)];
+    let closed = [("left_finger_joint".to_string(), -0.005)];
+    let hand = HandModel::new(robot, "gripper_base", &open, &closed, 0.004).unwrap();
+    assert_eq!(hand.fingers.len(), 2);
+    let far = pose(Vector3::new(1.0, 0.0, 0.0), UnitQuaternion::identity());
+    let out = hand.close(&Pose::identity(), &small_box(), &far, &HandParams::default()).unwrap();
+    assert!(!out.success);
+    assert!(out.fingers[0].is_none(), "the first jaw closes fully without touching anything");
+    let second = out.fingers[1].as_ref().expect("the second jaw stops on the first");
+    assert_eq!(second.touched_finger, Some(0));
+    assert!(second.contacts.is_empty());
+    assert!((second.t - 0.8).abs() < 0.01, "stops at t = {} (expected 0.8)", second.t);
+    // With the jaws' normal stroke they only meet at the very end, so a centred box is still
+    // grasped by both jaws (no false finger contact).
+    let ok = common::gripper_hand().close(&Pose::identity(), &small_box(), &at(0.0), &HandParams::default()).unwrap();
+    assert!(ok.success, "{:?}", ok.reason);
+    assert!(ok.fingers.iter().flatten().all(|f| f.touched_finger.is_none()));
+}

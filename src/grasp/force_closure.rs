@@ -14,7 +14,7 @@
 //! above (report it as an estimate; it is 0 when the grasp is not closed).
 
 use crate::params::{count_in_range, in_range, ParamError};
-use nalgebra::{DMatrix, Unit, Vector3, Vector6};
+use nalgebra::{Unit, Vector3, Vector6};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -113,10 +113,12 @@ pub fn force_closure(
     let w = contact_wrenches(contacts, centre, params.friction, params.cone_edges, rho);
     // Full affine rank: the wrenches minus their mean span R⁶.
     let mean = w.iter().sum::<Vector6<f64>>() / w.len() as f64;
-    let m = DMatrix::from_fn(6, w.len(), |r, c| w[c][r] - mean[r]);
-    let sv = m.svd(false, false).singular_values;
-    let scale = sv.max().max(1e-12);
-    if sv.iter().filter(|&&s| s > 1e-9 * scale).count() < 6 {
+    // Rank of the centred wrenches from the eigenvalues of their 6 × 6 scatter matrix (the squared
+    // singular values).
+    let scatter: nalgebra::Matrix6<f64> = w.iter().map(|x| (x - mean) * (x - mean).transpose()).sum();
+    let ev = scatter.symmetric_eigenvalues();
+    let scale = ev.max().max(1e-24);
+    if ev.iter().filter(|&&e| e > 1e-18 * scale).count() < 6 {
         return Ok(open);
     }
     let margin = interior_margin(&w);
@@ -126,22 +128,24 @@ pub fn force_closure(
     Ok(ForceClosure { closed: true, epsilon: if params.epsilon { ferrari_canny(&w) } else { 0.0 }, margin })
 }
 
-/// max t s.t. Σλᵢwᵢ = 0, Σλᵢ = 1, λᵢ ≥ t (t ≤ 1/n); −1 when infeasible.
+/// max t s.t. Σλᵢwᵢ = 0, Σλᵢ = 1, λᵢ ≥ t (t ≤ 1/n); −1 when infeasible. Solved with
+/// λᵢ = t + μᵢ, μᵢ ≥ 0, so that the lower bounds are variable bounds and the program has only the
+/// seven equality rows t·Σwᵢ + Σμᵢwᵢ = 0 and n·t + Σμᵢ = 1.
 fn interior_margin(w: &[Vector6<f64>]) -> f64 {
     use microlp::{ComparisonOp, OptimizationDirection, Problem};
     let n = w.len();
+    let total: Vector6<f64> = w.iter().sum();
     let mut lp = Problem::new(OptimizationDirection::Maximize);
-    let t = lp.add_var(1.0, (f64::NEG_INFINITY, 1.0 / n as f64));
-    let lam: Vec<_> = (0..n).map(|_| lp.add_var(0.0, (0.0, 1.0))).collect();
+    let t = lp.add_var(1.0, (-1.0, 1.0 / n as f64));
+    let mu: Vec<_> = (0..n).map(|_| lp.add_var(0.0, (0.0, 2.0))).collect();
     for r in 0..6 {
-        let row: Vec<_> = lam.iter().zip(w).map(|(&l, wi)| (l, wi[r])).collect();
+        let mut row: Vec<_> = mu.iter().zip(w).map(|(&m, wi)| (m, wi[r])).collect();
+        row.push((t, total[r]));
         lp.add_constraint(row.as_slice(), ComparisonOp::Eq, 0.0);
     }
-    let sum: Vec<_> = lam.iter().map(|&l| (l, 1.0)).collect();
+    let mut sum: Vec<_> = mu.iter().map(|&m| (m, 1.0)).collect();
+    sum.push((t, n as f64));
     lp.add_constraint(sum.as_slice(), ComparisonOp::Eq, 1.0);
-    for &l in &lam {
-        lp.add_constraint([(l, 1.0), (t, -1.0)].as_slice(), ComparisonOp::Ge, 0.0);
-    }
     match lp.solve().ok().and_then(|o| o.into_solution().ok()) {
         Some(s) => s.var_value(t),
         None => -1.0,

@@ -14,7 +14,14 @@
 //! `contact_precision_m`. Its samples within `contact_tolerance_m` of the surface at that t are its contacts
 //! (point on the surface, inward normal). (b) The contacts of all fingers must be force-closed
 //! ([`super::force_closure`]), and (c) every finger must touch, at parameters within
-//! `max_contact_spread` (0.05) of each other. Finger–finger collisions are not simulated yet.
+//! `max_contact_spread` (0.05) of each other.
+//!
+//! Fingers also stop on each other: they close one after the other, each against the fingers
+//! already closed (at their stopping parameter) and the ones still open, and the advancement step
+//! is also bounded by the exact distance (parry3d, the links' collision shapes) from the closing
+//! finger to every other finger. A finger that reaches another finger before the object stops
+//! there without object contact, and the grasp fails saying which finger it touched. Pairs of
+//! fingers that already touch in the open hand (side-by-side fingers) are not counted.
 
 use super::force_closure::{force_closure, Contact, ForceClosure, ForceClosureParams};
 use crate::geometry::ObjectModel;
@@ -93,6 +100,10 @@ pub struct HandModel {
     speed: Vec<f64>,
     /// Per link, a sphere (centre, radius; link frame) around its samples.
     bounds: Vec<(Vector3<f64>, f64)>,
+    /// Per link, its collision shapes for exact finger–finger distances.
+    bodies: Vec<Vec<crate::planning::collision::Body>>,
+    /// Finger pairs that already touch in the open hand (ignored as finger–finger contacts).
+    open_touching: Vec<(usize, usize)>,
 }
 
 /// One finger's contact.
@@ -101,6 +112,8 @@ pub struct FingerContact {
     /// Interpolation parameter at contact.
     pub t: f64,
     pub contacts: Vec<Contact>,
+    /// The other finger this one stopped on, instead of the object (then `contacts` is empty).
+    pub touched_finger: Option<usize>,
 }
 
 /// The outcome of closing the hand on one object pose.
@@ -231,7 +244,47 @@ impl HandModel {
             .collect();
         let speed = fingers.iter().map(|f| Self::speed_bound(&robot, f, &q_open, &q_closed, &samples)).collect();
         let bounds = samples.iter().map(|ss| crate::math::bounding_sphere(ss)).collect();
-        Ok(Self { robot, palm, fingers, q_open, q_closed, samples, hand_links, speed, bounds })
+        let bodies = robot
+            .links
+            .iter()
+            .map(|l| {
+                l.collisions
+                    .iter()
+                    .map(|g| {
+                        crate::planning::collision::Body::from_spec(&g.shape, &g.origin).map_err(|detail| {
+                            RobotError::Mesh {
+                                path: std::path::PathBuf::from(&robot.name),
+                                link: l.name.clone(),
+                                uri: format!("{:?}", g.shape),
+                                detail,
+                            }
+                        })
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut hand = Self {
+            robot,
+            palm,
+            fingers,
+            q_open,
+            q_closed,
+            samples,
+            hand_links,
+            speed,
+            bounds,
+            bodies,
+            open_touching: vec![],
+        };
+        let open = hand.robot.forward_from(hand.palm, &Pose::identity(), &hand.q_open);
+        for f in 0..hand.fingers.len() {
+            for g in f + 1..hand.fingers.len() {
+                if hand.finger_distance(f, g, &open, &open) <= 1e-4 {
+                    hand.open_touching.push((f, g));
+                }
+            }
+        }
+        Ok(hand)
     }
 
     /// Σ over the finger's joints of |Δq| × (1 for a slide; for a turn, a bound on the distance from
@@ -276,15 +329,6 @@ impl HandModel {
             .iter()
             .filter_map(move |&l| poses[l].map(|p| (l, p)))
             .flat_map(move |(l, p)| self.samples[l].iter().map(move |s| (p * Point3::from(*s)).coords))
-    }
-
-    /// Configuration with finger `f` at closing parameter `t` (others open).
-    fn config(&self, f: usize, t: f64) -> Vec<f64> {
-        let mut q = self.q_open.clone();
-        for &j in &self.fingers[f].joints {
-            q[j] = self.q_open[j] + t * (self.q_closed[j] - self.q_open[j]);
-        }
-        q
     }
 
     /// Smallest signed distance of the samples of `links` to the object, with the samples.
@@ -335,9 +379,47 @@ impl HandModel {
         best
     }
 
-    fn min_distance(&self, f: usize, t: f64, hand_pose: &Pose, object: &ObjectModel, object_pose: &Pose) -> f64 {
-        let poses = self.robot.forward_from(self.palm, hand_pose, &self.config(f, t));
-        self.min_signed_distance(&self.fingers[f].links, &poses, object, object_pose)
+    /// Exact distance between finger `f`'s shapes (at `pf`) and finger `g`'s (at `pg`).
+    fn finger_distance(&self, f: usize, g: usize, pf: &[Option<Pose>], pg: &[Option<Pose>]) -> f64 {
+        use crate::planning::collision::{placed_distance, Placed};
+        let place = |links: &[usize], poses: &[Option<Pose>]| -> Vec<Placed> {
+            links
+                .iter()
+                .filter_map(|&l| poses[l].map(|p| (l, p)))
+                .flat_map(|(l, p)| self.bodies[l].iter().map(move |b| Placed::new(b, &p)))
+                .collect()
+        };
+        let (a, b) = (place(&self.fingers[f].links, pf), place(&self.fingers[g].links, pg));
+        placed_distance(&a, &b)
+    }
+
+    /// Configuration with finger `f` at `t`, the fingers before it at their stopping parameters
+    /// `stops`, the others open.
+    fn config_with(&self, f: usize, t: f64, stops: &[f64]) -> Vec<f64> {
+        let mut q = self.q_open.clone();
+        for (g, finger) in self.fingers.iter().enumerate() {
+            let tg = if g == f { t } else { stops[g] };
+            for &j in &finger.joints {
+                q[j] = self.q_open[j] + tg * (self.q_closed[j] - self.q_open[j]);
+            }
+        }
+        q
+    }
+
+    /// Distance from finger `f` (at its link poses `poses`) to the nearest other finger, with
+    /// that finger's index (pairs touching in the open hand are skipped).
+    fn nearest_finger(&self, f: usize, poses: &[Option<Pose>]) -> (f64, Option<usize>) {
+        let mut best = (f64::INFINITY, None);
+        for g in (0..self.fingers.len()).filter(|&g| g != f) {
+            if self.open_touching.contains(&(f.min(g), f.max(g))) {
+                continue;
+            }
+            let d = self.finger_distance(f, g, poses, poses);
+            if d < best.0 {
+                best = (d, Some(g));
+            }
+        }
+        best
     }
 
     /// Closes the hand placed at `hand_pose` (pose of the palm link) on `object` at `object_pose`.
@@ -360,16 +442,30 @@ impl HandModel {
             return Ok(fail("the open hand interpenetrates the object".into(), vec![None; self.fingers.len()]));
         }
         let mut fingers = Vec::with_capacity(self.fingers.len());
+        let mut stops = vec![0.0; self.fingers.len()];
         for f in 0..self.fingers.len() {
             // Conservative advancement: no sample moves faster than `speed` (m per unit of t), so
             // with the smallest signed distance d nothing can reach the surface before t + d/speed.
             let speed = self.speed[f].max(1e-12);
             let mut t = 0.0;
             let mut hit = None;
+            // The other fingers stand still while this one closes, so the gap to them shrinks at
+            // most at `speed`: the exact distance is recomputed only when that bound could limit
+            // the step.
+            let mut finger_gap: Option<(f64, f64, Option<usize>)> = None;
             for _ in 0..params.closing_steps {
-                let d = self.min_distance(f, t, hand_pose, object, object_pose);
+                let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_with(f, t, &stops));
+                let d_obj = self.min_signed_distance(&self.fingers[f].links, &poses, object, object_pose);
+                let bound = finger_gap.map_or(f64::NEG_INFINITY, |(t0, d0, _)| d0 - speed * (t - t0));
+                if bound < d_obj {
+                    let (d, g) = self.nearest_finger(f, &poses);
+                    finger_gap = Some((t, d, g));
+                }
+                let (t0, d0, g) = finger_gap.expect("set above");
+                let d_ff = d0 - speed * (t - t0);
+                let (d, other) = if d_ff < d_obj { (d_ff, g) } else { (d_obj, None) };
                 if d <= params.contact_precision_m {
-                    hit = Some(t);
+                    hit = Some((t, other));
                     break;
                 }
                 if t >= 1.0 {
@@ -377,11 +473,16 @@ impl HandModel {
                 }
                 t = (t + d / speed).min(1.0);
             }
-            let Some(hi) = hit else {
+            stops[f] = hit.map_or(1.0, |h| h.0);
+            let Some((hi, other)) = hit else {
                 fingers.push(None);
                 continue;
             };
-            let poses = self.robot.forward_from(self.palm, hand_pose, &self.config(f, hi));
+            if other.is_some() {
+                fingers.push(Some(FingerContact { t: hi, contacts: vec![], touched_finger: other }));
+                continue;
+            }
+            let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_with(f, hi, &stops));
             let mut near = self.signed_samples(&self.fingers[f].links, &poses, object, object_pose);
             near.retain(|s| s.0 <= params.contact_tolerance_m);
             near.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -390,10 +491,16 @@ impl HandModel {
                 .iter()
                 .filter_map(|(_, p, n)| Unit::try_new(-*n, 1e-9).map(|normal| Contact { point: *p, normal }))
                 .collect();
-            fingers.push(Some(FingerContact { t: hi, contacts }));
+            fingers.push(Some(FingerContact { t: hi, contacts, touched_finger: None }));
         }
         if let Some(f) = fingers.iter().position(|c| c.is_none()) {
             return Ok(fail(format!("finger `{}` closed without touching the object", self.fingers[f].name), fingers));
+        }
+        if let Some((f, g)) =
+            fingers.iter().enumerate().find_map(|(f, c)| c.as_ref().and_then(|c| c.touched_finger).map(|g| (f, g)))
+        {
+            let (a, b) = (&self.fingers[f].name, &self.fingers[g].name);
+            return Ok(fail(format!("finger `{a}` touched finger `{b}` before the object"), fingers));
         }
         let ts: Vec<f64> = fingers.iter().flatten().map(|c| c.t).collect();
         let spread =

@@ -160,6 +160,22 @@ pub fn shape_distance(iso1: &PIso<f64>, s1: &SharedShape, iso2: &PIso<f64>, s2: 
     parry3d_f64::query::distance(iso1, s1.as_ref(), iso2, s2.as_ref()).ok()
 }
 
+/// Smallest distance between two sets of placed bodies (0: touching or overlapping).
+pub fn placed_distance(a: &[Placed], b: &[Placed]) -> f64 {
+    let mut best = f64::INFINITY;
+    for x in a {
+        for y in b {
+            let gap = ((x.centre - y.centre).norm() - x.radius - y.radius).max(0.0);
+            if gap >= best {
+                continue;
+            }
+            let d = shape_distance(&x.iso, &x.shape, &y.iso, &y.shape).unwrap_or(gap);
+            best = best.min(d.max(0.0));
+        }
+    }
+    best
+}
+
 /// Smallest distance from the placed bodies to the target (0: touching or overlapping), nearest
 /// bounding sphere first; stops early once it is known to be below `stop_below`.
 pub fn min_distance(bodies: &[Placed], target: &Target, stop_below: f64) -> f64 {
