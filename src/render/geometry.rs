@@ -177,3 +177,39 @@ pub fn polyline(points: &[Vector3<f64>], colour: [f32; 4]) -> Vec<LineVertex> {
         .flat_map(|w| [w[0], w[1]].map(|p| LineVertex { position: [p.x as f32, p.y as f32, p.z as f32], colour }))
         .collect()
 }
+
+/// The feature edges of a mesh: edges between triangles whose normals differ by more than
+/// `angle_deg` (or with one triangle only), as white line-list vertices.
+pub fn feature_edges(mesh: &MeshData, angle_deg: f64) -> Vec<LineVertex> {
+    use std::collections::HashMap;
+    let key = |p: [f32; 3]| p.map(|c| (c * 1e5).round() as i64);
+    /// An edge by its rounded end points; its triangles' normals and its end points.
+    type Edges = HashMap<([i64; 3], [i64; 3]), (Vec<Vector3<f64>>, [f32; 3], [f32; 3])>;
+    let mut edges = Edges::new();
+    for t in mesh.vertices.chunks_exact(3) {
+        let (a, b, c) = (
+            Vector3::from(t[0].position).cast::<f64>(),
+            Vector3::from(t[1].position).cast::<f64>(),
+            Vector3::from(t[2].position).cast::<f64>(),
+        );
+        let n = (b - a).cross(&(c - a)).try_normalize(1e-18).unwrap_or(Vector3::z());
+        for (p, q) in [(t[0].position, t[1].position), (t[1].position, t[2].position), (t[2].position, t[0].position)] {
+            let (kp, kq) = (key(p), key(q));
+            let k = if kp <= kq { (kp, kq) } else { (kq, kp) };
+            edges.entry(k).or_insert_with(|| (vec![], p, q)).0.push(n);
+        }
+    }
+    let cos = angle_deg.to_radians().cos();
+    let mut keys: Vec<_> = edges.keys().copied().collect();
+    keys.sort();
+    let mut out = Vec::new();
+    for k in keys {
+        let (normals, p, q) = &edges[&k];
+        let sharp = normals.len() < 2 || normals.iter().any(|n| n.dot(&normals[0]) < cos);
+        if sharp {
+            out.push(LineVertex { position: *p, colour: [1.0; 4] });
+            out.push(LineVertex { position: *q, colour: [1.0; 4] });
+        }
+    }
+    out
+}

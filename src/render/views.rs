@@ -89,6 +89,8 @@ pub struct RunView<'a> {
 /// A scene's drawable geometry, tessellated once.
 pub struct SceneGraphics {
     object: Arc<MeshData>,
+    /// The object's feature edges (white; tinted per instance).
+    wire: Arc<Vec<super::gpu::LineVertex>>,
     table: Option<(Arc<MeshData>, Pose)>,
     /// Per robot link, its visuals (link frame).
     links: Vec<Option<Arc<MeshData>>>,
@@ -139,8 +141,10 @@ impl SceneGraphics {
             (Some(a), Some(b)) => Some((a, b)),
             _ => None,
         };
+        let object = MeshData::from_shape(&scene.model.shape);
         Ok(Self {
-            object: Arc::new(MeshData::from_shape(&scene.model.shape)),
+            wire: Arc::new(super::geometry::feature_edges(&object, 20.0)),
+            object: Arc::new(object),
             table,
             links,
             hand: Arc::new(hand),
@@ -206,16 +210,20 @@ pub fn likelihood_levels(particles: &[Particle]) -> Vec<f64> {
     particles.iter().map(|p| if max > 0.0 { (p.weight / max).clamp(0.0, 1.0) } else { 1.0 }).collect()
 }
 
+/// Particle indices, least likely first (so that the likeliest are drawn last, on top).
+fn by_likelihood(levels: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..levels.len()).collect();
+    order.sort_by(|&a, &b| levels[a].total_cmp(&levels[b]).then(a.cmp(&b)));
+    order
+}
+
 /// Particle frames (one instanced draw), `size` m long, coloured by likelihood.
 fn particle_frames(particles: &[Particle], size: f64, on_top: bool) -> LineBatch {
     let levels = likelihood_levels(particles);
-    let mut order: Vec<usize> = (0..particles.len()).collect();
-    // Draw the likeliest last so they stay visible.
-    order.sort_by(|&a, &b| levels[a].total_cmp(&levels[b]).then(a.cmp(&b)));
     let white = frame_lines().iter().map(|v| super::gpu::LineVertex { colour: [1.0; 4], ..*v }).collect();
     LineBatch {
         vertices: Arc::new(white),
-        instances: order
+        instances: by_likelihood(&levels)
             .into_iter()
             .map(|i| LineInstance {
                 model: model_matrix(&particles[i].pose, Vector3::repeat(size)),
@@ -223,6 +231,41 @@ fn particle_frames(particles: &[Particle], size: f64, on_top: bool) -> LineBatch
             })
             .collect(),
         on_top,
+    }
+}
+
+/// The particles drawn as the scene asks: frames, translucent ghosts of the object, or the
+/// object's wireframe (its feature edges), coloured by likelihood; one instanced draw.
+fn add_particles(f: &mut Frame, g: &SceneGraphics, particles: &[Particle], style: &str, size: f64, on_top: bool) {
+    let levels = likelihood_levels(particles);
+    match style {
+        "ghosts" => {
+            let alpha = (30.0 / particles.len().max(1) as f32).clamp(0.03, 0.3);
+            f.meshes.push(MeshBatch {
+                mesh: g.object.clone(),
+                instances: by_likelihood(&levels)
+                    .into_iter()
+                    .map(|i| {
+                        let mut c = red_to_blue(levels[i]);
+                        c[3] = alpha;
+                        inst(&particles[i].pose, c)
+                    })
+                    .collect(),
+                translucent: true,
+            });
+        }
+        "wireframe" => f.lines.push(LineBatch {
+            vertices: g.wire.clone(),
+            instances: by_likelihood(&levels)
+                .into_iter()
+                .map(|i| LineInstance {
+                    model: model_matrix(&particles[i].pose, Vector3::repeat(1.0)),
+                    colour: red_to_blue(levels[i]),
+                })
+                .collect(),
+            on_top,
+        }),
+        _ => f.lines.push(particle_frames(particles, size, on_top)),
     }
 }
 
@@ -325,11 +368,35 @@ fn paint_contour(img: &mut image::RgbaImage, mask: &[bool], colour: [u8; 3], wid
     }
 }
 
-/// A red → blue colour bar in the lower right corner (low values red, high blue).
-fn paint_colour_bar(img: &mut image::RgbaImage) {
+/// Writes `text` with the 8 × 8 bitmap font at `scale`, top-left corner (x, y).
+fn paint_text(img: &mut image::RgbaImage, x: i64, y: i64, text: &str, scale: i64, colour: [u8; 3]) {
+    use font8x8::UnicodeFonts;
+    for (k, ch) in text.chars().enumerate() {
+        let Some(rows) = font8x8::BASIC_FONTS.get(ch) else { continue };
+        for (r, bits) in rows.iter().enumerate() {
+            for c in 0..8 {
+                if bits & (1 << c) == 0 {
+                    continue;
+                }
+                for dy in 0..scale {
+                    for dx in 0..scale {
+                        let (px, py) = (x + (k as i64 * 8 + c) * scale + dx, y + r as i64 * scale + dy);
+                        if px >= 0 && py >= 0 && px < img.width() as i64 && py < img.height() as i64 {
+                            img.put_pixel(px as u32, py as u32, image::Rgba([colour[0], colour[1], colour[2], 255]));
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A red → blue colour bar in the lower right corner (low values red, high blue), labelled.
+fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, text: [u8; 3]) {
     let (w, h) = (img.width(), img.height());
     let (bw, bh) = ((w / 5).max(20), (h / 40).max(6));
-    let (x0, y0) = (w.saturating_sub(bw + 12), h.saturating_sub(bh + 12));
+    let text_w = 8 * if h >= 600 { 2 } else { 1 } * 5;
+    let (x0, y0) = (w.saturating_sub(bw + 12 + text_w), h.saturating_sub(bh + 12));
     for x in 0..bw {
         let c = red_to_blue(x as f64 / (bw - 1).max(1) as f64);
         let to =
@@ -343,6 +410,12 @@ fn paint_colour_bar(img: &mut image::RgbaImage) {
             img.put_pixel(x0 + x - 1, y, image::Rgba([20, 20, 20, 255]));
         }
     }
+    let scale = if h >= 600 { 2 } else { 1 };
+    let line = 10 * scale;
+    let (x0, y0, bw) = (x0 as i64, y0 as i64, bw as i64);
+    paint_text(img, x0, y0 - line - 2, title, scale, text);
+    paint_text(img, x0 - 8 * scale * 4, y0 + (bh as i64 - 8 * scale) / 2, "low", scale, text);
+    paint_text(img, x0 + bw + 4, y0 + (bh as i64 - 8 * scale) / 2, "high", scale, text);
 }
 
 /// One camera's image with the overlays of the stereo view.
@@ -363,13 +436,13 @@ pub fn stereo_image(
     let mut f = Frame::new(cam);
     f.background = Some(background);
     if !run.particles.is_empty() {
-        f.lines.push(particle_frames(run.particles, 0.25 * g.object_radius, true));
+        add_particles(&mut f, g, run.particles, &scene.file.render.particles, 0.25 * g.object_radius, true);
     }
     f.points = points_batch(run.cloud, 5.0, srgb(255, 235, 59, 1.0));
     let mut img = rf.render(ctx, &f, false)?.image;
     let mask = silhouette(ctx, r1, g, &cam, &scene.true_pose)?;
     paint_contour(&mut img, &mask, [230, 20, 20], 1);
-    paint_colour_bar(&mut img);
+    paint_colour_bar(&mut img, "particle likelihood", [20, 20, 20]);
     Ok(img)
 }
 
@@ -409,7 +482,12 @@ pub fn view_3d(
 ) -> Result<image::RgbaImage, RenderError> {
     let f = frame_3d(g, scene, run, view, width, height, None)?;
     let mut img = rf.render(ctx, &f, false)?.image;
-    paint_colour_bar(&mut img);
+    let title = match view {
+        View::Grasps => "grasp score",
+        View::Particles => "particle likelihood",
+        _ => "likelihood / score",
+    };
+    paint_colour_bar(&mut img, title, [20, 20, 20]);
     Ok(img)
 }
 
@@ -438,7 +516,7 @@ pub fn frame_3d(
             let (c, r) = if pts.is_empty() { (obj, 0.0) } else { crate::math::bounding_sphere(&pts) };
             (c, r + 1.5 * g.object_radius)
         }
-        View::Grasps => (obj, 3.0 * g.object_radius + 0.08),
+        View::Grasps => (obj, 2.0 * g.object_radius + 0.05),
         View::Path | View::Overview => {
             let mut pts = path_pts.clone();
             pts.push(obj);
@@ -473,7 +551,7 @@ pub fn frame_3d(
     f.points = points_batch(run.cloud, if view == View::Overview { 4.0 } else { 7.0 }, srgb(250, 210, 30, 1.0));
     if matches!(view, View::Overview | View::Particles) && !run.particles.is_empty() {
         let size = if view == View::Particles { 0.3 } else { 0.2 } * g.object_radius;
-        f.lines.push(particle_frames(run.particles, size, false));
+        add_particles(&mut f, g, run.particles, &scene.file.render.particles, size, false);
     }
     if let (Some(an), true) = (run.analysis, matches!(view, View::Particles | View::Overview)) {
         let m = an.mean.translation.vector;

@@ -69,6 +69,9 @@ pub struct RenderSpec {
     pub look_at: Option<[f64; 3]>,
     /// `gl`, `vulkan` or `all`; default `WGPU_BACKEND`, else all.
     pub backend: Option<String>,
+    /// How particles are drawn: `frames`, `ghosts` (translucent copies of the object) or
+    /// `wireframe` (the object's edges).
+    pub particles: String,
 }
 
 impl Default for RenderSpec {
@@ -82,6 +85,7 @@ impl Default for RenderSpec {
             eye: None,
             look_at: None,
             backend: None,
+            particles: "frames".into(),
         }
     }
 }
@@ -110,6 +114,9 @@ impl RenderSpec {
             if (Vector3::from(e) - Vector3::from(t)).norm() < 1e-9 {
                 return Err(ParamError::new("render.look_at", format!("{t:?}"), "a point other than render.eye"));
             }
+        }
+        if !["frames", "ghosts", "wireframe"].contains(&self.particles.as_str()) {
+            return Err(ParamError::new("render.particles", &self.particles, "frames, ghosts or wireframe"));
         }
         if let Some(b) = &self.backend {
             if !["gl", "vulkan", "all"].contains(&b.as_str()) {
