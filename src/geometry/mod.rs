@@ -189,6 +189,26 @@ impl ObjectModel {
         self.closest_visible_point(p, None)
     }
 
+    /// Signed distance of `p` (model frame) to the surface, negative inside, without the closest
+    /// point: the closed-form distance functions of the primitives (equal to
+    /// [`Self::signed_distance`]'s value, at a fraction of the cost); a mesh falls back to it.
+    #[inline]
+    pub fn signed_distance_value(&self, p: &Vector3<f64>) -> f64 {
+        match &self.shape {
+            Shape::Box { half } => {
+                let q = p.abs() - half;
+                q.sup(&Vector3::zeros()).norm() + q.max().min(0.0)
+            }
+            Shape::Sphere { radius } => p.norm() - radius,
+            Shape::Cylinder { radius, half_height } => {
+                let (a, b) = ((p.x * p.x + p.y * p.y).sqrt() - radius, p.z.abs() - half_height);
+                let (oa, ob) = (a.max(0.0), b.max(0.0));
+                (oa * oa + ob * ob).sqrt() + a.max(b).min(0.0)
+            }
+            Shape::Mesh(_) => self.signed_distance(p).0,
+        }
+    }
+
     /// Signed distance of `p` (model frame) to the surface — negative inside — with the closest
     /// surface point. Exact for the primitives; for a mesh the sign is that of `(p − x)·n` at the
     /// closest point x (exact away from edges of non-convex parts).
@@ -202,5 +222,36 @@ impl ObjectModel {
             Shape::Mesh(_) => (p - sp.point).dot(&sp.normal) < 0.0,
         };
         (if inside { -d } else { d }, sp)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn closed_form_signed_distance_equals_the_closest_point_one() {
+        let models = [
+            ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.0325, 0.06) }),
+            ObjectModel::new(Shape::Cylinder { radius: 0.015, half_height: 0.06 }),
+            ObjectModel::new(Shape::Sphere { radius: 0.03 }),
+        ];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for m in &models {
+            let (mut inside, mut outside) = (0, 0);
+            for _ in 0..5000 {
+                let p = Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1));
+                let (exact, _) = m.signed_distance(&p);
+                let fast = m.signed_distance_value(&p);
+                assert!((exact - fast).abs() < 1e-12, "{:?} at {p:?}: {exact} vs {fast}", m.shape);
+                if exact < 0.0 {
+                    inside += 1;
+                } else {
+                    outside += 1;
+                }
+            }
+            assert!(inside > 10 && outside > 10, "both signs are exercised");
+        }
     }
 }

@@ -191,6 +191,12 @@ pub(crate) fn sample_shape(shape: &ShapeSpec, origin: &Pose, spacing: f64) -> Ve
     local.into_iter().map(|p| (origin * Point3::from(p)).coords).collect()
 }
 
+/// The smallest value of `f` over the samples (a monomorphic loop the compiler can unswitch).
+#[inline]
+fn min_over(samples: &[Vector3<f64>], f: impl Fn(&Vector3<f64>) -> f64) -> f64 {
+    samples.iter().map(f).fold(f64::INFINITY, f64::min)
+}
+
 /// Up to `k` of the touching samples, spread over the contact patch (farthest-point order from the
 /// deepest), so that a pad's contacts are not all on one line.
 fn spread_out(near: &[(f64, Vector3<f64>, Vector3<f64>)], k: usize) -> Vec<(f64, Vector3<f64>, Vector3<f64>)> {
@@ -371,10 +377,10 @@ impl HandModel {
             if gap >= best {
                 continue;
             }
-            for s in &self.samples[l] {
-                let local = object_pose.inverse_transform_point(&(lp * Point3::from(*s)));
-                best = best.min(object.signed_distance(&local.coords).0);
-            }
+            // Link frame → object frame once, as a matrix: one multiply-add per sample.
+            let to_object = object_pose.inv_mul(&lp);
+            let (rot, t) = (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector);
+            best = best.min(min_over(&self.samples[l], |s| object.signed_distance_value(&(rot * s + t))));
         }
         best
     }

@@ -165,7 +165,9 @@ pub struct GraspReport {
 
 fn below_table(points: impl Iterator<Item = Vector3<f64>>, table: &Option<(ObjectModel, Pose)>) -> bool {
     let Some((model, pose)) = table else { return false };
-    points.into_iter().any(|w| model.signed_distance(&pose.inverse_transform_point(&Point3::from(w)).coords).0 < 0.0)
+    points
+        .into_iter()
+        .any(|w| model.signed_distance_value(&pose.inverse_transform_point(&Point3::from(w)).coords) < 0.0)
 }
 
 /// Ranks the grasps of `object` given its particle set.

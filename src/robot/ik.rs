@@ -120,10 +120,19 @@ pub fn solve_ik(
         }
         robot.apply_mimic(&mut q);
         let (mut ep, mut er) = (f64::INFINITY, f64::INFINITY);
+        // An attempt that has not reduced its error by 1 % in the last 25 iterations has stalled
+        // (a joint limit or a local minimum): the next restart is a better use of the time.
+        let (mut best_err, mut best_it) = (f64::INFINITY, 0);
         for it in 0..=params.max_iterations {
             let (mut jac, cur) = chain.jacobian(robot, base, &q, tool);
             let (e, p_err, r_err) = errors(target, &cur, params.orientation_scale_m);
             (ep, er) = (p_err, r_err);
+            let err = ep + params.orientation_scale_m * er;
+            if err < 0.99 * best_err {
+                (best_err, best_it) = (err, it);
+            } else if it - best_it >= 25 && !(ep <= params.position_tolerance_m && er <= tol_rot) {
+                break;
+            }
             if ep <= params.position_tolerance_m && er <= tol_rot {
                 return Ok(IkResult {
                     success: true,
