@@ -116,3 +116,50 @@ fn bundled_brick_mesh_is_outward_wound_with_about_150_triangles() {
     let expected = 0.032 * 0.032 * 0.019 + 4.0 * 0.0034 * stud_area + 4.0 * 0.0095 * stud_area / 3.0;
     assert!((vol - expected).abs() < 0.02 * expected, "volume {vol} vs {expected}");
 }
+
+/// A tetrahedron in centimetres, as COLLADA (what many ROS URDFs reference).
+const TET_DAE: &str = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="centimeter" meter="0.01"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="tet" name="tet"><mesh>
+      <source id="tet-pos">
+        <float_array id="tet-pos-array" count="12">0 0 0 10 0 0 0 10 0 0 0 10</float_array>
+        <technique_common><accessor source="#tet-pos-array" count="4" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common>
+      </source>
+      <vertices id="tet-vtx"><input semantic="POSITION" source="#tet-pos"/></vertices>
+      <triangles count="4"><input semantic="VERTEX" source="#tet-vtx" offset="0"/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes><visual_scene id="Scene"><node id="tet-node"><instance_geometry url="#tet"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#Scene"/></scene>
+</COLLADA>"##;
+
+#[test]
+fn collada_meshes_load_in_metres_and_serve_as_robot_collision_shapes() {
+    let d = temp_dir("dae");
+    let p = d.join("tet.dae");
+    std::fs::write(&p, TET_DAE).unwrap();
+    let m = load_mesh(&p, 1.0).unwrap();
+    assert_eq!(m.triangles.len(), 4);
+    let ext = m.vertices.iter().fold(Vector3::zeros(), |a: Vector3<f64>, v| a.sup(v));
+    assert!((ext - Vector3::repeat(0.1)).norm() < 1e-6, "10 cm in metres: {ext:?}");
+    // As a URDF collision mesh: the convex hull's exact distance to a ball placed above it.
+    use nalgebra::UnitQuaternion;
+    use posegrasp::math::{pose, Pose};
+    use posegrasp::planning::collision::{object_shape, placed_distance, Body, Placed};
+    let spec = posegrasp::robot::ShapeSpec::Mesh { path: p.clone(), scale: [1.0; 3] };
+    let body = Body::from_spec(&spec, &Pose::identity()).unwrap();
+    let ball = posegrasp::geometry::ObjectModel::new(posegrasp::geometry::Shape::Sphere { radius: 0.01 });
+    let ball_body = Body { shape: object_shape(&ball), local: Pose::identity(), radius: 0.01 };
+    let at = pose(Vector3::new(0.0, 0.0, 0.15), UnitQuaternion::identity());
+    let gap = placed_distance(&[Placed::new(&body, &Pose::identity())], &[Placed::new(&ball_body, &at)]);
+    assert!((gap - 0.04).abs() < 1e-6, "apex at 10 cm, ball surface at 14 cm: {gap}");
+    // A malformed COLLADA file is an error naming it.
+    let bad = d.join("bad.dae");
+    std::fs::write(&bad, "<COLLADA><library_geometries>").unwrap();
+    let e = load_mesh(&bad, 1.0).unwrap_err().to_string();
+    assert!(e.contains("bad.dae"), "{e}");
+}

@@ -33,14 +33,18 @@ pub(crate) fn extension(path: &Path) -> String {
     path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase()
 }
 
-/// Reads a triangle mesh (`.obj`, `.stl`, `.ply`, `.off`), scaling coordinates by `scale`.
+/// Reads a triangle mesh (`.obj`, `.stl`, `.ply`, `.off`, `.dae`), scaling coordinates by `scale`
+/// (COLLADA files are also scaled by their own `<unit meter>`).
 pub fn load_mesh(path: &Path, scale: f64) -> Result<TriMesh, FileError> {
     let (vertices, triangles) = match extension(path).as_str() {
         "obj" => read_obj(path)?,
         "stl" => read_stl(path)?,
         "ply" => read_ply_raw(path)?,
         "off" => read_off(path)?,
-        ext => return Err(FileError::Extension { path: path.into(), ext: ext.into(), allowed: "obj, stl, ply, off" }),
+        "dae" => read_dae(path)?,
+        ext => {
+            return Err(FileError::Extension { path: path.into(), ext: ext.into(), allowed: "obj, stl, ply, off, dae" })
+        }
     };
     let vertices = vertices.into_iter().map(|v| v * scale).collect();
     TriMesh::new(vertices, triangles).map_err(|e| FileError::malformed(path, e.to_string()))
@@ -63,6 +67,25 @@ fn read_obj(path: &Path) -> Result<RawMesh, FileError> {
         for t in m.mesh.indices.chunks_exact(3) {
             triangles.push([base + t[0], base + t[1], base + t[2]]);
         }
+    }
+    Ok((vertices, triangles))
+}
+
+/// COLLADA (as URDFs from ROS often use) through mesh-loader: every mesh of the document, merged,
+/// in metres.
+fn read_dae(path: &Path) -> Result<RawMesh, FileError> {
+    let bytes = std::fs::read(path).map_err(|e| FileError::io(path, e))?;
+    let scene =
+        mesh_loader::collada::from_slice(&bytes).map_err(|e| FileError::malformed(path, format!("COLLADA: {e}")))?;
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    for m in scene.meshes {
+        let base = vertices.len() as u32;
+        vertices.extend(m.vertices.iter().map(|v| Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64)));
+        triangles.extend(m.faces.iter().map(|f| f.map(|i| base + i)));
+    }
+    if triangles.is_empty() {
+        return Err(FileError::malformed(path, "COLLADA: no triangles".to_string()));
     }
     Ok((vertices, triangles))
 }

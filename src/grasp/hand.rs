@@ -337,20 +337,27 @@ impl HandModel {
             .flat_map(move |(l, p)| self.samples[l].iter().map(move |s| (p * Point3::from(*s)).coords))
     }
 
-    /// Smallest signed distance of the samples of `links` to the object, with the samples.
+    /// Signed distance, surface point and normal (world) of the samples of `links` within
+    /// `within` of the object's surface (or inside it).
     fn signed_samples(
         &self,
         links: &[usize],
         poses: &[Option<Pose>],
         object: &ObjectModel,
         object_pose: &Pose,
+        within: f64,
     ) -> Vec<(f64, Vector3<f64>, Vector3<f64>)> {
         let mut out = Vec::new();
         for &l in links {
             let Some(lp) = poses[l] else { continue };
+            let to_object = object_pose.inv_mul(&lp);
+            let (rot, t) = (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector);
             for s in &self.samples[l] {
-                let w = lp * Point3::from(*s);
-                let local = object_pose.inverse_transform_point(&w).coords;
+                let local = rot * s + t;
+                // The closest point (and its normal) only for the samples near enough to count.
+                if object.signed_distance_value(&local) > within {
+                    continue;
+                }
                 let (d, sp) = object.signed_distance(&local);
                 out.push((d, (object_pose * Point3::from(sp.point)).coords, object_pose.rotation * sp.normal));
             }
@@ -489,7 +496,8 @@ impl HandModel {
                 continue;
             }
             let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_with(f, hi, &stops));
-            let mut near = self.signed_samples(&self.fingers[f].links, &poses, object, object_pose);
+            let mut near =
+                self.signed_samples(&self.fingers[f].links, &poses, object, object_pose, params.contact_tolerance_m);
             near.retain(|s| s.0 <= params.contact_tolerance_m);
             near.sort_by(|a, b| a.0.total_cmp(&b.0));
             let near = spread_out(&near, params.max_contacts_per_finger);
