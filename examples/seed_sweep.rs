@@ -1,7 +1,6 @@
 //! Seed sweep: runs a scene over N seeds and prints, per run, the errors of the estimate against
 //! the truth, the spread of the particle set and its anisotropy, then the success counts.
 //! `cargo run --release --example seed_sweep -- scenes/box_front.toml 20`
-use nalgebra::Vector3;
 use posegrasp::estimation::MeasurementModel;
 use posegrasp::scene::Scene;
 fn main() {
@@ -12,7 +11,7 @@ fn main() {
     for seed in 0..n {
         sc.file.seed = seed;
         let (rep, est, an) = posegrasp::pipeline::run_scene(&sc, None).unwrap();
-        let pts: Vec<Vector3<f64>> = rep.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+        let pts = rep.sensor.cloud();
         let mm = MeasurementModel::new(&sc.model, &pts, Some(sc.rig.viewpoint()), [0.005; 3], 0.8);
         let tp = mm.potential(&sc.true_pose, &mut Default::default());
         let bp = est.particles[est.most_likely].potential;

@@ -179,6 +179,13 @@ pub struct SensorReport {
     pub wall_ms: f64,
 }
 
+impl SensorReport {
+    /// The measured points as vectors.
+    pub fn cloud(&self) -> Vec<Vector3<f64>> {
+        self.points.iter().map(|p| Vector3::from(*p)).collect()
+    }
+}
+
 /// One ICP variant as reported, with its error against the truth.
 #[derive(Debug, Clone, Serialize)]
 pub struct IcpReport {
@@ -310,7 +317,7 @@ pub fn run_scene(
     let t = Instant::now();
     let f = &scene.file;
     let sensor = acquire_cloud(scene)?;
-    let cloud: Vec<Vector3<f64>> = sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+    let cloud = sensor.cloud();
     let view = Some(scene.rig.viewpoint());
     let (est, an) = estimate_and_analyse(&cloud, &scene.model, view, &f.filter, &f.analysis, f.seed, progress)?;
     let estimation = estimation_report(&est, &an, view, &f.filter, &f.analysis, f.seed);

@@ -36,7 +36,7 @@ fn check_path(field: &CostField, params: &PlanningParams, grasp: &CandidateRepor
     let s = field.setup();
     let search = Search::new(field, &params.search, Algorithm::BiTrrt);
     let p = &r.result.path;
-    let start: Vec<f64> = s.chain.dofs.iter().map(|&d| s.start[d]).collect();
+    let start = s.chain.values(&s.start);
     assert_eq!(p[0], start, "the path starts at the start");
     assert_eq!(p.last().unwrap(), grasp.ik.as_ref().unwrap(), "the path ends at the grasp");
     for (k, w) in p.windows(2).enumerate() {
@@ -200,7 +200,7 @@ fn unreachable_or_colliding_goals_fail_with_the_reason() {
     let search_params = params.search.clone();
     let mut search = Search::new(&blocked, &search_params, Algorithm::BiTrrt);
     let s = blocked.setup();
-    let start: Vec<f64> = s.chain.dofs.iter().map(|&d| s.start[d]).collect();
+    let start = s.chain.values(&s.start);
     let pregrasp = plan_reach(&field, &best, &params, 1).unwrap().pregrasp.unwrap();
     let r = search.run(&start, &pregrasp, &mut rand_chacha::ChaCha8Rng::seed_from_u64(0));
     assert!(!r.success);

@@ -63,11 +63,8 @@ fn bundled_scene_start_is_free_and_the_grasp_is_costlier() {
     let field = CostField::new(&scene.grasp_setup, &scene.model, &est.particles, &CostParams::default()).unwrap();
     let start_cost = field.cost(&scene.grasp_setup.start).expect("the start configuration is collision-free");
     let best = &rep.grasp.candidates[rep.grasp.best.unwrap()];
-    let mut q = scene.grasp_setup.start.clone();
-    for (k, &d) in scene.grasp_setup.chain.dofs.iter().enumerate() {
-        q[d] = best.ik.as_ref().unwrap()[k];
-    }
-    scene.grasp_setup.robot.apply_mimic(&mut q);
+    let s = &scene.grasp_setup;
+    let q = s.chain.configuration(&s.robot, &s.start, best.ik.as_ref().unwrap());
     let d = field.distances(&q);
     let nearest = d.hypotheses.iter().copied().fold(f64::INFINITY, f64::min);
     assert!(nearest < 0.02, "at the grasp the hand is near the object ({nearest} m)");

@@ -31,7 +31,7 @@ fn box_front_mean_is_accurate_and_spread_lies_in_the_front_face() {
             "seed {seed}: no anisotropy"
         );
         // The filter finds a hypothesis at least as good as the truth (within 1 unit of potential).
-        let cloud: Vec<Vector3<f64>> = rep.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+        let cloud = rep.sensor.cloud();
         let mm = posegrasp::estimation::MeasurementModel::new(&scene.model, &cloud, Some(view_centre), [0.005; 3], 0.8);
         let truth_u = mm.potential(&scene.true_pose, &mut Default::default());
         optimum += (est.particles[est.most_likely].potential <= truth_u + 1.0) as u32;

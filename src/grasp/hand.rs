@@ -254,19 +254,12 @@ impl HandModel {
             .links
             .iter()
             .map(|l| {
-                l.collisions
-                    .iter()
-                    .map(|g| {
-                        crate::planning::collision::Body::from_spec(&g.shape, &g.origin).map_err(|detail| {
-                            RobotError::Mesh {
-                                path: std::path::PathBuf::from(&robot.name),
-                                link: l.name.clone(),
-                                uri: format!("{:?}", g.shape),
-                                detail,
-                            }
-                        })
-                    })
-                    .collect::<Result<Vec<_>, _>>()
+                crate::planning::collision::link_bodies(l).map_err(|(g, detail)| RobotError::Mesh {
+                    path: std::path::PathBuf::from(&robot.name),
+                    link: l.name.clone(),
+                    uri: format!("{:?}", g.shape),
+                    detail,
+                })
             })
             .collect::<Result<Vec<_>, _>>()?;
         let mut hand = Self {
@@ -325,6 +318,11 @@ impl HandModel {
     }
 
     /// World positions of every collision sample of the hand for link poses `poses`.
+    /// The collision bodies of link `l` of the hand's robot (link frame).
+    pub fn link_bodies(&self, l: usize) -> &[crate::planning::collision::Body] {
+        &self.bodies[l]
+    }
+
     /// The hand's links (palm first, then the fingers' links).
     pub fn links(&self) -> &[usize] {
         &self.hand_links

@@ -225,7 +225,7 @@ pub fn rank_grasps(
                 &params.ik,
                 derive_seed(seed, 5, k as u64),
             )?;
-            let chain_q: Vec<f64> = setup.chain.dofs.iter().map(|&d| ik.q[d]).collect();
+            let chain_q = setup.chain.values(&ik.q);
             if !ik.success {
                 return Ok(dropped(format!("unreachable: {}", ik.reason.unwrap_or_default()), None));
             }

@@ -168,8 +168,6 @@ pub struct Search<'a> {
     algorithm: Algorithm,
     lower: Vec<f64>,
     upper: Vec<f64>,
-    /// Full joint vector the chain values are written into.
-    template: Vec<f64>,
     /// K of the transition test, and the spread of costs met so far.
     k: f64,
     cost_min: f64,
@@ -188,28 +186,13 @@ impl<'a> Search<'a> {
                 (j.lower.max(-std::f64::consts::PI), j.upper.min(std::f64::consts::PI))
             })
             .unzip();
-        Self {
-            field,
-            params,
-            algorithm,
-            lower,
-            upper,
-            template: s.start.clone(),
-            k: 1.0,
-            cost_min: f64::INFINITY,
-            cost_max: f64::NEG_INFINITY,
-        }
+        Self { field, params, algorithm, lower, upper, k: 1.0, cost_min: f64::INFINITY, cost_max: f64::NEG_INFINITY }
     }
 
     /// The full joint vector for chain values `x` (mimic joints follow).
     pub fn full(&self, x: &[f64]) -> Vec<f64> {
         let s = self.field.setup();
-        let mut q = self.template.clone();
-        for (k, &d) in s.chain.dofs.iter().enumerate() {
-            q[d] = x[k];
-        }
-        s.robot.apply_mimic(&mut q);
-        q
+        s.chain.configuration(&s.robot, &s.start, x)
     }
 
     /// Cost and clearance at chain values `x`; `None` in collision.

@@ -86,6 +86,13 @@ impl Body {
     }
 }
 
+/// The bodies of a link's `<collision>` elements; on failure, the element and why.
+pub fn link_bodies(
+    link: &crate::robot::model::Link,
+) -> Result<Vec<Body>, (&crate::robot::model::GeometrySpec, String)> {
+    link.collisions.iter().map(|g| Body::from_spec(&g.shape, &g.origin).map_err(|e| (g, e))).collect()
+}
+
 /// An object model as a parry shape.
 pub fn object_shape(model: &ObjectModel) -> SharedShape {
     match &model.shape {
@@ -108,10 +115,7 @@ fn m_radius(m: &crate::geometry::TriMesh) -> f64 {
 /// A shape of the scene (an obstacle or the object at one hypothesis) ready for queries.
 #[derive(Clone)]
 pub struct Target {
-    shape: SharedShape,
-    iso: PIso<f64>,
-    centre: Vector3<f64>,
-    radius: f64,
+    placed: Placed,
     /// For mesh objects: the model and its pose, to catch bodies wholly inside.
     inside: Option<(Arc<ObjectModel>, Pose)>,
 }
@@ -124,16 +128,18 @@ impl Target {
         };
         let inside = matches!(model.shape, Shape::Mesh(_)).then(|| (Arc::new(model.clone()), *pose));
         Self {
-            shape: shape.clone(),
-            iso: to_parry(&placed),
-            centre: pose.translation.vector,
-            radius: model.shape.bounding_radius(),
+            placed: Placed {
+                shape: shape.clone(),
+                iso: to_parry(&placed),
+                centre: pose.translation.vector,
+                radius: model.shape.bounding_radius(),
+            },
             inside,
         }
     }
 }
 
-/// A robot body placed in the world.
+/// A shape placed in the world with a sphere around it (a robot body, or a scene shape).
 #[derive(Clone)]
 pub struct Placed {
     shape: SharedShape,
@@ -146,6 +152,11 @@ impl Placed {
     pub fn new(body: &Body, link_pose: &Pose) -> Self {
         let world = link_pose * body.local;
         Self { shape: body.shape.clone(), iso: to_parry(&world), centre: world.translation.vector, radius: body.radius }
+    }
+
+    /// Distance between the two bounding spheres (0 when they overlap): a lower bound.
+    fn gap(&self, other: &Placed) -> f64 {
+        ((self.centre - other.centre).norm() - self.radius - other.radius).max(0.0)
     }
 }
 
@@ -160,30 +171,11 @@ pub fn shape_distance(iso1: &PIso<f64>, s1: &SharedShape, iso2: &PIso<f64>, s2: 
     parry3d_f64::query::distance(iso1, s1.as_ref(), iso2, s2.as_ref()).ok()
 }
 
-/// Smallest distance between two sets of placed bodies (0: touching or overlapping).
-pub fn placed_distance(a: &[Placed], b: &[Placed]) -> f64 {
-    let mut best = f64::INFINITY;
-    for x in a {
-        for y in b {
-            let gap = ((x.centre - y.centre).norm() - x.radius - y.radius).max(0.0);
-            if gap >= best {
-                continue;
-            }
-            let d = shape_distance(&x.iso, &x.shape, &y.iso, &y.shape).unwrap_or(gap);
-            best = best.min(d.max(0.0));
-        }
-    }
-    best
-}
-
-/// Smallest distance from the placed bodies to the target (0: touching or overlapping), nearest
-/// bounding sphere first; stops early once it is known to be below `stop_below`.
-pub fn min_distance(bodies: &[Placed], target: &Target, stop_below: f64) -> f64 {
-    let mut order: Vec<(f64, usize)> = bodies
-        .iter()
-        .enumerate()
-        .map(|(i, b)| (((b.centre - target.centre).norm() - b.radius - target.radius).max(0.0), i))
-        .collect();
+/// Smallest distance from the bodies to `target` (0: touching or overlapping), nearest bounding
+/// sphere first; stops early once it is known to be below `stop_below`. With `inside`, a body
+/// whose centre is inside that mesh model counts as touching.
+fn nearest(bodies: &[Placed], target: &Placed, inside: Option<&(Arc<ObjectModel>, Pose)>, stop_below: f64) -> f64 {
+    let mut order: Vec<(f64, usize)> = bodies.iter().enumerate().map(|(i, b)| (b.gap(target), i)).collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut best = f64::INFINITY;
     for (gap, i) in order {
@@ -193,7 +185,7 @@ pub fn min_distance(bodies: &[Placed], target: &Target, stop_below: f64) -> f64 
         let b = &bodies[i];
         let d = shape_distance(&b.iso, &b.shape, &target.iso, &target.shape).unwrap_or(gap);
         best = best.min(d.max(0.0));
-        if let Some((model, pose)) = &target.inside {
+        if let Some((model, pose)) = inside {
             let c = pose.inverse_transform_point(&Point3::from(b.centre)).coords;
             if model.signed_distance(&c).0 < 0.0 {
                 best = 0.0;
@@ -201,4 +193,15 @@ pub fn min_distance(bodies: &[Placed], target: &Target, stop_below: f64) -> f64 
         }
     }
     best
+}
+
+/// Smallest distance between two sets of placed bodies (0: touching or overlapping).
+pub fn placed_distance(a: &[Placed], b: &[Placed]) -> f64 {
+    b.iter().map(|y| nearest(a, y, None, 0.0)).fold(f64::INFINITY, f64::min)
+}
+
+/// Smallest distance from the placed bodies to the target (0: touching or overlapping), nearest
+/// bounding sphere first; stops early once it is known to be below `stop_below`.
+pub fn min_distance(bodies: &[Placed], target: &Target, stop_below: f64) -> f64 {
+    nearest(bodies, &target.placed, target.inside.as_ref(), stop_below)
 }

@@ -20,7 +20,7 @@
 //! robot point can move along it (each joint's lever arm times its change); the planner uses it to
 //! certify whole segments collision-free from the clearance at their ends.
 
-use super::collision::{min_distance, object_shape, Body, Placed, Target};
+use super::collision::{link_bodies, min_distance, object_shape, Body, Placed, Target};
 use crate::estimation::Particle;
 use crate::geometry::ObjectModel;
 use crate::grasp::ranking::{representative_hypotheses, Hypothesis};
@@ -111,11 +111,8 @@ impl CostField {
         let mut moved = vec![first];
         moved.extend(robot.subtree_joints(first).iter().map(|&j| robot.joints[j].child));
         let bodies = |link: &crate::robot::model::Link| -> Result<Vec<Body>, ParamError> {
-            link.collisions
-                .iter()
-                .map(|g| Body::from_spec(&g.shape, &g.origin))
-                .collect::<Result<_, _>>()
-                .map_err(|e| ParamError::new(format!("robot link {} collision", link.name), e, "a readable mesh"))
+            link_bodies(link)
+                .map_err(|(_, e)| ParamError::new(format!("robot link {} collision", link.name), e, "a readable mesh"))
         };
         let mut arm = Vec::new();
         for l in moved.into_iter().filter(|l| !below_tip.contains(l)) {
@@ -128,9 +125,8 @@ impl CostField {
         let mut hand = Vec::new();
         for &l in setup.hand.links() {
             if let Some(p) = hand_poses[l] {
-                for mut b in bodies(&setup.hand.robot.links[l])? {
-                    b.local = p * b.local;
-                    hand.push(b);
+                for b in setup.hand.link_bodies(l) {
+                    hand.push(Body { local: p * b.local, ..b.clone() });
                 }
             }
         }

@@ -165,7 +165,7 @@ fn approach(
         if !r.success {
             return Err(format!("no straight approach: IK fails {:.0} mm back from the grasp", back * 1e3));
         }
-        walk.push(s.chain.dofs.iter().map(|&d| r.q[d]).collect());
+        walk.push(s.chain.values(&r.q));
     }
     let clear = |x: &[f64]| field.obstacle_clearance(&search.full(x));
     let cl: Vec<f64> = walk.iter().map(|x| clear(x)).collect();
@@ -272,7 +272,7 @@ pub fn plan_reach(
     let s = field.setup();
     let joint_names = s.chain.dofs.iter().map(|&d| s.robot.joints[d].name.clone()).collect();
     let search = Search::new(field, &params.search, Algorithm::BiTrrt);
-    let start: Vec<f64> = s.chain.dofs.iter().map(|&d| s.start[d]).collect();
+    let start = s.chain.values(&s.start);
     let report = |result: PathReport, pregrasp: Option<Vec<f64>>, baseline: Option<PathReport>| PlanningReport {
         result,
         joint_names,

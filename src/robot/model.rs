@@ -421,6 +421,21 @@ pub struct Chain {
 }
 
 impl Chain {
+    /// The chain's joint values (its actuated joints, in chain order) in a full configuration.
+    pub fn values(&self, q: &[f64]) -> Vec<f64> {
+        self.dofs.iter().map(|&d| q[d]).collect()
+    }
+
+    /// `base` (a full configuration) with the chain's joints set to `x`, mimic joints following.
+    pub fn configuration(&self, robot: &RobotModel, base: &[f64], x: &[f64]) -> Vec<f64> {
+        let mut q = base.to_vec();
+        for (&d, &v) in self.dofs.iter().zip(x) {
+            q[d] = v;
+        }
+        robot.apply_mimic(&mut q);
+        q
+    }
+
     /// World pose of the tip (with an extra `tool` offset in the tip frame).
     pub fn tip_pose(&self, robot: &RobotModel, base: &Pose, q: &[f64], tool: &Pose) -> Pose {
         robot.forward(base, q)[self.tip] * tool
