@@ -129,7 +129,7 @@ fn main() -> anyhow::Result<()> {
     let frames = value("--frames").map(|v| v.parse()).transpose()?;
     let scene = Scene::load(std::path::Path::new(&scene_path))?;
     let (report, est, an) = posegrasp::pipeline::run_scene(&scene, None)?;
-    let cloud = report.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+    let cloud = report.sensor.cloud();
     let event_loop = EventLoop::new()?;
     let mut app = App {
         run: Run { scene, report, est, an, cloud },

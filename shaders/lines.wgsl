@@ -1,14 +1,7 @@
 // Instanced line lists: coordinate frames (thousands of particles in one draw), principal axes,
 // trails and outlines. Each instance places the line set and tints its colours.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    light_dir: vec4<f32>,
-    viewport: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> g: Globals;
+// `Globals` and `g` come from globals.wgsl.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

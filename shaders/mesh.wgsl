@@ -2,14 +2,7 @@
 // of the model frame, by triplanar projection), translucent ghosts. Two-sided lighting: the
 // normal is turned towards the viewer, so winding and culling do not matter.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    light_dir: vec4<f32>,
-    viewport: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> g: Globals;
+// `Globals` and `g` come from globals.wgsl.
 @group(1) @binding(0) var tex: texture_2d<f32>;
 @group(1) @binding(1) var samp: sampler;
 

@@ -1,14 +1,7 @@
 // Screen-space point sprites (the point cloud): one instanced quad per point, a disc of a fixed
 // pixel diameter with a dark rim, depth-tested at the point's depth.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    light_dir: vec4<f32>,
-    viewport: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> g: Globals;
+// `Globals` and `g` come from globals.wgsl.
 
 struct PointIn {
     @builtin(vertex_index) corner: u32,

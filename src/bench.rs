@@ -236,7 +236,7 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
                 c.status = "ok".into();
                 c.score = (i as f64 * 0.37).fract();
             }
-            let cloud: Vec<Vector3<f64>> = rep.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+            let cloud = rep.sensor.cloud();
             let run = posegrasp::render::views::RunView {
                 particles: &particles,
                 most_likely: Some(est.most_likely),
@@ -255,7 +255,7 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
                 particles.len(),
                 rep.grasp.candidates.len(),
                 ctx.describe(),
-                figs.figure.samples()
+                figs.multi.samples()
             );
             rows.push(Row {
                 case: "render 3-D frame 1280x720 (particles, grasp ghosts)".into(),

@@ -141,6 +141,11 @@ fn run_view<'a>(
     }
 }
 
+/// An offscreen context on the backend asked for, else the scene's, else `WGPU_BACKEND`'s.
+fn render_context(sc: &Scene, backend: Option<&str>) -> Result<posegrasp::render::RenderContext> {
+    Ok(posegrasp::render::RenderContext::headless(backend.or(sc.file.render.backend.as_deref()))?)
+}
+
 /// The standard figure set of a run.
 fn figures(
     sc: &Scene,
@@ -150,10 +155,9 @@ fn figures(
     backend: Option<&str>,
     out: &Path,
 ) -> Result<Vec<PathBuf>> {
-    let backend = backend.map(str::to_string).or(sc.file.render.backend.clone());
-    let ctx = posegrasp::render::RenderContext::headless(backend.as_deref())?;
+    let ctx = render_context(sc, backend)?;
     let figs = posegrasp::render::views::Figures::new(&ctx, sc)?;
-    let cloud: Vec<Vector3<f64>> = report.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+    let cloud = report.sensor.cloud();
     Ok(figs.write_set(sc, &run_view(report, est, an, &cloud), out)?)
 }
 
@@ -226,7 +230,7 @@ fn main() -> Result<()> {
             pb.finish_and_clear();
             pipeline::write_json(&out.join("report.json"), &report)?;
             pipeline::write_particles_csv(&out.join("particles.csv"), &est, &an)?;
-            let pts: Vec<Vector3<f64>> = report.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+            let pts = report.sensor.cloud();
             cloud_io::write_xyz(&out.join("cloud.xyz"), &pts)?;
             let e = &report.evaluation;
             let v = &report.estimation.verdict;
@@ -307,8 +311,7 @@ fn main() -> Result<()> {
                 sc.file.seed = s;
             }
             let view = posegrasp::render::views::View::parse(&view)?;
-            let backend = backend.or(sc.file.render.backend.clone());
-            let ctx = posegrasp::render::RenderContext::headless(backend.as_deref())?;
+            let ctx = render_context(&sc, backend.as_deref())?;
             let figs = posegrasp::render::views::Figures::new(&ctx, &sc)?;
             use posegrasp::render::views::{Eye, View};
             let img = if raw {
@@ -325,7 +328,7 @@ fn main() -> Result<()> {
             } else {
                 let (report, est, an) = pipeline::run_scene(&sc, None)?;
                 let (w, h) = size.unwrap_or((sc.file.render.width, sc.file.render.height));
-                let cloud: Vec<Vector3<f64>> = report.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+                let cloud = report.sensor.cloud();
                 let run = run_view(&report, &est, &an, &cloud);
                 figs.view(&sc, &run, view, w, h)?
             };

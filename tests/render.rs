@@ -10,7 +10,7 @@ mod common;
 
 use common::{load, run_seed};
 use nalgebra::{Point2, Vector3};
-use posegrasp::render::views::{likelihood_levels, silhouette, Eye, Figures, RunView, View};
+use posegrasp::render::views::{likelihood_levels, Eye, Figures, RunView, View};
 use posegrasp::render::RenderContext;
 use std::path::{Path, PathBuf};
 
@@ -22,22 +22,28 @@ fn context() -> RenderContext {
 
 #[test]
 fn every_shader_is_valid_wgsl() {
+    use posegrasp::render::pipeline::{source, SHADERS};
+    // Every file in shaders/ is bundled, and every bundled shader, as compiled, validates.
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("shaders");
-    let mut n = 0;
+    let mut files = Vec::new();
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().and_then(|e| e.to_str()) != Some("wgsl") {
-            continue;
+        if path.extension().and_then(|e| e.to_str()) == Some("wgsl") {
+            let name = path.file_name().unwrap().to_str().unwrap().to_string();
+            let bundled = SHADERS.iter().find(|(n, _)| *n == name).unwrap_or_else(|| panic!("{name} is not bundled"));
+            assert_eq!(std::fs::read_to_string(&path).unwrap(), bundled.1, "{name}: bundled text is the file's");
+            files.push(name);
         }
-        let src = std::fs::read_to_string(&path).unwrap();
-        let module = naga::front::wgsl::parse_str(&src)
-            .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&src)));
+    }
+    assert_eq!(files.len(), SHADERS.len(), "every bundled shader is in shaders/");
+    for (name, _) in SHADERS {
+        let src = source(name);
+        let module =
+            naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
         naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
             .validate(&module)
-            .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
-        n += 1;
+            .unwrap_or_else(|e| panic!("{name}: {e:?}"));
     }
-    assert_eq!(n, posegrasp::render::pipeline::SHADERS.len(), "every bundled shader is in shaders/");
 }
 
 /// Pixels where two images differ.
@@ -62,7 +68,7 @@ fn a_particle_at_the_true_pose_lands_on_the_captured_silhouette() {
     let bare = figs.capture(&empty, Eye::Left).unwrap();
     let object = differs(&cap.image, &bare.image);
     let cam = scene.rig.left;
-    let particle = silhouette(&ctx, &figs.capture, &figs.graphics, &cam, &scene.true_pose).unwrap();
+    let particle = figs.silhouette(&cam, &scene.true_pose).unwrap();
     let inter = object.iter().zip(&particle).filter(|(a, b)| **a && **b).count();
     let union = object.iter().zip(&particle).filter(|(a, b)| **a || **b).count();
     assert!(union > 2000, "the box covers a good part of the image ({union} px)");
@@ -103,7 +109,7 @@ fn captured_object_pixels_come_from_its_texture_and_only_inside_the_textured_reg
         let figs = Figures::new(&ctx, &scene).unwrap();
         let cam = scene.rig.left;
         let cap = figs.capture(&scene, Eye::Left).unwrap();
-        let mask = silhouette(&ctx, &figs.capture, &figs.graphics, &cam, &scene.true_pose).unwrap();
+        let mask = figs.silhouette(&cam, &scene.true_pose).unwrap();
         let depth = cap.depth.as_ref().unwrap();
         let w = cam.intrinsics.width;
         let (lo, hi) = (scene.file.sensor.texture_min, scene.file.sensor.texture_max);
@@ -205,7 +211,7 @@ fn snapshots_of_the_bundled_scenes() {
             s.file.seed = scene.file.seed;
             posegrasp::pipeline::run_scene(&s, None).unwrap()
         };
-        let cloud: Vec<Vector3<f64>> = rep.sensor.points.iter().map(|p| Vector3::from(*p)).collect();
+        let cloud = rep.sensor.cloud();
         let run = RunView {
             particles: &est.particles,
             most_likely: Some(est.most_likely),

@@ -4,18 +4,31 @@
 use wgpu::util::DeviceExt;
 
 /// The WGSL sources, compiled into the binary (validated by naga in the tests).
-pub const SHADERS: [(&str, &str); 4] = [
+pub const SHADERS: [(&str, &str); 5] = [
+    ("globals.wgsl", include_str!("../../shaders/globals.wgsl")),
     ("mesh.wgsl", include_str!("../../shaders/mesh.wgsl")),
     ("points.wgsl", include_str!("../../shaders/points.wgsl")),
     ("lines.wgsl", include_str!("../../shaders/lines.wgsl")),
     ("image.wgsl", include_str!("../../shaders/image.wgsl")),
 ];
 
+/// The shaders that use the per-frame `Globals` (they get `globals.wgsl` prepended).
+const WITH_GLOBALS: [&str; 3] = ["mesh.wgsl", "points.wgsl", "lines.wgsl"];
+
+/// The complete WGSL of a bundled shader, as compiled.
+pub fn source(name: &str) -> String {
+    let file = |n: &str| SHADERS.iter().find(|(f, _)| *f == n).map(|(_, s)| *s).expect("a bundled shader");
+    if WITH_GLOBALS.contains(&name) {
+        format!("{}\n{}", file("globals.wgsl"), file(name))
+    } else {
+        file(name).to_string()
+    }
+}
+
 pub fn shader(device: &wgpu::Device, name: &str) -> wgpu::ShaderModule {
-    let src = SHADERS.iter().find(|(n, _)| *n == name).map(|(_, s)| *s).expect("a bundled shader");
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(name),
-        source: wgpu::ShaderSource::Wgsl(src.into()),
+        source: wgpu::ShaderSource::Wgsl(source(name).into()),
     })
 }
 

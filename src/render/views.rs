@@ -104,8 +104,21 @@ const TABLE: (u8, u8, u8) = (170, 170, 166);
 const ROBOT: (u8, u8, u8) = (200, 204, 212);
 const OBJECT: (u8, u8, u8) = (226, 214, 190);
 
+/// An untextured instance at `pose`, scaled per axis.
+fn scaled_inst(pose: &Pose, scale: Vector3<f64>, colour: [f32; 4]) -> MeshInstance {
+    MeshInstance { model: model_matrix(pose, scale), colour, tex_min: [0.0; 4], tex_max: [0.0; 4] }
+}
+
 fn inst(pose: &Pose, colour: [f32; 4]) -> MeshInstance {
-    MeshInstance { model: model_matrix(pose, Vector3::repeat(1.0)), colour, tex_min: [0.0; 4], tex_max: [0.0; 4] }
+    scaled_inst(pose, Vector3::repeat(1.0), colour)
+}
+
+/// The scene camera of one eye.
+fn eye_camera(scene: &Scene, eye: Eye) -> Camera {
+    match eye {
+        Eye::Left => scene.rig.left,
+        Eye::Right => scene.rig.right,
+    }
 }
 
 impl SceneGraphics {
@@ -280,23 +293,15 @@ fn bar(a: Vector3<f64>, b: Vector3<f64>, thick: f64, colour: [f32; 4]) -> MeshIn
     let rot = UnitQuaternion::rotation_between(&Vector3::x(), &d)
         .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));
     let pose = Pose::from_parts(((a + b) / 2.0).into(), rot);
-    MeshInstance {
-        model: model_matrix(&pose, Vector3::new(len, thick, thick)),
-        colour,
-        tex_min: [0.0; 4],
-        tex_max: [0.0; 4],
-    }
+    scaled_inst(&pose, Vector3::new(len, thick, thick), colour)
 }
 
 /// Beads (small spheres) at the points of a trail.
 fn beads(points: &[Vector3<f64>], radius: f64, colour: [f32; 4]) -> Vec<MeshInstance> {
     points
         .iter()
-        .map(|p| MeshInstance {
-            model: model_matrix(&Pose::from_parts((*p).into(), UnitQuaternion::identity()), Vector3::repeat(radius)),
-            colour,
-            tex_min: [0.0; 4],
-            tex_max: [0.0; 4],
+        .map(|p| {
+            scaled_inst(&Pose::from_parts((*p).into(), UnitQuaternion::identity()), Vector3::repeat(radius), colour)
         })
         .collect()
 }
@@ -309,19 +314,9 @@ fn lines(vertices: Vec<super::gpu::LineVertex>, on_top: bool) -> LineBatch {
     }
 }
 
-/// The capture of one camera: textured object on the table, with depth.
-pub fn capture(
-    ctx: &RenderContext,
-    r1: &Renderer,
-    g: &SceneGraphics,
-    scene: &Scene,
-    eye: Eye,
-) -> Result<Rendered, RenderError> {
-    let cam = match eye {
-        Eye::Left => scene.rig.left,
-        Eye::Right => scene.rig.right,
-    };
-    let mut f = Frame::new(cam);
+/// The capture of one camera: the textured object on the table (render it with depth).
+fn capture_frame(g: &SceneGraphics, scene: &Scene, eye: Eye) -> Frame {
+    let mut f = Frame::new(eye_camera(scene, eye));
     let c = srgb(60, 64, 72, 1.0);
     f.clear = [c[0] as f64, c[1] as f64, c[2] as f64, 1.0];
     f.light_dir = Vector3::new(-0.4, 0.2, 1.0);
@@ -332,23 +327,7 @@ pub fn capture(
         instances: vec![g.object_instance(&scene.true_pose, true, 1.0)],
         translucent: false,
     });
-    r1.render(ctx, &f, true)
-}
-
-/// The object's silhouette at `pose` seen by `cam` (true where the object is drawn).
-pub fn silhouette(
-    ctx: &RenderContext,
-    r1: &Renderer,
-    g: &SceneGraphics,
-    cam: &Camera,
-    pose: &Pose,
-) -> Result<Vec<bool>, RenderError> {
-    let mut f = Frame::new(*cam);
-    f.clear = [0.0, 0.0, 0.0, 1.0];
-    f.ambient = 1.0;
-    f.meshes.push(MeshBatch { mesh: g.object.clone(), instances: vec![inst(pose, [1.0; 4])], translucent: false });
-    let r = r1.render(ctx, &f, false)?;
-    Ok(r.image.pixels().map(|p| p[0] > 127).collect())
+    f
 }
 
 /// Paints the boundary of `mask` (pixels inside with a neighbour outside), `width` pixels thick.
@@ -418,34 +397,6 @@ fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, text: [u8; 3]) {
     paint_text(img, x0 + bw + 4, y0 + (bh as i64 - 8 * scale) / 2, "high", scale, text);
 }
 
-/// One camera's image with the overlays of the stereo view.
-pub fn stereo_image(
-    ctx: &RenderContext,
-    r1: &Renderer,
-    rf: &Renderer,
-    g: &SceneGraphics,
-    scene: &Scene,
-    run: &RunView,
-    eye: Eye,
-) -> Result<image::RgbaImage, RenderError> {
-    let cam = match eye {
-        Eye::Left => scene.rig.left,
-        Eye::Right => scene.rig.right,
-    };
-    let background = capture(ctx, r1, g, scene, eye)?.image;
-    let mut f = Frame::new(cam);
-    f.background = Some(background);
-    if !run.particles.is_empty() {
-        add_particles(&mut f, g, run.particles, &scene.file.render.particles, 0.25 * g.object_radius, true);
-    }
-    f.points = points_batch(run.cloud, 5.0, srgb(255, 235, 59, 1.0));
-    let mut img = rf.render(ctx, &f, false)?.image;
-    let mask = silhouette(ctx, r1, g, &cam, &scene.true_pose)?;
-    paint_contour(&mut img, &mask, [230, 20, 20], 1);
-    paint_colour_bar(&mut img, "particle likelihood", [20, 20, 20]);
-    Ok(img)
-}
-
 /// Left and right side by side.
 pub fn side_by_side(a: &image::RgbaImage, b: &image::RgbaImage) -> image::RgbaImage {
     let mut out =
@@ -466,29 +417,6 @@ pub fn view_camera(scene: &Scene, centre: Vector3<f64>, radius: f64, width: u32,
             framing(centre, radius, from, r.fov_y_deg, width, height)
         }
     }
-}
-
-/// Everything of a run in 3-D, framed for `view`, rendered with a colour bar.
-#[allow(clippy::too_many_arguments)]
-pub fn view_3d(
-    ctx: &RenderContext,
-    rf: &Renderer,
-    g: &SceneGraphics,
-    scene: &Scene,
-    run: &RunView,
-    view: View,
-    width: u32,
-    height: u32,
-) -> Result<image::RgbaImage, RenderError> {
-    let f = frame_3d(g, scene, run, view, width, height, None)?;
-    let mut img = rf.render(ctx, &f, false)?.image;
-    let title = match view {
-        View::Grasps => "grasp score",
-        View::Particles => "particle likelihood",
-        _ => "likelihood / score",
-    };
-    paint_colour_bar(&mut img, title, [20, 20, 20]);
-    Ok(img)
 }
 
 /// The frame of a 3-D view (for an offscreen image or a window); `camera` overrides the framing.
@@ -544,9 +472,8 @@ pub fn frame_3d(
         translucent: see_through,
     });
     if let Some(ml) = ml {
-        let mut i = inst(&ml, srgb(40, 180, 90, 0.35));
-        i.tex_min = [0.0; 4];
-        f.meshes.push(MeshBatch { mesh: g.object.clone(), instances: vec![i], translucent: true });
+        let ghost = inst(&ml, srgb(40, 180, 90, 0.35));
+        f.meshes.push(MeshBatch { mesh: g.object.clone(), instances: vec![ghost], translucent: true });
     }
     f.points = points_batch(run.cloud, if view == View::Overview { 4.0 } else { 7.0 }, srgb(250, 210, 30, 1.0));
     if matches!(view, View::Overview | View::Particles) && !run.particles.is_empty() {
@@ -585,12 +512,7 @@ pub fn frame_3d(
         let sphere = Arc::new(MeshData::sphere(1.0, 0.0, 32));
         f.meshes.push(MeshBatch {
             mesh: sphere,
-            instances: vec![MeshInstance {
-                model: model_matrix(&Pose::from_parts(m.into(), rot), scale),
-                colour: srgb(120, 60, 200, 0.18),
-                tex_min: [0.0; 4],
-                tex_max: [0.0; 4],
-            }],
+            instances: vec![scaled_inst(&Pose::from_parts(m.into(), rot), scale, srgb(120, 60, 200, 0.18))],
             translucent: true,
         });
     }
@@ -651,11 +573,7 @@ pub fn frame_3d(
                 let n = pl.result.path.len();
                 for k in 1..=5 {
                     let x = &pl.result.path[(k * (n - 1)) / 5];
-                    let mut q = setup.start.clone();
-                    for (i, &d) in setup.chain.dofs.iter().enumerate() {
-                        q[d] = x[i];
-                    }
-                    setup.robot.apply_mimic(&mut q);
+                    let q = setup.chain.configuration(&setup.robot, &setup.start, x);
                     f.meshes.extend(g.robot_batches(scene, &q, srgb(90, 140, 230, 0.25), true, true));
                 }
             }
@@ -664,35 +582,14 @@ pub fn frame_3d(
     Ok(f)
 }
 
-/// Renders one view of a run at `width` × `height` (the stereo views at the cameras' size).
-#[allow(clippy::too_many_arguments)]
-pub fn render_view(
-    ctx: &RenderContext,
-    r1: &Renderer,
-    rf: &Renderer,
-    g: &SceneGraphics,
-    scene: &Scene,
-    run: &RunView,
-    view: View,
-    width: u32,
-    height: u32,
-) -> Result<image::RgbaImage, RenderError> {
-    match view {
-        View::Left => stereo_image(ctx, r1, rf, g, scene, run, Eye::Left),
-        View::Right => stereo_image(ctx, r1, rf, g, scene, run, Eye::Right),
-        View::Stereo => Ok(side_by_side(
-            &stereo_image(ctx, r1, rf, g, scene, run, Eye::Left)?,
-            &stereo_image(ctx, r1, rf, g, scene, run, Eye::Right)?,
-        )),
-        _ => view_3d(ctx, rf, g, scene, run, view, width, height),
-    }
-}
-
-/// Renderers for captures (one sample) and figures (multisampled) on one context.
+/// Renderers for captures (one sample) and figures (multisampled) on one context, with a scene's
+/// graphics: what turns a run into images.
 pub struct Figures<'a> {
     pub ctx: &'a RenderContext,
-    pub capture: Renderer,
-    pub figure: Renderer,
+    /// One sample per pixel: captures (with depth) and silhouettes.
+    pub single: Renderer,
+    /// Multisampled: the figures.
+    pub multi: Renderer,
     pub graphics: SceneGraphics,
 }
 
@@ -700,12 +597,66 @@ impl<'a> Figures<'a> {
     pub fn new(ctx: &'a RenderContext, scene: &Scene) -> Result<Self, RenderError> {
         Ok(Self {
             ctx,
-            capture: Renderer::new(ctx, 1),
-            figure: Renderer::new(ctx, 4),
+            single: Renderer::new(ctx, 1),
+            multi: Renderer::new(ctx, 4),
             graphics: SceneGraphics::new(scene)?,
         })
     }
 
+    /// The capture of one camera, with depth.
+    pub fn capture(&self, scene: &Scene, eye: Eye) -> Result<Rendered, RenderError> {
+        self.single.render(self.ctx, &capture_frame(&self.graphics, scene, eye), true)
+    }
+
+    /// The object's silhouette at `pose` seen by `cam` (true where the object is drawn).
+    pub fn silhouette(&self, cam: &Camera, pose: &Pose) -> Result<Vec<bool>, RenderError> {
+        let mut f = Frame::new(*cam);
+        f.clear = [0.0, 0.0, 0.0, 1.0];
+        f.ambient = 1.0;
+        let object = self.graphics.object.clone();
+        f.meshes.push(MeshBatch { mesh: object, instances: vec![inst(pose, [1.0; 4])], translucent: false });
+        let r = self.single.render(self.ctx, &f, false)?;
+        Ok(r.image.pixels().map(|p| p[0] > 127).collect())
+    }
+
+    /// One camera's image with the overlays of the stereo view.
+    pub fn stereo_image(&self, scene: &Scene, run: &RunView, eye: Eye) -> Result<image::RgbaImage, RenderError> {
+        let g = &self.graphics;
+        let cam = eye_camera(scene, eye);
+        let mut f = Frame::new(cam);
+        f.background = Some(self.capture(scene, eye)?.image);
+        if !run.particles.is_empty() {
+            add_particles(&mut f, g, run.particles, &scene.file.render.particles, 0.25 * g.object_radius, true);
+        }
+        f.points = points_batch(run.cloud, 5.0, srgb(255, 235, 59, 1.0));
+        let mut img = self.multi.render(self.ctx, &f, false)?.image;
+        let mask = self.silhouette(&cam, &scene.true_pose)?;
+        paint_contour(&mut img, &mask, [230, 20, 20], 1);
+        paint_colour_bar(&mut img, "particle likelihood", [20, 20, 20]);
+        Ok(img)
+    }
+
+    /// Everything of a run in 3-D, framed for `view`, rendered with a colour bar.
+    pub fn view_3d(
+        &self,
+        scene: &Scene,
+        run: &RunView,
+        view: View,
+        width: u32,
+        height: u32,
+    ) -> Result<image::RgbaImage, RenderError> {
+        let f = frame_3d(&self.graphics, scene, run, view, width, height, None)?;
+        let mut img = self.multi.render(self.ctx, &f, false)?.image;
+        let title = match view {
+            View::Grasps => "grasp score",
+            View::Particles => "particle likelihood",
+            _ => "likelihood / score",
+        };
+        paint_colour_bar(&mut img, title, [20, 20, 20]);
+        Ok(img)
+    }
+
+    /// One view of a run at `width` × `height` (the stereo views at the cameras' size).
     pub fn view(
         &self,
         scene: &Scene,
@@ -714,11 +665,15 @@ impl<'a> Figures<'a> {
         width: u32,
         height: u32,
     ) -> Result<image::RgbaImage, RenderError> {
-        render_view(self.ctx, &self.capture, &self.figure, &self.graphics, scene, run, view, width, height)
-    }
-
-    pub fn capture(&self, scene: &Scene, eye: Eye) -> Result<Rendered, RenderError> {
-        capture(self.ctx, &self.capture, &self.graphics, scene, eye)
+        match view {
+            View::Left => self.stereo_image(scene, run, Eye::Left),
+            View::Right => self.stereo_image(scene, run, Eye::Right),
+            View::Stereo => Ok(side_by_side(
+                &self.stereo_image(scene, run, Eye::Left)?,
+                &self.stereo_image(scene, run, Eye::Right)?,
+            )),
+            _ => self.view_3d(scene, run, view, width, height),
+        }
     }
 
     /// Writes the standard figure set into `dir`: `stereo.png`, `overview.png`, `particles.png`,
@@ -732,31 +687,27 @@ impl<'a> Figures<'a> {
     ) -> Result<Vec<std::path::PathBuf>, RenderError> {
         let (w, h) = (scene.file.render.width, scene.file.render.height);
         let mut written = Vec::new();
-        let mut save = |name: &str, img: &image::RgbaImage| -> Result<(), RenderError> {
+        let save = |name: &str, img: &image::RgbaImage| -> Result<std::path::PathBuf, RenderError> {
             let p = dir.join(name);
             img.save(&p).map_err(|e| RenderError::Write { path: p.display().to_string(), detail: e.to_string() })?;
-            written.push(p);
-            Ok(())
+            Ok(p)
         };
-        save("stereo.png", &self.view(scene, run, View::Stereo, w, h)?)?;
+        written.push(save("stereo.png", &self.view(scene, run, View::Stereo, w, h)?)?);
         for (name, v) in [
             ("overview.png", View::Overview),
             ("particles.png", View::Particles),
             ("grasps.png", View::Grasps),
             ("path.png", View::Path),
         ] {
-            save(name, &self.view(scene, run, v, w, h)?)?;
+            written.push(save(name, &self.view(scene, run, v, w, h)?)?);
         }
         for (eye, name) in [(Eye::Left, "left"), (Eye::Right, "right")] {
             let r = self.capture(scene, eye)?;
-            save(&format!("{name}.png"), &r.image)?;
+            written.push(save(&format!("{name}.png"), &r.image)?);
             let p = dir.join(format!("{name}_depth.png"));
             write_depth_png(&p, &r)?;
+            written.push(p);
         }
-        written.extend(
-            [Eye::Left, Eye::Right]
-                .map(|e| dir.join(format!("{}_depth.png", if e == Eye::Left { "left" } else { "right" }))),
-        );
         Ok(written)
     }
 }
