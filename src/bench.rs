@@ -49,7 +49,8 @@ fn scene_cloud(scene: &Scene, points: usize, seed: u64) -> Vec<Vector3<f64>> {
         .points
 }
 
-pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
+pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
+    let want = |case: &str| only.is_none_or(|o| case.contains(o));
     let reps = if quick { 3 } else { 9 };
     let params = ScalingSeriesParams::default();
     let mut rows = Vec::new();
@@ -60,6 +61,9 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
                 cloud: &[Vector3<f64>],
                 view: Vector3<f64>,
                 p: &ScalingSeriesParams| {
+        if !want(case) {
+            return;
+        }
         let (median, min, n) = time(reps, || {
             scaling_series(cloud, model, Some(view), p, 1, None).expect("bench input is valid").particles.len()
         });
@@ -112,7 +116,7 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
         }
     }
     // Grasp ranking (stage 5) on the bundled box: IK + table checks + Eq. 7 over the hypotheses.
-    for name in ["box_front", "cylinder_front"] {
+    for name in ["box_front", "cylinder_front"].into_iter().filter(|_| want("grasp ranking")) {
         let sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
         let cloud = scene_cloud(&sc, sc.file.sensor.points, 1);
         let est = scaling_series(&cloud, &sc.model, Some(sc.rig.viewpoint()), &params, 1, None)?;
@@ -140,7 +144,7 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
         }
     }
     // Eq. 10 cost evaluations (planning's inner loop) at random configurations of the chain.
-    {
+    if want("planning cost") {
         use rand::Rng;
         let sc = Scene::load(&scenes.join("box_front.toml"))?;
         let cloud = scene_cloud(&sc, sc.file.sensor.points, 1);
@@ -176,7 +180,7 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
     }
     // Reaching: T-RRT from the start to the best grasp over seeded runs, and how it grows with the
     // number of pose hypotheses in the cost.
-    for name in ["box_front", "cylinder_front"] {
+    for name in ["box_front", "cylinder_front"].into_iter().filter(|n| want(&format!("planning {n}"))) {
         let mut sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
         sc.file.planning.enabled = false;
         let (rep, est, _) = posegrasp::pipeline::run_scene(&sc, None)?;
@@ -219,6 +223,7 @@ pub fn run(quick: bool, out: Option<&Path>) -> Result<()> {
     // Rendering (llvmpipe here): one 1280×720 3-D frame with the robot, 5,000 particle frames and
     // 144 grasp ghosts, read back; and the capture of both 640×480 camera images.
     match posegrasp::render::RenderContext::headless(None) {
+        _ if !want("render") => {}
         Err(e) => eprintln!("render: skipped ({e})"),
         Ok(ctx) => {
             let mut sc = Scene::load(&scenes.join("box_front.toml"))?;

@@ -109,6 +109,10 @@ enum Command {
         /// Also write the numbers as JSON.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Run only the cases whose name contains this text (e.g. `mesh`, `grasp`, `planning`,
+        /// `render`).
+        #[arg(long)]
+        only: Option<String>,
     },
 }
 
@@ -371,7 +375,7 @@ fn main() -> Result<()> {
                 out.display()
             );
         }
-        Command::Bench { quick, out } => bench::run(quick, out.as_deref())?,
+        Command::Bench { quick, out, only } => bench::run(quick, out.as_deref(), only.as_deref())?,
         Command::Robot { urdf, package_path, joints } => {
             let robot = posegrasp::robot::RobotModel::load(&urdf, &package_path)?;
             let mut named = Vec::new();
