@@ -36,6 +36,7 @@ fn check_path(field: &CostField, params: &PlanningParams, grasp: &CandidateRepor
     let s = field.setup();
     let search = Search::new(field, &params.search, Algorithm::BiTrrt);
     let p = &r.result.path;
+    assert!(r.result.min_self_distance_m > 0.0, "the robot touches itself");
     let start = s.chain.values(&s.start);
     assert_eq!(p[0], start, "the path starts at the start");
     assert_eq!(p.last().unwrap(), grasp.ik.as_ref().unwrap(), "the path ends at the grasp");
@@ -205,4 +206,41 @@ fn unreachable_or_colliding_goals_fail_with_the_reason() {
     let r = search.run(&start, &pregrasp, &mut rand_chacha::ChaCha8Rng::seed_from_u64(0));
     assert!(!r.success);
     assert_eq!(r.reason.as_deref(), Some("the goal configuration is in collision"));
+}
+
+#[test]
+fn the_hand_driven_into_the_chest_is_a_self_collision() {
+    use nalgebra::Point3;
+    use posegrasp::robot::{solve_ik, IkParams};
+    let (_, field, _) = problem("box_front");
+    let s = field.setup();
+    assert!(field.self_collision_pairs() > 0);
+    let d = field.distances(&s.start);
+    assert!(d.own > 0.01 && d.own.is_finite(), "start self-distance {}", d.own);
+    // The palm driven (position only, the arm alone so that the chest stays put) to a point
+    // 1 cm inside the front of the chest's collision box (0.11 × 0.2 × 0.18 m about (0, 0, 0.09)
+    // in the chest frame). The gripper's base box holds the palm origin (on its face), so it
+    // then overlaps the chest.
+    let robot = &s.robot;
+    let chest = robot.link_index("chest").unwrap();
+    let arm = robot.chain("chest", &robot.links[s.chain.tip].name).unwrap();
+    let ik = IkParams { restarts: 30, orientation_scale_m: 1e-4, rotation_tolerance_deg: 180.0, ..Default::default() };
+    let chest_pose = robot.forward(&s.base, &s.start)[chest];
+    let r = [Point3::new(0.045, -0.05, 0.09), Point3::new(0.045, -0.08, 0.12), Point3::new(0.045, -0.02, 0.05)]
+        .into_iter()
+        .map(|p| {
+            let goal = pose((chest_pose * p).coords, UnitQuaternion::identity());
+            solve_ik(robot, &arm, &s.base, &s.mount, &goal, &s.start, &ik, 3).unwrap()
+        })
+        .find(|r| r.success)
+        .expect("IK puts the palm on the chest");
+    let poses = robot.forward(&s.base, &r.q);
+    let palm = (poses[s.chain.tip] * s.mount).translation.vector;
+    let local = poses[chest].inverse_transform_point(&Point3::from(palm));
+    let depth = (0.055 - local.x.abs()).min(0.1 - local.y.abs()).min(0.09 - (local.z - 0.09).abs());
+    assert!(depth > 0.009, "palm {local:?} only {depth} m inside the chest");
+    let d = field.distances(&r.q);
+    assert_eq!(d.own, 0.0, "hand inside the chest, yet {} m apart", d.own);
+    assert!(field.cost(&r.q).is_none(), "a self-colliding configuration has no cost");
+    assert_eq!(field.clearance(&r.q, 0.0), 0.0);
 }

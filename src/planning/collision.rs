@@ -155,8 +155,13 @@ impl Placed {
     }
 
     /// Distance between the two bounding spheres (0 when they overlap): a lower bound.
-    fn gap(&self, other: &Placed) -> f64 {
+    pub fn gap(&self, other: &Placed) -> f64 {
         ((self.centre - other.centre).norm() - self.radius - other.radius).max(0.0)
+    }
+
+    /// Exact distance between the two shapes (0 when they touch or overlap).
+    pub fn distance(&self, other: &Placed) -> f64 {
+        shape_distance(&self.iso, &self.shape, &other.iso, &other.shape).unwrap_or_else(|| self.gap(other)).max(0.0)
     }
 }
 

@@ -13,14 +13,19 @@
 //! heaviest first, until `weight_share` of the weight is covered (at most `max_hypotheses`), as for
 //! grasp ranking. Distances are floored at `min_distance_m` so the cost stays finite.
 //!
-//! The robot's links are not tested against each other (no self-collision), and the hand rides
-//! open: the planner moves the arm, not the fingers.
+//! The robot also must not collide with itself: the links' groups of bodies (and the hand's) are
+//! tested pairwise as [`self_collision`](super::self_collision) describes, and a configuration
+//! where two of them touch is invalid too (self-collision is not part of Eq. 10's cost). The hand
+//! rides open: the planner moves the arm, not the fingers.
 //!
 //! [`CostField::motion_bound`] gives, for a straight joint-space segment, a bound on how far any
 //! robot point can move along it (each joint's lever arm times its change); the planner uses it to
-//! certify whole segments collision-free from the clearance at their ends.
+//! certify whole segments collision-free from the clearance at their ends. The clearance is the
+//! smallest distance to the obstacles and hypotheses and half the self-distance, since two robot
+//! points can approach each other by twice the bound.
 
 use super::collision::{link_bodies, min_distance, object_shape, Body, Placed, Target};
+use super::self_collision::{place_groups, SelfCollision};
 use crate::estimation::Particle;
 use crate::geometry::ObjectModel;
 use crate::grasp::ranking::{representative_hypotheses, Hypothesis};
@@ -64,12 +69,16 @@ pub struct Distances {
     pub obstacles: Vec<f64>,
     /// Smallest distance to the object at each hypothesis (m; 0: collision).
     pub hypotheses: Vec<f64>,
+    /// Smallest distance between the robot's own checked bodies (m; 0: self-collision; ∞ when
+    /// no pair is checked).
+    pub own: f64,
 }
 
 impl Distances {
-    /// The smallest of all distances.
+    /// The clearance that certifies segments: the smallest distance to an obstacle or hypothesis,
+    /// and half the self-distance.
     pub fn clearance(&self) -> f64 {
-        self.obstacles.iter().chain(&self.hypotheses).copied().fold(f64::INFINITY, f64::min)
+        self.obstacles.iter().chain(&self.hypotheses).copied().fold(0.5 * self.own, f64::min)
     }
 }
 
@@ -87,6 +96,8 @@ pub struct CostField {
     params: CostParams,
     /// Per chain dof, a bound on the distance of any robot point from its axis (m; 1 for slides).
     levers: Vec<f64>,
+    /// The pairs of body groups (`arm`'s links, then the hand) tested for self-collision.
+    own: SelfCollision,
 }
 
 impl std::fmt::Debug for CostField {
@@ -136,7 +147,25 @@ impl CostField {
         let targets = hypotheses.iter().map(|h| Target::new(object, &shape, &h.pose)).collect();
         let obstacles = setup.table.iter().map(|(m, p)| Target::new(m, &object_shape(m), p)).collect::<Vec<Target>>();
         let levers = Self::lever_bounds(setup, &arm, &hand);
-        Ok(Self { setup: setup.clone(), arm, hand, obstacles, targets, hypotheses, params: params.clone(), levers })
+        let mut field = Self {
+            setup: setup.clone(),
+            arm,
+            hand,
+            obstacles,
+            targets,
+            hypotheses,
+            params: params.clone(),
+            levers,
+            own: SelfCollision::new(robot, &[], &[], &[]),
+        };
+        let links: Vec<usize> = field.arm.iter().map(|(l, _)| *l).chain([chain.tip]).collect();
+        field.own = SelfCollision::new(robot, &links, &field.groups(&setup.start), &chain.dofs);
+        Ok(field)
+    }
+
+    /// Number of pairs of body groups tested for self-collision.
+    pub fn self_collision_pairs(&self) -> usize {
+        self.own.pairs()
     }
 
     /// Per chain dof, the farthest any robot body can be from that joint's origin: the chain's
@@ -226,52 +255,56 @@ impl CostField {
         self.levers.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (x - y).abs()).sum()
     }
 
-    /// The robot's bodies placed at configuration `q` (a full joint vector).
-    fn placed(&self, q: &[f64]) -> Vec<Placed> {
+    /// The robot's bodies placed at configuration `q` (a full joint vector), per group: each arm
+    /// link, then the hand.
+    fn groups(&self, q: &[f64]) -> Vec<Vec<Placed>> {
         let s = &self.setup;
         let poses = s.robot.forward(&s.base, q);
-        let mut out: Vec<Placed> = self
-            .arm
-            .iter()
-            .flat_map(|(l, bs)| bs.iter().map(|b| Placed::new(b, &poses[*l])).collect::<Vec<_>>())
-            .collect();
+        let mut out = place_groups(&self.arm, &poses);
         let palm = poses[s.chain.tip] * s.mount;
-        out.extend(self.hand.iter().map(|b| Placed::new(b, &palm)));
+        out.push(self.hand.iter().map(|b| Placed::new(b, &palm)).collect());
         out
     }
 
     /// The distances at configuration `q` (a full joint vector).
     pub fn distances(&self, q: &[f64]) -> Distances {
-        let bodies = self.placed(q);
+        let groups = self.groups(q);
+        let own = self.own.distance(&groups);
+        let bodies: Vec<Placed> = groups.into_iter().flatten().collect();
         Distances {
             obstacles: self.obstacles.iter().map(|t| min_distance(&bodies, t, 0.0)).collect(),
             hypotheses: self.targets.iter().map(|t| min_distance(&bodies, t, 0.0)).collect(),
+            own,
         }
     }
 
-    /// The smallest distance to any obstacle or hypothesis at `q` (0 in collision); exact above
-    /// `floor`, and some value ≤ `floor` once it is known to be that small.
+    /// The certifying clearance at `q` (see [`Distances::clearance`]; 0 in collision); exact
+    /// above `floor`, and some value ≤ `floor` once it is known to be that small.
     pub fn clearance(&self, q: &[f64], floor: f64) -> f64 {
-        let bodies = self.placed(q);
-        let mut best = f64::INFINITY;
+        let groups = self.groups(q);
+        let mut best = 0.5 * self.own.distance(&groups);
+        let bodies: Vec<Placed> = groups.into_iter().flatten().collect();
         for t in self.obstacles.iter().chain(&self.targets) {
-            best = best.min(min_distance(&bodies, t, floor));
             if best <= floor {
                 break;
             }
+            best = best.min(min_distance(&bodies, t, floor));
         }
         best
     }
 
-    /// Distances restricted to the obstacles (the approach to the grasp ignores the hypotheses).
+    /// The certifying clearance restricted to the obstacles and the robot itself (the approach
+    /// to the grasp ignores the hypotheses).
     pub fn obstacle_clearance(&self, q: &[f64]) -> f64 {
-        let bodies = self.placed(q);
-        self.obstacles.iter().map(|t| min_distance(&bodies, t, 0.0)).fold(f64::INFINITY, f64::min)
+        let groups = self.groups(q);
+        let own = 0.5 * self.own.distance(&groups);
+        let bodies: Vec<Placed> = groups.into_iter().flatten().collect();
+        self.obstacles.iter().map(|t| min_distance(&bodies, t, 0.0)).fold(own, f64::min)
     }
 
-    /// Eq. 10 from distances; `None` when any distance is 0 (collision).
+    /// Eq. 10 from distances; `None` when any distance is 0 (collision, self-collision included).
     pub fn cost_of(&self, d: &Distances) -> Option<f64> {
-        if d.obstacles.iter().chain(&d.hypotheses).any(|&x| x <= 0.0) {
+        if d.own <= 0.0 || d.obstacles.iter().chain(&d.hypotheses).any(|&x| x <= 0.0) {
             return None;
         }
         let floor = |x: f64| x.max(self.params.min_distance_m);

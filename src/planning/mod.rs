@@ -7,6 +7,7 @@ pub mod collision;
 pub mod cost;
 pub mod path;
 pub mod reach;
+pub mod self_collision;
 
 pub use bi_trrt::{Algorithm, Search, SearchParams, SearchResult};
 pub use cost::{CostField, CostParams, Distances};

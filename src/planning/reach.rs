@@ -94,6 +94,9 @@ pub struct PathReport {
     pub min_clearance_m: f64,
     /// Smallest distance to an object hypothesis over the same stretch (m).
     pub min_object_clearance_m: f64,
+    /// Smallest distance between the robot's own checked bodies over the whole path, approach
+    /// included (m; see `self_collision_pairs`).
+    pub min_self_distance_m: f64,
     /// Largest and integral cost (over joint arc length) from the start to the pre-grasp.
     pub max_cost: f64,
     pub integral_cost: f64,
@@ -116,6 +119,7 @@ impl PathReport {
             cost: vec![],
             min_clearance_m: f64::NAN,
             min_object_clearance_m: f64::NAN,
+            min_self_distance_m: f64::NAN,
             max_cost: f64::NAN,
             integral_cost: f64::NAN,
             length_rad: f64::NAN,
@@ -134,6 +138,8 @@ pub struct PlanningReport {
     pub joint_names: Vec<String>,
     /// Object hypotheses in the cost.
     pub hypotheses: usize,
+    /// Pairs of robot body groups tested for self-collision.
+    pub self_collision_pairs: usize,
     /// Pre-grasp configuration (chain values), when the approach could be built.
     pub pregrasp: Option<Vec<f64>>,
     /// The RRT-Connect baseline on the same problem.
@@ -170,11 +176,11 @@ fn approach(
     let clear = |x: &[f64]| field.obstacle_clearance(&search.full(x));
     let cl: Vec<f64> = walk.iter().map(|x| clear(x)).collect();
     if cl[0] <= 0.0 {
-        return Err("the grasp configuration collides with an obstacle".into());
+        return Err("the grasp configuration collides with an obstacle or the robot itself".into());
     }
     for (w, c) in walk.windows(2).zip(cl.windows(2)) {
         if !search.segment_free_with(&w[0], c[0], &w[1], c[1], &clear) {
-            return Err("the straight approach collides with an obstacle".into());
+            return Err("the straight approach collides with an obstacle or the robot itself".into());
         }
     }
     walk.reverse();
@@ -207,12 +213,13 @@ fn plan_one(
     let free = resample(&short, params.output_step_rad);
     let s = field.setup();
     let mut cost = Vec::new();
-    let (mut min_clear, mut min_obj) = (f64::INFINITY, f64::INFINITY);
+    let (mut min_clear, mut min_obj, mut min_own) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
     for x in &free {
         let d = field.distances(&search.full(x));
         cost.push(field.cost_of(&d));
-        min_clear = min_clear.min(d.clearance());
+        min_clear = d.obstacles.iter().chain(&d.hypotheses).copied().fold(min_clear, f64::min);
         min_obj = min_obj.min(d.hypotheses.iter().copied().fold(f64::INFINITY, f64::min));
+        min_own = min_own.min(d.own);
     }
     let free_costs: Vec<f64> = cost.iter().map(|c| c.unwrap_or(f64::INFINITY)).collect();
     let (max_cost, integral_cost) = profile(&free, &free_costs);
@@ -220,7 +227,9 @@ fn plan_one(
     let mut path = free.clone();
     path.extend(approach.iter().skip(1).cloned());
     for x in &approach[1..] {
-        cost.push(field.cost(&search.full(x)));
+        let d = field.distances(&search.full(x));
+        cost.push(field.cost_of(&d));
+        min_own = min_own.min(d.own);
     }
     let end_effector = path
         .iter()
@@ -239,6 +248,7 @@ fn plan_one(
         cost,
         min_clearance_m: min_clear,
         min_object_clearance_m: min_obj,
+        min_self_distance_m: min_own,
         max_cost,
         integral_cost,
         tree_sizes: res.tree_sizes,
@@ -254,6 +264,7 @@ pub fn no_grasp(field: &CostField) -> PlanningReport {
         result: PathReport::failed("no grasp candidate was kept: nothing to reach".into(), [0, 0], 0, 0.0),
         joint_names: s.chain.dofs.iter().map(|&d| s.robot.joints[d].name.clone()).collect(),
         hypotheses: field.hypotheses.len(),
+        self_collision_pairs: field.self_collision_pairs(),
         pregrasp: None,
         baseline: None,
         wall_ms: 0.0,
@@ -277,6 +288,7 @@ pub fn plan_reach(
         result,
         joint_names,
         hypotheses: field.hypotheses.len(),
+        self_collision_pairs: field.self_collision_pairs(),
         pregrasp,
         baseline,
         wall_ms: t0.elapsed().as_secs_f64() * 1e3,
