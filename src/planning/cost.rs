@@ -90,6 +90,8 @@ pub struct CostField {
     arm: Vec<(usize, Vec<Body>)>,
     /// The open hand's bodies in the palm frame.
     hand: Vec<Body>,
+    /// Robot links the chain does not move, with their bodies (self-collision only).
+    fixed: Vec<(usize, Vec<Body>)>,
     obstacles: Vec<Target>,
     targets: Vec<Target>,
     pub hypotheses: Vec<Hypothesis>,
@@ -126,10 +128,19 @@ impl CostField {
                 .map_err(|(_, e)| ParamError::new(format!("robot link {} collision", link.name), e, "a readable mesh"))
         };
         let mut arm = Vec::new();
-        for l in moved.into_iter().filter(|l| !below_tip.contains(l)) {
+        for &l in moved.iter().filter(|l| !below_tip.contains(l)) {
             let b = bodies(&robot.links[l])?;
             if !b.is_empty() {
                 arm.push((l, b));
+            }
+        }
+        // The links the chain does not move (e.g. the hips): only the self-collision test sees
+        // them.
+        let mut fixed = Vec::new();
+        for l in (0..robot.links.len()).filter(|l| !moved.contains(l)) {
+            let b = bodies(&robot.links[l])?;
+            if !b.is_empty() {
+                fixed.push((l, b));
             }
         }
         let hand_poses = setup.hand.robot.forward_from(setup.hand.palm, &Pose::identity(), &setup.hand.q_open);
@@ -147,18 +158,20 @@ impl CostField {
         let targets = hypotheses.iter().map(|h| Target::new(object, &shape, &h.pose)).collect();
         let obstacles = setup.table.iter().map(|(m, p)| Target::new(m, &object_shape(m), p)).collect::<Vec<Target>>();
         let levers = Self::lever_bounds(setup, &arm, &hand);
+        let links: Vec<usize> =
+            arm.iter().map(|(l, _)| *l).chain([chain.tip]).chain(fixed.iter().map(|(l, _)| *l)).collect();
         let mut field = Self {
             setup: setup.clone(),
             arm,
             hand,
+            fixed,
             obstacles,
             targets,
             hypotheses,
             params: params.clone(),
             levers,
-            own: SelfCollision::new(robot, &[], &[], &[]),
+            own: SelfCollision::default(),
         };
-        let links: Vec<usize> = field.arm.iter().map(|(l, _)| *l).chain([chain.tip]).collect();
         field.own = SelfCollision::new(robot, &links, &field.groups(&setup.start), &chain.dofs);
         Ok(field)
     }
@@ -256,21 +269,27 @@ impl CostField {
     }
 
     /// The robot's bodies placed at configuration `q` (a full joint vector), per group: each arm
-    /// link, then the hand.
+    /// link, the hand, then the links the chain does not move.
     fn groups(&self, q: &[f64]) -> Vec<Vec<Placed>> {
         let s = &self.setup;
         let poses = s.robot.forward(&s.base, q);
         let mut out = place_groups(&self.arm, &poses);
         let palm = poses[s.chain.tip] * s.mount;
         out.push(self.hand.iter().map(|b| Placed::new(b, &palm)).collect());
+        out.extend(place_groups(&self.fixed, &poses));
         out
+    }
+
+    /// The moving robot's bodies (arm and hand) out of [`Self::groups`].
+    fn moving(&self, groups: Vec<Vec<Placed>>) -> Vec<Placed> {
+        groups.into_iter().take(self.arm.len() + 1).flatten().collect()
     }
 
     /// The distances at configuration `q` (a full joint vector).
     pub fn distances(&self, q: &[f64]) -> Distances {
         let groups = self.groups(q);
         let own = self.own.distance(&groups);
-        let bodies: Vec<Placed> = groups.into_iter().flatten().collect();
+        let bodies = self.moving(groups);
         Distances {
             obstacles: self.obstacles.iter().map(|t| min_distance(&bodies, t, 0.0)).collect(),
             hypotheses: self.targets.iter().map(|t| min_distance(&bodies, t, 0.0)).collect(),
@@ -283,7 +302,7 @@ impl CostField {
     pub fn clearance(&self, q: &[f64], floor: f64) -> f64 {
         let groups = self.groups(q);
         let mut best = 0.5 * self.own.distance(&groups);
-        let bodies: Vec<Placed> = groups.into_iter().flatten().collect();
+        let bodies = self.moving(groups);
         for t in self.obstacles.iter().chain(&self.targets) {
             if best <= floor {
                 break;
@@ -298,7 +317,7 @@ impl CostField {
     pub fn obstacle_clearance(&self, q: &[f64]) -> f64 {
         let groups = self.groups(q);
         let own = 0.5 * self.own.distance(&groups);
-        let bodies: Vec<Placed> = groups.into_iter().flatten().collect();
+        let bodies = self.moving(groups);
         self.obstacles.iter().map(|t| min_distance(&bodies, t, 0.0)).fold(own, f64::min)
     }
 

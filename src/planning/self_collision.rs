@@ -1,7 +1,8 @@
 //! Self-collision of the moving robot: the smallest distance between its own bodies.
 //!
 //! How it works. The robot's bodies come in groups, one per link (the mounted hand is one more
-//! group riding on the chain's tip). A pair of groups is checked when
+//! group riding on the chain's tip; links the chain does not move, such as the hips, are groups
+//! too). A pair of groups is checked when
 //! 1. their links are not adjacent in the tree, counting links without bodies as absent (shapes
 //!    overlap at joints by design; the forearm and the hand meet at the wrist whose links carry
 //!    no shape),
@@ -24,7 +25,7 @@ use crate::robot::model::{JointKind, RobotModel};
 pub const TOUCH_M: f64 = 1e-3;
 
 /// The pairs of body groups to check.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct SelfCollision {
     pairs: Vec<(usize, usize)>,
 }
