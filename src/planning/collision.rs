@@ -188,8 +188,7 @@ fn nearest(bodies: &[Placed], target: &Placed, inside: Option<&(Arc<ObjectModel>
             break;
         }
         let b = &bodies[i];
-        let d = shape_distance(&b.iso, &b.shape, &target.iso, &target.shape).unwrap_or(gap);
-        best = best.min(d.max(0.0));
+        best = best.min(b.distance(target));
         if let Some((model, pose)) = inside {
             let c = pose.inverse_transform_point(&Point3::from(b.centre)).coords;
             if model.signed_distance(&c).0 < 0.0 {

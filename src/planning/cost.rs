@@ -25,7 +25,7 @@
 //! points can approach each other by twice the bound.
 
 use super::collision::{link_bodies, min_distance, object_shape, Body, Placed, Target};
-use super::self_collision::{place_groups, SelfCollision};
+use super::self_collision::SelfCollision;
 use crate::estimation::Particle;
 use crate::geometry::ObjectModel;
 use crate::grasp::ranking::{representative_hypotheses, Hypothesis};
@@ -92,13 +92,16 @@ pub struct CostField {
     hand: Vec<Body>,
     /// Robot links the chain does not move, with their bodies (self-collision only).
     fixed: Vec<(usize, Vec<Body>)>,
+    /// How many of [`Self::placed`]'s bodies move (the arm's and the hand's, placed first).
+    moving: usize,
     obstacles: Vec<Target>,
     targets: Vec<Target>,
     pub hypotheses: Vec<Hypothesis>,
     params: CostParams,
     /// Per chain dof, a bound on the distance of any robot point from its axis (m; 1 for slides).
     levers: Vec<f64>,
-    /// The pairs of body groups (`arm`'s links, then the hand) tested for self-collision.
+    /// The pairs of body groups (`arm`'s links, the hand, `fixed`'s links) tested for
+    /// self-collision.
     own: SelfCollision,
 }
 
@@ -158,22 +161,30 @@ impl CostField {
         let targets = hypotheses.iter().map(|h| Target::new(object, &shape, &h.pose)).collect();
         let obstacles = setup.table.iter().map(|(m, p)| Target::new(m, &object_shape(m), p)).collect::<Vec<Target>>();
         let levers = Self::lever_bounds(setup, &arm, &hand);
-        let links: Vec<usize> =
-            arm.iter().map(|(l, _)| *l).chain([chain.tip]).chain(fixed.iter().map(|(l, _)| *l)).collect();
-        let mut field = Self {
+        // The groups in the order of `placed`: each arm link, the hand (riding on the tip), then
+        // the links the chain does not move.
+        let sizes = arm.iter().map(|(l, b)| (*l, b.len())).chain([(chain.tip, hand.len())]);
+        let mut groups: Vec<(usize, std::ops::Range<usize>)> = Vec::new();
+        for (l, n) in sizes.chain(fixed.iter().map(|(l, b)| (*l, b.len()))) {
+            let start = groups.last().map_or(0, |g| g.1.end);
+            groups.push((l, start..start + n));
+        }
+        let moving = groups[arm.len()].1.end;
+        let placed = Self::place(setup, &arm, &hand, &fixed, &setup.start);
+        let own = SelfCollision::new(robot, &groups, &placed, &chain.dofs);
+        Ok(Self {
             setup: setup.clone(),
             arm,
             hand,
             fixed,
+            moving,
             obstacles,
             targets,
             hypotheses,
             params: params.clone(),
             levers,
-            own: SelfCollision::default(),
-        };
-        field.own = SelfCollision::new(robot, &links, &field.groups(&setup.start), &chain.dofs);
-        Ok(field)
+            own,
+        })
     }
 
     /// Number of pairs of body groups tested for self-collision.
@@ -241,13 +252,9 @@ impl CostField {
         let mut len = 0.0;
         let mut l = to;
         while l != from {
-            match robot.joints.iter().find(|j| j.child == l) {
-                Some(j) => {
-                    len += j.origin.translation.vector.norm();
-                    l = j.parent;
-                }
-                None => break,
-            }
+            let Some(j) = robot.parent_joint(l).map(|j| &robot.joints[j]) else { break };
+            len += j.origin.translation.vector.norm();
+            l = j.parent;
         }
         len
     }
@@ -268,46 +275,54 @@ impl CostField {
         self.levers.iter().zip(a.iter().zip(b)).map(|(r, (x, y))| r * (x - y).abs()).sum()
     }
 
-    /// The robot's bodies placed at configuration `q` (a full joint vector), per group: each arm
-    /// link, the hand, then the links the chain does not move.
-    fn groups(&self, q: &[f64]) -> Vec<Vec<Placed>> {
-        let s = &self.setup;
-        let poses = s.robot.forward(&s.base, q);
-        let mut out = place_groups(&self.arm, &poses);
-        let palm = poses[s.chain.tip] * s.mount;
-        out.push(self.hand.iter().map(|b| Placed::new(b, &palm)).collect());
-        out.extend(place_groups(&self.fixed, &poses));
-        out
+    /// The robot's bodies placed at configuration `q` (a full joint vector): the arm's, the
+    /// hand's, then those of the links the chain does not move.
+    fn placed(&self, q: &[f64]) -> Vec<Placed> {
+        Self::place(&self.setup, &self.arm, &self.hand, &self.fixed, q)
     }
 
-    /// The moving robot's bodies (arm and hand) out of [`Self::groups`].
-    fn moving(&self, groups: Vec<Vec<Placed>>) -> Vec<Placed> {
-        groups.into_iter().take(self.arm.len() + 1).flatten().collect()
+    fn place(
+        s: &GraspSetup,
+        arm: &[(usize, Vec<Body>)],
+        hand: &[Body],
+        fixed: &[(usize, Vec<Body>)],
+        q: &[f64],
+    ) -> Vec<Placed> {
+        let poses = s.robot.forward(&s.base, q);
+        let on_links = |groups: &[(usize, Vec<Body>)]| -> Vec<Placed> {
+            groups
+                .iter()
+                .flat_map(|(l, bs)| bs.iter().map(|b| Placed::new(b, &poses[*l])).collect::<Vec<_>>())
+                .collect()
+        };
+        let palm = poses[s.chain.tip] * s.mount;
+        let mut out = on_links(arm);
+        out.extend(hand.iter().map(|b| Placed::new(b, &palm)));
+        out.extend(on_links(fixed));
+        out
     }
 
     /// The distances at configuration `q` (a full joint vector).
     pub fn distances(&self, q: &[f64]) -> Distances {
-        let groups = self.groups(q);
-        let own = self.own.distance(&groups);
-        let bodies = self.moving(groups);
+        let placed = self.placed(q);
+        let bodies = &placed[..self.moving];
         Distances {
-            obstacles: self.obstacles.iter().map(|t| min_distance(&bodies, t, 0.0)).collect(),
-            hypotheses: self.targets.iter().map(|t| min_distance(&bodies, t, 0.0)).collect(),
-            own,
+            obstacles: self.obstacles.iter().map(|t| min_distance(bodies, t, 0.0)).collect(),
+            hypotheses: self.targets.iter().map(|t| min_distance(bodies, t, 0.0)).collect(),
+            own: self.own.distance(&placed),
         }
     }
 
     /// The certifying clearance at `q` (see [`Distances::clearance`]; 0 in collision); exact
     /// above `floor`, and some value ≤ `floor` once it is known to be that small.
     pub fn clearance(&self, q: &[f64], floor: f64) -> f64 {
-        let groups = self.groups(q);
-        let mut best = 0.5 * self.own.distance(&groups);
-        let bodies = self.moving(groups);
+        let placed = self.placed(q);
+        let mut best = 0.5 * self.own.distance(&placed);
         for t in self.obstacles.iter().chain(&self.targets) {
             if best <= floor {
                 break;
             }
-            best = best.min(min_distance(&bodies, t, floor));
+            best = best.min(min_distance(&placed[..self.moving], t, floor));
         }
         best
     }
@@ -315,10 +330,9 @@ impl CostField {
     /// The certifying clearance restricted to the obstacles and the robot itself (the approach
     /// to the grasp ignores the hypotheses).
     pub fn obstacle_clearance(&self, q: &[f64]) -> f64 {
-        let groups = self.groups(q);
-        let own = 0.5 * self.own.distance(&groups);
-        let bodies = self.moving(groups);
-        self.obstacles.iter().map(|t| min_distance(&bodies, t, 0.0)).fold(own, f64::min)
+        let placed = self.placed(q);
+        let own = 0.5 * self.own.distance(&placed);
+        self.obstacles.iter().map(|t| min_distance(&placed[..self.moving], t, 0.0)).fold(own, f64::min)
     }
 
     /// Eq. 10 from distances; `None` when any distance is 0 (collision, self-collision included).

@@ -378,14 +378,18 @@ impl RobotModel {
         out
     }
 
+    /// The joint whose child is `link` (`None` for the root).
+    pub fn parent_joint(&self, link: usize) -> Option<usize> {
+        self.joints.iter().position(|j| j.child == link)
+    }
+
     /// The chain of joints from `base` to `tip`.
     pub fn chain(&self, base: &str, tip: &str) -> Result<Chain, RobotError> {
         let (b, t) = (self.link_index(base)?, self.link_index(tip)?);
-        let parent_joint: HashMap<usize, usize> = self.joints.iter().enumerate().map(|(i, j)| (j.child, i)).collect();
         let mut path = Vec::new();
         let mut l = t;
         while l != b {
-            let Some(&ji) = parent_joint.get(&l) else {
+            let Some(ji) = self.parent_joint(l) else {
                 return Err(RobotError::NotAChain { base: base.into(), tip: tip.into() });
             };
             path.push(ji);
