@@ -184,8 +184,9 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
         let mut sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
         sc.file.planning.enabled = false;
         let (rep, est, _) = posegrasp::pipeline::run_scene(&sc, None)?;
-        let Some(b) = rep.grasp.best else { continue };
-        let best = &rep.grasp.candidates[b];
+        if rep.grasp.best.is_none() {
+            continue;
+        }
         let runs = if reps <= 3 { 10 } else { 30 };
         for hyps in [1usize, 10, 30, 100] {
             if hyps != 30 && name != "box_front" {
@@ -199,7 +200,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
             let mut ts = Vec::new();
             let mut ok = 0;
             for seed in 0..runs {
-                let r = posegrasp::planning::plan_reach(&field, best, &params, seed)?;
+                let r = posegrasp::planning::plan_ranked(&field, &rep.grasp, &params, seed)?;
                 ok += r.result.success as usize;
                 ts.push(r.result.wall_ms);
             }

@@ -289,6 +289,9 @@ fn main() -> Result<()> {
                         eprintln!("  {label}: failed: {}", r.reason.as_deref().unwrap_or("?"));
                     }
                 };
+                for po in &p.passed_over {
+                    eprintln!("  planning: passed over grasp #{}: {}", po.candidate, po.reason);
+                }
                 line("planning (T-RRT)", &p.result);
                 if let Some(b) = &p.baseline {
                     line("baseline (RRT-Connect)", b);

@@ -363,11 +363,7 @@ pub fn plan_best(
     }
     let field = crate::planning::CostField::new(&scene.grasp_setup, &scene.model, &est.particles, &f.planning.cost)?;
     let seed = derive_seed(f.seed, stage_seed::PLANNING, 0);
-    let report = match grasp.best {
-        Some(b) => crate::planning::plan_reach(&field, &grasp.candidates[b], &f.planning, seed)?,
-        None => crate::planning::reach::no_grasp(&field),
-    };
-    Ok(Some(report))
+    Ok(Some(crate::planning::plan_ranked(&field, grasp, &f.planning, seed)?))
 }
 
 /// Writes the particles as CSV: index, pose, weight, potential, cluster, main-group flag.

@@ -21,12 +21,14 @@ fn runs() -> u64 {
     std::env::var("POSEGRASP_PLANNING_RUNS").ok().and_then(|v| v.parse().ok()).unwrap_or(100)
 }
 
-/// The bundled scene's particles (its own seed), cost field and best grasp.
+/// The bundled scene's particles (its own seed), cost field and the grasp planning reaches for
+/// (the best-ranked one whose straight approach is free).
 fn problem(name: &str) -> (Scene, CostField, CandidateReport) {
     let scene = load(name);
     let (rep, est, _) = run_seed(&scene, scene.file.seed);
     let field = CostField::new(&scene.grasp_setup, &scene.model, &est.particles, &scene.file.planning.cost).unwrap();
-    let best = rep.grasp.candidates[rep.grasp.best.expect("a grasp is kept")].clone();
+    let (chosen, _) = posegrasp::planning::choose_grasp(&field, &rep.grasp, &scene.file.planning);
+    let best = rep.grasp.candidates[chosen.expect("a kept grasp has a free approach")].clone();
     (scene, field, best)
 }
 
@@ -114,6 +116,36 @@ fn trrt_keeps_farther_from_the_object_and_costs_less_than_rrt_connect() {
         assert!(ct > cb, "{name}: T-RRT keeps farther from the object");
         assert!(it < ib, "{name}: T-RRT has the lower integral cost");
     }
+}
+
+#[test]
+fn a_grasp_whose_approach_rises_through_the_table_is_passed_over() {
+    use posegrasp::planning::{choose_grasp, plan_ranked, ranked};
+    let scene = load("box_front");
+    let (rep, est, _) = run_seed(&scene, scene.file.seed);
+    let params = PlanningParams { baseline: false, ..scene.file.planning.clone() };
+    let field = CostField::new(&scene.grasp_setup, &scene.model, &est.particles, &params.cost).unwrap();
+    let mut grasp = rep.grasp.clone();
+    let order = ranked(&grasp);
+    assert_eq!(order.first().copied(), grasp.best, "the ranking starts with the best-scored grasp");
+    assert!(order.windows(2).all(|w| grasp.candidates[w[0]].score >= grasp.candidates[w[1]].score));
+    let top = order[0];
+    // Approaching upwards puts the pre-grasp 10 cm under the grasp, below the table top.
+    grasp.candidates[top].candidate.approach = [0.0, 0.0, 1.0];
+    let (chosen, passed) = choose_grasp(&field, &grasp, &params);
+    let chosen = chosen.expect("another grasp has a free approach");
+    assert_eq!(passed.first().map(|p| p.candidate), Some(top), "the broken grasp is passed over first");
+    assert!(!passed.iter().any(|p| p.candidate == chosen));
+    let rank = |k: usize| order.iter().position(|&o| o == k).unwrap();
+    assert!(passed.iter().all(|p| rank(p.candidate) < rank(chosen)), "only better-ranked grasps are passed over");
+    let r = plan_ranked(&field, &grasp, &params, 1).unwrap();
+    assert_eq!(r.grasp_candidate, Some(chosen));
+    assert!(r.result.success, "{:?}", r.result.reason);
+    assert_eq!(r.result.path.last(), grasp.candidates[chosen].ik.as_ref(), "the path ends at the chosen grasp");
+    // Unbroken, the best-scored grasp is reached directly.
+    let plain = plan_ranked(&field, &rep.grasp, &params, 1).unwrap();
+    assert_eq!(plain.grasp_candidate, rep.grasp.best);
+    assert!(plain.passed_over.is_empty());
 }
 
 #[test]

@@ -21,6 +21,8 @@ pub struct MeasurementModel<'a> {
     points: &'a [Vector3<f64>],
     viewpoint: Option<Vector3<f64>>,
     inv_var: Vector3<f64>,
+    /// 1/σ² when C = σ²I (the default), so that eᵀC⁻¹e = |dl − x|²/σ² in the model frame.
+    isotropic: Option<f64>,
     keep: usize,
 }
 
@@ -37,7 +39,8 @@ impl<'a> MeasurementModel<'a> {
         let keep = ((points.len() as f64 * inlier_fraction).ceil() as usize).clamp(1, points.len().max(1));
         let inv_var =
             Vector3::new(1.0 / (sigma[0] * sigma[0]), 1.0 / (sigma[1] * sigma[1]), 1.0 / (sigma[2] * sigma[2]));
-        Self { model, points, viewpoint, inv_var, keep }
+        let isotropic = (inv_var.x == inv_var.y && inv_var.y == inv_var.z).then_some(inv_var.x);
+        Self { model, points, viewpoint, inv_var, isotropic, keep }
     }
 
     /// Number of measurements kept by the trimmed potential.
@@ -85,17 +88,28 @@ impl<'a> MeasurementModel<'a> {
                         // Nothing faces the viewpoint: the plain closest point.
                         None => m.closest_point(&dl, None).expect("a mesh has triangles"),
                     };
-                    let e = r * (dl - sp.point);
-                    scratch.terms.push(e.component_mul(&e).dot(&self.inv_var));
+                    scratch.terms.push(self.term(&r, &(dl - sp.point)));
                 }
             }
             _ => {
                 for d in self.points {
                     let dl = rt * (d - t);
                     let sp = self.model.closest_visible_point(&dl, view.as_ref());
-                    let e = r * (dl - sp.point);
-                    scratch.terms.push(e.component_mul(&e).dot(&self.inv_var));
+                    scratch.terms.push(self.term(&r, &(dl - sp.point)));
                 }
+            }
+        }
+    }
+
+    /// eᵀC⁻¹e for the residual `e_model` = dl − x₀ in the model frame (`r`: model → world).
+    #[inline]
+    fn term(&self, r: &nalgebra::Matrix3<f64>, e_model: &Vector3<f64>) -> f64 {
+        match self.isotropic {
+            // A rotation keeps lengths: no need to turn the residual back into the world frame.
+            Some(w) => e_model.norm_squared() * w,
+            None => {
+                let e = r * e_model;
+                e.component_mul(&e).dot(&self.inv_var)
             }
         }
     }
@@ -103,12 +117,45 @@ impl<'a> MeasurementModel<'a> {
     /// Trimmed data potential (Eq. 6 over the best `inlier_fraction` of the measurements).
     pub fn potential(&self, x: &Pose, scratch: &mut Scratch) -> f64 {
         self.terms(x, scratch);
-        let terms = &mut scratch.terms;
-        if self.keep < terms.len() {
-            terms.select_nth_unstable_by(self.keep - 1, |a, b| a.total_cmp(b));
-        }
-        terms[..self.keep].iter().sum()
+        trimmed_sum(&mut scratch.terms, self.keep)
     }
+}
+
+/// Sum of the `keep` smallest values of `terms` (which it may reorder). When few are dropped (at
+/// most 16 of at most 64, the usual case) their indices are found by insertion into a short list
+/// and the others summed in order; otherwise by selection.
+fn trimmed_sum(terms: &mut [f64], keep: usize) -> f64 {
+    let drop = terms.len().saturating_sub(keep);
+    if drop == 0 {
+        return terms.iter().sum();
+    }
+    if drop > 16 || terms.len() > 64 {
+        terms.select_nth_unstable_by(keep - 1, |a, b| a.total_cmp(b));
+        return terms[..keep].iter().sum();
+    }
+    // The `drop` largest so far, decreasing (ties: the earlier index stays larger).
+    let mut top = [(f64::NEG_INFINITY, usize::MAX); 16];
+    for (i, &x) in terms.iter().enumerate() {
+        if x > top[drop - 1].0 || top[drop - 1].1 == usize::MAX {
+            let mut k = drop - 1;
+            while k > 0 && (x > top[k - 1].0 || top[k - 1].1 == usize::MAX) {
+                top[k] = top[k - 1];
+                k -= 1;
+            }
+            top[k] = (x, i);
+        }
+    }
+    let mut dropped = 0u64;
+    for &(_, i) in &top[..drop] {
+        dropped |= 1u64 << i;
+    }
+    let mut sum = 0.0;
+    for (i, &x) in terms.iter().enumerate() {
+        if dropped & (1u64 << i) == 0 {
+            sum += x;
+        }
+    }
+    sum
 }
 
 /// A mesh's facing list is made per pose when it has at most this many triangles per measured
@@ -157,6 +204,46 @@ mod tests {
         let seeing = MeasurementModel::new(&model, &pts, Some(Vector3::new(0.0, 0.0, 0.25)), [0.005; 3], 1.0);
         assert!(blind.potential(&back, &mut s) < 1e-18);
         assert!(seeing.potential(&back, &mut s) > 100.0);
+    }
+
+    #[test]
+    fn trimmed_sum_equals_the_sum_of_the_sorted_prefix() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for n in [1usize, 2, 5, 20, 64, 65, 200] {
+            for keep in [1, n / 2 + 1, (n * 4).div_ceil(5), n] {
+                let mut v: Vec<f64> = (0..n).map(|_| (rng.random_range(0..6) as f64) * rng.random::<f64>()).collect();
+                // Ties: repeat a value.
+                if n > 3 {
+                    v[1] = v[0];
+                    v[2] = v[0];
+                }
+                let mut sorted = v.clone();
+                sorted.sort_by(f64::total_cmp);
+                let want: f64 = sorted[..keep].iter().sum();
+                let got = trimmed_sum(&mut v, keep);
+                assert!((got - want).abs() <= 1e-12 * want.max(1.0), "n {n} keep {keep}: {got} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn anisotropic_noise_weighs_the_world_axes() {
+        // Points 5 mm in front of the box's front face (normal −x): with σx = 10 mm the term is
+        // (5/10)² = 0.25 per point; with the box turned 90° about z the same world offset is along
+        // the model's y axis and is still weighed by σx.
+        let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.02, 0.05) });
+        let pts = vec![Vector3::new(0.275, 0.0, 0.05)];
+        let m = MeasurementModel::new(&model, &pts, None, [0.01, 0.005, 0.005], 1.0);
+        let mut s = Scratch::default();
+        for yaw in [0.0, 90.0f64] {
+            let x = pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::from_euler_angles(0.0, 0.0, yaw.to_radians()));
+            assert!((m.potential(&x, &mut s) - 0.25).abs() < 1e-9, "yaw {yaw}");
+        }
+        let iso = MeasurementModel::new(&model, &pts, None, [0.005; 3], 1.0);
+        assert!(
+            (iso.potential(&pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::identity()), &mut s) - 1.0).abs() < 1e-9
+        );
     }
 
     #[test]

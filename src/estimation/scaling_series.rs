@@ -227,16 +227,18 @@ fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, itera
     let cos_half = (delta.rot.min(std::f64::consts::PI) / 2.0).cos();
     let cos_full = delta.rot.min(std::f64::consts::FRAC_PI_2).cos();
     let r2 = delta.pos * delta.pos;
-    let near: Vec<Vec<u32>> = centres
-        .par_iter()
-        .map(|c| {
-            (0..centres.len() as u32)
-                .filter(|&i| {
-                    let o = &centres[i as usize];
-                    (o.translation.vector - c.translation.vector).norm_squared() <= 4.0 * r2
-                        && o.rotation.coords.dot(&c.rotation.coords).abs() >= cos_full
-                })
-                .collect()
+    // Positions and quaternion coordinates packed contiguously for the pairwise tests.
+    let pos: Vec<[f64; 3]> = centres.iter().map(|c| c.translation.vector.into()).collect();
+    let rot: Vec<[f64; 4]> = centres.iter().map(|c| c.rotation.coords.into()).collect();
+    let inside = |i: usize, p: &[f64; 3], q: &[f64; 4], r2: f64, cos: f64| {
+        let (a, b) = (&pos[i], &rot[i]);
+        let d2 = (a[0] - p[0]).powi(2) + (a[1] - p[1]).powi(2) + (a[2] - p[2]).powi(2);
+        d2 <= r2 && (b[0] * q[0] + b[1] * q[1] + b[2] * q[2] + b[3] * q[3]).abs() >= cos
+    };
+    let near: Vec<Vec<u32>> = (0..centres.len())
+        .into_par_iter()
+        .map(|j| {
+            (0..centres.len() as u32).filter(|&i| inside(i as usize, &pos[j], &rot[j], 4.0 * r2, cos_full)).collect()
         })
         .collect();
     let per_centre: Vec<Vec<Pose>> = centres
@@ -247,15 +249,8 @@ fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, itera
             let mut kept = Vec::with_capacity(m);
             for _ in 0..m {
                 let x = sample_in_neighbourhood(&mut rng, c, delta);
-                let k = near[j]
-                    .iter()
-                    .filter(|&&i| {
-                        let o = &centres[i as usize];
-                        (o.translation.vector - x.translation.vector).norm_squared() <= r2
-                            && o.rotation.coords.dot(&x.rotation.coords).abs() >= cos_half
-                    })
-                    .count()
-                    .max(1);
+                let (p, q) = (x.translation.vector.into(), x.rotation.coords.into());
+                let k = near[j].iter().filter(|&&i| inside(i as usize, &p, &q, r2, cos_half)).count().max(1);
                 if k == 1 || rng.random::<f64>() * (k as f64) < 1.0 {
                     kept.push(x);
                 }

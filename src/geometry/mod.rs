@@ -42,6 +42,7 @@ pub enum Shape {
 
 impl Shape {
     /// Closest surface point, optionally only among the points visible from `view`.
+    #[inline]
     pub fn closest(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
         match self {
             Shape::Box { half } => primitives::box_closest(half, p, view),
@@ -178,6 +179,7 @@ impl ObjectModel {
 
     /// `x₀` of Eq. 4: the closest surface point among those visible from `view` (model frame);
     /// the plain closest point when `view` is `None` (visibility off) or nothing faces it.
+    #[inline]
     pub fn closest_visible_point(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> SurfacePoint {
         view.and_then(|v| self.shape.closest(p, Some(v)))
             .or_else(|| self.shape.closest(p, None))

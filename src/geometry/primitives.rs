@@ -24,14 +24,22 @@ pub fn box_closest(h: &Vector3<f64>, p: &Vector3<f64>, view: Option<&Vector3<f64
     let c = Vector3::new(p.x.clamp(-h.x, h.x), p.y.clamp(-h.y, h.y), p.z.clamp(-h.z, h.z));
     let base = (c - p).norm_squared();
     let mut best = (f64::INFINITY, 0usize, 0.0f64);
+    let mut consider = |d: f64, k: usize, s: f64| {
+        if d < best.0 {
+            best = (d, k, s);
+        }
+    };
     for k in 0..3 {
-        for s in [-1.0, 1.0] {
-            if view.is_some_and(|v| s * v[k] <= h[k]) {
-                continue;
-            }
-            let d = base - (c[k] - p[k]).powi(2) + (s * h[k] - p[k]).powi(2);
-            if d < best.0 {
-                best = (d, k, s);
+        let (hk, pk) = (h[k], p[k]);
+        let rest = base - (c[k] - pk).powi(2);
+        // Face (k, s) faces the viewpoint iff s·v_k > h_k, so at most one face per axis does.
+        match view.map(|v| v[k]) {
+            Some(vk) if vk < -hk => consider(rest + (-hk - pk).powi(2), k, -1.0),
+            Some(vk) if vk > hk => consider(rest + (hk - pk).powi(2), k, 1.0),
+            Some(_) => {}
+            None => {
+                consider(rest + (-hk - pk).powi(2), k, -1.0);
+                consider(rest + (hk - pk).powi(2), k, 1.0);
             }
         }
     }

@@ -71,20 +71,26 @@ pub fn sample_unit_vector<R: Rng + ?Sized>(rng: &mut R) -> Vector3<f64> {
 }
 
 /// A rotation drawn uniformly (Haar measure) among the rotations of angle ≤ `radius` (radians).
+///
+/// In exponential coordinates ω (axis × angle θ = |ω|) the Haar measure has the density
+/// 4·sin²(θ/2)/θ² = sinc²(θ/2) ≤ 1, so a vector drawn uniformly in the ball |ω| ≤ radius is
+/// accepted with probability sinc²(θ/2): nearly always for the small radii of the late filter
+/// iterations, about half the time for the whole group (radius π).
 pub fn sample_rotation_in_ball<R: Rng + ?Sized>(rng: &mut R, radius: f64) -> UnitQuaternion<f64> {
     let r = radius.clamp(0.0, std::f64::consts::PI);
     if r == 0.0 {
         return UnitQuaternion::identity();
     }
-    let bound = (r / 2.0).sin().powi(2);
-    let theta = loop {
-        let t = rng.random_range(0.0..=r);
-        if rng.random_range(0.0..=bound) <= (t / 2.0).sin().powi(2) {
-            break t;
+    loop {
+        let w = sample_unit_ball(rng) * r;
+        let half = w.norm() / 2.0;
+        let (sin, cos) = half.sin_cos();
+        let sinc = if half > 1e-9 { sin / half } else { 1.0 };
+        if rng.random::<f64>() <= sinc * sinc {
+            // q = (cos θ/2, sin θ/2 · ω/θ) and sin(θ/2)/θ = sinc/2.
+            return UnitQuaternion::new_normalize(nalgebra::Quaternion::from_parts(cos, w * (sinc / 2.0)));
         }
-    };
-    let axis = nalgebra::Unit::new_unchecked(sample_unit_vector(rng));
-    UnitQuaternion::from_axis_angle(&axis, theta)
+    }
 }
 
 /// A pose drawn uniformly in the δ-neighbourhood of `centre` (the rotation perturbation is applied
@@ -225,10 +231,16 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         let n = 20000;
         let mut mean_angle = 0.0;
+        let mut mean_z = Vector3::zeros();
         for _ in 0..n {
-            mean_angle += sample_rotation_in_ball(&mut rng, std::f64::consts::PI).angle();
+            let q = sample_rotation_in_ball(&mut rng, std::f64::consts::PI);
+            mean_angle += q.angle();
+            mean_z += q * Vector3::z();
         }
         mean_angle /= n as f64;
+        mean_z /= n as f64;
+        // The mean of n uniform unit vectors has a standard deviation of 1/√(3n) per axis.
+        assert!(mean_z.norm() < 4.0 / (3.0 * n as f64).sqrt(), "rotated z axis not uniform: {mean_z}");
         let expected = std::f64::consts::FRAC_PI_2 + 2.0 / std::f64::consts::PI;
         assert!((mean_angle - expected).abs() < 0.02, "{mean_angle} vs {expected}");
     }

@@ -11,11 +11,17 @@
 //! path is shortcut without raising its maximum or integral cost, re-sampled at `output_step_rad`
 //! and followed by the approach. RRT-Connect on the same problem, shortcut for length, is the
 //! cost-blind baseline reported beside it.
+//!
+//! Which grasp: [`choose_grasp`] takes the kept candidates in rank order (Eq. 7 score, highest
+//! first) and returns the first whose grasp configuration, straight approach and pre-grasp are
+//! free of obstacles and of self-collision — the checks made before any search — so that a
+//! top-scored grasp whose approach sweeps the arm through the table or the chest gives way to the
+//! next one instead of failing the stage. The candidates passed over are reported with the reason.
 
 use super::bi_trrt::{Algorithm, Search, SearchParams};
 use super::cost::{CostField, CostParams};
 use super::path::{length, profile, resample, shortcut};
-use crate::grasp::ranking::CandidateReport;
+use crate::grasp::ranking::{CandidateReport, GraspReport};
 use crate::math::derive_seed;
 use crate::params::{count_in_range, in_range_open_low, ParamError};
 use crate::robot::{solve_ik, IkParams};
@@ -142,6 +148,10 @@ pub struct PlanningReport {
     pub self_collision_pairs: usize,
     /// Pre-grasp configuration (chain values), when the approach could be built.
     pub pregrasp: Option<Vec<f64>>,
+    /// Index of the grasp candidate planned to (see [`choose_grasp`]).
+    pub grasp_candidate: Option<usize>,
+    /// Better-ranked candidates passed over because their approach is not feasible.
+    pub passed_over: Vec<PassedOver>,
     /// The RRT-Connect baseline on the same problem.
     pub baseline: Option<PathReport>,
     pub wall_ms: f64,
@@ -266,9 +276,91 @@ pub fn no_grasp(field: &CostField) -> PlanningReport {
         hypotheses: field.hypotheses.len(),
         self_collision_pairs: field.self_collision_pairs(),
         pregrasp: None,
+        grasp_candidate: None,
+        passed_over: Vec::new(),
         baseline: None,
         wall_ms: 0.0,
     }
+}
+
+/// A grasp candidate that [`choose_grasp`] passed over, and why.
+#[derive(Debug, Clone, Serialize)]
+pub struct PassedOver {
+    pub candidate: usize,
+    pub reason: String,
+}
+
+/// The kept candidates of `grasp` in rank order: Eq. 7 score decreasing, index on ties (so the
+/// first is `grasp.best`).
+pub fn ranked(grasp: &GraspReport) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..grasp.candidates.len()).filter(|&i| grasp.candidates[i].status == "ok").collect();
+    order.sort_by(|&a, &b| grasp.candidates[b].score.total_cmp(&grasp.candidates[a].score).then(a.cmp(&b)));
+    order
+}
+
+/// Why `plan_reach` would stop before searching for `grasp`: not reachable, or its grasp
+/// configuration, straight approach or pre-grasp collides with an obstacle or the robot itself.
+pub fn approach_check(field: &CostField, grasp: &CandidateReport, params: &PlanningParams) -> Result<(), String> {
+    let search = Search::new(field, &params.search, Algorithm::BiTrrt);
+    checked_approach(&search, field, grasp, params).map(|_| ()).map_err(|e| e.why)
+}
+
+/// Why a grasp has no usable straight approach, with the pre-grasp when it could be built.
+struct NoApproach {
+    why: String,
+    pregrasp: Option<Vec<f64>>,
+}
+
+/// The straight approach to `grasp` (pre-grasp first), or why there is none.
+fn checked_approach(
+    search: &Search,
+    field: &CostField,
+    grasp: &CandidateReport,
+    params: &PlanningParams,
+) -> Result<Vec<Vec<f64>>, NoApproach> {
+    let Some(grasp_q) = grasp.ik.as_ref().filter(|_| grasp.status == "ok") else {
+        return Err(NoApproach { why: format!("the grasp cannot be reached: {}", grasp.status), pregrasp: None });
+    };
+    let a = approach(search, field, grasp, grasp_q, params).map_err(|why| NoApproach { why, pregrasp: None })?;
+    if search.evaluate(&a[0]).is_none() {
+        let why = "the pre-grasp configuration (the goal of the search) is in collision".to_string();
+        return Err(NoApproach { why, pregrasp: Some(a[0].clone()) });
+    }
+    Ok(a)
+}
+
+/// The best-ranked kept candidate that passes [`approach_check`] (`None` when none does), and the
+/// better-ranked ones passed over.
+pub fn choose_grasp(
+    field: &CostField,
+    grasp: &GraspReport,
+    params: &PlanningParams,
+) -> (Option<usize>, Vec<PassedOver>) {
+    let mut passed = Vec::new();
+    for i in ranked(grasp) {
+        match approach_check(field, &grasp.candidates[i], params) {
+            Ok(()) => return (Some(i), passed),
+            Err(reason) => passed.push(PassedOver { candidate: i, reason }),
+        }
+    }
+    (None, passed)
+}
+
+/// Chooses the grasp ([`choose_grasp`]) and plans the reach to it; when no candidate passes the
+/// checks, plans to the best-scored one, whose failure the report then explains.
+pub fn plan_ranked(
+    field: &CostField,
+    grasp: &GraspReport,
+    params: &PlanningParams,
+    seed: u64,
+) -> Result<PlanningReport, ParamError> {
+    params.validate()?;
+    let (chosen, passed_over) = choose_grasp(field, grasp, params);
+    let Some(target) = chosen.or(grasp.best) else { return Ok(no_grasp(field)) };
+    let mut report = plan_reach(field, &grasp.candidates[target], params, seed)?;
+    report.grasp_candidate = Some(target);
+    report.passed_over = if chosen.is_some() { passed_over } else { Vec::new() };
+    Ok(report)
 }
 
 /// Plans the reach to `grasp` (a kept candidate with its IK solution) on `field`.
@@ -290,21 +382,15 @@ pub fn plan_reach(
         hypotheses: field.hypotheses.len(),
         self_collision_pairs: field.self_collision_pairs(),
         pregrasp,
+        grasp_candidate: None,
+        passed_over: Vec::new(),
         baseline,
         wall_ms: t0.elapsed().as_secs_f64() * 1e3,
     };
-    let Some(grasp_q) = grasp.ik.clone().filter(|_| grasp.status == "ok") else {
-        let why = format!("the grasp cannot be reached: {}", grasp.status);
-        return Ok(report(PathReport::failed(why, [0, 0], 0, 0.0), None, None));
-    };
-    let approach = match approach(&search, field, grasp, &grasp_q, params) {
+    let approach = match checked_approach(&search, field, grasp, params) {
         Ok(a) => a,
-        Err(why) => return Ok(report(PathReport::failed(why, [0, 0], 0, 0.0), None, None)),
+        Err(e) => return Ok(report(PathReport::failed(e.why, [0, 0], 0, 0.0), e.pregrasp, None)),
     };
-    if search.evaluate(&approach[0]).is_none() {
-        let why = "the pre-grasp configuration (the goal of the search) is in collision".to_string();
-        return Ok(report(PathReport::failed(why, [0, 0], 0, 0.0), Some(approach[0].clone()), None));
-    }
     let main = plan_one(field, params, Algorithm::BiTrrt, &start, &approach, derive_seed(seed, 6, 0));
     let baseline = params
         .baseline

@@ -520,12 +520,14 @@ pub fn frame_3d(
         let max = gr.candidates.iter().map(|c| c.score).fold(0.0, f64::max).max(1e-12);
         let mut ghosts = Vec::new();
         let mut dropped = Vec::new();
-        let mut ranked: Vec<usize> = (0..gr.candidates.len()).filter(|&k| gr.candidates[k].status == "ok").collect();
-        ranked.sort_by(|&a, &b| gr.candidates[b].score.total_cmp(&gr.candidates[a].score).then(a.cmp(&b)));
+        let ranked = crate::planning::ranked(gr);
+        // The grasp drawn solid: the one planning reached for (the best-scored one whose approach
+        // is free), else the best-scored.
+        let chosen = run.planning.and_then(|p| p.grasp_candidate).or(gr.best);
         let keep = if run.overview_grasps == 0 { 6 } else { run.overview_grasps };
         let shown: Vec<usize> = if view == View::Overview { ranked.into_iter().take(keep).collect() } else { ranked };
         for (k, c) in gr.candidates.iter().enumerate() {
-            if Some(k) == gr.best {
+            if Some(k) == chosen {
                 continue;
             }
             if c.status == "ok" && shown.contains(&k) {
@@ -538,7 +540,7 @@ pub fn frame_3d(
         }
         f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: dropped, translucent: true });
         f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: ghosts, translucent: true });
-        if let Some(b) = gr.best {
+        if let Some(b) = chosen {
             let c = &gr.candidates[b];
             f.meshes.push(MeshBatch {
                 mesh: g.hand.clone(),
