@@ -4,7 +4,8 @@
 //! model at X closest to dᵢ among those whose normal faces the viewpoint (Eq. 4; switchable off for
 //! tactile data). Each measurement contributes eᵢᵀ C⁻¹ eᵢ with eᵢ = dᵢ − x₀ᵢ and C = diag(σ²) the
 //! sensor noise covariance (σ = 5 mm per axis by default: the paper writes C = 0.005·I₃ and calls it
-//! "5 mm", which we read as the standard deviation), expressed in the world frame. The *data
+//! "5 mm", which we read as the standard deviation), expressed in the world frame (with C = σ²I,
+//! the default, the term is |eᵢ|²/σ², computed in the model frame: rotations keep lengths). The *data
 //! potential* (Eq. 6) is their sum; the trimmed potential keeps only the best `inlier_fraction`
 //! (80 %) of the terms, the paper's outlier ("median") filter. The likelihood is
 //! exp(−½·potential/T) with the annealing temperature T (Eq. 5); the constant of Eq. 4 cancels on
