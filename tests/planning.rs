@@ -155,6 +155,10 @@ fn same_seed_same_path() {
     let a = plan_reach(&field, &best, &params, 3).unwrap();
     let b = plan_reach(&field, &best, &params, 3).unwrap();
     assert_eq!(a.result.path, b.result.path);
+    // One `wall_ms` per path (T-RRT, flattened, and the baseline), the stage's own under another key.
+    let json = serde_json::to_string(&a).unwrap();
+    assert_eq!(json.matches("\"wall_ms\"").count(), 2, "duplicate keys in the planning report");
+    assert_eq!(json.matches("\"stage_wall_ms\"").count(), 1);
     assert_eq!(a.baseline.unwrap().path, b.baseline.unwrap().path);
 }
 

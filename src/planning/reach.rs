@@ -154,6 +154,9 @@ pub struct PlanningReport {
     pub passed_over: Vec<PassedOver>,
     /// The RRT-Connect baseline on the same problem.
     pub baseline: Option<PathReport>,
+    /// The whole stage: choosing the grasp, the approach, T-RRT and the baseline (the flattened
+    /// `wall_ms` is the T-RRT search's own).
+    #[serde(rename = "stage_wall_ms")]
     pub wall_ms: f64,
 }
 
@@ -355,11 +358,14 @@ pub fn plan_ranked(
     seed: u64,
 ) -> Result<PlanningReport, ParamError> {
     params.validate()?;
+    let t0 = Instant::now();
     let (chosen, passed_over) = choose_grasp(field, grasp, params);
     let Some(target) = chosen.or(grasp.best) else { return Ok(no_grasp(field)) };
     let mut report = plan_reach(field, &grasp.candidates[target], params, seed)?;
     report.grasp_candidate = Some(target);
     report.passed_over = if chosen.is_some() { passed_over } else { Vec::new() };
+    // The stage's time includes choosing the grasp (the path's own time is `result.wall_ms`).
+    report.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
     Ok(report)
 }
 
