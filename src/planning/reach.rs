@@ -301,13 +301,6 @@ pub fn ranked(grasp: &GraspReport) -> Vec<usize> {
     order
 }
 
-/// Why `plan_reach` would stop before searching for `grasp`: not reachable, or its grasp
-/// configuration, straight approach or pre-grasp collides with an obstacle or the robot itself.
-pub fn approach_check(field: &CostField, grasp: &CandidateReport, params: &PlanningParams) -> Result<(), String> {
-    let search = Search::new(field, &params.search, Algorithm::BiTrrt);
-    checked_approach(&search, field, grasp, params).map(|_| ()).map_err(|e| e.why)
-}
-
 /// Why a grasp has no usable straight approach, with the pre-grasp when it could be built.
 struct NoApproach {
     why: String,
@@ -332,18 +325,33 @@ fn checked_approach(
     Ok(a)
 }
 
-/// The best-ranked kept candidate that passes [`approach_check`] (`None` when none does), and the
-/// better-ranked ones passed over.
+/// The best-ranked kept candidate whose grasp configuration, straight approach and pre-grasp are
+/// free of obstacles and of self-collision — the checks [`plan_reach`] makes before searching —
+/// (`None` when none is), and the better-ranked ones passed over.
 pub fn choose_grasp(
     field: &CostField,
     grasp: &GraspReport,
     params: &PlanningParams,
 ) -> (Option<usize>, Vec<PassedOver>) {
+    let (chosen, passed) = first_reachable(field, grasp, params);
+    (chosen.map(|(i, _)| i), passed)
+}
+
+/// A candidate index and its checked straight approach (pre-grasp first).
+type Reachable = (usize, Vec<Vec<f64>>);
+
+/// [`choose_grasp`] with the chosen candidate's approach, so that planning need not build it again.
+fn first_reachable(
+    field: &CostField,
+    grasp: &GraspReport,
+    params: &PlanningParams,
+) -> (Option<Reachable>, Vec<PassedOver>) {
+    let search = Search::new(field, &params.search, Algorithm::BiTrrt);
     let mut passed = Vec::new();
     for i in ranked(grasp) {
-        match approach_check(field, &grasp.candidates[i], params) {
-            Ok(()) => return (Some(i), passed),
-            Err(reason) => passed.push(PassedOver { candidate: i, reason }),
+        match checked_approach(&search, field, &grasp.candidates[i], params) {
+            Ok(approach) => return (Some((i, approach)), passed),
+            Err(e) => passed.push(PassedOver { candidate: i, reason: e.why }),
         }
     }
     (None, passed)
@@ -359,11 +367,22 @@ pub fn plan_ranked(
 ) -> Result<PlanningReport, ParamError> {
     params.validate()?;
     let t0 = Instant::now();
-    let (chosen, passed_over) = choose_grasp(field, grasp, params);
-    let Some(target) = chosen.or(grasp.best) else { return Ok(no_grasp(field)) };
-    let mut report = plan_reach(field, &grasp.candidates[target], params, seed)?;
-    report.grasp_candidate = Some(target);
-    report.passed_over = if chosen.is_some() { passed_over } else { Vec::new() };
+    let mut report = match first_reachable(field, grasp, params) {
+        (Some((target, approach)), passed_over) => {
+            let mut r = plan_from(field, params, Ok(approach), seed, t0);
+            r.grasp_candidate = Some(target);
+            r.passed_over = passed_over;
+            r
+        }
+        (None, _) => match grasp.best {
+            Some(best) => {
+                let mut r = plan_reach(field, &grasp.candidates[best], params, seed)?;
+                r.grasp_candidate = Some(best);
+                r
+            }
+            None => return Ok(no_grasp(field)),
+        },
+    };
     // The stage's time includes choosing the grasp (the path's own time is `result.wall_ms`).
     report.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
     Ok(report)
@@ -378,9 +397,21 @@ pub fn plan_reach(
 ) -> Result<PlanningReport, ParamError> {
     params.validate()?;
     let t0 = Instant::now();
+    let search = Search::new(field, &params.search, Algorithm::BiTrrt);
+    Ok(plan_from(field, params, checked_approach(&search, field, grasp, params), seed, t0))
+}
+
+/// The search from the start to the pre-grasp of a checked `approach` (or the report of why
+/// there is none), T-RRT and the optional baseline; `t0` starts the stage's clock.
+fn plan_from(
+    field: &CostField,
+    params: &PlanningParams,
+    approach: Result<Vec<Vec<f64>>, NoApproach>,
+    seed: u64,
+    t0: Instant,
+) -> PlanningReport {
     let s = field.setup();
     let joint_names = s.chain.dofs.iter().map(|&d| s.robot.joints[d].name.clone()).collect();
-    let search = Search::new(field, &params.search, Algorithm::BiTrrt);
     let start = s.chain.values(&s.start);
     let report = |result: PathReport, pregrasp: Option<Vec<f64>>, baseline: Option<PathReport>| PlanningReport {
         result,
@@ -393,13 +424,13 @@ pub fn plan_reach(
         baseline,
         wall_ms: t0.elapsed().as_secs_f64() * 1e3,
     };
-    let approach = match checked_approach(&search, field, grasp, params) {
+    let approach = match approach {
         Ok(a) => a,
-        Err(e) => return Ok(report(PathReport::failed(e.why, [0, 0], 0, 0.0), e.pregrasp, None)),
+        Err(e) => return report(PathReport::failed(e.why, [0, 0], 0, 0.0), e.pregrasp, None),
     };
     let main = plan_one(field, params, Algorithm::BiTrrt, &start, &approach, derive_seed(seed, 6, 0));
     let baseline = params
         .baseline
         .then(|| plan_one(field, params, Algorithm::RrtConnect, &start, &approach, derive_seed(seed, 6, 1)));
-    Ok(report(main, Some(approach[0].clone()), baseline))
+    report(main, Some(approach[0].clone()), baseline)
 }
