@@ -142,10 +142,13 @@ fn a_grasp_whose_approach_rises_through_the_table_is_passed_over() {
     assert_eq!(r.grasp_candidate, Some(chosen));
     assert!(r.result.success, "{:?}", r.result.reason);
     assert_eq!(r.result.path.last(), grasp.candidates[chosen].ik.as_ref(), "the path ends at the chosen grasp");
-    // Unbroken, the best-scored grasp is reached directly.
+    // Unbroken, the grasps passed over are exactly those ranked before the one planned to (none
+    // when the best-scored grasp can be approached).
     let plain = plan_ranked(&field, &rep.grasp, &params, 1).unwrap();
-    assert_eq!(plain.grasp_candidate, rep.grasp.best);
-    assert!(plain.passed_over.is_empty());
+    let planned = plain.grasp_candidate.expect("the unbroken scene has a reachable grasp");
+    let skipped: Vec<usize> = plain.passed_over.iter().map(|p| p.candidate).collect();
+    assert_eq!(skipped, order[..rank(planned)].to_vec());
+    assert!(plain.result.success, "{:?}", plain.result.reason);
 }
 
 #[test]

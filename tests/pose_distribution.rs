@@ -111,3 +111,44 @@ fn mesh_object_is_localised() {
     }
     assert!(pos_ok >= 5, "brick position within 1 cm in only {pos_ok}/6 runs");
 }
+
+#[test]
+fn mesh_object_keeps_the_orientation_width_it_cannot_resolve() {
+    // The brick seen by 20 stereo points leaves its orientation uncertain by tens of degrees
+    // (beyond its declared quarter turns). The particle set must keep that width — contain the
+    // truth, find a hypothesis as good as the truth, and never claim confidence while the mean
+    // is far off — which the capped set does not do when its radius keeps shrinking.
+    let scene = load("mesh_object");
+    let count = |hold: bool| {
+        let mut s = scene.clone();
+        s.file.filter.hold_when_scattered = hold;
+        let (mut support, mut optimum, mut overconfident) = (0, 0, 0);
+        for seed in 100..110 {
+            let (rep, est, an) = run_seed(&s, seed);
+            let e = &rep.evaluation;
+            support += (e.nearest_particle_position_m < 0.005 && e.nearest_particle_rotation_deg < 10.0) as u32;
+            let cloud = rep.sensor.cloud();
+            let mm = posegrasp::estimation::MeasurementModel::new(
+                &s.model,
+                &cloud,
+                Some(s.rig.viewpoint()),
+                [0.005; 3],
+                0.8,
+            );
+            let truth_u = mm.potential(&s.true_pose, &mut Default::default());
+            optimum += (est.particles[est.most_likely].potential <= truth_u + 1.0) as u32;
+            overconfident += (an.verdict.confident && e.mean_rotation_error_deg > 15.0) as u32;
+        }
+        (support, optimum, overconfident)
+    };
+    let (support, optimum, overconfident) = count(true);
+    let (support_off, _, overconfident_off) = count(false);
+    eprintln!(
+        "mesh_object over 10 seeds: truth in support {support} (radius always shrinking: {support_off}), \
+         optimum found {optimum}, confident while > 15° off {overconfident} (always shrinking: {overconfident_off})"
+    );
+    assert!(support >= 7, "truth inside the support in only {support}/10 runs");
+    assert!(optimum >= 9, "optimum found in only {optimum}/10 runs");
+    assert!(overconfident <= 1, "confident verdict with the mean > 15° off in {overconfident}/10 runs");
+    assert!(support > support_off, "holding the radius does not widen the support ({support} vs {support_off})");
+}
