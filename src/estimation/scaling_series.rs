@@ -76,9 +76,10 @@ pub struct ScalingSeriesParams {
     pub max_neighbourhoods: usize,
     /// Clouds larger than this are reduced by farthest-point sampling.
     pub max_points: usize,
-    /// Hold the radius (and temperature) for an iteration when pruning saturates at
-    /// `max_neighbourhoods` and most kept centres are isolated at the next radius, so that a
-    /// posterior wider than the cap can tile keeps its width instead of collapsing.
+    /// Keep the orientation radius for the next iteration when pruning saturates at
+    /// `max_neighbourhoods` and most kept centres have no other within the next orientation
+    /// radius, so that a posterior wider than the cap can tile keeps its width instead of
+    /// collapsing (see the module docs).
     pub hold_when_scattered: bool,
     /// Centre of V₀ (world, m); default: the cloud's barycentre.
     pub initial_position: Option<[f64; 3]>,
@@ -156,7 +157,7 @@ pub struct IterationStats {
     pub centres_position_std_m: f64,
     /// RMS angle of the kept centres to their mean orientation (degrees).
     pub centres_rotation_rms_deg: f64,
-    /// Whether the radius was held for the next iteration (see `filter.hold_when_scattered`).
+    /// Whether the orientation radius was held for the next iteration (`filter.hold_when_scattered`).
     pub held: bool,
     /// Wall time of the iteration (ms).
     pub wall_ms: f64,
@@ -389,7 +390,7 @@ pub fn scaling_series(
         // Saturated and scattered: more comparable particles than the cap keeps, and the kept
         // ones mostly farther apart than the next radius. Shrinking would cover only specks of a
         // posterior wider than the cap can tile, and resampling would then drift onto one of
-        // them; the next iteration samples at the same radius and temperature instead.
+        // them; the next iteration samples at the same orientation radius instead.
         let hold = params.hold_when_scattered
             && kept.len() * 10 >= params.max_neighbourhoods * 9
             && isolated_fraction(&kept_poses, d_n.rot) > 0.5;
