@@ -91,6 +91,36 @@ fn same_seed_same_particles_and_grasp_scores_whatever_the_thread_count() {
 }
 
 #[test]
+fn mesh_filter_with_tolerant_distances_is_the_same_whatever_the_thread_count() {
+    // The brick: its high-temperature iterations use tolerant mesh queries, whose answers depend
+    // on the per-point hints; hints are kept per neighbourhood, so threads must not matter.
+    use posegrasp::estimation::scaling_series::{scaling_series, ScalingSeriesParams};
+    let scene = load("mesh_object");
+    let cloud = simulate_stereo_cloud(
+        &scene.model,
+        &scene.true_pose,
+        &scene.rig,
+        scene.table_top(),
+        &scene.file.sensor,
+        &mut ChaCha8Rng::seed_from_u64(5),
+    )
+    .unwrap()
+    .points;
+    let params = ScalingSeriesParams::default();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let est = pool
+            .install(|| scaling_series(&cloud, &scene.model, Some(scene.rig.viewpoint()), &params, 7, None))
+            .unwrap();
+        assert!(est.iterations.iter().any(|it| it.distance_tolerance > 0.0), "no tolerant iteration");
+        est.particles.iter().map(|p| (p.pose.translation.vector, p.pose.rotation.coords, p.weight)).collect::<Vec<_>>()
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+}
+
+#[test]
 fn cli_run_and_estimate_write_the_documented_json() {
     let d = temp_dir("cli_run");
     let exe = env!("CARGO_BIN_EXE_posegrasp");

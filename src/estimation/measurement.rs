@@ -51,6 +51,15 @@ impl<'a> MeasurementModel<'a> {
 
     /// Per-measurement terms eᵢᵀC⁻¹eᵢ for pose `x`, written into `scratch.terms`.
     pub fn terms(&self, x: &Pose, scratch: &mut Scratch) {
+        self.terms_within(x, scratch, 0.0);
+    }
+
+    /// [`Self::terms`] with mesh distances allowed (1 + `tolerance`) times the exact ones, so each
+    /// term lies within [1, (1 + `tolerance`)²] times its exact value (analytic shapes stay
+    /// exact). With `tolerance` > 0 the answer may depend on the hints `scratch` kept from the pose
+    /// it evaluated before: for results independent of evaluation order, give each independent
+    /// unit of work its own `Scratch` (the filter uses one per δ-neighbourhood).
+    pub fn terms_within(&self, x: &Pose, scratch: &mut Scratch, tolerance: f64) {
         scratch.terms.clear();
         // World → model: dl = Rᵀ(d − t); one rotation matrix per pose instead of a quaternion
         // product per point.
@@ -77,9 +86,9 @@ impl<'a> MeasurementModel<'a> {
                     let dl = rt * (d - t);
                     let hint = Some(scratch.hints[i]).filter(|&h| h != u32::MAX);
                     let found = if use_list {
-                        m.closest_point_in(&dl, &scratch.facing, hint)
+                        m.closest_point_in_within(&dl, &scratch.facing, hint, tolerance)
                     } else {
-                        m.closest_point_hinted(&dl, view.as_ref(), hint)
+                        m.closest_point_within(&dl, view.as_ref(), hint, tolerance)
                     };
                     let sp = match found {
                         Some((sp, token)) => {
@@ -117,7 +126,14 @@ impl<'a> MeasurementModel<'a> {
 
     /// Trimmed data potential (Eq. 6 over the best `inlier_fraction` of the measurements).
     pub fn potential(&self, x: &Pose, scratch: &mut Scratch) -> f64 {
-        self.terms(x, scratch);
+        self.potential_within(x, scratch, 0.0)
+    }
+
+    /// Trimmed data potential with mesh distances within (1 + `tolerance`) of exact (see
+    /// [`Self::terms_within`]): the result lies within [1, (1 + `tolerance`)²] times the exact
+    /// potential, since the sum of the k smallest terms is monotone and homogeneous in the terms.
+    pub fn potential_within(&self, x: &Pose, scratch: &mut Scratch, tolerance: f64) -> f64 {
+        self.terms_within(x, scratch, tolerance);
         trimmed_sum(&mut scratch.terms, self.keep)
     }
 }
@@ -177,6 +193,7 @@ mod tests {
     use crate::geometry::Shape;
     use crate::math::pose;
     use nalgebra::UnitQuaternion;
+    use rand::SeedableRng;
 
     #[test]
     fn potential_is_zero_at_truth_and_grows_with_offset() {
@@ -245,6 +262,25 @@ mod tests {
         assert!(
             (iso.potential(&pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::identity()), &mut s) - 1.0).abs() < 1e-9
         );
+    }
+
+    #[test]
+    fn tolerant_potential_lies_within_its_factor_of_the_exact_one() {
+        let mesh = std::sync::Arc::new(crate::geometry::mesh::blob_mesh(0.03, 12, 16));
+        let model = ObjectModel::new(Shape::Mesh(mesh));
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let points: Vec<Vector3<f64>> = (0..20).map(|_| crate::math::sample_unit_ball(&mut rng) * 0.05).collect();
+        let m = MeasurementModel::new(&model, &points, Some(Vector3::new(0.0, -0.4, 0.1)), [0.005; 3], 0.8);
+        let tau = 0.3;
+        for _ in 0..50 {
+            let x = pose(
+                crate::math::sample_unit_ball(&mut rng) * 0.02,
+                crate::math::sample_rotation_in_ball(&mut rng, std::f64::consts::PI),
+            );
+            let exact = m.potential(&x, &mut Scratch::default());
+            let loose = m.potential_within(&x, &mut Scratch::default(), tau);
+            assert!(loose >= exact * (1.0 - 1e-12) && loose <= exact * (1.0 + tau).powi(2) * (1.0 + 1e-12));
+        }
     }
 
     #[test]

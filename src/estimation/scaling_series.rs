@@ -30,14 +30,26 @@
 //! (it pauses while the held rotation radius is the finer one). The final set then tiles the
 //! orientations it cannot resolve at the resolution the cap affords (a few degrees on the brick)
 //! and its weights at T = 1 are the posterior there. Measured over seeds: brick truth in support
-//! 8/10 vs 2/10 without, box 18/20 vs 16/20, cylinder flipped cluster merged 20/20 vs 13/20.
+//! 9/10 vs 2/10 without, box 18/20 vs 16/20, cylinder flipped cluster merged 20/20 vs 13/20.
+//!
+//! *Tolerant mesh distances at high temperature* (our addition, `distance_tolerance` η = 0.05).
+//! At temperature T a particle's log-weight is −U/(2T), so early iterations cannot tell apart
+//! potentials that differ by a few percent — yet exact closest points far from a dense mesh are
+//! the filter's most expensive queries (5–10 µs on 50k triangles). Iteration n therefore asks
+//! the mesh for distances within a factor (1 + τₙ) of exact, τₙ = min(0.5, η·Tₙ/U_ref) with
+//! U_ref ≥ 1 the previous iteration's best potential (τ < 0.002 is rounded to exact; the first
+//! iteration and the final weighting are exact). Each term then lies in [1, (1 + τ)²] times its
+//! exact value, hence so does the trimmed potential, and a particle's log-weight moves by at most
+//! ((1 + τ)² − 1)·U/(2T) ≈ η·U/U_ref: ≈ η for the best particles. Analytic shapes are exact.
 //!
 //! Finally VN is covered once more and weighted at T = 1: the result is the weighted particle set.
 //! Clouds larger than `max_points` are reduced by farthest-point sampling first (documented cost
 //! control for depth cameras: fewer measurements give a wider, conservative posterior).
 //!
 //! Determinism: each neighbourhood draws from its own ChaCha stream seeded by (seed, iteration,
-//! centre index); weights are computed in parallel (rayon) but summed in a fixed order, and the
+//! centre index); its draws are evaluated in order with their own scratch (so the mesh queries'
+//! hints, which may change a tolerant answer, come from the same neighbourhood); weights are
+//! computed in parallel (rayon) over neighbourhoods but summed in a fixed order, and the
 //! resampling stream is sequential, so the result does not depend on the number of threads.
 
 use super::measurement::{MeasurementModel, Scratch};
@@ -81,6 +93,12 @@ pub struct ScalingSeriesParams {
     /// radius, so that a posterior wider than the cap can tile keeps its width instead of
     /// collapsing (see the module docs).
     pub hold_when_scattered: bool,
+    /// η of the mesh distance tolerance: iteration n computes mesh distances within a factor
+    /// (1 + τₙ) of exact, τₙ = min(0.5, η·Tₙ / U_ref) with U_ref the best potential of the
+    /// previous iteration (at least 1), exact below τ = 0.002 and in the first and final
+    /// weighting. A particle's log-weight then moves by at most about η·U/U_ref. 0: always
+    /// exact. Analytic shapes are always exact.
+    pub distance_tolerance: f64,
     /// Centre of V₀ (world, m); default: the cloud's barycentre.
     pub initial_position: Option<[f64; 3]>,
 }
@@ -100,6 +118,7 @@ impl Default for ScalingSeriesParams {
             max_neighbourhoods: 150,
             max_points: 64,
             hold_when_scattered: true,
+            distance_tolerance: 0.05,
             initial_position: None,
         }
     }
@@ -117,6 +136,7 @@ impl ScalingSeriesParams {
             in_range_open_low(&format!("filter.noise_sigma_m[{k}]"), *s, 0.0, 1.0)?;
         }
         in_range_open_low("filter.inlier_fraction", self.inlier_fraction, 0.0, 1.0)?;
+        crate::params::in_range("filter.distance_tolerance", self.distance_tolerance, 0.0, 1.0)?;
         count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;
         count_in_range("filter.max_points", self.max_points, 3, 10_000_000)?;
         if let Some(p) = self.initial_position {
@@ -150,6 +170,8 @@ pub struct IterationStats {
     pub delta_pos_m: f64,
     pub delta_rot_deg: f64,
     pub temperature: f64,
+    /// Relative tolerance τ of the mesh distances in this iteration (0: exact).
+    pub distance_tolerance: f64,
     pub particles: usize,
     pub neighbourhoods_kept: usize,
     pub best_potential: f64,
@@ -245,7 +267,7 @@ pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f6
 /// A draw from centre j can only lie in the neighbourhoods of centres within 2δ of j (in position
 /// and in orientation), so those lists are built once per iteration and the count of covering
 /// neighbourhoods only scans them.
-fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, iteration: usize) -> Vec<Pose> {
+fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, iteration: usize) -> Vec<Vec<Pose>> {
     let cos_half = (delta.rot.min(std::f64::consts::PI) / 2.0).cos();
     let cos_full = delta.rot.min(std::f64::consts::FRAC_PI_2).cos();
     let r2 = delta.pos * delta.pos;
@@ -280,8 +302,13 @@ fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, itera
             kept
         })
         .collect();
-    per_centre.into_iter().flatten().collect()
+    per_centre
 }
+
+/// Largest relative distance tolerance of an iteration.
+const MAX_TOLERANCE: f64 = 0.5;
+/// Smaller tolerances are rounded to 0 (exact, with hints).
+const MIN_TOLERANCE: f64 = 0.002;
 
 /// Fraction of `poses` whose orientation is farther than `angle` (radians) from every other's.
 fn isolated_fraction(poses: &[Pose], angle: f64) -> f64 {
@@ -362,8 +389,18 @@ pub fn scaling_series(
     let points = farthest_point_subset(cloud, params.max_points);
     let view = if params.visibility { viewpoint } else { None };
     let mm = MeasurementModel::new(model, &points, view, params.noise_sigma_m, params.inlier_fraction);
-    let evaluate = |poses: &[Pose]| -> Vec<f64> {
-        poses.par_iter().map_init(Scratch::default, |scratch, x| mm.potential(x, scratch)).collect()
+    // One scratch per neighbourhood, its draws evaluated in order: each point's previous answer
+    // (the hint of the mesh queries) then comes from the same neighbourhood whatever the thread
+    // count, so even the tolerant queries, whose answers may depend on the hint, are reproducible.
+    let evaluate = |groups: &[Vec<Pose>], tolerance: f64| -> Vec<f64> {
+        let per_group: Vec<Vec<f64>> = groups
+            .par_iter()
+            .map(|g| {
+                let mut scratch = Scratch::default();
+                g.iter().map(|x| mm.potential_within(x, &mut scratch, tolerance)).collect()
+            })
+            .collect();
+        per_group.concat()
     };
     let centre0 = params.initial_position.map(Vector3::from).unwrap_or_else(|| barycentre(&points));
     let mut centres = vec![pose(centre0, UnitQuaternion::identity())];
@@ -374,14 +411,31 @@ pub fn scaling_series(
     // Schedule positions of the two radii: the cover of iteration n samples δ(level) and weighs
     // at T(δ(level + 1)); the orientation radius may lag behind the position radius.
     let (mut level_pos, mut level_rot) = (0, 0);
+    let mut best_prev: Option<f64> = None;
     let at = |lp: usize, lr: usize| Delta { pos: params.delta(lp).pos, rot: params.delta(lr).rot };
     for n in 1..=params.iterations {
         let t_iter = std::time::Instant::now();
         let d_prev = at(level_pos, level_rot);
         let d_n = at(level_pos + 1, level_rot + 1);
         let temperature = (d_n.pos.min(lever * d_n.rot) / params.final_radius_m).powi(2).max(1.0);
-        let particles = even_density_cover(&centres, d_prev, m, seed, n);
-        let potentials = evaluate(&particles);
+        let groups = even_density_cover(&centres, d_prev, m, seed, n);
+        // Relative distance tolerance of this iteration (see `distance_tolerance`): a particle's
+        // potential U is overestimated by at most a factor (1 + τ)², which moves its log-weight
+        // by at most ((1 + τ)² − 1)·U/(2T) ≈ η·U/U_ref.
+        let tolerance = match best_prev {
+            Some(u_ref) if params.distance_tolerance > 0.0 => {
+                let tau = (params.distance_tolerance * temperature / u_ref.max(1.0)).min(MAX_TOLERANCE);
+                if tau >= MIN_TOLERANCE {
+                    tau
+                } else {
+                    0.0
+                }
+            }
+            _ => 0.0,
+        };
+        let potentials = evaluate(&groups, tolerance);
+        let particles = groups.concat();
+        best_prev = Some(potentials.iter().copied().fold(f64::INFINITY, f64::min));
         let weights = normalised_weights(&potentials, temperature);
         let k = particles.len().min(params.max_neighbourhoods);
         let kept = prune(&weights, k, &mut prune_rng);
@@ -399,6 +453,7 @@ pub fn scaling_series(
             delta_pos_m: d_n.pos,
             delta_rot_deg: d_n.rot.to_degrees(),
             temperature,
+            distance_tolerance: tolerance,
             particles: particles.len(),
             neighbourhoods_kept: kept.len(),
             best_potential: potentials.iter().copied().fold(f64::INFINITY, f64::min),
@@ -416,8 +471,9 @@ pub fn scaling_series(
             p(n, params.iterations);
         }
     }
-    let final_poses = even_density_cover(&centres, at(level_pos, level_rot), m, seed, params.iterations + 1);
-    let potentials = evaluate(&final_poses);
+    let final_groups = even_density_cover(&centres, at(level_pos, level_rot), m, seed, params.iterations + 1);
+    let potentials = evaluate(&final_groups, 0.0);
+    let final_poses = final_groups.concat();
     let weights = normalised_weights(&potentials, 1.0);
     let particles: Vec<Particle> = final_poses
         .into_iter()
@@ -467,7 +523,7 @@ mod tests {
         // Two identical centres: the union is one ball, so about M particles survive, not 2M.
         let c = Pose::identity();
         let delta = Delta { pos: 0.01, rot: 0.1 };
-        let n: usize = (0..200).map(|it| even_density_cover(&[c, c], delta, 20, 3, it).len()).sum();
+        let n: usize = (0..200).map(|it| even_density_cover(&[c, c], delta, 20, 3, it).concat().len()).sum();
         let mean = n as f64 / 200.0;
         assert!((mean - 20.0).abs() < 1.5, "mean {mean}");
     }

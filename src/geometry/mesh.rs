@@ -12,7 +12,9 @@
 //! [`TriMesh::closest_point_in`] scans them, which beats the tree when one pose serves many
 //! points. Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
 //! bound; ties are broken by index and near-ties are never pruned, so answers do not depend on the
-//! hint or the traversal order. Ray casts (self-occlusion in the simulated sensor) use slab tests
+//! hint or the traversal order. The `_within` variants take a relative tolerance τ and prune
+//! whatever cannot be closer than best/(1 + τ), so their distance is within a factor (1 + τ) of
+//! exact (the filter's high-temperature iterations use them). Ray casts (self-occlusion in the simulated sensor) use slab tests
 //! and Möller–Trumbore. Triangles must be wound counter-clockwise seen from outside.
 
 use super::SurfacePoint;
@@ -374,6 +376,22 @@ impl TriMesh {
         set: &FacingSet,
         hint: Option<u32>,
     ) -> Option<(SurfacePoint, u32)> {
+        self.closest_point_in_within(p, set, hint, 0.0)
+    }
+
+    /// [`Self::closest_point_in`] allowed to stop early: the distance returned is at most
+    /// (1 + `tolerance`) times the exact one (`tolerance` = 0: exact). Triangles whose lower bound
+    /// exceeds the best distance so far divided by (1 + `tolerance`) are skipped, so every
+    /// skipped triangle is at least that far. With `tolerance` > 0 the answer may depend on the
+    /// hint: pass `None` where results must not depend on evaluation order.
+    pub fn closest_point_in_within(
+        &self,
+        p: &Vector3<f64>,
+        set: &FacingSet,
+        hint: Option<u32>,
+        tolerance: f64,
+    ) -> Option<(SurfacePoint, u32)> {
+        let bound = search_bound(tolerance);
         let mut best_d2 = f64::INFINITY;
         let mut best: Option<(SurfacePoint, u32)> = None;
         let test = |i: u32, best_d2: &mut f64, best: &mut Option<(SurfacePoint, u32)>| {
@@ -390,7 +408,7 @@ impl TriMesh {
             test(h, &mut best_d2, &mut best);
         }
         // The bound and its square root change only when the best improves.
-        let mut lim = best_d2 * (1.0 + 1e-9) + 1e-30;
+        let mut lim = bound(best_d2);
         let mut root = lim.sqrt();
         let (px, py, pz) = (p.x, p.y, p.z);
         for (k, b) in set.bounds.iter().enumerate() {
@@ -405,7 +423,7 @@ impl TriMesh {
                 continue;
             }
             test(set.tokens[k], &mut best_d2, &mut best);
-            lim = best_d2 * (1.0 + 1e-9) + 1e-30;
+            lim = bound(best_d2);
             root = lim.sqrt();
         }
         best
@@ -434,6 +452,21 @@ impl TriMesh {
         view: Option<&Vector3<f64>>,
         hint: Option<u32>,
     ) -> Option<(SurfacePoint, u32)> {
+        self.closest_point_within(p, view, hint, 0.0)
+    }
+
+    /// [`Self::closest_point_hinted`] allowed to stop early: the distance returned is at most
+    /// (1 + `tolerance`) times the exact one (`tolerance` = 0: exact). A subtree or triangle is
+    /// skipped when its lower bound exceeds the best distance so far divided by
+    /// (1 + `tolerance`). With `tolerance` > 0 the answer may depend on the hint: pass `None`
+    /// where results must not depend on evaluation order.
+    pub fn closest_point_within(
+        &self,
+        p: &Vector3<f64>,
+        view: Option<&Vector3<f64>>,
+        hint: Option<u32>,
+        tolerance: f64,
+    ) -> Option<(SurfacePoint, u32)> {
         let keep = |t: usize| view.is_none_or(|v| self.faces(t, v));
         let mut best_d2 = f64::INFINITY;
         let mut best: Option<(SurfacePoint, u32)> = None;
@@ -448,8 +481,7 @@ impl TriMesh {
             let [a, b, c] = self.corners(h);
             consider(h, closest_on_triangle(p, &a, &b, &c), &mut best_d2, &mut best);
         }
-        // Prune only what is clearly farther than the best, so near-ties are always compared.
-        let bound = |d2: f64| d2 * (1.0 + 1e-9) + 1e-30;
+        let bound = search_bound(tolerance);
         // The tree is balanced (median splits), so its depth is ≤ log2(n) + 1 < 64. Each stack
         // entry carries its box distance, computed when its parent was expanded.
         let mut stack = [(0u32, 0.0f64); 64];
@@ -545,6 +577,16 @@ impl TriMesh {
         }
         SurfacePoint { point: a + (b - a) * r1 + (c - a) * r2, normal: self.normals[t] }
     }
+}
+
+/// The squared pruning distance for a best squared distance: exact searches prune only what is
+/// clearly farther than the best, so near-ties are always compared; with a relative `tolerance`
+/// τ > 0, everything farther than best/(1 + τ).
+#[inline]
+fn search_bound(tolerance: f64) -> impl Fn(f64) -> f64 {
+    let shrink = if tolerance > 0.0 { 1.0 / ((1.0 + tolerance) * (1.0 + tolerance)) } else { 1.0 + 1e-9 };
+    let floor = if tolerance > 0.0 { 0.0 } else { 1e-30 };
+    move |d2: f64| d2 * shrink + floor
 }
 
 /// Closest point to `p` on triangle `abc` (Ericson, *Real-Time Collision Detection*, §5.1.5).
@@ -723,6 +765,32 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn tolerant_queries_stay_within_their_factor_of_the_exact_distance() {
+        let mesh = blob_mesh(0.03, 30, 40);
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let mut set = FacingSet::default();
+        let (mut looser, mut total) = (0, 0);
+        for _ in 0..300 {
+            let p = crate::math::sample_unit_ball(&mut rng) * 0.08;
+            let v = crate::math::sample_unit_vector(&mut rng) * 0.4;
+            mesh.facing_set(&v, &mut set);
+            let want = brute(&mesh, &p, Some(&v)).unwrap();
+            for tau in [0.05, 0.5] {
+                let hint = Some(rng.random_range(0..mesh.triangles.len() as u32));
+                let scan = mesh.closest_point_in_within(&p, &set, hint, tau).unwrap().0;
+                let tree = mesh.closest_point_within(&p, Some(&v), hint, tau).unwrap().0;
+                for got in [(scan.point - p).norm(), (tree.point - p).norm()] {
+                    assert!(got >= want - 1e-12 && got <= (1.0 + tau) * want + 1e-12, "{got} vs {want}, τ {tau}");
+                    looser += (got > want + 1e-12) as u32;
+                    total += 1;
+                }
+            }
+        }
+        // The tolerance is used (some answers are not the exact ones), not only allowed.
+        assert!(looser > 0 && looser < total, "{looser} of {total} answers inexact");
     }
 
     #[test]
