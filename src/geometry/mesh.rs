@@ -14,8 +14,9 @@
 //! bound; ties are broken by index and near-ties are never pruned, so answers do not depend on the
 //! hint or the traversal order. The `_within` variants take a relative tolerance τ and prune
 //! whatever cannot be closer than best/(1 + τ), so their distance is within a factor (1 + τ) of
-//! exact (the filter's high-temperature iterations use them). Ray casts (self-occlusion in the simulated sensor) use slab tests
-//! and Möller–Trumbore. Triangles must be wound counter-clockwise seen from outside.
+//! exact (the filter's high-temperature iterations use them). Ray casts (self-occlusion in the
+//! simulated sensor) use slab tests and Möller–Trumbore. Triangles must be wound
+//! counter-clockwise seen from outside.
 
 use super::SurfacePoint;
 use nalgebra::Vector3;
