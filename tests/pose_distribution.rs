@@ -5,8 +5,26 @@ mod common;
 
 use common::{load, run_seed};
 use nalgebra::Vector3;
+use posegrasp::estimation::Estimate;
+use posegrasp::pipeline::RunReport;
+use posegrasp::scene::Scene;
 
 const SEEDS: std::ops::Range<u64> = 100..120;
+
+/// Whether the filter found a hypothesis at least as good as the truth (within 1 unit of
+/// potential), the truth's potential measured on the run's own cloud with the default model.
+fn found_optimum(scene: &Scene, rep: &RunReport, est: &Estimate) -> bool {
+    let cloud = rep.sensor.cloud();
+    let mm = posegrasp::estimation::MeasurementModel::new(
+        &scene.model,
+        &cloud,
+        Some(scene.rig.viewpoint()),
+        [0.005; 3],
+        0.8,
+    );
+    let truth_u = mm.potential(&scene.true_pose, &mut Default::default());
+    est.particles[est.most_likely].potential <= truth_u + 1.0
+}
 
 #[test]
 fn box_front_mean_is_accurate_and_spread_lies_in_the_front_face() {
@@ -31,10 +49,7 @@ fn box_front_mean_is_accurate_and_spread_lies_in_the_front_face() {
             "seed {seed}: no anisotropy"
         );
         // The filter finds a hypothesis at least as good as the truth (within 1 unit of potential).
-        let cloud = rep.sensor.cloud();
-        let mm = posegrasp::estimation::MeasurementModel::new(&scene.model, &cloud, Some(view_centre), [0.005; 3], 0.8);
-        let truth_u = mm.potential(&scene.true_pose, &mut Default::default());
-        optimum += (est.particles[est.most_likely].potential <= truth_u + 1.0) as u32;
+        optimum += found_optimum(&scene, &rep, &est) as u32;
         let wsum: f64 = est.particles.iter().map(|p| p.weight).sum();
         assert!((wsum - 1.0).abs() < 1e-9);
     }
@@ -127,16 +142,7 @@ fn mesh_object_keeps_the_orientation_width_it_cannot_resolve() {
             let (rep, est, an) = run_seed(&s, seed);
             let e = &rep.evaluation;
             support += (e.nearest_particle_position_m < 0.005 && e.nearest_particle_rotation_deg < 10.0) as u32;
-            let cloud = rep.sensor.cloud();
-            let mm = posegrasp::estimation::MeasurementModel::new(
-                &s.model,
-                &cloud,
-                Some(s.rig.viewpoint()),
-                [0.005; 3],
-                0.8,
-            );
-            let truth_u = mm.potential(&s.true_pose, &mut Default::default());
-            optimum += (est.particles[est.most_likely].potential <= truth_u + 1.0) as u32;
+            optimum += found_optimum(&s, &rep, &est) as u32;
             overconfident += (an.verdict.confident && e.mean_rotation_error_deg > 15.0) as u32;
         }
         (support, optimum, overconfident)

@@ -307,7 +307,7 @@ fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, itera
 
 /// Largest relative distance tolerance of an iteration.
 const MAX_TOLERANCE: f64 = 0.5;
-/// Smaller tolerances are rounded to 0 (exact, with hints).
+/// Smaller tolerances are rounded to 0 (exact).
 const MIN_TOLERANCE: f64 = 0.002;
 
 /// Fraction of `poses` whose orientation is farther than `angle` (radians) from every other's.
@@ -411,7 +411,6 @@ pub fn scaling_series(
     // Schedule positions of the two radii: the cover of iteration n samples δ(level) and weighs
     // at T(δ(level + 1)); the orientation radius may lag behind the position radius.
     let (mut level_pos, mut level_rot) = (0, 0);
-    let mut best_prev: Option<f64> = None;
     let at = |lp: usize, lr: usize| Delta { pos: params.delta(lp).pos, rot: params.delta(lr).rot };
     for n in 1..=params.iterations {
         let t_iter = std::time::Instant::now();
@@ -422,7 +421,7 @@ pub fn scaling_series(
         // Relative distance tolerance of this iteration (see `distance_tolerance`): a particle's
         // potential U is overestimated by at most a factor (1 + τ)², which moves its log-weight
         // by at most ((1 + τ)² − 1)·U/(2T) ≈ η·U/U_ref.
-        let tolerance = match best_prev {
+        let tolerance = match stats.last().map(|s: &IterationStats| s.best_potential) {
             Some(u_ref) if params.distance_tolerance > 0.0 => {
                 let tau = (params.distance_tolerance * temperature / u_ref.max(1.0)).min(MAX_TOLERANCE);
                 if tau >= MIN_TOLERANCE {
@@ -435,7 +434,7 @@ pub fn scaling_series(
         };
         let potentials = evaluate(&groups, tolerance);
         let particles = groups.concat();
-        best_prev = Some(potentials.iter().copied().fold(f64::INFINITY, f64::min));
+        let best_potential = potentials.iter().copied().fold(f64::INFINITY, f64::min);
         let weights = normalised_weights(&potentials, temperature);
         let k = particles.len().min(params.max_neighbourhoods);
         let kept = prune(&weights, k, &mut prune_rng);
@@ -456,7 +455,7 @@ pub fn scaling_series(
             distance_tolerance: tolerance,
             particles: particles.len(),
             neighbourhoods_kept: kept.len(),
-            best_potential: potentials.iter().copied().fold(f64::INFINITY, f64::min),
+            best_potential,
             centres_position_std_m: pos_std,
             centres_rotation_rms_deg: rot_rms,
             held: hold,
