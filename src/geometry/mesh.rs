@@ -2,15 +2,20 @@
 //!
 //! The BVH is a binary tree of axis-aligned boxes built by splitting the triangles at the median
 //! of their centroids along the longest axis, with at most [`LEAF_SIZE`] triangles per leaf, stored
-//! flat with 32-byte nodes (f32 boxes rounded outwards). A closest-point query descends
-//! depth-first, nearer child first, and skips every node whose box is farther than the best
-//! distance so far; inside a leaf, a triangle's bounding sphere and plane give cheap lower bounds
-//! before the exact point–triangle test. The visible-surface query (paper Eq. 4) also skips
+//! flat with 32-byte nodes (f32 boxes rounded outwards). For queries it is collapsed into
+//! eight-wide nodes (see `wide`) whose children's boxes and normal cones are tested eight at a
+//! time in single precision. A closest-point query descends depth-first, nearer children first,
+//! and skips every child whose box is farther than the best distance so far; inside a leaf, a
+//! triangle's bounding sphere and plane give cheap lower bounds (first in single precision from a
+//! compact 32-byte record, then in double) before the exact point–triangle test. The
+//! single-precision tests only pre-select, with a margin of 10⁻⁵ of the query's scale (100 times
+//! their rounding), so the answers are those of double-precision tests; points or viewpoints
+//! farther than 10⁶ m from the mesh take the binary tree. The visible-surface query (paper Eq. 4) also skips
 //! triangles whose outward normal does not face the viewpoint (`n · (v − a) ≤ 0`: exact for convex
 //! meshes, the paper's approximation for the others), and whole subtrees whose normal cone faces
-//! away. For small meshes, [`TriMesh::facing_set`] lists the facing triangles once per pose and
-//! [`TriMesh::closest_point_in`] scans them, which beats the tree when one pose serves many
-//! points. Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
+//! away. For small meshes, [`TriMesh::facing_set`] lists the facing triangles once per pose, in
+//! blocks of eight single-precision bounds, and [`TriMesh::closest_point_in`] scans them a block
+//! at a time, which beats the tree when one pose serves many points. Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
 //! bound; ties are broken by index and near-ties are never pruned, so answers do not depend on the
 //! hint or the traversal order. The `_within` variants take a relative tolerance τ and prune
 //! whatever cannot be closer than best/(1 + τ), so their distance is within a factor (1 + τ) of
@@ -18,12 +23,17 @@
 //! simulated sensor) use slab tests and Möller–Trumbore. Triangles must be wound
 //! counter-clockwise seen from outside.
 
+use super::wide::{Child, ChildBounds, WideNode, WIDTH};
 use super::SurfacePoint;
 use nalgebra::Vector3;
 use rand::Rng;
 
 /// Maximum triangles in a BVH leaf.
 pub const LEAF_SIZE: usize = 4;
+
+/// Stack entries of a wide-tree query: room for a tree [`WIDE_STACK`] / [`WIDTH`] levels deep
+/// (deeper ones, beyond 10⁹ triangles, use the binary tree).
+const WIDE_STACK: usize = 256;
 
 #[derive(Debug, Clone, Copy)]
 struct Aabb {
@@ -160,22 +170,74 @@ pub struct TriMesh {
     order: Vec<u32>,
     /// Triangle corners and bounding spheres in BVH leaf order (contiguous per leaf).
     leaf_tris: Vec<LeafTri>,
+    /// Per leaf triangle, the facing scan's single-precision bounds relative to `centre`: bounding
+    /// sphere centre and radius, unit normal, plane offset.
+    leaf_bounds: Vec<[f32; 8]>,
+    /// Centre of the bounding box and its half diagonal (m).
+    centre: Vector3<f64>,
+    extent: f64,
+    /// The tree collapsed to eight-wide nodes (root first) and its depth.
+    wide: Vec<WideNode>,
+    wide_depth: usize,
 }
 
-/// Distance bounds of one facing triangle, packed for a linear scan.
+/// Lanes of a [`BoundBlock`].
+const LANES: usize = 8;
+
+/// The distance bounds of up to eight facing triangles in single precision, relative to the
+/// mesh's centre, as a structure of arrays: the bound tests of a whole block compile to a few
+/// vector instructions. They only pre-select; every triangle they pass is re-tested in double
+/// precision, so a margin (see [`TriMesh::closest_point_in_within`]) keeps them conservative.
 #[derive(Debug, Clone, Copy)]
-struct TriBound {
-    centre: [f64; 3],
-    radius: f64,
-    normal: [f64; 3],
-    offset: f64,
+struct BoundBlock {
+    cx: [f32; LANES],
+    cy: [f32; LANES],
+    cz: [f32; LANES],
+    radius: [f32; LANES],
+    nx: [f32; LANES],
+    ny: [f32; LANES],
+    nz: [f32; LANES],
+    offset: [f32; LANES],
+}
+
+impl BoundBlock {
+    const EMPTY: Self = Self {
+        cx: [0.0; LANES],
+        cy: [0.0; LANES],
+        cz: [0.0; LANES],
+        radius: [0.0; LANES],
+        nx: [0.0; LANES],
+        ny: [0.0; LANES],
+        nz: [0.0; LANES],
+        offset: [0.0; LANES],
+    };
+
+    /// Bit l set when lane l may be within `reach` of `q` by its bounding sphere (grown by
+    /// `reach`) and its plane.
+    #[inline]
+    fn candidates(&self, q: [f32; 3], reach: f32) -> u32 {
+        // A lane passes when both slacks are negative: the sign bit of the larger one (lanes are
+        // computed independently and packed from sign bits, which compiles to vector compares
+        // and a move-mask).
+        let mut slack = [0f32; LANES];
+        for (l, s) in slack.iter_mut().enumerate() {
+            let (dx, dy, dz) = (q[0] - self.cx[l], q[1] - self.cy[l], q[2] - self.cz[l]);
+            let r = self.radius[l] + reach;
+            let sphere = dx * dx + dy * dy + dz * dz - r * r;
+            let plane = (self.nx[l] * q[0] + self.ny[l] * q[1] + self.nz[l] * q[2] - self.offset[l]).abs() - reach;
+            *s = if sphere > plane { sphere } else { plane };
+        }
+        slack.iter().enumerate().fold(0u32, |m, (l, s)| m | ((s.to_bits() >> 31) << l))
+    }
 }
 
 /// The triangles of a mesh that face one viewpoint (see [`TriMesh::facing_set`]).
 #[derive(Debug, Clone, Default)]
 pub struct FacingSet {
+    /// Leaf positions of the facing triangles, in leaf order.
     tokens: Vec<u32>,
-    bounds: Vec<TriBound>,
+    /// Their single-precision bounds, eight per block.
+    blocks: Vec<BoundBlock>,
 }
 
 impl FacingSet {
@@ -253,6 +315,11 @@ impl TriMesh {
             cones: Vec::new(),
             order: Vec::new(),
             leaf_tris: Vec::new(),
+            leaf_bounds: Vec::new(),
+            centre: Vector3::zeros(),
+            extent: 0.0,
+            wide: Vec::new(),
+            wide_depth: 0,
         };
         mesh.build_bvh();
         Ok(mesh)
@@ -296,6 +363,73 @@ impl TriMesh {
                 LeafTri { corners, centre, radius, normal, offset: normal.dot(&corners[0]), id: t }
             })
             .collect();
+        let (lo, hi) = self.bounds();
+        self.centre = (lo + hi) / 2.0;
+        self.extent = (hi - lo).norm() / 2.0;
+        let o = self.centre;
+        self.leaf_bounds = self
+            .leaf_tris
+            .iter()
+            .map(|lt| {
+                let (c, n) = (lt.centre - o, lt.normal);
+                let offset = n.dot(&(lt.corners[0] - o));
+                [c.x, c.y, c.z, lt.radius, n.x, n.y, n.z, offset].map(|x| x as f32)
+            })
+            .collect();
+        self.wide.clear();
+        self.wide_depth = self.collapse(0, 1);
+    }
+
+    /// Bounds of binary node `ni` relative to the mesh centre.
+    fn child_bounds(&self, ni: usize) -> ChildBounds {
+        let (n, c, o) = (&self.nodes[ni], &self.cones[ni], self.centre);
+        ChildBounds {
+            lo: [0, 1, 2].map(|k| n.min[k] as f64 - o[k]),
+            hi: [0, 1, 2].map(|k| n.max[k] as f64 - o[k]),
+            axis: c.axis.into(),
+            cos: c.cos,
+            sin: c.sin,
+            centre: (c.centre - o).into(),
+            radius: c.radius,
+        }
+    }
+
+    /// Appends the wide node made of binary node `ni`'s descendants (the inner one with the
+    /// largest box is opened until [`WIDTH`] remain) and, recursively, those below; returns the
+    /// depth of the wide subtree below `depth`.
+    fn collapse(&mut self, ni: usize, depth: usize) -> usize {
+        let inner = |m: &Self, k: usize| m.nodes[k].count == 0;
+        let area = |m: &Self, k: usize| {
+            let e = [0, 1, 2].map(|a| (m.nodes[k].max[a] - m.nodes[k].min[a]) as f64);
+            e[0] * e[1] + e[1] * e[2] + e[2] * e[0]
+        };
+        let mut kids = vec![ni];
+        while kids.len() < WIDTH {
+            let Some(i) = (0..kids.len())
+                .filter(|&i| inner(self, kids[i]))
+                .max_by(|&a, &b| area(self, kids[a]).total_cmp(&area(self, kids[b])).then(b.cmp(&a)))
+            else {
+                break;
+            };
+            let k = kids[i];
+            kids[i] = k + 1;
+            kids.insert(i + 1, self.nodes[k].start_or_right as usize);
+        }
+        let index = self.wide.len();
+        self.wide.push(WideNode::empty());
+        let mut deepest = depth;
+        for (l, &k) in kids.iter().enumerate() {
+            let child = if inner(self, k) {
+                let at = self.wide.len() as u32;
+                deepest = deepest.max(self.collapse(k, depth + 1));
+                Child::Inner(at)
+            } else {
+                Child::Leaf { start: self.nodes[k].start_or_right, count: self.nodes[k].count }
+            };
+            let b = self.child_bounds(k);
+            self.wide[index].set(l, &b, child);
+        }
+        deepest
     }
 
     fn build_node(&mut self, centroids: &[Vector3<f64>], start: usize, end: usize) -> usize {
@@ -350,19 +484,27 @@ impl TriMesh {
     }
 
     /// Collects the triangles facing `v` (in leaf order, which is spatially coherent) with their
-    /// distance bounds packed contiguously, for [`Self::closest_point_in`].
+    /// distance bounds packed in blocks, for [`Self::closest_point_in`].
     pub fn facing_set(&self, v: &Vector3<f64>, out: &mut FacingSet) {
         out.tokens.clear();
-        out.bounds.clear();
-        for (i, lt) in self.leaf_tris.iter().enumerate() {
-            if self.faces(lt.id as usize, v) {
+        out.blocks.clear();
+        for (i, (lt, b)) in self.leaf_tris.iter().zip(&self.leaf_bounds).enumerate() {
+            // The back-face test of `faces`, on the leaf copy of the normal and first corner.
+            if lt.normal.dot(&(v - lt.corners[0])) > 0.0 {
+                let l = out.tokens.len() % LANES;
+                if l == 0 {
+                    out.blocks.push(BoundBlock::EMPTY);
+                }
+                let block = out.blocks.last_mut().expect("a block was pushed");
+                block.cx[l] = b[0];
+                block.cy[l] = b[1];
+                block.cz[l] = b[2];
+                block.radius[l] = b[3];
+                block.nx[l] = b[4];
+                block.ny[l] = b[5];
+                block.nz[l] = b[6];
+                block.offset[l] = b[7];
                 out.tokens.push(i as u32);
-                out.bounds.push(TriBound {
-                    centre: lt.centre.into(),
-                    radius: lt.radius,
-                    normal: lt.normal.into(),
-                    offset: lt.offset,
-                });
             }
         }
     }
@@ -411,21 +553,39 @@ impl TriMesh {
         // The bound and its square root change only when the best improves.
         let mut lim = bound(best_d2);
         let mut root = lim.sqrt();
+        // Single-precision pre-selection, eight triangles at a time, relative to the mesh centre;
+        // `margin` covers its rounding (≈ 10⁻⁷ relative: the margin is 100 times that, well
+        // under a micrometre for a hand-sized object), so it passes every triangle that the
+        // double-precision tests below would pass. Far points (or a non-finite bound) skip it.
+        let q = p - self.centre;
+        let margin = 1e-5 * (q.norm() + self.extent);
+        let far = q.norm().is_nan() || q.norm() >= 1e6;
+        let qf = [q.x as f32, q.y as f32, q.z as f32];
         let (px, py, pz) = (p.x, p.y, p.z);
-        for (k, b) in set.bounds.iter().enumerate() {
-            // Sphere bound without a square root: |p − c| − r > √lim ⇔ |p − c|² > (r + √lim)².
-            let (dx, dy, dz) = (px - b.centre[0], py - b.centre[1], pz - b.centre[2]);
-            let reach = b.radius + root;
-            if dx * dx + dy * dy + dz * dz > reach * reach {
-                continue;
+        for (bi, block) in set.blocks.iter().enumerate() {
+            let valid = set.tokens.len() - bi * LANES;
+            let mut mask = if valid >= LANES { u32::MAX >> (32 - LANES) } else { (1u32 << valid) - 1 };
+            if !far {
+                mask &= block.candidates(qf, (root + margin) as f32);
             }
-            let plane = b.normal[0] * px + b.normal[1] * py + b.normal[2] * pz - b.offset;
-            if plane * plane > lim {
-                continue;
+            while mask != 0 {
+                let k = bi * LANES + mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let lt = &self.leaf_tris[set.tokens[k] as usize];
+                // Sphere bound without a square root: |p − c| − r > √lim ⇔ |p − c|² > (r + √lim)².
+                let (dx, dy, dz) = (px - lt.centre.x, py - lt.centre.y, pz - lt.centre.z);
+                let reach = lt.radius + root;
+                if dx * dx + dy * dy + dz * dz > reach * reach {
+                    continue;
+                }
+                let plane = lt.normal.x * px + lt.normal.y * py + lt.normal.z * pz - lt.offset;
+                if plane * plane > lim {
+                    continue;
+                }
+                test(set.tokens[k], &mut best_d2, &mut best);
+                lim = bound(best_d2);
+                root = lim.sqrt();
             }
-            test(set.tokens[k], &mut best_d2, &mut best);
-            lim = bound(best_d2);
-            root = lim.sqrt();
         }
         best
     }
@@ -483,6 +643,99 @@ impl TriMesh {
             consider(h, closest_on_triangle(p, &a, &b, &c), &mut best_d2, &mut best);
         }
         let bound = search_bound(tolerance);
+        // The triangles of one leaf (contiguous in `leaf_tris`): sphere and plane lower bounds,
+        // then the facing test, then the exact distance.
+        let leaf = |s: usize, count: usize, best_d2: &mut f64, best: &mut Option<(SurfacePoint, u32)>| {
+            for lt in &self.leaf_tris[s..s + count] {
+                let t = lt.id as usize;
+                let dc = (p - lt.centre).norm() - lt.radius;
+                let lim = bound(*best_d2);
+                if dc > 0.0 && dc * dc > lim {
+                    continue;
+                }
+                let plane = lt.normal.dot(p) - lt.offset;
+                if plane * plane > lim {
+                    continue;
+                }
+                if !keep(t) {
+                    continue;
+                }
+                let [a, b, c] = &lt.corners;
+                consider(t, closest_on_triangle(p, a, b, c), best_d2, best);
+            }
+        };
+        let q = p - self.centre;
+        let vq = view.map(|v| v - self.centre);
+        // The wide tree's single-precision tests need coordinates well inside f32's range; far
+        // points (or viewpoints) take the binary tree, with the same answers.
+        if q.norm() < 1e6 && vq.is_none_or(|v| v.norm() < 1e6) && self.wide_depth <= WIDE_STACK / WIDTH {
+            // Single-precision rounding is ≈ 10⁻⁷ of the coordinates; the margin is 100 times that.
+            let margin = 1e-5 * (q.norm() + self.extent);
+            let reach2 = |best_d2: f64| {
+                let r = bound(best_d2).sqrt() + margin;
+                r * r
+            };
+            let qf = [q.x as f32, q.y as f32, q.z as f32];
+            let vf = vq.map(|v| ([v.x as f32, v.y as f32, v.z as f32], (1e-5 * (v.norm() + self.extent)) as f32));
+            let mut lim = reach2(best_d2);
+            // Entries: a child and its box distance; each level pushes at most WIDTH.
+            let mut stack = [(Child::Inner(0), 0f32); WIDE_STACK];
+            let mut top = 1usize;
+            while top > 0 {
+                top -= 1;
+                let (child, box_d2) = stack[top];
+                if box_d2 as f64 > lim {
+                    continue;
+                }
+                match child {
+                    Child::Leaf { start, count } => {
+                        // Single-precision bounds first (32 contiguous bytes per triangle): the
+                        // full triangle records are read only for triangles that pass.
+                        let (start, count) = (start as usize, count as usize);
+                        let reach = (bound(best_d2).sqrt() + margin) as f32;
+                        for (i, b) in self.leaf_bounds[start..start + count].iter().enumerate() {
+                            let (dx, dy, dz) = (qf[0] - b[0], qf[1] - b[1], qf[2] - b[2]);
+                            let r = b[3] + reach;
+                            let plane = (b[4] * qf[0] + b[5] * qf[1] + b[6] * qf[2] - b[7]).abs();
+                            if dx * dx + dy * dy + dz * dz <= r * r && plane <= reach {
+                                leaf(start + i, 1, &mut best_d2, &mut best);
+                            }
+                        }
+                        lim = reach2(best_d2);
+                    }
+                    Child::Inner(ni) => {
+                        let node = &self.wide[ni as usize];
+                        let d2 = node.box_dist2(qf);
+                        let near = (0..WIDTH).fold(0u32, |m, l| m | (((d2[l] as f64 <= lim) as u32) << l));
+                        let mut mask = near & node.occupied;
+                        // The cone tests (which depend on the viewpoint only) where a box is near.
+                        if let (Some((v, m)), true) = (vf, mask != 0) {
+                            mask &= node.may_face(v, m);
+                        }
+                        // Near children are pushed last (popped first): insertion by distance.
+                        let mut kids = [(0f32, 0usize); WIDTH];
+                        let mut n = 0;
+                        while mask != 0 {
+                            let l = mask.trailing_zeros() as usize;
+                            mask &= mask - 1;
+                            let mut k = n;
+                            while k > 0 && kids[k - 1].0 < d2[l] {
+                                kids[k] = kids[k - 1];
+                                k -= 1;
+                            }
+                            kids[k] = (d2[l], l);
+                            n += 1;
+                        }
+                        for &(d, l) in &kids[..n] {
+                            stack[top] = (node.child[l], d);
+                            top += 1;
+                        }
+                    }
+                    Child::Empty => {}
+                }
+            }
+            return best;
+        }
         // The tree is balanced (median splits), so its depth is ≤ log2(n) + 1 < 64. Each stack
         // entry carries its box distance, computed when its parent was expanded.
         let mut stack = [(0u32, 0.0f64); 64];
@@ -498,24 +751,7 @@ impl TriMesh {
                 continue;
             }
             if node.count > 0 {
-                let s = node.start_or_right as usize;
-                for lt in &self.leaf_tris[s..s + node.count as usize] {
-                    let t = lt.id as usize;
-                    let dc = (p - lt.centre).norm() - lt.radius;
-                    let lim = bound(best_d2);
-                    if dc > 0.0 && dc * dc > lim {
-                        continue;
-                    }
-                    let plane = lt.normal.dot(p) - lt.offset;
-                    if plane * plane > lim {
-                        continue;
-                    }
-                    if !keep(t) {
-                        continue;
-                    }
-                    let [a, b, c] = &lt.corners;
-                    consider(t, closest_on_triangle(p, a, b, c), &mut best_d2, &mut best);
-                }
+                leaf(node.start_or_right as usize, node.count as usize, &mut best_d2, &mut best);
             } else {
                 let left = ni + 1;
                 let right = node.start_or_right;
@@ -739,6 +975,100 @@ mod tests {
                     (g, w) => assert_eq!(g.is_some(), w.is_some()),
                 }
             }
+        }
+    }
+
+    #[test]
+    fn single_precision_preselection_misses_nothing_on_the_surface_or_far_from_the_origin() {
+        // The wide tree and the facing scan pre-select in f32 relative to the mesh centre; on a
+        // mesh 130 m from the origin (f32 spacing there: 8 µm) and for points on or within
+        // millimetres of the surface (where a rounding error would pick the wrong triangle),
+        // both must still agree with brute force in f64, as must far points and viewpoints
+        // (which take the double-precision binary tree).
+        let blob = blob_mesh(0.03, 14, 20);
+        let offset = Vector3::new(120.0, -45.0, 30.0);
+        let mesh = TriMesh::new(blob.vertices.iter().map(|v| v + offset).collect(), blob.triangles.clone()).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let mut set = FacingSet::default();
+        for i in 0..600 {
+            let s = mesh.sample_surface(&mut rng);
+            let p = match i % 4 {
+                0 => s.point,
+                1 | 2 => s.point + s.normal * rng.random_range(-0.003..0.003),
+                _ => offset + crate::math::sample_unit_vector(&mut rng) * 1e7,
+            };
+            let v = if i % 7 == 0 {
+                offset + crate::math::sample_unit_vector(&mut rng) * 1e7
+            } else {
+                offset + crate::math::sample_unit_vector(&mut rng) * 0.4
+            };
+            mesh.facing_set(&v, &mut set);
+            let hint = Some(rng.random_range(0..mesh.triangles.len() as u32));
+            for view in [None, Some(&v)] {
+                let want = brute(&mesh, &p, view).unwrap();
+                let tree = mesh.closest_point_hinted(&p, view, hint).unwrap().0;
+                let got = (tree.point - p).norm();
+                assert!((got - want).abs() <= 1e-12 * (1.0 + want), "tree {got} vs {want} at {p:?}");
+            }
+            if !set.is_empty() {
+                let want = brute(&mesh, &p, Some(&v)).unwrap();
+                let got = (mesh.closest_point_in(&p, &set, hint).unwrap().0.point - p).norm();
+                assert!((got - want).abs() <= 1e-12 * (1.0 + want), "scan {got} vs {want} at {p:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn near_ties_across_an_edge_survive_the_single_precision_preselection() {
+        // A point 1 mm above a triangle, 0.5 µm inside one of its edges: the neighbour across the
+        // edge is farther by ~10⁻¹⁰ m, less than f32 rounding of the bounds (~10⁻⁹ m). With the
+        // neighbour as the hint, a pre-selection without its margin rejects the true triangle.
+        let blob = blob_mesh(0.03, 14, 20);
+        let offset = Vector3::new(120.0, -45.0, 30.0);
+        let mesh = TriMesh::new(blob.vertices.iter().map(|v| v + offset).collect(), blob.triangles.clone()).unwrap();
+        let mut set = FacingSet::default();
+        for t in (0..mesh.triangles.len()).step_by(3) {
+            let [a, b, c] = mesh.corners(t);
+            let edge_mid = (a + b) / 2.0;
+            let inward = ((a + b + c) / 3.0 - edge_mid).normalize();
+            let p = edge_mid + inward * 5e-7 + mesh.normals[t] * 1e-3;
+            let v = p + mesh.normals[t] * 0.4;
+            let mut ranked: Vec<(f64, u32)> = (0..mesh.triangles.len())
+                .filter(|&u| mesh.faces(u, &v))
+                .map(|u| {
+                    let [a, b, c] = mesh.corners(u);
+                    ((closest_on_triangle(&p, &a, &b, &c) - p).norm(), u as u32)
+                })
+                .collect();
+            ranked.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            let (want, second) = (ranked[0].0, ranked[1].1);
+            mesh.facing_set(&v, &mut set);
+            let token = (0..mesh.leaf_tris.len()).find(|&i| mesh.leaf_tris[i].id == second).unwrap() as u32;
+            let scan = (mesh.closest_point_in(&p, &set, Some(token)).unwrap().0.point - p).norm();
+            let tree = (mesh.closest_point_hinted(&p, Some(&v), Some(second)).unwrap().0.point - p).norm();
+            for got in [scan, tree] {
+                assert!((got - want).abs() <= 1e-15, "{got} vs {want} (gap {:.1e})", ranked[1].0 - want);
+            }
+        }
+    }
+
+    #[test]
+    fn wide_nodes_hold_every_leaf_once() {
+        // Collapsing the binary tree keeps each of its leaves exactly once, so every triangle is
+        // reachable from the wide root.
+        for mesh in [blob_mesh(0.03, 3, 3), blob_mesh(0.03, 12, 16), box_mesh(Vector3::new(0.01, 0.02, 0.03))] {
+            let mut seen = vec![0u32; mesh.triangles.len()];
+            for node in &mesh.wide {
+                for child in node.child {
+                    if let Child::Leaf { start, count } = child {
+                        for lt in &mesh.leaf_tris[start as usize..(start + count) as usize] {
+                            seen[lt.id as usize] += 1;
+                        }
+                    }
+                }
+            }
+            assert!(seen.iter().all(|&n| n == 1), "{seen:?}");
+            assert!(mesh.wide_depth <= WIDE_STACK / WIDTH);
         }
     }
 

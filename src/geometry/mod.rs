@@ -12,6 +12,7 @@ pub mod mesh;
 pub mod mesh_io;
 pub mod primitives;
 pub mod symmetry;
+mod wide;
 
 pub use mesh::TriMesh;
 pub use symmetry::Symmetry;

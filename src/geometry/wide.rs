@@ -1,0 +1,144 @@
+//! Eight-wide BVH nodes for the mesh's closest-point queries.
+//!
+//! The binary tree of [`super::mesh`] is collapsed into nodes of up to [`WIDTH`] children (each
+//! inner binary node with the largest box is replaced by its two children until eight remain),
+//! stored as a structure of single-precision arrays relative to the mesh centre: the box distances
+//! and back-facing cone tests of all eight children of a node then compile to a handful of vector
+//! instructions, and a descent touches a few hundred contiguous bytes per level instead of a
+//! 32-byte node and a 64-byte cone per binary level. The single-precision tests only pre-select:
+//! they are made conservative by a margin (boxes rounded outwards, distances compared against the
+//! bound plus 10⁻⁵ of the query's scale, cones culled only with that much room), so they never
+//! reject what the double-precision triangle tests would accept, and the answers are the same as
+//! the binary tree's.
+
+/// Children per wide node.
+pub(super) const WIDTH: usize = 8;
+
+/// A lane's child: an inner wide node or a leaf of the binary tree.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Child {
+    /// No child (lanes past the node's last).
+    Empty,
+    /// Index of a wide node.
+    Inner(u32),
+    /// First triangle in the mesh's leaf order and number of triangles.
+    Leaf { start: u32, count: u32 },
+}
+
+/// Up to eight children's boxes and normal cones (relative to the mesh centre, single precision)
+/// and what they are.
+#[derive(Debug, Clone)]
+pub(super) struct WideNode {
+    lo: [[f32; WIDTH]; 3],
+    hi: [[f32; WIDTH]; 3],
+    axis: [[f32; WIDTH]; 3],
+    /// Cosine and sine of the cone's half angle; a cosine ≤ 0 is never culled.
+    cos: [f32; WIDTH],
+    sin: [f32; WIDTH],
+    centre: [[f32; WIDTH]; 3],
+    radius: [f32; WIDTH],
+    pub(super) child: [Child; WIDTH],
+    /// Bit l set for the lanes that hold a child.
+    pub(super) occupied: u32,
+}
+
+/// A child's bounds in double precision, relative to the mesh centre (what [`WideNode::set`]
+/// rounds).
+pub(super) struct ChildBounds {
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    /// Unit cone axis and the cosine and sine of its half angle (cos ≤ −1: no cone).
+    pub axis: [f64; 3],
+    pub cos: f64,
+    pub sin: f64,
+    /// Bounding sphere of the child's triangles.
+    pub centre: [f64; 3],
+    pub radius: f64,
+}
+
+fn down(x: f64) -> f32 {
+    let f = x as f32;
+    if f as f64 > x {
+        f.next_down()
+    } else {
+        f
+    }
+}
+
+fn up(x: f64) -> f32 {
+    let f = x as f32;
+    if (f as f64) < x {
+        f.next_up()
+    } else {
+        f
+    }
+}
+
+impl WideNode {
+    pub(super) fn empty() -> Self {
+        Self {
+            lo: [[f32::INFINITY; WIDTH]; 3],
+            hi: [[f32::NEG_INFINITY; WIDTH]; 3],
+            axis: [[0.0; WIDTH]; 3],
+            cos: [-2.0; WIDTH],
+            sin: [0.0; WIDTH],
+            centre: [[0.0; WIDTH]; 3],
+            radius: [0.0; WIDTH],
+            child: [Child::Empty; WIDTH],
+            occupied: 0,
+        }
+    }
+
+    /// Fills lane `l`: the box rounded outwards, the sphere radius rounded up.
+    pub(super) fn set(&mut self, l: usize, b: &ChildBounds, child: Child) {
+        for k in 0..3 {
+            self.lo[k][l] = down(b.lo[k]);
+            self.hi[k][l] = up(b.hi[k]);
+            self.axis[k][l] = b.axis[k] as f32;
+            self.centre[k][l] = b.centre[k] as f32;
+        }
+        // Culling needs a proper cone (the tree's cones have cos > 10⁻⁶ or none).
+        self.cos[l] = if b.cos > 0.0 { b.cos as f32 } else { -2.0 };
+        self.sin[l] = b.sin as f32;
+        self.radius[l] = up(b.radius);
+        self.child[l] = child;
+        self.occupied |= 1 << l;
+    }
+
+    /// Squared distances from `q` (relative to the mesh centre) to the children's boxes
+    /// (infinite for empty lanes).
+    #[inline]
+    pub(super) fn box_dist2(&self, q: [f32; 3]) -> [f32; WIDTH] {
+        let mut out = [0f32; WIDTH];
+        for (l, o) in out.iter_mut().enumerate() {
+            let mut s = 0f32;
+            for (k, &qk) in q.iter().enumerate() {
+                let (a, b) = (self.lo[k][l] - qk, qk - self.hi[k][l]);
+                let d = if a > b { a } else { b };
+                let d = if d > 0.0 { d } else { 0.0 };
+                s += d * d;
+            }
+            *o = s;
+        }
+        out
+    }
+
+    /// Bit l set unless every triangle of child l certainly faces away from `v` (the viewpoint
+    /// relative to the mesh centre): culled only when the cone test of
+    /// [`super::mesh`] holds with `margin` to spare.
+    #[inline]
+    pub(super) fn may_face(&self, v: [f32; 3], margin: f32) -> u32 {
+        let mut back = [0u32; WIDTH];
+        for (l, b) in back.iter_mut().enumerate() {
+            let d = [v[0] - self.centre[0][l], v[1] - self.centre[1][l], v[2] - self.centre[2][l]];
+            let a = [self.axis[0][l], self.axis[1][l], self.axis[2][l]];
+            let ad = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
+            // |a × d| from the cross product itself (no cancellation near the axis).
+            let c = [a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]];
+            let cross = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+            let slack = -ad * self.cos[l] - cross * self.sin[l] - self.radius[l] - margin;
+            *b = ((self.cos[l] > 0.0) & (slack >= 0.0)) as u32;
+        }
+        back.iter().enumerate().fold(0u32, |m, (l, &b)| m | ((b ^ 1) << l))
+    }
+}
