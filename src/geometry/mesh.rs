@@ -170,8 +170,9 @@ pub struct TriMesh {
     order: Vec<u32>,
     /// Triangle corners and bounding spheres in BVH leaf order (contiguous per leaf).
     leaf_tris: Vec<LeafTri>,
-    /// Per leaf triangle, the facing scan's single-precision bounds relative to `centre`: bounding
-    /// sphere centre and radius, unit normal, plane offset.
+    /// Per leaf triangle, its bounds in single precision relative to `centre` (bounding sphere
+    /// centre and radius, unit normal, plane offset): the pre-selection of the facing scan and of
+    /// the wide tree's leaves.
     leaf_bounds: Vec<[f32; 8]>,
     /// Centre of the bounding box and its half diagonal (m).
     centre: Vector3<f64>,
@@ -558,8 +559,8 @@ impl TriMesh {
         // under a micrometre for a hand-sized object), so it passes every triangle that the
         // double-precision tests below would pass. Far points (or a non-finite bound) skip it.
         let q = p - self.centre;
-        let margin = 1e-5 * (q.norm() + self.extent);
-        let far = q.norm().is_nan() || q.norm() >= 1e6;
+        let (qn, margin) = (q.norm(), 1e-5 * (q.norm() + self.extent));
+        let far = qn.is_nan() || qn >= 1e6;
         let qf = [q.x as f32, q.y as f32, q.z as f32];
         let (px, py, pz) = (p.x, p.y, p.z);
         for (bi, block) in set.blocks.iter().enumerate() {

@@ -1,4 +1,5 @@
-//! Eight-wide BVH nodes for the mesh's closest-point queries.
+//! Eight-wide BVH nodes for the mesh's closest-point queries (the visible-surface closest point of
+//! the paper's Eq. 4, and the plain one).
 //!
 //! The binary tree of [`super::mesh`] is collapsed into nodes of up to [`WIDTH`] children (each
 //! inner binary node with the largest box is replaced by its two children until eight remain),
@@ -8,8 +9,8 @@
 //! 32-byte node and a 64-byte cone per binary level. The single-precision tests only pre-select:
 //! they are made conservative by a margin (boxes rounded outwards, distances compared against the
 //! bound plus 10⁻⁵ of the query's scale, cones culled only with that much room), so they never
-//! reject what the double-precision triangle tests would accept, and the answers are the same as
-//! the binary tree's.
+//! reject what the double-precision triangle tests would accept: exact answers are the binary
+//! tree's (answers with a tolerance, which depend on the visiting order, may differ within it).
 
 /// Children per wide node.
 pub(super) const WIDTH: usize = 8;
