@@ -23,7 +23,7 @@
 //! simulated sensor) use slab tests and Möller–Trumbore. Triangles must be wound
 //! counter-clockwise seen from outside.
 
-use super::wide::{Child, ChildBounds, WideNode, WIDTH};
+use super::wide::{down, up, Child, ChildBounds, WideNode, WIDTH};
 use super::SurfacePoint;
 use nalgebra::Vector3;
 use rand::Rng;
@@ -177,6 +177,10 @@ pub struct TriMesh {
     /// Centre of the bounding box and its half diagonal (m).
     centre: Vector3<f64>,
     extent: f64,
+    /// `leaf_bounds` in blocks of eight (leaf order; the facing scan's lanes) and the blocks'
+    /// bounding spheres and boxes in groups of eight.
+    scan_blocks: Vec<BoundBlock>,
+    scan_groups: Vec<SphereGroup>,
     /// The tree collapsed to eight-wide nodes (root first) and its depth.
     wide: Vec<WideNode>,
     wide_depth: usize,
@@ -232,19 +236,63 @@ impl BoundBlock {
     }
 }
 
-/// The triangles of a mesh that face one viewpoint (see [`TriMesh::facing_set`]).
+/// Bounding spheres and boxes of eight consecutive [`BoundBlock`]s (single precision, relative to
+/// the mesh centre; boxes rounded outwards): one test skips a whole block of triangles.
+#[derive(Debug, Clone, Copy)]
+struct SphereGroup {
+    cx: [f32; LANES],
+    cy: [f32; LANES],
+    cz: [f32; LANES],
+    radius: [f32; LANES],
+    lo: [[f32; LANES]; 3],
+    hi: [[f32; LANES]; 3],
+}
+
+impl SphereGroup {
+    /// Bit l set when block l may hold a triangle within `reach` of `q`: both its sphere and its
+    /// box, grown by `reach`, contain `q`.
+    #[inline]
+    fn candidates(&self, q: [f32; 3], reach: f32) -> u32 {
+        let mut slack = [0f32; LANES];
+        for (l, s) in slack.iter_mut().enumerate() {
+            let (dx, dy, dz) = (q[0] - self.cx[l], q[1] - self.cy[l], q[2] - self.cz[l]);
+            let r = self.radius[l] + reach;
+            let sphere = dx * dx + dy * dy + dz * dz - r * r;
+            let mut b2 = 0f32;
+            for (k, &qk) in q.iter().enumerate() {
+                let (a, b) = (self.lo[k][l] - qk, qk - self.hi[k][l]);
+                let d = if a > b { a } else { b };
+                let d = if d > 0.0 { d } else { 0.0 };
+                b2 += d * d;
+            }
+            let bx = b2 - reach * reach;
+            *s = if sphere > bx { sphere } else { bx };
+        }
+        slack.iter().enumerate().fold(0u32, |m, (l, s)| m | ((s.to_bits() >> 31) << l))
+    }
+}
+
+/// The triangles of a mesh that face one viewpoint (see [`TriMesh::facing_set`]): one bit per
+/// triangle in leaf order, eight per block.
 #[derive(Debug, Clone, Default)]
 pub struct FacingSet {
-    /// Leaf positions of the facing triangles, in leaf order.
-    tokens: Vec<u32>,
-    /// Their single-precision bounds, eight per block.
-    blocks: Vec<BoundBlock>,
+    /// Per block of eight leaf triangles, the bits of those that face the viewpoint.
+    facing: Vec<u8>,
+    /// Per group of eight blocks, the bits of the blocks with a facing triangle.
+    groups: Vec<u8>,
+    count: usize,
 }
 
 impl FacingSet {
     /// Whether no triangle faces the viewpoint.
     pub fn is_empty(&self) -> bool {
-        self.tokens.is_empty()
+        self.count == 0
+    }
+
+    /// Whether leaf triangle `token` faces the viewpoint.
+    fn has(&self, token: u32) -> bool {
+        let t = token as usize;
+        self.facing.get(t / LANES).is_some_and(|&m| m >> (t % LANES) & 1 == 1)
     }
 }
 
@@ -319,6 +367,8 @@ impl TriMesh {
             leaf_bounds: Vec::new(),
             centre: Vector3::zeros(),
             extent: 0.0,
+            scan_blocks: Vec::new(),
+            scan_groups: Vec::new(),
             wide: Vec::new(),
             wide_depth: 0,
         };
@@ -377,8 +427,77 @@ impl TriMesh {
                 [c.x, c.y, c.z, lt.radius, n.x, n.y, n.z, offset].map(|x| x as f32)
             })
             .collect();
+        self.build_scan_blocks();
         self.wide.clear();
         self.wide_depth = self.collapse(0, 1);
+    }
+
+    /// Packs `leaf_bounds` eight to a block (leaf order keeps a block's triangles close together)
+    /// and bounds each block by a sphere around its triangles' spheres (rounded up) and by the box
+    /// of their corners.
+    fn build_scan_blocks(&mut self) {
+        self.scan_blocks = self
+            .leaf_bounds
+            .chunks(LANES)
+            .map(|chunk| {
+                let mut block = BoundBlock::EMPTY;
+                for (l, b) in chunk.iter().enumerate() {
+                    block.cx[l] = b[0];
+                    block.cy[l] = b[1];
+                    block.cz[l] = b[2];
+                    block.radius[l] = b[3];
+                    block.nx[l] = b[4];
+                    block.ny[l] = b[5];
+                    block.nz[l] = b[6];
+                    block.offset[l] = b[7];
+                }
+                block
+            })
+            .collect();
+        let o = self.centre;
+        // Per block: sphere centre and radius, box corners (relative to the mesh centre).
+        type Bounds = (Vector3<f64>, f64, Vector3<f64>, Vector3<f64>);
+        let spheres: Vec<Bounds> = self
+            .leaf_tris
+            .chunks(LANES)
+            .map(|chunk| {
+                let c = chunk.iter().map(|t| t.centre).sum::<Vector3<f64>>() / chunk.len() as f64;
+                let r = chunk.iter().map(|t| (t.centre - c).norm() + t.radius).fold(0.0, f64::max);
+                let mut lo = Vector3::repeat(f64::INFINITY);
+                let mut hi = -lo;
+                for t in chunk {
+                    for x in &t.corners {
+                        lo = lo.inf(x);
+                        hi = hi.sup(x);
+                    }
+                }
+                (c - o, r * (1.0 + 1e-6) + 1e-12, lo - o, hi - o)
+            })
+            .collect();
+        self.scan_groups = spheres
+            .chunks(LANES)
+            .map(|chunk| {
+                let mut g = SphereGroup {
+                    cx: [0.0; LANES],
+                    cy: [0.0; LANES],
+                    cz: [0.0; LANES],
+                    radius: [0.0; LANES],
+                    lo: [[0.0; LANES]; 3],
+                    hi: [[0.0; LANES]; 3],
+                };
+                for (l, (c, r, lo, hi)) in chunk.iter().enumerate() {
+                    g.cx[l] = c.x as f32;
+                    g.cy[l] = c.y as f32;
+                    g.cz[l] = c.z as f32;
+                    g.radius[l] = *r as f32;
+                    for k in 0..3 {
+                        g.lo[k][l] = down(lo[k]);
+                        g.hi[k][l] = up(hi[k]);
+                    }
+                }
+                g
+            })
+            .collect();
     }
 
     /// Bounds of binary node `ni` relative to the mesh centre.
@@ -484,29 +603,25 @@ impl TriMesh {
         (axis, c, (1.0 - c * c).max(0.0).sqrt())
     }
 
-    /// Collects the triangles facing `v` (in leaf order, which is spatially coherent) with their
-    /// distance bounds packed in blocks, for [`Self::closest_point_in`].
+    /// Marks the triangles facing `v` (one bit per triangle in leaf order, which is spatially
+    /// coherent), for [`Self::closest_point_in`].
     pub fn facing_set(&self, v: &Vector3<f64>, out: &mut FacingSet) {
-        out.tokens.clear();
-        out.blocks.clear();
-        for (i, (lt, b)) in self.leaf_tris.iter().zip(&self.leaf_bounds).enumerate() {
-            // The back-face test of `faces`, on the leaf copy of the normal and first corner.
-            if lt.normal.dot(&(v - lt.corners[0])) > 0.0 {
-                let l = out.tokens.len() % LANES;
-                if l == 0 {
-                    out.blocks.push(BoundBlock::EMPTY);
+        out.facing.clear();
+        out.groups.clear();
+        out.count = 0;
+        for chunk in self.leaf_tris.chunks(LANES) {
+            let mut bits = 0u8;
+            for (l, lt) in chunk.iter().enumerate() {
+                // The back-face test of `faces`, on the leaf copy of the normal and first corner.
+                if lt.normal.dot(&(v - lt.corners[0])) > 0.0 {
+                    bits |= 1 << l;
                 }
-                let block = out.blocks.last_mut().expect("a block was pushed");
-                block.cx[l] = b[0];
-                block.cy[l] = b[1];
-                block.cz[l] = b[2];
-                block.radius[l] = b[3];
-                block.nx[l] = b[4];
-                block.ny[l] = b[5];
-                block.nz[l] = b[6];
-                block.offset[l] = b[7];
-                out.tokens.push(i as u32);
             }
+            out.count += bits.count_ones() as usize;
+            out.facing.push(bits);
+        }
+        for chunk in out.facing.chunks(LANES) {
+            out.groups.push(chunk.iter().enumerate().fold(0u8, |m, (b, &bits)| m | (((bits != 0) as u8) << b)));
         }
     }
 
@@ -548,44 +663,53 @@ impl TriMesh {
                 *best = Some((SurfacePoint { point: x, normal: lt.normal }, i));
             }
         };
-        if let Some(h) = hint.filter(|h| set.tokens.binary_search(h).is_ok()) {
+        if let Some(h) = hint.filter(|&h| set.has(h)) {
             test(h, &mut best_d2, &mut best);
         }
         // The bound and its square root change only when the best improves.
         let mut lim = bound(best_d2);
         let mut root = lim.sqrt();
-        // Single-precision pre-selection, eight triangles at a time, relative to the mesh centre;
-        // `margin` covers its rounding (≈ 10⁻⁷ relative: the margin is 100 times that, well
-        // under a micrometre for a hand-sized object), so it passes every triangle that the
-        // double-precision tests below would pass. Far points (or a non-finite bound) skip it.
+        // Single-precision pre-selection relative to the mesh centre: a group of eight blocks (by
+        // their spheres and boxes), then a block of eight triangles (by their spheres and planes)
+        // at a time; `margin` covers its rounding (≈ 10⁻⁷ relative: the margin is 100 times that,
+        // well under a micrometre for a hand-sized object). It skips only triangles farther than
+        // the pruning bound, so exact answers are those of a plain scan (tolerant ones may differ,
+        // within the tolerance). Far points skip it.
         let q = p - self.centre;
         let (qn, margin) = (q.norm(), 1e-5 * (q.norm() + self.extent));
         let far = qn.is_nan() || qn >= 1e6;
         let qf = [q.x as f32, q.y as f32, q.z as f32];
         let (px, py, pz) = (p.x, p.y, p.z);
-        for (bi, block) in set.blocks.iter().enumerate() {
-            let valid = set.tokens.len() - bi * LANES;
-            let mut mask = if valid >= LANES { u32::MAX >> (32 - LANES) } else { (1u32 << valid) - 1 };
-            if !far {
-                mask &= block.candidates(qf, (root + margin) as f32);
+        for (g, group) in self.scan_groups.iter().enumerate() {
+            let mut blocks = set.groups[g] as u32;
+            if blocks != 0 && !far {
+                blocks &= group.candidates(qf, (root + margin) as f32);
             }
-            while mask != 0 {
-                let k = bi * LANES + mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                let lt = &self.leaf_tris[set.tokens[k] as usize];
-                // Sphere bound without a square root: |p − c| − r > √lim ⇔ |p − c|² > (r + √lim)².
-                let (dx, dy, dz) = (px - lt.centre.x, py - lt.centre.y, pz - lt.centre.z);
-                let reach = lt.radius + root;
-                if dx * dx + dy * dy + dz * dz > reach * reach {
-                    continue;
+            while blocks != 0 {
+                let bi = g * LANES + blocks.trailing_zeros() as usize;
+                blocks &= blocks - 1;
+                let mut mask = set.facing[bi] as u32;
+                if !far {
+                    mask &= self.scan_blocks[bi].candidates(qf, (root + margin) as f32);
                 }
-                let plane = lt.normal.x * px + lt.normal.y * py + lt.normal.z * pz - lt.offset;
-                if plane * plane > lim {
-                    continue;
+                while mask != 0 {
+                    let k = bi * LANES + mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    let lt = &self.leaf_tris[k];
+                    // Sphere bound without a square root: |p − c| − r > √lim ⇔ |p − c|² > (r + √lim)².
+                    let (dx, dy, dz) = (px - lt.centre.x, py - lt.centre.y, pz - lt.centre.z);
+                    let reach = lt.radius + root;
+                    if dx * dx + dy * dy + dz * dz > reach * reach {
+                        continue;
+                    }
+                    let plane = lt.normal.x * px + lt.normal.y * py + lt.normal.z * pz - lt.offset;
+                    if plane * plane > lim {
+                        continue;
+                    }
+                    test(k as u32, &mut best_d2, &mut best);
+                    lim = bound(best_d2);
+                    root = lim.sqrt();
                 }
-                test(set.tokens[k], &mut best_d2, &mut best);
-                lim = bound(best_d2);
-                root = lim.sqrt();
             }
         }
         best

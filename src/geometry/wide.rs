@@ -57,7 +57,8 @@ pub(super) struct ChildBounds {
     pub radius: f64,
 }
 
-fn down(x: f64) -> f32 {
+/// `x` rounded to single precision towards −∞.
+pub(super) fn down(x: f64) -> f32 {
     let f = x as f32;
     if f as f64 > x {
         f.next_down()
@@ -66,7 +67,8 @@ fn down(x: f64) -> f32 {
     }
 }
 
-fn up(x: f64) -> f32 {
+/// `x` rounded to single precision towards +∞.
+pub(super) fn up(x: f64) -> f32 {
     let f = x as f32;
     if (f as f64) < x {
         f.next_up()
