@@ -181,6 +181,9 @@ pub struct TriMesh {
     /// bounding spheres and boxes in groups of eight.
     scan_blocks: Vec<BoundBlock>,
     scan_groups: Vec<SphereGroup>,
+    /// Per block of eight leaf triangles, their normals and first corners (for the back-face
+    /// tests of `facing_set`, eight at a time).
+    face_blocks: Vec<FaceBlock>,
     /// The tree collapsed to eight-wide nodes (root first) and its depth.
     wide: Vec<WideNode>,
     wide_depth: usize,
@@ -234,6 +237,13 @@ impl BoundBlock {
         }
         slack.iter().enumerate().fold(0u32, |m, (l, s)| m | ((s.to_bits() >> 31) << l))
     }
+}
+
+/// Normals and first corners of eight leaf triangles (structure of arrays).
+#[derive(Debug, Clone, Copy)]
+struct FaceBlock {
+    n: [[f64; LANES]; 3],
+    a: [[f64; LANES]; 3],
 }
 
 /// Bounding spheres and boxes of eight consecutive [`BoundBlock`]s (single precision, relative to
@@ -369,6 +379,7 @@ impl TriMesh {
             extent: 0.0,
             scan_blocks: Vec::new(),
             scan_groups: Vec::new(),
+            face_blocks: Vec::new(),
             wide: Vec::new(),
             wide_depth: 0,
         };
@@ -436,6 +447,21 @@ impl TriMesh {
     /// and bounds each block by a sphere around its triangles' spheres (rounded up) and by the box
     /// of their corners.
     fn build_scan_blocks(&mut self) {
+        self.face_blocks = self
+            .leaf_tris
+            .chunks(LANES)
+            .map(|chunk| {
+                // Padding lanes (zero normal) never face anything.
+                let mut f = FaceBlock { n: [[0.0; LANES]; 3], a: [[0.0; LANES]; 3] };
+                for (l, lt) in chunk.iter().enumerate() {
+                    for k in 0..3 {
+                        f.n[k][l] = lt.normal[k];
+                        f.a[k][l] = lt.corners[0][k];
+                    }
+                }
+                f
+            })
+            .collect();
         self.scan_blocks = self
             .leaf_bounds
             .chunks(LANES)
@@ -609,13 +635,12 @@ impl TriMesh {
         out.facing.clear();
         out.groups.clear();
         out.count = 0;
-        for chunk in self.leaf_tris.chunks(LANES) {
+        for f in &self.face_blocks {
+            // The back-face test of `faces` (same expression), eight lanes at a time.
             let mut bits = 0u8;
-            for (l, lt) in chunk.iter().enumerate() {
-                // The back-face test of `faces`, on the leaf copy of the normal and first corner.
-                if lt.normal.dot(&(v - lt.corners[0])) > 0.0 {
-                    bits |= 1 << l;
-                }
+            for l in 0..LANES {
+                let value = facing_value([f.n[0][l], f.n[1][l], f.n[2][l]], [f.a[0][l], f.a[1][l], f.a[2][l]], v);
+                bits |= ((value > 0.0) as u8) << l;
             }
             out.count += bits.count_ones() as usize;
             out.facing.push(bits);
@@ -724,7 +749,8 @@ impl TriMesh {
     /// Whether triangle `t` faces the viewpoint `v` (back-face test).
     #[inline]
     pub fn faces(&self, t: usize, v: &Vector3<f64>) -> bool {
-        self.normals[t].dot(&(v - self.vertices[self.triangles[t][0] as usize])) > 0.0
+        let (n, a) = (&self.normals[t], &self.vertices[self.triangles[t][0] as usize]);
+        facing_value([n.x, n.y, n.z], [a.x, a.y, a.z], v) > 0.0
     }
 
     /// The full query: closest point to `p` and a token of its triangle, among the triangles
@@ -939,6 +965,13 @@ impl TriMesh {
         }
         SurfacePoint { point: a + (b - a) * r1 + (c - a) * r2, normal: self.normals[t] }
     }
+}
+
+/// n·(v − a) for a triangle with unit normal `n` and corner `a`: positive when it faces `v`. One
+/// expression (one rounding order) for [`TriMesh::faces`] and the blocked [`TriMesh::facing_set`].
+#[inline]
+fn facing_value(n: [f64; 3], a: [f64; 3], v: &Vector3<f64>) -> f64 {
+    n[0] * (v.x - a[0]) + n[1] * (v.y - a[1]) + n[2] * (v.z - a[2])
 }
 
 /// The squared pruning distance for a best squared distance: exact searches prune only what is
