@@ -101,6 +101,26 @@ impl<'a> MeasurementModel<'a> {
                     scratch.terms.push(self.term(&r, &(dl - sp.point)));
                 }
             }
+            // Boxes with C = σ²I (the default): the squared distance without building the point
+            // (the same value as the general path below).
+            Shape::Box { half } if self.isotropic.is_some() => {
+                use crate::geometry::primitives::{box_visible_dist2, box_visible_sides};
+                let w = self.isotropic.unwrap_or(1.0);
+                // No viewpoint, or one inside the box: the plain closest point (both sides).
+                let sides = view.map(|v| box_visible_sides(half, &v)).filter(|s| s.iter().any(|&x| x != 0.0));
+                for d in self.points {
+                    let dl = rt * (d - t);
+                    let d2 = match &sides {
+                        Some(s) => box_visible_dist2(half, &dl, s),
+                        None => None,
+                    };
+                    let d2 = d2.unwrap_or_else(|| {
+                        let x = crate::geometry::primitives::box_closest(half, &dl, None).expect("a box has a surface");
+                        (dl - x.point).norm_squared()
+                    });
+                    scratch.terms.push(d2 * w);
+                }
+            }
             _ => {
                 for d in self.points {
                     let dl = rt * (d - t);

@@ -19,6 +19,58 @@ use std::f64::consts::PI;
 /// Closest point on an axis-aligned box of half extents `h`, optionally only on faces visible
 /// from `view`. `None` when no face is visible (viewpoint inside the box).
 pub fn box_closest(h: &Vector3<f64>, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
+    let (x, k, s) = box_closest_face(h, p, view)?;
+    let mut n = Vector3::zeros();
+    n[k] = s;
+    Some(SurfacePoint { point: x, normal: n })
+}
+
+/// The side of each axis whose box face faces `view` (−1 or +1; 0 where neither does): at most
+/// one per axis, and none when the viewpoint is inside the box. Depends on the viewpoint only, so
+/// the measurement model computes it once per pose for [`box_visible_dist2`].
+pub fn box_visible_sides(h: &Vector3<f64>, view: &Vector3<f64>) -> [f64; 3] {
+    [0, 1, 2].map(|k| {
+        if view[k] < -h[k] {
+            -1.0
+        } else if view[k] > h[k] {
+            1.0
+        } else {
+            0.0
+        }
+    })
+}
+
+/// |p − x|² for the point x that [`box_closest`] returns for a viewpoint with these visible
+/// `sides` (the same point, the same rounding), without building it; `None` when no side is
+/// visible.
+#[inline]
+pub fn box_visible_dist2(h: &Vector3<f64>, p: &Vector3<f64>, sides: &[f64; 3]) -> Option<f64> {
+    let c = Vector3::new(p.x.clamp(-h.x, h.x), p.y.clamp(-h.y, h.y), p.z.clamp(-h.z, h.z));
+    let base = (c - p).norm_squared();
+    let mut best = (f64::INFINITY, 0usize);
+    for k in 0..3 {
+        if sides[k] != 0.0 {
+            let d = base - (c[k] - p[k]).powi(2) + (sides[k] * h[k] - p[k]).powi(2);
+            if d < best.0 {
+                best = (d, k);
+            }
+        }
+    }
+    if best.0 == f64::INFINITY {
+        return None;
+    }
+    let mut x = c;
+    x[best.1] = sides[best.1] * h[best.1];
+    Some((p - x).norm_squared())
+}
+
+/// The closest point of [`box_closest`] with its face: axis k and side s = ±1.
+#[inline]
+fn box_closest_face(
+    h: &Vector3<f64>,
+    p: &Vector3<f64>,
+    view: Option<&Vector3<f64>>,
+) -> Option<(Vector3<f64>, usize, f64)> {
     // Clamp once; the closest point on face (k, s) is the clamp with coordinate k set to s·h_k, at
     // squared distance |c − p|² − (c_k − p_k)² + (s·h_k − p_k)².
     let c = Vector3::new(p.x.clamp(-h.x, h.x), p.y.clamp(-h.y, h.y), p.z.clamp(-h.z, h.z));
@@ -49,9 +101,7 @@ pub fn box_closest(h: &Vector3<f64>, p: &Vector3<f64>, view: Option<&Vector3<f64
     let (_, k, s) = best;
     let mut x = c;
     x[k] = s * h[k];
-    let mut n = Vector3::zeros();
-    n[k] = s;
-    Some(SurfacePoint { point: x, normal: n })
+    Some((x, k, s))
 }
 
 fn wrap_angle(a: f64) -> f64 {
@@ -139,6 +189,27 @@ mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn box_distance_from_visible_sides_is_the_closest_points_distance() {
+        // The measurement model's shortcut must give exactly (bit for bit) |p − x|² for the x of
+        // `box_closest`, for viewpoints outside (one to three sides visible) and inside the box.
+        let h = Vector3::new(0.02, 0.035, 0.05);
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let mut visible_counts = [0; 4];
+        for _ in 0..2000 {
+            let p = Vector3::from_fn(|k, _| rng.random_range(-3.0..3.0) * h[k]);
+            let v = Vector3::from_fn(|k, _| rng.random_range(-4.0..4.0) * h[k]);
+            let sides = box_visible_sides(&h, &v);
+            let n = sides.iter().filter(|&&s| s != 0.0).count();
+            visible_counts[n] += 1;
+            match box_closest(&h, &p, Some(&v)) {
+                Some(x) => assert_eq!(box_visible_dist2(&h, &p, &sides), Some((p - x.point).norm_squared())),
+                None => assert_eq!((n, box_visible_dist2(&h, &p, &sides)), (0, None)),
+            }
+        }
+        assert!(visible_counts.iter().all(|&c| c > 0), "{visible_counts:?}");
+    }
 
     /// Brute force over a dense sampling of the visible surface: the analytic answer is never
     /// farther than the best sample.
