@@ -110,11 +110,7 @@ impl<'a> MeasurementModel<'a> {
                 let sides = view.map(|v| box_visible_sides(half, &v)).filter(|s| s.iter().any(|&x| x != 0.0));
                 for d in self.points {
                     let dl = rt * (d - t);
-                    let d2 = match &sides {
-                        Some(s) => box_visible_dist2(half, &dl, s),
-                        None => None,
-                    };
-                    let d2 = d2.unwrap_or_else(|| {
+                    let d2 = sides.as_ref().and_then(|s| box_visible_dist2(half, &dl, s)).unwrap_or_else(|| {
                         let x = crate::geometry::primitives::box_closest(half, &dl, None).expect("a box has a surface");
                         (dl - x.point).norm_squared()
                     });

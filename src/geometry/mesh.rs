@@ -688,7 +688,7 @@ impl TriMesh {
                 *best = Some((SurfacePoint { point: x, normal: lt.normal }, i));
             }
         };
-        if let Some(h) = hint.filter(|&h| set.has(h)) {
+        if let Some(h) = hint.filter(|&h| set.has(h) && (h as usize) < self.leaf_tris.len()) {
             test(h, &mut best_d2, &mut best);
         }
         // The bound and its square root change only when the best improves.
@@ -705,22 +705,24 @@ impl TriMesh {
         let far = qn.is_nan() || qn >= 1e6;
         let qf = [q.x as f32, q.y as f32, q.z as f32];
         let (px, py, pz) = (p.x, p.y, p.z);
+        // A set made for another mesh (or never filled) only yields bits that index this one.
         for (g, group) in self.scan_groups.iter().enumerate() {
-            let mut blocks = set.groups[g] as u32;
+            let mut blocks = set.groups.get(g).map_or(0, |&b| b as u32);
             if blocks != 0 && !far {
                 blocks &= group.candidates(qf, (root + margin) as f32);
             }
             while blocks != 0 {
                 let bi = g * LANES + blocks.trailing_zeros() as usize;
                 blocks &= blocks - 1;
-                let mut mask = set.facing[bi] as u32;
+                let (Some(block), Some(&bits)) = (self.scan_blocks.get(bi), set.facing.get(bi)) else { break };
+                let mut mask = bits as u32;
                 if !far {
-                    mask &= self.scan_blocks[bi].candidates(qf, (root + margin) as f32);
+                    mask &= block.candidates(qf, (root + margin) as f32);
                 }
                 while mask != 0 {
                     let k = bi * LANES + mask.trailing_zeros() as usize;
                     mask &= mask - 1;
-                    let lt = &self.leaf_tris[k];
+                    let Some(lt) = self.leaf_tris.get(k) else { break };
                     // Sphere bound without a square root: |p − c| − r > √lim ⇔ |p − c|² > (r + √lim)².
                     let (dx, dy, dz) = (px - lt.centre.x, py - lt.centre.y, pz - lt.centre.z);
                     let reach = lt.radius + root;
@@ -1208,6 +1210,19 @@ mod tests {
                 assert!((got - want).abs() <= 1e-15, "{got} vs {want} (gap {:.1e})", ranked[1].0 - want);
             }
         }
+    }
+
+    #[test]
+    fn a_facing_set_never_filled_or_made_for_another_mesh_does_not_panic() {
+        let small = box_mesh(Vector3::new(0.01, 0.02, 0.03));
+        let big = blob_mesh(0.03, 12, 16);
+        let p = Vector3::new(0.0, 0.0, 0.1);
+        assert!(small.closest_point_in(&p, &FacingSet::default(), Some(3)).is_none());
+        let mut set = FacingSet::default();
+        big.facing_set(&Vector3::new(0.0, 0.0, 0.5), &mut set);
+        // Answers from a foreign set are meaningless but must stay inside the mesh.
+        let got = small.closest_point_in(&p, &set, Some(500));
+        assert!(got.is_none_or(|(_, token)| (token as usize) < small.triangles.len()));
     }
 
     #[test]
