@@ -67,8 +67,8 @@ impl<'a> MeasurementModel<'a> {
         let rt = r.transpose();
         let t = x.translation.vector;
         let view = self.viewpoint.map(|v| rt * (v - t));
-        match &self.model.shape {
-            Shape::Mesh(m) => {
+        match (&self.model.shape, self.isotropic) {
+            (Shape::Mesh(m), _) => {
                 // Small meshes: list the triangles facing the sensor once per pose and scan that
                 // list for every point; large ones descend the tree. Each point's previous answer
                 // (from the pose this thread evaluated just before, usually in the same
@@ -103,9 +103,8 @@ impl<'a> MeasurementModel<'a> {
             }
             // Boxes with C = σ²I (the default): the squared distance without building the point
             // (the same value as the general path below).
-            Shape::Box { half } if self.isotropic.is_some() => {
+            (Shape::Box { half }, Some(w)) => {
                 use crate::geometry::primitives::{box_visible_dist2, box_visible_sides};
-                let w = self.isotropic.unwrap_or(1.0);
                 // No viewpoint, or one inside the box: the plain closest point (both sides).
                 let sides = view.map(|v| box_visible_sides(half, &v)).filter(|s| s.iter().any(|&x| x != 0.0));
                 for d in self.points {

@@ -23,7 +23,7 @@
 //! simulated sensor) use slab tests and Möller–Trumbore. Triangles must be wound
 //! counter-clockwise seen from outside.
 
-use super::wide::{down, up, Child, ChildBounds, WideNode, WIDTH};
+use super::wide::{down, lane_box_dist2, up, Child, ChildBounds, WideNode, WIDTH};
 use super::SurfacePoint;
 use nalgebra::Vector3;
 use rand::Rng;
@@ -80,22 +80,6 @@ struct Node {
 
 impl Node {
     fn new(b: &Aabb, start_or_right: u32, count: u32) -> Self {
-        let down = |x: f64| {
-            let f = x as f32;
-            if f as f64 > x {
-                f.next_down()
-            } else {
-                f
-            }
-        };
-        let up = |x: f64| {
-            let f = x as f32;
-            if (f as f64) < x {
-                f.next_up()
-            } else {
-                f
-            }
-        };
         Self {
             min: [down(b.min.x), down(b.min.y), down(b.min.z)],
             max: [up(b.max.x), up(b.max.y), up(b.max.z)],
@@ -235,8 +219,15 @@ impl BoundBlock {
             let plane = (self.nx[l] * q[0] + self.ny[l] * q[1] + self.nz[l] * q[2] - self.offset[l]).abs() - reach;
             *s = if sphere > plane { sphere } else { plane };
         }
-        slack.iter().enumerate().fold(0u32, |m, (l, s)| m | ((s.to_bits() >> 31) << l))
+        negative_lanes(&slack)
     }
+}
+
+/// Bit l set where `slack[l]` is negative (its sign bit: compiles to a move-mask). The
+/// pre-selections' margins keep every lane that must pass strictly below zero.
+#[inline]
+fn negative_lanes(slack: &[f32; LANES]) -> u32 {
+    slack.iter().enumerate().fold(0u32, |m, (l, s)| m | ((s.to_bits() >> 31) << l))
 }
 
 /// Normals and first corners of eight leaf triangles (structure of arrays).
@@ -268,17 +259,10 @@ impl SphereGroup {
             let (dx, dy, dz) = (q[0] - self.cx[l], q[1] - self.cy[l], q[2] - self.cz[l]);
             let r = self.radius[l] + reach;
             let sphere = dx * dx + dy * dy + dz * dz - r * r;
-            let mut b2 = 0f32;
-            for (k, &qk) in q.iter().enumerate() {
-                let (a, b) = (self.lo[k][l] - qk, qk - self.hi[k][l]);
-                let d = if a > b { a } else { b };
-                let d = if d > 0.0 { d } else { 0.0 };
-                b2 += d * d;
-            }
-            let bx = b2 - reach * reach;
+            let bx = lane_box_dist2(&self.lo, &self.hi, l, q) - reach * reach;
             *s = if sphere > bx { sphere } else { bx };
         }
-        slack.iter().enumerate().fold(0u32, |m, (l, s)| m | ((s.to_bits() >> 31) << l))
+        negative_lanes(&slack)
     }
 }
 
@@ -290,13 +274,12 @@ pub struct FacingSet {
     facing: Vec<u8>,
     /// Per group of eight blocks, the bits of the blocks with a facing triangle.
     groups: Vec<u8>,
-    count: usize,
 }
 
 impl FacingSet {
     /// Whether no triangle faces the viewpoint.
     pub fn is_empty(&self) -> bool {
-        self.count == 0
+        self.groups.iter().all(|&g| g == 0)
     }
 
     /// Whether leaf triangle `token` faces the viewpoint.
@@ -634,7 +617,6 @@ impl TriMesh {
     pub fn facing_set(&self, v: &Vector3<f64>, out: &mut FacingSet) {
         out.facing.clear();
         out.groups.clear();
-        out.count = 0;
         for f in &self.face_blocks {
             // The back-face test of `faces` (same expression), eight lanes at a time.
             let mut bits = 0u8;
@@ -642,7 +624,6 @@ impl TriMesh {
                 let value = facing_value([f.n[0][l], f.n[1][l], f.n[2][l]], [f.a[0][l], f.a[1][l], f.a[2][l]], v);
                 bits |= ((value > 0.0) as u8) << l;
             }
-            out.count += bits.count_ones() as usize;
             out.facing.push(bits);
         }
         for chunk in out.facing.chunks(LANES) {
@@ -701,8 +682,9 @@ impl TriMesh {
         // the pruning bound, so exact answers are those of a plain scan (tolerant ones may differ,
         // within the tolerance). Far points skip it.
         let q = p - self.centre;
-        let (qn, margin) = (q.norm(), 1e-5 * (q.norm() + self.extent));
-        let far = qn.is_nan() || qn >= 1e6;
+        let margin = self.single_precision_margin(&q);
+        let far = margin.is_none();
+        let margin = margin.unwrap_or(0.0);
         let qf = [q.x as f32, q.y as f32, q.z as f32];
         let (px, py, pz) = (p.x, p.y, p.z);
         // A set made for another mesh (or never filled) only yields bits that index this one.
@@ -746,6 +728,14 @@ impl TriMesh {
     /// `None` when no triangle faces the viewpoint.
     pub fn closest_point(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
         self.closest_point_hinted(p, view, None).map(|(sp, _)| sp)
+    }
+
+    /// The margin of the single-precision pre-selections for a point `q` relative to the mesh
+    /// centre: f32 rounding is ≈ 10⁻⁷ of the coordinates, the margin 10⁻⁵ of |q| plus the mesh's
+    /// half diagonal. `None` beyond 10⁶ m, where the double-precision paths serve instead.
+    fn single_precision_margin(&self, q: &Vector3<f64>) -> Option<f64> {
+        let n = q.norm();
+        (n < 1e6).then_some(1e-5 * (n + self.extent))
     }
 
     /// Whether triangle `t` faces the viewpoint `v` (back-face test).
@@ -821,15 +811,16 @@ impl TriMesh {
         let vq = view.map(|v| v - self.centre);
         // The wide tree's single-precision tests need coordinates well inside f32's range; far
         // points (or viewpoints) take the binary tree, with the same answers.
-        if q.norm() < 1e6 && vq.is_none_or(|v| v.norm() < 1e6) && self.wide_depth <= WIDE_STACK / WIDTH {
-            // Single-precision rounding is ≈ 10⁻⁷ of the coordinates; the margin is 100 times that.
-            let margin = 1e-5 * (q.norm() + self.extent);
+        let margin = self.single_precision_margin(&q);
+        let view_margin = vq.map(|v| self.single_precision_margin(&v));
+        if margin.is_some() && view_margin.is_none_or(|m| m.is_some()) && self.wide_depth <= WIDE_STACK / WIDTH {
+            let margin = margin.unwrap_or_default();
             let reach2 = |best_d2: f64| {
                 let r = bound(best_d2).sqrt() + margin;
                 r * r
             };
             let qf = [q.x as f32, q.y as f32, q.z as f32];
-            let vf = vq.map(|v| ([v.x as f32, v.y as f32, v.z as f32], (1e-5 * (v.norm() + self.extent)) as f32));
+            let vf = vq.zip(view_margin.flatten()).map(|(v, m)| ([v.x as f32, v.y as f32, v.z as f32], m as f32));
             let mut lim = reach2(best_d2);
             // Entries: a child and its box distance; each level pushes at most WIDTH.
             let mut stack = [(Child::Inner(0), 0f32); WIDE_STACK];

@@ -19,7 +19,8 @@ use std::f64::consts::PI;
 /// Closest point on an axis-aligned box of half extents `h`, optionally only on faces visible
 /// from `view`. `None` when no face is visible (viewpoint inside the box).
 pub fn box_closest(h: &Vector3<f64>, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
-    let (x, k, s) = box_closest_face(h, p, view)?;
+    let sides = view.map(|v| box_visible_sides(h, v));
+    let (x, k, s) = box_closest_face(h, p, sides.as_ref())?;
     let mut n = Vector3::zeros();
     n[k] = s;
     Some(SurfacePoint { point: x, normal: n })
@@ -45,31 +46,16 @@ pub fn box_visible_sides(h: &Vector3<f64>, view: &Vector3<f64>) -> [f64; 3] {
 /// visible.
 #[inline]
 pub fn box_visible_dist2(h: &Vector3<f64>, p: &Vector3<f64>, sides: &[f64; 3]) -> Option<f64> {
-    let c = Vector3::new(p.x.clamp(-h.x, h.x), p.y.clamp(-h.y, h.y), p.z.clamp(-h.z, h.z));
-    let base = (c - p).norm_squared();
-    let mut best = (f64::INFINITY, 0usize);
-    for k in 0..3 {
-        if sides[k] != 0.0 {
-            let d = base - (c[k] - p[k]).powi(2) + (sides[k] * h[k] - p[k]).powi(2);
-            if d < best.0 {
-                best = (d, k);
-            }
-        }
-    }
-    if best.0 == f64::INFINITY {
-        return None;
-    }
-    let mut x = c;
-    x[best.1] = sides[best.1] * h[best.1];
-    Some((p - x).norm_squared())
+    box_closest_face(h, p, Some(sides)).map(|(x, _, _)| (p - x).norm_squared())
 }
 
-/// The closest point of [`box_closest`] with its face: axis k and side s = ±1.
+/// The closest point on the box faces allowed by `sides` (see [`box_visible_sides`]; `None`: both
+/// faces of every axis) with its face: axis k and side s = ±1.
 #[inline]
 fn box_closest_face(
     h: &Vector3<f64>,
     p: &Vector3<f64>,
-    view: Option<&Vector3<f64>>,
+    sides: Option<&[f64; 3]>,
 ) -> Option<(Vector3<f64>, usize, f64)> {
     // Clamp once; the closest point on face (k, s) is the clamp with coordinate k set to s·h_k, at
     // squared distance |c − p|² − (c_k − p_k)² + (s·h_k − p_k)².
@@ -82,16 +68,13 @@ fn box_closest_face(
         }
     };
     for k in 0..3 {
-        let (hk, pk) = (h[k], p[k]);
-        let rest = base - (c[k] - pk).powi(2);
-        // Face (k, s) faces the viewpoint iff s·v_k > h_k, so at most one face per axis does.
-        match view.map(|v| v[k]) {
-            Some(vk) if vk < -hk => consider(rest + (-hk - pk).powi(2), k, -1.0),
-            Some(vk) if vk > hk => consider(rest + (hk - pk).powi(2), k, 1.0),
+        let rest = base - (c[k] - p[k]).powi(2);
+        match sides {
+            Some(s) if s[k] != 0.0 => consider(rest + (s[k] * h[k] - p[k]).powi(2), k, s[k]),
             Some(_) => {}
             None => {
-                consider(rest + (-hk - pk).powi(2), k, -1.0);
-                consider(rest + (hk - pk).powi(2), k, 1.0);
+                consider(rest + (-h[k] - p[k]).powi(2), k, -1.0);
+                consider(rest + (h[k] - p[k]).powi(2), k, 1.0);
             }
         }
     }

@@ -77,6 +77,20 @@ pub(super) fn up(x: f64) -> f32 {
     }
 }
 
+/// Squared distance from `q` to the box of lane `l` of boxes stored as `lo`/`hi` arrays per axis
+/// (0 inside; infinite for an empty box of +∞ lows and −∞ highs).
+#[inline]
+pub(super) fn lane_box_dist2(lo: &[[f32; WIDTH]; 3], hi: &[[f32; WIDTH]; 3], l: usize, q: [f32; 3]) -> f32 {
+    let mut s = 0f32;
+    for (k, &qk) in q.iter().enumerate() {
+        let (a, b) = (lo[k][l] - qk, qk - hi[k][l]);
+        let d = if a > b { a } else { b };
+        let d = if d > 0.0 { d } else { 0.0 };
+        s += d * d;
+    }
+    s
+}
+
 impl WideNode {
     pub(super) fn empty() -> Self {
         Self {
@@ -114,14 +128,7 @@ impl WideNode {
     pub(super) fn box_dist2(&self, q: [f32; 3]) -> [f32; WIDTH] {
         let mut out = [0f32; WIDTH];
         for (l, o) in out.iter_mut().enumerate() {
-            let mut s = 0f32;
-            for (k, &qk) in q.iter().enumerate() {
-                let (a, b) = (self.lo[k][l] - qk, qk - self.hi[k][l]);
-                let d = if a > b { a } else { b };
-                let d = if d > 0.0 { d } else { 0.0 };
-                s += d * d;
-            }
-            *o = s;
+            *o = lane_box_dist2(&self.lo, &self.hi, l, q);
         }
         out
     }
