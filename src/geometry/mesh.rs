@@ -15,7 +15,9 @@
 //! meshes, the paper's approximation for the others), and whole subtrees whose normal cone faces
 //! away. For small meshes, [`TriMesh::facing_set`] lists the facing triangles once per pose, in
 //! blocks of eight single-precision bounds, and [`TriMesh::closest_point_in`] scans them a block
-//! at a time, which beats the tree when one pose serves many points. Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
+//! at a time, which beats the tree when one pose serves many points; before scanning, it walks
+//! the list of the point's cell in a grid of candidate cells (see `cells`), triangles sorted by a
+//! lower bound of their distance from the cell, which usually ends the search after a few. Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
 //! bound; ties are broken by index and near-ties are never pruned, so answers do not depend on the
 //! hint or the traversal order. The `_within` variants take a relative tolerance τ and prune
 //! whatever cannot be closer than best/(1 + τ), so their distance is within a factor (1 + τ) of
@@ -23,6 +25,7 @@
 //! simulated sensor) use slab tests and Möller–Trumbore. Triangles must be wound
 //! counter-clockwise seen from outside.
 
+use super::cells::{CandidateGrid, GridTriangle};
 use super::wide::{down, lane_box_dist2, up, Child, ChildBounds, WideNode, WIDTH};
 use super::SurfacePoint;
 use nalgebra::Vector3;
@@ -171,7 +174,26 @@ pub struct TriMesh {
     /// The tree collapsed to eight-wide nodes (root first) and its depth.
     wide: Vec<WideNode>,
     wide_depth: usize,
+    /// Candidate cells of the facing scan (see `cells`), built on first use for meshes of at
+    /// most [`GRID_MAX_TRIANGLES`] triangles.
+    grid: std::sync::OnceLock<Vec<CandidateGrid>>,
 }
+
+/// The best triangle of a facing-scan query so far: squared distance, closest point, token.
+#[derive(Debug, Clone, Copy)]
+struct Best {
+    d2: f64,
+    point: Vector3<f64>,
+    token: u32,
+}
+
+impl Best {
+    const NONE: Self = Self { d2: f64::INFINITY, point: Vector3::new(0.0, 0.0, 0.0), token: u32::MAX };
+}
+
+/// Meshes with more triangles take the facing scan without candidate cells (their build would
+/// cost more than it saves).
+pub const GRID_MAX_TRIANGLES: usize = 2048;
 
 /// Lanes of a [`BoundBlock`].
 const LANES: usize = 8;
@@ -365,6 +387,7 @@ impl TriMesh {
             face_blocks: Vec::new(),
             wide: Vec::new(),
             wide_depth: 0,
+            grid: std::sync::OnceLock::new(),
         };
         mesh.build_bvh();
         Ok(mesh)
@@ -631,10 +654,13 @@ impl TriMesh {
         }
     }
 
-    /// Closest point to `p` among the triangles of `set` (from [`Self::facing_set`]) by a linear
-    /// scan with bounding-sphere and plane lower bounds — faster than the tree for small meshes,
-    /// where one set serves every point of a pose. `hint` (a token returned earlier) seeds the
-    /// bound; ties go to the smaller token, so the answer does not depend on the hint.
+    /// Closest point to `p` among the triangles of `set` (from [`Self::facing_set`]) — faster than
+    /// the tree for small meshes, where one set serves every point of a pose. Meshes of at most
+    /// [`GRID_MAX_TRIANGLES`] triangles first walk the candidate list of the grid cell holding
+    /// `p` (see `cells`), which settles most queries after a few triangles; the others, and larger
+    /// meshes, scan the set with bounding-sphere and plane lower bounds, `hint` (a token returned
+    /// earlier) seeding the bound. Ties go to the smaller token, so the answer does not depend on
+    /// the hint or the path.
     pub fn closest_point_in(
         &self,
         p: &Vector3<f64>,
@@ -657,23 +683,15 @@ impl TriMesh {
         tolerance: f64,
     ) -> Option<(SurfacePoint, u32)> {
         let bound = search_bound(tolerance);
-        let mut best_d2 = f64::INFINITY;
-        let mut best: Option<(SurfacePoint, u32)> = None;
-        let test = |i: u32, best_d2: &mut f64, best: &mut Option<(SurfacePoint, u32)>| {
-            let lt = &self.leaf_tris[i as usize];
-            let [a, b, c] = &lt.corners;
-            let x = closest_on_triangle(p, a, b, c);
-            let d2 = (x - p).norm_squared();
-            if d2 < *best_d2 || (d2 == *best_d2 && best.as_ref().is_some_and(|b| i < b.1)) {
-                *best_d2 = d2;
-                *best = Some((SurfacePoint { point: x, normal: lt.normal }, i));
-            }
-        };
+        let mut best = Best::NONE;
+        if self.walk_cell(p, set, &bound, &mut best) {
+            return self.answer(best);
+        }
         if let Some(h) = hint.filter(|&h| set.has(h) && (h as usize) < self.leaf_tris.len()) {
-            test(h, &mut best_d2, &mut best);
+            self.test_leaf(p, h, &mut best);
         }
         // The bound and its square root change only when the best improves.
-        let mut lim = bound(best_d2);
+        let mut lim = bound(best.d2);
         let mut root = lim.sqrt();
         // Single-precision pre-selection relative to the mesh centre: a group of eight blocks (by
         // their spheres and boxes), then a block of eight triangles (by their spheres and planes)
@@ -715,19 +733,88 @@ impl TriMesh {
                     if plane * plane > lim {
                         continue;
                     }
-                    test(k as u32, &mut best_d2, &mut best);
-                    lim = bound(best_d2);
+                    self.test_leaf(p, k as u32, &mut best);
+                    lim = bound(best.d2);
                     root = lim.sqrt();
                 }
             }
         }
-        best
+        self.answer(best)
+    }
+
+    /// The candidate-cell search of the facing scan (see `cells`): walks the list of the cell
+    /// holding `p` in order of its lower bounds, testing the facing triangles, and returns whether
+    /// `best` is then the answer — the first entry past the pruning bound ends the search, and
+    /// once the list is done its cutoff bounds every triangle it leaves out. `false` (the scan
+    /// must go on from `best`) outside the grid or when the cutoff is within the bound.
+    fn walk_cell(&self, p: &Vector3<f64>, set: &FacingSet, bound: &impl Fn(f64) -> f64, best: &mut Best) -> bool {
+        let Some((entries, cutoff)) = self.candidate_grids().iter().find_map(|g| g.cell(p)) else { return false };
+        let mut lim = bound(best.d2);
+        for e in entries {
+            let lb = e.lb as f64;
+            if lb * lb > lim {
+                return true;
+            }
+            if !set.has(e.token) {
+                continue;
+            }
+            let Some(lt) = self.leaf_tris.get(e.token as usize) else { continue };
+            let plane = lt.normal.x * p.x + lt.normal.y * p.y + lt.normal.z * p.z - lt.offset;
+            if plane * plane > lim {
+                continue;
+            }
+            self.test_leaf(p, e.token, best);
+            lim = bound(best.d2);
+        }
+        cutoff * cutoff > lim
+    }
+
+    /// Tests leaf triangle `token` against `best` (ties to the smaller token).
+    #[inline]
+    fn test_leaf(&self, p: &Vector3<f64>, token: u32, best: &mut Best) {
+        let Some(lt) = self.leaf_tris.get(token as usize) else { return };
+        let [a, b, c] = &lt.corners;
+        let x = closest_on_triangle(p, a, b, c);
+        let d2 = (x - p).norm_squared();
+        if d2 < best.d2 || (d2 == best.d2 && token < best.token) {
+            *best = Best { d2, point: x, token };
+        }
+    }
+
+    /// The surface point and token of `best` (`None` if nothing was found).
+    fn answer(&self, best: Best) -> Option<(SurfacePoint, u32)> {
+        let lt = self.leaf_tris.get(best.token as usize)?;
+        Some((SurfacePoint { point: best.point, normal: lt.normal }, best.token))
     }
 
     /// Closest surface point to `p`; with `view`, only among triangles facing `view`.
     /// `None` when no triangle faces the viewpoint.
     pub fn closest_point(&self, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<SurfacePoint> {
         self.closest_point_hinted(p, view, None).map(|(sp, _)| sp)
+    }
+
+    /// The candidate cells of the facing scan, built on first use; `None` for meshes of more than
+    /// [`GRID_MAX_TRIANGLES`] triangles.
+    fn candidate_grids(&self) -> &[CandidateGrid] {
+        self.grid.get_or_init(|| {
+            if self.leaf_tris.len() > GRID_MAX_TRIANGLES {
+                return Vec::new();
+            }
+            let (lo, hi) = self.bounds();
+            let tris: Vec<GridTriangle> = self
+                .leaf_tris
+                .iter()
+                .map(|lt| GridTriangle {
+                    corners: lt.corners,
+                    centre: lt.centre,
+                    radius: lt.radius,
+                    normal: lt.normal,
+                    offset: lt.offset,
+                })
+                .collect();
+            let closest = |p: &Vector3<f64>, [a, b, c]: &[Vector3<f64>; 3]| closest_on_triangle(p, a, b, c);
+            vec![CandidateGrid::build(lo, hi, 0.5, 8192.0, &tris, closest)]
+        })
     }
 
     /// The margin of the single-precision pre-selections for a point `q` relative to the mesh
@@ -1264,7 +1351,13 @@ mod tests {
 
     #[test]
     fn tolerant_queries_stay_within_their_factor_of_the_exact_distance() {
-        let mesh = blob_mesh(0.03, 30, 40);
+        // 2,400 triangles take the scan alone, 160 the candidate cells first.
+        for mesh in [blob_mesh(0.03, 30, 40), blob_mesh(0.03, 8, 10)] {
+            tolerant_queries_within_their_factor(&mesh);
+        }
+    }
+
+    fn tolerant_queries_within_their_factor(mesh: &TriMesh) {
         let mut rng = ChaCha8Rng::seed_from_u64(13);
         let mut set = FacingSet::default();
         let (mut looser, mut total) = (0, 0);
@@ -1272,7 +1365,7 @@ mod tests {
             let p = crate::math::sample_unit_ball(&mut rng) * 0.08;
             let v = crate::math::sample_unit_vector(&mut rng) * 0.4;
             mesh.facing_set(&v, &mut set);
-            let want = brute(&mesh, &p, Some(&v)).unwrap();
+            let want = brute(mesh, &p, Some(&v)).unwrap();
             for tau in [0.05, 0.5] {
                 let hint = Some(rng.random_range(0..mesh.triangles.len() as u32));
                 let scan = mesh.closest_point_in_within(&p, &set, hint, tau).unwrap().0;
@@ -1286,6 +1379,68 @@ mod tests {
         }
         // The tolerance is used (some answers are not the exact ones), not only allowed.
         assert!(looser > 0 && looser < total, "{looser} of {total} answers inexact");
+    }
+
+    #[test]
+    fn candidate_lists_bound_every_triangle_from_below_even_on_cell_boundaries() {
+        // For points anywhere in the grid — on cell faces and corners too, where the lookup may
+        // round into a neighbour — each listed bound is at most the true distance, the list is
+        // sorted, and the cutoff bounds every triangle left out. A flat box mesh lists all its
+        // triangles; the 160-triangle blob leaves most out.
+        for mesh in [blob_mesh(0.03, 8, 10), box_mesh(Vector3::new(0.01, 0.02, 0.03))] {
+            let grid = &mesh.candidate_grids()[0];
+            let (origin, size, dims) = grid.layout();
+            let mut rng = ChaCha8Rng::seed_from_u64(14);
+            let (mut unlisted, mut checked) = (0, 0);
+            for i in 0..2000 {
+                let mut q: Vector3<f64> = Vector3::from_fn(|k, _| rng.random_range(0.0..dims[k] as f64));
+                // Every other point snapped onto cell faces (one to three coordinates).
+                for k in 0..(i % 4).min(3) {
+                    q[k] = q[k].floor();
+                }
+                let p = origin + q * size;
+                let Some((entries, cutoff)) = grid.cell(&p) else { continue };
+                let exact = |t: u32| {
+                    let [a, b, c] = mesh.leaf_tris[t as usize].corners;
+                    (closest_on_triangle(&p, &a, &b, &c) - p).norm()
+                };
+                assert!(entries.windows(2).all(|w| w[0].lb <= w[1].lb), "list not sorted");
+                assert!(entries.last().is_none_or(|e| e.lb as f64 <= cutoff));
+                for e in entries {
+                    assert!(e.lb as f64 <= exact(e.token), "bound {} above {}", e.lb, exact(e.token));
+                }
+                for t in 0..mesh.leaf_tris.len() as u32 {
+                    if entries.iter().all(|e| e.token != t) {
+                        assert!(cutoff <= exact(t), "cutoff {cutoff} above {}", exact(t));
+                        unlisted += 1;
+                    }
+                }
+                checked += 1;
+            }
+            assert!(checked > 1900, "{checked} points in the grid");
+            if mesh.triangles.len() > super::super::cells::MAX_LIST {
+                assert!(unlisted > 0);
+            }
+        }
+    }
+
+    #[test]
+    fn candidate_walk_hands_over_to_the_scan_when_nothing_near_faces_the_sensor() {
+        // Seen from far −x, only the −x half of the blob faces the sensor: a point just outside
+        // its +x side has no facing triangle in its cell's list, so the walk cannot settle it and
+        // the scan must; a point on the −x side is settled by the walk. Both equal brute force.
+        let mesh = blob_mesh(0.03, 8, 10);
+        let v = Vector3::new(-0.4, 0.01, 0.02);
+        let mut set = FacingSet::default();
+        mesh.facing_set(&v, &mut set);
+        let bound = search_bound(0.0);
+        for (p, settled) in [(Vector3::new(0.034, 0.002, -0.001), false), (Vector3::new(-0.033, 0.001, 0.002), true)] {
+            let mut best = Best::NONE;
+            assert_eq!(mesh.walk_cell(&p, &set, &bound, &mut best), settled, "at {p:?}");
+            let want = brute(&mesh, &p, Some(&v)).unwrap();
+            let got = (mesh.closest_point_in(&p, &set, None).unwrap().0.point - p).norm();
+            assert!((got - want).abs() < 1e-15, "{got} vs {want}");
+        }
     }
 
     #[test]

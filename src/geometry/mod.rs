@@ -7,6 +7,7 @@
 //! sensor. When nothing faces the viewpoint (it lies inside the object), the plain closest point is
 //! used, so the likelihood stays defined.
 
+mod cells;
 pub mod cloud_io;
 pub mod mesh;
 pub mod mesh_io;

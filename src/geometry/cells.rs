@@ -1,0 +1,154 @@
+//! Candidate cells for the closest-point queries of small meshes (the visible-surface closest point
+//! of the paper's Eq. 4, evaluated for every measurement of every particle).
+//!
+//! How it works. A uniform grid of about [`TARGET_CELLS`] cubic cells covers the mesh's bounding
+//! box padded by a quarter of its longest side, where the points of every plausible pose lie. For
+//! each cell and each triangle, the distance d from the cell centre to the triangle, less the
+//! cell's half diagonal r, is a lower bound of the distance from any point of the cell to that
+//! triangle (triangle inequality: d(p, t) ≥ d(c, t) − |p − c|). A cell lists the triangles
+//! nearest by that bound, sorted, as long as the bound is within [`slack`](CandidateGrid) of the
+//! largest distance any point of the cell can have to its nearest triangle (at most [`MAX_LIST`]
+//! entries), and keeps the bound of the first one it leaves out (its *cutoff*). A query walks its
+//! cell's list in order and stops at the first entry whose bound exceeds the pruning bound: every
+//! later entry, and every triangle not listed, is at least as far, so the answer is that of a full
+//! scan (the triangles that do not face the viewpoint are skipped entry by entry). Only when the
+//! list runs out before its cutoff exceeds the bound (the nearest facing triangles lie beyond the
+//! list, e.g. a point behind the object) does the query fall back to the scan. Points outside the
+//! grid take the scan too.
+//!
+//! The bounds are stored in single precision rounded down after subtracting 10⁻⁶ of the half
+//! diagonal and 10⁻⁷ of the mesh size, which covers the rounding of the cell lookup and of the
+//! distances, so they never exceed the true distance: exact answers are unchanged.
+
+use super::wide::down;
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// Most triangles a cell lists.
+pub(super) const MAX_LIST: usize = 32;
+/// Cells along an axis at most.
+const MAX_DIM: usize = 64;
+
+/// One listed triangle: a lower bound of its distance from any point of the cell (m, single
+/// precision, rounded down) and its token (index in the mesh's leaf order).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Entry {
+    pub lb: f32,
+    pub token: u32,
+}
+
+/// A triangle for [`CandidateGrid::build`]: its corners and a bounding sphere.
+pub(super) struct GridTriangle {
+    pub corners: [Vector3<f64>; 3],
+    pub centre: Vector3<f64>,
+    pub radius: f64,
+    /// Unit normal and plane offset n·a.
+    pub normal: Vector3<f64>,
+    pub offset: f64,
+}
+
+/// The grid: cells in x-fastest order, each a slice of `entries` (from `offsets`) and a cutoff.
+#[derive(Debug, Clone)]
+pub(super) struct CandidateGrid {
+    origin: Vector3<f64>,
+    inv_size: f64,
+    dims: [usize; 3],
+    dims_f: [f64; 3],
+    offsets: Vec<u32>,
+    entries: Vec<Entry>,
+    /// Per cell, a lower bound of the distance to every triangle it does not list (∞ if none).
+    cutoff: Vec<f32>,
+}
+
+impl CandidateGrid {
+    /// Builds the grid over the triangles `tris` (in token order) whose vertices lie in the box
+    /// `lo`–`hi`, padded by `pad_factor` times its longest side, with about `target_cells` cells;
+    /// `closest` is the exact point–triangle closest point.
+    pub(super) fn build(
+        lo: Vector3<f64>,
+        hi: Vector3<f64>,
+        pad_factor: f64,
+        target_cells: f64,
+        tris: &[GridTriangle],
+        closest: impl Fn(&Vector3<f64>, &[Vector3<f64>; 3]) -> Vector3<f64> + Sync,
+    ) -> Self {
+        let side = (hi - lo).max();
+        let pad = pad_factor * side;
+        let origin = lo - Vector3::repeat(pad);
+        let span = (hi - lo) + Vector3::repeat(2.0 * pad);
+        let size = (span.x * span.y * span.z / target_cells).cbrt();
+        let dims = [0, 1, 2].map(|k| ((span[k] / size).ceil() as usize).clamp(1, MAX_DIM));
+        // The cells are cubes of the largest size the clamped dimensions need.
+        let size = (0..3).map(|k| span[k] / dims[k] as f64).fold(size, f64::max);
+        let half_diagonal = size * 3f64.sqrt() / 2.0;
+        // Covers the rounding of the cell lookup and of the distances (see the module docs).
+        let reach = half_diagonal * (1.0 + 1e-6) + 1e-7 * side;
+        let slack = 4.0 * half_diagonal;
+        let lower = |d: f64| down((d - reach).max(0.0));
+        let cells: Vec<(Vec<Entry>, f32)> = (0..dims[0] * dims[1] * dims[2])
+            .into_par_iter()
+            .map(|c| {
+                let (i, j, k) = (c % dims[0], (c / dims[0]) % dims[1], c / (dims[0] * dims[1]));
+                let centre = origin + Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * size;
+                // Cheap lower bounds first (bounding sphere and plane); exact distances only for
+                // the triangles that can be listed.
+                let cheap: Vec<f64> = tris
+                    .iter()
+                    .map(|t| ((centre - t.centre).norm() - t.radius).max((t.normal.dot(&centre) - t.offset).abs()))
+                    .collect();
+                let mut nearest = f64::INFINITY;
+                for (t, tri) in tris.iter().enumerate() {
+                    if cheap[t] < nearest {
+                        nearest = nearest.min((closest(&centre, &tri.corners) - centre).norm());
+                    }
+                }
+                // Every point of the cell lies within `nearest + half_diagonal` of a triangle.
+                let keep_below = nearest + half_diagonal + slack;
+                let mut near = Vec::new();
+                let mut unlisted = f64::INFINITY;
+                for (t, tri) in tris.iter().enumerate() {
+                    if cheap[t] <= keep_below {
+                        near.push(((closest(&centre, &tri.corners) - centre).norm(), t as u32));
+                    } else {
+                        unlisted = unlisted.min(cheap[t].max(0.0));
+                    }
+                }
+                near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let listed = near.iter().take(MAX_LIST).take_while(|a| a.0 <= keep_below).count();
+                let entries = near[..listed].iter().map(|&(d, token)| Entry { lb: lower(d), token }).collect();
+                let unlisted = near.get(listed).map_or(unlisted, |a| a.0.min(unlisted));
+                (entries, if unlisted.is_finite() { lower(unlisted) } else { f32::INFINITY })
+            })
+            .collect();
+        let mut offsets = Vec::with_capacity(cells.len() + 1);
+        let mut entries = Vec::new();
+        let mut cutoff = Vec::with_capacity(cells.len());
+        offsets.push(0);
+        for (list, cut) in cells {
+            entries.extend(list);
+            offsets.push(entries.len() as u32);
+            cutoff.push(cut);
+        }
+        Self { origin, inv_size: 1.0 / size, dims, dims_f: dims.map(|n| n as f64), offsets, entries, cutoff }
+    }
+
+    /// The list and cutoff of the cell holding `p`; `None` outside the grid (or for NaN).
+    #[inline]
+    pub(super) fn cell(&self, p: &Vector3<f64>) -> Option<(&[Entry], f64)> {
+        let q = (p - self.origin) * self.inv_size;
+        let [nx, ny, nz] = self.dims_f;
+        // Written so that NaN fails.
+        if !(q.x >= 0.0 && q.y >= 0.0 && q.z >= 0.0 && q.x < nx && q.y < ny && q.z < nz) {
+            return None;
+        }
+        let index = q.x as usize + self.dims[0] * (q.y as usize + self.dims[1] * q.z as usize);
+        let (s, e) = (*self.offsets.get(index)? as usize, *self.offsets.get(index + 1)? as usize);
+        Some((self.entries.get(s..e)?, *self.cutoff.get(index)? as f64))
+    }
+
+    /// The grid's first corner, cell size and cells per axis.
+    #[cfg(test)]
+    pub(super) fn layout(&self) -> (Vector3<f64>, f64, [usize; 3]) {
+        (self.origin, 1.0 / self.inv_size, self.dims)
+    }
+}
