@@ -193,7 +193,7 @@ impl Best {
 
 /// Meshes with more triangles take the facing scan without candidate cells (their build would
 /// cost more than it saves).
-pub const GRID_MAX_TRIANGLES: usize = 2048;
+pub const GRID_MAX_TRIANGLES: usize = 1024;
 
 /// Lanes of a [`BoundBlock`].
 const LANES: usize = 8;
@@ -248,15 +248,19 @@ impl BoundBlock {
 /// Bit l set where `slack[l]` is negative (its sign bit: compiles to a move-mask). The
 /// pre-selections' margins keep every lane that must pass strictly below zero.
 #[inline]
-fn negative_lanes(slack: &[f32; LANES]) -> u32 {
-    slack.iter().enumerate().fold(0u32, |m, (l, s)| m | ((s.to_bits() >> 31) << l))
+pub(super) fn negative_lanes(slack: &[f32; LANES]) -> u32 {
+    // A move-mask (two on SSE2), which plain Rust cannot express.
+    wide::f32x8::from(*slack).move_mask() as u32
 }
 
-/// Normals and first corners of eight leaf triangles (structure of arrays).
+/// Normals and first corners of eight leaf triangles (structure of arrays), in double precision
+/// and in single precision relative to the mesh centre.
 #[derive(Debug, Clone, Copy)]
 struct FaceBlock {
     n: [[f64; LANES]; 3],
     a: [[f64; LANES]; 3],
+    nf: [[f32; LANES]; 3],
+    af: [[f32; LANES]; 3],
 }
 
 /// Bounding spheres and boxes of eight consecutive [`BoundBlock`]s (single precision, relative to
@@ -453,16 +457,24 @@ impl TriMesh {
     /// and bounds each block by a sphere around its triangles' spheres (rounded up) and by the box
     /// of their corners.
     fn build_scan_blocks(&mut self) {
+        let centre = self.centre;
         self.face_blocks = self
             .leaf_tris
             .chunks(LANES)
             .map(|chunk| {
                 // Padding lanes (zero normal) never face anything.
-                let mut f = FaceBlock { n: [[0.0; LANES]; 3], a: [[0.0; LANES]; 3] };
+                let mut f = FaceBlock {
+                    n: [[0.0; LANES]; 3],
+                    a: [[0.0; LANES]; 3],
+                    nf: [[0.0; LANES]; 3],
+                    af: [[0.0; LANES]; 3],
+                };
                 for (l, lt) in chunk.iter().enumerate() {
                     for k in 0..3 {
                         f.n[k][l] = lt.normal[k];
                         f.a[k][l] = lt.corners[0][k];
+                        f.nf[k][l] = lt.normal[k] as f32;
+                        f.af[k][l] = (lt.corners[0][k] - centre[k]) as f32;
                     }
                 }
                 f
@@ -640,14 +652,34 @@ impl TriMesh {
     pub fn facing_set(&self, v: &Vector3<f64>, out: &mut FacingSet) {
         out.facing.clear();
         out.groups.clear();
+        // Eight lanes at a time in single precision relative to the mesh centre, where the value
+        // is farther from zero than the margin (100 times its rounding); the lanes within it
+        // take the back-face test of `faces` (same expression), so the bits are those of `faces`.
+        let q = v - self.centre;
+        let margin = self.single_precision_margin(&q);
+        let (qf, m) = ([q.x as f32, q.y as f32, q.z as f32], margin.unwrap_or(0.0) as f32);
         for f in &self.face_blocks {
-            // The back-face test of `faces` (same expression), eight lanes at a time.
-            let mut bits = 0u8;
-            for l in 0..LANES {
-                let value = facing_value([f.n[0][l], f.n[1][l], f.n[2][l]], [f.a[0][l], f.a[1][l], f.a[2][l]], v);
-                bits |= ((value > 0.0) as u8) << l;
+            let exact =
+                |l: usize| facing_value([f.n[0][l], f.n[1][l], f.n[2][l]], [f.a[0][l], f.a[1][l], f.a[2][l]], v);
+            let (mut bits, mut unsure) = (0u32, (1u32 << LANES) - 1);
+            if margin.is_some() {
+                let (mut above, mut near) = ([0f32; LANES], [0f32; LANES]);
+                for l in 0..LANES {
+                    let value = f.nf[0][l] * (qf[0] - f.af[0][l])
+                        + f.nf[1][l] * (qf[1] - f.af[1][l])
+                        + f.nf[2][l] * (qf[2] - f.af[2][l]);
+                    above[l] = m - value;
+                    near[l] = value.abs() - m;
+                }
+                bits = negative_lanes(&above);
+                unsure = negative_lanes(&near);
             }
-            out.facing.push(bits);
+            while unsure != 0 {
+                let l = unsure.trailing_zeros() as usize;
+                unsure &= unsure - 1;
+                bits = (bits & !(1 << l)) | (((exact(l) > 0.0) as u32) << l);
+            }
+            out.facing.push(bits as u8);
         }
         for chunk in out.facing.chunks(LANES) {
             out.groups.push(chunk.iter().enumerate().fold(0u8, |m, (b, &bits)| m | (((bits != 0) as u8) << b)));
@@ -937,7 +969,9 @@ impl TriMesh {
                     Child::Inner(ni) => {
                         let node = &self.wide[ni as usize];
                         let d2 = node.box_dist2(qf);
-                        let near = (0..WIDTH).fold(0u32, |m, l| m | (((d2[l] as f64 <= lim) as u32) << l));
+                        // d2 ≤ lim, with lim rounded up (a superset: this only pre-selects).
+                        let limf = up(lim).next_up();
+                        let near = negative_lanes(&d2.map(|d| d - limf));
                         let mut mask = near & node.occupied;
                         // The cone tests (which depend on the viewpoint only) where a box is near.
                         if let (Some((v, m)), true) = (vf, mask != 0) {

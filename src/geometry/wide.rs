@@ -138,7 +138,7 @@ impl WideNode {
     /// [`super::mesh`] holds with `margin` to spare.
     #[inline]
     pub(super) fn may_face(&self, v: [f32; 3], margin: f32) -> u32 {
-        let mut back = [0u32; WIDTH];
+        let mut back = [0f32; WIDTH];
         for (l, b) in back.iter_mut().enumerate() {
             let d = [v[0] - self.centre[0][l], v[1] - self.centre[1][l], v[2] - self.centre[2][l]];
             let a = [self.axis[0][l], self.axis[1][l], self.axis[2][l]];
@@ -147,8 +147,9 @@ impl WideNode {
             let c = [a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]];
             let cross = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
             let slack = -ad * self.cos[l] - cross * self.sin[l] - self.radius[l] - margin;
-            *b = ((self.cos[l] > 0.0) & (slack >= 0.0)) as u32;
+            // Negative where the child may face v.
+            *b = if (self.cos[l] > 0.0) & (slack >= 0.0) { 1.0 } else { -1.0 };
         }
-        back.iter().enumerate().fold(0u32, |m, (l, &b)| m | ((b ^ 1) << l))
+        super::mesh::negative_lanes(&back)
     }
 }
