@@ -26,6 +26,8 @@ use rayon::prelude::*;
 
 /// Most triangles a cell lists.
 pub(super) const MAX_LIST: usize = 32;
+/// Triangles per cell whose exact distance is computed (those of smallest cheap bound).
+const HEAD: usize = MAX_LIST + 8;
 /// Cells along an axis at most.
 const MAX_DIM: usize = 64;
 
@@ -96,27 +98,24 @@ impl CandidateGrid {
                     .iter()
                     .map(|t| ((centre - t.centre).norm() - t.radius).max((t.normal.dot(&centre) - t.offset).abs()))
                     .collect();
-                let mut nearest = f64::INFINITY;
-                for (t, tri) in tris.iter().enumerate() {
-                    if cheap[t] < nearest {
-                        nearest = nearest.min((closest(&centre, &tri.corners) - centre).norm());
-                    }
+                let exact = |t: u32| (closest(&centre, &tris[t as usize].corners) - centre).norm();
+                // Exact distances only for the HEAD triangles of smallest cheap bound: every other
+                // one is at least the smallest cheap bound among them (`rest`).
+                let mut order: Vec<u32> = (0..tris.len() as u32).collect();
+                let by_cheap = |a: &u32, b: &u32| cheap[*a as usize].total_cmp(&cheap[*b as usize]).then(a.cmp(b));
+                let head = HEAD.min(order.len());
+                if head < order.len() {
+                    order.select_nth_unstable_by(head, by_cheap);
                 }
-                // Every point of the cell lies within `nearest + half_diagonal` of a triangle.
-                let keep_below = nearest + half_diagonal + slack;
-                let mut near = Vec::new();
-                let mut unlisted = f64::INFINITY;
-                for (t, tri) in tris.iter().enumerate() {
-                    if cheap[t] <= keep_below {
-                        near.push(((closest(&centre, &tri.corners) - centre).norm(), t as u32));
-                    } else {
-                        unlisted = unlisted.min(cheap[t].max(0.0));
-                    }
-                }
+                let rest = order[head..].iter().map(|&t| cheap[t as usize]).fold(f64::INFINITY, f64::min).max(0.0);
+                let mut near: Vec<(f64, u32)> = order[..head].iter().map(|&t| (exact(t), t)).collect();
                 near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                let listed = near.iter().take(MAX_LIST).take_while(|a| a.0 <= keep_below).count();
+                // Every point of the cell lies within `nearest + half_diagonal` of a triangle.
+                let keep_below = near.first().map_or(f64::INFINITY, |a| a.0).min(rest) + half_diagonal + slack;
+                // Listed: in order, while below both `keep_below` and every unlisted distance.
+                let listed = near.iter().take(MAX_LIST).take_while(|a| a.0 <= keep_below && a.0 <= rest).count();
                 let entries = near[..listed].iter().map(|&(d, token)| Entry { lb: lower(d), token }).collect();
-                let unlisted = near.get(listed).map_or(unlisted, |a| a.0.min(unlisted));
+                let unlisted = near.get(listed).map_or(rest, |a| a.0.min(rest));
                 (entries, if unlisted.is_finite() { lower(unlisted) } else { f32::INFINITY })
             })
             .collect();
