@@ -85,6 +85,14 @@ impl<'a> MeasurementModel<'a> {
                 for (i, d) in self.points.iter().enumerate() {
                     let dl = rt * (d - t);
                     let hint = Some(scratch.hints[i]).filter(|&h| h != u32::MAX);
+                    // C = σ²I: the squared distance alone (the same value as below).
+                    if let (true, Some(w)) = (use_list, self.isotropic) {
+                        if let Some((d2, token)) = m.closest_dist2_in_within(&dl, &scratch.facing, hint, tolerance) {
+                            scratch.hints[i] = token;
+                            scratch.terms.push(d2 * w);
+                            continue;
+                        }
+                    }
                     let found = if use_list {
                         m.closest_point_in_within(&dl, &scratch.facing, hint, tolerance)
                     } else {

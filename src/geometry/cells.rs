@@ -99,19 +99,33 @@ impl CandidateGrid {
                     .map(|t| ((centre - t.centre).norm() - t.radius).max((t.normal.dot(&centre) - t.offset).abs()))
                     .collect();
                 let exact = |t: u32| (closest(&centre, &tris[t as usize].corners) - centre).norm();
-                // Exact distances only for the HEAD triangles of smallest cheap bound: every other
-                // one is at least the smallest cheap bound among them (`rest`).
+                // Exact distances for the HEAD triangles of smallest cheap bound, then for the others
+                // whose cheap bound admits them to the list (usually none).
                 let mut order: Vec<u32> = (0..tris.len() as u32).collect();
                 let by_cheap = |a: &u32, b: &u32| cheap[*a as usize].total_cmp(&cheap[*b as usize]).then(a.cmp(b));
                 let head = HEAD.min(order.len());
                 if head < order.len() {
                     order.select_nth_unstable_by(head, by_cheap);
                 }
-                let rest = order[head..].iter().map(|&t| cheap[t as usize]).fold(f64::INFINITY, f64::min).max(0.0);
                 let mut near: Vec<(f64, u32)> = order[..head].iter().map(|&t| (exact(t), t)).collect();
                 near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 // Every point of the cell lies within `nearest + half_diagonal` of a triangle.
-                let keep_below = near.first().map_or(f64::INFINITY, |a| a.0).min(rest) + half_diagonal + slack;
+                let keep_below = near.first().map_or(f64::INFINITY, |a| a.0) + half_diagonal + slack;
+                // The others whose cheap bound admits them to the list get their exact distance
+                // too; `rest` bounds the remaining ones.
+                let admit = near.get(MAX_LIST - 1).map_or(f64::INFINITY, |a| a.0).min(keep_below);
+                let mut rest = f64::INFINITY;
+                let before = near.len();
+                for &t in &order[head..] {
+                    if cheap[t as usize] <= admit {
+                        near.push((exact(t), t));
+                    } else {
+                        rest = rest.min(cheap[t as usize].max(0.0));
+                    }
+                }
+                if near.len() > before {
+                    near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                }
                 // Listed: in order, while below both `keep_below` and every unlisted distance.
                 let listed = near.iter().take(MAX_LIST).take_while(|a| a.0 <= keep_below && a.0 <= rest).count();
                 let entries = near[..listed].iter().map(|&(d, token)| Entry { lb: lower(d), token }).collect();

@@ -714,10 +714,28 @@ impl TriMesh {
         hint: Option<u32>,
         tolerance: f64,
     ) -> Option<(SurfacePoint, u32)> {
+        self.answer(self.search_in(p, set, hint, tolerance))
+    }
+
+    /// [`Self::closest_point_in_within`]'s squared distance and token only (the same values,
+    /// without building the surface point).
+    pub fn closest_dist2_in_within(
+        &self,
+        p: &Vector3<f64>,
+        set: &FacingSet,
+        hint: Option<u32>,
+        tolerance: f64,
+    ) -> Option<(f64, u32)> {
+        let best = self.search_in(p, set, hint, tolerance);
+        (best.token != Best::NONE.token).then_some((best.d2, best.token))
+    }
+
+    /// The facing-set search of [`Self::closest_point_in_within`].
+    fn search_in(&self, p: &Vector3<f64>, set: &FacingSet, hint: Option<u32>, tolerance: f64) -> Best {
         let bound = search_bound(tolerance);
         let mut best = Best::NONE;
         if self.walk_cell(p, set, &bound, &mut best) {
-            return self.answer(best);
+            return best;
         }
         if let Some(h) = hint.filter(|&h| set.has(h) && (h as usize) < self.leaf_tris.len()) {
             self.test_leaf(p, h, &mut best);
@@ -771,7 +789,7 @@ impl TriMesh {
                 }
             }
         }
-        self.answer(best)
+        best
     }
 
     /// The candidate-cell search of the facing scan (see `cells`): walks the list of the cell
@@ -1369,6 +1387,11 @@ mod tests {
             let want = brute(&mesh, &p, Some(&v)).unwrap();
             let plain = mesh.closest_point_in(&p, &set, None).unwrap();
             assert!(((plain.0.point - p).norm() - want).abs() < 1e-12);
+            // The distance-only query gives the same value and token.
+            assert_eq!(
+                mesh.closest_dist2_in_within(&p, &set, None, 0.0),
+                Some(((plain.0.point - p).norm_squared(), plain.1))
+            );
             let tree = mesh.closest_point_hinted(&p, Some(&v), None).unwrap();
             assert!(((tree.0.point - p).norm() - want).abs() < 1e-12);
             for _ in 0..3 {
