@@ -1,24 +1,26 @@
 //! Candidate cells for the closest-point queries of small meshes (the visible-surface closest point
 //! of the paper's Eq. 4, evaluated for every measurement of every particle).
 //!
-//! How it works. A uniform grid of about [`TARGET_CELLS`] cubic cells covers the mesh's bounding
-//! box padded by a quarter of its longest side, where the points of every plausible pose lie. For
-//! each cell and each triangle, the distance d from the cell centre to the triangle, less the
-//! cell's half diagonal r, is a lower bound of the distance from any point of the cell to that
-//! triangle (triangle inequality: d(p, t) ≥ d(c, t) − |p − c|). A cell lists the triangles
-//! nearest by that bound, sorted, as long as the bound is within [`slack`](CandidateGrid) of the
-//! largest distance any point of the cell can have to its nearest triangle (at most [`MAX_LIST`]
-//! entries), and keeps the bound of the first one it leaves out (its *cutoff*). A query walks its
-//! cell's list in order and stops at the first entry whose bound exceeds the pruning bound: every
-//! later entry, and every triangle not listed, is at least as far, so the answer is that of a full
-//! scan (the triangles that do not face the viewpoint are skipped entry by entry). Only when the
-//! list runs out before its cutoff exceeds the bound (the nearest facing triangles lie beyond the
-//! list, e.g. a point behind the object) does the query fall back to the scan. Points outside the
-//! grid take the scan too.
+//! How it works. A uniform grid of cubic cells (8,192 or so for the mesh's facing scan) covers
+//! the mesh's bounding box padded by half its longest side, where the points of every plausible
+//! pose lie. For each cell, the exact distance d(c, t) from its centre c to each of the triangles
+//! nearest it is computed (the 40 of smallest bounding-sphere or plane bound, and any other that
+//! bound admits). A cell lists, sorted by d(c, t), the triangles within four half diagonals of the
+//! farthest any point of the cell can be from its nearest triangle (at most [`MAX_LIST`]), and
+//! keeps a lower bound of d(c, t) for every triangle it leaves out (its *cutoff*). A query at p,
+//! r = |p − c| from its cell's centre, has d(p, t) ≥ d(c, t) − r for every triangle (triangle
+//! inequality); it walks the list in order and stops at the first entry whose bound exceeds the
+//! pruning bound: every later entry, and every triangle not listed, is at least as far, so the
+//! answer is that of a full scan (triangles that do not face the viewpoint are skipped entry by
+//! entry). Only when the list runs out before the cutoff's bound exceeds the pruning bound (the
+//! nearest facing triangles lie beyond the list, e.g. for a point behind the object) does the
+//! query fall back to the scan; points outside the grid take the scan too.
 //!
-//! The bounds are stored in single precision rounded down after subtracting 10⁻⁶ of the half
-//! diagonal and 10⁻⁷ of the mesh size, which covers the rounding of the cell lookup and of the
-//! distances, so they never exceed the true distance: exact answers are unchanged.
+//! The distances are stored in single precision, rounded down after subtracting 10⁻⁶ of the half
+//! diagonal and 10⁻⁷ of the mesh size; r is rounded up, and the build and the query compute the
+//! cell centre by one expression. So the bounds never exceed the true distances and exact
+//! answers are unchanged. The grid is built once per mesh, on first use, in parallel over cells
+//! (the result does not depend on the thread count).
 
 use super::wide::down;
 use nalgebra::Vector3;
@@ -31,12 +33,18 @@ const HEAD: usize = MAX_LIST + 8;
 /// Cells along an axis at most.
 const MAX_DIM: usize = 64;
 
-/// One listed triangle: a lower bound of its distance from any point of the cell (m, single
-/// precision, rounded down) and its token (index in the mesh's leaf order).
+/// One listed triangle: its distance from the cell centre (m, single precision, rounded down
+/// after subtracting the rounding margin) and its token (index in the mesh's leaf order).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Entry {
-    pub lb: f32,
+    pub dist: f32,
     pub token: u32,
+}
+
+/// Centre of cell `ijk` (one expression for the build and the queries).
+#[inline]
+fn cell_centre(origin: Vector3<f64>, size: f64, ijk: [usize; 3]) -> Vector3<f64> {
+    origin + Vector3::new(ijk[0] as f64 + 0.5, ijk[1] as f64 + 0.5, ijk[2] as f64 + 0.5) * size
 }
 
 /// A triangle for [`CandidateGrid::build`]: its corners and a bounding sphere.
@@ -53,12 +61,14 @@ pub(super) struct GridTriangle {
 #[derive(Debug, Clone)]
 pub(super) struct CandidateGrid {
     origin: Vector3<f64>,
+    size: f64,
     inv_size: f64,
     dims: [usize; 3],
     dims_f: [f64; 3],
     offsets: Vec<u32>,
     entries: Vec<Entry>,
-    /// Per cell, a lower bound of the distance to every triangle it does not list (∞ if none).
+    /// Per cell, a lower bound of the centre's distance to every triangle it does not list (∞ if
+    /// none).
     cutoff: Vec<f32>,
 }
 
@@ -84,14 +94,14 @@ impl CandidateGrid {
         let size = (0..3).map(|k| span[k] / dims[k] as f64).fold(size, f64::max);
         let half_diagonal = size * 3f64.sqrt() / 2.0;
         // Covers the rounding of the cell lookup and of the distances (see the module docs).
-        let reach = half_diagonal * (1.0 + 1e-6) + 1e-7 * side;
+        let margin = half_diagonal * 1e-6 + 1e-7 * side;
         let slack = 4.0 * half_diagonal;
-        let lower = |d: f64| down((d - reach).max(0.0));
+        let lower = |d: f64| down(d - margin);
         let cells: Vec<(Vec<Entry>, f32)> = (0..dims[0] * dims[1] * dims[2])
             .into_par_iter()
             .map(|c| {
                 let (i, j, k) = (c % dims[0], (c / dims[0]) % dims[1], c / (dims[0] * dims[1]));
-                let centre = origin + Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * size;
+                let centre = cell_centre(origin, size, [i, j, k]);
                 // Cheap lower bounds first (bounding sphere and plane); exact distances only for
                 // the triangles that can be listed.
                 let cheap: Vec<f64> = tris
@@ -128,7 +138,7 @@ impl CandidateGrid {
                 }
                 // Listed: in order, while below both `keep_below` and every unlisted distance.
                 let listed = near.iter().take(MAX_LIST).take_while(|a| a.0 <= keep_below && a.0 <= rest).count();
-                let entries = near[..listed].iter().map(|&(d, token)| Entry { lb: lower(d), token }).collect();
+                let entries = near[..listed].iter().map(|&(d, token)| Entry { dist: lower(d), token }).collect();
                 let unlisted = near.get(listed).map_or(rest, |a| a.0.min(rest));
                 (entries, if unlisted.is_finite() { lower(unlisted) } else { f32::INFINITY })
             })
@@ -142,26 +152,32 @@ impl CandidateGrid {
             offsets.push(entries.len() as u32);
             cutoff.push(cut);
         }
-        Self { origin, inv_size: 1.0 / size, dims, dims_f: dims.map(|n| n as f64), offsets, entries, cutoff }
+        Self { origin, size, inv_size: 1.0 / size, dims, dims_f: dims.map(|n| n as f64), offsets, entries, cutoff }
     }
 
-    /// The list and cutoff of the cell holding `p`; `None` outside the grid (or for NaN).
+    /// The list and cutoff of the cell holding `p`, and the distance r from `p` to the cell centre
+    /// (rounded up): d(p, t) ≥ `dist` − r for every entry, and ≥ cutoff − r for every triangle
+    /// not listed. `None` outside the grid (or for NaN).
     #[inline]
-    pub(super) fn cell(&self, p: &Vector3<f64>) -> Option<(&[Entry], f64)> {
+    pub(super) fn cell(&self, p: &Vector3<f64>) -> Option<(&[Entry], f64, f64)> {
         let q = (p - self.origin) * self.inv_size;
         let [nx, ny, nz] = self.dims_f;
         // Written so that NaN fails.
         if !(q.x >= 0.0 && q.y >= 0.0 && q.z >= 0.0 && q.x < nx && q.y < ny && q.z < nz) {
             return None;
         }
-        let index = q.x as usize + self.dims[0] * (q.y as usize + self.dims[1] * q.z as usize);
+        // In range (checked above, and at most MAX_DIM): the i32 conversion is the cheaper one.
+        let ijk = [q.x as i32 as usize, q.y as i32 as usize, q.z as i32 as usize];
+        let index = ijk[0] + self.dims[0] * (ijk[1] + self.dims[1] * ijk[2]);
         let (s, e) = (*self.offsets.get(index)? as usize, *self.offsets.get(index + 1)? as usize);
-        Some((self.entries.get(s..e)?, *self.cutoff.get(index)? as f64))
+        // The same centre as the build's, bit for bit.
+        let r = (p - cell_centre(self.origin, self.size, ijk)).norm() * (1.0 + 1e-9);
+        Some((self.entries.get(s..e)?, *self.cutoff.get(index)? as f64, r))
     }
 
     /// The grid's first corner, cell size and cells per axis.
     #[cfg(test)]
     pub(super) fn layout(&self) -> (Vector3<f64>, f64, [usize; 3]) {
-        (self.origin, 1.0 / self.inv_size, self.dims)
+        (self.origin, self.size, self.dims)
     }
 }

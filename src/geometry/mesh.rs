@@ -798,11 +798,15 @@ impl TriMesh {
     /// once the list is done its cutoff bounds every triangle it leaves out. `false` (the scan
     /// must go on from `best`) outside the grid or when the cutoff is within the bound.
     fn walk_cell(&self, p: &Vector3<f64>, set: &FacingSet, bound: &impl Fn(f64) -> f64, best: &mut Best) -> bool {
-        let Some((entries, cutoff)) = self.candidate_grids().iter().find_map(|g| g.cell(p)) else { return false };
+        let Some((entries, cutoff, r)) = self.candidate_grids().iter().find_map(|g| g.cell(p)) else { return false };
+        // Lower bounds from the triangle inequality: d(p, t) ≥ d(centre, t) − |p − centre|.
+        let beyond = |dist: f64, lim: f64| {
+            let lb = dist - r;
+            lb > 0.0 && lb * lb > lim
+        };
         let mut lim = bound(best.d2);
         for e in entries {
-            let lb = e.lb as f64;
-            if lb * lb > lim {
+            if beyond(e.dist as f64, lim) {
                 return true;
             }
             if !set.has(e.token) {
@@ -816,7 +820,7 @@ impl TriMesh {
             self.test_leaf(p, e.token, best);
             lim = bound(best.d2);
         }
-        cutoff * cutoff > lim
+        beyond(cutoff, lim)
     }
 
     /// Tests leaf triangle `token` against `best` (ties to the smaller token).
@@ -1456,19 +1460,21 @@ mod tests {
                     q[k] = q[k].floor();
                 }
                 let p = origin + q * size;
-                let Some((entries, cutoff)) = grid.cell(&p) else { continue };
+                let Some((entries, cutoff, r)) = grid.cell(&p) else { continue };
+                assert!(r <= size * 3f64.sqrt() / 2.0 * (1.0 + 1e-6), "{r} from the centre of its cell");
                 let exact = |t: u32| {
                     let [a, b, c] = mesh.leaf_tris[t as usize].corners;
                     (closest_on_triangle(&p, &a, &b, &c) - p).norm()
                 };
-                assert!(entries.windows(2).all(|w| w[0].lb <= w[1].lb), "list not sorted");
-                assert!(entries.last().is_none_or(|e| e.lb as f64 <= cutoff));
+                assert!(entries.windows(2).all(|w| w[0].dist <= w[1].dist), "list not sorted");
+                assert!(entries.last().is_none_or(|e| e.dist as f64 <= cutoff));
                 for e in entries {
-                    assert!(e.lb as f64 <= exact(e.token), "bound {} above {}", e.lb, exact(e.token));
+                    let lb = e.dist as f64 - r;
+                    assert!(lb <= exact(e.token), "bound {lb} above {}", exact(e.token));
                 }
                 for t in 0..mesh.leaf_tris.len() as u32 {
                     if entries.iter().all(|e| e.token != t) {
-                        assert!(cutoff <= exact(t), "cutoff {cutoff} above {}", exact(t));
+                        assert!(cutoff - r <= exact(t), "cutoff {cutoff} − {r} above {}", exact(t));
                         unlisted += 1;
                     }
                 }
