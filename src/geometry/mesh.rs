@@ -176,7 +176,7 @@ pub struct TriMesh {
     wide_depth: usize,
     /// Candidate cells of the facing scan (see `cells`), built on first use for meshes of at
     /// most [`GRID_MAX_TRIANGLES`] triangles.
-    grid: std::sync::OnceLock<Vec<CandidateGrid>>,
+    grid: std::sync::OnceLock<Option<CandidateGrid>>,
 }
 
 /// The best triangle of a facing-scan query so far: squared distance, closest point, token.
@@ -191,8 +191,8 @@ impl Best {
     const NONE: Self = Self { d2: f64::INFINITY, point: Vector3::new(0.0, 0.0, 0.0), token: u32::MAX };
 }
 
-/// Meshes with more triangles take the facing scan without candidate cells (their build would
-/// cost more than it saves).
+/// Meshes with more triangles take the facing scan without candidate cells (the build, ≈ 50 ms
+/// on two cores at 1,000 triangles, grows with the triangle count).
 pub const GRID_MAX_TRIANGLES: usize = 1024;
 
 /// Lanes of a [`BoundBlock`].
@@ -798,7 +798,7 @@ impl TriMesh {
     /// once the list is done its cutoff bounds every triangle it leaves out. `false` (the scan
     /// must go on from `best`) outside the grid or when the cutoff is within the bound.
     fn walk_cell(&self, p: &Vector3<f64>, set: &FacingSet, bound: &impl Fn(f64) -> f64, best: &mut Best) -> bool {
-        let Some((entries, cutoff, r)) = self.candidate_grids().iter().find_map(|g| g.cell(p)) else { return false };
+        let Some((entries, cutoff, r)) = self.candidate_grid().and_then(|g| g.cell(p)) else { return false };
         // Lower bounds from the triangle inequality: d(p, t) ≥ d(centre, t) − |p − centre|.
         let beyond = |dist: f64, lim: f64| {
             let lb = dist - r;
@@ -849,26 +849,27 @@ impl TriMesh {
 
     /// The candidate cells of the facing scan, built on first use; `None` for meshes of more than
     /// [`GRID_MAX_TRIANGLES`] triangles.
-    fn candidate_grids(&self) -> &[CandidateGrid] {
-        self.grid.get_or_init(|| {
-            if self.leaf_tris.len() > GRID_MAX_TRIANGLES {
-                return Vec::new();
-            }
-            let (lo, hi) = self.bounds();
-            let tris: Vec<GridTriangle> = self
-                .leaf_tris
-                .iter()
-                .map(|lt| GridTriangle {
-                    corners: lt.corners,
-                    centre: lt.centre,
-                    radius: lt.radius,
-                    normal: lt.normal,
-                    offset: lt.offset,
+    fn candidate_grid(&self) -> Option<&CandidateGrid> {
+        self.grid
+            .get_or_init(|| {
+                (self.leaf_tris.len() <= GRID_MAX_TRIANGLES).then(|| {
+                    let (lo, hi) = self.bounds();
+                    let tris: Vec<GridTriangle> = self
+                        .leaf_tris
+                        .iter()
+                        .map(|lt| GridTriangle {
+                            corners: lt.corners,
+                            centre: lt.centre,
+                            radius: lt.radius,
+                            normal: lt.normal,
+                            offset: lt.offset,
+                        })
+                        .collect();
+                    let closest = |p: &Vector3<f64>, [a, b, c]: &[Vector3<f64>; 3]| closest_on_triangle(p, a, b, c);
+                    CandidateGrid::build(lo, hi, 0.5, 8192.0, &tris, closest)
                 })
-                .collect();
-            let closest = |p: &Vector3<f64>, [a, b, c]: &[Vector3<f64>; 3]| closest_on_triangle(p, a, b, c);
-            vec![CandidateGrid::build(lo, hi, 0.5, 8192.0, &tris, closest)]
-        })
+            })
+            .as_ref()
     }
 
     /// The margin of the single-precision pre-selections for a point `q` relative to the mesh
@@ -1449,7 +1450,7 @@ mod tests {
         // sorted, and the cutoff bounds every triangle left out. A flat box mesh lists all its
         // triangles; the 160-triangle blob leaves most out.
         for mesh in [blob_mesh(0.03, 8, 10), box_mesh(Vector3::new(0.01, 0.02, 0.03))] {
-            let grid = &mesh.candidate_grids()[0];
+            let grid = mesh.candidate_grid().unwrap();
             let (origin, size, dims) = grid.layout();
             let mut rng = ChaCha8Rng::seed_from_u64(14);
             let (mut unlisted, mut checked) = (0, 0);

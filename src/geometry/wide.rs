@@ -138,8 +138,9 @@ impl WideNode {
     /// [`super::mesh`] holds with `margin` to spare.
     #[inline]
     pub(super) fn may_face(&self, v: [f32; 3], margin: f32) -> u32 {
-        let mut back = [0f32; WIDTH];
-        for (l, b) in back.iter_mut().enumerate() {
+        // Per lane 1 where every triangle certainly faces away, −1 where some may face v.
+        let mut away = [0f32; WIDTH];
+        for (l, b) in away.iter_mut().enumerate() {
             let d = [v[0] - self.centre[0][l], v[1] - self.centre[1][l], v[2] - self.centre[2][l]];
             let a = [self.axis[0][l], self.axis[1][l], self.axis[2][l]];
             let ad = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
@@ -147,9 +148,8 @@ impl WideNode {
             let c = [a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]];
             let cross = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
             let slack = -ad * self.cos[l] - cross * self.sin[l] - self.radius[l] - margin;
-            // Negative where the child may face v.
             *b = if (self.cos[l] > 0.0) & (slack >= 0.0) { 1.0 } else { -1.0 };
         }
-        super::mesh::negative_lanes(&back)
+        super::mesh::negative_lanes(&away)
     }
 }
