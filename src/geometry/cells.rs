@@ -22,6 +22,7 @@
 //! answers are unchanged. The grid is built once per mesh, on first use, in parallel over cells
 //! (the result does not depend on the thread count).
 
+use super::mesh::{closest_on_triangle, LeafTri};
 use super::wide::down;
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -47,16 +48,6 @@ fn cell_centre(origin: Vector3<f64>, size: f64, ijk: [usize; 3]) -> Vector3<f64>
     origin + Vector3::new(ijk[0] as f64 + 0.5, ijk[1] as f64 + 0.5, ijk[2] as f64 + 0.5) * size
 }
 
-/// A triangle for [`CandidateGrid::build`]: its corners and a bounding sphere.
-pub(super) struct GridTriangle {
-    pub corners: [Vector3<f64>; 3],
-    pub centre: Vector3<f64>,
-    pub radius: f64,
-    /// Unit normal and plane offset n·a.
-    pub normal: Vector3<f64>,
-    pub offset: f64,
-}
-
 /// The grid: cells in x-fastest order, each a slice of `entries` (from `offsets`) and a cutoff.
 #[derive(Debug, Clone)]
 pub(super) struct CandidateGrid {
@@ -73,16 +64,15 @@ pub(super) struct CandidateGrid {
 }
 
 impl CandidateGrid {
-    /// Builds the grid over the triangles `tris` (in token order) whose vertices lie in the box
-    /// `lo`–`hi`, padded by `pad_factor` times its longest side, with about `target_cells` cells;
-    /// `closest` is the exact point–triangle closest point.
+    /// Builds the grid over the mesh's leaf triangles `tris` (in token order) whose vertices lie in
+    /// the box `lo`–`hi`, padded by `pad_factor` times its longest side, with about `target_cells`
+    /// cells.
     pub(super) fn build(
         lo: Vector3<f64>,
         hi: Vector3<f64>,
         pad_factor: f64,
         target_cells: f64,
-        tris: &[GridTriangle],
-        closest: impl Fn(&Vector3<f64>, &[Vector3<f64>; 3]) -> Vector3<f64> + Sync,
+        tris: &[LeafTri],
     ) -> Self {
         let side = (hi - lo).max();
         let pad = pad_factor * side;
@@ -104,11 +94,12 @@ impl CandidateGrid {
                 let centre = cell_centre(origin, size, [i, j, k]);
                 // Cheap lower bounds first (bounding sphere and plane); exact distances only for
                 // the triangles that can be listed.
-                let cheap: Vec<f64> = tris
-                    .iter()
-                    .map(|t| ((centre - t.centre).norm() - t.radius).max((t.normal.dot(&centre) - t.offset).abs()))
-                    .collect();
-                let exact = |t: u32| (closest(&centre, &tris[t as usize].corners) - centre).norm();
+                let cheap: Vec<f64> =
+                    tris.iter().map(|t| ((centre - t.centre).norm() - t.radius).max(t.plane(&centre).abs())).collect();
+                let exact = |t: u32| {
+                    let [a, b, c] = &tris[t as usize].corners;
+                    (closest_on_triangle(&centre, a, b, c) - centre).norm()
+                };
                 // Exact distances for the HEAD triangles of smallest cheap bound, then for the others
                 // whose cheap bound admits them to the list (usually none).
                 let mut order: Vec<u32> = (0..tris.len() as u32).collect();
@@ -117,8 +108,9 @@ impl CandidateGrid {
                 if head < order.len() {
                     order.select_nth_unstable_by(head, by_cheap);
                 }
+                let by_distance = |a: &(f64, u32), b: &(f64, u32)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
                 let mut near: Vec<(f64, u32)> = order[..head].iter().map(|&t| (exact(t), t)).collect();
-                near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                near.sort_by(by_distance);
                 // Every point of the cell lies within `nearest + half_diagonal` of a triangle.
                 let keep_below = near.first().map_or(f64::INFINITY, |a| a.0) + half_diagonal + slack;
                 // The others whose cheap bound admits them to the list get their exact distance
@@ -134,7 +126,7 @@ impl CandidateGrid {
                     }
                 }
                 if near.len() > before {
-                    near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                    near.sort_by(by_distance);
                 }
                 // Listed: in order, while below both `keep_below` and every unlisted distance.
                 let listed = near.iter().take(MAX_LIST).take_while(|a| a.0 <= keep_below && a.0 <= rest).count();

@@ -25,7 +25,7 @@
 //! simulated sensor) use slab tests and Möller–Trumbore. Triangles must be wound
 //! counter-clockwise seen from outside.
 
-use super::cells::{CandidateGrid, GridTriangle};
+use super::cells::CandidateGrid;
 use super::wide::{down, lane_box_dist2, up, Child, ChildBounds, WideNode, WIDTH};
 use super::SurfacePoint;
 use nalgebra::Vector3;
@@ -318,14 +318,23 @@ impl FacingSet {
 /// A triangle as stored in the leaves: corners, a bounding sphere for a quick distance lower
 /// bound, and its index in `triangles`.
 #[derive(Debug, Clone)]
-struct LeafTri {
-    corners: [Vector3<f64>; 3],
-    centre: Vector3<f64>,
-    radius: f64,
+pub(super) struct LeafTri {
+    pub(super) corners: [Vector3<f64>; 3],
+    pub(super) centre: Vector3<f64>,
+    pub(super) radius: f64,
     /// Unit normal and plane offset n·a: |n·p − offset| is a lower bound of the distance.
-    normal: Vector3<f64>,
-    offset: f64,
+    pub(super) normal: Vector3<f64>,
+    pub(super) offset: f64,
     id: u32,
+}
+
+impl LeafTri {
+    /// Signed distance n·p − offset from the triangle's plane (one expression for the facing
+    /// scan and the candidate walk).
+    #[inline]
+    pub(super) fn plane(&self, p: &Vector3<f64>) -> f64 {
+        self.normal.x * p.x + self.normal.y * p.y + self.normal.z * p.z - self.offset
+    }
 }
 
 /// Why a triangle list cannot make a mesh.
@@ -779,7 +788,7 @@ impl TriMesh {
                     if dx * dx + dy * dy + dz * dz > reach * reach {
                         continue;
                     }
-                    let plane = lt.normal.x * px + lt.normal.y * py + lt.normal.z * pz - lt.offset;
+                    let plane = lt.plane(p);
                     if plane * plane > lim {
                         continue;
                     }
@@ -813,7 +822,7 @@ impl TriMesh {
                 continue;
             }
             let Some(lt) = self.leaf_tris.get(e.token as usize) else { continue };
-            let plane = lt.normal.x * p.x + lt.normal.y * p.y + lt.normal.z * p.z - lt.offset;
+            let plane = lt.plane(p);
             if plane * plane > lim {
                 continue;
             }
@@ -854,19 +863,7 @@ impl TriMesh {
             .get_or_init(|| {
                 (self.leaf_tris.len() <= GRID_MAX_TRIANGLES).then(|| {
                     let (lo, hi) = self.bounds();
-                    let tris: Vec<GridTriangle> = self
-                        .leaf_tris
-                        .iter()
-                        .map(|lt| GridTriangle {
-                            corners: lt.corners,
-                            centre: lt.centre,
-                            radius: lt.radius,
-                            normal: lt.normal,
-                            offset: lt.offset,
-                        })
-                        .collect();
-                    let closest = |p: &Vector3<f64>, [a, b, c]: &[Vector3<f64>; 3]| closest_on_triangle(p, a, b, c);
-                    CandidateGrid::build(lo, hi, 0.5, 8192.0, &tris, closest)
+                    CandidateGrid::build(lo, hi, 0.5, 8192.0, &self.leaf_tris)
                 })
             })
             .as_ref()
