@@ -73,32 +73,28 @@ impl<'a> MeasurementModel<'a> {
                 // list for every point; large ones descend the tree. Each point's previous answer
                 // (from the pose this thread evaluated just before, usually in the same
                 // δ-neighbourhood) seeds the search; it changes the speed, never the answer.
-                let small = m.triangles.len() <= MASK_TRIANGLES_PER_POINT * self.points.len();
-                let use_list = match (&view, small) {
-                    (Some(v), true) => {
-                        m.facing_set(v, &mut scratch.facing);
-                        !scratch.facing.is_empty()
-                    }
-                    _ => false,
+                let use_list = self.uses_facing_list(m) && {
+                    m.facing_set(view.as_ref().expect("a facing list needs a viewpoint"), &mut scratch.facing);
+                    !scratch.facing.is_empty()
                 };
                 scratch.hints.resize(self.points.len(), u32::MAX);
                 for (i, d) in self.points.iter().enumerate() {
                     let dl = rt * (d - t);
+                    if !use_list {
+                        let term = self.tree_term(m, &r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
+                        scratch.terms.push(term);
+                        continue;
+                    }
                     let hint = Some(scratch.hints[i]).filter(|&h| h != u32::MAX);
                     // C = σ²I: the squared distance alone (the same value as below).
-                    if let (true, Some(w)) = (use_list, self.isotropic) {
+                    if let Some(w) = self.isotropic {
                         if let Some((d2, token)) = m.closest_dist2_in_within(&dl, &scratch.facing, hint, tolerance) {
                             scratch.hints[i] = token;
                             scratch.terms.push(d2 * w);
                             continue;
                         }
                     }
-                    let found = if use_list {
-                        m.closest_point_in_within(&dl, &scratch.facing, hint, tolerance)
-                    } else {
-                        m.closest_point_within(&dl, view.as_ref(), hint, tolerance)
-                    };
-                    let sp = match found {
+                    let sp = match m.closest_point_in_within(&dl, &scratch.facing, hint, tolerance) {
                         Some((sp, token)) => {
                             scratch.hints[i] = token;
                             sp
@@ -132,6 +128,68 @@ impl<'a> MeasurementModel<'a> {
                 }
             }
         }
+    }
+
+    /// Whether poses of mesh `m` are evaluated by a facing list (small meshes seen from a
+    /// viewpoint) rather than by the tree.
+    fn uses_facing_list(&self, m: &crate::geometry::TriMesh) -> bool {
+        self.viewpoint.is_some() && m.triangles.len() <= MASK_TRIANGLES_PER_POINT * self.points.len()
+    }
+
+    /// The term of the model-frame point `dl` by the tree query among the triangles facing
+    /// `view` (all when `None`), seeded by and updating the point's `hint`.
+    #[inline]
+    fn tree_term(
+        &self,
+        m: &crate::geometry::TriMesh,
+        r: &nalgebra::Matrix3<f64>,
+        dl: &Vector3<f64>,
+        view: Option<&Vector3<f64>>,
+        hint: &mut u32,
+        tolerance: f64,
+    ) -> f64 {
+        let seed = Some(*hint).filter(|&h| h != u32::MAX);
+        let sp = match m.closest_point_within(dl, view, seed, tolerance) {
+            Some((sp, token)) => {
+                *hint = token;
+                sp
+            }
+            // Nothing faces the viewpoint: the plain closest point.
+            None => m.closest_point(dl, None).expect("a mesh has triangles"),
+        };
+        self.term(r, &(dl - sp.point))
+    }
+
+    /// Trimmed potentials of a sequence of poses, as [`Self::potential_within`] on each in
+    /// order with the same `scratch` — the same values bit for bit. Meshes queried by the tree
+    /// are evaluated point by point across the poses (each point's queries for nearby poses
+    /// visit the same nodes, which then stay in the first-level cache), the hint of point i for
+    /// pose j being its answer for pose j − 1 as in the pose-by-pose order.
+    pub fn potentials_within(&self, poses: &[Pose], scratch: &mut Scratch, tolerance: f64) -> Vec<f64> {
+        let m = match &self.model.shape {
+            Shape::Mesh(m) if !self.uses_facing_list(m) => m,
+            _ => return poses.iter().map(|x| self.potential_within(x, scratch, tolerance)).collect(),
+        };
+        let frames: Vec<_> = poses
+            .iter()
+            .map(|x| {
+                let r = x.rotation.to_rotation_matrix().into_inner();
+                let rt = r.transpose();
+                let t = x.translation.vector;
+                (r, rt, t, self.viewpoint.map(|v| rt * (v - t)))
+            })
+            .collect();
+        let n = self.points.len();
+        scratch.hints.resize(n, u32::MAX);
+        scratch.terms.clear();
+        scratch.terms.resize(n * poses.len(), 0.0);
+        for (i, d) in self.points.iter().enumerate() {
+            for (j, (r, rt, t, view)) in frames.iter().enumerate() {
+                let dl = rt * (d - t);
+                scratch.terms[j * n + i] = self.tree_term(m, r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
+            }
+        }
+        scratch.terms.chunks_mut(n.max(1)).map(|terms| trimmed_sum(terms, self.keep)).collect()
     }
 
     /// eᵀC⁻¹e for the residual `e_model` = dl − x₀ in the model frame (`r`: model → world).
@@ -303,6 +361,40 @@ mod tests {
             let exact = m.potential(&x, &mut Scratch::default());
             let loose = m.potential_within(&x, &mut Scratch::default(), tau);
             assert!(loose >= exact * (1.0 - 1e-12) && loose <= exact * (1.0 + tau).powi(2) * (1.0 + 1e-12));
+        }
+    }
+
+    #[test]
+    fn potentials_of_a_sequence_equal_pose_by_pose_evaluation_bit_for_bit() {
+        // The point-major order of the tree path (and the pose-major one of the facing list)
+        // must reproduce pose-by-pose evaluation with one scratch exactly, hints and tolerance
+        // included: with or without the visibility constraint, isotropic or not.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        for (rings, segs) in [(30, 40), (6, 8)] {
+            let model =
+                ObjectModel::new(Shape::Mesh(std::sync::Arc::new(crate::geometry::mesh::blob_mesh(0.03, rings, segs))));
+            let points: Vec<Vector3<f64>> = (0..20)
+                .map(|_| model.shape.sample_surface(&mut rng).point + crate::math::sample_unit_ball(&mut rng) * 0.004)
+                .collect();
+            let poses: Vec<Pose> = (0..25)
+                .map(|_| {
+                    pose(
+                        crate::math::sample_unit_ball(&mut rng) * 0.01,
+                        crate::math::sample_rotation_in_ball(&mut rng, 0.2),
+                    )
+                })
+                .collect();
+            for view in [Some(Vector3::new(0.0, -0.4, 0.1)), None] {
+                for sigma in [[0.005; 3], [0.004, 0.005, 0.006]] {
+                    let m = MeasurementModel::new(&model, &points, view, sigma, 0.8);
+                    for tau in [0.0, 0.1] {
+                        let mut s = Scratch::default();
+                        let one_by_one: Vec<f64> = poses.iter().map(|x| m.potential_within(x, &mut s, tau)).collect();
+                        let batch = m.potentials_within(&poses, &mut Scratch::default(), tau);
+                        assert_eq!(batch, one_by_one, "{rings}x{segs} view {view:?} sigma {sigma:?} tau {tau}");
+                    }
+                }
+            }
         }
     }
 

@@ -397,7 +397,7 @@ pub fn scaling_series(
             .par_iter()
             .map(|g| {
                 let mut scratch = Scratch::default();
-                g.iter().map(|x| mm.potential_within(x, &mut scratch, tolerance)).collect()
+                mm.potentials_within(g, &mut scratch, tolerance)
             })
             .collect();
         per_group.concat()

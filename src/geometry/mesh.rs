@@ -119,6 +119,11 @@ struct Cone {
     sin: f64,
     centre: Vector3<f64>,
     radius: f64,
+    /// Largest distance of a corner from the plane through `centre` normal to `axis`, and from
+    /// the line through `centre` along `axis`: the node's triangles lie in that disc-shaped
+    /// cylinder (the wide tree's disc bound).
+    thick: f64,
+    lateral: f64,
 }
 
 impl Cone {
@@ -564,6 +569,8 @@ impl TriMesh {
             sin: c.sin,
             centre: (c.centre - o).into(),
             radius: c.radius,
+            thick: c.thick,
+            lateral: c.lateral,
         }
     }
 
@@ -617,13 +624,15 @@ impl TriMesh {
         let index = self.nodes.len();
         let (cone_axis, cone_cos, cone_sin) = self.normal_cone(start, end);
         let centre = (bounds.min + bounds.max) / 2.0;
-        let radius = self.order[start..end]
-            .iter()
-            .flat_map(|&t| self.corners(t as usize))
-            .map(|c| (c - centre).norm())
-            .fold(0.0, f64::max);
+        let (mut radius, mut thick, mut lateral) = (0f64, 0f64, 0f64);
+        for c in self.order[start..end].iter().flat_map(|&t| self.corners(t as usize)) {
+            let d = c - centre;
+            radius = radius.max(d.norm());
+            thick = thick.max(cone_axis.dot(&d).abs());
+            lateral = lateral.max(cone_axis.cross(&d).norm());
+        }
         self.nodes.push(Node::new(&bounds, start as u32, (end - start) as u32));
-        self.cones.push(Cone { axis: cone_axis, cos: cone_cos, sin: cone_sin, centre, radius });
+        self.cones.push(Cone { axis: cone_axis, cos: cone_cos, sin: cone_sin, centre, radius, thick, lateral });
         if end - start <= LEAF_SIZE {
             return index;
         }
@@ -988,7 +997,7 @@ impl TriMesh {
                     }
                     Child::Inner(ni) => {
                         let node = &self.wide[ni as usize];
-                        let d2 = node.box_dist2(qf);
+                        let d2 = node.lower_dist2(qf);
                         // d2 ≤ lim, with lim rounded up (a superset: this only pre-selects).
                         let limf = up(lim).next_up();
                         let near = negative_lanes(&d2.map(|d| d - limf));
@@ -1375,6 +1384,76 @@ mod tests {
             assert!(seen.iter().all(|&n| n == 1), "{seen:?}");
             assert!(mesh.wide_depth <= WIDE_STACK / WIDTH);
         }
+    }
+
+    #[test]
+    fn wide_lane_bounds_never_exceed_the_distance_to_their_triangles() {
+        // Each lane's lower bound (box and disc) must stay below the true distance to every
+        // triangle under it, up to the single-precision margin, for points on, near and far
+        // from a smooth dense surface (where the disc is thin and tight), a box (flat faces,
+        // sharp edges) and a blob 130 m from the origin.
+        fn under(mesh: &TriMesh, child: Child, out: &mut Vec<usize>) {
+            match child {
+                Child::Leaf { start, count } => {
+                    out.extend(mesh.leaf_tris[start as usize..(start + count) as usize].iter().map(|t| t.id as usize))
+                }
+                Child::Inner(i) => mesh.wide[i as usize].child.iter().for_each(|&c| under(mesh, c, out)),
+                Child::Empty => {}
+            }
+        }
+        let far = blob_mesh(0.03, 14, 20);
+        let offset = Vector3::new(120.0, -45.0, 30.0);
+        let far = TriMesh::new(far.vertices.iter().map(|v| v + offset).collect(), far.triangles.clone()).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(23);
+        let (mut tight, mut total) = (0usize, 0usize);
+        for mesh in [blob_mesh(0.04, 40, 60), box_mesh(Vector3::new(0.01, 0.02, 0.03)), far] {
+            let lists: Vec<Vec<Vec<usize>>> = mesh
+                .wide
+                .iter()
+                .map(|n| {
+                    n.child
+                        .iter()
+                        .map(|&c| {
+                            let mut v = Vec::new();
+                            under(&mesh, c, &mut v);
+                            v
+                        })
+                        .collect()
+                })
+                .collect();
+            for i in 0..300 {
+                let s = mesh.sample_surface(&mut rng);
+                let p = match i % 3 {
+                    0 => s.point,
+                    1 => s.point + s.normal * rng.random_range(-0.01..0.01),
+                    _ => mesh.centre + crate::math::sample_unit_ball(&mut rng) * 0.2,
+                };
+                let q = p - mesh.centre;
+                let margin = mesh.single_precision_margin(&q).unwrap();
+                let lb = |node: &WideNode| node.lower_dist2([q.x as f32, q.y as f32, q.z as f32]);
+                for (node, lists) in mesh.wide.iter().zip(&lists) {
+                    for (l, (bound, tris)) in lb(node).iter().zip(lists).enumerate() {
+                        let Some(d) = tris
+                            .iter()
+                            .map(|&t| {
+                                let [a, b, c] = mesh.corners(t);
+                                (closest_on_triangle(&p, &a, &b, &c) - p).norm()
+                            })
+                            .reduce(f64::min)
+                        else {
+                            assert!(bound.is_infinite(), "empty lane {l}");
+                            continue;
+                        };
+                        let b = (*bound as f64).sqrt();
+                        assert!(b <= d + margin, "lane bound {b} above distance {d} (margin {margin})");
+                        total += 1;
+                        tight += (b >= 0.9 * d) as usize;
+                    }
+                }
+            }
+        }
+        // The bounds are not vacuous: most lanes are bounded within 10 % of their distance.
+        assert!(tight * 2 > total, "{tight} of {total} tight");
     }
 
     #[test]

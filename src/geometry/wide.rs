@@ -38,6 +38,11 @@ pub(super) struct WideNode {
     sin: [f32; WIDTH],
     centre: [[f32; WIDTH]; 3],
     radius: [f32; WIDTH],
+    /// Half thickness along `axis` and radius about it of the disc-shaped cylinder around
+    /// `centre` that holds the child's triangles (rounded up to cover the single-precision axis
+    /// and centre).
+    thick: [f32; WIDTH],
+    lateral: [f32; WIDTH],
     pub(super) child: [Child; WIDTH],
     /// Bit l set for the lanes that hold a child.
     pub(super) occupied: u32,
@@ -55,6 +60,10 @@ pub(super) struct ChildBounds {
     /// Bounding sphere of the child's triangles.
     pub centre: [f64; 3],
     pub radius: f64,
+    /// Largest distance of a corner from the plane through `centre` normal to `axis` and from
+    /// the line through `centre` along `axis`.
+    pub thick: f64,
+    pub lateral: f64,
 }
 
 /// `x` rounded to single precision towards −∞.
@@ -101,6 +110,8 @@ impl WideNode {
             sin: [0.0; WIDTH],
             centre: [[0.0; WIDTH]; 3],
             radius: [0.0; WIDTH],
+            thick: [0.0; WIDTH],
+            lateral: [0.0; WIDTH],
             child: [Child::Empty; WIDTH],
             occupied: 0,
         }
@@ -118,17 +129,36 @@ impl WideNode {
         self.cos[l] = if b.cos > 0.0 { b.cos as f32 } else { -2.0 };
         self.sin[l] = b.sin as f32;
         self.radius[l] = up(b.radius);
+        // The axis and centre are rounded to single precision (each coordinate within 2⁻²⁴
+        // relatively): distances from the rounded plane and line are within 10⁻⁶ of the
+        // radius plus the centre's distance from the mesh centre of the exact ones.
+        let c = b.centre.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let slack = 1e-6 * (b.radius + c);
+        self.thick[l] = up(b.thick + slack);
+        self.lateral[l] = up(b.lateral + slack);
         self.child[l] = child;
         self.occupied |= 1 << l;
     }
 
-    /// Squared distances from `q` (relative to the mesh centre) to the children's boxes
-    /// (infinite for empty lanes).
+    /// Lower bounds of the squared distances from `q` (relative to the mesh centre) to the
+    /// children's triangles (infinite for empty lanes): the larger of the distance to the box
+    /// and to the disc-shaped cylinder, (|h| − thick)₊² + (ℓ − lateral)₊² with h and ℓ the
+    /// offsets of `q` along and across the axis. On a smooth dense surface the disc is thin and
+    /// its bound is nearly exact; the box of a tilted patch is not.
     #[inline]
-    pub(super) fn box_dist2(&self, q: [f32; 3]) -> [f32; WIDTH] {
+    pub(super) fn lower_dist2(&self, q: [f32; 3]) -> [f32; WIDTH] {
         let mut out = [0f32; WIDTH];
         for (l, o) in out.iter_mut().enumerate() {
-            *o = lane_box_dist2(&self.lo, &self.hi, l, q);
+            let bx = lane_box_dist2(&self.lo, &self.hi, l, q);
+            let d = [q[0] - self.centre[0][l], q[1] - self.centre[1][l], q[2] - self.centre[2][l]];
+            let a = [self.axis[0][l], self.axis[1][l], self.axis[2][l]];
+            let h = (a[0] * d[0] + a[1] * d[1] + a[2] * d[2]).abs() - self.thick[l];
+            let c = [a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]];
+            let across = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt() - self.lateral[l];
+            let h = if h > 0.0 { h } else { 0.0 };
+            let across = if across > 0.0 { across } else { 0.0 };
+            let disc = h * h + across * across;
+            *o = if bx > disc { bx } else { disc };
         }
         out
     }
