@@ -970,12 +970,12 @@ impl TriMesh {
             let qf = [q.x as f32, q.y as f32, q.z as f32];
             let vf = vq.zip(view_margin.flatten()).map(|(v, m)| ([v.x as f32, v.y as f32, v.z as f32], m as f32));
             let mut lim = reach2(best_d2);
-            // Entries: a child and its box distance; each level pushes at most WIDTH.
-            let mut stack = [(Child::Inner(0), 0f32); WIDE_STACK];
-            let mut top = 1usize;
-            while top > 0 {
-                top -= 1;
-                let (child, box_d2) = stack[top];
+            // Entries: a child and its box distance; each level pushes at most WIDTH (the
+            // depth test above keeps it within capacity). Not initialised: a zeroed 4 KB array
+            // per query cost ≈ 5 % of a dense-mesh filter run.
+            let mut stack = arrayvec::ArrayVec::<(Child, f32), WIDE_STACK>::new();
+            stack.push((Child::Inner(0), 0f32));
+            while let Some((child, box_d2)) = stack.pop() {
                 if box_d2 as f64 > lim {
                     continue;
                 }
@@ -1020,10 +1020,7 @@ impl TriMesh {
                             kids[k] = (d2[l], l);
                             n += 1;
                         }
-                        for &(d, l) in &kids[..n] {
-                            stack[top] = (node.child[l], d);
-                            top += 1;
-                        }
+                        stack.extend(kids[..n].iter().map(|&(d, l)| (node.child[l], d)));
                     }
                     Child::Empty => {}
                 }
