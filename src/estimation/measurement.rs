@@ -10,6 +10,11 @@
 //! (80 %) of the terms, the paper's outlier ("median") filter. The likelihood is
 //! exp(−½·potential/T) with the annealing temperature T (Eq. 5); the constant of Eq. 4 cancels on
 //! normalisation.
+//!
+//! The filter evaluates the poses of a δ-neighbourhood together ([`MeasurementModel::potentials_within`]):
+//! small meshes pose by pose (one facing list per pose serves every point), large ones point by
+//! point across the poses, so that one point's tree queries for nearby poses follow each other and
+//! find the same nodes in cache; both orders give the values of pose-by-pose evaluation bit for bit.
 
 use crate::geometry::{ObjectModel, Shape};
 use crate::math::Pose;

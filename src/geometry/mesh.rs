@@ -3,9 +3,11 @@
 //! The BVH is a binary tree of axis-aligned boxes built by splitting the triangles at the median
 //! of their centroids along the longest axis, with at most [`LEAF_SIZE`] triangles per leaf, stored
 //! flat with 32-byte nodes (f32 boxes rounded outwards). For queries it is collapsed into
-//! eight-wide nodes (see `wide`) whose children's boxes and normal cones are tested eight at a
-//! time in single precision. A closest-point query descends depth-first, nearer children first,
-//! and skips every child whose box is farther than the best distance so far; inside a leaf, a
+//! eight-wide nodes (see `wide`) whose children's boxes, discs (the slab of the child's triangles
+//! along its normal-cone axis cut by a cylinder about it: thin on smooth dense surfaces, where an
+//! axis-aligned box of a tilted patch is loose) and normal cones are tested eight at a time in
+//! single precision. A closest-point query descends depth-first, nearer children first, and
+//! skips every child whose box or disc is farther than the best distance so far; inside a leaf, a
 //! triangle's bounding sphere and plane give cheap lower bounds (first in single precision from a
 //! compact 32-byte record, then in double) before the exact point–triangle test. The
 //! single-precision tests only pre-select, with a margin of 10⁻⁵ of the query's scale (100 times
@@ -922,16 +924,20 @@ impl TriMesh {
         let keep = |t: usize| view.is_none_or(|v| self.faces(t, v));
         let mut best_d2 = f64::INFINITY;
         let mut best: Option<(SurfacePoint, u32)> = None;
-        let consider = |t: usize, x: Vector3<f64>, best_d2: &mut f64, best: &mut Option<(SurfacePoint, u32)>| {
+        let consider = |t: usize,
+                        normal: &Vector3<f64>,
+                        x: Vector3<f64>,
+                        best_d2: &mut f64,
+                        best: &mut Option<(SurfacePoint, u32)>| {
             let d2 = (x - p).norm_squared();
             if d2 < *best_d2 || (d2 == *best_d2 && best.as_ref().is_some_and(|b| (t as u32) < b.1)) {
                 *best_d2 = d2;
-                *best = Some((SurfacePoint { point: x, normal: self.normals[t] }, t as u32));
+                *best = Some((SurfacePoint { point: x, normal: *normal }, t as u32));
             }
         };
         if let Some(h) = hint.map(|h| h as usize).filter(|&h| h < self.triangles.len() && keep(h)) {
             let [a, b, c] = self.corners(h);
-            consider(h, closest_on_triangle(p, &a, &b, &c), &mut best_d2, &mut best);
+            consider(h, &self.normals[h], closest_on_triangle(p, &a, &b, &c), &mut best_d2, &mut best);
         }
         let bound = search_bound(tolerance);
         // The triangles of one leaf (contiguous in `leaf_tris`): sphere and plane lower bounds,
@@ -948,11 +954,13 @@ impl TriMesh {
                 if plane * plane > lim {
                     continue;
                 }
-                if !keep(t) {
+                // The back-face test of `faces` on the leaf record's own copies of the normal and
+                // first corner (the same values; no lookups in the mesh's arrays).
+                if !view.is_none_or(|v| facing_value(lt.normal.into(), lt.corners[0].into(), v) > 0.0) {
                     continue;
                 }
                 let [a, b, c] = &lt.corners;
-                consider(t, closest_on_triangle(p, a, b, c), best_d2, best);
+                consider(t, &lt.normal, closest_on_triangle(p, a, b, c), best_d2, best);
             }
         };
         let q = p - self.centre;

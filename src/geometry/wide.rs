@@ -3,10 +3,11 @@
 //!
 //! The binary tree of [`super::mesh`] is collapsed into nodes of up to [`WIDTH`] children (each
 //! inner binary node with the largest box is replaced by its two children until eight remain),
-//! stored as a structure of single-precision arrays relative to the mesh centre: the box distances
-//! and back-facing cone tests of all eight children of a node then compile to a handful of vector
-//! instructions, and a descent touches a few hundred contiguous bytes per level instead of a
-//! 32-byte node and a 64-byte cone per binary level. The single-precision tests only pre-select:
+//! stored as a structure of single-precision arrays relative to the mesh centre: the distance
+//! bounds (box, and disc: (|h| − thickness)₊² + (ℓ − radius)₊² for offsets h along and ℓ across
+//! the child's normal-cone axis) and back-facing cone tests of all eight children of a node then
+//! compile to a handful of vector instructions, and a descent touches a few hundred contiguous
+//! bytes per level instead of a 32-byte node and a 64-byte cone per binary level. The single-precision tests only pre-select:
 //! they are made conservative by a margin (boxes rounded outwards, distances compared against the
 //! bound plus 10⁻⁵ of the query's scale, cones culled only with that much room), so they never
 //! reject what the double-precision triangle tests would accept: exact answers are the binary
