@@ -78,9 +78,12 @@ impl<'a> MeasurementModel<'a> {
                 // list for every point; large ones descend the tree. Each point's previous answer
                 // (from the pose this thread evaluated just before, usually in the same
                 // δ-neighbourhood) seeds the search; it changes the speed, never the answer.
-                let use_list = self.uses_facing_list(m) && {
-                    m.facing_set(view.as_ref().expect("a facing list needs a viewpoint"), &mut scratch.facing);
-                    !scratch.facing.is_empty()
+                let use_list = match (&view, self.uses_facing_list(m)) {
+                    (Some(v), true) => {
+                        m.facing_set(v, &mut scratch.facing);
+                        !scratch.facing.is_empty()
+                    }
+                    _ => false,
                 };
                 scratch.hints.resize(self.points.len(), u32::MAX);
                 for (i, d) in self.points.iter().enumerate() {
@@ -194,7 +197,7 @@ impl<'a> MeasurementModel<'a> {
                 scratch.terms[j * n + i] = self.tree_term(m, r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
             }
         }
-        scratch.terms.chunks_mut(n.max(1)).map(|terms| trimmed_sum(terms, self.keep)).collect()
+        (0..poses.len()).map(|j| trimmed_sum(&mut scratch.terms[j * n..(j + 1) * n], self.keep)).collect()
     }
 
     /// eᵀC⁻¹e for the residual `e_model` = dl − x₀ in the model frame (`r`: model → world).
@@ -400,6 +403,9 @@ mod tests {
                     }
                 }
             }
+            // No measurements: one (zero) potential per pose all the same.
+            let m = MeasurementModel::new(&model, &[], None, [0.005; 3], 0.8);
+            assert_eq!(m.potentials_within(&poses, &mut Scratch::default(), 0.0), vec![0.0; poses.len()]);
         }
     }
 
