@@ -158,3 +158,44 @@ fn mesh_object_keeps_the_orientation_width_it_cannot_resolve() {
     assert!(overconfident <= 1, "confident verdict with the mean > 15° off in {overconfident}/10 runs");
     assert!(support > support_off, "holding the radius does not widen the support ({support} vs {support_off})");
 }
+
+#[test]
+fn a_dense_mesh_queried_through_the_tree_is_localised() {
+    // The bundled brick takes the facing-list path; a mesh with more than 16 triangles per point
+    // takes the eight-wide tree (disc and box bounds, cone culling, tolerant queries, the
+    // point-by-point order of a neighbourhood). A 2,400-triangle bumpy blob, 20 points on its
+    // sensor-facing side with 1 mm noise, true pose 0.35 m in front of the sensor and turned:
+    // over 8 seeds the weighted mean must lie within 1 cm and the best hypothesis must be at
+    // least as good as the truth (within 1 unit of potential).
+    use posegrasp::estimation::{scaling_series, MeasurementModel, ScalingSeriesParams};
+    use posegrasp::geometry::{mesh::blob_mesh, ObjectModel, Shape};
+    use rand::SeedableRng;
+    let model = ObjectModel::new(Shape::Mesh(std::sync::Arc::new(blob_mesh(0.04, 30, 40))));
+    let view = Vector3::new(0.0, 0.0, 0.25);
+    let truth = posegrasp::math::pose(
+        Vector3::new(0.35, 0.02, 0.06),
+        nalgebra::UnitQuaternion::from_euler_angles(0.4, -0.3, 1.1),
+    );
+    let params = ScalingSeriesParams::default();
+    let (mut pos_ok, mut optimum) = (0, 0);
+    for seed in 0..8u64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut cloud = Vec::new();
+        while cloud.len() < 20 {
+            let s = model.shape.sample_surface(&mut rng);
+            let (p, n) = (truth * nalgebra::Point3::from(s.point), truth.rotation * s.normal);
+            if n.dot(&(view - p.coords)) > 0.0 {
+                cloud.push(p.coords + posegrasp::math::sample_unit_ball(&mut rng) * 0.001);
+            }
+        }
+        let est = scaling_series(&cloud, &model, Some(view), &params, seed, None).expect("valid input");
+        let mean: Vector3<f64> = est.particles.iter().map(|p| p.pose.translation.vector * p.weight).sum();
+        pos_ok += ((mean - truth.translation.vector).norm() < 0.01) as u32;
+        let mm = MeasurementModel::new(&model, &cloud, Some(view), params.noise_sigma_m, params.inlier_fraction);
+        let truth_u = mm.potential(&truth, &mut Default::default());
+        optimum += (est.particles[est.most_likely].potential <= truth_u + 1.0) as u32;
+    }
+    eprintln!("dense blob over 8 seeds: mean within 1 cm {pos_ok}, optimum found {optimum}");
+    assert!(pos_ok >= 7, "mean within 1 cm in only {pos_ok}/8 runs");
+    assert!(optimum >= 7, "optimum found in only {optimum}/8 runs");
+}
