@@ -93,7 +93,7 @@ impl<'a> MeasurementModel<'a> {
                         scratch.terms.push(term);
                         continue;
                     }
-                    let hint = Some(scratch.hints[i]).filter(|&h| h != u32::MAX);
+                    let hint = seed(scratch.hints[i]);
                     // C = σ²I: the squared distance alone (the same value as below).
                     if let Some(w) = self.isotropic {
                         if let Some((d2, token)) = m.closest_dist2_in_within(&dl, &scratch.facing, hint, tolerance) {
@@ -102,15 +102,9 @@ impl<'a> MeasurementModel<'a> {
                             continue;
                         }
                     }
-                    let sp = match m.closest_point_in_within(&dl, &scratch.facing, hint, tolerance) {
-                        Some((sp, token)) => {
-                            scratch.hints[i] = token;
-                            sp
-                        }
-                        // Nothing faces the viewpoint: the plain closest point.
-                        None => m.closest_point(&dl, None).expect("a mesh has triangles"),
-                    };
-                    scratch.terms.push(self.term(&r, &(dl - sp.point)));
+                    let found = m.closest_point_in_within(&dl, &scratch.facing, hint, tolerance);
+                    let term = self.answer_term(m, &r, &dl, found, &mut scratch.hints[i]);
+                    scratch.terms.push(term);
                 }
             }
             // Boxes with C = σ²I (the default): the squared distance without building the point
@@ -156,13 +150,26 @@ impl<'a> MeasurementModel<'a> {
         hint: &mut u32,
         tolerance: f64,
     ) -> f64 {
-        let seed = Some(*hint).filter(|&h| h != u32::MAX);
-        let sp = match m.closest_point_within(dl, view, seed, tolerance) {
+        let found = m.closest_point_within(dl, view, seed(*hint), tolerance);
+        self.answer_term(m, r, dl, found, hint)
+    }
+
+    /// The term of the model-frame point `dl` from a mesh query's answer (which becomes the
+    /// point's `hint`); when nothing faces the viewpoint, from the plain closest point.
+    #[inline]
+    fn answer_term(
+        &self,
+        m: &crate::geometry::TriMesh,
+        r: &nalgebra::Matrix3<f64>,
+        dl: &Vector3<f64>,
+        found: Option<(crate::geometry::SurfacePoint, u32)>,
+        hint: &mut u32,
+    ) -> f64 {
+        let sp = match found {
             Some((sp, token)) => {
                 *hint = token;
                 sp
             }
-            // Nothing faces the viewpoint: the plain closest point.
             None => m.closest_point(dl, None).expect("a mesh has triangles"),
         };
         self.term(r, &(dl - sp.point))
@@ -262,6 +269,12 @@ fn trimmed_sum(terms: &mut [f64], keep: usize) -> f64 {
         }
     }
     sum
+}
+
+/// A point's stored hint as a query seed (`u32::MAX`: none yet).
+#[inline]
+fn seed(hint: u32) -> Option<u32> {
+    Some(hint).filter(|&h| h != u32::MAX)
 }
 
 /// A mesh's facing list is made per pose when it has at most this many triangles per measured

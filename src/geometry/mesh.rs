@@ -342,6 +342,13 @@ impl LeafTri {
     pub(super) fn plane(&self, p: &Vector3<f64>) -> f64 {
         self.normal.x * p.x + self.normal.y * p.y + self.normal.z * p.z - self.offset
     }
+
+    /// [`TriMesh::faces`] on the record's own copies of the normal and first corner (the same
+    /// values, without lookups in the mesh's arrays).
+    #[inline]
+    fn faces(&self, v: &Vector3<f64>) -> bool {
+        facing_value(self.normal.into(), self.corners[0].into(), v) > 0.0
+    }
 }
 
 /// Why a triangle list cannot make a mesh.
@@ -954,9 +961,7 @@ impl TriMesh {
                 if plane * plane > lim {
                     continue;
                 }
-                // The back-face test of `faces` on the leaf record's own copies of the normal and
-                // first corner (the same values; no lookups in the mesh's arrays).
-                if !view.is_none_or(|v| facing_value(lt.normal.into(), lt.corners[0].into(), v) > 0.0) {
+                if !view.is_none_or(|v| lt.faces(v)) {
                     continue;
                 }
                 let [a, b, c] = &lt.corners;

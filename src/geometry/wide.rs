@@ -102,6 +102,18 @@ pub(super) fn lane_box_dist2(lo: &[[f32; WIDTH]; 3], hi: &[[f32; WIDTH]; 3], l: 
 }
 
 impl WideNode {
+    /// Offsets of `x` (relative to the mesh centre) from lane `l`'s centre: signed along its
+    /// axis, and across it (|axis × d|, from the cross product itself: no cancellation near the
+    /// axis). Shared by the disc bound and the cone test.
+    #[inline]
+    fn axis_offsets(&self, l: usize, x: [f32; 3]) -> (f32, f32) {
+        let d = [x[0] - self.centre[0][l], x[1] - self.centre[1][l], x[2] - self.centre[2][l]];
+        let a = [self.axis[0][l], self.axis[1][l], self.axis[2][l]];
+        let along = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
+        let c = [a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]];
+        (along, (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt())
+    }
+
     pub(super) fn empty() -> Self {
         Self {
             lo: [[f32::INFINITY; WIDTH]; 3],
@@ -151,11 +163,9 @@ impl WideNode {
         let mut out = [0f32; WIDTH];
         for (l, o) in out.iter_mut().enumerate() {
             let bx = lane_box_dist2(&self.lo, &self.hi, l, q);
-            let d = [q[0] - self.centre[0][l], q[1] - self.centre[1][l], q[2] - self.centre[2][l]];
-            let a = [self.axis[0][l], self.axis[1][l], self.axis[2][l]];
-            let h = (a[0] * d[0] + a[1] * d[1] + a[2] * d[2]).abs() - self.thick[l];
-            let c = [a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]];
-            let across = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt() - self.lateral[l];
+            let (along, across) = self.axis_offsets(l, q);
+            let h = along.abs() - self.thick[l];
+            let across = across - self.lateral[l];
             let h = if h > 0.0 { h } else { 0.0 };
             let across = if across > 0.0 { across } else { 0.0 };
             let disc = h * h + across * across;
@@ -172,12 +182,7 @@ impl WideNode {
         // Per lane 1 where every triangle certainly faces away, −1 where some may face v.
         let mut away = [0f32; WIDTH];
         for (l, b) in away.iter_mut().enumerate() {
-            let d = [v[0] - self.centre[0][l], v[1] - self.centre[1][l], v[2] - self.centre[2][l]];
-            let a = [self.axis[0][l], self.axis[1][l], self.axis[2][l]];
-            let ad = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
-            // |a × d| from the cross product itself (no cancellation near the axis).
-            let c = [a[1] * d[2] - a[2] * d[1], a[2] * d[0] - a[0] * d[2], a[0] * d[1] - a[1] * d[0]];
-            let cross = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+            let (ad, cross) = self.axis_offsets(l, v);
             let slack = -ad * self.cos[l] - cross * self.sin[l] - self.radius[l] - margin;
             *b = if (self.cos[l] > 0.0) & (slack >= 0.0) { 1.0 } else { -1.0 };
         }
