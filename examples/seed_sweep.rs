@@ -11,8 +11,8 @@ fn main() {
     for seed in 0..n {
         sc.file.seed = seed;
         let (rep, est, an) = posegrasp::pipeline::run_scene(&sc, None).unwrap();
-        let pts = rep.sensor.cloud();
-        let mm = MeasurementModel::new(&sc.model, &pts, Some(sc.rig.viewpoint()), [0.005; 3], 0.8);
+        let pts = &est.points_used;
+        let mm = MeasurementModel::new(&sc.model, pts, Some(sc.rig.viewpoint()), [0.005; 3], 0.8);
         let tp = mm.potential(&sc.true_pose, &mut Default::default());
         let bp = est.particles[est.most_likely].potential;
         let e = &rep.evaluation;

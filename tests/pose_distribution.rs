@@ -199,3 +199,58 @@ fn a_dense_mesh_queried_through_the_tree_is_localised() {
     assert!(pos_ok >= 7, "mean within 1 cm in only {pos_ok}/8 runs");
     assert!(optimum >= 7, "optimum found in only {optimum}/8 runs");
 }
+
+#[test]
+fn a_large_cloud_is_weighed_on_growing_subsets_and_localised_as_well_as_with_every_point() {
+    // Measurement annealing (`filter.annealed_points`): 200 stereo points on the box (64 used
+    // after farthest-point reduction). The high-temperature iterations weigh 20 of them, then
+    // more as the temperature falls, all 64 at the end and in the final weighting. Over 10 seeds
+    // the result must be as good as weighing all 64 throughout — mean within 1 cm, truth in the
+    // support, a spread of the same size — for well under half the measurement evaluations.
+    let mut scene = load("box_front");
+    scene.file.sensor.points = 200;
+    let mut full_scene = scene.clone();
+    full_scene.file.filter.annealed_points = 0;
+    let score = |rep: &RunReport| {
+        let e = &rep.evaluation;
+        (
+            (e.mean_position_error_m < 0.01) as u32,
+            (e.nearest_particle_position_m < 0.005 && e.nearest_particle_rotation_deg < 10.0) as u32,
+        )
+    };
+    // Measurements weighed: particles × points of every iteration, and the final weighting.
+    let work = |est: &Estimate| -> usize {
+        est.iterations.iter().map(|it| it.particles * it.points).sum::<usize>()
+            + est.particles.len() * est.points_used.len()
+    };
+    let (mut ann, mut full) = ([0u32; 2], [0u32; 2]);
+    let (mut ann_work, mut full_work) = (0usize, 0usize);
+    let mut spread_ratio = Vec::new();
+    for seed in 100..110u64 {
+        let (rep, est, an) = run_seed(&scene, seed);
+        let (rep_f, est_f, an_f) = run_seed(&full_scene, seed);
+        assert_eq!(est.points_used.len(), 64);
+        let pts: Vec<usize> = est.iterations.iter().map(|it| it.points).collect();
+        assert_eq!(pts[0], 20, "seed {seed}: first iteration weighs {} points", pts[0]);
+        assert!(pts.windows(2).all(|w| w[0] <= w[1]), "seed {seed}: subset shrank: {pts:?}");
+        assert_eq!(*pts.last().unwrap(), 64, "seed {seed}: last iteration weighs {pts:?}");
+        assert!(est.iterations.iter().all(|it| it.temperature >= 1.0));
+        assert!(est_f.iterations.iter().all(|it| it.points == 64));
+        let (a, f) = (score(&rep), score(&rep_f));
+        ann[0] += a.0;
+        ann[1] += a.1;
+        full[0] += f.0;
+        full[1] += f.1;
+        ann_work += work(&est);
+        full_work += work(&est_f);
+        spread_ratio.push(an.principal_axes.position.std[0] / an_f.principal_axes.position.std[0]);
+    }
+    spread_ratio.sort_by(f64::total_cmp);
+    let median_ratio = spread_ratio[spread_ratio.len() / 2];
+    let share = ann_work as f64 / full_work as f64;
+    eprintln!("200-point box over 10 seeds: annealed mean within 1 cm {}, truth in support {}; all points {}, {}; largest-axis spread ratio median {median_ratio:.2}; measurement evaluations {:.0} % of all-points", ann[0], ann[1], full[0], full[1], share * 100.0);
+    assert!(ann[0] >= 9 && ann[1] >= 8, "annealed: mean within 1 cm {}/10, truth in support {}/10", ann[0], ann[1]);
+    assert!(ann[0] + 1 >= full[0] && ann[1] + 1 >= full[1], "annealed {ann:?} worse than all points {full:?}");
+    assert!((0.6..1.6).contains(&median_ratio), "spread ratio {median_ratio}");
+    assert!(share < 0.5, "annealing weighed {share:.2} of the measurements");
+}

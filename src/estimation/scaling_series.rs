@@ -42,9 +42,22 @@
 //! exact value, hence so does the trimmed potential, and a particle's log-weight moves by at most
 //! ((1 + τ)² − 1)·U/(2T) ≈ η·U/U_ref: ≈ η for the best particles. Analytic shapes are exact.
 //!
-//! Finally VN is covered once more and weighted at T = 1: the result is the weighted particle set.
-//! Clouds larger than `max_points` are reduced by farthest-point sampling first (documented cost
-//! control for depth cameras: fewer measurements give a wider, conservative posterior).
+//! *Measurement annealing for large clouds* (our addition, `annealed_points` k₀ = 20). The
+//! temperature flattens the likelihood of all N measurements to the sampling resolution; a cloud
+//! larger than the paper's 8–20 points pays N queries per particle for information the high
+//! temperature throws away. Iteration n therefore weighs only the first kₙ = min(N,
+//! max(k₀, ⌈N/Tₙ⌉)) measurements — farthest-point order, so every prefix is spread over the
+//! cloud — at the temperature Tₙ·kₙ/N (≥ 1). Summed over kₙ stratified points, the potential is
+//! ≈ kₙ/N of the whole cloud's, so this tempered likelihood has the width of the whole cloud's at
+//! Tₙ: a path of data tempering (adding measurements as the temperature falls, as in Chopin's
+//! IBIS, 2002) combined with the paper's temperature schedule. All N measurements are weighed from
+//! Tₙ ≤ N/k₀ on and in the final weighting; clouds of at most k₀ points are unaffected (bit for
+//! bit). 0 switches it off.
+//!
+//! Finally VN is covered once more and weighted at T = 1 with all measurements: the result is
+//! the weighted particle set. Clouds larger than `max_points` are reduced by farthest-point
+//! sampling first (documented cost control for depth cameras: fewer measurements give a wider,
+//! conservative posterior).
 //!
 //! Determinism: each neighbourhood draws from its own ChaCha stream seeded by (seed, iteration,
 //! centre index); its draws are evaluated in order with their own scratch (so the mesh queries'
@@ -99,6 +112,10 @@ pub struct ScalingSeriesParams {
     /// weighting. A particle's log-weight then moves by at most about η·U/U_ref. 0: always
     /// exact. Analytic shapes are always exact.
     pub distance_tolerance: f64,
+    /// k₀ of the measurement annealing: an iteration at temperature T weighs only the first
+    /// max(k₀, ⌈N/T⌉) of the N measurements (farthest-point order) at temperature T·k/N; all
+    /// of them once T ≤ N/k₀ and in the final weighting. 0: always all (see the module docs).
+    pub annealed_points: usize,
     /// Centre of V₀ (world, m); default: the cloud's barycentre.
     pub initial_position: Option<[f64; 3]>,
 }
@@ -119,6 +136,7 @@ impl Default for ScalingSeriesParams {
             max_points: 64,
             hold_when_scattered: true,
             distance_tolerance: 0.05,
+            annealed_points: 20,
             initial_position: None,
         }
     }
@@ -139,6 +157,13 @@ impl ScalingSeriesParams {
         crate::params::in_range("filter.distance_tolerance", self.distance_tolerance, 0.0, 1.0)?;
         count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;
         count_in_range("filter.max_points", self.max_points, 3, 10_000_000)?;
+        if self.annealed_points != 0 && !(3..=10_000_000).contains(&self.annealed_points) {
+            return Err(ParamError::new(
+                "filter.annealed_points",
+                self.annealed_points,
+                "0 (off) or an integer in [3, 10000000]",
+            ));
+        }
         if let Some(p) = self.initial_position {
             crate::params::finite_vec("filter.initial_position", &p)?;
         }
@@ -169,7 +194,11 @@ pub struct IterationStats {
     pub iteration: usize,
     pub delta_pos_m: f64,
     pub delta_rot_deg: f64,
+    /// Annealing temperature the weights used: the schedule's Tₙ times `points` / N (see
+    /// `annealed_points`).
     pub temperature: f64,
+    /// Measurements weighed in this iteration (the first of the farthest-point order).
+    pub points: usize,
     /// Relative tolerance τ of the mesh distances in this iteration (0: exact).
     pub distance_tolerance: f64,
     pub particles: usize,
@@ -310,6 +339,15 @@ const MAX_TOLERANCE: f64 = 0.5;
 /// Smaller tolerances are rounded to 0 (exact).
 const MIN_TOLERANCE: f64 = 0.002;
 
+/// Measurements weighed at schedule temperature `t` out of `n` (see `annealed_points` k₀):
+/// min(n, max(k₀, ⌈n/t⌉)), all when k₀ = 0.
+fn annealed_count(n: usize, k0: usize, t: f64) -> usize {
+    if k0 == 0 || n <= k0 {
+        return n;
+    }
+    ((n as f64 / t).ceil() as usize).clamp(k0, n)
+}
+
 /// Fraction of `poses` whose orientation is farther than `angle` (radians) from every other's.
 fn isolated_fraction(poses: &[Pose], angle: f64) -> f64 {
     if poses.len() < 2 {
@@ -388,11 +426,12 @@ pub fn scaling_series(
     }
     let points = farthest_point_subset(cloud, params.max_points);
     let view = if params.visibility { viewpoint } else { None };
-    let mm = MeasurementModel::new(model, &points, view, params.noise_sigma_m, params.inlier_fraction);
+    let model_of =
+        |k: usize| MeasurementModel::new(model, &points[..k], view, params.noise_sigma_m, params.inlier_fraction);
     // One scratch per neighbourhood, its draws evaluated in order: each point's previous answer
     // (the hint of the mesh queries) then comes from the same neighbourhood whatever the thread
     // count, so even the tolerant queries, whose answers may depend on the hint, are reproducible.
-    let evaluate = |groups: &[Vec<Pose>], tolerance: f64| -> Vec<f64> {
+    let evaluate = |mm: &MeasurementModel, groups: &[Vec<Pose>], tolerance: f64| -> Vec<f64> {
         let per_group: Vec<Vec<f64>> = groups
             .par_iter()
             .map(|g| {
@@ -416,12 +455,18 @@ pub fn scaling_series(
         let t_iter = std::time::Instant::now();
         let d_prev = at(level_pos, level_rot);
         let d_n = at(level_pos + 1, level_rot + 1);
-        let temperature = (d_n.pos.min(lever * d_n.rot) / params.final_radius_m).powi(2).max(1.0);
+        let schedule_t = (d_n.pos.min(lever * d_n.rot) / params.final_radius_m).powi(2).max(1.0);
+        // Measurement annealing: k of the N measurements at T·k/N (≥ 1 since k ≥ N/T).
+        let n_all = points.len();
+        let used = annealed_count(n_all, params.annealed_points, schedule_t);
+        let temperature = schedule_t * used as f64 / n_all as f64;
+        let mm = model_of(used);
         let groups = even_density_cover(&centres, d_prev, m, seed, n);
         // Relative distance tolerance of this iteration (see `distance_tolerance`): a particle's
         // potential U is overestimated by at most a factor (1 + τ)², which moves its log-weight
         // by at most ((1 + τ)² − 1)·U/(2T) ≈ η·U/U_ref.
-        let tolerance = match stats.last().map(|s: &IterationStats| s.best_potential) {
+        // The previous best potential is rescaled to this iteration's measurement count.
+        let tolerance = match stats.last().map(|s: &IterationStats| s.best_potential * used as f64 / s.points as f64) {
             Some(u_ref) if params.distance_tolerance > 0.0 => {
                 let tau = (params.distance_tolerance * temperature / u_ref.max(1.0)).min(MAX_TOLERANCE);
                 if tau >= MIN_TOLERANCE {
@@ -432,7 +477,7 @@ pub fn scaling_series(
             }
             _ => 0.0,
         };
-        let potentials = evaluate(&groups, tolerance);
+        let potentials = evaluate(&mm, &groups, tolerance);
         let particles = groups.concat();
         let best_potential = potentials.iter().copied().fold(f64::INFINITY, f64::min);
         let weights = normalised_weights(&potentials, temperature);
@@ -452,6 +497,7 @@ pub fn scaling_series(
             delta_pos_m: d_n.pos,
             delta_rot_deg: d_n.rot.to_degrees(),
             temperature,
+            points: used,
             distance_tolerance: tolerance,
             particles: particles.len(),
             neighbourhoods_kept: kept.len(),
@@ -471,7 +517,7 @@ pub fn scaling_series(
         }
     }
     let final_groups = even_density_cover(&centres, at(level_pos, level_rot), m, seed, params.iterations + 1);
-    let potentials = evaluate(&final_groups, 0.0);
+    let potentials = evaluate(&model_of(points.len()), &final_groups, 0.0);
     let final_poses = final_groups.concat();
     let weights = normalised_weights(&potentials, 1.0);
     let particles: Vec<Particle> = final_poses
@@ -550,6 +596,36 @@ mod tests {
         let s = farthest_point_subset(&cloud, 3);
         assert_eq!(s.len(), 3);
         assert!(s.contains(&cloud[0]) && s.contains(&cloud[99]));
+    }
+
+    #[test]
+    fn measurement_annealing_weighs_a_growing_prefix_and_leaves_small_clouds_alone() {
+        // k = min(N, max(k₀, ⌈N/T⌉)); T·k/N ≥ 1 whatever T ≥ 1.
+        assert_eq!(annealed_count(64, 20, 1000.0), 20);
+        assert_eq!(annealed_count(64, 20, 3.2), 20);
+        assert_eq!(annealed_count(64, 20, 2.0), 32);
+        assert_eq!(annealed_count(64, 20, 1.0), 64);
+        assert_eq!(annealed_count(64, 0, 1000.0), 64);
+        assert_eq!(annealed_count(15, 20, 1000.0), 15);
+        for t in [1.0, 1.3, 2.9, 7.0, 50.0, 1e4] {
+            let k = annealed_count(64, 20, t);
+            assert!(t * k as f64 / 64.0 >= 1.0 - 1e-12 && k <= 64, "T {t}: k {k}");
+        }
+        // A cloud of at most k₀ points gives the same estimate bit for bit with annealing off.
+        let model = ObjectModel::new(crate::geometry::Shape::Box { half: Vector3::new(0.02, 0.03, 0.04) });
+        let cloud: Vec<_> =
+            (0..20).map(|i| Vector3::new(0.28, -0.025 + 0.0025 * i as f64, 0.01 + 0.003 * (i % 7) as f64)).collect();
+        let view = Some(Vector3::new(0.0, 0.0, 0.2));
+        let on = ScalingSeriesParams { iterations: 12, ..Default::default() };
+        let off = ScalingSeriesParams { annealed_points: 0, ..on.clone() };
+        let a = scaling_series(&cloud, &model, view, &on, 3, None).unwrap();
+        let b = scaling_series(&cloud, &model, view, &off, 3, None).unwrap();
+        assert_eq!(a.particles, b.particles);
+        assert!(a.iterations.iter().all(|it| it.points == 20));
+        // Impossible values name the field and the allowed values.
+        let bad = ScalingSeriesParams { annealed_points: 2, ..Default::default() };
+        let err = bad.validate().unwrap_err().to_string();
+        assert!(err.contains("filter.annealed_points") && err.contains("0 (off)"), "{err}");
     }
 
     #[test]

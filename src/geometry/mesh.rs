@@ -323,7 +323,7 @@ impl FacingSet {
 }
 
 /// A triangle as stored in the leaves: corners, a bounding sphere for a quick distance lower
-/// bound, and its index in `triangles`.
+/// bound, and its plane (the triangle index is `order` at the same position).
 #[derive(Debug, Clone)]
 pub(super) struct LeafTri {
     pub(super) corners: [Vector3<f64>; 3],
@@ -332,7 +332,6 @@ pub(super) struct LeafTri {
     /// Unit normal and plane offset n·a: |n·p − offset| is a lower bound of the distance.
     pub(super) normal: Vector3<f64>,
     pub(super) offset: f64,
-    id: u32,
 }
 
 impl LeafTri {
@@ -455,7 +454,7 @@ impl TriMesh {
                 let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
                 let radius = corners.iter().map(|c| (c - centre).norm()).fold(0.0, f64::max);
                 let normal = self.normals[t as usize];
-                LeafTri { corners, centre, radius, normal, offset: normal.dot(&corners[0]), id: t }
+                LeafTri { corners, centre, radius, normal, offset: normal.dot(&corners[0]) }
             })
             .collect();
         let (lo, hi) = self.bounds();
@@ -902,11 +901,12 @@ impl TriMesh {
         facing_value([n.x, n.y, n.z], [a.x, a.y, a.z], v) > 0.0
     }
 
-    /// The full query: closest point to `p` and a token of its triangle, among the triangles
-    /// facing `view` when given. `hint` is a triangle likely to be the answer (e.g. the answer for a nearby pose):
-    /// it only seeds the search bound, so the answer does not depend on it. Ties are broken by the
-    /// smaller triangle index and pruning keeps near-ties, so the answer is the lexicographic
-    /// minimum of (distance, index) whatever the traversal order.
+    /// The full query: closest point to `p` and a token of its triangle (its position in the
+    /// tree's leaf order, the tokens of [`Self::closest_point_in`]), among the triangles facing
+    /// `view` when given. `hint` is a token likely to be the answer (e.g. the answer for a nearby
+    /// pose): it only seeds the search bound, so the answer does not depend on it. Ties are
+    /// broken by the smaller token and pruning keeps near-ties, so the answer is the
+    /// lexicographic minimum of (distance, token) whatever the traversal order.
     pub fn closest_point_hinted(
         &self,
         p: &Vector3<f64>,
@@ -928,7 +928,6 @@ impl TriMesh {
         hint: Option<u32>,
         tolerance: f64,
     ) -> Option<(SurfacePoint, u32)> {
-        let keep = |t: usize| view.is_none_or(|v| self.faces(t, v));
         let mut best_d2 = f64::INFINITY;
         let mut best: Option<(SurfacePoint, u32)> = None;
         let consider = |t: usize,
@@ -942,16 +941,19 @@ impl TriMesh {
                 *best = Some((SurfacePoint { point: x, normal: *normal }, t as u32));
             }
         };
-        if let Some(h) = hint.map(|h| h as usize).filter(|&h| h < self.triangles.len() && keep(h)) {
-            let [a, b, c] = self.corners(h);
-            consider(h, &self.normals[h], closest_on_triangle(p, &a, &b, &c), &mut best_d2, &mut best);
+        // The hint's own leaf record (corners and normal in one place, no lookups in the mesh's
+        // arrays).
+        if let Some((h, lt)) = hint.and_then(|h| Some((h as usize, self.leaf_tris.get(h as usize)?))) {
+            if view.is_none_or(|v| lt.faces(v)) {
+                let [a, b, c] = &lt.corners;
+                consider(h, &lt.normal, closest_on_triangle(p, a, b, c), &mut best_d2, &mut best);
+            }
         }
         let bound = search_bound(tolerance);
         // The triangles of one leaf (contiguous in `leaf_tris`): sphere and plane lower bounds,
         // then the facing test, then the exact distance.
         let leaf = |s: usize, count: usize, best_d2: &mut f64, best: &mut Option<(SurfacePoint, u32)>| {
-            for lt in &self.leaf_tris[s..s + count] {
-                let t = lt.id as usize;
+            for (t, lt) in self.leaf_tris[s..s + count].iter().enumerate().map(|(i, lt)| (s + i, lt)) {
                 let dc = (p - lt.centre).norm() - lt.radius;
                 let lim = bound(*best_d2);
                 if dc > 0.0 && dc * dc > lim {
@@ -1354,9 +1356,9 @@ mod tests {
             ranked.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
             let (want, second) = (ranked[0].0, ranked[1].1);
             mesh.facing_set(&v, &mut set);
-            let token = (0..mesh.leaf_tris.len()).find(|&i| mesh.leaf_tris[i].id == second).unwrap() as u32;
+            let token = mesh.order.iter().position(|&t| t == second).unwrap() as u32;
             let scan = (mesh.closest_point_in(&p, &set, Some(token)).unwrap().0.point - p).norm();
-            let tree = (mesh.closest_point_hinted(&p, Some(&v), Some(second)).unwrap().0.point - p).norm();
+            let tree = (mesh.closest_point_hinted(&p, Some(&v), Some(token)).unwrap().0.point - p).norm();
             for got in [scan, tree] {
                 assert!((got - want).abs() <= 1e-15, "{got} vs {want} (gap {:.1e})", ranked[1].0 - want);
             }
@@ -1385,8 +1387,8 @@ mod tests {
             for node in &mesh.wide {
                 for child in node.child {
                     if let Child::Leaf { start, count } = child {
-                        for lt in &mesh.leaf_tris[start as usize..(start + count) as usize] {
-                            seen[lt.id as usize] += 1;
+                        for &t in &mesh.order[start as usize..(start + count) as usize] {
+                            seen[t as usize] += 1;
                         }
                     }
                 }
@@ -1405,7 +1407,7 @@ mod tests {
         fn under(mesh: &TriMesh, child: Child, out: &mut Vec<usize>) {
             match child {
                 Child::Leaf { start, count } => {
-                    out.extend(mesh.leaf_tris[start as usize..(start + count) as usize].iter().map(|t| t.id as usize))
+                    out.extend(mesh.order[start as usize..(start + count) as usize].iter().map(|&t| t as usize))
                 }
                 Child::Inner(i) => mesh.wide[i as usize].child.iter().for_each(|&c| under(mesh, c, out)),
                 Child::Empty => {}
