@@ -36,9 +36,11 @@ use rand::Rng;
 /// Maximum triangles in a BVH leaf.
 pub const LEAF_SIZE: usize = 4;
 
-/// Stack entries of a wide-tree query: room for a tree [`WIDE_STACK`] / [`WIDTH`] levels deep
-/// (deeper ones, beyond 10⁹ triangles, use the binary tree).
-const WIDE_STACK: usize = 256;
+/// Stack entries of a wide-tree query. A descent keeps at most WIDTH − 1 siblings per level
+/// besides the entry it pops, so this serves a wide tree up to (WIDE_STACK − 1) / (WIDTH − 1) = 9
+/// levels deep (8⁹ leaves of up to four triangles, ≈ 5·10⁸ triangles for a balanced tree); deeper
+/// ones use the binary tree.
+const WIDE_STACK: usize = 64;
 
 #[derive(Debug, Clone, Copy)]
 struct Aabb {
@@ -976,7 +978,7 @@ impl TriMesh {
         // points (or viewpoints) take the binary tree, with the same answers.
         let margin = self.single_precision_margin(&q);
         let view_margin = vq.map(|v| self.single_precision_margin(&v));
-        if margin.is_some() && view_margin.is_none_or(|m| m.is_some()) && self.wide_depth <= WIDE_STACK / WIDTH {
+        if margin.is_some() && view_margin.is_none_or(|m| m.is_some()) && (WIDTH - 1) * self.wide_depth < WIDE_STACK {
             let margin = margin.unwrap_or_default();
             let reach2 = |best_d2: f64| {
                 let r = bound(best_d2).sqrt() + margin;
@@ -984,14 +986,20 @@ impl TriMesh {
             };
             let qf = [q.x as f32, q.y as f32, q.z as f32];
             let vf = vq.zip(view_margin.flatten()).map(|(v, m)| ([v.x as f32, v.y as f32, v.z as f32], m as f32));
+            // The pruning bound, and its single-precision value rounded up (a superset: the
+            // single-precision tests only pre-select), updated when a leaf improves the best.
             let mut lim = reach2(best_d2);
-            // Entries: a child and its box distance; each level pushes at most WIDTH (the
-            // depth test above keeps it within capacity). Not initialised: a zeroed 4 KB array
-            // per query cost ≈ 5 % of a dense-mesh filter run.
-            let mut stack = arrayvec::ArrayVec::<(Child, f32), WIDE_STACK>::new();
-            stack.push((Child::Inner(0), 0f32));
-            while let Some((child, box_d2)) = stack.pop() {
-                if box_d2 as f64 > lim {
+            let mut limf = up(lim).next_up();
+            // Entries: a child and its box distance. Each level pops one entry and pushes at most
+            // WIDTH, so the depth test above keeps the stack within its 64 entries (1 KB; the
+            // 4 KB array of a 256-entry stack cost ≈ 5 % of a dense-mesh run to zero).
+            let mut stack = [(Child::Empty, 0f32); WIDE_STACK];
+            stack[0] = (Child::Inner(0), 0f32);
+            let mut top = 1usize;
+            while top > 0 {
+                top -= 1;
+                let (child, box_d2) = stack[top];
+                if box_d2 > limf {
                     continue;
                 }
                 match child {
@@ -1009,33 +1017,31 @@ impl TriMesh {
                             }
                         }
                         lim = reach2(best_d2);
+                        limf = up(lim).next_up();
                     }
                     Child::Inner(ni) => {
                         let node = &self.wide[ni as usize];
                         let d2 = node.lower_dist2(qf);
-                        // d2 ≤ lim, with lim rounded up (a superset: this only pre-selects).
-                        let limf = up(lim).next_up();
                         let near = negative_lanes(&d2.map(|d| d - limf));
                         let mut mask = near & node.occupied;
                         // The cone tests (which depend on the viewpoint only) where a box is near.
                         if let (Some((v, m)), true) = (vf, mask != 0) {
                             mask &= node.may_face(v, m);
                         }
-                        // Near children are pushed last (popped first): insertion by distance.
-                        let mut kids = [(0f32, 0usize); WIDTH];
-                        let mut n = 0;
+                        // Near children are pushed by insertion in decreasing distance: the
+                        // nearest is popped first.
+                        let base = top;
                         while mask != 0 {
                             let l = mask.trailing_zeros() as usize;
                             mask &= mask - 1;
-                            let mut k = n;
-                            while k > 0 && kids[k - 1].0 < d2[l] {
-                                kids[k] = kids[k - 1];
+                            let mut k = top;
+                            while k > base && stack[k - 1].1 < d2[l] {
+                                stack[k] = stack[k - 1];
                                 k -= 1;
                             }
-                            kids[k] = (d2[l], l);
-                            n += 1;
+                            stack[k] = (node.child[l], d2[l]);
+                            top += 1;
                         }
-                        stack.extend(kids[..n].iter().map(|&(d, l)| (node.child[l], d)));
                     }
                     Child::Empty => {}
                 }
@@ -1394,7 +1400,7 @@ mod tests {
                 }
             }
             assert!(seen.iter().all(|&n| n == 1), "{seen:?}");
-            assert!(mesh.wide_depth <= WIDE_STACK / WIDTH);
+            assert!((WIDTH - 1) * mesh.wide_depth < WIDE_STACK);
         }
     }
 
