@@ -201,56 +201,83 @@ fn a_dense_mesh_queried_through_the_tree_is_localised() {
 }
 
 #[test]
-fn a_large_cloud_is_weighed_on_growing_subsets_and_localised_as_well_as_with_every_point() {
-    // Measurement annealing (`filter.annealed_points`): 200 stereo points on the box (64 used
-    // after farthest-point reduction). The high-temperature iterations weigh 20 of them, then
-    // more as the temperature falls, all 64 at the end and in the final weighting. Over 10 seeds
-    // the result must be as good as weighing all 64 throughout — mean within 1 cm, truth in the
-    // support, a spread of the same size — for well under half the measurement evaluations.
-    let mut scene = load("box_front");
-    scene.file.sensor.points = 200;
-    let mut full_scene = scene.clone();
-    full_scene.file.filter.annealed_points = 0;
-    let score = |rep: &RunReport| {
-        let e = &rep.evaluation;
-        (
-            (e.mean_position_error_m < 0.01) as u32,
-            (e.nearest_particle_position_m < 0.005 && e.nearest_particle_rotation_deg < 10.0) as u32,
-        )
+fn a_large_cloud_is_searched_on_the_papers_point_count_and_weighed_on_all() {
+    // `filter.search_points` = 20: the iterations weigh the first 20 of the measurements
+    // (farthest-point order), the number the temperature schedule is made for, and all of them
+    // (64 after farthest-point reduction) weigh the final set at T = 1.
+    // Whether the best hypothesis is at least as good as the truth on the measurements used.
+    let optimum = |scene: &Scene, est: &Estimate| {
+        let mm = posegrasp::estimation::MeasurementModel::new(
+            &scene.model,
+            &est.points_used,
+            Some(scene.rig.viewpoint()),
+            [0.005; 3],
+            0.8,
+        );
+        est.particles[est.most_likely].potential <= mm.potential(&scene.true_pose, &mut Default::default()) + 1.0
     };
-    // Measurements weighed: particles × points of every iteration, and the final weighting.
+    let support = |rep: &RunReport| {
+        let e = &rep.evaluation;
+        (e.nearest_particle_position_m < 0.005 && e.nearest_particle_rotation_deg < 10.0) as u32
+    };
+    // The brick, 300 stereo points: weighing all 64 in every iteration sharpens the annealed
+    // likelihood below the sampling resolution and the search misses the truth's basin; the
+    // paper's count finds it.
+    let mut brick = load("mesh_object");
+    brick.file.sensor.points = 300;
+    let mut brick_all = brick.clone();
+    brick_all.file.filter.search_points = 0;
+    let (mut found, mut held, mut found_all, mut held_all) = (0, 0, 0, 0);
+    for seed in 100..110u64 {
+        let (rep, est, _) = run_seed(&brick, seed);
+        assert_eq!(est.points_used.len(), 64);
+        assert!(est.iterations.iter().all(|it| it.points == 20));
+        // The final weights are those of all 64 measurements.
+        let mm = posegrasp::estimation::MeasurementModel::new(
+            &brick.model,
+            &est.points_used,
+            Some(brick.rig.viewpoint()),
+            [0.005; 3],
+            0.8,
+        );
+        let ml = &est.particles[est.most_likely];
+        assert!((mm.potential(&ml.pose, &mut Default::default()) - ml.potential).abs() <= 1e-9 * ml.potential.max(1.0));
+        found += optimum(&brick, &est) as u32;
+        held += support(&rep);
+        let (rep_a, est_a, _) = run_seed(&brick_all, seed);
+        assert!(est_a.iterations.iter().all(|it| it.points == 64));
+        found_all += optimum(&brick_all, &est_a) as u32;
+        held_all += support(&rep_a);
+    }
+    eprintln!("300-point brick over 10 seeds: optimum found {found}, truth in support {held}; weighing all 64 in every iteration: {found_all}, {held_all}");
+    assert!(found >= 7 && held >= 7, "brick: optimum found {found}/10, truth in support {held}/10");
+    // The box, 200 stereo points: as good as weighing all of them throughout, with a spread of the
+    // same size, for well under half the measurement evaluations.
+    let mut boxs = load("box_front");
+    boxs.file.sensor.points = 200;
+    let mut box_all = boxs.clone();
+    box_all.file.filter.search_points = 0;
     let work = |est: &Estimate| -> usize {
         est.iterations.iter().map(|it| it.particles * it.points).sum::<usize>()
             + est.particles.len() * est.points_used.len()
     };
-    let (mut ann, mut full) = ([0u32; 2], [0u32; 2]);
-    let (mut ann_work, mut full_work) = (0usize, 0usize);
-    let mut spread_ratio = Vec::new();
+    let (mut ok, mut ok_all, mut w, mut w_all, mut ratio) = ([0u32; 2], [0u32; 2], 0, 0, Vec::new());
     for seed in 100..110u64 {
-        let (rep, est, an) = run_seed(&scene, seed);
-        let (rep_f, est_f, an_f) = run_seed(&full_scene, seed);
-        assert_eq!(est.points_used.len(), 64);
-        let pts: Vec<usize> = est.iterations.iter().map(|it| it.points).collect();
-        assert_eq!(pts[0], 20, "seed {seed}: first iteration weighs {} points", pts[0]);
-        assert!(pts.windows(2).all(|w| w[0] <= w[1]), "seed {seed}: subset shrank: {pts:?}");
-        assert_eq!(*pts.last().unwrap(), 64, "seed {seed}: last iteration weighs {pts:?}");
-        assert!(est.iterations.iter().all(|it| it.temperature >= 1.0));
-        assert!(est_f.iterations.iter().all(|it| it.points == 64));
-        let (a, f) = (score(&rep), score(&rep_f));
-        ann[0] += a.0;
-        ann[1] += a.1;
-        full[0] += f.0;
-        full[1] += f.1;
-        ann_work += work(&est);
-        full_work += work(&est_f);
-        spread_ratio.push(an.principal_axes.position.std[0] / an_f.principal_axes.position.std[0]);
+        let (rep, est, an) = run_seed(&boxs, seed);
+        let (rep_a, est_a, an_a) = run_seed(&box_all, seed);
+        ok[0] += (rep.evaluation.mean_position_error_m < 0.01) as u32;
+        ok[1] += support(&rep);
+        ok_all[0] += (rep_a.evaluation.mean_position_error_m < 0.01) as u32;
+        ok_all[1] += support(&rep_a);
+        w += work(&est);
+        w_all += work(&est_a);
+        ratio.push(an.principal_axes.position.std[0] / an_a.principal_axes.position.std[0]);
     }
-    spread_ratio.sort_by(f64::total_cmp);
-    let median_ratio = spread_ratio[spread_ratio.len() / 2];
-    let share = ann_work as f64 / full_work as f64;
-    eprintln!("200-point box over 10 seeds: annealed mean within 1 cm {}, truth in support {}; all points {}, {}; largest-axis spread ratio median {median_ratio:.2}; measurement evaluations {:.0} % of all-points", ann[0], ann[1], full[0], full[1], share * 100.0);
-    assert!(ann[0] >= 9 && ann[1] >= 8, "annealed: mean within 1 cm {}/10, truth in support {}/10", ann[0], ann[1]);
-    assert!(ann[0] + 1 >= full[0] && ann[1] + 1 >= full[1], "annealed {ann:?} worse than all points {full:?}");
-    assert!((0.6..1.6).contains(&median_ratio), "spread ratio {median_ratio}");
-    assert!(share < 0.5, "annealing weighed {share:.2} of the measurements");
+    ratio.sort_by(f64::total_cmp);
+    let (median, share) = (ratio[ratio.len() / 2], w as f64 / w_all as f64);
+    eprintln!("200-point box over 10 seeds: mean within 1 cm {}, truth in support {}; all points throughout {}, {}; largest-axis spread ratio median {median:.2}; measurement evaluations {:.0} %", ok[0], ok[1], ok_all[0], ok_all[1], share * 100.0);
+    assert!(ok[0] >= 9 && ok[1] >= 8, "box: mean within 1 cm {}/10, truth in support {}/10", ok[0], ok[1]);
+    assert!(ok[0] + 1 >= ok_all[0] && ok[1] + 1 >= ok_all[1], "box: {ok:?} worse than all points {ok_all:?}");
+    assert!((0.6..1.6).contains(&median), "spread ratio {median}");
+    assert!(share < 0.5, "the search weighed {share:.2} of the measurements");
 }

@@ -42,17 +42,18 @@
 //! exact value, hence so does the trimmed potential, and a particle's log-weight moves by at most
 //! ((1 + τ)² − 1)·U/(2T) ≈ η·U/U_ref: ≈ η for the best particles. Analytic shapes are exact.
 //!
-//! *Measurement annealing for large clouds* (our addition, `annealed_points` k₀ = 20). The
-//! temperature flattens the likelihood of all N measurements to the sampling resolution; a cloud
-//! larger than the paper's 8–20 points pays N queries per particle for information the high
-//! temperature throws away. Iteration n therefore weighs only the first kₙ = min(N,
-//! max(k₀, ⌈N/Tₙ⌉)) measurements — farthest-point order, so every prefix is spread over the
-//! cloud — at the temperature Tₙ·kₙ/N (≥ 1). Summed over kₙ stratified points, the potential is
-//! ≈ kₙ/N of the whole cloud's, so this tempered likelihood has the width of the whole cloud's at
-//! Tₙ: a path of data tempering (adding measurements as the temperature falls, as in Chopin's
-//! IBIS, 2002) combined with the paper's temperature schedule. All N measurements are weighed from
-//! Tₙ ≤ N/k₀ on and in the final weighting; clouds of at most k₀ points are unaffected (bit for
-//! bit). 0 switches it off.
+//! *The search weighs the paper's number of measurements* (our addition, `search_points`
+//! k₀ = 20). The temperature schedule Tₙ = (δₙ/δ*)² is matched to the paper's 8–20 points: the
+//! annealed likelihood of N points is about σ·√(Tₙ/N) wide, ≈ 0.65 δₙ for N = 20. With N = 64
+//! it is ≈ 0.36 δₙ, narrower than the M draws per δ-neighbourhood can resolve, and the search
+//! commits to whichever basin its draws happen to hit: on the brick with 300 stereo points (64
+//! used) the filter found a hypothesis as good as the truth in 0 of 10 runs and held the truth
+//! in none. So every iteration weighs only the first k₀ of the N measurements (farthest-point
+//! order: the prefix is spread over the whole cloud) at the schedule's temperature, and all N
+//! measurements weigh the final particle set at T = 1: the search's set (wider than the N-point
+//! posterior) is the proposal, the final weights the N-point likelihood. Same brick: optimum
+//! found 8/10, truth held 9/10; each iteration costs k₀/N of the queries. Clouds of at most k₀ points are unaffected (bit for bit); 0 weighs all N
+//! in every iteration.
 //!
 //! Finally VN is covered once more and weighted at T = 1 with all measurements: the result is
 //! the weighted particle set. Clouds larger than `max_points` are reduced by farthest-point
@@ -112,10 +113,10 @@ pub struct ScalingSeriesParams {
     /// weighting. A particle's log-weight then moves by at most about η·U/U_ref. 0: always
     /// exact. Analytic shapes are always exact.
     pub distance_tolerance: f64,
-    /// k₀ of the measurement annealing: an iteration at temperature T weighs only the first
-    /// max(k₀, ⌈N/T⌉) of the N measurements (farthest-point order) at temperature T·k/N; all
-    /// of them once T ≤ N/k₀ and in the final weighting. 0: always all (see the module docs).
-    pub annealed_points: usize,
+    /// k₀: the iterations weigh only the first k₀ of the N measurements (farthest-point order),
+    /// the number the temperature schedule is made for; all N weigh the final particle set at
+    /// T = 1. 0: all N in every iteration (see the module docs).
+    pub search_points: usize,
     /// Centre of V₀ (world, m); default: the cloud's barycentre.
     pub initial_position: Option<[f64; 3]>,
 }
@@ -136,7 +137,7 @@ impl Default for ScalingSeriesParams {
             max_points: 64,
             hold_when_scattered: true,
             distance_tolerance: 0.05,
-            annealed_points: 20,
+            search_points: 20,
             initial_position: None,
         }
     }
@@ -157,10 +158,10 @@ impl ScalingSeriesParams {
         crate::params::in_range("filter.distance_tolerance", self.distance_tolerance, 0.0, 1.0)?;
         count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;
         count_in_range("filter.max_points", self.max_points, 3, 10_000_000)?;
-        if self.annealed_points != 0 && !(3..=10_000_000).contains(&self.annealed_points) {
+        if self.search_points != 0 && !(3..=10_000_000).contains(&self.search_points) {
             return Err(ParamError::new(
-                "filter.annealed_points",
-                self.annealed_points,
+                "filter.search_points",
+                self.search_points,
                 "0 (off) or an integer in [3, 10000000]",
             ));
         }
@@ -194,10 +195,9 @@ pub struct IterationStats {
     pub iteration: usize,
     pub delta_pos_m: f64,
     pub delta_rot_deg: f64,
-    /// Annealing temperature the weights used: the schedule's Tₙ times `points` / N (see
-    /// `annealed_points`).
     pub temperature: f64,
-    /// Measurements weighed in this iteration (the first of the farthest-point order).
+    /// Measurements weighed in this iteration (the first of the farthest-point order; see
+    /// `search_points`).
     pub points: usize,
     /// Relative tolerance τ of the mesh distances in this iteration (0: exact).
     pub distance_tolerance: f64,
@@ -339,13 +339,14 @@ const MAX_TOLERANCE: f64 = 0.5;
 /// Smaller tolerances are rounded to 0 (exact).
 const MIN_TOLERANCE: f64 = 0.002;
 
-/// Measurements weighed at schedule temperature `t` out of `n` (see `annealed_points` k₀):
-/// min(n, max(k₀, ⌈n/t⌉)), all when k₀ = 0.
-fn annealed_count(n: usize, k0: usize, t: f64) -> usize {
-    if k0 == 0 || n <= k0 {
-        return n;
+/// Measurements the iterations weigh out of `n` (see `search_points` k₀): min(n, k₀), all when
+/// k₀ = 0.
+fn search_count(n: usize, k0: usize) -> usize {
+    if k0 == 0 {
+        n
+    } else {
+        n.min(k0)
     }
-    ((n as f64 / t).ceil() as usize).clamp(k0, n)
 }
 
 /// Fraction of `poses` whose orientation is farther than `angle` (radians) from every other's.
@@ -428,6 +429,9 @@ pub fn scaling_series(
     let view = if params.visibility { viewpoint } else { None };
     let model_of =
         |k: usize| MeasurementModel::new(model, &points[..k], view, params.noise_sigma_m, params.inlier_fraction);
+    // The search weighs the first k₀ measurements, the final weighting all (`search_points`).
+    let used = search_count(points.len(), params.search_points);
+    let mm = model_of(used);
     // One scratch per neighbourhood, its draws evaluated in order: each point's previous answer
     // (the hint of the mesh queries) then comes from the same neighbourhood whatever the thread
     // count, so even the tolerant queries, whose answers may depend on the hint, are reproducible.
@@ -455,18 +459,12 @@ pub fn scaling_series(
         let t_iter = std::time::Instant::now();
         let d_prev = at(level_pos, level_rot);
         let d_n = at(level_pos + 1, level_rot + 1);
-        let schedule_t = (d_n.pos.min(lever * d_n.rot) / params.final_radius_m).powi(2).max(1.0);
-        // Measurement annealing: k of the N measurements at T·k/N (≥ 1 since k ≥ N/T).
-        let n_all = points.len();
-        let used = annealed_count(n_all, params.annealed_points, schedule_t);
-        let temperature = schedule_t * used as f64 / n_all as f64;
-        let mm = model_of(used);
+        let temperature = (d_n.pos.min(lever * d_n.rot) / params.final_radius_m).powi(2).max(1.0);
         let groups = even_density_cover(&centres, d_prev, m, seed, n);
         // Relative distance tolerance of this iteration (see `distance_tolerance`): a particle's
         // potential U is overestimated by at most a factor (1 + τ)², which moves its log-weight
         // by at most ((1 + τ)² − 1)·U/(2T) ≈ η·U/U_ref.
-        // The previous best potential is rescaled to this iteration's measurement count.
-        let tolerance = match stats.last().map(|s: &IterationStats| s.best_potential * used as f64 / s.points as f64) {
+        let tolerance = match stats.last().map(|s: &IterationStats| s.best_potential) {
             Some(u_ref) if params.distance_tolerance > 0.0 => {
                 let tau = (params.distance_tolerance * temperature / u_ref.max(1.0)).min(MAX_TOLERANCE);
                 if tau >= MIN_TOLERANCE {
@@ -599,33 +597,25 @@ mod tests {
     }
 
     #[test]
-    fn measurement_annealing_weighs_a_growing_prefix_and_leaves_small_clouds_alone() {
-        // k = min(N, max(k₀, ⌈N/T⌉)); T·k/N ≥ 1 whatever T ≥ 1.
-        assert_eq!(annealed_count(64, 20, 1000.0), 20);
-        assert_eq!(annealed_count(64, 20, 3.2), 20);
-        assert_eq!(annealed_count(64, 20, 2.0), 32);
-        assert_eq!(annealed_count(64, 20, 1.0), 64);
-        assert_eq!(annealed_count(64, 0, 1000.0), 64);
-        assert_eq!(annealed_count(15, 20, 1000.0), 15);
-        for t in [1.0, 1.3, 2.9, 7.0, 50.0, 1e4] {
-            let k = annealed_count(64, 20, t);
-            assert!(t * k as f64 / 64.0 >= 1.0 - 1e-12 && k <= 64, "T {t}: k {k}");
-        }
-        // A cloud of at most k₀ points gives the same estimate bit for bit with annealing off.
+    fn the_search_weighs_a_prefix_and_leaves_small_clouds_alone() {
+        assert_eq!(search_count(64, 20), 20);
+        assert_eq!(search_count(15, 20), 15);
+        assert_eq!(search_count(64, 0), 64);
+        // A cloud of at most k₀ points gives the same estimate bit for bit with k₀ = 0.
         let model = ObjectModel::new(crate::geometry::Shape::Box { half: Vector3::new(0.02, 0.03, 0.04) });
         let cloud: Vec<_> =
             (0..20).map(|i| Vector3::new(0.28, -0.025 + 0.0025 * i as f64, 0.01 + 0.003 * (i % 7) as f64)).collect();
         let view = Some(Vector3::new(0.0, 0.0, 0.2));
         let on = ScalingSeriesParams { iterations: 12, ..Default::default() };
-        let off = ScalingSeriesParams { annealed_points: 0, ..on.clone() };
+        let off = ScalingSeriesParams { search_points: 0, ..on.clone() };
         let a = scaling_series(&cloud, &model, view, &on, 3, None).unwrap();
         let b = scaling_series(&cloud, &model, view, &off, 3, None).unwrap();
         assert_eq!(a.particles, b.particles);
         assert!(a.iterations.iter().all(|it| it.points == 20));
         // Impossible values name the field and the allowed values.
-        let bad = ScalingSeriesParams { annealed_points: 2, ..Default::default() };
+        let bad = ScalingSeriesParams { search_points: 2, ..Default::default() };
         let err = bad.validate().unwrap_err().to_string();
-        assert!(err.contains("filter.annealed_points") && err.contains("0 (off)"), "{err}");
+        assert!(err.contains("filter.search_points") && err.contains("0 (off)"), "{err}");
     }
 
     #[test]
