@@ -205,16 +205,20 @@ fn a_large_cloud_is_searched_on_the_papers_point_count_and_weighed_on_all() {
     // `filter.search_points` = 20: the iterations weigh the first 20 of the measurements
     // (farthest-point order), the number the temperature schedule is made for, and all of them
     // (64 after farthest-point reduction) weigh the final set at T = 1.
-    // Whether the best hypothesis is at least as good as the truth on the measurements used.
-    let optimum = |scene: &Scene, est: &Estimate| {
-        let mm = posegrasp::estimation::MeasurementModel::new(
+    // The default measurement model on the measurements a run used.
+    fn used_model<'a>(scene: &'a Scene, est: &'a Estimate) -> posegrasp::estimation::MeasurementModel<'a> {
+        posegrasp::estimation::MeasurementModel::new(
             &scene.model,
             &est.points_used,
             Some(scene.rig.viewpoint()),
             [0.005; 3],
             0.8,
-        );
-        est.particles[est.most_likely].potential <= mm.potential(&scene.true_pose, &mut Default::default()) + 1.0
+        )
+    }
+    // Whether the best hypothesis is at least as good as the truth on the measurements used.
+    let optimum = |scene: &Scene, est: &Estimate| {
+        let truth_u = used_model(scene, est).potential(&scene.true_pose, &mut Default::default());
+        est.particles[est.most_likely].potential <= truth_u + 1.0
     };
     let support = |rep: &RunReport| {
         let e = &rep.evaluation;
@@ -233,13 +237,7 @@ fn a_large_cloud_is_searched_on_the_papers_point_count_and_weighed_on_all() {
         assert_eq!(est.points_used.len(), 64);
         assert!(est.iterations.iter().all(|it| it.points == 20));
         // The final weights are those of all 64 measurements.
-        let mm = posegrasp::estimation::MeasurementModel::new(
-            &brick.model,
-            &est.points_used,
-            Some(brick.rig.viewpoint()),
-            [0.005; 3],
-            0.8,
-        );
+        let mm = used_model(&brick, &est);
         let ml = &est.particles[est.most_likely];
         assert!((mm.potential(&ml.pose, &mut Default::default()) - ml.potential).abs() <= 1e-9 * ml.potential.max(1.0));
         found += optimum(&brick, &est) as u32;

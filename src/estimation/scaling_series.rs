@@ -52,8 +52,8 @@
 //! order: the prefix is spread over the whole cloud) at the schedule's temperature, and all N
 //! measurements weigh the final particle set at T = 1: the search's set (wider than the N-point
 //! posterior) is the proposal, the final weights the N-point likelihood. Same brick: optimum
-//! found 8/10, truth held 9/10; each iteration costs k₀/N of the queries. Clouds of at most k₀ points are unaffected (bit for bit); 0 weighs all N
-//! in every iteration.
+//! found 8/10, truth held 9/10; each iteration costs k₀/N of the queries. Clouds of at most k₀
+//! points are unaffected (bit for bit); 0 weighs all N in every iteration.
 //!
 //! Finally VN is covered once more and weighted at T = 1 with all measurements: the result is
 //! the weighted particle set. Clouds larger than `max_points` are reduced by farthest-point
