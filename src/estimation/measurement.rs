@@ -235,8 +235,10 @@ impl<'a> MeasurementModel<'a> {
 }
 
 /// Sum of the `keep` smallest values of `terms` (which it may reorder). When few are dropped (at
-/// most 16 of at most 64, the usual case) their indices are found by insertion into a short list
-/// and the others summed in order; otherwise by selection.
+/// most 16 of at most 64, the usual case) the `drop`-th largest value v is found by a
+/// compare-exchange chain (no data-dependent branches), every value above v is dropped, and of
+/// those equal to v the earliest as many as are still to drop; the others are summed in order.
+/// Otherwise by selection.
 fn trimmed_sum(terms: &mut [f64], keep: usize) -> f64 {
     let drop = terms.len().saturating_sub(keep);
     if drop == 0 {
@@ -246,26 +248,29 @@ fn trimmed_sum(terms: &mut [f64], keep: usize) -> f64 {
         terms.select_nth_unstable_by(keep - 1, |a, b| a.total_cmp(b));
         return terms[..keep].iter().sum();
     }
-    // The `drop` largest so far, decreasing (ties: the earlier index stays larger).
-    let mut top = [(f64::NEG_INFINITY, usize::MAX); 16];
-    for (i, &x) in terms.iter().enumerate() {
-        if x > top[drop - 1].0 || top[drop - 1].1 == usize::MAX {
-            let mut k = drop - 1;
-            while k > 0 && (x > top[k - 1].0 || top[k - 1].1 == usize::MAX) {
-                top[k] = top[k - 1];
-                k -= 1;
-            }
-            top[k] = (x, i);
+    // The `drop` largest values, decreasing: each value passes down the list, the larger of
+    // each pair staying (the terms are finite, so plain comparisons order them).
+    let mut top = [f64::NEG_INFINITY; 16];
+    for &x in terms.iter() {
+        let mut x = x;
+        for t in top[..drop].iter_mut() {
+            let (hi, lo) = if x > *t { (x, *t) } else { (*t, x) };
+            *t = hi;
+            x = lo;
         }
     }
-    let mut dropped = 0u64;
-    for &(_, i) in &top[..drop] {
-        dropped |= 1u64 << i;
-    }
+    let v = top[drop - 1];
+    let mut equal_to_drop = drop - top[..drop].iter().filter(|&&t| t > v).count();
     let mut sum = 0.0;
-    for (i, &x) in terms.iter().enumerate() {
-        if dropped & (1u64 << i) == 0 {
+    for &x in terms.iter() {
+        if x < v {
             sum += x;
+        } else if x == v {
+            if equal_to_drop > 0 {
+                equal_to_drop -= 1;
+            } else {
+                sum += x;
+            }
         }
     }
     sum
@@ -344,6 +349,24 @@ mod tests {
                 let got = trimmed_sum(&mut v, keep);
                 assert!((got - want).abs() <= 1e-12 * want.max(1.0), "n {n} keep {keep}: {got} vs {want}");
             }
+        }
+    }
+
+    #[test]
+    fn trimmed_sum_drops_the_largest_and_the_earliest_of_equal_ones() {
+        // Bit for bit: the sum in index order of all but the `drop` largest, the earliest of equal
+        // values dropped first (the order the filter's potentials were always summed in).
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        for _ in 0..2000 {
+            let n = rng.random_range(2..=64usize);
+            let keep = rng.random_range((n.saturating_sub(16)).max(1)..=n);
+            let v: Vec<f64> = (0..n).map(|_| (rng.random_range(0..4) as f64) * rng.random::<f64>().powi(3)).collect();
+            let mut by_size: Vec<usize> = (0..n).collect();
+            by_size.sort_by(|&a, &b| v[b].total_cmp(&v[a]).then(a.cmp(&b)));
+            let dropped = &by_size[..n - keep];
+            let want: f64 = (0..n).filter(|i| !dropped.contains(i)).map(|i| v[i]).sum();
+            assert_eq!(trimmed_sum(&mut v.clone(), keep).to_bits(), want.to_bits(), "n {n} keep {keep}");
         }
     }
 

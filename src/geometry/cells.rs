@@ -22,7 +22,7 @@
 //! answers are unchanged. The grid is built once per mesh, on first use, in parallel over cells
 //! (the result does not depend on the thread count).
 
-use super::mesh::{closest_on_triangle, LeafTri};
+use super::mesh::LeafTri;
 use super::wide::down;
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -87,53 +87,77 @@ impl CandidateGrid {
         let margin = half_diagonal * 1e-6 + 1e-7 * side;
         let slack = 4.0 * half_diagonal;
         let lower = |d: f64| down(d - margin);
+        // The cheap lower bounds' inputs as structure of arrays (the per-cell loop vectorises).
+        let col = |f: &dyn Fn(&LeafTri) -> f64| tris.iter().map(f).collect::<Vec<f64>>();
+        let (cx, cy, cz, radius) =
+            (col(&|t| t.centre.x), col(&|t| t.centre.y), col(&|t| t.centre.z), col(&|t| t.radius));
+        let (nx, ny, nz, offset) =
+            (col(&|t| t.normal.x), col(&|t| t.normal.y), col(&|t| t.normal.z), col(&|t| t.offset));
+        let n = tris.len();
+        let head = HEAD.min(n);
         let cells: Vec<(Vec<Entry>, f32)> = (0..dims[0] * dims[1] * dims[2])
             .into_par_iter()
-            .map(|c| {
-                let (i, j, k) = (c % dims[0], (c / dims[0]) % dims[1], c / (dims[0] * dims[1]));
-                let centre = cell_centre(origin, size, [i, j, k]);
-                // Cheap lower bounds first (bounding sphere and plane); exact distances only for
-                // the triangles that can be listed.
-                let cheap: Vec<f64> =
-                    tris.iter().map(|t| ((centre - t.centre).norm() - t.radius).max(t.plane(&centre).abs())).collect();
-                let exact = |t: u32| {
-                    let [a, b, c] = &tris[t as usize].corners;
-                    (closest_on_triangle(&centre, a, b, c) - centre).norm()
-                };
-                // Exact distances for the HEAD triangles of smallest cheap bound, then for the others
-                // whose cheap bound admits them to the list (usually none).
-                let mut order: Vec<u32> = (0..tris.len() as u32).collect();
-                let by_cheap = |a: &u32, b: &u32| cheap[*a as usize].total_cmp(&cheap[*b as usize]).then(a.cmp(b));
-                let head = HEAD.min(order.len());
-                if head < order.len() {
-                    order.select_nth_unstable_by(head, by_cheap);
-                }
-                let by_distance = |a: &(f64, u32), b: &(f64, u32)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
-                let mut near: Vec<(f64, u32)> = order[..head].iter().map(|&t| (exact(t), t)).collect();
-                near.sort_by(by_distance);
-                // Every point of the cell lies within `nearest + half_diagonal` of a triangle.
-                let keep_below = near.first().map_or(f64::INFINITY, |a| a.0) + half_diagonal + slack;
-                // The others whose cheap bound admits them to the list get their exact distance
-                // too; `rest` bounds the remaining ones.
-                let admit = near.get(MAX_LIST - 1).map_or(f64::INFINITY, |a| a.0).min(keep_below);
-                let mut rest = f64::INFINITY;
-                let before = near.len();
-                for &t in &order[head..] {
-                    if cheap[t as usize] <= admit {
-                        near.push((exact(t), t));
-                    } else {
-                        rest = rest.min(cheap[t as usize].max(0.0));
+            .map_init(
+                || (vec![0.0; n], Vec::with_capacity(n), Vec::with_capacity(2 * HEAD)),
+                |(cheap, scratch, near): &mut (Vec<f64>, Vec<u64>, Vec<(u64, u32)>), c| {
+                    let (i, j, k) = (c % dims[0], (c / dims[0]) % dims[1], c / (dims[0] * dims[1]));
+                    let centre = cell_centre(origin, size, [i, j, k]);
+                    // Cheap lower bounds first (bounding sphere and plane); exact distances only
+                    // for the triangles that can be listed.
+                    let (px, py, pz) = (centre.x, centre.y, centre.z);
+                    let n = cheap.len();
+                    let (cx, cy, cz, radius) = (&cx[..n], &cy[..n], &cz[..n], &radius[..n]);
+                    let (nx, ny, nz, offset) = (&nx[..n], &ny[..n], &nz[..n], &offset[..n]);
+                    for t in 0..n {
+                        let (dx, dy, dz) = (px - cx[t], py - cy[t], pz - cz[t]);
+                        let sphere = (dx * dx + dy * dy + dz * dz).sqrt() - radius[t];
+                        let plane = (nx[t] * px + ny[t] * py + nz[t] * pz - offset[t]).abs();
+                        cheap[t] = if sphere > plane { sphere } else { plane };
                     }
-                }
-                if near.len() > before {
-                    near.sort_by(by_distance);
-                }
-                // Listed: in order, while below both `keep_below` and every unlisted distance.
-                let listed = near.iter().take(MAX_LIST).take_while(|a| a.0 <= keep_below && a.0 <= rest).count();
-                let entries = near[..listed].iter().map(|&(d, token)| Entry { dist: lower(d), token }).collect();
-                let unlisted = near.get(listed).map_or(rest, |a| a.0.min(rest));
-                (entries, if unlisted.is_finite() { lower(unlisted) } else { f32::INFINITY })
-            })
+                    // Distances are ≥ 0 (so are the cheap bounds: the plane term is), whose bit
+                    // patterns sort as the values do: the sorts and the selection compare integers.
+                    let exact = |t: usize| (tris[t].closest(&centre).0.sqrt().to_bits(), t as u32);
+                    let value = |a: &(u64, u32)| f64::from_bits(a.0);
+                    // Exact distances for the triangles of the HEAD smallest cheap bounds (ties
+                    // included), then for the others whose cheap bound admits them to the list
+                    // (usually none).
+                    let theta = if head < n {
+                        scratch.clear();
+                        scratch.extend(cheap.iter().map(|c| c.to_bits()));
+                        f64::from_bits(*scratch.select_nth_unstable(head - 1).1)
+                    } else {
+                        f64::INFINITY
+                    };
+                    near.clear();
+                    near.extend((0..n).filter(|&t| cheap[t] <= theta).map(exact));
+                    near.sort_unstable();
+                    // Every point of the cell lies within `nearest + half_diagonal` of a triangle.
+                    let keep_below = near.first().map_or(f64::INFINITY, value) + half_diagonal + slack;
+                    // The others whose cheap bound admits them to the list get their exact
+                    // distance too; `rest` bounds the remaining ones.
+                    let admit = near.get(MAX_LIST - 1).map_or(f64::INFINITY, value).min(keep_below);
+                    let mut rest = f64::INFINITY;
+                    let before = near.len();
+                    for (t, &bound) in cheap.iter().enumerate() {
+                        if bound > theta {
+                            if bound <= admit {
+                                near.push(exact(t));
+                            } else {
+                                rest = rest.min(bound.max(0.0));
+                            }
+                        }
+                    }
+                    if near.len() > before {
+                        near.sort_unstable();
+                    }
+                    // Listed: in order, while below both `keep_below` and every unlisted distance.
+                    let listed =
+                        near.iter().take(MAX_LIST).take_while(|a| value(a) <= keep_below && value(a) <= rest).count();
+                    let entries = near[..listed].iter().map(|a| Entry { dist: lower(value(a)), token: a.1 }).collect();
+                    let unlisted = near.get(listed).map_or(rest, |a| value(a).min(rest));
+                    (entries, if unlisted.is_finite() { lower(unlisted) } else { f32::INFINITY })
+                },
+            )
             .collect();
         let mut offsets = Vec::with_capacity(cells.len() + 1);
         let mut entries = Vec::new();

@@ -325,7 +325,7 @@ impl FacingSet {
 }
 
 /// A triangle as stored in the leaves: corners, a bounding sphere for a quick distance lower
-/// bound, and its plane (the triangle index is `order` at the same position).
+/// bound, its plane and its edge planes (the triangle index is `order` at the same position).
 #[derive(Debug, Clone)]
 pub(super) struct LeafTri {
     pub(super) corners: [Vector3<f64>; 3],
@@ -334,9 +334,95 @@ pub(super) struct LeafTri {
     /// Unit normal and plane offset n·a: |n·p − offset| is a lower bound of the distance.
     pub(super) normal: Vector3<f64>,
     pub(super) offset: f64,
+    /// Outward in-plane normals of the edges ab, bc, ca (edge × normal) and their offsets
+    /// relative to the first corner a: the projection of p lies inside the triangle when every
+    /// mₖ·(p − a) − oₖ ≤ 0 (o₀ = 0). All zero with offsets −1 (never inside) for triangles too
+    /// thin for their normal to be trusted (see [`LeafTri::new`]).
+    edge_normals: [Vector3<f64>; 3],
+    edge_offsets: [f64; 3],
+    /// Edge vectors b − a, c − b, a − c and their inverse squared lengths.
+    edges: [Vector3<f64>; 3],
+    inv_edge2: [f64; 3],
+    /// Whether the edge planes are trusted.
+    edge_ok: bool,
 }
 
 impl LeafTri {
+    /// The record of triangle `corners` with unit normal `normal`. The edge planes take the fast
+    /// interior case of [`Self::closest`] only when the triangle is at least 10⁻⁹ as wide as its
+    /// longest edge (2·area ≥ 10⁻⁹·longest²): then the normal, a normalised cross product, is
+    /// accurate to ≈ 10⁻⁷ rad and so is the inside test; thinner slivers take the general routine.
+    pub(super) fn new(corners: [Vector3<f64>; 3], normal: Vector3<f64>) -> Self {
+        let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
+        let radius = corners.iter().map(|c| (c - centre).norm()).fold(0.0, f64::max);
+        let edges = [corners[1] - corners[0], corners[2] - corners[1], corners[0] - corners[2]];
+        let longest2 = edges.iter().map(|e| e.norm_squared()).fold(0.0, f64::max);
+        let twice_area = edges[0].cross(&(corners[2] - corners[0])).norm();
+        let edge_ok = twice_area >= 1e-9 * longest2;
+        let (edge_normals, edge_offsets) = if edge_ok {
+            let m = edges.map(|e| e.cross(&normal));
+            (m, [0, 1, 2].map(|k| m[k].dot(&(corners[k] - corners[0]))))
+        } else {
+            ([Vector3::zeros(); 3], [-1.0; 3])
+        };
+        let inv_edge2 = edges.map(|e| 1.0 / e.norm_squared());
+        Self {
+            corners,
+            centre,
+            radius,
+            normal,
+            offset: normal.dot(&corners[0]),
+            edge_normals,
+            edge_offsets,
+            edges,
+            inv_edge2,
+            edge_ok,
+        }
+    }
+
+    /// Closest point to `p` on the triangle and its squared distance: where the projection of
+    /// `p` onto the plane lies inside the triangle (three edge-plane tests), that projection, at
+    /// the plane distance; otherwise [`closest_on_triangle`]. Every query path and the candidate
+    /// cells use it, so all give the same distance for the same point and triangle.
+    #[inline(always)]
+    pub(super) fn closest(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
+        // Relative to the first corner, so that rounding scales with the triangle's size, not
+        // with the coordinates.
+        let ap = p - self.corners[0];
+        let [m0, m1, m2] = &self.edge_normals;
+        let [_, o1, o2] = self.edge_offsets;
+        let outside0 = m0.x * ap.x + m0.y * ap.y + m0.z * ap.z;
+        let outside1 = m1.x * ap.x + m1.y * ap.y + m1.z * ap.z - o1;
+        let outside2 = m2.x * ap.x + m2.y * ap.y + m2.z * ap.z - o2;
+        if outside0 <= 0.0 && outside1 <= 0.0 && outside2 <= 0.0 {
+            let n = &self.normal;
+            let x = p - n * (n.x * ap.x + n.y * ap.y + n.z * ap.z);
+            return ((p - x).norm_squared(), x);
+        }
+        if !self.edge_ok {
+            let [a, b, c] = &self.corners;
+            let x = closest_on_triangle(p, a, b, c);
+            return ((x - p).norm_squared(), x);
+        }
+        // Outside: the closest point lies on an edge whose line separates the projection from
+        // the triangle (a convex polygon's nearest boundary point is on an edge facing the
+        // point), clamped to the segment.
+        let mut best = (f64::INFINITY, p.clone_owned());
+        for (k, outside) in [outside0, outside1, outside2].into_iter().enumerate() {
+            if outside > 0.0 {
+                let a = &self.corners[k];
+                let e = &self.edges[k];
+                let t = ((p - a).dot(e) * self.inv_edge2[k]).clamp(0.0, 1.0);
+                let x = a + e * t;
+                let d2 = (p - x).norm_squared();
+                if d2 < best.0 {
+                    best = (d2, x);
+                }
+            }
+        }
+        best
+    }
+
     /// Signed distance n·p − offset from the triangle's plane (one expression for the facing
     /// scan and the candidate walk).
     #[inline]
@@ -448,17 +534,8 @@ impl TriMesh {
         self.order = (0..n as u32).collect();
         self.nodes = Vec::with_capacity(2 * n / LEAF_SIZE + 2);
         self.build_node(&centroids, 0, n);
-        self.leaf_tris = self
-            .order
-            .iter()
-            .map(|&t| {
-                let corners = self.corners(t as usize);
-                let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
-                let radius = corners.iter().map(|c| (c - centre).norm()).fold(0.0, f64::max);
-                let normal = self.normals[t as usize];
-                LeafTri { corners, centre, radius, normal, offset: normal.dot(&corners[0]) }
-            })
-            .collect();
+        self.leaf_tris =
+            self.order.iter().map(|&t| LeafTri::new(self.corners(t as usize), self.normals[t as usize])).collect();
         let (lo, hi) = self.bounds();
         self.centre = (lo + hi) / 2.0;
         self.extent = (hi - lo).norm() / 2.0;
@@ -855,9 +932,7 @@ impl TriMesh {
     #[inline]
     fn test_leaf(&self, p: &Vector3<f64>, token: u32, best: &mut Best) {
         let Some(lt) = self.leaf_tris.get(token as usize) else { return };
-        let [a, b, c] = &lt.corners;
-        let x = closest_on_triangle(p, a, b, c);
-        let d2 = (x - p).norm_squared();
+        let (d2, x) = lt.closest(p);
         if d2 < best.d2 || (d2 == best.d2 && token < best.token) {
             *best = Best { d2, point: x, token };
         }
@@ -934,10 +1009,9 @@ impl TriMesh {
         let mut best: Option<(SurfacePoint, u32)> = None;
         let consider = |t: usize,
                         normal: &Vector3<f64>,
-                        x: Vector3<f64>,
+                        (d2, x): (f64, Vector3<f64>),
                         best_d2: &mut f64,
                         best: &mut Option<(SurfacePoint, u32)>| {
-            let d2 = (x - p).norm_squared();
             if d2 < *best_d2 || (d2 == *best_d2 && best.as_ref().is_some_and(|b| (t as u32) < b.1)) {
                 *best_d2 = d2;
                 *best = Some((SurfacePoint { point: x, normal: *normal }, t as u32));
@@ -947,8 +1021,7 @@ impl TriMesh {
         // arrays).
         if let Some((h, lt)) = hint.and_then(|h| Some((h as usize, self.leaf_tris.get(h as usize)?))) {
             if view.is_none_or(|v| lt.faces(v)) {
-                let [a, b, c] = &lt.corners;
-                consider(h, &lt.normal, closest_on_triangle(p, a, b, c), &mut best_d2, &mut best);
+                consider(h, &lt.normal, lt.closest(p), &mut best_d2, &mut best);
             }
         }
         let bound = search_bound(tolerance);
@@ -968,8 +1041,7 @@ impl TriMesh {
                 if !view.is_none_or(|v| lt.faces(v)) {
                     continue;
                 }
-                let [a, b, c] = &lt.corners;
-                consider(t, &lt.normal, closest_on_triangle(p, a, b, c), best_d2, best);
+                consider(t, &lt.normal, lt.closest(p), best_d2, best);
             }
         };
         let q = p - self.centre;
@@ -1338,6 +1410,54 @@ mod tests {
     }
 
     #[test]
+    fn leaf_closest_point_equals_the_general_routine() {
+        // Random triangles (obtuse, thin, slivers below the edge-plane threshold) far from and
+        // near the origin, and points around them: the leaf record's closest point (projection or
+        // edge clamp) agrees with Ericson's routine, and lies on the triangle.
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let (mut interior, mut boundary, mut slivers) = (0, 0, 0);
+        for i in 0..4000 {
+            let base =
+                Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), 0.0) * 100.0 * (i % 2) as f64;
+            let a = base + crate::math::sample_unit_ball(&mut rng) * 0.02;
+            let b = base + crate::math::sample_unit_ball(&mut rng) * 0.02;
+            let thin = [1.0, 1e-3, 1e-12][i % 3];
+            let c = a + (b - a) * rng.random::<f64>() + crate::math::sample_unit_ball(&mut rng) * 0.02 * thin;
+            let n = (b - a).cross(&(c - a));
+            let Some(normal) = n.try_normalize(0.0) else { continue };
+            let lt = LeafTri::new([a, b, c], normal);
+            slivers += !lt.edge_ok as usize;
+            for k in 0..4 {
+                // Half of the points above the triangle's interior, half anywhere around it.
+                let (u, v) = (rng.random::<f64>(), rng.random::<f64>());
+                let (u, v) = if u + v > 1.0 { (1.0 - u, 1.0 - v) } else { (u, v) };
+                let p = if k % 2 == 0 {
+                    a + (b - a) * u + (c - a) * v + normal * rng.random_range(-0.01..0.01)
+                } else {
+                    (a + b + c) / 3.0 + crate::math::sample_unit_ball(&mut rng) * 0.04
+                };
+                let (d2, x) = lt.closest(&p);
+                let want = (closest_on_triangle(&p, &a, &b, &c) - p).norm();
+                assert!((d2.sqrt() - want).abs() <= 1e-12 * (1.0 + base.norm()), "{} vs {want}", d2.sqrt());
+                assert_eq!(d2, (p - x).norm_squared());
+                if !lt.edge_ok {
+                    continue;
+                }
+                // On the triangle: in its plane and inside its edges (to rounding).
+                let tol = 1e-12 * (1.0 + base.norm());
+                assert!(normal.dot(&(x - a)).abs() <= tol, "off the plane");
+                for (u, v) in [(a, b), (b, c), (c, a)] {
+                    assert!(normal.dot(&(v - u).cross(&(x - u))) >= -tol * (v - u).norm(), "outside an edge");
+                }
+                let inside = (d2 - normal.dot(&(p - a)).powi(2)).abs() <= 1e-9 * d2;
+                interior += inside as usize;
+                boundary += !inside as usize;
+            }
+        }
+        assert!(interior > 1000 && boundary > 1000 && slivers > 500, "{interior} {boundary} {slivers}");
+    }
+
+    #[test]
     fn near_ties_across_an_edge_survive_the_single_precision_preselection() {
         // A point 1 mm above a triangle, 0.5 µm inside one of its edges: the neighbour across the
         // edge is farther by ~10⁻¹⁰ m, less than f32 rounding of the bounds (~10⁻⁹ m). With the
@@ -1365,8 +1485,11 @@ mod tests {
             let token = mesh.order.iter().position(|&t| t == second).unwrap() as u32;
             let scan = (mesh.closest_point_in(&p, &set, Some(token)).unwrap().0.point - p).norm();
             let tree = (mesh.closest_point_hinted(&p, Some(&v), Some(token)).unwrap().0.point - p).norm();
+            // Within a few roundings of coordinates ≈ 130 m (ulp 2.8·10⁻¹⁴ m), far below the gap
+            // to the neighbour (~10⁻¹⁰ m): the queries compute the closest point by their own
+            // formula, not by `closest_on_triangle`.
             for got in [scan, tree] {
-                assert!((got - want).abs() <= 1e-15, "{got} vs {want} (gap {:.1e})", ranked[1].0 - want);
+                assert!((got - want).abs() <= 1e-13, "{got} vs {want} (gap {:.1e})", ranked[1].0 - want);
             }
         }
     }
