@@ -22,7 +22,7 @@
 //! answers are unchanged. The grid is built once per mesh, on first use, in parallel over cells
 //! (the result does not depend on the thread count).
 
-use super::mesh::LeafTri;
+use super::mesh::{ExactTri, LeafTri};
 use super::wide::down;
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -42,13 +42,23 @@ pub(super) struct Entry {
     pub token: u32,
 }
 
+/// Where a cell's list lies in the entries (`start..end`) and its cutoff: a lower bound of the
+/// centre's distance to every triangle it does not list (∞ if none). One record per cell, so
+/// that a lookup reads one place.
+#[derive(Debug, Clone, Copy)]
+struct Head {
+    start: u32,
+    end: u32,
+    cutoff: f32,
+}
+
 /// Centre of cell `ijk` (one expression for the build and the queries).
 #[inline]
 fn cell_centre(origin: Vector3<f64>, size: f64, ijk: [usize; 3]) -> Vector3<f64> {
     origin + Vector3::new(ijk[0] as f64 + 0.5, ijk[1] as f64 + 0.5, ijk[2] as f64 + 0.5) * size
 }
 
-/// The grid: cells in x-fastest order, each a slice of `entries` (from `offsets`) and a cutoff.
+/// The grid: cells in x-fastest order, each a slice of `entries` and a cutoff (`heads`).
 #[derive(Debug, Clone)]
 pub(super) struct CandidateGrid {
     origin: Vector3<f64>,
@@ -56,11 +66,8 @@ pub(super) struct CandidateGrid {
     inv_size: f64,
     dims: [usize; 3],
     dims_f: [f64; 3],
-    offsets: Vec<u32>,
+    heads: Vec<Head>,
     entries: Vec<Entry>,
-    /// Per cell, a lower bound of the centre's distance to every triangle it does not list (∞ if
-    /// none).
-    cutoff: Vec<f32>,
 }
 
 impl CandidateGrid {
@@ -73,6 +80,7 @@ impl CandidateGrid {
         pad_factor: f64,
         target_cells: f64,
         tris: &[LeafTri],
+        exact_tris: &[ExactTri],
     ) -> Self {
         let side = (hi - lo).max();
         let pad = pad_factor * side;
@@ -116,7 +124,7 @@ impl CandidateGrid {
                     }
                     // Distances are ≥ 0 (so are the cheap bounds: the plane term is), whose bit
                     // patterns sort as the values do: the sorts and the selection compare integers.
-                    let exact = |t: usize| (tris[t].closest(&centre).0.sqrt().to_bits(), t as u32);
+                    let exact = |t: usize| (exact_tris[t].closest(&centre).0.sqrt().to_bits(), t as u32);
                     let value = |a: &(u64, u32)| f64::from_bits(a.0);
                     // Exact distances for the triangles of the HEAD smallest cheap bounds (ties
                     // included), then for the others whose cheap bound admits them to the list
@@ -159,16 +167,14 @@ impl CandidateGrid {
                 },
             )
             .collect();
-        let mut offsets = Vec::with_capacity(cells.len() + 1);
+        let mut heads = Vec::with_capacity(cells.len());
         let mut entries = Vec::new();
-        let mut cutoff = Vec::with_capacity(cells.len());
-        offsets.push(0);
-        for (list, cut) in cells {
+        for (list, cutoff) in cells {
+            let start = entries.len() as u32;
             entries.extend(list);
-            offsets.push(entries.len() as u32);
-            cutoff.push(cut);
+            heads.push(Head { start, end: entries.len() as u32, cutoff });
         }
-        Self { origin, size, inv_size: 1.0 / size, dims, dims_f: dims.map(|n| n as f64), offsets, entries, cutoff }
+        Self { origin, size, inv_size: 1.0 / size, dims, dims_f: dims.map(|n| n as f64), heads, entries }
     }
 
     /// The list and cutoff of the cell holding `p`, and the distance r from `p` to the cell centre
@@ -185,10 +191,10 @@ impl CandidateGrid {
         // In range (checked above, and at most MAX_DIM): the i32 conversion is the cheaper one.
         let ijk = [q.x as i32 as usize, q.y as i32 as usize, q.z as i32 as usize];
         let index = ijk[0] + self.dims[0] * (ijk[1] + self.dims[1] * ijk[2]);
-        let (s, e) = (*self.offsets.get(index)? as usize, *self.offsets.get(index + 1)? as usize);
+        let head = *self.heads.get(index)?;
         // The same centre as the build's, bit for bit.
         let r = (p - cell_centre(self.origin, self.size, ijk)).norm() * (1.0 + 1e-9);
-        Some((self.entries.get(s..e)?, *self.cutoff.get(index)? as f64, r))
+        Some((self.entries.get(head.start as usize..head.end as usize)?, head.cutoff as f64, r))
     }
 
     /// The grid's first corner, cell size and cells per axis.

@@ -166,6 +166,8 @@ pub struct TriMesh {
     order: Vec<u32>,
     /// Triangle corners and bounding spheres in BVH leaf order (contiguous per leaf).
     leaf_tris: Vec<LeafTri>,
+    /// The exact tests' records, in the same order.
+    leaf_exact: Vec<ExactTri>,
     /// Per leaf triangle, its bounds in single precision relative to `centre` (bounding sphere
     /// centre and radius, unit normal, plane offset): the pre-selection of the facing scan and of
     /// the wide tree's leaves.
@@ -198,6 +200,15 @@ struct Best {
 
 impl Best {
     const NONE: Self = Self { d2: f64::INFINITY, point: Vector3::new(0.0, 0.0, 0.0), token: u32::MAX };
+
+    /// Takes triangle `token`'s closest point `point` at squared distance `d2` if it is nearer
+    /// (ties to the smaller token).
+    #[inline]
+    fn offer(&mut self, d2: f64, point: Vector3<f64>, token: u32) {
+        if d2 < self.d2 || (d2 == self.d2 && token < self.token) {
+            *self = Best { d2, point, token };
+        }
+    }
 }
 
 /// Meshes with more triangles take the facing scan without candidate cells (the build, ≈ 50 ms
@@ -325,7 +336,7 @@ impl FacingSet {
 }
 
 /// A triangle as stored in the leaves: corners, a bounding sphere for a quick distance lower
-/// bound, its plane and its edge planes (the triangle index is `order` at the same position).
+/// bound, and its plane (the triangle index is `order` at the same position).
 #[derive(Debug, Clone)]
 pub(super) struct LeafTri {
     pub(super) corners: [Vector3<f64>; 3],
@@ -334,75 +345,78 @@ pub(super) struct LeafTri {
     /// Unit normal and plane offset n·a: |n·p − offset| is a lower bound of the distance.
     pub(super) normal: Vector3<f64>,
     pub(super) offset: f64,
+}
+
+/// What the exact point–triangle test of a leaf triangle reads ([`ExactTri::closest`]), kept
+/// apart from the [`LeafTri`] records that the bound tests read, so that those stay compact.
+#[derive(Debug, Clone)]
+pub(super) struct ExactTri {
+    corners: [Vector3<f64>; 3],
+    normal: Vector3<f64>,
     /// Outward in-plane normals of the edges ab, bc, ca (edge × normal) and their offsets
     /// relative to the first corner a: the projection of p lies inside the triangle when every
-    /// mₖ·(p − a) − oₖ ≤ 0 (o₀ = 0). All zero with offsets −1 (never inside) for triangles too
-    /// thin for their normal to be trusted (see [`LeafTri::new`]).
+    /// mₖ·(p − a) − oₖ ≤ 0 (o₀ = 0).
     edge_normals: [Vector3<f64>; 3],
-    edge_offsets: [f64; 3],
+    edge_offsets: [f64; 2],
     /// Edge vectors b − a, c − b, a − c and their inverse squared lengths.
     edges: [Vector3<f64>; 3],
     inv_edge2: [f64; 3],
-    /// Whether the edge planes are trusted.
+    /// Whether the edge planes are trusted (see [`ExactTri::new`]).
     edge_ok: bool,
 }
 
-impl LeafTri {
-    /// The record of triangle `corners` with unit normal `normal`. The edge planes take the fast
-    /// interior case of [`Self::closest`] only when the triangle is at least 10⁻⁹ as wide as its
-    /// longest edge (2·area ≥ 10⁻⁹·longest²): then the normal, a normalised cross product, is
-    /// accurate to ≈ 10⁻⁷ rad and so is the inside test; thinner slivers take the general routine.
+impl ExactTri {
+    /// The record of triangle `corners` with unit normal `normal`. The edge planes serve only
+    /// when the triangle is at least 10⁻⁹ as wide as its longest edge (2·area ≥ 10⁻⁹·longest²):
+    /// then the normal, a normalised cross product, is accurate to ≈ 10⁻⁷ rad and so is the
+    /// inside test; thinner slivers take the general routine.
     pub(super) fn new(corners: [Vector3<f64>; 3], normal: Vector3<f64>) -> Self {
-        let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
-        let radius = corners.iter().map(|c| (c - centre).norm()).fold(0.0, f64::max);
         let edges = [corners[1] - corners[0], corners[2] - corners[1], corners[0] - corners[2]];
         let longest2 = edges.iter().map(|e| e.norm_squared()).fold(0.0, f64::max);
         let twice_area = edges[0].cross(&(corners[2] - corners[0])).norm();
         let edge_ok = twice_area >= 1e-9 * longest2;
-        let (edge_normals, edge_offsets) = if edge_ok {
-            let m = edges.map(|e| e.cross(&normal));
-            (m, [0, 1, 2].map(|k| m[k].dot(&(corners[k] - corners[0]))))
-        } else {
-            ([Vector3::zeros(); 3], [-1.0; 3])
-        };
+        let edge_normals = edges.map(|e| e.cross(&normal));
+        let edge_offsets = [1, 2].map(|k| edge_normals[k].dot(&(corners[k] - corners[0])));
         let inv_edge2 = edges.map(|e| 1.0 / e.norm_squared());
-        Self {
-            corners,
-            centre,
-            radius,
-            normal,
-            offset: normal.dot(&corners[0]),
-            edge_normals,
-            edge_offsets,
-            edges,
-            inv_edge2,
-            edge_ok,
-        }
+        Self { corners, normal, edge_normals, edge_offsets, edges, inv_edge2, edge_ok }
     }
 
     /// Closest point to `p` on the triangle and its squared distance: where the projection of
-    /// `p` onto the plane lies inside the triangle (three edge-plane tests), that projection, at
-    /// the plane distance; otherwise [`closest_on_triangle`]. Every query path and the candidate
-    /// cells use it, so all give the same distance for the same point and triangle.
+    /// `p` onto the plane lies inside the triangle (three edge-plane tests), that projection;
+    /// otherwise the nearest of the clamped projections onto the edges that face `p`
+    /// ([`closest_on_triangle`] for slivers). The facing-list queries and the candidate cells
+    /// use it (the tree queries take [`LeafTri::closest_general`]); for the brick's queries
+    /// (a quarter of them inside) it is the faster of the two.
     #[inline(always)]
     pub(super) fn closest(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
+        if !self.edge_ok {
+            return self.general(p);
+        }
         // Relative to the first corner, so that rounding scales with the triangle's size, not
         // with the coordinates.
         let ap = p - self.corners[0];
+        let n = &self.normal;
+        self.closest_from(p, &ap, n.x * ap.x + n.y * ap.y + n.z * ap.z)
+    }
+
+    /// Ericson's routine on the corners.
+    fn general(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
+        let [a, b, c] = &self.corners;
+        let x = closest_on_triangle(p, a, b, c);
+        ((x - p).norm_squared(), x)
+    }
+
+    /// [`Self::closest`] from `ap` = p − a and the plane distance `s` = n·ap.
+    #[inline(always)]
+    fn closest_from(&self, p: &Vector3<f64>, ap: &Vector3<f64>, s: f64) -> (f64, Vector3<f64>) {
         let [m0, m1, m2] = &self.edge_normals;
-        let [_, o1, o2] = self.edge_offsets;
+        let [o1, o2] = self.edge_offsets;
         let outside0 = m0.x * ap.x + m0.y * ap.y + m0.z * ap.z;
         let outside1 = m1.x * ap.x + m1.y * ap.y + m1.z * ap.z - o1;
         let outside2 = m2.x * ap.x + m2.y * ap.y + m2.z * ap.z - o2;
         if outside0 <= 0.0 && outside1 <= 0.0 && outside2 <= 0.0 {
-            let n = &self.normal;
-            let x = p - n * (n.x * ap.x + n.y * ap.y + n.z * ap.z);
+            let x = p - self.normal * s;
             return ((p - x).norm_squared(), x);
-        }
-        if !self.edge_ok {
-            let [a, b, c] = &self.corners;
-            let x = closest_on_triangle(p, a, b, c);
-            return ((x - p).norm_squared(), x);
         }
         // Outside: the closest point lies on an edge whose line separates the projection from
         // the triangle (a convex polygon's nearest boundary point is on an edge facing the
@@ -421,6 +435,27 @@ impl LeafTri {
             }
         }
         best
+    }
+}
+
+impl LeafTri {
+    /// The record of triangle `corners` with unit normal `normal`.
+    pub(super) fn new(corners: [Vector3<f64>; 3], normal: Vector3<f64>) -> Self {
+        let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
+        let radius = corners.iter().map(|c| (c - centre).norm()).fold(0.0, f64::max);
+        Self { corners, centre, radius, normal, offset: normal.dot(&corners[0]) }
+    }
+
+    /// Closest point to `p` and its squared distance by [`closest_on_triangle`] on the record's
+    /// corners: the tree queries' exact test. Their triangles are small next to the distances
+    /// (most points fall in an edge or corner region), where Ericson's region tests cost less
+    /// than the edge planes of [`ExactTri::closest`] (10,000 points on 49,500 triangles took
+    /// 1.08 times as long with those); both are exact to rounding.
+    #[inline]
+    fn closest_general(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
+        let [a, b, c] = &self.corners;
+        let x = closest_on_triangle(p, a, b, c);
+        ((x - p).norm_squared(), x)
     }
 
     /// Signed distance n·p − offset from the triangle's plane (one expression for the facing
@@ -493,6 +528,7 @@ impl TriMesh {
             cones: Vec::new(),
             order: Vec::new(),
             leaf_tris: Vec::new(),
+            leaf_exact: Vec::new(),
             leaf_bounds: Vec::new(),
             centre: Vector3::zeros(),
             extent: 0.0,
@@ -536,6 +572,7 @@ impl TriMesh {
         self.build_node(&centroids, 0, n);
         self.leaf_tris =
             self.order.iter().map(|&t| LeafTri::new(self.corners(t as usize), self.normals[t as usize])).collect();
+        self.leaf_exact = self.leaf_tris.iter().map(|lt| ExactTri::new(lt.corners, lt.normal)).collect();
         let (lo, hi) = self.bounds();
         self.centre = (lo + hi) / 2.0;
         self.extent = (hi - lo).norm() / 2.0;
@@ -931,11 +968,9 @@ impl TriMesh {
     /// Tests leaf triangle `token` against `best` (ties to the smaller token).
     #[inline]
     fn test_leaf(&self, p: &Vector3<f64>, token: u32, best: &mut Best) {
-        let Some(lt) = self.leaf_tris.get(token as usize) else { return };
-        let (d2, x) = lt.closest(p);
-        if d2 < best.d2 || (d2 == best.d2 && token < best.token) {
-            *best = Best { d2, point: x, token };
-        }
+        let Some(ex) = self.leaf_exact.get(token as usize) else { return };
+        let (d2, x) = ex.closest(p);
+        best.offer(d2, x, token);
     }
 
     /// The surface point and token of `best` (`None` if nothing was found).
@@ -957,7 +992,7 @@ impl TriMesh {
             .get_or_init(|| {
                 (self.leaf_tris.len() <= GRID_MAX_TRIANGLES).then(|| {
                     let (lo, hi) = self.bounds();
-                    CandidateGrid::build(lo, hi, 0.5, 8192.0, &self.leaf_tris)
+                    CandidateGrid::build(lo, hi, 0.5, 8192.0, &self.leaf_tris, &self.leaf_exact)
                 })
             })
             .as_ref()
@@ -1021,7 +1056,7 @@ impl TriMesh {
         // arrays).
         if let Some((h, lt)) = hint.and_then(|h| Some((h as usize, self.leaf_tris.get(h as usize)?))) {
             if view.is_none_or(|v| lt.faces(v)) {
-                consider(h, &lt.normal, lt.closest(p), &mut best_d2, &mut best);
+                consider(h, &lt.normal, lt.closest_general(p), &mut best_d2, &mut best);
             }
         }
         let bound = search_bound(tolerance);
@@ -1041,7 +1076,7 @@ impl TriMesh {
                 if !view.is_none_or(|v| lt.faces(v)) {
                     continue;
                 }
-                consider(t, &lt.normal, lt.closest(p), best_d2, best);
+                consider(t, &lt.normal, lt.closest_general(p), best_d2, best);
             }
         };
         let q = p - self.centre;
@@ -1410,9 +1445,9 @@ mod tests {
     }
 
     #[test]
-    fn leaf_closest_point_equals_the_general_routine() {
+    fn edge_plane_closest_point_equals_the_general_routine() {
         // Random triangles (obtuse, thin, slivers below the edge-plane threshold) far from and
-        // near the origin, and points around them: the leaf record's closest point (projection or
+        // near the origin, and points around them: the exact test's closest point (projection or
         // edge clamp) agrees with Ericson's routine, and lies on the triangle.
         let mut rng = ChaCha8Rng::seed_from_u64(21);
         let (mut interior, mut boundary, mut slivers) = (0, 0, 0);
@@ -1425,8 +1460,8 @@ mod tests {
             let c = a + (b - a) * rng.random::<f64>() + crate::math::sample_unit_ball(&mut rng) * 0.02 * thin;
             let n = (b - a).cross(&(c - a));
             let Some(normal) = n.try_normalize(0.0) else { continue };
-            let lt = LeafTri::new([a, b, c], normal);
-            slivers += !lt.edge_ok as usize;
+            let ex = ExactTri::new([a, b, c], normal);
+            slivers += !ex.edge_ok as usize;
             for k in 0..4 {
                 // Half of the points above the triangle's interior, half anywhere around it.
                 let (u, v) = (rng.random::<f64>(), rng.random::<f64>());
@@ -1436,11 +1471,11 @@ mod tests {
                 } else {
                     (a + b + c) / 3.0 + crate::math::sample_unit_ball(&mut rng) * 0.04
                 };
-                let (d2, x) = lt.closest(&p);
+                let (d2, x) = ex.closest(&p);
                 let want = (closest_on_triangle(&p, &a, &b, &c) - p).norm();
                 assert!((d2.sqrt() - want).abs() <= 1e-12 * (1.0 + base.norm()), "{} vs {want}", d2.sqrt());
                 assert_eq!(d2, (p - x).norm_squared());
-                if !lt.edge_ok {
+                if !ex.edge_ok {
                     continue;
                 }
                 // On the triangle: in its plane and inside its edges (to rounding).
