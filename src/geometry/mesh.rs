@@ -19,7 +19,11 @@
 //! blocks of eight single-precision bounds, and [`TriMesh::closest_point_in`] scans them a block
 //! at a time, which beats the tree when one pose serves many points; before scanning, it walks
 //! the list of the point's cell in a grid of candidate cells (see `cells`), triangles sorted by a
-//! lower bound of their distance from the cell, which usually ends the search after a few. Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
+//! lower bound of their distance from the cell, which usually ends the search after a few. The
+//! exact test of the tree queries is Ericson's region test; that of the facing-list queries (and
+//! of the cells' distances) projects the point onto the triangle's plane and keeps the projection
+//! when three precomputed edge planes put it inside, else clamps it onto the edges it lies
+//! beyond. Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
 //! bound; ties are broken by index and near-ties are never pruned, so answers do not depend on the
 //! hint or the traversal order. The `_within` variants take a relative tolerance τ and prune
 //! whatever cannot be closer than best/(1 + τ), so their distance is within a factor (1 + τ) of
@@ -401,9 +405,7 @@ impl ExactTri {
 
     /// Ericson's routine on the corners.
     fn general(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
-        let [a, b, c] = &self.corners;
-        let x = closest_on_triangle(p, a, b, c);
-        ((x - p).norm_squared(), x)
+        closest_with_dist2(p, &self.corners)
     }
 
     /// [`Self::closest`] from `ap` = p − a and the plane distance `s` = n·ap.
@@ -453,9 +455,7 @@ impl LeafTri {
     /// 1.08 times as long with those); both are exact to rounding.
     #[inline]
     fn closest_general(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
-        let [a, b, c] = &self.corners;
-        let x = closest_on_triangle(p, a, b, c);
-        ((x - p).norm_squared(), x)
+        closest_with_dist2(p, &self.corners)
     }
 
     /// Signed distance n·p − offset from the triangle's plane (one expression for the facing
@@ -1250,6 +1250,14 @@ fn search_bound(tolerance: f64) -> impl Fn(f64) -> f64 {
     let shrink = if tolerance > 0.0 { 1.0 / ((1.0 + tolerance) * (1.0 + tolerance)) } else { 1.0 + 1e-9 };
     let floor = if tolerance > 0.0 { 0.0 } else { 1e-30 };
     move |d2: f64| d2 * shrink + floor
+}
+
+/// [`closest_on_triangle`] on `corners` and the squared distance to it.
+#[inline]
+fn closest_with_dist2(p: &Vector3<f64>, corners: &[Vector3<f64>; 3]) -> (f64, Vector3<f64>) {
+    let [a, b, c] = corners;
+    let x = closest_on_triangle(p, a, b, c);
+    ((x - p).norm_squared(), x)
 }
 
 /// Closest point to `p` on triangle `abc` (Ericson, *Real-Time Collision Detection*, §5.1.5).
