@@ -219,6 +219,11 @@ impl Best {
 /// on two cores at 1,000 triangles, grows with the triangle count).
 pub const GRID_MAX_TRIANGLES: usize = 1024;
 
+/// Triangles with 2·area ≤ `NEEDLE`·(longest edge)² are needles: their normalised cross product
+/// may be off by more than ≈ 10⁻⁷ rad (its rounding is ≈ 10⁻¹⁶·longest²/(2·area)); meshes drop
+/// them.
+const NEEDLE: f64 = 1e-9;
+
 /// Lanes of a [`BoundBlock`].
 const LANES: usize = 8;
 
@@ -371,14 +376,14 @@ pub(super) struct ExactTri {
 
 impl ExactTri {
     /// The record of triangle `corners` with unit normal `normal`. The edge planes serve only
-    /// when the triangle is at least 10⁻⁹ as wide as its longest edge (2·area ≥ 10⁻⁹·longest²):
-    /// then the normal, a normalised cross product, is accurate to ≈ 10⁻⁷ rad and so is the
-    /// inside test; thinner slivers take the general routine.
+    /// when the triangle is wider than [`NEEDLE`] times its longest edge: then the normal, a
+    /// normalised cross product, is accurate to ≈ 10⁻⁷ rad and so is the inside test; thinner
+    /// ones (which [`TriMesh::new`] drops) take the general routine.
     pub(super) fn new(corners: [Vector3<f64>; 3], normal: Vector3<f64>) -> Self {
         let edges = [corners[1] - corners[0], corners[2] - corners[1], corners[0] - corners[2]];
         let longest2 = edges.iter().map(|e| e.norm_squared()).fold(0.0, f64::max);
         let twice_area = edges[0].cross(&(corners[2] - corners[0])).norm();
-        let edge_ok = twice_area >= 1e-9 * longest2;
+        let edge_ok = twice_area > NEEDLE * longest2;
         let edge_normals = edges.map(|e| e.cross(&normal));
         let edge_offsets = [1, 2].map(|k| edge_normals[k].dot(&(corners[k] - corners[0])));
         let inv_edge2 = edges.map(|e| 1.0 / e.norm_squared());
@@ -482,12 +487,15 @@ pub enum MeshError {
     NonFinite { index: usize },
     #[error("triangle {triangle} refers to vertex {vertex}, but there are only {count} vertices")]
     BadIndex { triangle: usize, vertex: u32, count: usize },
-    #[error("all triangles are degenerate (zero total area)")]
+    #[error("all triangles are degenerate (no area, or narrower than 1e-9 of their longest edge)")]
     ZeroArea,
 }
 
 impl TriMesh {
-    /// Builds the mesh and its BVH; degenerate (zero-area) triangles are dropped.
+    /// Builds the mesh and its BVH. Degenerate triangles are dropped: those of (almost) no area
+    /// and needles narrower than 10⁻⁹ of their longest edge (2·area ≤ 10⁻⁹·longest²), whose
+    /// normal — a normalised cross product — could not be trusted to orient the surface or to
+    /// bound distances by its plane (dropping one moves the surface by less than its width).
     pub fn new(vertices: Vec<Vector3<f64>>, triangles: Vec<[u32; 3]>) -> Result<Self, MeshError> {
         if triangles.is_empty() {
             return Err(MeshError::Empty);
@@ -508,7 +516,8 @@ impl TriMesh {
             let [a, b, c] = tri.map(|i| vertices[i as usize]);
             let n = (b - a).cross(&(c - a));
             let area = 0.5 * n.norm();
-            if area <= 1e-18 {
+            let longest2 = [b - a, c - b, a - c].iter().map(|e| e.norm_squared()).fold(0.0, f64::max);
+            if area <= 1e-18 || 2.0 * area <= NEEDLE * longest2 {
                 continue;
             }
             total += area;
@@ -1786,6 +1795,12 @@ mod tests {
         let v = vec![Vector3::zeros(), Vector3::x(), Vector3::y()];
         assert!(matches!(TriMesh::new(v.clone(), vec![[0, 1, 5]]), Err(MeshError::BadIndex { .. })));
         assert_eq!(TriMesh::new(v.clone(), vec![[0, 1, 1]]).unwrap_err(), MeshError::ZeroArea);
+        // A needle 1 m long and 10⁻¹⁰ m wide is dropped; beside a regular triangle it does not
+        // count, and alone it leaves nothing.
+        let needle = vec![Vector3::zeros(), Vector3::x(), Vector3::new(0.5, 1e-10, 0.0), Vector3::new(0.0, 0.0, 1.0)];
+        assert_eq!(TriMesh::new(needle.clone(), vec![[0, 1, 2]]).unwrap_err(), MeshError::ZeroArea);
+        let m = TriMesh::new(needle, vec![[0, 1, 2], [0, 1, 3]]).unwrap();
+        assert_eq!(m.triangles, vec![[0, 1, 3]]);
         let mut bad = v;
         bad[1].x = f64::NAN;
         assert!(matches!(TriMesh::new(bad, vec![[0, 1, 2]]), Err(MeshError::NonFinite { index: 1 })));
