@@ -195,6 +195,7 @@ pub struct IterationStats {
     pub iteration: usize,
     pub delta_pos_m: f64,
     pub delta_rot_deg: f64,
+    /// Annealing temperature of this iteration's weights (Eq. 5; see the module docs), ≥ 1.
     pub temperature: f64,
     /// Measurements weighed in this iteration (the first of the farthest-point order; see
     /// `search_points`).

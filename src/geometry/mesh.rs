@@ -224,6 +224,15 @@ pub const GRID_MAX_TRIANGLES: usize = 1024;
 /// them.
 const NEEDLE: f64 = 1e-9;
 
+/// The area and the cross product (b − a) × (c − a) of triangle `abc`, unless it is degenerate:
+/// (almost) no area, or a needle.
+fn proper(a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>) -> Option<(f64, Vector3<f64>)> {
+    let n = (b - a).cross(&(c - a));
+    let area = 0.5 * n.norm();
+    let longest2 = [b - a, c - b, a - c].iter().map(|e| e.norm_squared()).fold(0.0, f64::max);
+    (area > 1e-18 && 2.0 * area > NEEDLE * longest2).then_some((area, n))
+}
+
 /// Lanes of a [`BoundBlock`].
 const LANES: usize = 8;
 
@@ -370,47 +379,34 @@ pub(super) struct ExactTri {
     /// Edge vectors b − a, c − b, a − c and their inverse squared lengths.
     edges: [Vector3<f64>; 3],
     inv_edge2: [f64; 3],
-    /// Whether the edge planes are trusted (see [`ExactTri::new`]).
-    edge_ok: bool,
 }
 
 impl ExactTri {
-    /// The record of triangle `corners` with unit normal `normal`. The edge planes serve only
-    /// when the triangle is wider than [`NEEDLE`] times its longest edge: then the normal, a
-    /// normalised cross product, is accurate to ≈ 10⁻⁷ rad and so is the inside test; thinner
-    /// ones (which [`TriMesh::new`] drops) take the general routine.
+    /// The record of triangle `corners` with unit normal `normal`. The triangle must not be
+    /// degenerate (see [`proper`]; a mesh's never are): then the normal, a normalised cross product, is
+    /// accurate to ≈ 10⁻⁷ rad and so is the inside test.
     pub(super) fn new(corners: [Vector3<f64>; 3], normal: Vector3<f64>) -> Self {
+        debug_assert!(proper(&corners[0], &corners[1], &corners[2]).is_some(), "degenerate triangle {corners:?}");
         let edges = [corners[1] - corners[0], corners[2] - corners[1], corners[0] - corners[2]];
-        let longest2 = edges.iter().map(|e| e.norm_squared()).fold(0.0, f64::max);
-        let twice_area = edges[0].cross(&(corners[2] - corners[0])).norm();
-        let edge_ok = twice_area > NEEDLE * longest2;
         let edge_normals = edges.map(|e| e.cross(&normal));
         let edge_offsets = [1, 2].map(|k| edge_normals[k].dot(&(corners[k] - corners[0])));
         let inv_edge2 = edges.map(|e| 1.0 / e.norm_squared());
-        Self { corners, normal, edge_normals, edge_offsets, edges, inv_edge2, edge_ok }
+        Self { corners, normal, edge_normals, edge_offsets, edges, inv_edge2 }
     }
 
     /// Closest point to `p` on the triangle and its squared distance: where the projection of
     /// `p` onto the plane lies inside the triangle (three edge-plane tests), that projection;
-    /// otherwise the nearest of the clamped projections onto the edges that face `p`
-    /// ([`closest_on_triangle`] for slivers). The facing-list queries and the candidate cells
+    /// otherwise the nearest of the clamped projections onto the edges that face `p`. The
+    /// facing-list queries and the candidate cells
     /// use it (the tree queries take [`LeafTri::closest_general`]); for the brick's queries
     /// (a quarter of them inside) it is the faster of the two.
     #[inline(always)]
     pub(super) fn closest(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
-        if !self.edge_ok {
-            return self.general(p);
-        }
         // Relative to the first corner, so that rounding scales with the triangle's size, not
         // with the coordinates.
         let ap = p - self.corners[0];
         let n = &self.normal;
         self.closest_from(p, &ap, n.x * ap.x + n.y * ap.y + n.z * ap.z)
-    }
-
-    /// Ericson's routine on the corners.
-    fn general(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
-        closest_with_dist2(p, &self.corners)
     }
 
     /// [`Self::closest`] from `ap` = p − a and the plane distance `s` = n·ap.
@@ -460,7 +456,9 @@ impl LeafTri {
     /// 1.08 times as long with those); both are exact to rounding.
     #[inline]
     fn closest_general(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
-        closest_with_dist2(p, &self.corners)
+        let [a, b, c] = &self.corners;
+        let x = closest_on_triangle(p, a, b, c);
+        ((x - p).norm_squared(), x)
     }
 
     /// Signed distance n·p − offset from the triangle's plane (one expression for the facing
@@ -514,12 +512,7 @@ impl TriMesh {
         let mut total = 0.0;
         for tri in triangles {
             let [a, b, c] = tri.map(|i| vertices[i as usize]);
-            let n = (b - a).cross(&(c - a));
-            let area = 0.5 * n.norm();
-            let longest2 = [b - a, c - b, a - c].iter().map(|e| e.norm_squared()).fold(0.0, f64::max);
-            if area <= 1e-18 || 2.0 * area <= NEEDLE * longest2 {
-                continue;
-            }
+            let Some((area, n)) = proper(&a, &b, &c) else { continue };
             total += area;
             tris.push(tri);
             normals.push(n.normalize());
@@ -1261,14 +1254,6 @@ fn search_bound(tolerance: f64) -> impl Fn(f64) -> f64 {
     move |d2: f64| d2 * shrink + floor
 }
 
-/// [`closest_on_triangle`] on `corners` and the squared distance to it.
-#[inline]
-fn closest_with_dist2(p: &Vector3<f64>, corners: &[Vector3<f64>; 3]) -> (f64, Vector3<f64>) {
-    let [a, b, c] = corners;
-    let x = closest_on_triangle(p, a, b, c);
-    ((x - p).norm_squared(), x)
-}
-
 /// Closest point to `p` on triangle `abc` (Ericson, *Real-Time Collision Detection*, §5.1.5).
 pub fn closest_on_triangle(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, c: &Vector3<f64>) -> Vector3<f64> {
     let ab = b - a;
@@ -1463,9 +1448,9 @@ mod tests {
 
     #[test]
     fn edge_plane_closest_point_equals_the_general_routine() {
-        // Random triangles (obtuse, thin, slivers below the edge-plane threshold) far from and
-        // near the origin, and points around them: the exact test's closest point (projection or
-        // edge clamp) agrees with Ericson's routine, and lies on the triangle.
+        // Random triangles (obtuse, thin, and needles, which meshes drop) far from and near the
+        // origin, and points around them: the exact test's closest point (projection or edge
+        // clamp) agrees with Ericson's routine, and lies on the triangle.
         let mut rng = ChaCha8Rng::seed_from_u64(21);
         let (mut interior, mut boundary, mut slivers) = (0, 0, 0);
         for i in 0..4000 {
@@ -1477,8 +1462,13 @@ mod tests {
             let c = a + (b - a) * rng.random::<f64>() + crate::math::sample_unit_ball(&mut rng) * 0.02 * thin;
             let n = (b - a).cross(&(c - a));
             let Some(normal) = n.try_normalize(0.0) else { continue };
+            if proper(&a, &b, &c).is_none() {
+                // A mesh of it alone has nothing left.
+                assert_eq!(TriMesh::new(vec![a, b, c], vec![[0, 1, 2]]).unwrap_err(), MeshError::ZeroArea);
+                slivers += 1;
+                continue;
+            }
             let ex = ExactTri::new([a, b, c], normal);
-            slivers += !ex.edge_ok as usize;
             for k in 0..4 {
                 // Half of the points above the triangle's interior, half anywhere around it.
                 let (u, v) = (rng.random::<f64>(), rng.random::<f64>());
@@ -1492,9 +1482,6 @@ mod tests {
                 let want = (closest_on_triangle(&p, &a, &b, &c) - p).norm();
                 assert!((d2.sqrt() - want).abs() <= 1e-12 * (1.0 + base.norm()), "{} vs {want}", d2.sqrt());
                 assert_eq!(d2, (p - x).norm_squared());
-                if !ex.edge_ok {
-                    continue;
-                }
                 // On the triangle: in its plane and inside its edges (to rounding).
                 let tol = 1e-12 * (1.0 + base.norm());
                 assert!(normal.dot(&(x - a)).abs() <= tol, "off the plane");
