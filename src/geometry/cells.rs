@@ -124,7 +124,7 @@ impl CandidateGrid {
                     }
                     // Distances are ≥ 0 (so are the cheap bounds: the plane term is), whose bit
                     // patterns sort as the values do: the sorts and the selection compare integers.
-                    let exact = |t: usize| (exact_tris[t].closest(&centre).0.sqrt().to_bits(), t as u32);
+                    let exact = |t: usize| (exact_tris[t].dist2(&centre).sqrt().to_bits(), t as u32);
                     let value = |a: &(u64, u32)| f64::from_bits(a.0);
                     // Exact distances for the triangles of the HEAD smallest cheap bounds (ties
                     // included), then for the others whose cheap bound admits them to the list

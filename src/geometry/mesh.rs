@@ -22,8 +22,10 @@
 //! lower bound of their distance from the cell, which usually ends the search after a few. The
 //! exact test of the tree queries is Ericson's region test; that of the facing-list queries (and
 //! of the cells' distances) projects the point onto the triangle's plane and keeps the projection
-//! when three precomputed edge planes put it inside, else clamps it onto the edges it lies
-//! beyond. Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
+//! when three precomputed edge planes put it inside, else takes the nearest of the three edges'
+//! clamped projections — the three edges are the lanes of one vector and the choice is a select,
+//! so the test has no data-dependent branch (a quarter of the brick's tests fall inside, in no
+//! predictable pattern). Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
 //! bound; ties are broken by index and near-ties are never pruned, so answers do not depend on the
 //! hint or the traversal order. The `_within` variants take a relative tolerance τ and prune
 //! whatever cannot be closer than best/(1 + τ), so their distance is within a factor (1 + τ) of
@@ -36,6 +38,7 @@ use super::wide::{down, lane_box_dist2, up, Child, ChildBounds, WideNode, WIDTH}
 use super::SurfacePoint;
 use nalgebra::Vector3;
 use rand::Rng;
+use wide::{f64x4, CmpGt};
 
 /// Maximum triangles in a BVH leaf.
 pub const LEAF_SIZE: usize = 4;
@@ -194,24 +197,24 @@ pub struct TriMesh {
     grid: std::sync::OnceLock<Option<CandidateGrid>>,
 }
 
-/// The best triangle of a facing-scan query so far: squared distance, closest point, token.
+/// The best triangle of a facing-scan query so far: squared distance and token (its closest
+/// point is computed once, for the answer).
 #[derive(Debug, Clone, Copy)]
 struct Best {
     d2: f64,
-    point: Vector3<f64>,
     token: u32,
 }
 
 impl Best {
-    const NONE: Self = Self { d2: f64::INFINITY, point: Vector3::new(0.0, 0.0, 0.0), token: u32::MAX };
+    const NONE: Self = Self { d2: f64::INFINITY, token: u32::MAX };
 
-    /// Takes triangle `token`'s closest point `point` at squared distance `d2` if it is nearer
-    /// (ties to the smaller token).
-    #[inline]
-    fn offer(&mut self, d2: f64, point: Vector3<f64>, token: u32) {
-        if d2 < self.d2 || (d2 == self.d2 && token < self.token) {
-            *self = Best { d2, point, token };
-        }
+    /// Takes triangle `token` at squared distance `d2` if it is nearer (ties to the smaller
+    /// token); selects, not branches.
+    #[inline(always)]
+    fn offer(&mut self, d2: f64, token: u32) {
+        let take = (d2 < self.d2) | ((d2 == self.d2) & (token < self.token));
+        self.d2 = if take { d2 } else { self.d2 };
+        self.token = if take { token } else { self.token };
     }
 }
 
@@ -365,20 +368,30 @@ pub(super) struct LeafTri {
     pub(super) offset: f64,
 }
 
-/// What the exact point–triangle test of a leaf triangle reads ([`ExactTri::closest`]), kept
+/// What the exact point–triangle test of a leaf triangle reads ([`ExactTri::dist2`]), kept
 /// apart from the [`LeafTri`] records that the bound tests read, so that those stay compact.
+/// The three edges are the lanes of four-wide vectors (lane 3 repeats edge 0), so that the test
+/// runs without a data-dependent branch.
 #[derive(Debug, Clone)]
 pub(super) struct ExactTri {
-    corners: [Vector3<f64>; 3],
+    /// Per lane k, edge k (ab, bc, ca): its first corner, its vector, its outward in-plane normal
+    /// (edge × normal) and its inverse squared length.
+    start: [f64x4; 3],
+    edge: [f64x4; 3],
+    outward: [f64x4; 3],
+    inv_edge2: f64x4,
     normal: Vector3<f64>,
-    /// Outward in-plane normals of the edges ab, bc, ca (edge × normal) and their offsets
-    /// relative to the first corner a: the projection of p lies inside the triangle when every
-    /// mₖ·(p − a) − oₖ ≤ 0 (o₀ = 0).
-    edge_normals: [Vector3<f64>; 3],
-    edge_offsets: [f64; 2],
-    /// Edge vectors b − a, c − b, a − c and their inverse squared lengths.
-    edges: [Vector3<f64>; 3],
-    inv_edge2: [f64; 3],
+}
+
+/// The per-edge values of [`ExactTri::lanes`] for a point p.
+struct EdgeLanes {
+    /// Whether the projection of p onto the plane lies inside the triangle (every edge-plane
+    /// value ≤ 0), and the signed plane distance n·(p − a).
+    inside: bool,
+    s: f64,
+    /// Per edge, the clamped parameter of the nearest point on it and the squared distance.
+    t: [f64; 4],
+    d2: [f64; 4],
 }
 
 impl ExactTri {
@@ -388,56 +401,73 @@ impl ExactTri {
     pub(super) fn new(corners: [Vector3<f64>; 3], normal: Vector3<f64>) -> Self {
         debug_assert!(proper(&corners[0], &corners[1], &corners[2]).is_some(), "degenerate triangle {corners:?}");
         let edges = [corners[1] - corners[0], corners[2] - corners[1], corners[0] - corners[2]];
-        let edge_normals = edges.map(|e| e.cross(&normal));
-        let edge_offsets = [1, 2].map(|k| edge_normals[k].dot(&(corners[k] - corners[0])));
-        let inv_edge2 = edges.map(|e| 1.0 / e.norm_squared());
-        Self { corners, normal, edge_normals, edge_offsets, edges, inv_edge2 }
+        let outward = edges.map(|e| e.cross(&normal));
+        let lanes = |v: [Vector3<f64>; 3]| [0, 1, 2].map(|c| f64x4::from([v[0][c], v[1][c], v[2][c], v[0][c]]));
+        let inv = edges.map(|e| 1.0 / e.norm_squared());
+        Self {
+            start: lanes(corners),
+            edge: lanes(edges),
+            outward: lanes(outward),
+            inv_edge2: f64x4::from([inv[0], inv[1], inv[2], inv[0]]),
+            normal,
+        }
     }
 
-    /// Closest point to `p` on the triangle and its squared distance: where the projection of
-    /// `p` onto the plane lies inside the triangle (three edge-plane tests), that projection;
-    /// otherwise the nearest of the clamped projections onto the edges that face `p`. The
-    /// facing-list queries and the candidate cells
-    /// use it (the tree queries take [`LeafTri::closest_general`]); for the brick's queries
-    /// (a quarter of them inside) it is the faster of the two.
+    /// The projection onto the plane is kept where three edge planes put it inside the triangle;
+    /// otherwise the nearest point is on the boundary (the projection's nearest point on a convex
+    /// polygon it lies outside of), the nearest of the three edges' clamped projections. Every
+    /// value is computed relative to an edge's own first corner, so that rounding scales with the
+    /// triangle, not with the coordinates. All three edges are always evaluated (four lanes).
     #[inline(always)]
-    pub(super) fn closest(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
-        // Relative to the first corner, so that rounding scales with the triangle's size, not
-        // with the coordinates.
-        let ap = p - self.corners[0];
+    fn lanes(&self, p: &Vector3<f64>) -> EdgeLanes {
+        let [sx, sy, sz] = &self.start;
+        let (dx, dy, dz) = (f64x4::splat(p.x) - *sx, f64x4::splat(p.y) - *sy, f64x4::splat(p.z) - *sz);
+        let [mx, my, mz] = &self.outward;
+        let outside = dx * *mx + dy * *my + dz * *mz;
+        let [ex, ey, ez] = &self.edge;
+        let t = ((dx * *ex + dy * *ey + dz * *ez) * self.inv_edge2).fast_max(f64x4::ZERO).fast_min(f64x4::ONE);
+        let (rx, ry, rz) = (dx - *ex * t, dy - *ey * t, dz - *ez * t);
+        let d2 = rx * rx + ry * ry + rz * rz;
+        let (ax, ay, az) = (dx.as_array_ref()[0], dy.as_array_ref()[0], dz.as_array_ref()[0]);
         let n = &self.normal;
-        self.closest_from(p, &ap, n.x * ap.x + n.y * ap.y + n.z * ap.z)
+        EdgeLanes {
+            inside: outside.cmp_gt(f64x4::ZERO).move_mask() == 0,
+            s: n.x * ax + n.y * ay + n.z * az,
+            t: t.to_array(),
+            d2: d2.to_array(),
+        }
     }
 
-    /// [`Self::closest`] from `ap` = p − a and the plane distance `s` = n·ap.
+    /// Squared distance from `p` to the triangle (see [`Self::lanes`]), without a data-dependent
+    /// branch: the facing-list queries' and the candidate cells' exact test (the tree queries take
+    /// [`LeafTri::closest_general`]).
     #[inline(always)]
-    fn closest_from(&self, p: &Vector3<f64>, ap: &Vector3<f64>, s: f64) -> (f64, Vector3<f64>) {
-        let [m0, m1, m2] = &self.edge_normals;
-        let [o1, o2] = self.edge_offsets;
-        let outside0 = m0.x * ap.x + m0.y * ap.y + m0.z * ap.z;
-        let outside1 = m1.x * ap.x + m1.y * ap.y + m1.z * ap.z - o1;
-        let outside2 = m2.x * ap.x + m2.y * ap.y + m2.z * ap.z - o2;
-        if outside0 <= 0.0 && outside1 <= 0.0 && outside2 <= 0.0 {
-            let x = p - self.normal * s;
-            return ((p - x).norm_squared(), x);
+    pub(super) fn dist2(&self, p: &Vector3<f64>) -> f64 {
+        Self::pick(&self.lanes(p))
+    }
+
+    /// The squared distance of [`Self::lanes`]: s² inside, else the nearest edge's.
+    #[inline(always)]
+    fn pick(l: &EdgeLanes) -> f64 {
+        let boundary = l.d2[0].min(l.d2[1]).min(l.d2[2]);
+        // A select on the bit patterns (measured faster than the compiler's other forms).
+        let keep = (l.inside as u64).wrapping_neg();
+        f64::from_bits(((l.s * l.s).to_bits() & keep) | (boundary.to_bits() & !keep))
+    }
+
+    /// The closest point to `p` on the triangle and its squared distance, [`Self::dist2`] (bit
+    /// for bit) with the point: the projection, or the clamped point of the nearest edge (the
+    /// first of equally near ones).
+    pub(super) fn closest(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
+        let l = self.lanes(p);
+        let d2 = Self::pick(&l);
+        if l.inside {
+            return (d2, p - self.normal * l.s);
         }
-        // Outside: the closest point lies on an edge whose line separates the projection from
-        // the triangle (a convex polygon's nearest boundary point is on an edge facing the
-        // point), clamped to the segment.
-        let mut best = (f64::INFINITY, p.clone_owned());
-        for (k, outside) in [outside0, outside1, outside2].into_iter().enumerate() {
-            if outside > 0.0 {
-                let a = &self.corners[k];
-                let e = &self.edges[k];
-                let t = ((p - a).dot(e) * self.inv_edge2[k]).clamp(0.0, 1.0);
-                let x = a + e * t;
-                let d2 = (p - x).norm_squared();
-                if d2 < best.0 {
-                    best = (d2, x);
-                }
-            }
-        }
-        best
+        let k = (0..3).find(|&k| l.d2[k] == d2).unwrap_or(0);
+        let lane =
+            |v: &[f64x4; 3]| Vector3::new(v[0].as_array_ref()[k], v[1].as_array_ref()[k], v[2].as_array_ref()[k]);
+        (d2, lane(&self.start) + lane(&self.edge) * l.t[k])
     }
 }
 
@@ -858,7 +888,7 @@ impl TriMesh {
         hint: Option<u32>,
         tolerance: f64,
     ) -> Option<(SurfacePoint, u32)> {
-        self.answer(self.search_in(p, set, hint, tolerance))
+        self.answer(p, self.search_in(p, set, hint, tolerance))
     }
 
     /// [`Self::closest_point_in_within`]'s squared distance and token only (the same values,
@@ -943,13 +973,23 @@ impl TriMesh {
     /// must go on from `best`) outside the grid or when the cutoff is within the bound.
     fn walk_cell(&self, p: &Vector3<f64>, set: &FacingSet, bound: &impl Fn(f64) -> f64, best: &mut Best) -> bool {
         let Some((entries, cutoff, r)) = self.candidate_grid().and_then(|g| g.cell(p)) else { return false };
-        // Lower bounds from the triangle inequality: d(p, t) ≥ d(centre, t) − |p − centre|.
+        // Lower bounds from the triangle inequality: d(p, t) ≥ d(centre, t) − |p − centre|
+        // (clamped at 0, which is never beyond: `lim` > 0 or, for a point on the surface, = 0).
         let beyond = |dist: f64, lim: f64| {
-            let lb = dist - r;
-            lb > 0.0 && lb * lb > lim
+            let lb = (dist - r).max(0.0);
+            lb * lb > lim
         };
         let mut lim = bound(best.d2);
-        for e in entries {
+        // Until a first triangle is tested the bound is open and no entry can end the walk: skip
+        // to the first facing entry (when `best` holds nothing yet), test it, then go on.
+        let mut rest = entries;
+        if best.token == Best::NONE.token {
+            let Some(first) = entries.iter().position(|e| set.has(e.token)) else { return beyond(cutoff, lim) };
+            self.test_leaf(p, entries[first].token, best);
+            lim = bound(best.d2);
+            rest = &entries[first + 1..];
+        }
+        for e in rest {
             if beyond(e.dist as f64, lim) {
                 return true;
             }
@@ -971,14 +1011,13 @@ impl TriMesh {
     #[inline]
     fn test_leaf(&self, p: &Vector3<f64>, token: u32, best: &mut Best) {
         let Some(ex) = self.leaf_exact.get(token as usize) else { return };
-        let (d2, x) = ex.closest(p);
-        best.offer(d2, x, token);
+        best.offer(ex.dist2(p), token);
     }
 
     /// The surface point and token of `best` (`None` if nothing was found).
-    fn answer(&self, best: Best) -> Option<(SurfacePoint, u32)> {
-        let lt = self.leaf_tris.get(best.token as usize)?;
-        Some((SurfacePoint { point: best.point, normal: lt.normal }, best.token))
+    fn answer(&self, p: &Vector3<f64>, best: Best) -> Option<(SurfacePoint, u32)> {
+        let (lt, ex) = (self.leaf_tris.get(best.token as usize)?, self.leaf_exact.get(best.token as usize)?);
+        Some((SurfacePoint { point: ex.closest(p).1, normal: lt.normal }, best.token))
     }
 
     /// Closest surface point to `p`; with `view`, only among triangles facing `view`.
@@ -1481,7 +1520,8 @@ mod tests {
                 let (d2, x) = ex.closest(&p);
                 let want = (closest_on_triangle(&p, &a, &b, &c) - p).norm();
                 assert!((d2.sqrt() - want).abs() <= 1e-12 * (1.0 + base.norm()), "{} vs {want}", d2.sqrt());
-                assert_eq!(d2, (p - x).norm_squared());
+                assert!((d2.sqrt() - (p - x).norm()).abs() <= 1e-12 * (1.0 + base.norm()), "{d2} vs the point's");
+                assert_eq!(d2, ex.dist2(&p));
                 // On the triangle: in its plane and inside its edges (to rounding).
                 let tol = 1e-12 * (1.0 + base.norm());
                 assert!(normal.dot(&(x - a)).abs() <= tol, "off the plane");
@@ -1648,11 +1688,12 @@ mod tests {
             let want = brute(&mesh, &p, Some(&v)).unwrap();
             let plain = mesh.closest_point_in(&p, &set, None).unwrap();
             assert!(((plain.0.point - p).norm() - want).abs() < 1e-12);
-            // The distance-only query gives the same value and token.
-            assert_eq!(
-                mesh.closest_dist2_in_within(&p, &set, None, 0.0),
-                Some(((plain.0.point - p).norm_squared(), plain.1))
-            );
+            // The distance-only query gives the same token, and the distance of its point (to
+            // rounding: the exact test computes the distance from the edge offsets, not from
+            // the point).
+            let (d2, token) = mesh.closest_dist2_in_within(&p, &set, None, 0.0).unwrap();
+            assert_eq!(token, plain.1);
+            assert!((d2.sqrt() - (plain.0.point - p).norm()).abs() < 1e-15, "{d2}");
             let tree = mesh.closest_point_hinted(&p, Some(&v), None).unwrap();
             assert!(((tree.0.point - p).norm() - want).abs() < 1e-12);
             for _ in 0..3 {
