@@ -86,6 +86,7 @@ impl<'a> MeasurementModel<'a> {
                     _ => false,
                 };
                 scratch.hints.resize(self.points.len(), u32::MAX);
+                let query = m.facing_query(&scratch.facing, tolerance);
                 for (i, d) in self.points.iter().enumerate() {
                     let dl = rt * (d - t);
                     if !use_list {
@@ -96,13 +97,13 @@ impl<'a> MeasurementModel<'a> {
                     let hint = seed(scratch.hints[i]);
                     // C = σ²I: the squared distance alone (the same value as below).
                     if let Some(w) = self.isotropic {
-                        if let Some((d2, token)) = m.closest_dist2_in_within(&dl, &scratch.facing, hint, tolerance) {
+                        if let Some((d2, token)) = query.dist2(&dl, hint) {
                             scratch.hints[i] = token;
                             scratch.terms.push(d2 * w);
                             continue;
                         }
                     }
-                    let found = m.closest_point_in_within(&dl, &scratch.facing, hint, tolerance);
+                    let found = query.closest(&dl, hint);
                     let term = self.answer_term(m, &r, &dl, found, &mut scratch.hints[i]);
                     scratch.terms.push(term);
                 }

@@ -297,7 +297,21 @@ pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f6
 /// A draw from centre j can only lie in the neighbourhoods of centres within 2δ of j (in position
 /// and in orientation), so those lists are built once per iteration and the count of covering
 /// neighbourhoods only scans them.
+#[cfg(test)]
 fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, iteration: usize) -> Vec<Vec<Pose>> {
+    cover_map(centres, delta, m, seed, iteration, |kept| kept)
+}
+
+/// [`even_density_cover`] with `f` applied to each centre's kept draws inside the same parallel
+/// pass (the filter weighs them there, while they are in cache, instead of in a second pass).
+fn cover_map<T: Send>(
+    centres: &[Pose],
+    delta: Delta,
+    m: usize,
+    seed: u64,
+    iteration: usize,
+    f: impl Fn(Vec<Pose>) -> T + Sync,
+) -> Vec<T> {
     let cos_half = (delta.rot.min(std::f64::consts::PI) / 2.0).cos();
     let cos_full = delta.rot.min(std::f64::consts::FRAC_PI_2).cos();
     let r2 = delta.pos * delta.pos;
@@ -315,7 +329,7 @@ fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, itera
             (0..centres.len() as u32).filter(|&i| inside(i as usize, &pos[j], &rot[j], 4.0 * r2, cos_full)).collect()
         })
         .collect();
-    let per_centre: Vec<Vec<Pose>> = centres
+    let per_centre: Vec<T> = centres
         .par_iter()
         .enumerate()
         .map(|(j, c)| {
@@ -329,7 +343,7 @@ fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, itera
                     kept.push(x);
                 }
             }
-            kept
+            f(kept)
         })
         .collect();
     per_centre
@@ -433,24 +447,24 @@ pub fn scaling_series(
     // The search weighs the first k₀ measurements, the final weighting all (`search_points`).
     let used = search_count(points.len(), params.search_points);
     let mm = model_of(used);
-    // One scratch per neighbourhood, its draws evaluated in order: each point's previous answer
-    // (the hint of the mesh queries) then comes from the same neighbourhood whatever the thread
-    // count, so even the tolerant queries, whose answers may depend on the hint, are reproducible.
-    let evaluate = |mm: &MeasurementModel, groups: &[Vec<Pose>], tolerance: f64| -> Vec<f64> {
-        let per_group: Vec<Vec<f64>> = groups
-            .par_iter()
-            .map(|g| {
-                let mut scratch = Scratch::default();
-                mm.potentials_within(g, &mut scratch, tolerance)
-            })
-            .collect();
-        per_group.concat()
+    let m = params.particles_per_neighbourhood;
+    // The cover of the δ-neighbourhoods of `centres`, each neighbourhood's draws weighed in
+    // order with a scratch of its own: each point's previous answer (the hint of the mesh
+    // queries) then comes from the same neighbourhood whatever the thread count, so even the
+    // tolerant queries, whose answers may depend on the hint, are reproducible.
+    let cover_and_weigh = |mm: &MeasurementModel, centres: &[Pose], delta: Delta, iteration: usize, tolerance: f64| {
+        let groups = cover_map(centres, delta, m, seed, iteration, |g| {
+            let potentials = mm.potentials_within(&g, &mut Scratch::default(), tolerance);
+            (g, potentials)
+        });
+        let particles: Vec<Pose> = groups.iter().flat_map(|(g, _)| g.iter().copied()).collect();
+        let potentials: Vec<f64> = groups.iter().flat_map(|(_, u)| u.iter().copied()).collect();
+        (particles, potentials)
     };
     let centre0 = params.initial_position.map(Vector3::from).unwrap_or_else(|| barycentre(&points));
     let mut centres = vec![pose(centre0, UnitQuaternion::identity())];
     let mut prune_rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, 0, u64::MAX));
     let mut stats = Vec::with_capacity(params.iterations);
-    let m = params.particles_per_neighbourhood;
     let lever = model.shape.bounding_radius();
     // Schedule positions of the two radii: the cover of iteration n samples δ(level) and weighs
     // at T(δ(level + 1)); the orientation radius may lag behind the position radius.
@@ -461,7 +475,6 @@ pub fn scaling_series(
         let d_prev = at(level_pos, level_rot);
         let d_n = at(level_pos + 1, level_rot + 1);
         let temperature = (d_n.pos.min(lever * d_n.rot) / params.final_radius_m).powi(2).max(1.0);
-        let groups = even_density_cover(&centres, d_prev, m, seed, n);
         // Relative distance tolerance of this iteration (see `distance_tolerance`): a particle's
         // potential U is overestimated by at most a factor (1 + τ)², which moves its log-weight
         // by at most ((1 + τ)² − 1)·U/(2T) ≈ η·U/U_ref.
@@ -476,8 +489,7 @@ pub fn scaling_series(
             }
             _ => 0.0,
         };
-        let potentials = evaluate(&mm, &groups, tolerance);
-        let particles = groups.concat();
+        let (particles, potentials) = cover_and_weigh(&mm, &centres, d_prev, n, tolerance);
         let best_potential = potentials.iter().copied().fold(f64::INFINITY, f64::min);
         let weights = normalised_weights(&potentials, temperature);
         let k = particles.len().min(params.max_neighbourhoods);
@@ -515,9 +527,8 @@ pub fn scaling_series(
             p(n, params.iterations);
         }
     }
-    let final_groups = even_density_cover(&centres, at(level_pos, level_rot), m, seed, params.iterations + 1);
-    let potentials = evaluate(&model_of(points.len()), &final_groups, 0.0);
-    let final_poses = final_groups.concat();
+    let (final_poses, potentials) =
+        cover_and_weigh(&model_of(points.len()), &centres, at(level_pos, level_rot), params.iterations + 1, 0.0);
     let weights = normalised_weights(&potentials, 1.0);
     let particles: Vec<Particle> = final_poses
         .into_iter()

@@ -888,7 +888,7 @@ impl TriMesh {
         hint: Option<u32>,
         tolerance: f64,
     ) -> Option<(SurfacePoint, u32)> {
-        self.answer(p, self.search_in(p, set, hint, tolerance))
+        self.facing_query(set, tolerance).closest(p, hint)
     }
 
     /// [`Self::closest_point_in_within`]'s squared distance and token only (the same values,
@@ -900,111 +900,20 @@ impl TriMesh {
         hint: Option<u32>,
         tolerance: f64,
     ) -> Option<(f64, u32)> {
-        let best = self.search_in(p, set, hint, tolerance);
-        (best.token != Best::NONE.token).then_some((best.d2, best.token))
+        self.facing_query(set, tolerance).dist2(p, hint)
     }
 
-    /// The facing-set search of [`Self::closest_point_in_within`].
-    fn search_in(&self, p: &Vector3<f64>, set: &FacingSet, hint: Option<u32>, tolerance: f64) -> Best {
-        let bound = search_bound(tolerance);
-        let mut best = Best::NONE;
-        if self.walk_cell(p, set, &bound, &mut best) {
-            return best;
-        }
-        if let Some(h) = hint.filter(|&h| set.has(h) && (h as usize) < self.leaf_tris.len()) {
-            self.test_leaf(p, h, &mut best);
-        }
-        // The bound and its square root change only when the best improves.
-        let mut lim = bound(best.d2);
-        let mut root = lim.sqrt();
-        // Single-precision pre-selection relative to the mesh centre: a group of eight blocks (by
-        // their spheres and boxes), then a block of eight triangles (by their spheres and planes)
-        // at a time; `margin` covers its rounding (≈ 10⁻⁷ relative: the margin is 100 times that,
-        // well under a micrometre for a hand-sized object). It skips only triangles farther than
-        // the pruning bound, so exact answers are those of a plain scan (tolerant ones may differ,
-        // within the tolerance). Far points skip it.
-        let q = p - self.centre;
-        let margin = self.single_precision_margin(&q);
-        let far = margin.is_none();
-        let margin = margin.unwrap_or(0.0);
-        let qf = [q.x as f32, q.y as f32, q.z as f32];
-        let (px, py, pz) = (p.x, p.y, p.z);
-        // A set made for another mesh (or never filled) only yields bits that index this one.
-        for (g, group) in self.scan_groups.iter().enumerate() {
-            let mut blocks = set.groups.get(g).map_or(0, |&b| b as u32);
-            if blocks != 0 && !far {
-                blocks &= group.candidates(qf, (root + margin) as f32);
-            }
-            while blocks != 0 {
-                let bi = g * LANES + blocks.trailing_zeros() as usize;
-                blocks &= blocks - 1;
-                let (Some(block), Some(&bits)) = (self.scan_blocks.get(bi), set.facing.get(bi)) else { break };
-                let mut mask = bits as u32;
-                if !far {
-                    mask &= block.candidates(qf, (root + margin) as f32);
-                }
-                while mask != 0 {
-                    let k = bi * LANES + mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    let Some(lt) = self.leaf_tris.get(k) else { break };
-                    // Sphere bound without a square root: |p − c| − r > √lim ⇔ |p − c|² > (r + √lim)².
-                    let (dx, dy, dz) = (px - lt.centre.x, py - lt.centre.y, pz - lt.centre.z);
-                    let reach = lt.radius + root;
-                    if dx * dx + dy * dy + dz * dz > reach * reach {
-                        continue;
-                    }
-                    let plane = lt.plane(p);
-                    if plane * plane > lim {
-                        continue;
-                    }
-                    self.test_leaf(p, k as u32, &mut best);
-                    lim = bound(best.d2);
-                    root = lim.sqrt();
-                }
-            }
-        }
-        best
+    /// The queries of [`Self::closest_point_in_within`] for one facing set and tolerance, with
+    /// what they share (the candidate grid, the pruning rule) looked up once: for the many
+    /// points of one pose.
+    pub fn facing_query<'a>(&'a self, set: &'a FacingSet, tolerance: f64) -> FacingQuery<'a> {
+        FacingQuery { mesh: self, set, grid: self.candidate_grid(), bound: Pruning::new(tolerance) }
     }
 
-    /// The candidate-cell search of the facing scan (see `cells`): walks the list of the cell
-    /// holding `p` in order of its lower bounds, testing the facing triangles, and returns whether
-    /// `best` is then the answer — the first entry past the pruning bound ends the search, and
-    /// once the list is done its cutoff bounds every triangle it leaves out. `false` (the scan
-    /// must go on from `best`) outside the grid or when the cutoff is within the bound.
-    fn walk_cell(&self, p: &Vector3<f64>, set: &FacingSet, bound: &impl Fn(f64) -> f64, best: &mut Best) -> bool {
-        let Some((entries, cutoff, r)) = self.candidate_grid().and_then(|g| g.cell(p)) else { return false };
-        // Lower bounds from the triangle inequality: d(p, t) ≥ d(centre, t) − |p − centre|
-        // (clamped at 0, which is never beyond: `lim` > 0 or, for a point on the surface, = 0).
-        let beyond = |dist: f64, lim: f64| {
-            let lb = (dist - r).max(0.0);
-            lb * lb > lim
-        };
-        let mut lim = bound(best.d2);
-        // Until a first triangle is tested the bound is open and no entry can end the walk: skip
-        // to the first facing entry (when `best` holds nothing yet), test it, then go on.
-        let mut rest = entries;
-        if best.token == Best::NONE.token {
-            let Some(first) = entries.iter().position(|e| set.has(e.token)) else { return beyond(cutoff, lim) };
-            self.test_leaf(p, entries[first].token, best);
-            lim = bound(best.d2);
-            rest = &entries[first + 1..];
-        }
-        for e in rest {
-            if beyond(e.dist as f64, lim) {
-                return true;
-            }
-            if !set.has(e.token) {
-                continue;
-            }
-            let Some(lt) = self.leaf_tris.get(e.token as usize) else { continue };
-            let plane = lt.plane(p);
-            if plane * plane > lim {
-                continue;
-            }
-            self.test_leaf(p, e.token, best);
-            lim = bound(best.d2);
-        }
-        beyond(cutoff, lim)
+    /// The surface point and token of `best` (`None` if nothing was found).
+    fn answer(&self, p: &Vector3<f64>, best: Best) -> Option<(SurfacePoint, u32)> {
+        let (lt, ex) = (self.leaf_tris.get(best.token as usize)?, self.leaf_exact.get(best.token as usize)?);
+        Some((SurfacePoint { point: ex.closest(p).1, normal: lt.normal }, best.token))
     }
 
     /// Tests leaf triangle `token` against `best` (ties to the smaller token).
@@ -1012,12 +921,6 @@ impl TriMesh {
     fn test_leaf(&self, p: &Vector3<f64>, token: u32, best: &mut Best) {
         let Some(ex) = self.leaf_exact.get(token as usize) else { return };
         best.offer(ex.dist2(p), token);
-    }
-
-    /// The surface point and token of `best` (`None` if nothing was found).
-    fn answer(&self, p: &Vector3<f64>, best: Best) -> Option<(SurfacePoint, u32)> {
-        let (lt, ex) = (self.leaf_tris.get(best.token as usize)?, self.leaf_exact.get(best.token as usize)?);
-        Some((SurfacePoint { point: ex.closest(p).1, normal: lt.normal }, best.token))
     }
 
     /// Closest surface point to `p`; with `view`, only among triangles facing `view`.
@@ -1100,7 +1003,8 @@ impl TriMesh {
                 consider(h, &lt.normal, lt.closest_general(p), &mut best_d2, &mut best);
             }
         }
-        let bound = search_bound(tolerance);
+        let pruning = Pruning::new(tolerance);
+        let bound = |d2: f64| pruning.lim(d2);
         // The triangles of one leaf (contiguous in `leaf_tris`): sphere and plane lower bounds,
         // then the facing test, then the exact distance.
         let leaf = |s: usize, count: usize, best_d2: &mut f64, best: &mut Option<(SurfacePoint, u32)>| {
@@ -1283,14 +1187,157 @@ fn facing_value(n: [f64; 3], a: [f64; 3], v: &Vector3<f64>) -> f64 {
     n[0] * (v.x - a[0]) + n[1] * (v.y - a[1]) + n[2] * (v.z - a[2])
 }
 
-/// The squared pruning distance for a best squared distance: exact searches prune only what is
-/// clearly farther than the best, so near-ties are always compared; with a relative `tolerance`
-/// τ > 0, everything farther than best/(1 + τ).
-#[inline]
-fn search_bound(tolerance: f64) -> impl Fn(f64) -> f64 {
-    let shrink = if tolerance > 0.0 { 1.0 / ((1.0 + tolerance) * (1.0 + tolerance)) } else { 1.0 + 1e-9 };
-    let floor = if tolerance > 0.0 { 0.0 } else { 1e-30 };
-    move |d2: f64| d2 * shrink + floor
+/// The pruning rule of a search: the squared pruning distance for a best squared distance.
+/// Exact searches prune only what is clearly farther than the best, so near-ties are always
+/// compared; with a relative `tolerance` τ > 0, everything farther than best/(1 + τ).
+#[derive(Debug, Clone, Copy)]
+struct Pruning {
+    shrink: f64,
+    floor: f64,
+}
+
+impl Pruning {
+    fn new(tolerance: f64) -> Self {
+        if tolerance > 0.0 {
+            Self { shrink: 1.0 / ((1.0 + tolerance) * (1.0 + tolerance)), floor: 0.0 }
+        } else {
+            Self { shrink: 1.0 + 1e-9, floor: 1e-30 }
+        }
+    }
+
+    #[inline]
+    fn lim(&self, d2: f64) -> f64 {
+        d2 * self.shrink + self.floor
+    }
+}
+
+/// The facing-set queries of one pose (see [`TriMesh::facing_query`]).
+#[derive(Debug, Clone, Copy)]
+pub struct FacingQuery<'a> {
+    mesh: &'a TriMesh,
+    set: &'a FacingSet,
+    grid: Option<&'a CandidateGrid>,
+    bound: Pruning,
+}
+
+impl FacingQuery<'_> {
+    /// [`TriMesh::closest_point_in_within`] of the query's set and tolerance.
+    pub fn closest(&self, p: &Vector3<f64>, hint: Option<u32>) -> Option<(SurfacePoint, u32)> {
+        self.mesh.answer(p, self.search(p, hint))
+    }
+
+    /// [`TriMesh::closest_dist2_in_within`] of the query's set and tolerance.
+    #[inline]
+    pub fn dist2(&self, p: &Vector3<f64>, hint: Option<u32>) -> Option<(f64, u32)> {
+        let best = self.search(p, hint);
+        (best.token != Best::NONE.token).then_some((best.d2, best.token))
+    }
+
+    /// The facing-set search of [`TriMesh::closest_point_in_within`].
+    fn search(&self, p: &Vector3<f64>, hint: Option<u32>) -> Best {
+        let (mesh, set) = (self.mesh, self.set);
+        let bound = |d2: f64| self.bound.lim(d2);
+        let mut best = Best::NONE;
+        if self.walk(p, &mut best) {
+            return best;
+        }
+        if let Some(h) = hint.filter(|&h| set.has(h) && (h as usize) < mesh.leaf_tris.len()) {
+            mesh.test_leaf(p, h, &mut best);
+        }
+        // The bound and its square root change only when the best improves.
+        let mut lim = bound(best.d2);
+        let mut root = lim.sqrt();
+        // Single-precision pre-selection relative to the mesh centre: a group of eight blocks (by
+        // their spheres and boxes), then a block of eight triangles (by their spheres and planes)
+        // at a time; `margin` covers its rounding (≈ 10⁻⁷ relative: the margin is 100 times that,
+        // well under a micrometre for a hand-sized object). It skips only triangles farther than
+        // the pruning bound, so exact answers are those of a plain scan (tolerant ones may differ,
+        // within the tolerance). Far points skip it.
+        let q = p - mesh.centre;
+        let margin = mesh.single_precision_margin(&q);
+        let far = margin.is_none();
+        let margin = margin.unwrap_or(0.0);
+        let qf = [q.x as f32, q.y as f32, q.z as f32];
+        let (px, py, pz) = (p.x, p.y, p.z);
+        // A set made for another mesh (or never filled) only yields bits that index this one.
+        for (g, group) in mesh.scan_groups.iter().enumerate() {
+            let mut blocks = set.groups.get(g).map_or(0, |&b| b as u32);
+            if blocks != 0 && !far {
+                blocks &= group.candidates(qf, (root + margin) as f32);
+            }
+            while blocks != 0 {
+                let bi = g * LANES + blocks.trailing_zeros() as usize;
+                blocks &= blocks - 1;
+                let (Some(block), Some(&bits)) = (mesh.scan_blocks.get(bi), set.facing.get(bi)) else { break };
+                let mut mask = bits as u32;
+                if !far {
+                    mask &= block.candidates(qf, (root + margin) as f32);
+                }
+                while mask != 0 {
+                    let k = bi * LANES + mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    let Some(lt) = mesh.leaf_tris.get(k) else { break };
+                    // Sphere bound without a square root: |p − c| − r > √lim ⇔ |p − c|² > (r + √lim)².
+                    let (dx, dy, dz) = (px - lt.centre.x, py - lt.centre.y, pz - lt.centre.z);
+                    let reach = lt.radius + root;
+                    if dx * dx + dy * dy + dz * dz > reach * reach {
+                        continue;
+                    }
+                    let plane = lt.plane(p);
+                    if plane * plane > lim {
+                        continue;
+                    }
+                    mesh.test_leaf(p, k as u32, &mut best);
+                    lim = bound(best.d2);
+                    root = lim.sqrt();
+                }
+            }
+        }
+        best
+    }
+
+    /// The candidate-cell search of the facing scan (see `cells`): walks the list of the cell
+    /// holding `p` in order of its lower bounds, testing the facing triangles, and returns whether
+    /// `best` is then the answer — the first entry past the pruning bound ends the search, and
+    /// once the list is done its cutoff bounds every triangle it leaves out. `false` (the scan
+    /// must go on from `best`) outside the grid or when the cutoff is within the bound.
+    fn walk(&self, p: &Vector3<f64>, best: &mut Best) -> bool {
+        let (mesh, set) = (self.mesh, self.set);
+        let bound = |d2: f64| self.bound.lim(d2);
+        let Some((entries, cutoff, r)) = self.grid.and_then(|g| g.cell(p)) else { return false };
+        // Lower bounds from the triangle inequality: d(p, t) ≥ d(centre, t) − |p − centre|
+        // (clamped at 0, which is never beyond: `lim` > 0 or, for a point on the surface, = 0).
+        let beyond = |dist: f64, lim: f64| {
+            let lb = (dist - r).max(0.0);
+            lb * lb > lim
+        };
+        let mut lim = bound(best.d2);
+        // Until a first triangle is tested the bound is open and no entry can end the walk: skip
+        // to the first facing entry (when `best` holds nothing yet), test it, then go on.
+        let mut rest = entries;
+        if best.token == Best::NONE.token {
+            let Some(first) = entries.iter().position(|e| set.has(e.token)) else { return beyond(cutoff, lim) };
+            mesh.test_leaf(p, entries[first].token, best);
+            lim = bound(best.d2);
+            rest = &entries[first + 1..];
+        }
+        for e in rest {
+            if beyond(e.dist as f64, lim) {
+                return true;
+            }
+            if !set.has(e.token) {
+                continue;
+            }
+            let Some(lt) = mesh.leaf_tris.get(e.token as usize) else { continue };
+            let plane = lt.plane(p);
+            if plane * plane > lim {
+                continue;
+            }
+            mesh.test_leaf(p, e.token, best);
+            lim = bound(best.d2);
+        }
+        beyond(cutoff, lim)
+    }
 }
 
 /// Closest point to `p` on triangle `abc` (Ericson, *Real-Time Collision Detection*, §5.1.5).
@@ -1794,10 +1841,10 @@ mod tests {
         let v = Vector3::new(-0.4, 0.01, 0.02);
         let mut set = FacingSet::default();
         mesh.facing_set(&v, &mut set);
-        let bound = search_bound(0.0);
+        let query = mesh.facing_query(&set, 0.0);
         for (p, settled) in [(Vector3::new(0.034, 0.002, -0.001), false), (Vector3::new(-0.033, 0.001, 0.002), true)] {
             let mut best = Best::NONE;
-            assert_eq!(mesh.walk_cell(&p, &set, &bound, &mut best), settled, "at {p:?}");
+            assert_eq!(query.walk(&p, &mut best), settled, "at {p:?}");
             let want = brute(&mesh, &p, Some(&v)).unwrap();
             let got = (mesh.closest_point_in(&p, &set, None).unwrap().0.point - p).norm();
             assert!((got - want).abs() < 1e-15, "{got} vs {want}");
