@@ -323,11 +323,31 @@ fn cover_map<T: Send>(
         let d2 = (a[0] - p[0]).powi(2) + (a[1] - p[1]).powi(2) + (a[2] - p[2]).powi(2);
         d2 <= r2 && (b[0] * q[0] + b[1] * q[1] + b[2] * q[2] + b[3] * q[3]).abs() >= cos
     };
-    let near: Vec<Vec<u32>> = (0..centres.len())
+    // The squared distances of a row first (coordinates as structure of arrays: the loop
+    // vectorises), then the orientation test where the distance passes: the values of `inside`.
+    let axis = |k: usize| pos.iter().map(|a| a[k]).collect::<Vec<f64>>();
+    let (xs, ys, zs) = (axis(0), axis(1), axis(2));
+    let n = centres.len();
+    let near: Vec<Vec<u32>> = (0..n)
         .into_par_iter()
-        .map(|j| {
-            (0..centres.len() as u32).filter(|&i| inside(i as usize, &pos[j], &rot[j], 4.0 * r2, cos_full)).collect()
-        })
+        .map_init(
+            || vec![0.0; n],
+            |d2: &mut Vec<f64>, j| {
+                let p = &pos[j];
+                let (xs, ys, zs) = (&xs[..n], &ys[..n], &zs[..n]);
+                for (i, d) in d2.iter_mut().enumerate().take(n) {
+                    *d = (xs[i] - p[0]).powi(2) + (ys[i] - p[1]).powi(2) + (zs[i] - p[2]).powi(2);
+                }
+                let q = &rot[j];
+                (0..n as u32)
+                    .filter(|&i| {
+                        let b = &rot[i as usize];
+                        d2[i as usize] <= 4.0 * r2
+                            && (b[0] * q[0] + b[1] * q[1] + b[2] * q[2] + b[3] * q[3]).abs() >= cos_full
+                    })
+                    .collect()
+            },
+        )
         .collect();
     let per_centre: Vec<T> = centres
         .par_iter()
