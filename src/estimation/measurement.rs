@@ -261,18 +261,16 @@ fn trimmed_sum(terms: &mut [f64], keep: usize) -> f64 {
         }
     }
     let v = top[drop - 1];
-    let mut equal_to_drop = drop - top[..drop].iter().filter(|&&t| t > v).count();
-    let mut sum = 0.0;
+    let equal_to_drop = drop - top[..drop].iter().filter(|&&t| t > v).count();
+    // Kept: below v, or equal to v once the earliest `equal_to_drop` of those are dropped. A
+    // dropped value adds +0, which leaves the (non-negative) sum as it is: the same sum, in the
+    // same order, without a branch per term.
+    let (mut sum, mut equal_seen) = (0.0, 0);
     for &x in terms.iter() {
-        if x < v {
-            sum += x;
-        } else if x == v {
-            if equal_to_drop > 0 {
-                equal_to_drop -= 1;
-            } else {
-                sum += x;
-            }
-        }
+        let equal = x == v;
+        let keep = (x < v) | (equal & (equal_seen >= equal_to_drop));
+        equal_seen += equal as usize;
+        sum += f64::from_bits(x.to_bits() & (keep as u64).wrapping_neg());
     }
     sum
 }
