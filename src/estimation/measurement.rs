@@ -293,6 +293,14 @@ pub struct Scratch {
     hints: Vec<u32>,
 }
 
+impl Scratch {
+    /// Forgets the hints (the buffers stay allocated): evaluations from here on give what a
+    /// fresh `Scratch` would, bit for bit.
+    pub fn reset(&mut self) {
+        self.hints.clear();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

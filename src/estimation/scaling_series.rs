@@ -299,18 +299,21 @@ pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f6
 /// neighbourhoods only scans them.
 #[cfg(test)]
 fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, iteration: usize) -> Vec<Vec<Pose>> {
-    cover_map(centres, delta, m, seed, iteration, |kept| kept)
+    cover_map(centres, delta, m, seed, iteration, || (), |_, kept| kept)
 }
 
 /// [`even_density_cover`] with `f` applied to each centre's kept draws inside the same parallel
-/// pass (the filter weighs them there, while they are in cache, instead of in a second pass).
-fn cover_map<T: Send>(
+/// pass (the filter weighs them there, while they are in cache, instead of in a second pass),
+/// with a per-thread state made by `init` (buffers: `f` must leave no trace in it that changes a
+/// later centre's result).
+fn cover_map<S, T: Send>(
     centres: &[Pose],
     delta: Delta,
     m: usize,
     seed: u64,
     iteration: usize,
-    f: impl Fn(Vec<Pose>) -> T + Sync,
+    init: impl Fn() -> S + Sync + Send,
+    f: impl Fn(&mut S, Vec<Pose>) -> T + Sync,
 ) -> Vec<T> {
     let cos_half = (delta.rot.min(std::f64::consts::PI) / 2.0).cos();
     let cos_full = delta.rot.min(std::f64::consts::FRAC_PI_2).cos();
@@ -352,7 +355,7 @@ fn cover_map<T: Send>(
     let per_centre: Vec<T> = centres
         .par_iter()
         .enumerate()
-        .map(|(j, c)| {
+        .map_init(init, |state, (j, c)| {
             let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, iteration as u64 + 1, j as u64));
             let mut kept = Vec::with_capacity(m);
             for _ in 0..m {
@@ -363,7 +366,7 @@ fn cover_map<T: Send>(
                     kept.push(x);
                 }
             }
-            f(kept)
+            f(state, kept)
         })
         .collect();
     per_centre
@@ -473,8 +476,10 @@ pub fn scaling_series(
     // queries) then comes from the same neighbourhood whatever the thread count, so even the
     // tolerant queries, whose answers may depend on the hint, are reproducible.
     let cover_and_weigh = |mm: &MeasurementModel, centres: &[Pose], delta: Delta, iteration: usize, tolerance: f64| {
-        let groups = cover_map(centres, delta, m, seed, iteration, |g| {
-            let potentials = mm.potentials_within(&g, &mut Scratch::default(), tolerance);
+        // Per-thread buffers, their hints forgotten before each neighbourhood.
+        let groups = cover_map(centres, delta, m, seed, iteration, Scratch::default, |scratch, g| {
+            scratch.reset();
+            let potentials = mm.potentials_within(&g, scratch, tolerance);
             (g, potentials)
         });
         let particles: Vec<Pose> = groups.iter().flat_map(|(g, _)| g.iter().copied()).collect();
