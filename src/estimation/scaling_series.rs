@@ -61,10 +61,11 @@
 //! conservative posterior).
 //!
 //! Determinism: each neighbourhood draws from its own ChaCha stream seeded by (seed, iteration,
-//! centre index); its draws are evaluated in order with their own scratch (so the mesh queries'
-//! hints, which may change a tolerant answer, come from the same neighbourhood); weights are
-//! computed in parallel (rayon) over neighbourhoods but summed in a fixed order, and the
-//! resampling stream is sequential, so the result does not depend on the number of threads.
+//! centre index); its draws are evaluated in order, right after they are drawn, in a per-thread
+//! scratch whose hints are forgotten first (so the mesh queries' hints, which may change a
+//! tolerant answer, come from the same neighbourhood); weights are computed in parallel (rayon)
+//! over neighbourhoods but summed in a fixed order, and the resampling stream is sequential, so
+//! the result does not depend on the number of threads.
 
 use super::measurement::{MeasurementModel, Scratch};
 use crate::geometry::ObjectModel;
