@@ -23,11 +23,12 @@
 //! exact test of the tree queries is Ericson's region test; that of the facing-list queries (and
 //! of the cells' distances) projects the point onto the triangle's plane and keeps the projection
 //! when three precomputed edge planes put it inside, else takes the nearest of the three edges'
-//! clamped projections — the three edges are the lanes of one vector and the choice is a select,
-//! so the test has no data-dependent branch (a quarter of the brick's tests fall inside, in no
-//! predictable pattern). Both queries accept a hint (the answer for a nearby pose) that only tightens the initial
-//! bound; ties are broken by index and near-ties are never pruned, so answers do not depend on the
-//! hint or the traversal order. The `_within` variants take a relative tolerance τ and prune
+//! clamped projections — the three edges are evaluated together, as the lanes of one vector,
+//! and the choice between projection and edges is a select, not a chain of branches on where the
+//! point falls (a quarter of the brick's tests fall inside, in no predictable pattern). Both
+//! queries accept a hint (the answer for a nearby pose) that only tightens the initial bound;
+//! ties are broken by index and near-ties are never pruned, so answers do not depend on the hint
+//! or the traversal order. The `_within` variants take a relative tolerance τ and prune
 //! whatever cannot be closer than best/(1 + τ), so their distance is within a factor (1 + τ) of
 //! exact (the filter's high-temperature iterations use them). Ray casts (self-occlusion in the
 //! simulated sensor) use slab tests and Möller–Trumbore. Triangles must be wound
@@ -370,8 +371,8 @@ pub(super) struct LeafTri {
 
 /// What the exact point–triangle test of a leaf triangle reads ([`ExactTri::dist2`]), kept
 /// apart from the [`LeafTri`] records that the bound tests read, so that those stay compact.
-/// The three edges are the lanes of four-wide vectors (lane 3 repeats edge 0), so that the test
-/// runs without a data-dependent branch.
+/// The three edges are the lanes of four-wide vectors (lane 3 repeats edge 0), evaluated
+/// together rather than edge by edge behind branches on where the point falls.
 #[derive(Debug, Clone)]
 pub(super) struct ExactTri {
     /// Per lane k, edge k (ab, bc, ca): its first corner, its vector, its outward in-plane normal
@@ -438,9 +439,8 @@ impl ExactTri {
         }
     }
 
-    /// Squared distance from `p` to the triangle (see [`Self::lanes`]), without a data-dependent
-    /// branch: the facing-list queries' and the candidate cells' exact test (the tree queries take
-    /// [`LeafTri::closest_general`]).
+    /// Squared distance from `p` to the triangle (see [`Self::lanes`]): the facing-list queries'
+    /// and the candidate cells' exact test (the tree queries take [`LeafTri::closest_general`]).
     #[inline(always)]
     pub(super) fn dist2(&self, p: &Vector3<f64>) -> f64 {
         Self::pick(&self.lanes(p))
@@ -450,7 +450,8 @@ impl ExactTri {
     #[inline(always)]
     fn pick(l: &EdgeLanes) -> f64 {
         let boundary = l.d2[0].min(l.d2[1]).min(l.d2[2]);
-        // A select on the bit patterns (measured faster than the compiler's other forms).
+        // A select on the bit patterns: of the forms tried (a plain `if`, `select_unpredictable`,
+        // arithmetic on 0/1, a mask through `black_box`), the fastest on the brick's queries.
         let keep = (l.inside as u64).wrapping_neg();
         f64::from_bits(((l.s * l.s).to_bits() & keep) | (boundary.to_bits() & !keep))
     }
