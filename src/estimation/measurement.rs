@@ -86,26 +86,31 @@ impl<'a> MeasurementModel<'a> {
                     _ => false,
                 };
                 scratch.hints.resize(self.points.len(), u32::MAX);
-                let query = m.facing_query(&scratch.facing, tolerance);
-                for (i, d) in self.points.iter().enumerate() {
-                    let dl = rt * (d - t);
-                    if !use_list {
+                // The query only for the facing list: making it builds the mesh's candidate grid on
+                // first use, which the tree path never reads.
+                if !use_list {
+                    for (i, d) in self.points.iter().enumerate() {
+                        let dl = rt * (d - t);
                         let term = self.tree_term(m, &r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
                         scratch.terms.push(term);
-                        continue;
                     }
-                    let hint = seed(scratch.hints[i]);
-                    // C = σ²I: the squared distance alone (the same value as below).
-                    if let Some(w) = self.isotropic {
-                        if let Some((d2, token)) = query.dist2(&dl, hint) {
-                            scratch.hints[i] = token;
-                            scratch.terms.push(d2 * w);
-                            continue;
+                } else {
+                    let query = m.facing_query(&scratch.facing, tolerance);
+                    for (i, d) in self.points.iter().enumerate() {
+                        let dl = rt * (d - t);
+                        let hint = seed(scratch.hints[i]);
+                        // C = σ²I: the squared distance alone (the same value as below).
+                        if let Some(w) = self.isotropic {
+                            if let Some((d2, token)) = query.dist2(&dl, hint) {
+                                scratch.hints[i] = token;
+                                scratch.terms.push(d2 * w);
+                                continue;
+                            }
                         }
+                        let found = query.closest(&dl, hint);
+                        let term = self.answer_term(m, &r, &dl, found, &mut scratch.hints[i]);
+                        scratch.terms.push(term);
                     }
-                    let found = query.closest(&dl, hint);
-                    let term = self.answer_term(m, &r, &dl, found, &mut scratch.hints[i]);
-                    scratch.terms.push(term);
                 }
             }
             // Boxes with C = σ²I (the default): the squared distance without building the point
@@ -237,7 +242,8 @@ impl<'a> MeasurementModel<'a> {
 
 /// Sum of the `keep` smallest values of `terms` (which it may reorder). When few are dropped (at
 /// most 16 of at most 64, the usual case) the `drop`-th largest value v is found by a
-/// compare-exchange chain (no data-dependent branches), every value above v is dropped, and of
+/// compare-exchange chain (each step keeps the larger value and passes on the smaller), every
+/// value above v is dropped, and of
 /// those equal to v the earliest as many as are still to drop; the others are summed in order.
 /// Otherwise by selection.
 fn trimmed_sum(terms: &mut [f64], keep: usize) -> f64 {
@@ -375,6 +381,23 @@ mod tests {
             let want: f64 = (0..n).filter(|i| !dropped.contains(i)).map(|i| v[i]).sum();
             assert_eq!(trimmed_sum(&mut v.clone(), keep).to_bits(), want.to_bits(), "n {n} keep {keep}");
         }
+    }
+
+    #[test]
+    fn the_tree_path_leaves_the_candidate_grid_unbuilt() {
+        // Without a viewpoint (tactile data) a small mesh is evaluated by the tree: its
+        // candidate grid (≈ 12 ms to build for 150 triangles) must not be made; with one, it is.
+        let mesh = std::sync::Arc::new(crate::geometry::mesh::blob_mesh(0.03, 6, 8));
+        let model = ObjectModel::new(Shape::Mesh(mesh.clone()));
+        let pts: Vec<_> = (0..20).map(|i| Vector3::new(0.3, -0.02 + 0.002 * i as f64, 0.01)).collect();
+        let x = pose(Vector3::new(0.32, 0.0, 0.0), UnitQuaternion::identity());
+        let mut s = Scratch::default();
+        let blind = MeasurementModel::new(&model, &pts, None, [0.005; 3], 0.8);
+        assert!(blind.potential_within(&x, &mut s, 0.1).is_finite());
+        assert!(!mesh.candidate_grid_built());
+        let seeing = MeasurementModel::new(&model, &pts, Some(Vector3::zeros()), [0.005; 3], 0.8);
+        assert!(seeing.potential_within(&x, &mut s, 0.1).is_finite());
+        assert!(mesh.candidate_grid_built());
     }
 
     #[test]

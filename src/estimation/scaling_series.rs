@@ -293,20 +293,20 @@ pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f6
     out
 }
 
-/// Even density cover of the union of δ-neighbourhoods of `centres` with M draws each.
-///
-/// A draw from centre j can only lie in the neighbourhoods of centres within 2δ of j (in position
-/// and in orientation), so those lists are built once per iteration and the count of covering
-/// neighbourhoods only scans them.
+/// The even density cover alone (for the tests): see [`cover_map`].
 #[cfg(test)]
 fn even_density_cover(centres: &[Pose], delta: Delta, m: usize, seed: u64, iteration: usize) -> Vec<Vec<Pose>> {
     cover_map(centres, delta, m, seed, iteration, || (), |_, kept| kept)
 }
 
-/// [`even_density_cover`] with `f` applied to each centre's kept draws inside the same parallel
-/// pass (the filter weighs them there, while they are in cache, instead of in a second pass),
-/// with a per-thread state made by `init` (buffers: `f` must leave no trace in it that changes a
-/// later centre's result).
+/// Even density cover of the union of δ-neighbourhoods of `centres` with M draws each, `f`
+/// applied to each centre's kept draws inside the same parallel pass (the filter weighs them
+/// there, while they are in cache, instead of in a second pass), with a per-thread state made by
+/// `init` (buffers: `f` must leave no trace in it that changes a later centre's result).
+///
+/// A draw from centre j can only lie in the neighbourhoods of centres within 2δ of j (in position
+/// and in orientation), so those lists are built once per iteration and the count of covering
+/// neighbourhoods only scans them.
 fn cover_map<S, T: Send>(
     centres: &[Pose],
     delta: Delta,
@@ -319,36 +319,32 @@ fn cover_map<S, T: Send>(
     let cos_half = (delta.rot.min(std::f64::consts::PI) / 2.0).cos();
     let cos_full = delta.rot.min(std::f64::consts::FRAC_PI_2).cos();
     let r2 = delta.pos * delta.pos;
-    // Positions and quaternion coordinates packed contiguously for the pairwise tests.
-    let pos: Vec<[f64; 3]> = centres.iter().map(|c| c.translation.vector.into()).collect();
-    let rot: Vec<[f64; 4]> = centres.iter().map(|c| c.rotation.coords.into()).collect();
-    let inside = |i: usize, p: &[f64; 3], q: &[f64; 4], r2: f64, cos: f64| {
-        let (a, b) = (&pos[i], &rot[i]);
-        let d2 = (a[0] - p[0]).powi(2) + (a[1] - p[1]).powi(2) + (a[2] - p[2]).powi(2);
-        d2 <= r2 && (b[0] * q[0] + b[1] * q[1] + b[2] * q[2] + b[3] * q[3]).abs() >= cos
-    };
-    // The squared distances of a row first (coordinates as structure of arrays: the loop
-    // vectorises), then the orientation test where the distance passes: the values of `inside`.
-    let axis = |k: usize| pos.iter().map(|a| a[k]).collect::<Vec<f64>>();
-    let (xs, ys, zs) = (axis(0), axis(1), axis(2));
+    // Positions as structure of arrays (the near lists' distance loop vectorises) and quaternion
+    // coordinates packed contiguously, for the pairwise tests.
     let n = centres.len();
+    let axis = |k: usize| centres.iter().map(|c| c.translation.vector[k]).collect::<Vec<f64>>();
+    let (xs, ys, zs) = (axis(0), axis(1), axis(2));
+    let rot: Vec<[f64; 4]> = centres.iter().map(|c| c.rotation.coords.into()).collect();
+    let sq = |x: f64, y: f64, z: f64, p: &[f64; 3]| (x - p[0]).powi(2) + (y - p[1]).powi(2) + (z - p[2]).powi(2);
+    let dist2 = |i: usize, p: &[f64; 3]| sq(xs[i], ys[i], zs[i], p);
+    let aligned = |i: usize, q: &[f64; 4], cos: f64| {
+        let b = &rot[i];
+        (b[0] * q[0] + b[1] * q[1] + b[2] * q[2] + b[3] * q[3]).abs() >= cos
+    };
+    let inside = |i: usize, p: &[f64; 3], q: &[f64; 4], r2: f64, cos: f64| dist2(i, p) <= r2 && aligned(i, q, cos);
+    // The squared distances of a row first, then the orientation test where the distance
+    // passes: the values of `inside`.
     let near: Vec<Vec<u32>> = (0..n)
         .into_par_iter()
         .map_init(
             || vec![0.0; n],
             |d2: &mut Vec<f64>, j| {
-                let p = &pos[j];
-                let (xs, ys, zs) = (&xs[..n], &ys[..n], &zs[..n]);
-                for (i, d) in d2.iter_mut().enumerate().take(n) {
-                    *d = (xs[i] - p[0]).powi(2) + (ys[i] - p[1]).powi(2) + (zs[i] - p[2]).powi(2);
+                let p = [xs[j], ys[j], zs[j]];
+                for (((d, &x), &y), &z) in d2.iter_mut().zip(&xs).zip(&ys).zip(&zs) {
+                    *d = sq(x, y, z, &p);
                 }
-                let q = &rot[j];
                 (0..n as u32)
-                    .filter(|&i| {
-                        let b = &rot[i as usize];
-                        d2[i as usize] <= 4.0 * r2
-                            && (b[0] * q[0] + b[1] * q[1] + b[2] * q[2] + b[3] * q[3]).abs() >= cos_full
-                    })
+                    .filter(|&i| d2[i as usize] <= 4.0 * r2 && aligned(i as usize, &rot[j], cos_full))
                     .collect()
             },
         )

@@ -210,7 +210,7 @@ impl Best {
     const NONE: Self = Self { d2: f64::INFINITY, token: u32::MAX };
 
     /// Takes triangle `token` at squared distance `d2` if it is nearer (ties to the smaller
-    /// token); selects, not branches.
+    /// token); the comparisons combined without short-circuit branches.
     #[inline(always)]
     fn offer(&mut self, d2: f64, token: u32) {
         let take = (d2 < self.d2) | ((d2 == self.d2) & (token < self.token));
@@ -943,6 +943,12 @@ impl TriMesh {
             .as_ref()
     }
 
+    /// Whether the candidate grid has been built (for the tests: the tree path must not build it).
+    #[cfg(test)]
+    pub(crate) fn candidate_grid_built(&self) -> bool {
+        self.grid.get().is_some()
+    }
+
     /// The margin of the single-precision pre-selections for a point `q` relative to the mesh
     /// centre: f32 rounding is ≈ 10⁻⁷ of the coordinates, the margin 10⁻⁵ of |q| plus the mesh's
     /// half diagonal. `None` beyond 10⁶ m, where the double-precision paths serve instead.
@@ -1238,8 +1244,8 @@ impl FacingQuery<'_> {
     fn search(&self, p: &Vector3<f64>, hint: Option<u32>) -> Best {
         let (mesh, set) = (self.mesh, self.set);
         let bound = |d2: f64| self.bound.lim(d2);
-        let mut best = Best::NONE;
-        if self.walk(p, &mut best) {
+        let (mut best, settled) = self.walk(p);
+        if settled {
             return best;
         }
         if let Some(h) = hint.filter(|&h| set.has(h) && (h as usize) < mesh.leaf_tris.len()) {
@@ -1298,33 +1304,32 @@ impl FacingQuery<'_> {
     }
 
     /// The candidate-cell search of the facing scan (see `cells`): walks the list of the cell
-    /// holding `p` in order of its lower bounds, testing the facing triangles, and returns whether
-    /// `best` is then the answer — the first entry past the pruning bound ends the search, and
-    /// once the list is done its cutoff bounds every triangle it leaves out. `false` (the scan
-    /// must go on from `best`) outside the grid or when the cutoff is within the bound.
-    fn walk(&self, p: &Vector3<f64>, best: &mut Best) -> bool {
+    /// holding `p` in order of its lower bounds, testing the facing triangles, and returns the
+    /// best found and whether it is the answer — the first entry past the pruning bound ends the
+    /// search, and once the list is done its cutoff bounds every triangle it leaves out. `false`
+    /// (the scan must go on from the best found) outside the grid or when the cutoff is within
+    /// the bound.
+    fn walk(&self, p: &Vector3<f64>) -> (Best, bool) {
         let (mesh, set) = (self.mesh, self.set);
         let bound = |d2: f64| self.bound.lim(d2);
-        let Some((entries, cutoff, r)) = self.grid.and_then(|g| g.cell(p)) else { return false };
+        let mut best = Best::NONE;
+        let Some((entries, cutoff, r)) = self.grid.and_then(|g| g.cell(p)) else { return (best, false) };
         // Lower bounds from the triangle inequality: d(p, t) ≥ d(centre, t) − |p − centre|
         // (clamped at 0, which is never beyond: `lim` > 0 or, for a point on the surface, = 0).
         let beyond = |dist: f64, lim: f64| {
             let lb = (dist - r).max(0.0);
             lb * lb > lim
         };
-        let mut lim = bound(best.d2);
         // Until a first triangle is tested the bound is open and no entry can end the walk: skip
-        // to the first facing entry (when `best` holds nothing yet), test it, then go on.
-        let mut rest = entries;
-        if best.token == Best::NONE.token {
-            let Some(first) = entries.iter().position(|e| set.has(e.token)) else { return beyond(cutoff, lim) };
-            mesh.test_leaf(p, entries[first].token, best);
-            lim = bound(best.d2);
-            rest = &entries[first + 1..];
-        }
-        for e in rest {
+        // to the first facing entry, test it, then go on.
+        let Some(first) = entries.iter().position(|e| set.has(e.token)) else {
+            return (best, beyond(cutoff, bound(best.d2)));
+        };
+        mesh.test_leaf(p, entries[first].token, &mut best);
+        let mut lim = bound(best.d2);
+        for e in &entries[first + 1..] {
             if beyond(e.dist as f64, lim) {
-                return true;
+                return (best, true);
             }
             if !set.has(e.token) {
                 continue;
@@ -1334,10 +1339,10 @@ impl FacingQuery<'_> {
             if plane * plane > lim {
                 continue;
             }
-            mesh.test_leaf(p, e.token, best);
+            mesh.test_leaf(p, e.token, &mut best);
             lim = bound(best.d2);
         }
-        beyond(cutoff, lim)
+        (best, beyond(cutoff, lim))
     }
 }
 
@@ -1844,8 +1849,7 @@ mod tests {
         mesh.facing_set(&v, &mut set);
         let query = mesh.facing_query(&set, 0.0);
         for (p, settled) in [(Vector3::new(0.034, 0.002, -0.001), false), (Vector3::new(-0.033, 0.001, 0.002), true)] {
-            let mut best = Best::NONE;
-            assert_eq!(query.walk(&p, &mut best), settled, "at {p:?}");
+            assert_eq!(query.walk(&p).1, settled, "at {p:?}");
             let want = brute(&mesh, &p, Some(&v)).unwrap();
             let got = (mesh.closest_point_in(&p, &set, None).unwrap().0.point - p).norm();
             assert!((got - want).abs() < 1e-15, "{got} vs {want}");
