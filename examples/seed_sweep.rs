@@ -10,7 +10,7 @@ fn main() {
     let (mut ok_pos, mut ok_rot, mut found, mut ms, mut support, mut aniso) = (0, 0, 0, 0.0, 0, 0);
     for seed in 0..n {
         sc.file.seed = seed;
-        let (rep, est, an) = posegrasp::pipeline::run_scene(&sc, None).unwrap();
+        let (rep, est, an) = posegrasp::pipeline::run_scene(&sc, &Default::default()).unwrap();
         let pts = &est.points_used;
         let mm = MeasurementModel::new(&sc.model, pts, Some(sc.rig.viewpoint()), [0.005; 3], 0.8);
         let tp = mm.potential(&sc.true_pose, &mut Default::default());

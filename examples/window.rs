@@ -128,7 +128,7 @@ fn main() -> anyhow::Result<()> {
     let value = |flag: &str| args.iter().position(|a| a == flag).and_then(|i| args.get(i + 1).cloned());
     let frames = value("--frames").map(|v| v.parse()).transpose()?;
     let scene = Scene::load(std::path::Path::new(&scene_path))?;
-    let (report, est, an) = posegrasp::pipeline::run_scene(&scene, None)?;
+    let (report, est, an) = posegrasp::pipeline::run_scene(&scene, &Default::default())?;
     let cloud = report.sensor.cloud();
     let event_loop = EventLoop::new()?;
     let mut app = App {

@@ -7,6 +7,7 @@ use posegrasp::estimation::{scaling_series, ScalingSeriesParams};
 use posegrasp::geometry::{mesh::blob_mesh, ObjectModel, Shape};
 use posegrasp::math::pose;
 use posegrasp::perception::simulate_stereo_cloud;
+use posegrasp::pipeline::{RunState, Stage};
 use posegrasp::scene::Scene;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -86,10 +87,31 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
             particles: n,
         });
     };
+    // The bundled scenes: the estimation stage as `posegrasp run` runs it (the scene's own cloud,
+    // parameters and stage seed, through the stage graph).
     for name in ["box_front", "cylinder_front", "ball", "mesh_object"] {
+        let case = format!("scaling_series {name}");
+        if !want(&case) {
+            continue;
+        }
         let sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
-        let cloud = scene_cloud(&sc, sc.file.sensor.points, 1);
-        push(&mut rows, &format!("scaling_series {name}"), &sc.model, &cloud, sc.rig.viewpoint(), &params);
+        let ctl = posegrasp::control::Control::default();
+        let mut state = RunState::new(sc.clone());
+        state.run_until(Stage::Cloud, &ctl)?;
+        let (median, min, n) = time(reps, || {
+            let mut s = state.clone();
+            s.run_stage(Stage::Estimation, &ctl).expect("bundled scene runs");
+            s.estimate.as_ref().map_or(0, |e| e.particles.len())
+        });
+        let points = state.cloud.as_ref().map_or(0, |c| c.points.len());
+        let tris = match &sc.model.shape {
+            Shape::Mesh(m) => m.triangles.len(),
+            _ => 0,
+        };
+        eprintln!(
+            "{case:<40} {points:>6} pts {tris:>6} tris  median {median:>8.1} ms  min {min:>8.1} ms  {n} particles"
+        );
+        rows.push(Row { case, points, triangles: tris, median_ms: median, min_ms: min, p90_ms: None, particles: n });
     }
     let boxs = Scene::load(&scenes.join("box_front.toml"))?;
     for n in [10, 20, 40, 80] {
@@ -114,6 +136,38 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
             let big = &sampled[..10_000.min(sampled.len())];
             push(&mut rows, "10k-point cloud, dense mesh", &model, big, view, &params);
         }
+    }
+    // Tactile clouds (no visibility constraint): 45 points on every side, 3 mm noise, the model's
+    // origin off-centre (the brick moved to a corner; a bumpy blob; a cylinder).
+    let tactile = ScalingSeriesParams { visibility: false, ..params.clone() };
+    let brick = posegrasp::geometry::mesh_io::load_mesh(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/objects/brick.obj"),
+        1.3,
+    )?;
+    let (lo, _) = brick.bounds();
+    let corner = |m: &posegrasp::geometry::mesh::TriMesh, o: Vector3<f64>| {
+        posegrasp::geometry::mesh::TriMesh::new(m.vertices.iter().map(|v| v + o).collect(), m.triangles.clone())
+    };
+    let tactile_models = [
+        ("tactile brick (origin at a corner)", ObjectModel::new(Shape::Mesh(Arc::new(corner(&brick, -lo)?)))),
+        (
+            "tactile blob",
+            ObjectModel::new(Shape::Mesh(Arc::new(corner(&blob_mesh(0.04, 10, 16), Vector3::new(0.04, 0.01, 0.0))?))),
+        ),
+        ("tactile cylinder", ObjectModel::new(Shape::Cylinder { radius: 0.025, half_height: 0.06 })),
+    ];
+    for (case, model) in &tactile_models {
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let noise = rand_distr::Normal::new(0.0, 0.003).expect("valid");
+        let at = pose(Vector3::new(0.3, 0.05, 0.04), nalgebra::UnitQuaternion::from_euler_angles(0.4, -0.7, 1.1));
+        use rand_distr::Distribution;
+        let cloud: Vec<Vector3<f64>> = (0..45)
+            .map(|_| {
+                let p = (at * Point3::from(model.shape.sample_surface(&mut rng).point)).coords;
+                p + Vector3::new(noise.sample(&mut rng), noise.sample(&mut rng), noise.sample(&mut rng))
+            })
+            .collect();
+        push(&mut rows, case, model, &cloud, view, &tactile);
     }
     // Grasp ranking (stage 5) on the bundled box: IK + table checks + Eq. 7 over the hypotheses.
     for name in ["box_front", "cylinder_front"].into_iter().filter(|_| want("grasp ranking")) {
@@ -183,7 +237,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
     for name in ["box_front", "cylinder_front"].into_iter().filter(|n| want(&format!("planning {n}"))) {
         let mut sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
         sc.file.planning.enabled = false;
-        let (rep, est, _) = posegrasp::pipeline::run_scene(&sc, None)?;
+        let (rep, est, _) = posegrasp::pipeline::run_scene(&sc, &Default::default())?;
         if rep.grasp.best.is_none() {
             continue;
         }
@@ -229,7 +283,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
         Ok(ctx) => {
             let mut sc = Scene::load(&scenes.join("box_front.toml"))?;
             sc.file.planning.baseline = false;
-            let (mut rep, est, an) = posegrasp::pipeline::run_scene(&sc, None)?;
+            let (mut rep, est, an) = posegrasp::pipeline::run_scene(&sc, &Default::default())?;
             let mut particles = est.particles.clone();
             let mut k = 0;
             while particles.len() < 5000 {

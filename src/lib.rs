@@ -56,6 +56,8 @@
 //! so results do not depend on the number of threads.
 
 pub mod analysis;
+pub mod app;
+pub mod control;
 pub mod estimation;
 pub mod geometry;
 pub mod grasp;

@@ -28,6 +28,26 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Open the interactive workbench on a scene (default: the bundled box_front).
+    Gui {
+        /// Scene file (TOML).
+        scene: Option<PathBuf>,
+        /// Draw the whole window once offscreen into this PNG and exit (no display needed).
+        #[arg(long)]
+        screenshot: Option<PathBuf>,
+        /// Window size, WxH.
+        #[arg(long, value_parser = parse_size, default_value = "1600x1000")]
+        size: (u32, u32),
+        /// Set a parameter before running, `section.field=value` (TOML value), repeatable.
+        #[arg(long = "set")]
+        set: Vec<String>,
+        /// Central view of the screenshot: 3d, stereo or both.
+        #[arg(long, default_value = "both")]
+        tab: String,
+        /// gl, vulkan or all (the screenshot's device; default: WGPU_BACKEND, all).
+        #[arg(long)]
+        backend: Option<String>,
+    },
     /// Run every stage on a scene and write report.json and particles.csv into --out.
     Run {
         scene: PathBuf,
@@ -82,6 +102,9 @@ enum Command {
         /// Mesh scale (e.g. 0.001 for millimetres).
         #[arg(long, default_value_t = 1.0)]
         scale: f64,
+        /// Cloud scale (e.g. 0.001 for a cloud in millimetres); the viewpoint stays in metres.
+        #[arg(long, default_value_t = 1.0)]
+        cloud_scale: f64,
         /// Declare a continuous symmetry axis of a mesh (model frame), e.g. 0,0,1.
         #[arg(long, value_parser = parse_vec3)]
         symmetry_axis: Option<Vector3<f64>>,
@@ -114,6 +137,40 @@ enum Command {
         #[arg(long)]
         only: Option<String>,
     },
+}
+
+/// Applies `section.field=value` settings (TOML values) to a scene, validating the result.
+fn apply_sets(scene: &mut Scene, sets: &[String]) -> Result<()> {
+    if sets.is_empty() {
+        return Ok(());
+    }
+    let mut v: toml::Value = toml::Value::try_from(&scene.file).context("the scene as TOML")?;
+    for s in sets {
+        let (key, value) = s.split_once('=').with_context(|| format!("--set {s}: expected section.field=value"))?;
+        let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("x = {value}"))
+            .ok()
+            .and_then(|t| t.get("x").cloned())
+            .unwrap_or_else(|| toml::Value::String(value.to_string()));
+        let parts: Vec<&str> = key.split('.').collect();
+        let (last, sections) = parts.split_last().with_context(|| format!("--set {s}: empty name"))?;
+        let mut node = &mut v;
+        for p in sections {
+            node = node
+                .as_table_mut()
+                .and_then(|t| t.get_mut(*p))
+                .with_context(|| format!("--set {s}: no section `{p}`"))?;
+        }
+        // Unknown fields are refused when the file is read back (deny_unknown_fields).
+        node.as_table_mut()
+            .with_context(|| format!("--set {s}: `{key}` is not in a table"))?
+            .insert(last.to_string(), parsed);
+    }
+    let file: posegrasp::scene::SceneFile =
+        v.try_into().map_err(|e: toml::de::Error| anyhow::anyhow!("--set: {}", e.message()))?;
+    let mut state = posegrasp::pipeline::RunState::new(scene.clone());
+    state.set_scene_file(file).map_err(|e| anyhow::anyhow!("--set: {e}"))?;
+    *scene = (*state.scene).clone();
+    Ok(())
 }
 
 fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {
@@ -175,6 +232,14 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
+/// A progress bar for the stages of a run (per-mille of the running stage).
+fn stage_bar() -> indicatif::ProgressBar {
+    let pb = indicatif::ProgressBar::new(1000);
+    pb.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    pb.set_style(indicatif::ProgressStyle::with_template("[{bar:30}] {msg}").unwrap().progress_chars("=> "));
+    pb
+}
+
 fn progress_bar(total: u64) -> indicatif::ProgressBar {
     let pb = indicatif::ProgressBar::new(total);
     pb.set_draw_target(indicatif::ProgressDrawTarget::stderr());
@@ -211,7 +276,17 @@ fn load_model(spec: &str, scale: f64, axis: Option<Vector3<f64>>) -> Result<Obje
     Ok(model)
 }
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::from(1)
+        }
+    }
+}
+
+fn run() -> Result<()> {
     let cli = Cli::parse();
     if let Some(n) = cli.threads {
         if n == 0 {
@@ -227,10 +302,14 @@ fn main() -> Result<()> {
             }
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
-            let pb = progress_bar(sc.file.filter.iterations as u64);
-            pb.set_message(format!("{} scaling series", sc.name));
-            let tick = |n: usize, _| pb.set_position(n as u64);
-            let (report, est, an) = pipeline::run_scene(&sc, Some(&tick))?;
+            let pb = stage_bar();
+            let name = sc.name.clone();
+            let bar = pb.clone();
+            let ctl = posegrasp::control::Control::with_progress(move |stage, f, label| {
+                bar.set_message(format!("{name} {stage}: {label}"));
+                bar.set_position((f * 1000.0) as u64);
+            });
+            let (report, est, an) = pipeline::run_scene(&sc, &ctl)?;
             pb.finish_and_clear();
             pipeline::write_json(&out.join("report.json"), &report)?;
             pipeline::write_particles_csv(&out.join("particles.csv"), &est, &an)?;
@@ -333,7 +412,7 @@ fn main() -> Result<()> {
                 eprintln!("wrote {}", depth.display());
                 r.image
             } else {
-                let (report, est, an) = pipeline::run_scene(&sc, None)?;
+                let (report, est, an) = pipeline::run_scene(&sc, &Default::default())?;
                 let (w, h) = size.unwrap_or((sc.file.render.width, sc.file.render.height));
                 let cloud = report.sensor.cloud();
                 let run = run_view(&report, &est, &an, &cloud);
@@ -342,9 +421,23 @@ fn main() -> Result<()> {
             img.save(&out).with_context(|| format!("{}: cannot write the image", out.display()))?;
             eprintln!("wrote {} ({}×{}, {})", out.display(), img.width(), img.height(), ctx.describe());
         }
-        Command::Estimate { model, cloud, viewpoint, no_visibility, seed, scale, symmetry_axis, params, out } => {
+        Command::Estimate {
+            model,
+            cloud,
+            viewpoint,
+            no_visibility,
+            seed,
+            scale,
+            cloud_scale,
+            symmetry_axis,
+            params,
+            out,
+        } => {
             let m = load_model(&model, scale, symmetry_axis)?;
-            let pts = cloud_io::load_cloud(&cloud)?;
+            if !(cloud_scale.is_finite() && cloud_scale > 0.0 && cloud_scale <= 1e6) {
+                bail!("--cloud-scale {cloud_scale}: a finite number in (0, 1000000]");
+            }
+            let pts: Vec<Vector3<f64>> = cloud_io::load_cloud(&cloud)?.into_iter().map(|p| p * cloud_scale).collect();
             let pf: ParamsFile = match &params {
                 Some(p) => {
                     let text = std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?;
@@ -362,7 +455,8 @@ fn main() -> Result<()> {
             pb.set_message("scaling series");
             let tick = |n: usize, _| pb.set_position(n as u64);
             let (est, an) =
-                pipeline::estimate_and_analyse(&pts, &m, viewpoint, &filter, &pf.analysis, seed, Some(&tick))?;
+                pipeline::estimate_and_analyse(&pts, &m, viewpoint, &filter, &pf.analysis, seed, Some(&tick))
+                    .with_context(|| format!("{} with model {model}", cloud.display()))?;
             pb.finish_and_clear();
             let rep = pipeline::estimation_report(&est, &an, viewpoint, &filter, &pf.analysis, seed);
             if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -379,6 +473,44 @@ fn main() -> Result<()> {
             );
         }
         Command::Bench { quick, out, only } => bench::run(quick, out.as_deref(), only.as_deref())?,
+        Command::Gui { scene, screenshot, size, set, tab, backend } => {
+            let path = scene.unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/box_front.toml"));
+            let mut sc = Scene::load(&path)?;
+            apply_sets(&mut sc, &set)?;
+            match screenshot {
+                None => posegrasp::app::run_window(sc, size).map_err(anyhow::Error::msg)?,
+                Some(out) => {
+                    let gpu = posegrasp::app::headless::headless_gpu(backend.as_deref())?;
+                    let off = posegrasp::app::headless::Offscreen::new(gpu.clone(), size.0, size.1);
+                    let mut bench = posegrasp::app::Workbench::new(sc, Some(gpu), || {});
+                    bench.tab = match tab.as_str() {
+                        "3d" => posegrasp::app::Tab::Scene3d,
+                        "stereo" => posegrasp::app::Tab::Stereo,
+                        "both" => posegrasp::app::Tab::Both,
+                        other => bail!("--tab {other}: allowed 3d, stereo, both"),
+                    };
+                    bench.start();
+                    if !bench.wait_idle(std::time::Duration::from_secs(600)) {
+                        bail!("the run did not finish in 10 minutes");
+                    }
+                    if let Some(e) = &bench.last_error {
+                        eprintln!("warning: {e}");
+                    }
+                    // Two frames: the first lays the window out, the second draws it settled.
+                    let t = std::time::Instant::now();
+                    off.frame(&mut bench, vec![]).map_err(anyhow::Error::msg)?;
+                    let first = t.elapsed().as_secs_f64() * 1e3;
+                    let t = std::time::Instant::now();
+                    let img = off.frame(&mut bench, vec![]).map_err(anyhow::Error::msg)?;
+                    let settled = t.elapsed().as_secs_f64() * 1e3;
+                    eprintln!(
+                        "first frame {first:.0} ms (views drawn), settled frame {settled:.0} ms (egui + read-back)"
+                    );
+                    img.save(&out).with_context(|| format!("{}: cannot write the image", out.display()))?;
+                    eprintln!("wrote {} ({}×{})", out.display(), img.width(), img.height());
+                }
+            }
+        }
         Command::Robot { urdf, package_path, joints } => {
             let robot = posegrasp::robot::RobotModel::load(&urdf, &package_path)?;
             let mut named = Vec::new();

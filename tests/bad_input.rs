@@ -89,7 +89,7 @@ fn invisible_object_is_a_clear_error() {
     // Cameras looking away from the object.
     std::fs::write(&p, format!("{BASE}[cameras]\nposition = [0.0, 0.0, 0.25]\nlook_at = [-1.0, 0.0, 0.25]\n")).unwrap();
     let scene = Scene::load(&p).unwrap();
-    let e = posegrasp::pipeline::run_scene(&scene, None).unwrap_err().to_string();
+    let e = posegrasp::pipeline::run_scene(&scene, &Default::default()).unwrap_err().to_string();
     assert!(e.contains("visible"), "{e}");
 }
 

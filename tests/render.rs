@@ -209,7 +209,7 @@ fn snapshots_of_the_bundled_scenes() {
         let (rep, est, an) = {
             let mut s = scene.clone();
             s.file.seed = scene.file.seed;
-            posegrasp::pipeline::run_scene(&s, None).unwrap()
+            posegrasp::pipeline::run_scene(&s, &Default::default()).unwrap()
         };
         let cloud = rep.sensor.cloud();
         let run = RunView {

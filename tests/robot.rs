@@ -167,7 +167,7 @@ fn bad_urdfs_are_rejected_naming_file_and_element() {
     let e = load_err(&d, "missing.urdf", &mesh("meshes/nothing.stl"), &[]);
     assert!(e.contains("`hand`") && e.contains("nothing.stl"), "{e}");
     let e = load_err(&d, "pkg.urdf", &mesh("package://my_robot/meshes/palm.stl"), &[]);
-    assert!(e.contains("my_robot") && e.contains("package path"), "{e}");
+    assert!(e.contains("my_robot") && e.contains("tried") && e.contains("--package-path"), "{e}");
     let limits = r#"<robot name="x"><link name="a"/><link name="b"/>
       <joint name="r" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
       <limit lower="1" upper="-1" effort="1" velocity="1"/></joint></robot>"#;

@@ -61,7 +61,7 @@ fn run_with_threads(threads: usize) -> RunDigest {
     let scene = load("box_front");
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
-        let (rep, est, _) = posegrasp::pipeline::run_scene(&scene, None).unwrap();
+        let (rep, est, _) = posegrasp::pipeline::run_scene(&scene, &Default::default()).unwrap();
         let particles = est
             .particles
             .iter()
@@ -82,7 +82,7 @@ fn same_seed_same_particles_and_grasp_scores_whatever_the_thread_count() {
     let scene = load("box_front");
     let mut other = scene.clone();
     other.file.seed += 1;
-    let (_, est, _) = posegrasp::pipeline::run_scene(&other, None).unwrap();
+    let (_, est, _) = posegrasp::pipeline::run_scene(&other, &Default::default()).unwrap();
     assert_ne!(
         est.particles.len() as f64 + est.particles[0].weight,
         one.0.len() as f64 + one.0[0].2,

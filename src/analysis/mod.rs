@@ -20,10 +20,22 @@
 //!    `symmetry_axis_tolerance_deg` of a continuous symmetry axis of the object (the cylinder's
 //!    axis; every axis for a sphere) is flagged: that spread is intrinsic to the shape, not
 //!    uncertainty, and is left out of the verdict.
-//! 5. *Verdict*: grasp when the largest position standard deviation is ≤ 1 cm, the largest
-//!    remaining orientation standard deviation ≤ 20° and the second ≤ 5° (the paper's empirical
-//!    thresholds for the iCub), and no other, non-symmetric cluster carries more than
-//!    `ambiguity_weight` of the weight; otherwise observe again, with the reasons.
+//! 5. *Verdict* (§3.3): grasp when the largest position standard deviation is ≤ 1 cm and the
+//!    second orientation standard deviation (of those not along a symmetry axis) ≤ 5° — the
+//!    paper's empirical thresholds for the iCub: "while a standard deviation greater than 20° is
+//!    acceptable for the main axis, … an acceptable value for the second axis is less than 5°", so
+//!    the main axis's spread is reported and only limited when `max_rotation_std_1_deg` is set —
+//!    and no other, non-symmetric cluster carries more than `ambiguity_weight` of the weight;
+//!    otherwise observe again, with the reasons.
+//! 6. *Fit* (beyond the paper, [`apply_fit`]): a particle set is only as good as the model's
+//!    explanation of the cloud. At the most likely pose the kept (trimmed) terms eᵢᵀC⁻¹eᵢ are
+//!    compared with what the noise model predicts for them: a residual along the surface normal
+//!    is N(0, σ²), so a term is χ²₁ and the mean of its smallest fraction f is
+//!    m_f = (f − 2zφ(z))/f with z = Φ⁻¹((1 + f)/2) (0.438 for f = 0.8). The fit ratio
+//!    ρ = √(mean kept term / m_f) is ≈ 1 (a little less: the pose is fitted) when the model
+//!    explains the cloud; above `max_fit_ratio` (3) the verdict is `no_fit` — a cloud in other
+//!    units, of another object, or scattered — with the ratio of the cloud's extent to the
+//!    model's when that suggests a unit mistake.
 
 use crate::estimation::Particle;
 use crate::geometry::Symmetry;
@@ -46,14 +58,19 @@ pub struct AnalysisParams {
     pub merge_radius_deg: f64,
     /// Verdict: largest position standard deviation allowed (m). Paper: 1 cm.
     pub max_position_std_m: f64,
-    /// Verdict: largest orientation standard deviation allowed on the first axis (degrees). Paper: 20°.
-    pub max_rotation_std_1_deg: f64,
+    /// Verdict: largest orientation standard deviation allowed on the first (main) axis (degrees).
+    /// Off by default: the paper reports the main axis's spread and finds more than 20°
+    /// acceptable; set it to require a limit.
+    pub max_rotation_std_1_deg: Option<f64>,
     /// Verdict: on the second axis (degrees). Paper: 5°.
     pub max_rotation_std_2_deg: f64,
     /// Orientation axes within this angle of a continuous symmetry axis are flagged (degrees).
     pub symmetry_axis_tolerance_deg: f64,
     /// A second, non-symmetric cluster heavier than this share makes the estimate ambiguous.
     pub ambiguity_weight: f64,
+    /// Fit test: the largest ratio of the kept residuals at the most likely pose to those the
+    /// noise model predicts (RMS, in units of the expected RMS); beyond it the verdict is `no_fit`.
+    pub max_fit_ratio: f64,
 }
 
 impl Default for AnalysisParams {
@@ -64,10 +81,11 @@ impl Default for AnalysisParams {
             merge_radius_m: 0.02,
             merge_radius_deg: 20.0,
             max_position_std_m: 0.01,
-            max_rotation_std_1_deg: 20.0,
+            max_rotation_std_1_deg: None,
             max_rotation_std_2_deg: 5.0,
             symmetry_axis_tolerance_deg: 20.0,
             ambiguity_weight: 0.1,
+            max_fit_ratio: 3.0,
         }
     }
 }
@@ -79,10 +97,19 @@ impl AnalysisParams {
         in_range_open_low("analysis.merge_radius_m", self.merge_radius_m, 0.0, 1.0)?;
         in_range_open_low("analysis.merge_radius_deg", self.merge_radius_deg, 0.0, 180.0)?;
         in_range_open_low("analysis.max_position_std_m", self.max_position_std_m, 0.0, 1.0)?;
-        in_range_open_low("analysis.max_rotation_std_1_deg", self.max_rotation_std_1_deg, 0.0, 180.0)?;
+        if let Some(v) = self.max_rotation_std_1_deg {
+            in_range_open_low("analysis.max_rotation_std_1_deg", v, 0.0, 180.0)?;
+        }
         in_range_open_low("analysis.max_rotation_std_2_deg", self.max_rotation_std_2_deg, 0.0, 180.0)?;
         in_range("analysis.symmetry_axis_tolerance_deg", self.symmetry_axis_tolerance_deg, 0.0, 90.0)?;
         in_range("analysis.ambiguity_weight", self.ambiguity_weight, 0.0, 1.0)?;
+        if !(self.max_fit_ratio.is_finite() && self.max_fit_ratio >= 1.0 && self.max_fit_ratio <= 1e6) {
+            return Err(ParamError::new(
+                "analysis.max_fit_ratio",
+                self.max_fit_ratio,
+                "a finite number in [1, 1000000]",
+            ));
+        }
         Ok(())
     }
 }
@@ -117,13 +144,61 @@ pub struct PrincipalAxes {
     pub orientation_is_symmetry_axis: [bool; 3],
 }
 
+/// What to do with the estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Decision {
+    /// Confident enough to grasp (§3.3).
+    Grasp,
+    /// Too uncertain or ambiguous: observe the object again.
+    ObserveAgain,
+    /// The model does not explain the cloud (other units, another object, scattered points).
+    NoFit,
+}
+
+impl Decision {
+    /// The name written in reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Decision::Grasp => "grasp",
+            Decision::ObserveAgain => "observe_again",
+            Decision::NoFit => "no_fit",
+        }
+    }
+}
+
+impl std::fmt::Display for Decision {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// How well the model explains the cloud at the most likely pose (see the module docs, 6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FitCheck {
+    /// Measurements kept by the trimmed likelihood.
+    pub kept: usize,
+    /// Mean kept term eᵢᵀC⁻¹eᵢ.
+    pub mean_kept_term: f64,
+    /// What the noise model predicts for it (χ²₁ trimmed to the inlier fraction).
+    pub expected_mean_term: f64,
+    /// ρ = √(mean / expected): ≈ 1 when the model explains the cloud.
+    pub ratio: f64,
+    /// RMS of the kept residuals (m).
+    pub kept_rms_m: f64,
+    /// Largest distance of a measurement from the cloud's barycentre (m).
+    pub cloud_radius_m: f64,
+    /// Bounding radius of the model about its frame origin (m).
+    pub model_radius_m: f64,
+}
+
 /// The decision of §3.3.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Verdict {
-    /// `true`: confident enough to grasp; `false`: observe again.
+    /// `true`: confident enough to grasp; `false`: observe again, or no fit.
     pub confident: bool,
-    /// `"grasp"` or `"observe_again"`.
-    pub decision: &'static str,
+    /// `"grasp"`, `"observe_again"` or `"no_fit"`.
+    pub decision: Decision,
     /// Largest position standard deviation (m).
     pub position_std_m: f64,
     /// Largest orientation standard deviation not along a symmetry axis (degrees).
@@ -134,6 +209,8 @@ pub struct Verdict {
     pub ambiguous_weight: f64,
     /// Why it is not confident (empty when confident).
     pub reasons: Vec<String>,
+    /// The fit test, when the cloud was available to the analysis.
+    pub fit: Option<FitCheck>,
 }
 
 /// Result of the analysis.
@@ -281,8 +358,8 @@ pub fn analyse(particles: &[Particle], symmetry: &Symmetry, params: &AnalysisPar
             params.max_position_std_m * 1e3
         ));
     }
-    if rot1 > params.max_rotation_std_1_deg {
-        reasons.push(format!("orientation std (1st axis) {rot1:.1}° > {:.1}°", params.max_rotation_std_1_deg));
+    if let Some(limit) = params.max_rotation_std_1_deg.filter(|&l| rot1 > l) {
+        reasons.push(format!("orientation std (1st axis) {rot1:.1}° > {limit:.1}°"));
     }
     if rot2 > params.max_rotation_std_2_deg {
         reasons.push(format!("orientation std (2nd axis) {rot2:.1}° > {:.1}°", params.max_rotation_std_2_deg));
@@ -296,12 +373,13 @@ pub fn analyse(particles: &[Particle], symmetry: &Symmetry, params: &AnalysisPar
     let confident = reasons.is_empty();
     let verdict = Verdict {
         confident,
-        decision: if confident { "grasp" } else { "observe_again" },
+        decision: if confident { Decision::Grasp } else { Decision::ObserveAgain },
         position_std_m: position.std[0],
         rotation_std_1_deg: rot1,
         rotation_std_2_deg: rot2,
         ambiguous_weight,
         reasons,
+        fit: None,
     };
     Ok(Analysis {
         clusters,
@@ -317,6 +395,111 @@ pub fn analyse(particles: &[Particle], symmetry: &Symmetry, params: &AnalysisPar
         verdict,
         wall_ms: start.elapsed().as_secs_f64() * 1e3,
     })
+}
+
+/// Mean of the smallest fraction `f` of χ²₁ draws: (f − 2zφ(z))/f with z = Φ⁻¹((1 + f)/2).
+pub fn trimmed_chi2_1_mean(f: f64) -> f64 {
+    let f = f.clamp(1e-9, 1.0);
+    let phi = |x: f64| (-0.5 * x * x).exp() / (2.0 * std::f64::consts::PI).sqrt();
+    // P(|Z| < z) = 2∫₀^z φ, by Simpson's rule; z by bisection.
+    let mass = |z: f64| {
+        let n = 400;
+        let h = z / n as f64;
+        let s: f64 = (0..=n)
+            .map(|i| {
+                phi(i as f64 * h)
+                    * if i == 0 || i == n {
+                        1.0
+                    } else if i % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    }
+            })
+            .sum();
+        2.0 * s * h / 3.0
+    };
+    let (mut lo, mut hi) = (0.0, 40.0);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if mass(mid) < f {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let z = 0.5 * (lo + hi);
+    ((f - 2.0 * z * phi(z)) / f).max(1e-12)
+}
+
+/// The fit check from the sorted-or-not terms of the most likely pose (`terms`: every
+/// measurement's eᵢᵀC⁻¹eᵢ, `keep` of them kept), the noise σ per axis and the extents.
+pub fn fit_check(
+    terms: &[f64],
+    keep: usize,
+    inlier_fraction: f64,
+    sigma: [f64; 3],
+    cloud_radius_m: f64,
+    model_radius_m: f64,
+) -> FitCheck {
+    let mut t = terms.to_vec();
+    t.sort_by(f64::total_cmp);
+    let keep = keep.clamp(1, t.len().max(1)).min(t.len());
+    let mean = if keep == 0 { 0.0 } else { t[..keep].iter().sum::<f64>() / keep as f64 };
+    let expected = trimmed_chi2_1_mean(inlier_fraction);
+    let ratio = (mean / expected).sqrt();
+    let s2 = sigma.iter().map(|s| s * s).sum::<f64>() / 3.0;
+    FitCheck {
+        kept: keep,
+        mean_kept_term: mean,
+        expected_mean_term: expected,
+        ratio: if ratio.is_finite() { ratio } else { f64::MAX },
+        kept_rms_m: (mean * s2).sqrt(),
+        cloud_radius_m,
+        model_radius_m,
+    }
+}
+
+/// Applies the fit test to a verdict: beyond `max_fit_ratio` the decision becomes `no_fit`, with a
+/// reason that says what is wrong (and suggests a unit conversion when the extents differ by
+/// about a power of ten).
+pub fn apply_fit(verdict: &mut Verdict, fit: FitCheck, params: &AnalysisParams) {
+    verdict.fit = Some(fit);
+    if fit.ratio <= params.max_fit_ratio {
+        return;
+    }
+    let mut why = format!(
+        "the model does not explain the cloud: at the most likely pose the kept residuals are {:.1}× what the noise model predicts (RMS {:.3} m; allowed ≤ {:.1}×, analysis.max_fit_ratio)",
+        fit.ratio, fit.kept_rms_m, params.max_fit_ratio
+    );
+    let size = fit.cloud_radius_m / fit.model_radius_m.max(1e-12);
+    if size > 5.0 {
+        why.push_str(&format!("; the cloud is about {}× larger than the model", round_factor(size)));
+        if (300.0..3000.0).contains(&size) {
+            why.push_str(": millimetres? scale the cloud by 0.001 (estimate --cloud-scale 0.001) or the model by 1000");
+        } else if (30.0..300.0).contains(&size) {
+            why.push_str(": centimetres? scale the cloud by 0.01 (estimate --cloud-scale 0.01)");
+        }
+    } else if size < 0.2 {
+        why.push_str(&format!("; the cloud is about {}× smaller than the model", round_factor(1.0 / size)));
+        if (300.0..3000.0).contains(&(1.0 / size)) {
+            why.push_str(": a model in millimetres? use --scale 0.001");
+        }
+    } else {
+        why.push_str("; a cloud of another object, or too many outliers?");
+    }
+    verdict.reasons.push(why);
+    verdict.confident = false;
+    verdict.decision = Decision::NoFit;
+}
+
+/// A size ratio as a round number for messages (two significant digits).
+fn round_factor(x: f64) -> String {
+    if !x.is_finite() {
+        return "∞".into();
+    }
+    let p = 10f64.powf(x.log10().floor() - 1.0).max(1.0);
+    format!("{}", (x / p).round() * p)
 }
 
 /// Angle (radians) between a pose estimate and the truth modulo the symmetry, and the position
@@ -385,6 +568,69 @@ mod tests {
         let b = analyse(&ps, &Symmetry::none(), &AnalysisParams::default()).unwrap();
         assert!(!b.verdict.confident);
         assert!(b.principal_axes.position.axes[0].y.abs() > 0.99);
+    }
+
+    #[test]
+    fn loose_main_axis_tight_second_axis_is_a_grasp_as_in_the_paper() {
+        // Orientation σ ≈ 30° about z (the face normal, say) and ≈ 3° about x: §3.3's rule.
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        use rand_distr::{Distribution, Normal};
+        let (a, b) = (Normal::new(0.0, 30f64.to_radians()).unwrap(), Normal::new(0.0, 3f64.to_radians()).unwrap());
+        let centre = Vector3::new(0.3, 0.0, 0.05);
+        let ps: Vec<Particle> = (0..2000)
+            .map(|_| {
+                let q = UnitQuaternion::from_scaled_axis(Vector3::new(b.sample(&mut rng), 0.0, a.sample(&mut rng)));
+                let dp = Vector3::new(rng.random_range(-0.004..0.004), rng.random_range(-0.004..0.004), 0.0);
+                Particle { pose: pose(centre + dp, q), weight: 1.0 / 2000.0, potential: 0.0 }
+            })
+            .collect();
+        use rand::Rng;
+        let an = analyse(&ps, &Symmetry::none(), &AnalysisParams::default()).unwrap();
+        let v = &an.verdict;
+        assert!((v.rotation_std_1_deg - 30.0).abs() < 3.0 && (v.rotation_std_2_deg - 3.0).abs() < 0.5, "{v:?}");
+        assert_eq!(v.decision, Decision::Grasp, "{v:?}");
+        // A user-set limit on the main axis still applies.
+        let strict = AnalysisParams { max_rotation_std_1_deg: Some(20.0), ..Default::default() };
+        let an = analyse(&ps, &Symmetry::none(), &strict).unwrap();
+        assert_eq!(an.verdict.decision, Decision::ObserveAgain);
+        assert!(an.verdict.reasons[0].contains("1st axis"), "{:?}", an.verdict.reasons);
+    }
+
+    #[test]
+    fn trimmed_chi2_mean_matches_its_closed_form_values() {
+        assert!((trimmed_chi2_1_mean(1.0) - 1.0).abs() < 1e-6);
+        assert!((trimmed_chi2_1_mean(0.8) - 0.437725).abs() < 1e-5);
+        // Monte Carlo check at f = 0.5.
+        use rand_distr::{Distribution, StandardNormal};
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut x: Vec<f64> = (0..200_000)
+            .map(|_| {
+                let z: f64 = StandardNormal.sample(&mut rng);
+                z * z
+            })
+            .collect();
+        x.sort_by(f64::total_cmp);
+        let mc = x[..100_000].iter().sum::<f64>() / 100_000.0;
+        assert!((trimmed_chi2_1_mean(0.5) - mc).abs() < 0.003, "{mc}");
+    }
+
+    #[test]
+    fn a_bad_fit_turns_the_verdict_to_no_fit_with_the_reason() {
+        let base = pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::identity());
+        let ps = blob(base, 400, 3, 1.0 / 400.0);
+        let p = AnalysisParams::default();
+        let mut an = analyse(&ps, &Symmetry::none(), &p).unwrap();
+        assert_eq!(an.verdict.decision, Decision::Grasp);
+        // Terms as the noise model predicts: stays a grasp.
+        let good = fit_check(&[0.1, 0.3, 0.5, 1.2, 0.02, 0.7, 2.5, 0.4, 0.9, 0.05], 8, 0.8, [0.005; 3], 0.05, 0.06);
+        apply_fit(&mut an.verdict, good, &p);
+        assert_eq!(an.verdict.decision, Decision::Grasp, "{good:?}");
+        // A cloud 1000 times larger than the model, residuals far beyond the noise.
+        let bad = fit_check(&[4e4; 10], 8, 0.8, [0.005; 3], 60.0, 0.06);
+        apply_fit(&mut an.verdict, bad, &p);
+        assert_eq!(an.verdict.decision, Decision::NoFit);
+        let r = an.verdict.reasons.last().unwrap();
+        assert!(r.contains("1000× larger") && r.contains("millimetres"), "{r}");
     }
 
     #[test]

@@ -3,6 +3,7 @@
 
 pub mod icp;
 pub mod measurement;
+pub mod refine;
 pub mod scaling_series;
 
 pub use icp::{icp, IcpParams, IcpResult, IcpVariant};

@@ -55,10 +55,20 @@
 //! found 8/10, truth held 9/10; each iteration costs k₀/N of the queries. Clouds of at most k₀
 //! points are unaffected (bit for bit); 0 weighs all N in every iteration.
 //!
+//! *Mode search* (our addition, `refine_mode`; by default on without the visibility constraint).
+//! Tactile points on every side pin the pose down, but with the paper's σ = 5 mm the annealed
+//! likelihood cannot tell neighbouring basins apart until the last iterations, when δ is too small
+//! to move between them: the search settles in whichever basin it is in. So the best draws of
+//! three distinct basins of every iteration are each descended to a mode of the final trimmed
+//! likelihood ([`super::refine`]); the modes within 2·ln 1000 of the best potential join the last
+//! centres, so that the final cover holds every basin the search visited, weighed at T = 1.
+//!
 //! Finally VN is covered once more and weighted at T = 1 with all measurements: the result is
-//! the weighted particle set. Clouds larger than `max_points` are reduced by farthest-point
-//! sampling first (documented cost control for depth cameras: fewer measurements give a wider,
-//! conservative posterior).
+//! the weighted particle set (with the mode search, its heaviest particle is then replaced by the
+//! best of the descents from the best draws of four distinct basins of the set, and the weights
+//! recomputed). Clouds larger than `max_points` are first reduced by farthest-point sampling that
+//! passes over isolated points ([`reduce_cloud`]; documented cost control for depth cameras: fewer
+//! measurements give a wider, conservative posterior).
 //!
 //! Determinism: each neighbourhood draws from its own ChaCha stream seeded by (seed, iteration,
 //! centre index); its draws are evaluated in order, right after they are drawn, in a per-thread
@@ -68,6 +78,7 @@
 //! the result does not depend on the number of threads.
 
 use super::measurement::{MeasurementModel, Scratch};
+use crate::control::Control;
 use crate::geometry::ObjectModel;
 use crate::math::{derive_seed, pose, sample_in_neighbourhood, Delta, Pose};
 use crate::params::{count_in_range, in_range_open_low, ParamError};
@@ -118,6 +129,12 @@ pub struct ScalingSeriesParams {
     /// the number the temperature schedule is made for; all N weigh the final particle set at
     /// T = 1. 0: all N in every iteration (see the module docs).
     pub search_points: usize,
+    /// Mode search before the final cover and polish of the most likely particle (see
+    /// [`super::refine`]). Default (`None`): on without the visibility constraint — tactile
+    /// points on every side determine the pose, so the likelihood's mode is well defined — and
+    /// off with it, where a partial view leaves the likelihood flat along the face (the paper's
+    /// Fig. 2) and its mode means little.
+    pub refine_mode: Option<bool>,
     /// Centre of V₀ (world, m); default: the cloud's barycentre.
     pub initial_position: Option<[f64; 3]>,
 }
@@ -139,6 +156,7 @@ impl Default for ScalingSeriesParams {
             hold_when_scattered: true,
             distance_tolerance: 0.05,
             search_points: 20,
+            refine_mode: None,
             initial_position: None,
         }
     }
@@ -170,6 +188,11 @@ impl ScalingSeriesParams {
             crate::params::finite_vec("filter.initial_position", &p)?;
         }
         Ok(())
+    }
+
+    /// Whether the mode search and polish run (`refine_mode`, or its default).
+    pub fn refines(&self) -> bool {
+        self.refine_mode.unwrap_or(!self.visibility)
     }
 
     fn delta(&self, n: usize) -> Delta {
@@ -227,6 +250,11 @@ pub struct Estimate {
     pub points_used: Vec<Vector3<f64>>,
     /// Per-iteration statistics.
     pub iterations: Vec<IterationStats>,
+    /// Each used measurement's term eᵢᵀC⁻¹eᵢ at the most likely pose (exact distances), for the
+    /// analysis's fit test.
+    pub most_likely_terms: Vec<f64>,
+    /// How many of them the trimmed likelihood keeps.
+    pub kept_terms: usize,
     /// Wall time of the filter (ms).
     pub wall_ms: f64,
 }
@@ -240,10 +268,16 @@ pub enum EstimationError {
     TooFewPoints { count: usize },
     #[error("point {index} of the cloud has a non-finite coordinate")]
     NonFinite { index: usize },
+    #[error("point {index} of the cloud is at {value:e} m: coordinates must lie within ±{MAX_COORDINATE_M:e} m (a wrong unit or a corrupt file?)")]
+    OutOfRange { index: usize, value: f64 },
+    #[error("the point cloud is {spread_m:.3e} m across, more than {MAX_CLOUD_TO_MODEL:e} × the model's size ({model_m:.3e} m): not a cloud of this object in these units (see --scale)")]
+    TooWide { spread_m: f64, model_m: f64 },
     #[error("the point cloud is degenerate: all points lie within {spread_m:.2e} m of each other")]
     Degenerate { spread_m: f64 },
     #[error("viewpoint has a non-finite coordinate")]
     BadViewpoint,
+    #[error("cancelled")]
+    Cancelled,
     #[error(transparent)]
     Param(#[from] ParamError),
 }
@@ -256,6 +290,9 @@ pub fn validate_cloud(cloud: &[Vector3<f64>]) -> Result<(), EstimationError> {
     if let Some(index) = cloud.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
         return Err(EstimationError::NonFinite { index });
     }
+    if let Some(index) = cloud.iter().position(|p| p.amax() > MAX_COORDINATE_M) {
+        return Err(EstimationError::OutOfRange { index, value: cloud[index].amax() });
+    }
     if cloud.len() < 3 {
         return Err(EstimationError::TooFewPoints { count: cloud.len() });
     }
@@ -267,6 +304,28 @@ pub fn validate_cloud(cloud: &[Vector3<f64>]) -> Result<(), EstimationError> {
     Ok(())
 }
 
+/// Draws of distinct basins per iteration from which the mode search descends (`refine_mode`).
+const MODE_STARTS_PER_ITERATION: usize = 3;
+
+/// Particles of the final set (the best of distinct basins) from which the most likely pose is
+/// polished.
+const POLISH_STARTS: usize = 4;
+
+/// Modes of the mode search whose potential exceeds the best one's by more than this (2·ln 1000:
+/// a likelihood ratio below 1/1000) are not added to the final cover.
+const MODE_POTENTIAL_RANGE: f64 = 13.815510557964274;
+
+/// Largest coordinate magnitude accepted in a cloud (m).
+pub const MAX_COORDINATE_M: f64 = 1e6;
+/// Largest ratio of a cloud's extent to the model's bounding radius accepted by the filter.
+pub const MAX_CLOUD_TO_MODEL: f64 = 1e4;
+
+/// Largest distance of a point from the cloud's barycentre (m).
+pub fn cloud_radius(cloud: &[Vector3<f64>]) -> f64 {
+    let c = barycentre(cloud);
+    cloud.iter().map(|p| (p - c).norm()).fold(0.0, f64::max)
+}
+
 /// Mean of the points.
 pub fn barycentre(cloud: &[Vector3<f64>]) -> Vector3<f64> {
     cloud.iter().sum::<Vector3<f64>>() / cloud.len().max(1) as f64
@@ -275,20 +334,83 @@ pub fn barycentre(cloud: &[Vector3<f64>]) -> Vector3<f64> {
 /// Deterministic farthest-point sampling of `k` points, starting from the point nearest the
 /// barycentre.
 pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f64>> {
+    fps(cloud, k, |_| true)
+}
+
+/// Neighbours whose distance measures how isolated a point is.
+const ISOLATION_NEIGHBOURS: usize = 4;
+
+/// Reduces a cloud to `k` points by farthest-point sampling that passes over isolated points.
+///
+/// Farthest-point order puts the points farthest from everything first — and false stereo matches
+/// floating off the surface are exactly those. So in a cloud larger than `k`, a point is only
+/// taken when the distance to its 4th nearest neighbour is at most max(m + 3·1.4826·MAD, 2.5·m),
+/// with m and MAD the median and median absolute deviation of that distance over an even sample
+/// of up to 256 points (robust while false matches are fewer than half); the floor of 2.5·m keeps
+/// the corners of a sampled surface, whose neighbours all lie on one side (up to 2·m). Clouds of
+/// at most `k` points are returned as they are (the trimmed likelihood deals with their false
+/// matches).
+pub fn reduce_cloud(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f64>> {
+    if cloud.len() <= k || cloud.len() <= 2 * ISOLATION_NEIGHBOURS {
+        return farthest_point_subset(cloud, k);
+    }
+    let kth = |p: &Vector3<f64>| {
+        let mut best = [f64::INFINITY; ISOLATION_NEIGHBOURS + 1];
+        for q in cloud {
+            let d = (q - p).norm_squared();
+            if d < best[ISOLATION_NEIGHBOURS] {
+                let mut i = ISOLATION_NEIGHBOURS;
+                while i > 0 && best[i - 1] > d {
+                    best[i] = best[i - 1];
+                    i -= 1;
+                }
+                best[i] = d;
+            }
+        }
+        // best[0] is the point itself (distance 0).
+        best[ISOLATION_NEIGHBOURS].sqrt()
+    };
+    let stride = cloud.len().div_ceil(256);
+    let mut sample: Vec<f64> = cloud.par_iter().step_by(stride).map(kth).collect();
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let m = median(&mut sample);
+    let mut dev: Vec<f64> = sample.iter().map(|d| (d - m).abs()).collect();
+    let mad = median(&mut dev);
+    let limit = (m + 3.0 * 1.4826 * mad).max(2.5 * m);
+    fps(cloud, k, |p| kth(p) <= limit)
+}
+
+/// Farthest-point sampling of up to `k` points from the point nearest the barycentre, taking only
+/// the points `accept` admits (each candidate is asked once, in farthest-point order).
+fn fps(cloud: &[Vector3<f64>], k: usize, accept: impl Fn(&Vector3<f64>) -> bool) -> Vec<Vector3<f64>> {
     if cloud.len() <= k {
         return cloud.to_vec();
     }
     let c = barycentre(cloud);
-    let first = (0..cloud.len())
-        .min_by(|&a, &b| (cloud[a] - c).norm_squared().total_cmp(&(cloud[b] - c).norm_squared()))
-        .unwrap_or(0);
+    let mut order: Vec<usize> = (0..cloud.len()).collect();
+    order.sort_by(|&a, &b| (cloud[a] - c).norm_squared().total_cmp(&(cloud[b] - c).norm_squared()).then(a.cmp(&b)));
+    let Some(first) = order.into_iter().find(|&i| accept(&cloud[i])) else { return Vec::new() };
     let mut dist: Vec<f64> = cloud.iter().map(|p| (p - cloud[first]).norm_squared()).collect();
     let mut out = vec![cloud[first]];
     while out.len() < k {
-        let (i, _) = dist.iter().enumerate().fold((0, -1.0), |acc, (i, &d)| if d > acc.1 { (i, d) } else { acc });
+        let (i, d) = dist.iter().enumerate().fold((0, -1.0), |acc, (i, &d)| if d > acc.1 { (i, d) } else { acc });
+        if d <= 0.0 {
+            break;
+        }
+        if !accept(&cloud[i]) {
+            dist[i] = -1.0;
+            continue;
+        }
         out.push(cloud[i]);
         let p = cloud[i];
-        dist.par_iter_mut().zip(cloud.par_iter()).for_each(|(d, q)| *d = d.min((q - p).norm_squared()));
+        dist.par_iter_mut().zip(cloud.par_iter()).for_each(|(d, q)| {
+            if *d >= 0.0 {
+                *d = d.min((q - p).norm_squared())
+            }
+        });
     }
     out
 }
@@ -454,13 +576,58 @@ pub fn scaling_series(
     seed: u64,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
 ) -> Result<Estimate, EstimationError> {
+    run(
+        cloud,
+        model,
+        viewpoint,
+        params,
+        seed,
+        &|n, total| {
+            if let Some(p) = progress {
+                p(n, total)
+            }
+        },
+        &Control::default(),
+    )
+}
+
+/// [`scaling_series`] under a [`Control`]: progress after each iteration ("iteration n/N"), and
+/// a cancellation honoured within one δ-neighbourhood's work (`EstimationError::Cancelled`).
+pub fn scaling_series_ctl(
+    cloud: &[Vector3<f64>],
+    model: &ObjectModel,
+    viewpoint: Option<Vector3<f64>>,
+    params: &ScalingSeriesParams,
+    seed: u64,
+    ctl: &Control,
+) -> Result<Estimate, EstimationError> {
+    let total = params.iterations + 1;
+    let report =
+        |n: usize, _: usize| ctl.progress(n as f64 / total as f64, &format!("iteration {n}/{}", params.iterations));
+    run(cloud, model, viewpoint, params, seed, &report, ctl)
+}
+
+fn run(
+    cloud: &[Vector3<f64>],
+    model: &ObjectModel,
+    viewpoint: Option<Vector3<f64>>,
+    params: &ScalingSeriesParams,
+    seed: u64,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    ctl: &Control,
+) -> Result<Estimate, EstimationError> {
     let start = std::time::Instant::now();
     params.validate()?;
     validate_cloud(cloud)?;
     if viewpoint.is_some_and(|v| !v.iter().all(|c| c.is_finite())) {
         return Err(EstimationError::BadViewpoint);
     }
-    let points = farthest_point_subset(cloud, params.max_points);
+    let model_m = model.shape.extent_radius();
+    let spread_m = cloud_radius(cloud);
+    if spread_m > MAX_CLOUD_TO_MODEL * model_m {
+        return Err(EstimationError::TooWide { spread_m, model_m });
+    }
+    let points = reduce_cloud(cloud, params.max_points);
     let view = if params.visibility { viewpoint } else { None };
     let model_of =
         |k: usize| MeasurementModel::new(model, &points[..k], view, params.noise_sigma_m, params.inlier_fraction);
@@ -475,6 +642,9 @@ pub fn scaling_series(
     let cover_and_weigh = |mm: &MeasurementModel, centres: &[Pose], delta: Delta, iteration: usize, tolerance: f64| {
         // Per-thread buffers, their hints forgotten before each neighbourhood.
         let groups = cover_map(centres, delta, m, seed, iteration, Scratch::default, |scratch, g| {
+            if ctl.cancelled() {
+                return (Vec::new(), Vec::new());
+            }
             scratch.reset();
             let potentials = mm.potentials_within(&g, scratch, tolerance);
             (g, potentials)
@@ -491,6 +661,9 @@ pub fn scaling_series(
     // Schedule positions of the two radii: the cover of iteration n samples δ(level) and weighs
     // at T(δ(level + 1)); the orientation radius may lag behind the position radius.
     let (mut level_pos, mut level_rot) = (0, 0);
+    // Each iteration's best draws of distinct basins: the starts of the mode search before the
+    // final cover.
+    let mut iteration_bests: Vec<Pose> = Vec::with_capacity(params.iterations);
     let at = |lp: usize, lr: usize| Delta { pos: params.delta(lp).pos, rot: params.delta(lr).rot };
     for n in 1..=params.iterations {
         let t_iter = std::time::Instant::now();
@@ -512,7 +685,14 @@ pub fn scaling_series(
             _ => 0.0,
         };
         let (particles, potentials) = cover_and_weigh(&mm, &centres, d_prev, n, tolerance);
+        if ctl.cancelled() {
+            return Err(EstimationError::Cancelled);
+        }
         let best_potential = potentials.iter().copied().fold(f64::INFINITY, f64::min);
+        if params.refines() {
+            let s = super::refine::distinct_starts(&particles, &potentials, MODE_STARTS_PER_ITERATION);
+            iteration_bests.extend(s.into_iter().map(|i| particles[i]));
+        }
         let weights = normalised_weights(&potentials, temperature);
         let k = particles.len().min(params.max_neighbourhoods);
         let kept = prune(&weights, k, &mut prune_rng);
@@ -545,12 +725,55 @@ pub fn scaling_series(
         if !hold {
             level_rot += 1;
         }
-        if let Some(p) = progress {
-            p(n, params.iterations);
+        if ctl.cancelled() {
+            return Err(EstimationError::Cancelled);
         }
+        progress(n, params.iterations);
+    }
+    let final_model = model_of(points.len());
+    if params.refines() {
+        // Modes reached by descent from each iteration's best draw join the last centres, so
+        // that the final cover holds every basin the search visited, weighed at T = 1.
+        let starts = super::refine::distinct_poses(&iteration_bests, 0.005, 5f64.to_radians());
+        let modes: Vec<(Pose, f64)> = starts
+            .par_iter()
+            .map(|x| {
+                let u = final_model.potential(x, &mut Scratch::default());
+                super::refine::refine_mode(&final_model, model, &points, view, x, u)
+            })
+            .collect();
+        // Only modes that can carry weight at T = 1: within 2·ln(1000) of the best potential
+        // (a likelihood ratio above 1/1000).
+        let u_best = modes.iter().map(|m| m.1).fold(f64::INFINITY, f64::min);
+        let kept: Vec<Pose> = modes.iter().filter(|m| m.1 <= u_best + MODE_POTENTIAL_RANGE).map(|m| m.0).collect();
+        centres.extend(super::refine::distinct_poses(&kept, 1e-3, 1f64.to_radians()));
     }
     let (final_poses, potentials) =
-        cover_and_weigh(&model_of(points.len()), &centres, at(level_pos, level_rot), params.iterations + 1, 0.0);
+        cover_and_weigh(&final_model, &centres, at(level_pos, level_rot), params.iterations + 1, 0.0);
+    if ctl.cancelled() {
+        return Err(EstimationError::Cancelled);
+    }
+    let (mut final_poses, mut potentials) = (final_poses, potentials);
+    if params.refines() {
+        // The heaviest particle is the one of least potential (ties: the first, as below).
+        let best = (0..potentials.len()).min_by(|&a, &b| potentials[a].total_cmp(&potentials[b])).unwrap_or(0);
+        // Polished from the best draws of distinct basins of the final set; the best result
+        // replaces the heaviest particle.
+        let starts = super::refine::distinct_starts(&final_poses, &potentials, POLISH_STARTS);
+        let polished: Vec<(Pose, f64)> = starts
+            .par_iter()
+            .map(|&i| super::refine::refine_mode(&final_model, model, &points, view, &final_poses[i], potentials[i]))
+            .collect();
+        if let Some(&(x, u)) = polished.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+            if u <= potentials[best] {
+                final_poses[best] = x;
+                potentials[best] = u;
+            }
+        }
+    }
+    if ctl.cancelled() {
+        return Err(EstimationError::Cancelled);
+    }
     let weights = normalised_weights(&potentials, 1.0);
     let particles: Vec<Particle> = final_poses
         .into_iter()
@@ -561,9 +784,13 @@ pub fn scaling_series(
     let most_likely = (0..particles.len())
         .max_by(|&a, &b| particles[a].weight.total_cmp(&particles[b].weight).then(b.cmp(&a)))
         .unwrap_or(0);
+    let mut scratch = Scratch::default();
+    final_model.terms(&particles[most_likely].pose, &mut scratch);
     Ok(Estimate {
         particles,
         most_likely,
+        most_likely_terms: scratch.terms,
+        kept_terms: final_model.kept(),
         points_used: points,
         iterations: stats,
         wall_ms: start.elapsed().as_secs_f64() * 1e3,

@@ -1,7 +1,7 @@
 //! Point clouds from files: PLY (ascii and binary, via ply-rs-bw), PCD (ascii and binary, via
 //! pcd-rs; fields named x, y, z), XYZ / CSV / TXT (one point a line, the first three numbers,
 //! separated by spaces, tabs, commas or semicolons; `#` starts a comment; one non-numeric header
-//! line allowed) and OFF (its vertices). Every point must be finite; an empty cloud is an error.
+//! line allowed) and OFF (its vertices). Every point must be finite and within ±10⁶ m; an empty cloud is an error.
 
 use super::mesh_io::{extension, parse_off, read_ply_raw, FileError};
 use nalgebra::Vector3;
@@ -33,6 +33,16 @@ pub fn load_cloud(path: &Path) -> Result<Vec<Vector3<f64>>, FileError> {
     }
     if let Some(i) = points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
         return Err(FileError::malformed(path, format!("point {i} has a non-finite coordinate")));
+    }
+    let limit = crate::estimation::scaling_series::MAX_COORDINATE_M;
+    if let Some(i) = points.iter().position(|p| p.amax() > limit) {
+        return Err(FileError::malformed(
+            path,
+            format!(
+                "point {i} ({:e}, {:e}, {:e}) lies beyond ±{limit:e} m: coordinates are metres (a wrong unit or a corrupt file?)",
+                points[i].x, points[i].y, points[i].z
+            ),
+        ));
     }
     Ok(points)
 }

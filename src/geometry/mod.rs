@@ -125,6 +125,22 @@ impl Shape {
         }
     }
 
+    /// Half the diagonal of the model's bounding box: its size wherever its frame's origin lies.
+    pub fn extent_radius(&self) -> f64 {
+        match self {
+            Shape::Mesh(m) if !m.vertices.is_empty() => {
+                let (lo, hi) = m
+                    .vertices
+                    .iter()
+                    .fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
+                        (lo.inf(v), hi.sup(v))
+                    });
+                0.5 * (hi - lo).norm()
+            }
+            _ => self.bounding_radius(),
+        }
+    }
+
     /// Half extents along the model axes (for a mesh: the largest |coordinate| per axis).
     pub fn half_extents(&self) -> Vector3<f64> {
         match self {

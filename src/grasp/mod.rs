@@ -10,4 +10,4 @@ pub mod ranking;
 pub use candidates::{candidate_poses, Candidate, HandFrame};
 pub use force_closure::{contact_wrenches, force_closure, Contact, ForceClosure, ForceClosureParams};
 pub use hand::{Finger, FingerContact, GraspOutcome, HandModel, HandParams};
-pub use ranking::{rank_grasps, GraspParams, GraspReport, GraspSetup};
+pub use ranking::{rank_grasps, rank_grasps_ctl, GraspParams, GraspReport, GraspSetup};

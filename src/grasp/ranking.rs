@@ -16,6 +16,7 @@
 
 use super::candidates::{candidate_poses, Candidate, HandFrame};
 use super::hand::{sample_shape, HandModel, HandParams};
+use crate::control::{Control, StageFailure};
 use crate::estimation::Particle;
 use crate::geometry::{ObjectModel, Shape};
 use crate::math::{derive_seed, rotation_angle, Pose};
@@ -179,6 +180,23 @@ pub fn rank_grasps(
     params: &GraspParams,
     seed: u64,
 ) -> Result<GraspReport, ParamError> {
+    rank_grasps_ctl(setup, object, particles, most_likely, params, seed, &Control::default()).map_err(|e| match e {
+        StageFailure::Param(p) => p,
+        // A default control is never cancelled.
+        StageFailure::Cancelled => ParamError::new("grasp", "cancelled", "an uncancelled run"),
+    })
+}
+
+/// [`rank_grasps`] under a [`Control`]: progress per candidate, cancellation checked before each.
+pub fn rank_grasps_ctl(
+    setup: &GraspSetup,
+    object: &ObjectModel,
+    particles: &[Particle],
+    most_likely: &Pose,
+    params: &GraspParams,
+    seed: u64,
+    ctl: &Control,
+) -> Result<GraspReport, StageFailure> {
     let start = std::time::Instant::now();
     params.validate()?;
     let half = object.shape.half_extents();
@@ -198,10 +216,17 @@ pub fn rank_grasps(
         .iter()
         .map(|l| l.collisions.iter().flat_map(|g| sample_shape(&g.shape, &g.origin, 0.01)).collect())
         .collect();
-    let reports: Vec<Result<CandidateReport, ParamError>> = candidates
+    let total = candidates.len();
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let reports: Vec<Result<CandidateReport, StageFailure>> = candidates
         .into_par_iter()
         .enumerate()
         .map(|(k, cand)| {
+            if ctl.cancelled() {
+                return Err(StageFailure::Cancelled);
+            }
+            let done = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            ctl.progress(done as f64 / total as f64, &format!("candidate {done}/{total}"));
             let dropped = |status: String, ik: Option<Vec<f64>>| CandidateReport {
                 candidate: cand.clone(),
                 score: 0.0,

@@ -31,6 +31,7 @@
 //! joint step, not only at the checked ones.
 
 use super::cost::CostField;
+use crate::control::Control;
 use crate::params::{count_in_range, in_range_open_low, ParamError};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -172,9 +173,17 @@ pub struct Search<'a> {
     k: f64,
     cost_min: f64,
     cost_max: f64,
+    /// Progress and cancellation (checked every iteration).
+    control: Control,
 }
 
 impl<'a> Search<'a> {
+    /// Reports progress to and stops on `ctl` (every iteration).
+    pub fn with_control(mut self, ctl: &Control) -> Self {
+        self.control = ctl.clone();
+        self
+    }
+
     pub fn new(field: &'a CostField, params: &'a SearchParams, algorithm: Algorithm) -> Self {
         let s = field.setup();
         let (lower, upper) = s
@@ -186,7 +195,17 @@ impl<'a> Search<'a> {
                 (j.lower.max(-std::f64::consts::PI), j.upper.min(std::f64::consts::PI))
             })
             .unzip();
-        Self { field, params, algorithm, lower, upper, k: 1.0, cost_min: f64::INFINITY, cost_max: f64::NEG_INFINITY }
+        Self {
+            field,
+            params,
+            algorithm,
+            lower,
+            upper,
+            k: 1.0,
+            cost_min: f64::INFINITY,
+            cost_max: f64::NEG_INFINITY,
+            control: Control::default(),
+        }
     }
 
     /// The full joint vector for chain values `x` (mimic joints follow).
@@ -334,6 +353,14 @@ impl<'a> Search<'a> {
         }
         let mut a = 0;
         for it in 0..self.params.max_iterations {
+            if self.control.cancelled() {
+                let sizes = [trees[0].nodes.len(), trees[1].nodes.len()];
+                return fail("cancelled".into(), sizes, it, [trees[0].temperature, trees[1].temperature]);
+            }
+            if it % 256 == 0 {
+                let f = it as f64 / self.params.max_iterations as f64;
+                self.control.progress(f, &format!("{:?} iteration {it}", self.algorithm));
+            }
             if t0.elapsed().as_secs_f64() > self.params.time_limit_s {
                 let sizes = [trees[0].nodes.len(), trees[1].nodes.len()];
                 let temps = [trees[0].temperature, trees[1].temperature];

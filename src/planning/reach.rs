@@ -21,6 +21,7 @@
 use super::bi_trrt::{Algorithm, Search, SearchParams};
 use super::cost::{CostField, CostParams};
 use super::path::{length, profile, resample, shortcut};
+use crate::control::{Control, StageFailure};
 use crate::grasp::ranking::{CandidateReport, GraspReport};
 use crate::math::derive_seed;
 use crate::params::{count_in_range, in_range_open_low, ParamError};
@@ -208,9 +209,10 @@ fn plan_one(
     start: &[f64],
     approach: &[Vec<f64>],
     seed: u64,
+    ctl: &Control,
 ) -> PathReport {
     let t0 = Instant::now();
-    let mut search = Search::new(field, &params.search, algorithm);
+    let mut search = Search::new(field, &params.search, algorithm).with_control(ctl);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let res = search.run(start, &approach[0], &mut rng);
     let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
@@ -365,24 +367,49 @@ pub fn plan_ranked(
     params: &PlanningParams,
     seed: u64,
 ) -> Result<PlanningReport, ParamError> {
+    plan_ranked_ctl(field, grasp, params, seed, &Control::default()).map_err(|e| match e {
+        StageFailure::Param(p) => p,
+        // A default control is never cancelled.
+        StageFailure::Cancelled => ParamError::new("planning", "cancelled", "an uncancelled run"),
+    })
+}
+
+/// [`plan_ranked`] under a [`Control`]: progress every 256 search iterations, cancellation
+/// checked every iteration.
+pub fn plan_ranked_ctl(
+    field: &CostField,
+    grasp: &GraspReport,
+    params: &PlanningParams,
+    seed: u64,
+    ctl: &Control,
+) -> Result<PlanningReport, StageFailure> {
     params.validate()?;
     let t0 = Instant::now();
     let mut report = match first_reachable(field, grasp, params) {
         (Some((target, approach)), passed_over) => {
-            let mut r = plan_from(field, params, Ok(approach), seed, t0);
+            let mut r = plan_from(field, params, Ok(approach), seed, t0, ctl);
             r.grasp_candidate = Some(target);
             r.passed_over = passed_over;
             r
         }
         (None, _) => match grasp.best {
             Some(best) => {
-                let mut r = plan_reach(field, &grasp.candidates[best], params, seed)?;
+                let search = Search::new(field, &params.search, Algorithm::BiTrrt);
+                let mut r = plan_from(
+                    field,
+                    params,
+                    checked_approach(&search, field, &grasp.candidates[best], params),
+                    seed,
+                    t0,
+                    ctl,
+                );
                 r.grasp_candidate = Some(best);
                 r
             }
             None => return Ok(no_grasp(field)),
         },
     };
+    ctl.check()?;
     // The stage's time includes choosing the grasp (the path's own time is `result.wall_ms`).
     report.wall_ms = t0.elapsed().as_secs_f64() * 1e3;
     Ok(report)
@@ -398,7 +425,7 @@ pub fn plan_reach(
     params.validate()?;
     let t0 = Instant::now();
     let search = Search::new(field, &params.search, Algorithm::BiTrrt);
-    Ok(plan_from(field, params, checked_approach(&search, field, grasp, params), seed, t0))
+    Ok(plan_from(field, params, checked_approach(&search, field, grasp, params), seed, t0, &Control::default()))
 }
 
 /// The search from the start to the pre-grasp of a checked `approach` (or the report of why
@@ -409,6 +436,7 @@ fn plan_from(
     approach: Result<Vec<Vec<f64>>, NoApproach>,
     seed: u64,
     t0: Instant,
+    ctl: &Control,
 ) -> PlanningReport {
     let s = field.setup();
     let joint_names = s.chain.dofs.iter().map(|&d| s.robot.joints[d].name.clone()).collect();
@@ -428,9 +456,9 @@ fn plan_from(
         Ok(a) => a,
         Err(e) => return report(PathReport::failed(e.why, [0, 0], 0, 0.0), e.pregrasp, None),
     };
-    let main = plan_one(field, params, Algorithm::BiTrrt, &start, &approach, derive_seed(seed, 6, 0));
+    let main = plan_one(field, params, Algorithm::BiTrrt, &start, &approach, derive_seed(seed, 6, 0), ctl);
     let baseline = params
         .baseline
-        .then(|| plan_one(field, params, Algorithm::RrtConnect, &start, &approach, derive_seed(seed, 6, 1)));
+        .then(|| plan_one(field, params, Algorithm::RrtConnect, &start, &approach, derive_seed(seed, 6, 1), ctl));
     report(main, Some(approach[0].clone()), baseline)
 }

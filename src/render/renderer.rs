@@ -420,7 +420,7 @@ impl Renderer {
     }
 }
 
-fn read_buffer(ctx: &RenderContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
+pub(crate) fn read_buffer(ctx: &RenderContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
     let (tx, rx) = std::sync::mpsc::channel();
     buffer.map_async(wgpu::MapMode::Read, .., move |r| {
         let _ = tx.send(r);

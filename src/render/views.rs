@@ -371,7 +371,7 @@ fn paint_text(img: &mut image::RgbaImage, x: i64, y: i64, text: &str, scale: i64
 }
 
 /// A red → blue colour bar in the lower right corner (low values red, high blue), labelled.
-fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, text: [u8; 3]) {
+pub fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, text: [u8; 3]) {
     let (w, h) = (img.width(), img.height());
     let (bw, bh) = ((w / 5).max(20), (h / 40).max(6));
     let text_w = 8 * if h >= 600 { 2 } else { 1 } * 5;

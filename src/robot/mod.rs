@@ -5,4 +5,4 @@ pub mod ik;
 pub mod model;
 
 pub use ik::{solve_ik, IkParams, IkResult};
-pub use model::{Chain, GeometrySpec, JointKind, RobotError, RobotModel, ShapeSpec};
+pub use model::{Chain, GeometrySpec, JointKind, MeshSearch, RobotError, RobotModel, ShapeSpec};

@@ -8,9 +8,17 @@
 //! follow `q = multiplier · q_master + offset`. A [`Chain`] is the joint path from a base link to a
 //! tip link; its geometric Jacobian stacks, per actuated joint, `[z × (p_tip − p_j); z]` for a
 //! revolute joint and `[z; 0]` for a prismatic one (world frame), with mimic joints folded into
-//! their master's column. Mesh paths `package://name/…` are resolved against a package search path
-//! (like ROS: a directory `name` under one of the given roots), other paths against the URDF's
-//! directory; a mesh that does not exist is an error naming the link.
+//! their master's column. An axis is read only for revolute, continuous and prismatic joints
+//! (published URDFs often write `<axis xyz="0 0 0"/>` on fixed joints).
+//!
+//! Mesh URIs are resolved as pybullet, yourdfpy and urdf-viz do ([`MeshSearch`]):
+//! `package://NAME/PATH` is looked up (1) under each `--package-path` root as `ROOT/NAME/PATH`,
+//! and as `ROOT/PATH` when the root is itself the package (its directory is named `NAME` or its
+//! `package.xml` says so); (2) under each `ROS_PACKAGE_PATH` root the same way and under each
+//! `AMENT_PREFIX_PATH` prefix as `PREFIX/share/NAME/PATH` (ROS 1 and ROS 2); (3) in the URDF's own
+//! directory and each of its parents as `DIR/NAME/PATH` and `DIR/PATH`. `file://` URIs and absolute
+//! paths are taken as they are, other relative paths against the URDF's directory. A mesh found
+//! nowhere is an error naming the link and listing every place tried.
 
 use crate::math::Pose;
 use nalgebra::{Isometry3, Matrix6xX, Translation3, Unit, UnitQuaternion, Vector3};
@@ -122,15 +130,27 @@ fn iso(p: &urdf_rs::Pose) -> Pose {
 }
 
 impl RobotModel {
-    /// Reads a URDF file; `package_path` lists the roots searched for `package://name/…` meshes.
+    /// Reads a URDF file; `package_path` lists the roots searched first for `package://name/…`
+    /// meshes, then `ROS_PACKAGE_PATH`, `AMENT_PREFIX_PATH` and the URDF's directories.
     pub fn load(path: &Path, package_path: &[PathBuf]) -> Result<Self, RobotError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| RobotError::Read { path: path.into(), detail: e.to_string() })?;
-        Self::from_str(&text, path, package_path)
+        Self::load_with(path, &MeshSearch::from_env(package_path))
     }
 
-    /// Parses URDF text; `path` names it in errors and resolves relative mesh paths.
+    /// Reads a URDF file, resolving meshes with `search`.
+    pub fn load_with(path: &Path, search: &MeshSearch) -> Result<Self, RobotError> {
+        let text =
+            std::fs::read_to_string(path).map_err(|e| RobotError::Read { path: path.into(), detail: e.to_string() })?;
+        Self::from_str_with(&text, path, search)
+    }
+
+    /// Parses URDF text; `path` names it in errors and resolves relative mesh paths (the ROS
+    /// environment variables are not read: only `package_path` and the URDF's directories).
     pub fn from_str(text: &str, path: &Path, package_path: &[PathBuf]) -> Result<Self, RobotError> {
+        Self::from_str_with(text, path, &MeshSearch { package_path: package_path.to_vec(), ..Default::default() })
+    }
+
+    /// Parses URDF text, resolving meshes with `search`; `path` names it in errors.
+    pub fn from_str_with(text: &str, path: &Path, search: &MeshSearch) -> Result<Self, RobotError> {
         let urdf = urdf_rs::read_from_string(text)
             .map_err(|e| RobotError::Read { path: path.into(), detail: e.to_string() })?;
         let p = || path.to_path_buf();
@@ -152,7 +172,7 @@ impl RobotModel {
                     }
                     urdf_rs::Geometry::Sphere { radius } => ShapeSpec::Sphere { radius: *radius },
                     urdf_rs::Geometry::Mesh { filename, scale } => ShapeSpec::Mesh {
-                        path: resolve_mesh(filename, dir, package_path).map_err(|detail| RobotError::Mesh {
+                        path: search.resolve(filename, dir).map_err(|detail| RobotError::Mesh {
                             path: p(),
                             link: l.name.clone(),
                             uri: filename.clone(),
@@ -202,11 +222,23 @@ impl RobotModel {
                     })
                 }
             };
-            let axis = Unit::try_new(Vector3::from(j.axis.xyz.0), 1e-9).ok_or_else(|| RobotError::BadJoint {
-                path: p(),
-                joint: j.name.clone(),
-                detail: "zero axis".into(),
-            })?;
+            // An axis means nothing for a fixed joint: published files often write a zero one.
+            let axis = match kind {
+                JointKind::Fixed => Unit::try_new(Vector3::from(j.axis.xyz.0), 1e-9).unwrap_or(Vector3::x_axis()),
+                _ => {
+                    let a = Vector3::from(j.axis.xyz.0);
+                    Unit::try_new(a, 1e-9).filter(|_| a.iter().all(|c| c.is_finite())).ok_or_else(|| {
+                        RobotError::BadJoint {
+                            path: p(),
+                            joint: j.name.clone(),
+                            detail: format!(
+                                "axis [{} {} {}] is zero or not finite (a revolute, continuous or prismatic joint needs a direction)",
+                                a.x, a.y, a.z
+                            ),
+                        }
+                    })?
+                }
+            };
             let (lower, upper) = match kind {
                 JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
                 JointKind::Fixed => (0.0, 0.0),
@@ -478,29 +510,86 @@ impl Chain {
 }
 
 /// Resolves a URDF mesh reference to an existing file.
-fn resolve_mesh(uri: &str, dir: &Path, package_path: &[PathBuf]) -> Result<PathBuf, String> {
-    let path = if let Some(rest) = uri.strip_prefix("package://") {
-        let (pkg, rel) = rest.split_once('/').ok_or_else(|| "has no path after the package name".to_string())?;
-        let found = package_path.iter().map(|root| root.join(pkg).join(rel)).find(|p| p.exists());
-        found.ok_or_else(|| {
-            format!(
-                "not found: no package `{pkg}` containing `{rel}` under the package path [{}] (add one with --package-path)",
-                package_path.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
-            )
-        })?
-    } else if let Some(rest) = uri.strip_prefix("file://") {
-        PathBuf::from(rest)
-    } else {
-        dir.join(uri)
-    };
-    if !path.exists() {
-        return Err(format!("not found at {}", path.display()));
+/// Where `package://` mesh URIs are looked for (see the module docs for the order).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MeshSearch {
+    /// Roots given by the user (`--package-path`), searched first.
+    pub package_path: Vec<PathBuf>,
+    /// `ROS_PACKAGE_PATH` entries (ROS 1): roots holding package directories.
+    pub ros_package_path: Vec<PathBuf>,
+    /// `AMENT_PREFIX_PATH` entries (ROS 2): install prefixes holding `share/NAME`.
+    pub ament_prefix_path: Vec<PathBuf>,
+}
+
+impl MeshSearch {
+    /// `package_path` first, then `ROS_PACKAGE_PATH` and `AMENT_PREFIX_PATH` from the environment.
+    pub fn from_env(package_path: &[PathBuf]) -> Self {
+        let split = |var: &str| std::env::var_os(var).map(|v| std::env::split_paths(&v).collect()).unwrap_or_default();
+        Self {
+            package_path: package_path.to_vec(),
+            ros_package_path: split("ROS_PACKAGE_PATH"),
+            ament_prefix_path: split("AMENT_PREFIX_PATH"),
+        }
     }
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    if !["stl", "obj", "dae", "ply", "off"].contains(&ext.as_str()) {
-        return Err(format!("has the unsupported extension {ext:?} (stl, obj, dae, ply, off)"));
+
+    /// Every candidate file for `package://pkg/rel`, in search order, for a URDF in `dir`.
+    pub fn candidates(&self, pkg: &str, rel: &str, dir: &Path) -> Vec<PathBuf> {
+        let mut out = Vec::new();
+        let root = |out: &mut Vec<PathBuf>, r: &Path| {
+            out.push(r.join(pkg).join(rel));
+            if is_package_dir(r, pkg) {
+                out.push(r.join(rel));
+            }
+        };
+        for r in self.package_path.iter().chain(&self.ros_package_path) {
+            root(&mut out, r);
+        }
+        for p in &self.ament_prefix_path {
+            out.push(p.join("share").join(pkg).join(rel));
+        }
+        let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+        let start = dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf());
+        for a in start.ancestors() {
+            out.push(a.join(pkg).join(rel));
+            out.push(a.join(rel));
+        }
+        out
     }
-    Ok(path)
+
+    /// Resolves a mesh URI of a URDF in `dir` to an existing file of a supported format.
+    pub fn resolve(&self, uri: &str, dir: &Path) -> Result<PathBuf, String> {
+        let path = if let Some(rest) = uri.strip_prefix("package://") {
+            let (pkg, rel) = rest.split_once('/').ok_or_else(|| "has no path after the package name".to_string())?;
+            let tried = self.candidates(pkg, rel, dir);
+            match tried.iter().find(|p| p.is_file()) {
+                Some(p) => p.clone(),
+                None => {
+                    return Err(format!(
+                        "not found: package `{pkg}`, file `{rel}`; tried {} (add a root with --package-path, ROS_PACKAGE_PATH or AMENT_PREFIX_PATH)",
+                        tried.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+                    ))
+                }
+            }
+        } else if let Some(rest) = uri.strip_prefix("file://") {
+            PathBuf::from(rest)
+        } else {
+            dir.join(uri)
+        };
+        if !path.is_file() {
+            return Err(format!("not found at {}", path.display()));
+        }
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        if !["stl", "obj", "dae", "ply", "off"].contains(&ext.as_str()) {
+            return Err(format!("has the unsupported extension {ext:?} (stl, obj, dae, ply, off)"));
+        }
+        Ok(path)
+    }
+}
+
+/// Whether `dir` is the package `name` itself: named so, or its `package.xml` says so.
+fn is_package_dir(dir: &Path, name: &str) -> bool {
+    dir.file_name().is_some_and(|n| n == name)
+        || std::fs::read_to_string(dir.join("package.xml")).is_ok_and(|x| x.contains(&format!("<name>{name}</name>")))
 }
 
 /// A joint as printed by `posegrasp robot`.

@@ -346,7 +346,28 @@ pub enum SceneError {
     Robot { path: PathBuf, source: Box<crate::robot::RobotError> },
 }
 
+/// Validates the stage sections of a scene file (sensor, filter, analysis, ICP, grasp, planning,
+/// render): what can change without rebuilding the scene's models.
+pub fn validate_stage_parameters(file: &SceneFile) -> Result<(), ParamError> {
+    file.sensor.validate()?;
+    file.filter.validate()?;
+    file.analysis.validate()?;
+    file.icp.validate()?;
+    file.grasp.validate()?;
+    file.planning.validate()?;
+    file.render.validate()
+}
+
 impl Scene {
+    /// Validates the stage sections of [`Scene::file`] ([`validate_stage_parameters`]), naming the
+    /// scene's file in the error.
+    pub fn validate_parameters(&self) -> Result<(), SceneError> {
+        validate_stage_parameters(&self.file).map_err(|source| SceneError::Invalid {
+            path: self.path.clone().unwrap_or_else(|| PathBuf::from("<scene>")),
+            source,
+        })
+    }
+
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.into(), source })?;
@@ -410,13 +431,7 @@ impl Scene {
                 "distinct from cameras.position and not along cameras.up",
             ))
         })?;
-        file.sensor.validate().map_err(invalid)?;
-        file.filter.validate().map_err(invalid)?;
-        file.analysis.validate().map_err(invalid)?;
-        file.icp.validate().map_err(invalid)?;
-        file.grasp.validate().map_err(invalid)?;
-        file.planning.validate().map_err(invalid)?;
-        file.render.validate().map_err(invalid)?;
+        validate_stage_parameters(&file).map_err(invalid)?;
         let cloud_path = file.sensor.cloud.as_ref().map(|c| dir.join(c));
         let grasp_setup = build_grasp_setup(&file, dir).map_err(|e| match e {
             SetupError::Param(p) => invalid(p),

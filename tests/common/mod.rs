@@ -21,7 +21,7 @@ pub fn run_seed(scene: &Scene, seed: u64) -> (RunReport, Estimate, Analysis) {
     let mut s = scene.clone();
     s.file.seed = seed;
     s.file.planning.enabled = false;
-    run_scene(&s, None).expect("bundled scene runs")
+    run_scene(&s, &Default::default()).expect("bundled scene runs")
 }
 
 const SLIDER: &str = r#"<robot name="slider">

@@ -1,9 +1,14 @@
-//! The headless pipeline: sensor (or cloud file) → Scaling Series → analysis → ICP baseline, with
-//! the report objects that `posegrasp run` and `posegrasp estimate` write.
+//! The headless pipeline: sensor (or cloud file) → Scaling Series → analysis → ICP baseline →
+//! grasp ranking → reach planning, run stage by stage through the stage graph ([`graph`]), and the
+//! report objects that `posegrasp run` and `posegrasp estimate` write, built from the artifacts.
 //!
 //! Each stage is a pure function of its inputs, its parameters and the scene seed; stage seeds are
 //! derived from the scene seed so that changing one stage's parameters does not reshuffle another's
 //! random draws.
+
+pub mod graph;
+
+pub use graph::{CloudArtifact, RunState, Stage};
 
 use crate::analysis::{analyse, pose_error, Analysis, AnalysisParams, Cluster, Verdict};
 use crate::estimation::icp::barycentre_guess;
@@ -45,6 +50,33 @@ pub enum PipelineError {
     Analysis(#[from] ParamError),
     #[error("{path}: {source}")]
     Write { path: String, source: std::io::Error },
+    #[error("{0}: cancelled")]
+    Cancelled(Stage),
+    #[error("{stage}: its input {input} is not computed")]
+    MissingInput { stage: Stage, input: Stage },
+}
+
+impl PipelineError {
+    /// An estimation error of `stage`, a cancellation as [`PipelineError::Cancelled`].
+    pub fn from_estimation(e: EstimationError, stage: Stage) -> Self {
+        match e {
+            EstimationError::Cancelled => PipelineError::Cancelled(stage),
+            other => PipelineError::Estimation(other),
+        }
+    }
+
+    /// A stage failure of `stage` (a parameter, or a cancellation).
+    pub fn from_failure(e: crate::control::StageFailure, stage: Stage) -> Self {
+        match e {
+            crate::control::StageFailure::Param(p) => PipelineError::Analysis(p),
+            crate::control::StageFailure::Cancelled => PipelineError::Cancelled(stage),
+        }
+    }
+
+    /// Whether the run stopped because it was cancelled.
+    pub fn is_cancelled(&self) -> bool {
+        matches!(self, PipelineError::Cancelled(_))
+    }
 }
 
 /// A particle as reported.
@@ -122,8 +154,29 @@ pub fn estimate_and_analyse(
 ) -> Result<(Estimate, Analysis), PipelineError> {
     analysis.validate()?;
     let est = scaling_series(cloud, model, viewpoint, filter, derive_seed(seed, stage_seed::FILTER, 0), progress)?;
-    let an = analyse(&est.particles, &model.symmetry, analysis)?;
+    let an = analyse_estimate(&est, cloud, model, filter, analysis)?;
     Ok((est, an))
+}
+
+/// Stage 4: the analysis of an estimate (§3.3) with the fit test of the verdict on its cloud.
+pub fn analyse_estimate(
+    est: &Estimate,
+    cloud: &[Vector3<f64>],
+    model: &ObjectModel,
+    filter: &ScalingSeriesParams,
+    analysis: &AnalysisParams,
+) -> Result<Analysis, ParamError> {
+    let mut an = analyse(&est.particles, &model.symmetry, analysis)?;
+    let fit = crate::analysis::fit_check(
+        &est.most_likely_terms,
+        est.kept_terms,
+        filter.inlier_fraction,
+        filter.noise_sigma_m,
+        crate::estimation::scaling_series::cloud_radius(cloud),
+        model.shape.extent_radius(),
+    );
+    crate::analysis::apply_fit(&mut an.verdict, fit, analysis);
+    Ok(an)
 }
 
 /// Builds the estimation report object.
@@ -309,45 +362,19 @@ pub fn acquire_cloud(scene: &Scene) -> Result<SensorReport, PipelineError> {
     })
 }
 
-/// Runs every stage that exists on a scene.
+/// Runs every stage on a scene through the stage graph ([`RunState::run_all`]); `ctl` carries
+/// progress and cancellation.
 pub fn run_scene(
     scene: &Scene,
-    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+    ctl: &crate::control::Control,
 ) -> Result<(RunReport, Estimate, Analysis), PipelineError> {
-    let t = Instant::now();
-    let f = &scene.file;
-    let sensor = acquire_cloud(scene)?;
-    let cloud = sensor.cloud();
-    let view = Some(scene.rig.viewpoint());
-    let (est, an) = estimate_and_analyse(&cloud, &scene.model, view, &f.filter, &f.analysis, f.seed, progress)?;
-    let estimation = estimation_report(&est, &an, view, &f.filter, &f.analysis, f.seed);
-    let icp = run_icp(&cloud, &scene.model, &f.icp, &scene.true_pose)?;
-    let evaluation = evaluate(&est, &an, &scene.true_pose, &scene.model);
-    let grasp = crate::grasp::rank_grasps(
-        &scene.grasp_setup,
-        &scene.model,
-        &est.particles,
-        &est.particles[est.most_likely].pose,
-        &f.grasp,
-        derive_seed(f.seed, stage_seed::GRASP, 0),
-    )?;
-    let planning = plan_best(scene, &est, &grasp)?;
-    let report = RunReport {
-        scene: scene.name.clone(),
-        scene_file: scene.path.as_ref().map(|p| p.display().to_string()),
-        seed: f.seed,
-        object: scene.model.shape.describe(),
-        true_pose: scene.true_pose,
-        parameters: f.clone(),
-        sensor,
-        estimation,
-        icp,
-        evaluation,
-        grasp,
-        planning,
-        wall_ms: ms_since(t),
+    let mut state = RunState::new(scene.clone());
+    state.run_all(ctl)?;
+    let report = state.report().ok_or(PipelineError::MissingInput { stage: Stage::Planning, input: Stage::Grasp })?;
+    let (Some(est), Some(an)) = (&state.estimate, &state.analysis) else {
+        return Err(PipelineError::MissingInput { stage: Stage::Analysis, input: Stage::Estimation });
     };
-    Ok((report, est, an))
+    Ok((report, (**est).clone(), (**an).clone()))
 }
 
 /// Plans the reach to the best grasp, when planning is enabled (a report saying why when there is
@@ -357,13 +384,25 @@ pub fn plan_best(
     est: &Estimate,
     grasp: &crate::grasp::GraspReport,
 ) -> Result<Option<crate::planning::PlanningReport>, PipelineError> {
+    plan_best_ctl(scene, est, grasp, &crate::control::Control::default())
+}
+
+/// [`plan_best`] under a [`crate::control::Control`].
+pub fn plan_best_ctl(
+    scene: &Scene,
+    est: &Estimate,
+    grasp: &crate::grasp::GraspReport,
+    ctl: &crate::control::Control,
+) -> Result<Option<crate::planning::PlanningReport>, PipelineError> {
     let f = &scene.file;
     if !f.planning.enabled {
         return Ok(None);
     }
     let field = crate::planning::CostField::new(&scene.grasp_setup, &scene.model, &est.particles, &f.planning.cost)?;
     let seed = derive_seed(f.seed, stage_seed::PLANNING, 0);
-    Ok(Some(crate::planning::plan_ranked(&field, grasp, &f.planning, seed)?))
+    crate::planning::plan_ranked_ctl(&field, grasp, &f.planning, seed, ctl)
+        .map(Some)
+        .map_err(|e| PipelineError::from_failure(e, Stage::Planning))
 }
 
 /// Writes the particles as CSV: index, pose, weight, potential, cluster, main-group flag.

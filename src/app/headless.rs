@@ -1,0 +1,139 @@
+//! The whole workbench window drawn offscreen: `posegrasp gui --screenshot`, the README's picture
+//! and the UI tests.
+//!
+//! How it works: an [`egui::Context`] runs the workbench's UI on synthetic input (the window's
+//! size, optional pointer events), the shapes are tessellated and drawn by egui-wgpu's renderer
+//! into a texture on a headless device (GL through EGL, or Vulkan — llvmpipe / lavapipe without a
+//! GPU), and the texture is read back. The 3-D view is painted by the project's renderer on the
+//! same device, exactly as in the window.
+
+use super::{Gpu, Workbench};
+use crate::render::{RenderContext, RenderError};
+use eframe::egui;
+use eframe::egui_wgpu;
+use std::sync::Arc;
+
+/// The format the window is drawn in (gamma space, as egui prefers).
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// A headless GPU for the workbench on `backend` (see [`crate::render::backends_for`]).
+pub fn headless_gpu(backend: Option<&str>) -> Result<Gpu, RenderError> {
+    let ctx: &'static RenderContext = Box::leak(Box::new(RenderContext::headless(backend)?));
+    let renderer = egui_wgpu::Renderer::new(&ctx.device, FORMAT, egui_wgpu::RendererOptions::default());
+    Ok(Gpu { ctx, egui: Arc::new(egui::mutex::RwLock::new(renderer)) })
+}
+
+/// An offscreen window: the egui context and the GPU it draws with.
+pub struct Offscreen {
+    pub ctx: egui::Context,
+    pub gpu: Gpu,
+    pub size: [u32; 2],
+}
+
+impl Offscreen {
+    pub fn new(gpu: Gpu, width: u32, height: u32) -> Self {
+        let ctx = egui::Context::default();
+        ctx.set_visuals(egui::Visuals::light());
+        Self { ctx, gpu, size: [width.clamp(64, 8192), height.clamp(64, 8192)] }
+    }
+
+    /// One frame of `bench` with `events` (pointer, keys); returns the window's pixels.
+    pub fn frame(&self, bench: &mut Workbench, events: Vec<egui::Event>) -> Result<image::RgbaImage, String> {
+        let [w, h] = self.size;
+        let input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32, h as f32))),
+            events,
+            ..Default::default()
+        };
+        let mut full = self.ctx.run_ui(input, |ui| bench.ui(ui));
+        let mut textures = std::mem::take(&mut full.textures_delta);
+        let device = &self.gpu.ctx.device;
+        let queue = &self.gpu.ctx.queue;
+        let prims = self.ctx.tessellate(full.shapes, full.pixels_per_point);
+        let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [w, h], pixels_per_point: full.pixels_per_point };
+        let target = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("workbench window"),
+            size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = target.create_view(&Default::default());
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut r = self.gpu.egui.write();
+            for (id, deltas) in &textures.set {
+                for delta in deltas {
+                    r.update_texture(device, queue, *id, delta);
+                }
+            }
+            let extra = r.update_buffers(device, queue, &mut encoder, &prims, &screen);
+            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("egui"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    resolve_target: None,
+                    depth_slice: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            let mut pass = pass.forget_lifetime();
+            r.render(&mut pass, &prims, &screen);
+            drop(pass);
+            queue.submit(extra);
+            for id in &textures.free {
+                r.free_texture(id);
+            }
+            textures.clear();
+        }
+        let bytes_per_row = (w * 4).div_ceil(256) * 256;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("workbench read-back"),
+            size: (bytes_per_row * h) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            target.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(bytes_per_row),
+                    rows_per_image: Some(h),
+                },
+            },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        );
+        queue.submit([encoder.finish()]);
+        let data = crate::render::renderer::read_buffer(self.gpu.ctx, &buffer).map_err(|e| e.to_string())?;
+        let mut img = image::RgbaImage::new(w, h);
+        for y in 0..h {
+            let row = &data[(y * bytes_per_row) as usize..(y * bytes_per_row + w * 4) as usize];
+            img.as_mut()[(y * w * 4) as usize..((y + 1) * w * 4) as usize].copy_from_slice(row);
+        }
+        Ok(img)
+    }
+
+    /// A click at `pos` (two frames: press, release).
+    pub fn click(&self, bench: &mut Workbench, pos: egui::Pos2) -> Result<image::RgbaImage, String> {
+        let press = |pressed| egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Default::default(),
+        };
+        self.frame(bench, vec![egui::Event::PointerMoved(pos), press(true)])?;
+        self.frame(bench, vec![press(false)])
+    }
+}

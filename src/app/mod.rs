@@ -1,0 +1,1025 @@
+//! The interactive workbench (`posegrasp gui`): an egui application on the stage graph.
+//!
+//! How it works: the window holds a [`RunState`] — the artifacts on screen — and a draft of the
+//! scene file being edited. Editing a parameter re-validates the draft with the stages' own
+//! `validate()` (an error is shown beside its field and nothing runs); a valid edit is applied to
+//! the state with [`RunState::set_scene_file`], which invalidates what it changes, and — with
+//! auto-run, 250 ms after the last edit, or on "Run from here" — the state is handed to the
+//! worker thread ([`worker`]), which runs the missing stages and sends the state back after
+//! each one, so that every artifact appears as soon as it exists. The UI thread only draws: the
+//! 3-D view is painted by the project's renderer into a texture on eframe's own wgpu device
+//! (registered with egui-wgpu, no read-back), re-painted only when the camera, the size, the
+//! layers or the artifacts change; the stereo captures with their overlays are rendered when a
+//! run's estimate changes. The same drawing code renders the whole window offscreen
+//! ([`headless`]) for `--screenshot`, the README and the tests.
+
+pub mod headless;
+pub mod params_ui;
+pub mod worker;
+
+use crate::control::Control;
+use crate::pipeline::{RunState, Stage};
+use crate::render::camera::look_at;
+use crate::render::views::{frame_3d, Eye, Figures, RunView, View};
+use crate::render::RenderContext;
+use crate::scene::{Scene, SceneFile};
+use eframe::egui;
+use eframe::egui_wgpu;
+use nalgebra::Vector3;
+use params_ui::FieldError;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// The GPU the workbench draws with: a render context on the window's device and the egui
+/// renderer that shows its textures.
+#[derive(Clone)]
+pub struct Gpu {
+    pub ctx: &'static RenderContext,
+    pub egui: Arc<egui::mutex::RwLock<egui_wgpu::Renderer>>,
+}
+
+impl Gpu {
+    /// The GPU of an eframe window (its device, shared with the project's renderer).
+    pub fn from_eframe(rs: &egui_wgpu::RenderState) -> Self {
+        let ctx = RenderContext {
+            instance: rs.instance.clone(),
+            adapter: rs.adapter.clone(),
+            device: rs.device.clone(),
+            queue: rs.queue.clone(),
+        };
+        // The context lives as long as the application.
+        Self { ctx: Box::leak(Box::new(ctx)), egui: rs.renderer.clone() }
+    }
+}
+
+/// The 3-D view's texture as egui samples it: the renderer's sRGB bytes read without decoding.
+const SAMPLED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// The central view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tab {
+    Scene3d,
+    Stereo,
+    Both,
+}
+
+/// What the 3-D view draws.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Layers {
+    pub cloud: bool,
+    pub particles: bool,
+    pub grasps: bool,
+    pub paths: bool,
+    /// How many of the best grasps are drawn as ghosts.
+    pub top_grasps: usize,
+}
+
+impl Default for Layers {
+    fn default() -> Self {
+        Self { cloud: true, particles: true, grasps: true, paths: true, top_grasps: 6 }
+    }
+}
+
+/// An orbiting camera about a target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Orbit {
+    pub target: Vector3<f64>,
+    pub distance: f64,
+    /// Azimuth and elevation of the eye seen from the target (radians).
+    pub yaw: f64,
+    pub pitch: f64,
+    pub fov_y_deg: f64,
+}
+
+impl Orbit {
+    /// The overview preset: the object from the front-right, above, the robot in view.
+    pub fn overview(scene: &Scene) -> Self {
+        let from = Vector3::new(0.9, -0.8, 0.65);
+        Self::from_direction(scene, from, 1.4)
+    }
+
+    /// Looking at the object from `from` (a direction) at `distance`.
+    pub fn from_direction(scene: &Scene, from: Vector3<f64>, distance: f64) -> Self {
+        let f = from.normalize();
+        Self {
+            target: scene.true_pose.translation.vector,
+            distance,
+            yaw: f.y.atan2(f.x),
+            pitch: f.z.asin(),
+            fov_y_deg: scene.file.render.fov_y_deg,
+        }
+    }
+
+    /// From the cameras (the paper's stereo viewpoint).
+    pub fn from_cameras(scene: &Scene) -> Self {
+        let eye = scene.rig.viewpoint();
+        let d = eye - scene.true_pose.translation.vector;
+        Self::from_direction(scene, d, d.norm())
+    }
+
+    pub fn eye(&self) -> Vector3<f64> {
+        let (cp, sp) = (self.pitch.cos(), self.pitch.sin());
+        self.target + self.distance * Vector3::new(cp * self.yaw.cos(), cp * self.yaw.sin(), sp)
+    }
+
+    pub fn camera(&self, width: u32, height: u32) -> crate::perception::camera::Camera {
+        look_at(self.eye(), self.target, Vector3::z(), self.fov_y_deg, width, height)
+    }
+}
+
+/// A run in progress on the worker.
+struct Running {
+    id: u64,
+    control: Control,
+    started: Instant,
+}
+
+/// The 3-D view's texture and what it shows.
+struct View3d {
+    texture: wgpu::Texture,
+    shown: wgpu::Texture,
+    id: egui::TextureId,
+    size: [u32; 2],
+    /// The inputs it was drawn from (redrawn when they change).
+    key: Option<(Orbit, Layers, u64, Option<usize>)>,
+}
+
+/// The workbench's state.
+pub struct Workbench {
+    gpu: Option<Gpu>,
+    figures: Option<Figures<'static>>,
+    pub state: RunState,
+    /// The scene file being edited, as JSON, and the defaults of every section.
+    draft: Value,
+    defaults: Value,
+    pub edit_error: Option<FieldError>,
+    pub dirty_since: Option<Instant>,
+    pub auto_run: bool,
+    worker: worker::Worker,
+    running: Option<Running>,
+    next_id: u64,
+    /// Bumped whenever the artifacts change (the views redraw).
+    generation: u64,
+    pub last_error: Option<String>,
+    pub message: Option<String>,
+    pub tab: Tab,
+    pub layers: Layers,
+    pub orbit: Orbit,
+    view3d: Option<View3d>,
+    stereo: Option<(egui::TextureHandle, egui::TextureHandle, u64)>,
+    pub selected_grasp: Option<usize>,
+    path_field: String,
+    save_field: String,
+    pub recent: Vec<PathBuf>,
+    pub stage_ms: [Option<f64>; 6],
+    wake: Arc<dyn Fn() + Send + Sync>,
+}
+
+/// The defaults of every section that has them (the object has none: it is the scene's).
+fn section_defaults() -> Value {
+    fn v<T: serde::Serialize>(t: T) -> Value {
+        serde_json::to_value(t).unwrap_or(Value::Null)
+    }
+    serde_json::json!({
+        "table": v(crate::scene::TableSpec::default()),
+        "cameras": v(crate::scene::CameraSpec::default()),
+        "sensor": v(crate::perception::stereo_sim::SensorParams::default()),
+        "filter": v(crate::estimation::ScalingSeriesParams::default()),
+        "analysis": v(crate::analysis::AnalysisParams::default()),
+        "icp": v(crate::estimation::IcpParams::default()),
+        "robot": v(crate::scene::RobotSpec::default()),
+        "hand": v(crate::scene::HandSpec::default()),
+        "grasp": v(crate::grasp::GraspParams::default()),
+        "planning": v(crate::planning::PlanningParams::default()),
+        "render": v(crate::scene::RenderSpec::default()),
+    })
+}
+
+/// The sections of the panel: (title, scene-file key, first stage it changes).
+const SECTIONS: [(&str, &str, Stage); 11] = [
+    ("Sensor / cloud", "sensor", Stage::Cloud),
+    ("Object", "object", Stage::Cloud),
+    ("Cameras", "cameras", Stage::Cloud),
+    ("Table", "table", Stage::Cloud),
+    ("Filter (Scaling Series)", "filter", Stage::Estimation),
+    ("Analysis", "analysis", Stage::Analysis),
+    ("ICP baseline", "icp", Stage::Icp),
+    ("Robot", "robot", Stage::Grasp),
+    ("Hand", "hand", Stage::Grasp),
+    ("Grasp ranking", "grasp", Stage::Grasp),
+    ("Planning", "planning", Stage::Planning),
+];
+
+impl Workbench {
+    /// A workbench on `scene`; `wake` asks the UI to repaint (from the worker thread).
+    pub fn new(scene: Scene, gpu: Option<Gpu>, wake: impl Fn() + Send + Sync + Clone + 'static) -> Self {
+        let draft = serde_json::to_value(&scene.file).unwrap_or(Value::Null);
+        let figures = gpu.as_ref().and_then(|g| Figures::new(g.ctx, &scene).ok());
+        let orbit = Orbit::overview(&scene);
+        let path_field = scene.path.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
+        let recent = scene.path.iter().cloned().collect();
+        Self {
+            gpu,
+            figures,
+            state: RunState::new(scene),
+            draft,
+            defaults: section_defaults(),
+            edit_error: None,
+            dirty_since: None,
+            auto_run: true,
+            worker: worker::Worker::start(wake.clone()),
+            wake: Arc::new(wake),
+            running: None,
+            next_id: 1,
+            generation: 0,
+            last_error: None,
+            message: None,
+            tab: Tab::Both,
+            layers: Layers::default(),
+            orbit,
+            view3d: None,
+            stereo: None,
+            selected_grasp: None,
+            save_field: String::new(),
+            path_field,
+            recent,
+            stage_ms: [None; 6],
+        }
+    }
+
+    /// Whether a run is in progress.
+    pub fn is_running(&self) -> bool {
+        self.running.is_some()
+    }
+
+    /// Sets one parameter by its dotted path (`filter.iterations`) to a JSON value, as the panel's
+    /// widget does; the edit is validated and applied (an error is kept in `edit_error`).
+    pub fn set_param(&mut self, path: &str, value: Value) -> Result<(), String> {
+        let mut node = &mut self.draft;
+        for key in path.split('.') {
+            node = node.get_mut(key).ok_or_else(|| format!("no parameter `{path}`"))?;
+        }
+        *node = value;
+        self.apply_draft();
+        match &self.edit_error {
+            Some(e) => Err(format!("{}: {}", e.field, e.message)),
+            None => Ok(()),
+        }
+    }
+
+    /// Validates the draft and, when valid, applies it to the state (invalidating what changed).
+    fn apply_draft(&mut self) {
+        let file: SceneFile = match serde_json::from_value(self.draft.clone()) {
+            Ok(f) => f,
+            Err(e) => {
+                self.edit_error = Some(FieldError { field: String::new(), message: e.to_string() });
+                return;
+            }
+        };
+        let mut next = self.state.clone();
+        match next.set_scene_file(file) {
+            Ok(()) => {
+                let rebuilt = !Arc::ptr_eq(&next.scene, &self.state.scene)
+                    && (next.scene.file.object != self.state.scene.file.object
+                        || next.scene.file.robot != self.state.scene.file.robot
+                        || next.scene.file.hand != self.state.scene.file.hand
+                        || next.scene.file.table != self.state.scene.file.table);
+                self.edit_error = None;
+                self.cancel();
+                self.state = next;
+                if rebuilt {
+                    self.figures = self.gpu.as_ref().and_then(|g| Figures::new(g.ctx, &self.state.scene).ok());
+                }
+                self.generation += 1;
+                self.dirty_since = Some(Instant::now());
+            }
+            Err(e) => {
+                let (field, message) = match &e {
+                    crate::scene::SceneError::Invalid { source, .. } => {
+                        (source.field.clone(), format!("{}: must be {}", source.value, source.allowed))
+                    }
+                    other => (String::new(), other.to_string()),
+                };
+                self.edit_error = Some(FieldError { field, message });
+            }
+        }
+    }
+
+    /// Re-runs from `stage` (it and everything downstream are recomputed).
+    pub fn run_from(&mut self, stage: Stage) {
+        if self.edit_error.is_some() {
+            return;
+        }
+        self.cancel();
+        self.state.invalidate(stage);
+        self.start();
+    }
+
+    /// Runs whatever is not computed yet.
+    pub fn start(&mut self) {
+        if self.edit_error.is_some() || Stage::ALL.iter().all(|&s| self.state.has(s)) {
+            return;
+        }
+        self.cancel();
+        let id = self.next_id;
+        self.next_id += 1;
+        let wake = self.worker_wake();
+        let control = self.worker.control(wake);
+        self.worker.submit(self.state.clone(), id, &control);
+        self.running = Some(Running { id, control, started: Instant::now() });
+        self.last_error = None;
+        self.dirty_since = None;
+    }
+
+    fn worker_wake(&self) -> impl Fn() + Send + Sync + 'static {
+        let w = self.wake.clone();
+        move || w()
+    }
+
+    /// Asks the running job to stop (its finished stages stay).
+    pub fn cancel(&mut self) {
+        if let Some(r) = self.running.take() {
+            r.control.cancel();
+        }
+    }
+
+    /// Takes the worker's updates; returns whether anything changed.
+    pub fn poll(&mut self) -> bool {
+        let mut changed = false;
+        while let Ok(u) = self.worker.updates.try_recv() {
+            let current = self.running.as_ref().map(|r| r.id);
+            match u {
+                // Keep the scene being edited; take the artifacts.
+                worker::Update::Stage { id, stage, state, ms }
+                    if Some(id) == current && Arc::ptr_eq(&state.scene, &self.state.scene) =>
+                {
+                    self.state = *state;
+                    self.stage_ms[stage as usize] = Some(ms);
+                    self.generation += 1;
+                    changed = true;
+                }
+                worker::Update::Done { id } if Some(id) == current => {
+                    self.running = None;
+                    changed = true;
+                }
+                worker::Update::Cancelled { id, stage } if Some(id) == current => {
+                    self.running = None;
+                    self.message = Some(format!("{stage}: cancelled"));
+                    changed = true;
+                }
+                worker::Update::Failed { id, stage, message } if Some(id) == current => {
+                    self.running = None;
+                    self.last_error = Some(format!("{stage} failed: {message}"));
+                    changed = true;
+                }
+                _ => {}
+            }
+        }
+        changed
+    }
+
+    /// Waits (polling) until no run is in progress or `timeout` passes; for tests and headless use.
+    pub fn wait_idle(&mut self, timeout: Duration) -> bool {
+        let t = Instant::now();
+        while self.running.is_some() && t.elapsed() < timeout {
+            self.poll();
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        self.poll();
+        self.running.is_none()
+    }
+
+    /// Opens a file: a scene replaces the workbench's scene; a cloud becomes the scene's cloud; a
+    /// mesh its object; a URDF its robot. The error names the file; nothing changes on error.
+    pub fn open(&mut self, path: &Path) -> Result<(), String> {
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        let abs = std::fs::canonicalize(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        match ext.as_str() {
+            "toml" => {
+                let scene = Scene::load(&abs).map_err(|e| e.to_string())?;
+                self.cancel();
+                self.draft = serde_json::to_value(&scene.file).unwrap_or(Value::Null);
+                self.figures = self.gpu.as_ref().and_then(|g| Figures::new(g.ctx, &scene).ok());
+                self.orbit = Orbit::overview(&scene);
+                self.state = RunState::new(scene);
+                self.edit_error = None;
+                self.generation += 1;
+                self.dirty_since = Some(Instant::now());
+            }
+            "ply" | "pcd" | "xyz" | "csv" | "txt" | "pts" | "off" if ext != "off" || is_cloud_off(&abs) => {
+                crate::geometry::cloud_io::load_cloud(&abs).map_err(|e| e.to_string())?;
+                self.set_param("sensor.cloud", Value::String(abs.display().to_string()))?;
+            }
+            "obj" | "stl" | "dae" | "off" => {
+                crate::geometry::mesh_io::load_mesh(&abs, 1.0).map_err(|e| e.to_string())?;
+                let old = self.draft.get("object").cloned();
+                if let Some(o) = self.draft.get_mut("object") {
+                    o["shape"] = Value::String("mesh".into());
+                    o["mesh"] = Value::String(abs.display().to_string());
+                }
+                self.apply_draft();
+                if let Some(e) = self.edit_error.take() {
+                    if let (Some(o), Some(old)) = (self.draft.get_mut("object"), old) {
+                        *o = old;
+                    }
+                    return Err(format!("{}: {}", path.display(), e.message));
+                }
+            }
+            "urdf" => {
+                crate::robot::RobotModel::load(&abs, &[]).map_err(|e| e.to_string())?;
+                self.set_param("robot.urdf", Value::String(abs.display().to_string()))?;
+            }
+            other => {
+                return Err(format!(
+                    "{}: cannot open a .{other} file (scenes .toml; clouds .ply .pcd .xyz .csv .txt .off; meshes .obj .stl .dae .off; robots .urdf)",
+                    path.display()
+                ))
+            }
+        }
+        self.recent.retain(|p| p != &abs);
+        self.recent.insert(0, abs);
+        self.recent.truncate(8);
+        Ok(())
+    }
+
+    /// The artifacts as the views take them, with the layer toggles applied.
+    fn run_view<'a>(state: &'a RunState, layers: &Layers, grasp: Option<&'a crate::grasp::GraspReport>) -> RunView<'a> {
+        let est = state.estimate.as_deref();
+        RunView {
+            particles: if layers.particles { est.map(|e| e.particles.as_slice()).unwrap_or(&[]) } else { &[] },
+            most_likely: est.filter(|_| layers.particles).map(|e| e.most_likely),
+            cloud: if layers.cloud { state.cloud.as_deref().map(|c| c.points.as_slice()).unwrap_or(&[]) } else { &[] },
+            analysis: state.analysis.as_deref(),
+            grasp: if layers.grasps { grasp } else { None },
+            planning: if layers.paths { state.planning.as_deref().and_then(|p| p.as_ref()) } else { None },
+            overview_grasps: layers.top_grasps,
+        }
+    }
+
+    /// The grasp report with the selected candidate drawn as the best one.
+    fn shown_grasps(&self) -> Option<crate::grasp::GraspReport> {
+        let g = self.state.grasp.as_deref()?;
+        let mut g = g.clone();
+        if let Some(s) = self.selected_grasp.filter(|&s| s < g.candidates.len()) {
+            g.best = Some(s);
+        }
+        Some(g)
+    }
+
+    /// Paints the 3-D view into its texture at `size` when its inputs changed.
+    fn update_view3d(&mut self, size: [u32; 2]) -> Option<egui::TextureId> {
+        let gpu = self.gpu.clone()?;
+        let size = [size[0].clamp(16, 4096), size[1].clamp(16, 4096)];
+        let key = (self.orbit, self.layers, self.generation, self.selected_grasp);
+        let device = &gpu.ctx.device;
+        if self.view3d.as_ref().is_none_or(|v| v.size != size) {
+            let make = |label, format, usage| {
+                device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+            };
+            // The renderer draws sRGB; egui draws in gamma space and samples the encoded bytes as
+            // they are: the picture is copied into a linear-format texture of the same bytes.
+            let texture = make(
+                "workbench 3-D view",
+                crate::render::COLOR_FORMAT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            );
+            let shown = make(
+                "workbench 3-D view (shown)",
+                SAMPLED_FORMAT,
+                wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            );
+            let view = shown.create_view(&Default::default());
+            let mut r = gpu.egui.write();
+            let id = match self.view3d.take() {
+                Some(old) => {
+                    r.update_egui_texture_from_wgpu_texture(device, &view, wgpu::FilterMode::Linear, old.id);
+                    old.id
+                }
+                None => r.register_native_texture(device, &view, wgpu::FilterMode::Linear),
+            };
+            self.view3d = Some(View3d { texture, shown, id, size, key: None });
+        }
+        let v3 = self.view3d.as_mut()?;
+        if v3.key != Some(key) {
+            let figs = self.figures.as_ref()?;
+            let grasps = if self.layers.grasps {
+                self.state.grasp.as_deref().map(|g| {
+                    let mut g = g.clone();
+                    if let Some(s) = self.selected_grasp.filter(|&s| s < g.candidates.len()) {
+                        g.best = Some(s);
+                    }
+                    g
+                })
+            } else {
+                None
+            };
+            let run = Self::run_view(&self.state, &self.layers, grasps.as_ref());
+            let cam = self.orbit.camera(size[0], size[1]);
+            let frame = frame_3d(&figs.graphics, &self.state.scene, &run, View::Overview, size[0], size[1], Some(cam));
+            let view = v3.texture.create_view(&Default::default());
+            match frame.and_then(|f| figs.single.paint(gpu.ctx, &f, &view)) {
+                Ok(()) => {
+                    let mut enc = device.create_command_encoder(&Default::default());
+                    enc.copy_texture_to_texture(
+                        v3.texture.as_image_copy(),
+                        v3.shown.as_image_copy(),
+                        wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                    );
+                    gpu.ctx.queue.submit([enc.finish()]);
+                    v3.key = Some(key);
+                }
+                Err(e) => self.last_error = Some(format!("3-D view: {e}")),
+            }
+        }
+        Some(v3.id)
+    }
+
+    /// Renders the stereo captures with their overlays when the estimate changed.
+    fn update_stereo(&mut self, ctx: &egui::Context) -> Option<(egui::TextureId, egui::TextureId, [f32; 2])> {
+        let gen = self.generation;
+        if self.stereo.as_ref().is_none_or(|s| s.2 != gen) {
+            let figs = self.figures.as_ref()?;
+            let grasps = self.shown_grasps();
+            let run = Self::run_view(&self.state, &self.layers, grasps.as_ref());
+            let mut tex = Vec::new();
+            for eye in [Eye::Left, Eye::Right] {
+                match figs.stereo_image(&self.state.scene, &run, eye) {
+                    Ok(img) => {
+                        let ci = egui::ColorImage::from_rgba_unmultiplied(
+                            [img.width() as usize, img.height() as usize],
+                            img.as_raw(),
+                        );
+                        tex.push(ctx.load_texture(format!("stereo {eye:?}"), ci, egui::TextureOptions::LINEAR));
+                    }
+                    Err(e) => {
+                        self.last_error = Some(format!("stereo view: {e}"));
+                        return None;
+                    }
+                }
+            }
+            let r = tex.pop()?;
+            let l = tex.pop()?;
+            self.stereo = Some((l, r, gen));
+        }
+        let (l, r, _) = self.stereo.as_ref()?;
+        Some((l.id(), r.id(), l.size_vec2().into()))
+    }
+
+    /// The whole window.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        if self.poll() {
+            ctx.request_repaint();
+        }
+        // Dropped files.
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect()
+        });
+        for p in dropped {
+            if let Err(e) = self.open(&p) {
+                self.last_error = Some(e);
+            }
+        }
+        // Debounced auto-run.
+        if let Some(t) = self.dirty_since {
+            if self.auto_run && self.edit_error.is_none() && self.running.is_none() {
+                if t.elapsed() >= Duration::from_millis(250) {
+                    self.start();
+                } else {
+                    ctx.request_repaint_after(Duration::from_millis(250) - t.elapsed());
+                }
+            }
+        }
+        if self.running.is_some() {
+            ctx.request_repaint_after(Duration::from_millis(30));
+        }
+        egui::Panel::left("parameters").resizable(true).default_size(330.0).size_range(240.0..=480.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| self.left_panel(ui));
+        });
+        egui::Panel::right("results").resizable(true).default_size(400.0).size_range(300.0..=560.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| self.right_panel(ui));
+        });
+        egui::CentralPanel::default().show(ui, |ui| self.central(ui));
+    }
+
+    fn left_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("posegrasp");
+        ui.horizontal(|ui| {
+            let ok = Path::new(&self.path_field).is_file();
+            let r = ui.add(
+                egui::TextEdit::singleline(&mut self.path_field)
+                    .desired_width(220.0)
+                    .hint_text("scene, cloud, mesh or URDF"),
+            );
+            if !self.path_field.is_empty() && !ok {
+                r.on_hover_text("no such file");
+            }
+            if ui.add_enabled(ok, egui::Button::new("Open")).clicked() {
+                let p = PathBuf::from(&self.path_field);
+                match self.open(&p) {
+                    Ok(()) => self.message = Some(format!("opened {}", p.display())),
+                    Err(e) => self.last_error = Some(e),
+                }
+            }
+        });
+        if !self.path_field.is_empty() && !Path::new(&self.path_field).is_file() {
+            ui.colored_label(egui::Color32::from_rgb(220, 50, 50), "no such file");
+        }
+        if !self.recent.is_empty() {
+            egui::CollapsingHeader::new("Recent").show(ui, |ui| {
+                for p in self.recent.clone() {
+                    if ui.link(p.display().to_string()).clicked() {
+                        if let Err(e) = self.open(&p) {
+                            self.last_error = Some(e);
+                        }
+                    }
+                }
+            });
+        }
+        ui.separator();
+        ui.horizontal(|ui| {
+            if ui.button("▶ Run").on_hover_text("run every stage that is not computed").clicked() {
+                self.start();
+            }
+            ui.checkbox(&mut self.auto_run, "auto-run");
+            if self.running.is_some() && ui.button("■ Cancel").clicked() {
+                self.cancel();
+            }
+        });
+        if let Some(r) = &self.running {
+            let p = self.worker.progress.lock().map(|p| p.clone()).unwrap_or_default();
+            ui.label(format!("running {} ({:.1} s)", p.stage, r.started.elapsed().as_secs_f64()));
+            ui.add(egui::ProgressBar::new(p.fraction as f32).text(p.label).show_percentage());
+        }
+        if let Some(e) = &self.edit_error {
+            if e.field.is_empty() {
+                ui.colored_label(egui::Color32::from_rgb(220, 50, 50), &e.message);
+            } else {
+                ui.colored_label(egui::Color32::from_rgb(220, 50, 50), format!("{} is invalid: nothing runs", e.field));
+            }
+        }
+        if let Some(e) = &self.last_error {
+            ui.colored_label(egui::Color32::from_rgb(220, 50, 50), e);
+        }
+        if let Some(m) = &self.message {
+            ui.label(m);
+        }
+        ui.separator();
+        let mut edited = false;
+        let mut run_from = None;
+        for (title, key, stage) in SECTIONS {
+            let default = self.defaults.get(key).cloned();
+            let error = self.edit_error.clone().filter(|e| e.field.starts_with(&format!("{key}.")));
+            let open = error.is_some();
+            egui::CollapsingHeader::new(title).id_salt(key).open(open.then_some(true)).show(ui, |ui| {
+                if ui.small_button(format!("Run from {stage}")).clicked() {
+                    run_from = Some(stage);
+                }
+                if let Some(v) = self.draft.get_mut(key) {
+                    edited |= params_ui::edit_object(ui, key, v, default.as_ref(), error.as_ref());
+                }
+            });
+        }
+        ui.horizontal(|ui| {
+            ui.label("seed");
+            if let Some(v) = self.draft.get_mut("seed") {
+                let mut s = v.as_u64().unwrap_or(0);
+                if ui.add(egui::DragValue::new(&mut s)).changed() {
+                    *v = Value::from(s);
+                    edited = true;
+                }
+            }
+        });
+        if edited {
+            self.apply_draft();
+        }
+        if let Some(s) = run_from {
+            self.run_from(s);
+        }
+        ui.separator();
+        egui::CollapsingHeader::new("Export").show(ui, |ui| self.export_ui(ui));
+    }
+
+    fn export_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.add(egui::TextEdit::singleline(&mut self.save_field).hint_text("folder or file").desired_width(200.0));
+        });
+        let target = PathBuf::from(&self.save_field);
+        ui.horizontal(|ui| {
+            if ui
+                .button("Scene TOML")
+                .on_hover_text("the edited parameters; `posegrasp run` reproduces this run")
+                .clicked()
+            {
+                let path = if target.extension().is_some() { target.clone() } else { target.join("scene.toml") };
+                self.message = Some(match save_scene(&self.state.scene, &path) {
+                    Ok(()) => format!("wrote {}", path.display()),
+                    Err(e) => e,
+                });
+            }
+            if ui.button("report.json + particles.csv").clicked() {
+                self.message = Some(match self.save_report(&target) {
+                    Ok(m) => m,
+                    Err(e) => e,
+                });
+            }
+            if ui.button("3-D PNG").clicked() {
+                let path = if target.extension().is_some() { target.clone() } else { target.join("view.png") };
+                self.message = Some(match self.export_png(&path, 1600, 1000) {
+                    Ok(()) => format!("wrote {}", path.display()),
+                    Err(e) => e,
+                });
+            }
+        });
+    }
+
+    fn save_report(&self, dir: &Path) -> Result<String, String> {
+        let rep = self.state.report().ok_or("the run is not complete")?;
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        crate::pipeline::write_json(&dir.join("report.json"), &rep).map_err(|e| e.to_string())?;
+        if let (Some(est), Some(an)) = (&self.state.estimate, &self.state.analysis) {
+            crate::pipeline::write_particles_csv(&dir.join("particles.csv"), est, an).map_err(|e| e.to_string())?;
+        }
+        Ok(format!("wrote report.json and particles.csv into {}", dir.display()))
+    }
+
+    /// The current 3-D view (camera and layers) rendered offscreen at `w` × `h` with its colour bar.
+    pub fn export_png(&self, path: &Path, w: u32, h: u32) -> Result<(), String> {
+        let (Some(gpu), Some(figs)) = (&self.gpu, &self.figures) else { return Err("no graphics adapter".into()) };
+        let grasps = self.shown_grasps();
+        let run = Self::run_view(&self.state, &self.layers, grasps.as_ref());
+        let f = frame_3d(&figs.graphics, &self.state.scene, &run, View::Overview, w, h, Some(self.orbit.camera(w, h)))
+            .map_err(|e| e.to_string())?;
+        let mut img = figs.multi.render(gpu.ctx, &f, false).map_err(|e| e.to_string())?.image;
+        crate::render::views::paint_colour_bar(&mut img, "likelihood / score", [20, 20, 20]);
+        img.save(path).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    fn right_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Verdict");
+        match self.state.analysis.as_deref() {
+            Some(an) => {
+                let v = &an.verdict;
+                let (text, colour) = match v.decision {
+                    crate::analysis::Decision::Grasp => ("GRASP", egui::Color32::from_rgb(40, 160, 70)),
+                    crate::analysis::Decision::ObserveAgain => ("OBSERVE AGAIN", egui::Color32::from_rgb(220, 140, 20)),
+                    crate::analysis::Decision::NoFit => ("NO FIT", egui::Color32::from_rgb(210, 50, 50)),
+                };
+                ui.label(egui::RichText::new(text).strong().size(20.0).color(colour));
+                ui.label(format!(
+                    "position σ {:.1} mm · orientation σ {:.1}° / {:.1}°",
+                    v.position_std_m * 1e3,
+                    v.rotation_std_1_deg,
+                    v.rotation_std_2_deg
+                ));
+                if let Some(f) = &v.fit {
+                    ui.label(format!("fit ratio {:.2} (kept RMS {:.1} mm)", f.ratio, f.kept_rms_m * 1e3));
+                }
+                for r in &v.reasons {
+                    ui.label(format!("• {r}"));
+                }
+                if let Some(est) = self.state.estimate.as_deref() {
+                    ui.label(format!("{} particles, {} clusters", est.particles.len(), an.clusters.len()));
+                }
+            }
+            None => {
+                ui.label("—");
+            }
+        }
+        ui.separator();
+        ui.heading("Stages");
+        egui::Grid::new("timings").striped(true).show(ui, |ui| {
+            ui.strong("stage");
+            ui.strong("ms");
+            ui.strong("runs");
+            ui.end_row();
+            for s in Stage::ALL {
+                ui.label(s.name());
+                if self.state.has(s) {
+                    ui.label(format!("{:.0}", self.state.wall_ms[s as usize]));
+                } else if self.running.is_some() {
+                    ui.label("…");
+                } else {
+                    ui.label("—");
+                }
+                ui.label(self.state.executions[s as usize].to_string());
+                ui.end_row();
+            }
+        });
+        ui.separator();
+        ui.heading("Grasps");
+        let Some(g) = self.state.grasp.clone() else {
+            ui.label("—");
+            return;
+        };
+        let mut order: Vec<usize> = (0..g.candidates.len()).collect();
+        order.sort_by(|&a, &b| g.candidates[b].score.total_cmp(&g.candidates[a].score).then(a.cmp(&b)));
+        ui.label(format!("{} candidates, {} hypotheses; best {:?}", g.candidates.len(), g.hypotheses, g.best));
+        egui::ScrollArea::vertical().id_salt("grasp table").max_height(320.0).show(ui, |ui| {
+            egui::Grid::new("grasps").striped(true).show(ui, |ui| {
+                for h in ["#", "approach", "roll", "offset", "score", "status"] {
+                    ui.strong(h);
+                }
+                ui.end_row();
+                for i in order {
+                    let c = &g.candidates[i];
+                    let sel = self.selected_grasp == Some(i);
+                    if ui.selectable_label(sel, i.to_string()).clicked() {
+                        self.selected_grasp = if sel { None } else { Some(i) };
+                    }
+                    let a = c.candidate.approach;
+                    ui.label(format!("{:+.1} {:+.1} {:+.1}", a[0], a[1], a[2]));
+                    ui.label(c.candidate.roll.to_string());
+                    ui.label(c.candidate.offset.to_string());
+                    ui.label(format!("{:.3}", c.score));
+                    ui.label(if c.status == "ok" { "ok".to_string() } else { c.status.chars().take(18).collect() })
+                        .on_hover_text(&c.status);
+                    ui.end_row();
+                }
+            });
+        });
+        if let Some(s) = self.selected_grasp.and_then(|s| g.candidates.get(s)) {
+            let ok = s.outcomes.iter().filter(|&&o| o).count();
+            ui.label(format!("selected: succeeds on {ok} of {} hypotheses", s.outcomes.len()));
+        }
+    }
+
+    fn central(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            ui.selectable_value(&mut self.tab, Tab::Scene3d, "3-D");
+            ui.selectable_value(&mut self.tab, Tab::Stereo, "Stereo");
+            ui.selectable_value(&mut self.tab, Tab::Both, "Both");
+            ui.separator();
+            ui.checkbox(&mut self.layers.cloud, "cloud");
+            ui.checkbox(&mut self.layers.particles, "particles");
+            ui.checkbox(&mut self.layers.grasps, "grasps");
+            ui.checkbox(&mut self.layers.paths, "paths");
+            ui.add(egui::DragValue::new(&mut self.layers.top_grasps).range(0..=144).prefix("top "));
+            ui.separator();
+            let scene = self.state.scene.clone();
+            if ui.button("overview").clicked() {
+                self.orbit = Orbit::overview(&scene);
+            }
+            if ui.button("cameras").clicked() {
+                self.orbit = Orbit::from_cameras(&scene);
+            }
+            if ui.button("top").clicked() {
+                self.orbit = Orbit::from_direction(&scene, Vector3::new(0.01, 0.0, 1.0), 0.8);
+            }
+            if ui.button("side").clicked() {
+                self.orbit = Orbit::from_direction(&scene, Vector3::new(0.0, -1.0, 0.15), 0.8);
+            }
+        });
+        let avail = egui::vec2(ui.max_rect().width().min(ui.available_width()), ui.available_height());
+        let ppp = ui.ctx().pixels_per_point();
+        match self.tab {
+            Tab::Scene3d => self.show_3d(ui, avail, ppp),
+            Tab::Stereo => self.show_stereo(ui, avail),
+            Tab::Both => {
+                let top = egui::vec2(avail.x, avail.y * 0.62);
+                self.show_3d(ui, top, ppp);
+                self.show_stereo(ui, egui::vec2(avail.x, avail.y * 0.36));
+            }
+        }
+    }
+
+    fn show_3d(&mut self, ui: &mut egui::Ui, size: egui::Vec2, ppp: f32) {
+        let px = [(size.x * ppp) as u32, (size.y * ppp) as u32];
+        let Some(id) = self.update_view3d(px) else {
+            ui.label(
+                "no graphics adapter: the 3-D view needs wgpu (install Mesa's drivers on a machine without a GPU)",
+            );
+            return;
+        };
+        let r = ui.add(egui::Image::new(egui::load::SizedTexture::new(id, size)).sense(egui::Sense::click_and_drag()));
+        if r.dragged_by(egui::PointerButton::Primary) {
+            let d = r.drag_delta();
+            self.orbit.yaw -= d.x as f64 * 0.01;
+            self.orbit.pitch = (self.orbit.pitch + d.y as f64 * 0.01).clamp(-1.5, 1.5);
+        }
+        if r.dragged_by(egui::PointerButton::Secondary) || r.dragged_by(egui::PointerButton::Middle) {
+            let d = r.drag_delta();
+            let eye = self.orbit.eye();
+            let fwd = (self.orbit.target - eye).normalize();
+            let right = fwd.cross(&Vector3::z()).try_normalize(1e-9).unwrap_or(Vector3::x());
+            let up = right.cross(&fwd);
+            let k = self.orbit.distance * 0.0015;
+            self.orbit.target += (-right * d.x as f64 + up * d.y as f64) * k;
+        }
+        if r.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.orbit.distance = (self.orbit.distance * (1.0 - scroll as f64 * 0.002)).clamp(0.05, 20.0);
+            }
+        }
+    }
+
+    fn show_stereo(&mut self, ui: &mut egui::Ui, size: egui::Vec2) {
+        let ctx = ui.ctx().clone();
+        let Some((l, r, img)) = self.update_stereo(&ctx) else {
+            ui.label("stereo view unavailable");
+            return;
+        };
+        let aspect = img[1] / img[0].max(1.0);
+        let width = size.x.min(ui.available_width());
+        let w = (width / 2.0 - 6.0).min(size.y / aspect.max(1e-3)).max(16.0);
+        let s = egui::vec2(w, w * aspect);
+        ui.horizontal(|ui| {
+            ui.add(egui::Image::new(egui::load::SizedTexture::new(l, s)));
+            ui.add(egui::Image::new(egui::load::SizedTexture::new(r, s)));
+        });
+    }
+}
+
+fn is_cloud_off(path: &Path) -> bool {
+    // An OFF file without faces is a cloud.
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty() && !l.starts_with('#'))
+                .nth(1)
+                .and_then(|l| l.split_whitespace().nth(1).and_then(|f| f.parse::<usize>().ok()))
+        })
+        .is_some_and(|faces| faces == 0)
+}
+
+/// Writes `scene`'s parameters as a scene TOML that `posegrasp run` reproduces (relative paths
+/// made absolute, so that the file works wherever it is saved).
+pub fn save_scene(scene: &Scene, path: &Path) -> Result<(), String> {
+    let mut f = scene.file.clone();
+    let dir = scene.path.as_ref().and_then(|p| p.parent()).map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from("."));
+    let abs = |p: &mut Option<String>| {
+        if let Some(s) = p.as_mut() {
+            if Path::new(s.as_str()).is_relative() {
+                *s = dir.join(&*s).display().to_string();
+            }
+        }
+    };
+    abs(&mut f.object.mesh);
+    abs(&mut f.sensor.cloud);
+    abs(&mut f.robot.urdf);
+    if f.hand.urdf.as_deref() != Some("robot") {
+        abs(&mut f.hand.urdf);
+    }
+    if f.name.is_none() {
+        f.name = Some(scene.name.clone());
+    }
+    let text = toml::to_string(&f).map_err(|e| format!("{}: {e}", path.display()))?;
+    if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+    }
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// eframe's application around the workbench.
+pub struct GuiApp {
+    pub bench: Workbench,
+}
+
+impl eframe::App for GuiApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        self.bench.ui(ui);
+    }
+}
+
+/// Opens the workbench window on `scene` (blocks until it closes).
+pub fn run_window(scene: Scene, size: (u32, u32)) -> Result<(), String> {
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([size.0 as f32, size.1 as f32])
+            .with_title(format!("posegrasp — {}", scene.name))
+            .with_drag_and_drop(true),
+        renderer: eframe::Renderer::Wgpu,
+        ..Default::default()
+    };
+    eframe::run_native(
+        "posegrasp",
+        options,
+        Box::new(move |cc| {
+            let gpu = cc.wgpu_render_state.as_ref().map(Gpu::from_eframe);
+            let ctx = cc.egui_ctx.clone();
+            let wake = move || ctx.request_repaint();
+            let mut bench = Workbench::new(scene, gpu, wake);
+            bench.start();
+            Ok(Box::new(GuiApp { bench }))
+        }),
+    )
+    .map_err(|e| {
+        format!(
+            "the window could not open: {e} (without a display run it under `xvfb-run`; without a graphics adapter install Mesa's drivers: `apt-get install -y libegl1 libgl1-mesa-dri mesa-vulkan-drivers`)"
+        )
+    })
+}

@@ -1,0 +1,142 @@
+//! Polishing the most likely particle to the mode of the trimmed likelihood (our addition,
+//! `filter.refine_mode`).
+//!
+//! How it works: the Scaling Series stops at the terminal radius δ* and its heaviest particle is a
+//! draw of the last cover, so it lies up to δ* (1.7 mm, 0.1°) from the mode of the likelihood —
+//! and on clouds that constrain the pose well (tactile points on every side) the last covers are
+//! too coarse to reach the bottom of the basin at all. From that particle, Gauss–Newton steps on
+//! the trimmed potential of Eq. 6 descend to the mode: each step pairs every measurement with its
+//! closest (visible, Eq. 4) surface point at the current pose, keeps the `inlier_fraction` best
+//! pairs (the same trimming as the likelihood), and solves the linearised point-to-plane least
+//! squares for a rigid update (6×6 normal equations). A step is taken only when the exact trimmed
+//! potential decreases (else it is halved, at most four times); the descent stops when no step
+//! helps or the update is below 1 µm and 1e-4°. The result is a local optimum no worse than the
+//! particle it started from; it never leaves the basin the filter chose.
+
+use super::measurement::{MeasurementModel, Scratch};
+use crate::geometry::ObjectModel;
+use crate::math::{pose, Pose};
+use nalgebra::{Matrix6, Point3, UnitQuaternion, Vector3, Vector6};
+
+/// Most Gauss–Newton steps of one refinement.
+const MAX_STEPS: usize = 40;
+
+/// Descends from `start` to a local minimum of `mm`'s trimmed potential; returns the pose and its
+/// potential (exact distances). `model`, `points` and `view` must be those of `mm`.
+pub fn refine_mode(
+    mm: &MeasurementModel,
+    model: &ObjectModel,
+    points: &[Vector3<f64>],
+    view: Option<Vector3<f64>>,
+    start: &Pose,
+    start_potential: f64,
+) -> (Pose, f64) {
+    let mut scratch = Scratch::default();
+    let (mut x, mut u) = (*start, start_potential);
+    let keep = mm.kept();
+    for _ in 0..MAX_STEPS {
+        let Some(step) = gauss_newton_step(model, points, view, &x, keep) else { break };
+        let (mut improved, mut scale) = (false, 1.0);
+        for _ in 0..5 {
+            let s = pose(
+                step.translation.vector * scale,
+                UnitQuaternion::from_scaled_axis(step.rotation.scaled_axis() * scale),
+            );
+            let candidate = s * x;
+            let uc = mm.potential(&candidate, &mut scratch);
+            if uc < u {
+                x = candidate;
+                u = uc;
+                improved = true;
+                break;
+            }
+            scale *= 0.5;
+        }
+        let small = step.translation.vector.norm() * scale < 1e-6 && step.rotation.angle().to_degrees() * scale < 1e-4;
+        if !improved || small {
+            break;
+        }
+    }
+    (x, u)
+}
+
+/// A measurement paired with its closest surface point.
+type Pair = (f64, Vector3<f64>, Vector3<f64>, Vector3<f64>);
+
+/// One linearised point-to-plane step on the `keep` closest pairs at pose `x`.
+fn gauss_newton_step(
+    model: &ObjectModel,
+    points: &[Vector3<f64>],
+    view: Option<Vector3<f64>>,
+    x: &Pose,
+    keep: usize,
+) -> Option<Pose> {
+    let inv = x.inverse();
+    let view_local = view.map(|v| (inv * Point3::from(v)).coords);
+    // (squared distance, surface point, its normal, measurement), world frame.
+    let mut pairs: Vec<Pair> = points
+        .iter()
+        .map(|d| {
+            let local = (inv * Point3::from(*d)).coords;
+            let sp = model.closest_visible_point(&local, view_local.as_ref());
+            let p = (x * Point3::from(sp.point)).coords;
+            ((d - p).norm_squared(), p, x.rotation * sp.normal, *d)
+        })
+        .collect();
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pairs.truncate(keep.max(6).min(pairs.len()));
+    let centre = pairs.iter().map(|p| p.1).sum::<Vector3<f64>>() / pairs.len() as f64;
+    let mut a = Matrix6::zeros();
+    let mut b = Vector6::zeros();
+    for (_, p, n, d) in &pairs {
+        // Rotation about the pairs' centre keeps the normal equations well conditioned.
+        let c = (p - centre).cross(n);
+        let j = Vector6::new(c.x, c.y, c.z, n.x, n.y, n.z);
+        let r = (p - d).dot(n);
+        a += j * j.transpose();
+        b -= j * r;
+    }
+    a += Matrix6::identity() * (1e-9 * (a.trace() + 1e-12));
+    let sol = a.cholesky()?.solve(&b);
+    let omega = Vector3::new(sol[0], sol[1], sol[2]);
+    let t = Vector3::new(sol[3], sol[4], sol[5]);
+    let rot = UnitQuaternion::from_scaled_axis(omega);
+    // Rotate about `centre`: p ↦ R(p − c) + c + t.
+    Some(pose(centre + t - rot * centre, rot))
+}
+
+/// The poses of `poses` that lie more than `pos` (m) or `rot` (radians) from every earlier one
+/// kept, in order.
+pub fn distinct_poses(poses: &[Pose], pos: f64, rot: f64) -> Vec<Pose> {
+    let mut out: Vec<Pose> = Vec::with_capacity(poses.len());
+    for p in poses {
+        let far = out.iter().all(|q| {
+            (p.translation.vector - q.translation.vector).norm() > pos || p.rotation.angle_to(&q.rotation) > rot
+        });
+        if far {
+            out.push(*p);
+        }
+    }
+    out
+}
+
+/// Indices of up to `k` particles: the least-potential one, then the next best ones that lie
+/// more than 1 cm or 10° from every one chosen so far (distinct basins).
+pub fn distinct_starts(poses: &[Pose], potentials: &[f64], k: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..poses.len()).collect();
+    order.sort_by(|&a, &b| potentials[a].total_cmp(&potentials[b]).then(a.cmp(&b)));
+    let mut out: Vec<usize> = Vec::with_capacity(k);
+    for i in order {
+        if out.len() == k {
+            break;
+        }
+        let far = out.iter().all(|&j| {
+            (poses[i].translation.vector - poses[j].translation.vector).norm() > 0.01
+                || poses[i].rotation.angle_to(&poses[j].rotation) > 10f64.to_radians()
+        });
+        if far {
+            out.push(i);
+        }
+    }
+    out
+}

@@ -1,0 +1,340 @@
+//! The stage graph: every front end (`run`, `estimate`, `render`, `bench`, the workbench, the
+//! tests) runs the pipeline through a [`RunState`].
+//!
+//! How it works: a [`Stage`] is a pure function from typed input artifacts to one output artifact
+//! (the cloud, the filter's estimate, the analysis, the ICP baseline, the grasp ranking, the reach
+//! plan); the dependencies are
+//!
+//! ```text
+//! scene ─▶ Cloud ─┬─▶ Estimation ─┬─▶ Analysis
+//!                 │               ├─▶ Grasp ──▶ Planning
+//!                 └─▶ Icp         │
+//! ```
+//! (Analysis also reads the cloud, for its fit test; Planning reads the estimate's particles.)
+//! A `RunState` holds each stage's artifact behind an `Arc`, so that a UI can read one while the
+//! next is computed on a copy of the state (cloning a `RunState` copies pointers only). Editing the
+//! scene ([`RunState::set_scene_file`]) invalidates by parameter section: `[filter]` invalidates
+//! Estimation and everything downstream, `[analysis]` only Analysis, `[icp]` only Icp, `[grasp]`
+//! Grasp and Planning, `[planning]` Planning; `[object]`, `[table]`, `[cameras]`, `[sensor]` and
+//! the seed rebuild the scene and invalidate everything; `[robot]` and `[hand]` rebuild the grasp
+//! set-up and invalidate Grasp and Planning. [`RunState::run_until`] then runs the invalid stages
+//! a target needs, in order, reusing the rest. Each stage's seed is derived from the scene seed
+//! and the stage, so re-running one stage reproduces a whole run bit for bit.
+
+use super::{
+    acquire_cloud, analyse_estimate, estimation_report, evaluate, run_icp, IcpReport, PipelineError, RunReport,
+    SensorReport,
+};
+use crate::analysis::Analysis;
+use crate::control::Control;
+use crate::estimation::scaling_series::scaling_series_ctl;
+use crate::estimation::Estimate;
+use crate::grasp::GraspReport;
+use crate::math::derive_seed;
+use crate::planning::PlanningReport;
+use crate::report::ms_since;
+use crate::scene::{Scene, SceneError, SceneFile};
+use nalgebra::Vector3;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// A stage of the pipeline, in execution order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// The measured cloud: simulated stereo, or the scene's cloud file.
+    Cloud,
+    /// The Scaling Series particle set.
+    Estimation,
+    /// Clusters, principal axes, the verdict and its fit test.
+    Analysis,
+    /// The ICP baseline (both variants).
+    Icp,
+    /// Candidate grasps scored by Eq. 7.
+    Grasp,
+    /// The reach to the best reachable grasp (T-RRT on Eq. 10, RRT-Connect baseline).
+    Planning,
+}
+
+impl Stage {
+    /// Every stage, in execution order.
+    pub const ALL: [Stage; 6] =
+        [Stage::Cloud, Stage::Estimation, Stage::Analysis, Stage::Icp, Stage::Grasp, Stage::Planning];
+
+    /// The stages whose artifacts this one reads.
+    pub fn inputs(self) -> &'static [Stage] {
+        match self {
+            Stage::Cloud => &[],
+            Stage::Estimation => &[Stage::Cloud],
+            Stage::Analysis => &[Stage::Cloud, Stage::Estimation],
+            Stage::Icp => &[Stage::Cloud],
+            Stage::Grasp => &[Stage::Estimation],
+            Stage::Planning => &[Stage::Estimation, Stage::Grasp],
+        }
+    }
+
+    /// This stage and every stage that depends on it, directly or not.
+    pub fn downstream(self) -> Vec<Stage> {
+        let mut out = vec![self];
+        for s in Stage::ALL {
+            if !out.contains(&s) && s.inputs().iter().any(|i| out.contains(i)) {
+                out.push(s);
+            }
+        }
+        out
+    }
+
+    /// Short name (as in reports and the workbench).
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Cloud => "cloud",
+            Stage::Estimation => "estimation",
+            Stage::Analysis => "analysis",
+            Stage::Icp => "icp",
+            Stage::Grasp => "grasp",
+            Stage::Planning => "planning",
+        }
+    }
+
+    fn index(self) -> usize {
+        self as usize
+    }
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The cloud stage's artifact.
+#[derive(Debug, Clone)]
+pub struct CloudArtifact {
+    /// As reported (source, points, outlier flags, error against the truth).
+    pub report: SensorReport,
+    /// The measured points, world frame.
+    pub points: Vec<Vector3<f64>>,
+}
+
+/// Every stage's artifact of one run, the scene they were computed from, and how often and how
+/// long each stage ran.
+#[derive(Debug, Clone)]
+pub struct RunState {
+    pub scene: Arc<Scene>,
+    pub cloud: Option<Arc<CloudArtifact>>,
+    pub estimate: Option<Arc<Estimate>>,
+    pub analysis: Option<Arc<Analysis>>,
+    pub icp: Option<Arc<Vec<IcpReport>>>,
+    pub grasp: Option<Arc<GraspReport>>,
+    /// `None` inside when planning is disabled.
+    pub planning: Option<Arc<Option<PlanningReport>>>,
+    /// Wall time of each stage's last execution (ms), indexed like [`Stage::ALL`].
+    pub wall_ms: [f64; 6],
+    /// How many times each stage was executed on this state (and the states it was cloned from).
+    pub executions: [usize; 6],
+}
+
+impl RunState {
+    /// A state with nothing computed.
+    pub fn new(scene: Scene) -> Self {
+        Self {
+            scene: Arc::new(scene),
+            cloud: None,
+            estimate: None,
+            analysis: None,
+            icp: None,
+            grasp: None,
+            planning: None,
+            wall_ms: [0.0; 6],
+            executions: [0; 6],
+        }
+    }
+
+    /// Whether `stage`'s artifact is present.
+    pub fn has(&self, stage: Stage) -> bool {
+        match stage {
+            Stage::Cloud => self.cloud.is_some(),
+            Stage::Estimation => self.estimate.is_some(),
+            Stage::Analysis => self.analysis.is_some(),
+            Stage::Icp => self.icp.is_some(),
+            Stage::Grasp => self.grasp.is_some(),
+            Stage::Planning => self.planning.is_some(),
+        }
+    }
+
+    /// Drops `stage`'s artifact and those of every stage downstream of it.
+    pub fn invalidate(&mut self, stage: Stage) {
+        for s in stage.downstream() {
+            match s {
+                Stage::Cloud => self.cloud = None,
+                Stage::Estimation => self.estimate = None,
+                Stage::Analysis => self.analysis = None,
+                Stage::Icp => self.icp = None,
+                Stage::Grasp => self.grasp = None,
+                Stage::Planning => self.planning = None,
+            }
+        }
+    }
+
+    /// Replaces the scene's parameters and invalidates what they change (see the module docs).
+    /// A file that does not validate changes nothing and is returned as the error.
+    pub fn set_scene_file(&mut self, file: SceneFile) -> Result<(), SceneError> {
+        let old = &self.scene.file;
+        if *old == file {
+            return Ok(());
+        }
+        let rebuild_all = old.seed != file.seed
+            || old.object != file.object
+            || old.table != file.table
+            || old.cameras != file.cameras
+            || old.sensor != file.sensor;
+        let rebuild_robot = old.robot != file.robot || old.hand != file.hand;
+        let mut invalid: Vec<Stage> = Vec::new();
+        if rebuild_all {
+            invalid.push(Stage::Cloud);
+        }
+        if old.filter != file.filter {
+            invalid.push(Stage::Estimation);
+        }
+        if old.analysis != file.analysis {
+            invalid.push(Stage::Analysis);
+        }
+        if old.icp != file.icp {
+            invalid.push(Stage::Icp);
+        }
+        if rebuild_robot || old.grasp != file.grasp {
+            invalid.push(Stage::Grasp);
+        }
+        if old.planning != file.planning {
+            invalid.push(Stage::Planning);
+        }
+        let dir = self.scene.path.as_ref().and_then(|p| p.parent()).unwrap_or(std::path::Path::new("."));
+        let mut scene = if rebuild_all || rebuild_robot {
+            Scene::from_file(file, dir)?
+        } else {
+            let mut s = (*self.scene).clone();
+            s.file = file;
+            s.validate_parameters()?;
+            s
+        };
+        scene.path.clone_from(&self.scene.path);
+        if scene.file.name.is_none() {
+            scene.name.clone_from(&self.scene.name);
+        }
+        self.scene = Arc::new(scene);
+        for s in invalid {
+            self.invalidate(s);
+        }
+        Ok(())
+    }
+
+    /// Runs the stages `target` needs that are not computed yet, then `target` itself.
+    pub fn run_until(&mut self, target: Stage, ctl: &Control) -> Result<(), PipelineError> {
+        for &input in target.inputs() {
+            if !self.has(input) {
+                self.run_until(input, ctl)?;
+            }
+        }
+        if !self.has(target) {
+            self.run_stage(target, ctl)?;
+        }
+        Ok(())
+    }
+
+    /// Runs every stage that is not computed yet.
+    pub fn run_all(&mut self, ctl: &Control) -> Result<(), PipelineError> {
+        for s in Stage::ALL {
+            self.run_until(s, ctl)?;
+        }
+        Ok(())
+    }
+
+    /// Executes `stage` now (its inputs must be present), replacing its artifact; stages
+    /// downstream are invalidated.
+    pub fn run_stage(&mut self, stage: Stage, ctl: &Control) -> Result<(), PipelineError> {
+        let t = Instant::now();
+        let scene = self.scene.clone();
+        let f = &scene.file;
+        let need = |s: Stage| PipelineError::MissingInput { stage, input: s };
+        ctl.check().map_err(|_| PipelineError::Cancelled(stage))?;
+        ctl.enter(stage.name());
+        match stage {
+            Stage::Cloud => {
+                let report = acquire_cloud(&scene)?;
+                let points = report.cloud();
+                self.invalidate(Stage::Cloud);
+                self.cloud = Some(Arc::new(CloudArtifact { report, points }));
+            }
+            Stage::Estimation => {
+                let cloud = self.cloud.clone().ok_or(need(Stage::Cloud))?;
+                let view = Some(scene.rig.viewpoint());
+                let seed = derive_seed(f.seed, super::stage_seed::FILTER, 0);
+                let est = scaling_series_ctl(&cloud.points, &scene.model, view, &f.filter, seed, ctl)
+                    .map_err(|e| PipelineError::from_estimation(e, stage))?;
+                self.invalidate(Stage::Estimation);
+                self.estimate = Some(Arc::new(est));
+            }
+            Stage::Analysis => {
+                let cloud = self.cloud.clone().ok_or(need(Stage::Cloud))?;
+                let est = self.estimate.clone().ok_or(need(Stage::Estimation))?;
+                let an = analyse_estimate(&est, &cloud.points, &scene.model, &f.filter, &f.analysis)?;
+                self.analysis = Some(Arc::new(an));
+            }
+            Stage::Icp => {
+                let cloud = self.cloud.clone().ok_or(need(Stage::Cloud))?;
+                self.icp = Some(Arc::new(run_icp(&cloud.points, &scene.model, &f.icp, &scene.true_pose)?));
+            }
+            Stage::Grasp => {
+                let est = self.estimate.clone().ok_or(need(Stage::Estimation))?;
+                let ml = est.particles[est.most_likely].pose;
+                let seed = derive_seed(f.seed, super::stage_seed::GRASP, 0);
+                let g = crate::grasp::rank_grasps_ctl(
+                    &scene.grasp_setup,
+                    &scene.model,
+                    &est.particles,
+                    &ml,
+                    &f.grasp,
+                    seed,
+                    ctl,
+                )
+                .map_err(|e| PipelineError::from_failure(e, stage))?;
+                self.invalidate(Stage::Grasp);
+                self.grasp = Some(Arc::new(g));
+            }
+            Stage::Planning => {
+                let est = self.estimate.clone().ok_or(need(Stage::Estimation))?;
+                let grasp = self.grasp.clone().ok_or(need(Stage::Grasp))?;
+                let plan = super::plan_best_ctl(&scene, &est, &grasp, ctl)?;
+                self.planning = Some(Arc::new(plan));
+            }
+        }
+        self.wall_ms[stage.index()] = ms_since(t);
+        self.executions[stage.index()] += 1;
+        Ok(())
+    }
+
+    /// The report of a complete run (every stage computed), built from the artifacts.
+    pub fn report(&self) -> Option<RunReport> {
+        let scene = &self.scene;
+        let f = &scene.file;
+        let (cloud, est, an) = (self.cloud.as_ref()?, self.estimate.as_ref()?, self.analysis.as_ref()?);
+        let view = Some(scene.rig.viewpoint());
+        let mut estimation = estimation_report(est, an, view, &f.filter, &f.analysis, f.seed);
+        estimation.wall_ms = est.wall_ms + an.wall_ms;
+        Some(RunReport {
+            scene: scene.name.clone(),
+            scene_file: scene.path.as_ref().map(|p| p.display().to_string()),
+            seed: f.seed,
+            object: scene.model.shape.describe(),
+            true_pose: scene.true_pose,
+            parameters: f.clone(),
+            sensor: cloud.report.clone(),
+            estimation,
+            icp: (**self.icp.as_ref()?).clone(),
+            evaluation: evaluate(est, an, &scene.true_pose, &scene.model),
+            grasp: (**self.grasp.as_ref()?).clone(),
+            planning: (**self.planning.as_ref()?).clone(),
+            wall_ms: self.wall_ms.iter().sum(),
+        })
+    }
+}

@@ -1,0 +1,170 @@
+//! The workbench driven headlessly: a parameter edited as the panel does re-runs from its stage
+//! and gives what `posegrasp run` gives; an invalid value is shown and starts nothing; Cancel
+//! during planning keeps the estimate and the ranking and a re-run completes; the saved scene
+//! reproduces the run bit for bit; a bad file names itself and changes nothing; the whole window
+//! renders offscreen (GL pinned) and selecting a grasp changes its pixels.
+
+mod common;
+
+use posegrasp::app::headless::{headless_gpu, Offscreen};
+use posegrasp::app::{save_scene, Tab, Workbench};
+use posegrasp::pipeline::Stage;
+use serde_json::json;
+use std::time::Duration;
+
+const LONG: Duration = Duration::from_secs(600);
+
+fn strip(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            m.retain(|k, _| !k.ends_with("wall_ms"));
+            m.values_mut().for_each(strip);
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+        _ => {}
+    }
+}
+
+fn canonical<T: serde::Serialize>(r: &T) -> serde_json::Value {
+    let mut v = serde_json::to_value(r).unwrap();
+    strip(&mut v);
+    v
+}
+
+#[test]
+fn a_filter_edit_reruns_from_the_filter_and_equals_posegrasp_run() {
+    let scene = common::load("box_front");
+    let mut wb = Workbench::new(scene.clone(), None, || {});
+    wb.start();
+    assert!(wb.wait_idle(LONG) && wb.last_error.is_none(), "{:?}", wb.last_error);
+    assert_eq!(wb.state.executions, [1; 6]);
+    wb.set_param("filter.iterations", json!(20)).unwrap();
+    // The cloud and ICP are kept; the rest re-runs (auto-run starts it after the debounce).
+    assert!(wb.state.has(Stage::Cloud) && wb.state.has(Stage::Icp) && !wb.state.has(Stage::Estimation));
+    wb.start();
+    assert!(wb.wait_idle(LONG) && wb.last_error.is_none(), "{:?}", wb.last_error);
+    assert_eq!(wb.state.executions, [1, 2, 2, 1, 2, 2]);
+    let ui = wb.state.report().expect("complete");
+    let mut edited = scene.clone();
+    edited.file.filter.iterations = 20;
+    let (cli, _, _) = posegrasp::pipeline::run_scene(&edited, &Default::default()).unwrap();
+    assert_eq!(canonical(&ui.estimation), canonical(&cli.estimation), "the estimate and verdict");
+    assert_eq!(canonical(&ui.grasp), canonical(&cli.grasp), "the ranking");
+    // Saved as a scene file, the edited parameters reproduce the run bit for bit.
+    let dir = common::temp_dir("workbench_save");
+    let path = dir.join("edited.toml");
+    save_scene(&wb.state.scene, &path).unwrap();
+    let reloaded = posegrasp::scene::Scene::load(&path).unwrap();
+    let (again, _, _) = posegrasp::pipeline::run_scene(&reloaded, &Default::default()).unwrap();
+    let (mut a, mut b) = (canonical(&again), canonical(&ui));
+    for v in [&mut a, &mut b] {
+        v.as_object_mut().unwrap().retain(|k, _| k != "scene_file" && k != "scene");
+    }
+    assert!(a == b, "the saved scene reproduces the run");
+}
+
+#[test]
+fn an_invalid_value_is_shown_and_starts_nothing() {
+    let mut wb = Workbench::new(common::load("ball"), None, || {});
+    let before = wb.state.scene.file.clone();
+    let e = wb.set_param("filter.inlier_fraction", json!(1.5)).unwrap_err();
+    assert!(e.contains("filter.inlier_fraction") && e.contains("(0, 1]"), "{e}");
+    assert_eq!(wb.edit_error.as_ref().unwrap().field, "filter.inlier_fraction");
+    wb.start();
+    assert!(!wb.is_running(), "nothing runs with an invalid value");
+    assert_eq!(wb.state.scene.file, before);
+    assert!(wb.set_param("filter.no_such_field", json!(1)).is_err());
+    // Fixing it clears the error.
+    wb.set_param("filter.inlier_fraction", json!(0.8)).unwrap();
+    assert!(wb.edit_error.is_none());
+}
+
+#[test]
+fn cancel_during_planning_keeps_the_estimate_and_ranking_and_a_rerun_completes() {
+    let mut wb = Workbench::new(common::load("box_front"), None, || {});
+    wb.start();
+    let t = std::time::Instant::now();
+    while !wb.state.has(Stage::Grasp) && t.elapsed() < LONG {
+        wb.poll();
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    assert!(wb.state.has(Stage::Grasp));
+    if wb.is_running() {
+        wb.cancel();
+        std::thread::sleep(Duration::from_millis(100));
+        wb.poll();
+    }
+    assert!(wb.state.has(Stage::Estimation) && wb.state.has(Stage::Analysis) && wb.state.has(Stage::Grasp));
+    wb.start();
+    assert!(wb.wait_idle(LONG) && wb.last_error.is_none(), "{:?}", wb.last_error);
+    assert!(wb.state.has(Stage::Planning));
+    let (cli, _, _) = posegrasp::pipeline::run_scene(&wb.state.scene, &Default::default()).unwrap();
+    assert_eq!(canonical(&wb.state.report().unwrap().planning), canonical(&cli.planning));
+}
+
+#[test]
+fn a_bad_file_names_itself_and_changes_nothing() {
+    let mut wb = Workbench::new(common::load("ball"), None, || {});
+    let dir = common::temp_dir("workbench_bad");
+    let bad = dir.join("broken.ply");
+    std::fs::write(&bad, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n").unwrap();
+    let before = wb.state.scene.file.clone();
+    let e = wb.open(&bad).unwrap_err();
+    assert!(e.contains("broken.ply"), "{e}");
+    let odd = dir.join("notes.docx");
+    std::fs::write(&odd, "x").unwrap();
+    assert!(wb.open(&odd).unwrap_err().contains("notes.docx"));
+    assert_eq!(wb.state.scene.file, before);
+}
+
+/// Compares with `tests/snapshots/<name>.png` as the render tests do (per-pixel tolerance 24,
+/// at most 0.5 % of the pixels beyond it), writing the reference when it is missing.
+fn snapshot(name: &str, img: &image::RgbaImage) {
+    let refs = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots");
+    let path = refs.join(format!("{name}.png"));
+    if std::env::var("POSEGRASP_UPDATE_SNAPSHOTS").is_ok_and(|v| v == "1")
+        || !path.exists() && std::env::var("CI").is_err()
+    {
+        img.save(&path).unwrap();
+        return;
+    }
+    let reference = image::open(&path).unwrap().to_rgba8();
+    assert_eq!(reference.dimensions(), img.dimensions(), "{name}: size");
+    let bad = img.pixels().zip(reference.pixels()).filter(|(p, q)| (0..3).any(|k| p[k].abs_diff(q[k]) > 24)).count();
+    let allowed = (img.width() * img.height()) as usize / 200;
+    if bad > allowed {
+        let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
+        img.save(out.join(format!("{name}.new.png"))).unwrap();
+        panic!("{name}: {bad} pixels differ (allowed {allowed}); see {}/{name}.new.png", out.display());
+    }
+}
+
+#[test]
+fn the_window_renders_offscreen_and_a_selected_grasp_changes_its_pixels() {
+    let gpu = match headless_gpu(Some("gl")) {
+        Ok(g) => g,
+        Err(e) => panic!("a GL adapter is needed (Mesa's llvmpipe): {e}"),
+    };
+    let off = Offscreen::new(gpu.clone(), 1280, 800);
+    let mut wb = Workbench::new(common::load("box_front"), Some(gpu), || {});
+    wb.start();
+    assert!(wb.wait_idle(LONG));
+    wb.tab = Tab::Scene3d;
+    off.frame(&mut wb, vec![]).unwrap();
+    let plain = off.frame(&mut wb, vec![]).unwrap();
+    snapshot("workbench_box_front_3d", &plain);
+    let g = wb.state.grasp.clone().unwrap();
+    // The worst kept candidate, drawn as the selected (opaque) one.
+    let worst = (0..g.candidates.len())
+        .filter(|&i| g.candidates[i].status == "ok")
+        .min_by(|&a, &b| g.candidates[a].score.total_cmp(&g.candidates[b].score));
+    wb.selected_grasp = worst;
+    let selected = off.frame(&mut wb, vec![]).unwrap();
+    let changed = plain.pixels().zip(selected.pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 200, "selecting a grasp changed only {changed} pixels");
+    wb.selected_grasp = None;
+    wb.tab = Tab::Stereo;
+    off.frame(&mut wb, vec![]).unwrap();
+    let stereo = off.frame(&mut wb, vec![]).unwrap();
+    snapshot("workbench_box_front_stereo", &stereo);
+}
