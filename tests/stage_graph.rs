@@ -9,21 +9,9 @@ use posegrasp::control::Control;
 use posegrasp::pipeline::{RunState, Stage};
 use std::time::{Duration, Instant};
 
-/// The report as JSON with every wall time removed (they are the only fields that may differ).
+/// The report with every wall time removed.
 fn canonical(state: &RunState) -> serde_json::Value {
-    fn strip(v: &mut serde_json::Value) {
-        match v {
-            serde_json::Value::Object(m) => {
-                m.retain(|k, _| !k.ends_with("wall_ms"));
-                m.values_mut().for_each(strip);
-            }
-            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
-            _ => {}
-        }
-    }
-    let mut v = serde_json::to_value(state.report().expect("every stage ran")).unwrap();
-    strip(&mut v);
-    v
+    common::without_wall_times(&state.report().expect("every stage ran"))
 }
 
 fn pool(threads: usize) -> rayon::ThreadPool {

@@ -14,21 +14,8 @@ use std::time::Duration;
 
 const LONG: Duration = Duration::from_secs(600);
 
-fn strip(v: &mut serde_json::Value) {
-    match v {
-        serde_json::Value::Object(m) => {
-            m.retain(|k, _| !k.ends_with("wall_ms"));
-            m.values_mut().for_each(strip);
-        }
-        serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
-        _ => {}
-    }
-}
-
 fn canonical<T: serde::Serialize>(r: &T) -> serde_json::Value {
-    let mut v = serde_json::to_value(r).unwrap();
-    strip(&mut v);
-    v
+    common::without_wall_times(r)
 }
 
 #[test]

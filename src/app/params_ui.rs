@@ -82,20 +82,13 @@ fn speed(x: f64) -> f64 {
 
 fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value) -> bool {
     let Value::Number(num) = n else { return false };
-    if let Some(i) = num.as_u64() {
-        let mut x = i;
-        let r = ui.add(egui::DragValue::new(&mut x).speed(speed(i as f64).max(0.05))).on_hover_text(field);
-        if r.changed() {
-            *n = Value::from(x);
-            return true;
-        }
-        return false;
-    }
+    // Integers stay integers (non-negative where they are unsigned).
     if let Some(i) = num.as_i64() {
         let mut x = i;
-        let r = ui.add(egui::DragValue::new(&mut x).speed(speed(i as f64).max(0.05))).on_hover_text(field);
-        if r.changed() {
-            *n = Value::from(x);
+        let lo = if num.is_u64() { 0 } else { i64::MIN };
+        let drag = egui::DragValue::new(&mut x).speed(speed(i as f64).max(0.05)).range(lo..=i64::MAX);
+        if ui.add(drag).on_hover_text(field).changed() {
+            *n = if num.is_u64() { Value::from(x.max(0) as u64) } else { Value::from(x) };
             return true;
         }
         return false;

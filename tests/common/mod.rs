@@ -66,3 +66,20 @@ pub fn gripper_hand() -> posegrasp::grasp::HandModel {
     let closed = [("left_finger_joint".to_string(), 0.0)];
     posegrasp::grasp::HandModel::new(robot, "gripper_base", &open, &closed, 0.004).unwrap()
 }
+
+/// `value` as JSON with every wall time removed (the only fields two equal runs may differ in).
+pub fn without_wall_times<T: serde::Serialize>(value: &T) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.retain(|k, _| !k.ends_with("wall_ms"));
+                m.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    let mut v = serde_json::to_value(value).unwrap();
+    strip(&mut v);
+    v
+}
