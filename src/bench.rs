@@ -339,6 +339,59 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
             });
         }
     }
+    // The workbench: whole-window frames of box_front at 1600×1000 drawn offscreen, the 3-D view
+    // re-painted every frame (the orbit turns), and frames where nothing changed (egui alone);
+    // both include reading the window back, which a real window does not do.
+    if want("workbench") {
+        match posegrasp::app::headless::headless_gpu(None) {
+            Err(e) => eprintln!("workbench: skipped ({e})"),
+            Ok(gpu) => {
+                let sc = Scene::load(&scenes.join("box_front.toml"))?;
+                let off = posegrasp::app::headless::Offscreen::new(gpu.clone(), 1600, 1000);
+                let mut wb = posegrasp::app::Workbench::new(sc, Some(gpu), || {});
+                wb.tab = posegrasp::app::Tab::Scene3d;
+                wb.start();
+                wb.wait_idle(std::time::Duration::from_secs(600));
+                off.frame(&mut wb, vec![]).map_err(anyhow::Error::msg)?;
+                let (moving, moving_min, _) = time(reps, || {
+                    wb.orbit.yaw += 0.05;
+                    off.frame(&mut wb, vec![]).map(|_| 1).unwrap_or(0)
+                });
+                let (idle, idle_min, _) = time(reps, || off.frame(&mut wb, vec![]).map(|_| 1).unwrap_or(0));
+                eprintln!(
+                    "workbench frame 1600×1000 (with read-back): 3-D view re-painted median {moving:.1} ms (min {moving_min:.1}), unchanged median {idle:.1} ms (min {idle_min:.1})"
+                );
+                for (case, median, min) in [
+                    ("workbench frame 1600x1000, 3-D re-painted", moving, moving_min),
+                    ("workbench frame 1600x1000, unchanged", idle, idle_min),
+                ] {
+                    rows.push(Row { case: case.into(), median_ms: median, min_ms: min, ..Default::default() });
+                }
+                // A filter edit to the updated view: the estimation stage and what follows it.
+                let t = Instant::now();
+                wb.set_param("filter.iterations", serde_json::json!(34)).map_err(anyhow::Error::msg)?;
+                wb.start();
+                let mut est_ms = None;
+                while wb.is_running() {
+                    wb.poll();
+                    if est_ms.is_none() && wb.state.estimate.is_some() {
+                        off.frame(&mut wb, vec![]).map_err(anyhow::Error::msg)?;
+                        est_ms = Some(t.elapsed().as_secs_f64() * 1e3);
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(1));
+                }
+                if let Some(ms) = est_ms {
+                    eprintln!("workbench filter edit to the updated 3-D view (estimate shown): {ms:.0} ms");
+                    rows.push(Row {
+                        case: "workbench filter edit to view".into(),
+                        median_ms: ms,
+                        min_ms: ms,
+                        ..Default::default()
+                    });
+                }
+            }
+        }
+    }
     if let Some(path) = out {
         std::fs::write(path, serde_json::to_string_pretty(&rows)?)?;
     }

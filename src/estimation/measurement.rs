@@ -83,6 +83,11 @@ impl<'a> MeasurementModel<'a> {
                         m.facing_set(v, &mut scratch.facing);
                         !scratch.facing.is_empty()
                     }
+                    // No visibility constraint: every triangle counts.
+                    (None, true) => {
+                        m.all_facing(&mut scratch.facing);
+                        !scratch.facing.is_empty()
+                    }
                     _ => false,
                 };
                 scratch.hints.resize(self.points.len(), u32::MAX);
@@ -138,10 +143,11 @@ impl<'a> MeasurementModel<'a> {
         }
     }
 
-    /// Whether poses of mesh `m` are evaluated by a facing list (small meshes seen from a
+    /// Whether poses of mesh `m` are evaluated by a facing list (small meshes: at most
+    /// `MASK_TRIANGLES_PER_POINT` triangles a measured point; every triangle when there is no
     /// viewpoint) rather than by the tree.
     fn uses_facing_list(&self, m: &crate::geometry::TriMesh) -> bool {
-        self.viewpoint.is_some() && m.triangles.len() <= MASK_TRIANGLES_PER_POINT * self.points.len()
+        m.triangles.len() <= MASK_TRIANGLES_PER_POINT * self.points.len()
     }
 
     /// The term of the model-frame point `dl` by the tree query among the triangles facing

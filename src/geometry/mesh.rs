@@ -861,6 +861,21 @@ impl TriMesh {
         }
     }
 
+    /// Every triangle as facing (no visibility constraint: tactile data), for the facing-list
+    /// queries.
+    pub fn all_facing(&self, out: &mut FacingSet) {
+        out.facing.clear();
+        out.groups.clear();
+        let n = self.leaf_tris.len();
+        for b in 0..self.face_blocks.len() {
+            let lanes = (n - b * LANES).min(LANES);
+            out.facing.push(if lanes == LANES { u8::MAX } else { ((1u16 << lanes) - 1) as u8 });
+        }
+        for chunk in out.facing.chunks(LANES) {
+            out.groups.push(chunk.iter().enumerate().fold(0u8, |m, (b, &bits)| m | (((bits != 0) as u8) << b)));
+        }
+    }
+
     /// Closest point to `p` among the triangles of `set` (from [`Self::facing_set`]) — faster than
     /// the tree for small meshes, where one set serves every point of a pose. Meshes of at most
     /// [`GRID_MAX_TRIANGLES`] triangles first walk the candidate list of the grid cell holding
