@@ -818,6 +818,8 @@ impl Workbench {
             }
         });
         ui.separator();
+        egui::CollapsingHeader::new("Plots").default_open(false).show(ui, |ui| self.plots(ui));
+        ui.separator();
         ui.heading("Grasps");
         let Some(g) = self.state.grasp.clone() else {
             ui.label("—");
@@ -852,6 +854,73 @@ impl Workbench {
         if let Some(s) = self.selected_grasp.and_then(|s| g.candidates.get(s)) {
             let ok = s.outcomes.iter().filter(|&&o| o).count();
             ui.label(format!("selected: succeeds on {ok} of {} hypotheses", s.outcomes.len()));
+        }
+    }
+
+    /// The filter's per-iteration statistics, the weights' histogram, the sorted grasp scores
+    /// and the Eq. 10 cost along both paths.
+    fn plots(&self, ui: &mut egui::Ui) {
+        use egui_plot::{Bar, BarChart, Legend, Line, Plot};
+        let h = 140.0;
+        if let Some(est) = self.state.estimate.as_deref() {
+            ui.label("filter iterations: best potential (log₁₀), kept neighbourhoods / 10, δ_pos (mm)");
+            let series = |f: &dyn Fn(&crate::estimation::IterationStats) -> f64| -> Vec<[f64; 2]> {
+                est.iterations.iter().map(|it| [it.iteration as f64, f(it)]).collect()
+            };
+            Plot::new("iterations").height(h).legend(Legend::default()).show(ui, |p| {
+                p.line(Line::new("log₁₀ best potential", series(&|it| it.best_potential.max(1e-9).log10())));
+                p.line(Line::new("neighbourhoods / 10", series(&|it| it.neighbourhoods_kept as f64 / 10.0)));
+                p.line(Line::new("δ_pos (mm)", series(&|it| it.delta_pos_m * 1e3)));
+                p.line(Line::new("log₁₀ T", series(&|it| it.temperature.max(1e-9).log10())));
+            });
+            ui.label("particle weights (log₁₀, histogram)");
+            let logs: Vec<f64> = est.particles.iter().map(|p| p.weight.max(1e-300).log10()).collect();
+            let lo = logs.iter().copied().fold(f64::INFINITY, f64::min).max(-30.0);
+            let hi = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let bins = 30usize;
+            let width = ((hi - lo) / bins as f64).max(1e-6);
+            let mut counts = vec![0usize; bins];
+            for &l in &logs {
+                counts[(((l.max(lo) - lo) / width) as usize).min(bins - 1)] += 1;
+            }
+            let bars = counts
+                .iter()
+                .enumerate()
+                .map(|(i, &c)| Bar::new(lo + (i as f64 + 0.5) * width, c as f64).width(width))
+                .collect();
+            Plot::new("weights").height(h).show(ui, |p| p.bar_chart(BarChart::new("particles", bars)));
+        }
+        if let Some(g) = self.state.grasp.as_deref() {
+            ui.label("grasp scores, sorted (green: kept, grey: dropped)");
+            let mut order: Vec<usize> = (0..g.candidates.len()).collect();
+            order.sort_by(|&a, &b| g.candidates[b].score.total_cmp(&g.candidates[a].score).then(a.cmp(&b)));
+            let (mut ok, mut dropped) = (Vec::new(), Vec::new());
+            for (rank, &i) in order.iter().enumerate() {
+                let c = &g.candidates[i];
+                let bar = Bar::new(rank as f64, c.score.max(0.002)).width(0.8);
+                if c.status == "ok" {
+                    ok.push(bar);
+                } else {
+                    dropped.push(bar);
+                }
+            }
+            Plot::new("scores").height(h).show(ui, |p| {
+                p.bar_chart(BarChart::new("kept", ok).color(egui::Color32::from_rgb(40, 160, 70)));
+                p.bar_chart(BarChart::new("dropped", dropped).color(egui::Color32::GRAY));
+            });
+        }
+        if let Some(Some(plan)) = self.state.planning.as_deref() {
+            ui.label("Eq. 10 cost along the paths (T-RRT blue, RRT-Connect orange)");
+            let pts = |r: &crate::planning::PathReport| -> Vec<[f64; 2]> {
+                let n = r.cost.len().max(2) as f64 - 1.0;
+                r.cost.iter().enumerate().filter_map(|(i, c)| c.map(|c| [i as f64 / n, c])).collect()
+            };
+            Plot::new("cost").height(h).legend(Legend::default()).show(ui, |p| {
+                p.line(Line::new("T-RRT", pts(&plan.result)).color(egui::Color32::from_rgb(30, 80, 220)));
+                if let Some(b) = &plan.baseline {
+                    p.line(Line::new("RRT-Connect", pts(b)).color(egui::Color32::from_rgb(240, 130, 20)));
+                }
+            });
         }
     }
 
