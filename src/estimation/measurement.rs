@@ -390,19 +390,22 @@ mod tests {
     }
 
     #[test]
-    fn the_tree_path_leaves_the_candidate_grid_unbuilt() {
-        // Without a viewpoint (tactile data) a small mesh is evaluated by the tree: its
-        // candidate grid (≈ 12 ms to build for 150 triangles) must not be made; with one, it is.
+    fn without_a_viewpoint_small_meshes_use_every_triangle_of_the_facing_list() {
+        // Tactile data: a small mesh is evaluated by the facing list with every triangle facing;
+        // its terms equal the exact closest distances over all triangles.
         let mesh = std::sync::Arc::new(crate::geometry::mesh::blob_mesh(0.03, 6, 8));
         let model = ObjectModel::new(Shape::Mesh(mesh.clone()));
-        let pts: Vec<_> = (0..20).map(|i| Vector3::new(0.3, -0.02 + 0.002 * i as f64, 0.01)).collect();
-        let x = pose(Vector3::new(0.32, 0.0, 0.0), UnitQuaternion::identity());
+        let pts: Vec<_> = (0..20).map(|i| Vector3::new(0.3, -0.02 + 0.002 * i as f64, 0.01 * (i % 3) as f64)).collect();
+        let x = pose(Vector3::new(0.32, 0.0, 0.0), UnitQuaternion::from_euler_angles(0.3, -0.2, 0.5));
         let mut s = Scratch::default();
-        let blind = MeasurementModel::new(&model, &pts, None, [0.005; 3], 0.8);
-        assert!(blind.potential_within(&x, &mut s, 0.1).is_finite());
-        assert!(!mesh.candidate_grid_built());
-        let seeing = MeasurementModel::new(&model, &pts, Some(Vector3::zeros()), [0.005; 3], 0.8);
-        assert!(seeing.potential_within(&x, &mut s, 0.1).is_finite());
+        let blind = MeasurementModel::new(&model, &pts, None, [0.005; 3], 1.0);
+        assert!(blind.uses_facing_list(&mesh));
+        blind.terms(&x, &mut s);
+        for (d, t) in pts.iter().zip(&s.terms) {
+            let dl = x.inverse_transform_point(&nalgebra::Point3::from(*d)).coords;
+            let exact = (dl - model.closest_point(&dl).point).norm_squared() / 0.005f64.powi(2);
+            assert!((t - exact).abs() <= 1e-9 * exact.max(1.0), "{t} vs {exact}");
+        }
         assert!(mesh.candidate_grid_built());
     }
 
