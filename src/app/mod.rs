@@ -281,11 +281,9 @@ impl Workbench {
         let mut next = self.state.clone();
         match next.set_scene_file(file) {
             Ok(()) => {
-                let rebuilt = !Arc::ptr_eq(&next.scene, &self.state.scene)
-                    && (next.scene.file.object != self.state.scene.file.object
-                        || next.scene.file.robot != self.state.scene.file.robot
-                        || next.scene.file.hand != self.state.scene.file.hand
-                        || next.scene.file.table != self.state.scene.file.table);
+                // The drawable geometry depends on the object, the table, the robot and the hand.
+                let (a, b) = (&next.scene.file, &self.state.scene.file);
+                let rebuilt = a.object != b.object || a.robot != b.robot || a.hand != b.hand || a.table != b.table;
                 self.edit_error = None;
                 self.cancel();
                 self.state = next;
@@ -510,20 +508,12 @@ impl Workbench {
             };
             self.view3d = Some(View3d { texture, shown, id, size, key: None });
         }
+        // Only when the view is redrawn: the grasp report is copied to mark the selected one.
+        let stale = self.view3d.as_ref().is_some_and(|v| v.key != Some(key));
+        let grasps = if stale { self.shown_grasps() } else { None };
         let v3 = self.view3d.as_mut()?;
-        if v3.key != Some(key) {
+        if stale {
             let figs = self.figures.as_ref()?;
-            let grasps = if self.layers.grasps {
-                self.state.grasp.as_deref().map(|g| {
-                    let mut g = g.clone();
-                    if let Some(s) = self.selected_grasp.filter(|&s| s < g.candidates.len()) {
-                        g.best = Some(s);
-                    }
-                    g
-                })
-            } else {
-                None
-            };
             let run = Self::run_view(&self.state, &self.layers, grasps.as_ref());
             let cam = self.orbit.camera(size[0], size[1]);
             let frame = frame_3d(&figs.graphics, &self.state.scene, &run, View::Overview, size[0], size[1], Some(cam));

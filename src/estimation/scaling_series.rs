@@ -732,8 +732,9 @@ fn run(
     }
     let final_model = model_of(points.len());
     if params.refines() {
-        // Modes reached by descent from each iteration's best draw join the last centres, so
-        // that the final cover holds every basin the search visited, weighed at T = 1.
+        // Modes reached by descent from each iteration's best draws of distinct basins join the
+        // last centres, so that the final cover holds every basin the search visited, weighed at
+        // T = 1.
         let starts = super::refine::distinct_poses(&iteration_bests, 0.005, 5f64.to_radians());
         let modes: Vec<(Pose, f64)> = starts
             .par_iter()
@@ -748,12 +749,11 @@ fn run(
         let kept: Vec<Pose> = modes.iter().filter(|m| m.1 <= u_best + MODE_POTENTIAL_RANGE).map(|m| m.0).collect();
         centres.extend(super::refine::distinct_poses(&kept, 1e-3, 1f64.to_radians()));
     }
-    let (final_poses, potentials) =
+    let (mut final_poses, mut potentials) =
         cover_and_weigh(&final_model, &centres, at(level_pos, level_rot), params.iterations + 1, 0.0);
     if ctl.cancelled() {
         return Err(EstimationError::Cancelled);
     }
-    let (mut final_poses, mut potentials) = (final_poses, potentials);
     if params.refines() {
         // The heaviest particle is the one of least potential (ties: the first, as below).
         let best = (0..potentials.len()).min_by(|&a, &b| potentials[a].total_cmp(&potentials[b])).unwrap_or(0);
@@ -770,9 +770,6 @@ fn run(
                 potentials[best] = u;
             }
         }
-    }
-    if ctl.cancelled() {
-        return Err(EstimationError::Cancelled);
     }
     let weights = normalised_weights(&potentials, 1.0);
     let particles: Vec<Particle> = final_poses
