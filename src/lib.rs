@@ -59,6 +59,7 @@ pub mod analysis;
 pub mod app;
 pub mod control;
 pub mod estimation;
+pub mod experiment;
 pub mod geometry;
 pub mod grasp;
 pub mod math;

@@ -124,6 +124,10 @@ enum Command {
         #[arg(long, default_value = "")]
         joints: String,
     },
+    /// Monte-Carlo grasp trials: execute each strategy's grasp on the true pose and write
+    /// trials.csv, summary.json and plots into --out; `experiment merge DIR… --out DIR` merges
+    /// slices.
+    Experiment(ExperimentCli),
     /// Time the hot stages and print how they scale.
     Bench {
         /// Fewer repetitions (for a smoke test).
@@ -139,6 +143,88 @@ enum Command {
     },
 }
 
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+struct ExperimentCli {
+    #[command(subcommand)]
+    merge: Option<ExperimentSub>,
+    #[command(flatten)]
+    run: ExperimentRun,
+}
+
+#[derive(Subcommand)]
+enum ExperimentSub {
+    /// Merge slices (their --out directories) into the summary one run of all trials gives.
+    Merge {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// Summarise even when some trials are missing.
+        #[arg(long)]
+        partial: bool,
+        #[arg(long)]
+        no_plots: bool,
+    },
+}
+
+#[derive(clap::Args)]
+struct ExperimentRun {
+    /// Scene file (TOML): the trials' base.
+    #[arg(required = true)]
+    scene: Option<PathBuf>,
+    /// Number of trials N (default 100).
+    #[arg(long)]
+    trials: Option<usize>,
+    #[arg(long, required = true)]
+    out: Option<PathBuf>,
+    /// What varies besides the sensor noise: pose, noise, points, outliers, calibration
+    /// (comma-separated; default pose).
+    #[arg(long)]
+    vary: Option<String>,
+    /// Run trials A to B−1 of the N only (a job-array task), `A..B`.
+    #[arg(long)]
+    slice: Option<String>,
+    /// Trials run in parallel (results identical to a sequential run).
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// TOML file of experiment parameters (position_box_m, yaw_range_deg, camera_error, …).
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// `section.field=value`: a scene parameter, or `experiment.field=value` (repeatable).
+    #[arg(long = "set")]
+    set: Vec<String>,
+    /// Skip the reach planning (and the path checks).
+    #[arg(long)]
+    no_planning: bool,
+    #[arg(long)]
+    no_plots: bool,
+}
+
+/// Sets `section.field` (dotted) of `v` to a TOML value written as text (else a string).
+fn set_toml_field(v: &mut toml::Value, setting: &str) -> Result<()> {
+    let (key, value) =
+        setting.split_once('=').with_context(|| format!("--set {setting}: expected section.field=value"))?;
+    let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("x = {value}"))
+        .ok()
+        .and_then(|t| t.get("x").cloned())
+        .unwrap_or_else(|| toml::Value::String(value.to_string()));
+    let parts: Vec<&str> = key.split('.').collect();
+    let (last, sections) = parts.split_last().with_context(|| format!("--set {setting}: empty name"))?;
+    let mut node = v;
+    for p in sections {
+        node = node
+            .as_table_mut()
+            .and_then(|t| t.get_mut(*p))
+            .with_context(|| format!("--set {setting}: no section `{p}`"))?;
+    }
+    // Unknown fields are refused when the value is read back (deny_unknown_fields).
+    node.as_table_mut()
+        .with_context(|| format!("--set {setting}: `{key}` is not in a table"))?
+        .insert(last.to_string(), parsed);
+    Ok(())
+}
+
 /// Applies `section.field=value` settings (TOML values) to a scene, validating the result.
 fn apply_sets(scene: &mut Scene, sets: &[String]) -> Result<()> {
     if sets.is_empty() {
@@ -146,24 +232,7 @@ fn apply_sets(scene: &mut Scene, sets: &[String]) -> Result<()> {
     }
     let mut v: toml::Value = toml::Value::try_from(&scene.file).context("the scene as TOML")?;
     for s in sets {
-        let (key, value) = s.split_once('=').with_context(|| format!("--set {s}: expected section.field=value"))?;
-        let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("x = {value}"))
-            .ok()
-            .and_then(|t| t.get("x").cloned())
-            .unwrap_or_else(|| toml::Value::String(value.to_string()));
-        let parts: Vec<&str> = key.split('.').collect();
-        let (last, sections) = parts.split_last().with_context(|| format!("--set {s}: empty name"))?;
-        let mut node = &mut v;
-        for p in sections {
-            node = node
-                .as_table_mut()
-                .and_then(|t| t.get_mut(*p))
-                .with_context(|| format!("--set {s}: no section `{p}`"))?;
-        }
-        // Unknown fields are refused when the file is read back (deny_unknown_fields).
-        node.as_table_mut()
-            .with_context(|| format!("--set {s}: `{key}` is not in a table"))?
-            .insert(last.to_string(), parsed);
+        set_toml_field(&mut v, s)?;
     }
     let file: posegrasp::scene::SceneFile =
         v.try_into().map_err(|e: toml::de::Error| anyhow::anyhow!("--set: {}", e.message()))?;
@@ -472,6 +541,7 @@ fn run() -> Result<()> {
                 out.display()
             );
         }
+        Command::Experiment(e) => experiment(e)?,
         Command::Bench { quick, out, only } => bench::run(quick, out.as_deref(), only.as_deref())?,
         Command::Gui { scene, screenshot, size, set, tab, backend } => {
             let path = scene.unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/box_front.toml"));
@@ -530,4 +600,107 @@ fn run() -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// `posegrasp experiment …` and `posegrasp experiment merge …`.
+fn experiment(cli: ExperimentCli) -> Result<()> {
+    use posegrasp::experiment::{self, files, summary, ExperimentParams, Vary};
+    if let Some(ExperimentSub::Merge { dirs, out, partial, no_plots }) = cli.merge {
+        let merged = files::merge(&dirs, partial)?;
+        let (summary, written) = files::write_outputs(&out, &merged, !no_plots)?;
+        print!("{}", summary::table(&summary));
+        eprintln!("merged {} trials from {} slices; wrote {}", merged.records.len(), dirs.len(), list(&written));
+        return Ok(());
+    }
+    let a = cli.run;
+    let (Some(scene_path), Some(out)) = (a.scene, a.out) else { bail!("experiment: give a scene and --out") };
+    let mut sc = Scene::load(&scene_path)?;
+    let (exp_sets, scene_sets): (Vec<String>, Vec<String>) =
+        a.set.into_iter().partition(|s| s.trim_start().starts_with("experiment."));
+    apply_sets(&mut sc, &scene_sets)?;
+    let mut params = match &a.config {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?;
+            toml::from_str::<ExperimentParams>(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {}", p.display(), e.message()))?
+        }
+        None => ExperimentParams::default(),
+    };
+    if let Some(n) = a.trials {
+        params.trials = n;
+    }
+    if let Some(v) = &a.vary {
+        params.vary = Vary::parse_list(v).map_err(|e| anyhow::anyhow!("--vary: {e}"))?;
+    }
+    if a.no_planning {
+        params.planning = false;
+    }
+    if !exp_sets.is_empty() {
+        let mut v = toml::Table::new();
+        v.insert("experiment".into(), toml::Value::try_from(&params).context("the experiment parameters as TOML")?);
+        let mut v = toml::Value::Table(v);
+        for s in &exp_sets {
+            set_toml_field(&mut v, s)?;
+        }
+        let t = v.get("experiment").cloned().context("experiment table")?;
+        params = t.try_into().map_err(|e: toml::de::Error| anyhow::anyhow!("--set: {}", e.message()))?;
+    }
+    params.validate().map_err(|e| anyhow::anyhow!("experiment: {e}"))?;
+    let slice = match &a.slice {
+        None => 0..params.trials,
+        Some(s) => {
+            let (lo, hi) = s.split_once("..").with_context(|| format!("--slice {s}: expected A..B"))?;
+            let lo: usize = lo.trim().parse().with_context(|| format!("--slice {s}: A is not a whole number"))?;
+            let hi: usize = hi.trim().parse().with_context(|| format!("--slice {s}: B is not a whole number"))?;
+            if lo >= hi || hi > params.trials {
+                bail!("--slice {s}: need 0 ≤ A < B ≤ {} (the number of trials)", params.trials);
+            }
+            lo..hi
+        }
+    };
+    if a.jobs == 0 {
+        bail!("--jobs must be ≥ 1");
+    }
+    let pb = indicatif::ProgressBar::new(slice.len() as u64);
+    pb.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} trials, {elapsed} elapsed, ETA {eta}")
+            .unwrap()
+            .progress_chars("=> "),
+    );
+    pb.set_message(sc.name.clone());
+    let t0 = std::time::Instant::now();
+    let bar = pb.clone();
+    let done = move |_: &experiment::TrialRecord| bar.inc(1);
+    let results = if a.jobs > 1 {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(a.jobs).build().context("the trial thread pool")?;
+        pool.install(|| experiment::run_trials(&sc, &params, slice.clone(), true, &done))
+    } else {
+        experiment::run_trials(&sc, &params, slice.clone(), false, &done)
+    };
+    pb.finish_and_clear();
+    let wall_s = t0.elapsed().as_secs_f64();
+    let trials_ms: Vec<f64> = results.iter().map(|r| r.1).collect();
+    let file = files::TrialsFile {
+        scene: sc.name.clone(),
+        object: sc.model.shape.describe(),
+        parameters: sc.file.clone(),
+        params,
+        slice: [slice.start, slice.end],
+        records: results.into_iter().map(|r| r.0).collect(),
+    };
+    let (summary, mut written) = files::write_outputs(&out, &file, !a.no_plots)?;
+    let timing = serde_json::json!({
+        "trials": trials_ms.len(), "jobs": a.jobs, "wall_s": wall_s, "trial_ms": trials_ms,
+    });
+    let tpath = out.join("timing.json");
+    std::fs::write(&tpath, files::pretty(&timing)).with_context(|| format!("{}: cannot write", tpath.display()))?;
+    written.push(tpath);
+    print!("{}", summary::table(&summary));
+    eprintln!("{} trials in {:.1} s ({} job(s)); wrote {}", file.records.len(), wall_s, a.jobs, list(&written));
+    Ok(())
+}
+
+fn list(paths: &[PathBuf]) -> String {
+    paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
 }

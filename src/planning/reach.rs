@@ -335,7 +335,18 @@ pub fn choose_grasp(
     grasp: &GraspReport,
     params: &PlanningParams,
 ) -> (Option<usize>, Vec<PassedOver>) {
-    let (chosen, passed) = first_reachable(field, grasp, params);
+    choose_in_order(field, grasp, &ranked(grasp), params)
+}
+
+/// [`choose_grasp`] over the kept candidates in a given `order` (e.g. a strategy's own ranking
+/// with its ties broken at random).
+pub fn choose_in_order(
+    field: &CostField,
+    grasp: &GraspReport,
+    order: &[usize],
+    params: &PlanningParams,
+) -> (Option<usize>, Vec<PassedOver>) {
+    let (chosen, passed) = first_reachable_in(field, grasp, order, params);
     (chosen.map(|(i, _)| i), passed)
 }
 
@@ -348,9 +359,19 @@ fn first_reachable(
     grasp: &GraspReport,
     params: &PlanningParams,
 ) -> (Option<Reachable>, Vec<PassedOver>) {
+    first_reachable_in(field, grasp, &ranked(grasp), params)
+}
+
+/// [`first_reachable`] over the candidates in `order`.
+fn first_reachable_in(
+    field: &CostField,
+    grasp: &GraspReport,
+    order: &[usize],
+    params: &PlanningParams,
+) -> (Option<Reachable>, Vec<PassedOver>) {
     let search = Search::new(field, &params.search, Algorithm::BiTrrt);
     let mut passed = Vec::new();
-    for i in ranked(grasp) {
+    for &i in order {
         match checked_approach(&search, field, &grasp.candidates[i], params) {
             Ok(approach) => return (Some((i, approach)), passed),
             Err(e) => passed.push(PassedOver { candidate: i, reason: e.why }),

@@ -1,0 +1,643 @@
+//! Monte-Carlo grasp trials (SPEC claim 5): does the grasp chosen over the pose distribution
+//! succeed more often on the object's *true* pose than a grasp chosen from one estimate?
+//!
+//! How it works. Trial `k` of an experiment on a scene is a pure function of the scene, the
+//! [`ExperimentParams`] and `k`: its seed is `derive_seed(scene seed, EXPERIMENT, k)`, and it
+//!
+//! 1. draws, always in the same order (so that varying one quantity does not reshuffle the
+//!    others), the true pose — the scene's, moved uniformly within ±`position_box_m` and turned
+//!    about the vertical through its centre by a yaw uniform in ±`yaw_range_deg` (the object stays
+//!    on the table) —, the sensor's pixel noise, point count and outlier fraction, and the two
+//!    errors the paper blames its failures on: a camera extrinsic error *E* (a rigid motion about
+//!    the cameras' midpoint, Gaussian translation and rotation vector) that moves the measured
+//!    cloud, and a robot base error *B* (a rigid motion about the robot's root) that moves every
+//!    hand pose the robot executes. Each is applied only when its `vary` entry is on;
+//! 2. runs the stage graph on that scene (cloud, Scaling Series, analysis, ICP, Eq. 7 ranking,
+//!    the reach to the distribution's grasp with T-RRT and RRT-Connect);
+//! 3. lets each [`Strategy`] choose a grasp: the candidates are built around the strategy's pose
+//!    and scored by Eq. 7 over its hypotheses — the particle set (`distribution`), or one pose
+//!    with weight 1 (the most likely particle, either ICP pose, or the truth for the `oracle`),
+//!    whose binary scores are ties broken at random (a seeded stream of the trial), not by the
+//!    candidates' order —, and the first in that rank order with a feasible straight approach is
+//!    taken ([`crate::planning::reach::choose_in_order`]; for `distribution`, the grasp the reach
+//!    was planned to);
+//! 4. **executes** it: the hand is closed at *B*·T on the object at its true pose, with the
+//!    finger-closing simulation and the force-closure test (Eq. 8), giving success or the reason
+//!    of the failure;
+//! 5. checks both planned paths, from the start to the pre-grasp, against the true object (the
+//!    smallest distance from the arm and open hand, sampled so that no robot point moves more
+//!    than 2 mm between samples);
+//! 6. records where the truth falls in the particle set — the weight of the particles closer to
+//!    the weighted mean than the truth is (Mahalanobis distance of positions under their weighted
+//!    covariance; rotation angle to the analysis mean modulo the object's symmetries) — so that
+//!    the truth lies in the α credible region iff that level ≤ α;
+//! 7. runs ICP alone on clouds of `icp_points` sizes drawn like the trial's (paper Fig. 11–12).
+//!
+//! Trials share nothing, so a slice `A..B` of `N` trials gives the same records as the whole run
+//! ([`run_trials`]), whatever the thread count; [`summary`] reduces records to rates with Wilson
+//! intervals, [`files`] writes and merges them, [`plots`] draws them.
+
+pub mod files;
+pub mod plots;
+pub mod summary;
+
+use crate::analysis::pose_error;
+use crate::control::Control;
+use crate::estimation::{icp, IcpVariant, Particle};
+use crate::geometry::Symmetry;
+use crate::grasp::{rank_grasps, GraspReport};
+use crate::math::{derive_seed, Pose};
+use crate::params::{count_in_range, in_range, ParamError};
+use crate::perception::stereo_sim::simulate_stereo_cloud;
+use crate::pipeline::{CloudArtifact, RunState, Stage};
+use crate::planning::reach::{choose_in_order, ranked};
+use crate::planning::{CostField, PathReport};
+use crate::scene::Scene;
+use nalgebra::{Matrix3, Translation3, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Stage seed of the trials (beside the pipeline's, see [`crate::pipeline::stage_seed`]).
+const EXPERIMENT_SEED: u64 = 9;
+/// Sub-streams of a trial.
+const STRATEGY_SEED: u64 = 10;
+const ICP_SWEEP_SEED: u64 = 11;
+/// Largest robot motion between two clearance samples of a path (m).
+const CLEARANCE_STEP_M: f64 = 0.002;
+
+/// What a trial draws at random beyond the sensor's own noise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Vary {
+    /// The true pose within the box and yaw range.
+    Pose,
+    /// The sensor's pixel noise within `pixel_noise_px`.
+    Noise,
+    /// The number of points among `points`.
+    Points,
+    /// The outlier fraction within `outlier_fraction`.
+    Outliers,
+    /// Camera extrinsic and robot base errors with `camera_error` and `base_error`.
+    Calibration,
+}
+
+impl Vary {
+    pub const ALL: [Vary; 5] = [Vary::Pose, Vary::Noise, Vary::Points, Vary::Outliers, Vary::Calibration];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Vary::Pose => "pose",
+            Vary::Noise => "noise",
+            Vary::Points => "points",
+            Vary::Outliers => "outliers",
+            Vary::Calibration => "calibration",
+        }
+    }
+
+    /// Parses `pose,noise,…` (empty: nothing varies).
+    pub fn parse_list(s: &str) -> Result<Vec<Vary>, ParamError> {
+        let mut out = Vec::new();
+        for t in s.split(',').map(str::trim).filter(|t| !t.is_empty()) {
+            let v = Vary::ALL
+                .into_iter()
+                .find(|v| v.name() == t)
+                .ok_or_else(|| ParamError::new("experiment.vary", t, "pose, noise, points, outliers or calibration"))?;
+            if !out.contains(&v) {
+                out.push(v);
+            }
+        }
+        out.sort();
+        Ok(out)
+    }
+}
+
+/// How a grasp is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Strategy {
+    /// Eq. 7 over the particle set (posegrasp's choice).
+    Distribution,
+    /// The most likely particle alone.
+    MostLikely,
+    /// The point-to-plane ICP pose.
+    IcpPointToPlane,
+    /// The point-to-point ICP pose.
+    IcpPointToPoint,
+    /// The true pose (the ceiling).
+    Oracle,
+}
+
+impl Strategy {
+    pub const ALL: [Strategy; 5] = [
+        Strategy::Distribution,
+        Strategy::MostLikely,
+        Strategy::IcpPointToPlane,
+        Strategy::IcpPointToPoint,
+        Strategy::Oracle,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Strategy::Distribution => "distribution",
+            Strategy::MostLikely => "most_likely",
+            Strategy::IcpPointToPlane => "icp_point_to_plane",
+            Strategy::IcpPointToPoint => "icp_point_to_point",
+            Strategy::Oracle => "oracle",
+        }
+    }
+}
+
+/// The experiment's parameters (written into every output, compared when slices are merged).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ExperimentParams {
+    /// Number of trials N of the whole experiment.
+    pub trials: usize,
+    /// What varies from trial to trial (besides the sensor noise itself).
+    pub vary: Vec<Vary>,
+    /// Half sides of the box the true position moves in (world, m).
+    pub position_box_m: [f64; 3],
+    /// The yaw about the vertical is uniform in ± this (degrees).
+    pub yaw_range_deg: f64,
+    /// Range of the sensor's pixel noise σ (pixels) when `noise` varies.
+    pub pixel_noise_px: [f64; 2],
+    /// Point counts drawn from when `points` varies.
+    pub points: Vec<usize>,
+    /// Range of the outlier fraction when `outliers` varies.
+    pub outlier_fraction: [f64; 2],
+    /// Camera extrinsic error: σ of each translation component (m) and of each rotation-vector
+    /// component (degrees), when `calibration` varies.
+    pub camera_error: [f64; 2],
+    /// Robot base (encoder / hand–eye) error, likewise.
+    pub base_error: [f64; 2],
+    /// Cloud sizes of the ICP sweep.
+    pub icp_points: Vec<usize>,
+    /// An ICP pose farther than these from the truth is a failure (m, degrees).
+    pub icp_failure_m: f64,
+    pub icp_failure_deg: f64,
+    /// Plan the reach (T-RRT and RRT-Connect) and check both paths against the true object.
+    pub planning: bool,
+}
+
+impl Default for ExperimentParams {
+    fn default() -> Self {
+        Self {
+            trials: 100,
+            vary: vec![Vary::Pose],
+            position_box_m: [0.02, 0.02, 0.0],
+            yaw_range_deg: 20.0,
+            pixel_noise_px: [0.25, 1.5],
+            points: vec![8, 20, 40, 100],
+            outlier_fraction: [0.0, 0.2],
+            camera_error: [0.003, 0.5],
+            base_error: [0.005, 1.0],
+            icp_points: vec![8, 20, 40, 100],
+            icp_failure_m: 0.01,
+            icp_failure_deg: 10.0,
+            planning: true,
+        }
+    }
+}
+
+impl ExperimentParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        count_in_range("experiment.trials", self.trials, 1, 10_000_000)?;
+        for (k, v) in self.position_box_m.iter().enumerate() {
+            in_range(&format!("experiment.position_box_m[{k}]"), *v, 0.0, 1.0)?;
+        }
+        in_range("experiment.yaw_range_deg", self.yaw_range_deg, 0.0, 180.0)?;
+        in_range("experiment.pixel_noise_px[0]", self.pixel_noise_px[0], 0.0, 20.0)?;
+        in_range("experiment.pixel_noise_px[1]", self.pixel_noise_px[1], self.pixel_noise_px[0], 20.0)?;
+        in_range("experiment.outlier_fraction[0]", self.outlier_fraction[0], 0.0, 0.5)?;
+        in_range("experiment.outlier_fraction[1]", self.outlier_fraction[1], self.outlier_fraction[0], 0.5)?;
+        if self.points.is_empty() {
+            return Err(ParamError::new("experiment.points", "[]", "at least one point count"));
+        }
+        for &n in self.points.iter().chain(&self.icp_points) {
+            count_in_range("experiment.points", n, 3, 1_000_000)?;
+        }
+        in_range("experiment.camera_error[0]", self.camera_error[0], 0.0, 0.1)?;
+        in_range("experiment.camera_error[1]", self.camera_error[1], 0.0, 20.0)?;
+        in_range("experiment.base_error[0]", self.base_error[0], 0.0, 0.1)?;
+        in_range("experiment.base_error[1]", self.base_error[1], 0.0, 20.0)?;
+        in_range("experiment.icp_failure_m", self.icp_failure_m, 0.0, 1.0)?;
+        in_range("experiment.icp_failure_deg", self.icp_failure_deg, 0.0, 180.0)?;
+        Ok(())
+    }
+
+    fn varies(&self, v: Vary) -> bool {
+        self.vary.contains(&v)
+    }
+}
+
+/// A pose as `[x, y, z, qw, qx, qy, qz]` (m).
+pub type PoseArray = [f64; 7];
+
+fn pose_array(p: &Pose) -> PoseArray {
+    let (t, q) = (p.translation.vector, p.rotation);
+    [t.x, t.y, t.z, q.w, q.i, q.j, q.k]
+}
+
+/// A rigid error as `[tx, ty, tz, rx, ry, rz]` (m, rotation vector in radians).
+pub type ErrorArray = [f64; 6];
+
+/// What one strategy's grasp did on the true pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StrategyOutcome {
+    pub strategy: Strategy,
+    /// The candidate executed (index into that strategy's candidates), if one was feasible.
+    pub candidate: Option<usize>,
+    /// Its Eq. 7 score over the strategy's own hypotheses (the success it predicted).
+    pub predicted: f64,
+    /// The approach direction of the executed grasp (world).
+    pub approach: Option<[f64; 3]>,
+    pub success: bool,
+    /// Why it failed (the closing simulation's reason, or that no grasp was feasible).
+    pub reason: Option<String>,
+    /// Error of the pose the strategy planned on (for `distribution`, the mean), against the
+    /// truth (m, degrees; modulo symmetry).
+    pub position_error_m: f64,
+    pub rotation_error_deg: f64,
+}
+
+/// A planned path checked against the true object.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PathOutcome {
+    /// `"trrt"` or `"rrt_connect"`.
+    pub planner: String,
+    pub planned: bool,
+    /// Smallest distance of the arm and open hand to the true object from the start to the
+    /// pre-grasp (m; 0 when it touches).
+    pub clearance_m: Option<f64>,
+    pub touches: Option<bool>,
+}
+
+/// ICP alone on a cloud of `points` points.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IcpSweepOutcome {
+    pub points: usize,
+    pub variant: IcpVariant,
+    /// Errors against the truth (m, degrees); `None` when no cloud or no ICP result came.
+    pub position_error_m: Option<f64>,
+    pub rotation_error_deg: Option<f64>,
+    pub failed: bool,
+}
+
+/// Everything recorded about one trial (the summary is computed from these alone).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    pub index: usize,
+    pub seed: u64,
+    pub true_pose: PoseArray,
+    pub points: usize,
+    pub pixel_noise_px: f64,
+    pub outlier_fraction: f64,
+    pub camera_error: ErrorArray,
+    pub base_error: ErrorArray,
+    /// Why the pipeline stopped (then no strategy ran), e.g. too few visible points.
+    pub error: Option<String>,
+    /// The verdict's decision (`grasp`, `observe_again`, `no_fit`).
+    pub decision: Option<String>,
+    pub position_std_m: Option<f64>,
+    pub rotation_std_2_deg: Option<f64>,
+    /// Credible level of the truth in the particle set (position, orientation): the truth is in
+    /// the α credible region iff the level ≤ α.
+    pub credible_position: Option<f64>,
+    pub credible_orientation: Option<f64>,
+    pub strategies: Vec<StrategyOutcome>,
+    pub paths: Vec<PathOutcome>,
+    pub icp_sweep: Vec<IcpSweepOutcome>,
+}
+
+/// A rigid motion about `centre`: rotation vector `r`, then translation `t`.
+fn rigid_about(centre: &Vector3<f64>, e: &ErrorArray) -> Pose {
+    let rot = UnitQuaternion::from_scaled_axis(Vector3::new(e[3], e[4], e[5]));
+    let t = centre + Vector3::new(e[0], e[1], e[2]) - rot * centre;
+    Pose::from_parts(Translation3::from(t), rot)
+}
+
+fn draw_error(rng: &mut ChaCha8Rng, sigma: [f64; 2]) -> ErrorArray {
+    let n = Normal::new(0.0, 1.0).expect("unit normal");
+    let mut e = [0.0; 6];
+    for (k, v) in e.iter_mut().enumerate() {
+        let s = if k < 3 { sigma[0] } else { sigma[1].to_radians() };
+        *v = s * n.sample(rng);
+    }
+    e
+}
+
+/// The trial's scene and its calibration errors, drawn from its seed.
+struct Draw {
+    scene: Scene,
+    camera_error: ErrorArray,
+    base_error: ErrorArray,
+}
+
+fn draw_trial(base: &Scene, params: &ExperimentParams, seed: u64) -> Draw {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut u = |lo: f64, hi: f64| if hi > lo { rng.random_range(lo..=hi) } else { lo };
+    let b = params.position_box_m;
+    let shift = Vector3::new(u(-b[0], b[0]), u(-b[1], b[1]), u(-b[2], b[2]));
+    let yaw = u(-params.yaw_range_deg, params.yaw_range_deg).to_radians();
+    let noise = u(params.pixel_noise_px[0], params.pixel_noise_px[1]);
+    let outliers = u(params.outlier_fraction[0], params.outlier_fraction[1]);
+    let points = params.points[rng.random_range(0..params.points.len())];
+    let camera = draw_error(&mut rng, params.camera_error);
+    let robot = draw_error(&mut rng, params.base_error);
+
+    let mut scene = base.clone();
+    scene.file.seed = seed;
+    if params.varies(Vary::Pose) {
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * base.true_pose.rotation;
+        scene.true_pose = Pose::from_parts(Translation3::from(base.true_pose.translation.vector + shift), rot);
+        let t = scene.true_pose.translation.vector;
+        let (r, p, y) = rot.euler_angles();
+        scene.file.object.position = [t.x, t.y, t.z];
+        scene.file.object.rotation_rpy_deg = [r.to_degrees(), p.to_degrees(), y.to_degrees()];
+    }
+    if params.varies(Vary::Noise) {
+        scene.file.sensor.pixel_noise_px = noise;
+    }
+    if params.varies(Vary::Outliers) {
+        scene.file.sensor.outlier_fraction = outliers;
+    }
+    if params.varies(Vary::Points) {
+        scene.file.sensor.points = points;
+    }
+    scene.file.planning.enabled = params.planning;
+    let calibrated = params.varies(Vary::Calibration);
+    Draw {
+        scene,
+        camera_error: if calibrated { camera } else { [0.0; 6] },
+        base_error: if calibrated { robot } else { [0.0; 6] },
+    }
+}
+
+/// The seed of trial `index` of an experiment on a scene of seed `scene_seed`.
+pub fn trial_seed(scene_seed: u64, index: usize) -> u64 {
+    derive_seed(scene_seed, EXPERIMENT_SEED, index as u64)
+}
+
+/// Runs trial `index` (see the module docs); a pipeline failure is recorded, not returned.
+pub fn run_trial(base: &Scene, params: &ExperimentParams, index: usize) -> TrialRecord {
+    let seed = trial_seed(base.file.seed, index);
+    let d = draw_trial(base, params, seed);
+    let scene = &d.scene;
+    let mut record = TrialRecord {
+        index,
+        seed,
+        true_pose: pose_array(&scene.true_pose),
+        points: scene.file.sensor.points,
+        pixel_noise_px: scene.file.sensor.pixel_noise_px,
+        outlier_fraction: scene.file.sensor.outlier_fraction,
+        camera_error: d.camera_error,
+        base_error: d.base_error,
+        error: None,
+        decision: None,
+        position_std_m: None,
+        rotation_std_2_deg: None,
+        credible_position: None,
+        credible_orientation: None,
+        strategies: vec![],
+        paths: vec![],
+        icp_sweep: vec![],
+    };
+    let camera = rigid_about(&scene.rig.viewpoint(), &d.camera_error);
+    let base_err = rigid_about(&scene.grasp_setup.base.translation.vector, &d.base_error);
+    record.icp_sweep = icp_sweep(scene, params, &camera, seed);
+    if let Err(e) = trial_pipeline(scene, &camera, &base_err, seed, &mut record) {
+        record.error = Some(e);
+        record.strategies.clear();
+        record.paths.clear();
+    }
+    record
+}
+
+/// Steps 2–6 of a trial, filling `record`.
+fn trial_pipeline(
+    scene: &Scene,
+    camera: &Pose,
+    base_err: &Pose,
+    seed: u64,
+    record: &mut TrialRecord,
+) -> Result<(), String> {
+    let ctl = Control::default();
+    let mut state = RunState::new(scene.clone());
+    state.run_until(Stage::Cloud, &ctl).map_err(|e| e.to_string())?;
+    if *camera != Pose::identity() {
+        let c = state.cloud.as_ref().expect("computed above");
+        let points: Vec<Vector3<f64>> =
+            c.points.iter().map(|p| camera * nalgebra::Point3::from(*p)).map(|p| p.coords).collect();
+        let mut report = c.report.clone();
+        report.points = points.iter().map(|p| [p.x, p.y, p.z]).collect();
+        state.cloud = Some(Arc::new(CloudArtifact { report, points }));
+    }
+    state.run_all(&ctl).map_err(|e| e.to_string())?;
+    let (est, an, grasp, icps) = (
+        state.estimate.clone().expect("run"),
+        state.analysis.clone().expect("run"),
+        state.grasp.clone().expect("run"),
+        state.icp.clone().expect("run"),
+    );
+    let model = &scene.model;
+    let truth = scene.true_pose;
+    record.decision = Some(an.verdict.decision.as_str().to_string());
+    record.position_std_m = Some(an.verdict.position_std_m);
+    record.rotation_std_2_deg = Some(an.verdict.rotation_std_2_deg);
+    let (cp, co) = credible_levels(&est.particles, &an.mean, &truth, &model.symmetry);
+    record.credible_position = Some(cp);
+    record.credible_orientation = Some(co);
+
+    // The true object where the robot, with its base error, meets it: executing T puts the hand
+    // at B·T, so the robot's own frame sees the object at B⁻¹·X.
+    let truth_for_robot = base_err.inverse() * truth;
+    let f = &scene.file;
+    let true_field = CostField::new(
+        &scene.grasp_setup,
+        model,
+        &[Particle { pose: truth_for_robot, weight: 1.0, potential: 0.0 }],
+        &f.planning.cost,
+    )
+    .map_err(|e| e.to_string())?;
+    let planned = state.planning.as_ref().and_then(|p| (**p).as_ref());
+    let ml = est.particles[est.most_likely].pose;
+    for s in Strategy::ALL {
+        let pose = match s {
+            Strategy::Distribution | Strategy::MostLikely => ml,
+            Strategy::IcpPointToPlane => icp_pose(&icps, IcpVariant::PointToPlane),
+            Strategy::IcpPointToPoint => icp_pose(&icps, IcpVariant::PointToPoint),
+            Strategy::Oracle => truth_for_robot,
+        };
+        let own: GraspReport;
+        let (report, order) = if s == Strategy::Distribution {
+            (&*grasp, ranked(&grasp))
+        } else {
+            let one = [Particle { pose, weight: 1.0, potential: 0.0 }];
+            let gseed = derive_seed(seed, STRATEGY_SEED, s as u64);
+            own = rank_grasps(&scene.grasp_setup, model, &one, &pose, &f.grasp, gseed).map_err(|e| e.to_string())?;
+            let order = ties_at_random(&own, derive_seed(gseed, 1, 0));
+            (&own, order)
+        };
+        let chosen = match (s, planned.and_then(|p| p.grasp_candidate)) {
+            (Strategy::Distribution, Some(c)) => Some(c),
+            _ => choose_in_order(&true_field, report, &order, &f.planning).0,
+        };
+        // The distribution's pose error is its mean's.
+        let planned_on = if s == Strategy::Distribution { an.mean } else { pose };
+        let (ep, er) = pose_error(&planned_on, &truth, &model.symmetry);
+        let er = er.to_degrees();
+        let mut out = StrategyOutcome {
+            strategy: s,
+            candidate: chosen,
+            predicted: chosen.map_or(0.0, |c| report.candidates[c].score),
+            approach: chosen.map(|c| report.candidates[c].candidate.approach),
+            success: false,
+            reason: Some("no candidate has a feasible approach".into()),
+            position_error_m: ep,
+            rotation_error_deg: er,
+        };
+        if let Some(c) = chosen {
+            let hand_pose = base_err * report.candidates[c].candidate.pose;
+            let o =
+                scene.grasp_setup.hand.close(&hand_pose, model, &truth, &f.grasp.hand).map_err(|e| e.to_string())?;
+            out.success = o.success;
+            out.reason = o.reason;
+        }
+        record.strategies.push(out);
+    }
+    if let Some(p) = planned {
+        record.paths.push(path_outcome("trrt", Some(&p.result), &true_field));
+        record.paths.push(path_outcome("rrt_connect", p.baseline.as_ref(), &true_field));
+    }
+    Ok(())
+}
+
+fn icp_pose(icps: &[crate::pipeline::IcpReport], v: IcpVariant) -> Pose {
+    icps.iter().find(|r| r.result.variant == v).map(|r| r.result.pose).expect("both variants run")
+}
+
+/// The kept candidates by score, highest first, equal scores in a random order drawn from `seed`.
+fn ties_at_random(g: &GraspReport, seed: u64) -> Vec<usize> {
+    let mut order = ranked(g);
+    let key = |i: usize| derive_seed(seed, i as u64, 0);
+    order.sort_by(|&a, &b| g.candidates[b].score.total_cmp(&g.candidates[a].score).then(key(a).cmp(&key(b))));
+    order
+}
+
+/// The path from the start to the pre-grasp checked against the true object.
+fn path_outcome(planner: &str, path: Option<&PathReport>, field: &CostField) -> PathOutcome {
+    let Some(p) = path.filter(|p| p.success && !p.path.is_empty()) else {
+        return PathOutcome { planner: planner.into(), planned: false, clearance_m: None, touches: None };
+    };
+    let s = field.setup();
+    let at = |x: &[f64]| {
+        let q = s.chain.configuration(&s.robot, &s.start, x);
+        field.distances(&q).hypotheses.iter().copied().fold(f64::INFINITY, f64::min)
+    };
+    let stretch = &p.path[..=p.approach_start.min(p.path.len() - 1)];
+    let mut clearance = at(&stretch[0]);
+    for w in stretch.windows(2) {
+        let n = (field.motion_bound(&w[0], &w[1]) / CLEARANCE_STEP_M).ceil().max(1.0) as usize;
+        for k in 1..=n {
+            let t = k as f64 / n as f64;
+            let x: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + t * (b - a)).collect();
+            clearance = clearance.min(at(&x));
+        }
+    }
+    PathOutcome {
+        planner: planner.into(),
+        planned: true,
+        clearance_m: Some(clearance),
+        touches: Some(clearance <= 0.0),
+    }
+}
+
+/// The credible levels of `truth` in the particle set (see the module docs, 6).
+pub fn credible_levels(particles: &[Particle], mean: &Pose, truth: &Pose, symmetry: &Symmetry) -> (f64, f64) {
+    let w: f64 = particles.iter().map(|p| p.weight).sum::<f64>().max(1e-300);
+    let m: Vector3<f64> = particles.iter().map(|p| p.pose.translation.vector * p.weight).sum::<Vector3<f64>>() / w;
+    let mut cov = Matrix3::identity() * 1e-8;
+    for p in particles {
+        let d = p.pose.translation.vector - m;
+        cov += d * d.transpose() * (p.weight / w);
+    }
+    let inv = cov.try_inverse().unwrap_or_else(|| Matrix3::identity() * 1e8);
+    let maha = |x: &Vector3<f64>| (x - m).dot(&(inv * (x - m)));
+    let level = |values: &mut dyn Iterator<Item = (f64, f64)>, of_truth: f64| {
+        let mut below = 0.0;
+        for (v, wt) in values {
+            if v < of_truth {
+                below += wt;
+            } else if v == of_truth {
+                below += 0.5 * wt;
+            }
+        }
+        below / w
+    };
+    let pt = maha(&truth.translation.vector);
+    let lp = level(&mut particles.iter().map(|p| (maha(&p.pose.translation.vector), p.weight)), pt);
+    let rt = symmetry.rotation_distance(&truth.rotation, &mean.rotation);
+    let lo = level(
+        &mut particles.iter().map(|p| (symmetry.rotation_distance(&p.pose.rotation, &mean.rotation), p.weight)),
+        rt,
+    );
+    (lp, lo)
+}
+
+/// ICP alone (both variants, from the barycentre guess) on clouds of each `icp_points` size,
+/// drawn with the trial's sensor and camera error.
+fn icp_sweep(scene: &Scene, params: &ExperimentParams, camera: &Pose, seed: u64) -> Vec<IcpSweepOutcome> {
+    let mut out = Vec::new();
+    for &n in &params.icp_points {
+        let mut sensor = scene.file.sensor.clone();
+        sensor.points = n;
+        let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, ICP_SWEEP_SEED, n as u64));
+        let cloud =
+            simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), &sensor, &mut rng)
+                .map(|c| c.points.iter().map(|p| (camera * nalgebra::Point3::from(*p)).coords).collect::<Vec<_>>());
+        for v in [IcpVariant::PointToPlane, IcpVariant::PointToPoint] {
+            let result = cloud.as_ref().ok().and_then(|c| {
+                let init = crate::estimation::icp::barycentre_guess(c);
+                icp(c, &scene.model, &init, v, &scene.file.icp).ok()
+            });
+            let err = result.map(|r| pose_error(&r.pose, &scene.true_pose, &scene.model.symmetry));
+            let failed =
+                err.is_none_or(|(p, r)| !(p <= params.icp_failure_m && r.to_degrees() <= params.icp_failure_deg));
+            out.push(IcpSweepOutcome {
+                points: n,
+                variant: v,
+                position_error_m: err.map(|e| e.0),
+                rotation_error_deg: err.map(|e| e.1.to_degrees()),
+                failed,
+            });
+        }
+    }
+    out
+}
+
+/// Runs trials `slice` of the experiment, in parallel on the current rayon pool when `parallel`;
+/// `done` is called after each trial. The records come back in index order, and each depends on
+/// its index only.
+pub fn run_trials(
+    base: &Scene,
+    params: &ExperimentParams,
+    slice: std::ops::Range<usize>,
+    parallel: bool,
+    done: &(dyn Fn(&TrialRecord) + Sync),
+) -> Vec<(TrialRecord, f64)> {
+    use rayon::prelude::*;
+    let one = |k: usize| {
+        let t = std::time::Instant::now();
+        let r = run_trial(base, params, k);
+        done(&r);
+        (r, t.elapsed().as_secs_f64() * 1e3)
+    };
+    if parallel {
+        slice.into_par_iter().map(one).collect()
+    } else {
+        slice.map(one).collect()
+    }
+}

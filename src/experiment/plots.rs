@@ -1,0 +1,274 @@
+//! The experiment's plots (PNG, drawn with `plotters` into a pixel buffer and written with
+//! `image`; text in egui's bundled Ubuntu Light face): success per strategy with Wilson 95 %
+//! intervals, the credible regions' calibration curve, ICP failure against the number of
+//! points, and the paths' clearance to the true object.
+
+use super::files::ExperimentError;
+use super::summary::{Rate, Summary};
+use super::TrialRecord;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::path::{Path, PathBuf};
+
+const SIZE: (u32, u32) = (900, 600);
+const BLUE: RGBColor = RGBColor(46, 103, 178);
+const ORANGE: RGBColor = RGBColor(224, 123, 32);
+const GREY: RGBColor = RGBColor(150, 150, 150);
+
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The bytes are a valid TrueType face bundled with egui.
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT);
+    });
+}
+
+/// Which of a coverage row's two rates a series shows.
+type CoverageOf = fn(&super::summary::Coverage) -> &Rate;
+
+type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Draws into an RGB buffer with `draw` and writes it as PNG.
+fn png(
+    path: &Path,
+    draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> DrawResult,
+) -> Result<PathBuf, ExperimentError> {
+    register_font();
+    let err = |message: String| ExperimentError::Plot { path: path.display().to_string(), message };
+    let mut buf = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        draw(&root).map_err(|e| err(e.to_string()))?;
+        root.present().map_err(|e| err(e.to_string()))?;
+    }
+    let img = image::RgbImage::from_raw(SIZE.0, SIZE.1, buf).ok_or_else(|| err("buffer size".into()))?;
+    img.save(path).map_err(|e| err(e.to_string()))?;
+    Ok(path.to_path_buf())
+}
+
+fn whisker<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    x: f64,
+    r: &Rate,
+    half_width: f64,
+    colour: RGBColor,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let style = colour.stroke_width(2);
+    chart.draw_series(std::iter::once(PathElement::new(vec![(x, r.ci95[0]), (x, r.ci95[1])], style)))?;
+    for y in r.ci95 {
+        chart.draw_series(std::iter::once(PathElement::new(vec![(x - half_width, y), (x + half_width, y)], style)))?;
+    }
+    Ok(())
+}
+
+/// Writes the four plots into `dir`.
+pub fn write_plots(dir: &Path, s: &Summary, records: &[TrialRecord]) -> Result<Vec<PathBuf>, ExperimentError> {
+    Ok(vec![
+        png(&dir.join("success.png"), |root| success(root, s))?,
+        png(&dir.join("calibration.png"), |root| calibration(root, s))?,
+        png(&dir.join("icp_points.png"), |root| icp_points(root, s))?,
+        png(&dir.join("clearance.png"), |root| clearance(root, records))?,
+    ])
+}
+
+fn success(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summary) -> DrawResult {
+    let n = s.strategies.len();
+    let mut chart = ChartBuilder::on(root)
+        .caption(format!("{}: grasp success on the true pose ({} trials)", s.scene, s.trials), ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-0.5..(n as f64 - 0.5), 0.0..1.0)?;
+    let names: Vec<&str> = s.strategies.iter().map(|st| st.strategy.name()).collect();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
+                names[i as usize].to_string()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc("success rate (bars: 95 % Wilson interval)")
+        .label_style(("sans-serif", 16))
+        .draw()?;
+    for (i, st) in s.strategies.iter().enumerate() {
+        let x = i as f64;
+        let colour = if i == 0 { BLUE } else { GREY };
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(x - 0.3, 0.0), (x + 0.3, st.success.rate)],
+            colour.filled(),
+        )))?;
+        whisker(&mut chart, x, &st.success, 0.08, BLACK)?;
+    }
+    Ok(())
+}
+
+fn calibration(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summary) -> DrawResult {
+    let mut chart = ChartBuilder::on(root)
+        .caption("Calibration: truth inside the α credible region", ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+    chart
+        .configure_mesh()
+        .x_desc("nominal level α")
+        .y_desc("observed frequency")
+        .label_style(("sans-serif", 16))
+        .draw()?;
+    chart.draw_series(std::iter::once(PathElement::new(vec![(0.0, 0.0), (1.0, 1.0)], GREY.stroke_width(1))))?;
+    let series: [(&str, RGBColor, CoverageOf); 2] =
+        [("position", BLUE, |c| &c.position), ("orientation", ORANGE, |c| &c.orientation)];
+    for (k, (name, colour, get)) in series.into_iter().enumerate() {
+        let dx = (k as f64 - 0.5) * 0.008;
+        let pts: Vec<(f64, f64)> = s.calibration.iter().map(|c| (c.level + dx, get(c).rate)).collect();
+        chart
+            .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+        chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))?;
+        for c in &s.calibration {
+            whisker(&mut chart, c.level + dx, get(c), 0.006, colour)?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .label_font(("sans-serif", 16))
+        .draw()?;
+    Ok(())
+}
+
+fn icp_points(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summary) -> DrawResult {
+    let mut sizes: Vec<usize> = s.icp_vs_points.iter().map(|i| i.points).collect();
+    sizes.dedup();
+    let n = sizes.len().max(1);
+    let mut chart = ChartBuilder::on(root)
+        .caption("ICP alone: failure rate against the number of points", ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-0.5..(n as f64 - 0.5), 0.0..1.0)?;
+    let labels = sizes.clone();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
+                labels[i as usize].to_string()
+            } else {
+                String::new()
+            }
+        })
+        .x_desc(format!(
+            "points (failure: farther than {:.0} mm or {:.0}° from the truth)",
+            s.params.icp_failure_m * 1e3,
+            s.params.icp_failure_deg
+        ))
+        .y_desc("failure rate")
+        .label_style(("sans-serif", 16))
+        .draw()?;
+    for (k, (variant, colour)) in
+        [(crate::estimation::IcpVariant::PointToPlane, BLUE), (crate::estimation::IcpVariant::PointToPoint, ORANGE)]
+            .into_iter()
+            .enumerate()
+    {
+        let dx = (k as f64 - 0.5) * 0.06;
+        let these: Vec<(f64, &Rate)> = s
+            .icp_vs_points
+            .iter()
+            .filter(|i| i.variant == variant)
+            .filter_map(|i| sizes.iter().position(|&n| n == i.points).map(|x| (x as f64 + dx, &i.failure)))
+            .collect();
+        chart
+            .draw_series(LineSeries::new(these.iter().map(|(x, r)| (*x, r.rate)), colour.stroke_width(2)))?
+            .label(format!("{variant:?}"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+        for (x, r) in &these {
+            chart.draw_series(std::iter::once(Circle::new((*x, r.rate), 4, colour.filled())))?;
+            whisker(&mut chart, *x, r, 0.04, colour)?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .label_font(("sans-serif", 16))
+        .draw()?;
+    Ok(())
+}
+
+fn clearance(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, records: &[TrialRecord]) -> DrawResult {
+    let planners = [("trrt", "T-RRT (Eq. 10)", BLUE), ("rrt_connect", "RRT-Connect", ORANGE)];
+    let values: Vec<Vec<f64>> = planners
+        .iter()
+        .map(|(p, _, _)| {
+            records
+                .iter()
+                .flat_map(|r| r.paths.iter().filter(|o| o.planner == *p).filter_map(|o| o.clearance_m))
+                .map(|c| c * 1e3)
+                .collect()
+        })
+        .collect();
+    let top = values.iter().flatten().copied().fold(10.0_f64, f64::max).min(200.0);
+    let bins = 20usize;
+    let width = top / bins as f64;
+    let counts: Vec<Vec<usize>> = values
+        .iter()
+        .map(|v| {
+            let mut c = vec![0usize; bins];
+            for &x in v {
+                c[((x / width) as usize).min(bins - 1)] += 1;
+            }
+            c
+        })
+        .collect();
+    let ymax = counts.iter().flatten().copied().max().unwrap_or(1).max(1) as f64 * 1.1;
+    let mut chart = ChartBuilder::on(root)
+        .caption("Clearance of the paths to the true object", ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..top, 0.0..ymax)?;
+    chart
+        .configure_mesh()
+        .x_desc("smallest distance from the start to the pre-grasp (mm; 0 = touches)")
+        .y_desc("paths")
+        .label_style(("sans-serif", 16))
+        .draw()?;
+    for (k, ((_, label, colour), c)) in planners.iter().zip(&counts).enumerate() {
+        let colour = *colour;
+        let off = k as f64 * width / 2.0;
+        chart
+            .draw_series(c.iter().enumerate().map(|(b, &n)| {
+                let x0 = b as f64 * width + off;
+                Rectangle::new([(x0, 0.0), (x0 + width / 2.0, n as f64)], colour.filled())
+            }))?
+            .label(*label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], colour.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .label_font(("sans-serif", 16))
+        .draw()?;
+    Ok(())
+}
