@@ -141,6 +141,37 @@ fn the_oracle_executes_what_it_predicts_under_calibration_errors() {
     assert!(ran >= 6, "only {ran} of 8 trials ran");
 }
 
+/// The lazy single-pose choice (IK only until a grasp is found) is the full ranking with that
+/// pose as the only hypothesis, walked by score with the same tie order.
+#[test]
+fn the_single_pose_choice_equals_the_full_ranking_walked_in_order() {
+    use posegrasp::grasp::{first_single_pose_grasp, rank_grasps};
+    let sc = scene("box_front.toml");
+    let params = &sc.file.grasp;
+    for k in 0..3u64 {
+        let mut p = sc.true_pose;
+        p.translation.vector += Vector3::new(0.004 * k as f64, -0.003 * k as f64, 0.0);
+        p.rotation = UnitQuaternion::from_euler_angles(0.0, 0.0, 0.1 * k as f64) * p.rotation;
+        let key = |i: usize| posegrasp::math::derive_seed(k, i as u64, 0);
+        // Accept only every other kept grasp, so that the walk goes past the first one.
+        let mut seen = 0;
+        let lazy = first_single_pose_grasp(&sc.grasp_setup, &sc.model, &p, params, 40 + k, key, |_| {
+            seen += 1;
+            seen % 2 == 0
+        })
+        .unwrap()
+        .expect("a grasp");
+        let one = [Particle { pose: p, weight: 1.0, potential: 0.0 }];
+        let full = rank_grasps(&sc.grasp_setup, &sc.model, &one, &p, params, 40 + k).unwrap();
+        let mut order = posegrasp::planning::ranked(&full);
+        order.sort_by(|&a, &b| full.candidates[b].score.total_cmp(&full.candidates[a].score).then(key(a).cmp(&key(b))));
+        let second = order[1];
+        assert_eq!(lazy.0, second, "pose {k}");
+        assert_eq!(lazy.1.ik, full.candidates[second].ik, "pose {k}");
+        assert_eq!(lazy.1.score, full.candidates[second].score);
+    }
+}
+
 fn exe() -> Command {
     Command::new(env!("CARGO_BIN_EXE_posegrasp"))
 }

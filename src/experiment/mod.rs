@@ -15,12 +15,12 @@
 //! 2. runs the stage graph on that scene (cloud, Scaling Series, analysis, ICP, Eq. 7 ranking,
 //!    the reach to the distribution's grasp with T-RRT and RRT-Connect);
 //! 3. lets each [`Strategy`] choose a grasp: the candidates are built around the strategy's pose
-//!    and scored by Eq. 7 over its hypotheses — the particle set (`distribution`), or one pose
+//!    and scored by Eq. 7 over its hypotheses — the particle set (`distribution`: the grasp the
+//!    reach was planned to, the best-ranked one with a feasible straight approach), or one pose
 //!    with weight 1 (the most likely particle, either ICP pose, or the truth for the `oracle`),
 //!    whose binary scores are ties broken at random (a seeded stream of the trial), not by the
-//!    candidates' order —, and the first in that rank order with a feasible straight approach is
-//!    taken ([`crate::planning::reach::choose_in_order`]; for `distribution`, the grasp the reach
-//!    was planned to);
+//!    candidates' order: the first grasp in that order that is kept and has a feasible approach
+//!    ([`crate::grasp::first_single_pose_grasp`], which solves IK only until it finds one);
 //! 4. **executes** it: the hand is closed at *B*·T on the object at its true pose, with the
 //!    finger-closing simulation and the force-closure test (Eq. 8), giving success or the reason
 //!    of the failure;
@@ -45,12 +45,12 @@ use crate::analysis::pose_error;
 use crate::control::Control;
 use crate::estimation::{icp, IcpVariant, Particle};
 use crate::geometry::Symmetry;
-use crate::grasp::{rank_grasps, GraspReport};
+use crate::grasp::first_single_pose_grasp;
 use crate::math::{derive_seed, Pose};
 use crate::params::{count_in_range, in_range, ParamError};
 use crate::perception::stereo_sim::simulate_stereo_cloud;
 use crate::pipeline::{CloudArtifact, RunState, Stage};
-use crate::planning::reach::{choose_in_order, ranked};
+use crate::planning::reach::{check_approach, choose_in_order, ranked};
 use crate::planning::{CostField, PathReport};
 use crate::scene::Scene;
 use nalgebra::{Matrix3, Translation3, UnitQuaternion, Vector3};
@@ -471,38 +471,50 @@ fn trial_pipeline(
             Strategy::IcpPointToPoint => icp_pose(&icps, IcpVariant::PointToPoint),
             Strategy::Oracle => truth_for_robot,
         };
-        let own: GraspReport;
-        let (report, order) = if s == Strategy::Distribution {
-            (&*grasp, ranked(&grasp))
+        // The candidate executed, its predicted success and its approach direction.
+        let chosen: Option<(usize, f64, [f64; 3], Pose)> = if s == Strategy::Distribution {
+            let c = match planned.and_then(|p| p.grasp_candidate) {
+                Some(c) => Some(c),
+                None => choose_in_order(&true_field, &grasp, &ranked(&grasp), &f.planning).0,
+            };
+            c.map(|c| {
+                let r = &grasp.candidates[c];
+                (c, r.score, r.candidate.approach, r.candidate.pose)
+            })
         } else {
-            let one = [Particle { pose, weight: 1.0, potential: 0.0 }];
             let gseed = derive_seed(seed, STRATEGY_SEED, s as u64);
-            own = rank_grasps(&scene.grasp_setup, model, &one, &pose, &f.grasp, gseed).map_err(|e| e.to_string())?;
-            let order = ties_at_random(&own, derive_seed(gseed, 1, 0));
-            (&own, order)
-        };
-        let chosen = match (s, planned.and_then(|p| p.grasp_candidate)) {
-            (Strategy::Distribution, Some(c)) => Some(c),
-            _ => choose_in_order(&true_field, report, &order, &f.planning).0,
+            let ties = derive_seed(gseed, 1, 0);
+            first_single_pose_grasp(
+                &scene.grasp_setup,
+                model,
+                &pose,
+                &f.grasp,
+                gseed,
+                |i| derive_seed(ties, i as u64, 0),
+                |c| check_approach(&true_field, c, &f.planning).is_ok(),
+            )
+            .map_err(|e| format!("{}: {e:?}", s.name()))?
+            .map(|(k, r)| (k, r.score, r.candidate.approach, r.candidate.pose))
         };
         // The distribution's pose error is its mean's.
         let planned_on = if s == Strategy::Distribution { an.mean } else { pose };
         let (ep, er) = pose_error(&planned_on, &truth, &model.symmetry);
-        let er = er.to_degrees();
         let mut out = StrategyOutcome {
             strategy: s,
-            candidate: chosen,
-            predicted: chosen.map_or(0.0, |c| report.candidates[c].score),
-            approach: chosen.map(|c| report.candidates[c].candidate.approach),
+            candidate: chosen.map(|c| c.0),
+            predicted: chosen.map_or(0.0, |c| c.1),
+            approach: chosen.map(|c| c.2),
             success: false,
             reason: Some("no candidate has a feasible approach".into()),
             position_error_m: ep,
-            rotation_error_deg: er,
+            rotation_error_deg: er.to_degrees(),
         };
-        if let Some(c) = chosen {
-            let hand_pose = base_err * report.candidates[c].candidate.pose;
-            let o =
-                scene.grasp_setup.hand.close(&hand_pose, model, &truth, &f.grasp.hand).map_err(|e| e.to_string())?;
+        if let Some((_, _, _, hand)) = chosen {
+            let o = scene
+                .grasp_setup
+                .hand
+                .close(&(base_err * hand), model, &truth, &f.grasp.hand)
+                .map_err(|e| e.to_string())?;
             out.success = o.success;
             out.reason = o.reason;
         }
@@ -517,14 +529,6 @@ fn trial_pipeline(
 
 fn icp_pose(icps: &[crate::pipeline::IcpReport], v: IcpVariant) -> Pose {
     icps.iter().find(|r| r.result.variant == v).map(|r| r.result.pose).expect("both variants run")
-}
-
-/// The kept candidates by score, highest first, equal scores in a random order drawn from `seed`.
-fn ties_at_random(g: &GraspReport, seed: u64) -> Vec<usize> {
-    let mut order = ranked(g);
-    let key = |i: usize| derive_seed(seed, i as u64, 0);
-    order.sort_by(|&a, &b| g.candidates[b].score.total_cmp(&g.candidates[a].score).then(key(a).cmp(&key(b))));
-    order
 }
 
 /// The path from the start to the pre-grasp checked against the true object.

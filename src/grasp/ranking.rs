@@ -171,6 +171,106 @@ fn below_table(points: impl Iterator<Item = Vector3<f64>>, table: &Option<(Objec
         .any(|w| model.signed_distance_value(&pose.inverse_transform_point(&Point3::from(w)).coords) < 0.0)
 }
 
+/// Surface samples of every robot link's collision shapes (link frame), for the table test.
+fn arm_samples(setup: &GraspSetup) -> Vec<Vec<Vector3<f64>>> {
+    setup
+        .robot
+        .links
+        .iter()
+        .map(|l| l.collisions.iter().flat_map(|g| sample_shape(&g.shape, &g.origin, 0.01)).collect())
+        .collect()
+}
+
+/// Whether the hand can be put at a candidate: the open hand clear of the table, the arm chain's
+/// IK solved (from the stream `seed`), the arm clear of the table. The chain's joint values, or
+/// the status that drops the candidate (with the IK solution when there is one).
+type Feasibility = Result<Vec<f64>, (String, Option<Vec<f64>>)>;
+
+fn feasibility(
+    setup: &GraspSetup,
+    robot_samples: &[Vec<Vector3<f64>>],
+    cand: &Candidate,
+    ik_params: &IkParams,
+    seed: u64,
+) -> Result<Feasibility, StageFailure> {
+    let hand = &setup.hand;
+    let open = hand.robot.forward_from(hand.palm, &cand.pose, &hand.q_open);
+    if below_table(hand.sample_points(&open), &setup.table) {
+        return Ok(Err(("the open hand collides with the table".into(), None)));
+    }
+    let target = cand.pose * setup.mount.inverse();
+    let ik = solve_ik(
+        &setup.robot,
+        &setup.chain,
+        &setup.base,
+        &nalgebra::Isometry3::identity(),
+        &target,
+        &setup.start,
+        ik_params,
+        seed,
+    )?;
+    let chain_q = setup.chain.values(&ik.q);
+    if !ik.success {
+        return Ok(Err((format!("unreachable: {}", ik.reason.unwrap_or_default()), None)));
+    }
+    let poses = setup.robot.forward(&setup.base, &ik.q);
+    let poses = &poses;
+    let arm_points = setup
+        .chain
+        .joints
+        .iter()
+        .map(|&j| setup.robot.joints[j].child)
+        .flat_map(|l| robot_samples[l].iter().map(move |s| (poses[l] * Point3::from(*s)).coords));
+    if below_table(arm_points, &setup.table) {
+        return Ok(Err(("the arm collides with the table".into(), Some(chain_q))));
+    }
+    Ok(Ok(chain_q))
+}
+
+/// The grasp a planner that trusts one pose estimate would pick: the candidates built around
+/// `pose` and scored on it alone (Eq. 8, success or not), taken by score with equal scores in the
+/// order of `tie_key`, and the first that is kept (as [`rank_grasps`] would keep it, with the
+/// same IK streams) and that `accept` takes. Equal to ranking every candidate with `pose` as the
+/// only hypothesis and walking the kept ones in that order, but solves IK only until a grasp is
+/// found. Returns its index among the candidates and its report.
+pub fn first_single_pose_grasp(
+    setup: &GraspSetup,
+    object: &ObjectModel,
+    pose: &Pose,
+    params: &GraspParams,
+    seed: u64,
+    tie_key: impl Fn(usize) -> u64,
+    mut accept: impl FnMut(&CandidateReport) -> bool,
+) -> Result<Option<(usize, CandidateReport)>, StageFailure> {
+    params.validate()?;
+    let frame = super::candidates::candidate_frame(pose, &object.symmetry);
+    let half = object.shape.half_extents();
+    let candidates = candidate_poses(&frame, &half, &setup.frame, params.standoff_m, params.rolls, params.offset_m);
+    let outcomes: Vec<bool> = candidates
+        .par_iter()
+        .map(|c| setup.hand.close(&c.pose, object, pose, &params.hand).map(|o| o.success))
+        .collect::<Result<_, _>>()?;
+    let mut order: Vec<usize> = (0..candidates.len()).collect();
+    order.sort_by(|&a, &b| outcomes[b].cmp(&outcomes[a]).then(tie_key(a).cmp(&tie_key(b))));
+    let robot_samples = arm_samples(setup);
+    for k in order {
+        let cand = &candidates[k];
+        if let Ok(q) = feasibility(setup, &robot_samples, cand, &params.ik, derive_seed(seed, 5, k as u64))? {
+            let report = CandidateReport {
+                candidate: cand.clone(),
+                score: if outcomes[k] { 1.0 } else { 0.0 },
+                status: "ok".into(),
+                outcomes: vec![outcomes[k]],
+                ik: Some(q),
+            };
+            if accept(&report) {
+                return Ok(Some((k, report)));
+            }
+        }
+    }
+    Ok(None)
+}
+
 /// Ranks the grasps of `object` given its particle set.
 pub fn rank_grasps(
     setup: &GraspSetup,
@@ -209,13 +309,7 @@ pub fn rank_grasps_ctl(
         params.merge_radius_m,
         params.merge_radius_deg.to_radians(),
     );
-    let hand = &setup.hand;
-    let robot_samples: Vec<Vec<Vector3<f64>>> = setup
-        .robot
-        .links
-        .iter()
-        .map(|l| l.collisions.iter().flat_map(|g| sample_shape(&g.shape, &g.origin, 0.01)).collect())
-        .collect();
+    let robot_samples = arm_samples(setup);
     let total = candidates.len();
     let finished = std::sync::atomic::AtomicUsize::new(0);
     let reports: Vec<Result<CandidateReport, StageFailure>> = candidates
@@ -227,48 +321,16 @@ pub fn rank_grasps_ctl(
             }
             let done = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             ctl.progress(done as f64 / total as f64, &format!("candidate {done}/{total}"));
-            let dropped = |status: String, ik: Option<Vec<f64>>| CandidateReport {
-                candidate: cand.clone(),
-                score: 0.0,
-                status,
-                outcomes: vec![],
-                ik,
+            let chain_q = match feasibility(setup, &robot_samples, &cand, &params.ik, derive_seed(seed, 5, k as u64))? {
+                Ok(q) => q,
+                Err((status, ik)) => {
+                    return Ok(CandidateReport { candidate: cand, score: 0.0, status, outcomes: vec![], ik })
+                }
             };
-            // The open hand against the table.
-            let open = hand.robot.forward_from(hand.palm, &cand.pose, &hand.q_open);
-            if below_table(hand.sample_points(&open), &setup.table) {
-                return Ok(dropped("the open hand collides with the table".into(), None));
-            }
-            let target = cand.pose * setup.mount.inverse();
-            let ik = solve_ik(
-                &setup.robot,
-                &setup.chain,
-                &setup.base,
-                &nalgebra::Isometry3::identity(),
-                &target,
-                &setup.start,
-                &params.ik,
-                derive_seed(seed, 5, k as u64),
-            )?;
-            let chain_q = setup.chain.values(&ik.q);
-            if !ik.success {
-                return Ok(dropped(format!("unreachable: {}", ik.reason.unwrap_or_default()), None));
-            }
-            let poses = setup.robot.forward(&setup.base, &ik.q);
-            let poses = &poses;
-            let arm_points = setup
-                .chain
-                .joints
-                .iter()
-                .map(|&j| setup.robot.joints[j].child)
-                .flat_map(|l| robot_samples[l].iter().map(move |s| (poses[l] * Point3::from(*s)).coords));
-            if below_table(arm_points, &setup.table) {
-                return Ok(dropped("the arm collides with the table".into(), Some(chain_q)));
-            }
             let mut score = 0.0;
             let mut outcomes = Vec::with_capacity(hyps.len());
             for h in &hyps {
-                let ok = hand.close(&cand.pose, object, &h.pose, &params.hand)?.success;
+                let ok = setup.hand.close(&cand.pose, object, &h.pose, &params.hand)?.success;
                 if ok {
                     score += h.weight;
                 }

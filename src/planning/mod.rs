@@ -12,6 +12,6 @@ pub mod self_collision;
 pub use bi_trrt::{Algorithm, Search, SearchParams, SearchResult};
 pub use cost::{CostField, CostParams, Distances};
 pub use reach::{
-    choose_grasp, choose_in_order, plan_ranked, plan_ranked_ctl, plan_reach, ranked, PassedOver, PathReport,
-    PlanningParams, PlanningReport,
+    check_approach, choose_grasp, choose_in_order, plan_ranked, plan_ranked_ctl, plan_reach, ranked, PassedOver,
+    PathReport, PlanningParams, PlanningReport,
 };

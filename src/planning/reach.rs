@@ -327,6 +327,13 @@ fn checked_approach(
     Ok(a)
 }
 
+/// Whether a kept candidate's grasp configuration, straight approach and pre-grasp are free of
+/// obstacles and of self-collision (what [`choose_grasp`] checks), or why not.
+pub fn check_approach(field: &CostField, grasp: &CandidateReport, params: &PlanningParams) -> Result<(), String> {
+    let search = Search::new(field, &params.search, Algorithm::BiTrrt);
+    checked_approach(&search, field, grasp, params).map(|_| ()).map_err(|e| e.why)
+}
+
 /// The best-ranked kept candidate whose grasp configuration, straight approach and pre-grasp are
 /// free of obstacles and of self-collision — the checks [`plan_reach`] makes before searching —
 /// (`None` when none is), and the better-ranked ones passed over.
