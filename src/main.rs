@@ -128,6 +128,38 @@ enum Command {
     /// trials.csv, summary.json and plots into --out; `experiment merge DIR… --out DIR` merges
     /// slices.
     Experiment(ExperimentCli),
+    /// Perceive a stereo pair (paper §5.1): segment the object, match features along epipolar
+    /// lines, triangulate; writes the cloud (PLY, XYZ by extension) for `posegrasp estimate`.
+    Stereo {
+        #[arg(long)]
+        left: PathBuf,
+        #[arg(long)]
+        right: PathBuf,
+        /// Calibration: our TOML, OpenCV's stereo YAML, or the left ROS camera_info YAML (with
+        /// --calibration-right).
+        #[arg(long)]
+        calibration: PathBuf,
+        /// The right camera's ROS camera_info YAML (then --calibration is the left one's).
+        #[arg(long)]
+        calibration_right: Option<PathBuf>,
+        /// The object's rectangle in the left image, x,y,w,h (pixels).
+        #[arg(long, conflicts_with = "mask")]
+        roi: Option<String>,
+        /// Object masks instead of a rectangle: the left mask PNG (non-zero = object); the right
+        /// one with --mask-right.
+        #[arg(long, requires = "mask_right")]
+        mask: Option<PathBuf>,
+        #[arg(long)]
+        mask_right: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// Both images with the mask outlines, the matches as lines and the rejected candidates in grey.
+        #[arg(long)]
+        figure: Option<PathBuf>,
+        /// Counts and matches as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
     /// Time the hot stages and print how they scale.
     Bench {
         /// Fewer repetitions (for a smoke test).
@@ -542,6 +574,20 @@ fn run() -> Result<()> {
             );
         }
         Command::Experiment(e) => experiment(e)?,
+        Command::Stereo { left, right, calibration, calibration_right, roi, mask, mask_right, out, figure, json } => {
+            stereo(StereoArgs {
+                left,
+                right,
+                calibration,
+                calibration_right,
+                roi,
+                mask,
+                mask_right,
+                out,
+                figure,
+                json,
+            })?
+        }
         Command::Bench { quick, out, only } => bench::run(quick, out.as_deref(), only.as_deref())?,
         Command::Gui { scene, screenshot, size, set, tab, backend } => {
             let path = scene.unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/box_front.toml"));
@@ -703,4 +749,126 @@ fn experiment(cli: ExperimentCli) -> Result<()> {
 
 fn list(paths: &[PathBuf]) -> String {
     paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+}
+
+struct StereoArgs {
+    left: PathBuf,
+    right: PathBuf,
+    calibration: PathBuf,
+    calibration_right: Option<PathBuf>,
+    roi: Option<String>,
+    mask: Option<PathBuf>,
+    mask_right: Option<PathBuf>,
+    out: PathBuf,
+    figure: Option<PathBuf>,
+    json: Option<PathBuf>,
+}
+
+/// `posegrasp stereo …`.
+fn stereo(a: StereoArgs) -> Result<()> {
+    use posegrasp::perception::calibration::StereoCalibration;
+    use posegrasp::perception::segment::{Roi, SegmentParams};
+    use posegrasp::perception::stereo::{perceive, Masking, MatchParams};
+    let t0 = std::time::Instant::now();
+    let read = |p: &Path| -> Result<image::RgbImage> {
+        Ok(image::open(p).map_err(|e| anyhow::anyhow!("{}: not a readable image: {e}", p.display()))?.to_rgb8())
+    };
+    let (left, right) = (read(&a.left)?, read(&a.right)?);
+    let calib = match &a.calibration_right {
+        Some(r) => StereoCalibration::load_ros(&a.calibration, r)?,
+        None => StereoCalibration::load(&a.calibration, Some(left.dimensions()))?,
+    };
+    let masking = match (&a.roi, &a.mask, &a.mask_right) {
+        (Some(r), None, None) => Masking::Roi(Roi::parse(r).map_err(|e| anyhow::anyhow!("--roi {e}"))?),
+        (None, Some(l), Some(r)) => {
+            let m = |p: &Path| -> Result<image::GrayImage> {
+                Ok(image::open(p)
+                    .map_err(|e| anyhow::anyhow!("{}: not a readable mask image: {e}", p.display()))?
+                    .to_luma8())
+            };
+            Masking::Masks(m(l)?, m(r)?)
+        }
+        _ => bail!("give the object's rectangle (--roi x,y,w,h) or both masks (--mask, --mask-right)"),
+    };
+    let p = perceive(&left, &right, &calib, &masking, &SegmentParams::default(), &MatchParams::default())
+        .map_err(|e| anyhow::anyhow!("{} / {}: {e}", a.left.display(), a.right.display()))?;
+    let pts = p.cloud.points();
+    if pts.is_empty() {
+        bail!(
+            "{} / {}: no feature matched between the images ({:?})",
+            a.left.display(),
+            a.right.display(),
+            p.cloud.counts
+        );
+    }
+    let ext = a.out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    if ext == "ply" {
+        cloud_io::write_ply(&a.out, &pts)?;
+    } else {
+        cloud_io::write_xyz(&a.out, &pts)?;
+    }
+    let c = &p.cloud.counts;
+    eprintln!(
+        "{} left / {} right features, {} with candidates on their epipolar band; removed: {} by descriptor distance, {} by the ratio test, {} by the left-right check; {} matches ({} frame) in {:.0} ms → {}",
+        c.left_features,
+        c.right_features,
+        c.with_candidates,
+        c.removed_by_distance,
+        c.removed_by_ratio,
+        c.removed_by_left_right,
+        c.matches,
+        if p.cloud.world_frame { "world" } else { "left camera" },
+        t0.elapsed().as_secs_f64() * 1e3,
+        a.out.display()
+    );
+    if let Some(f) = &a.figure {
+        stereo_figure(&left, &right, &p)
+            .save(f)
+            .with_context(|| format!("{}: cannot write the figure", f.display()))?;
+    }
+    if let Some(j) = &a.json {
+        pipeline::write_json(
+            j,
+            &serde_json::json!({ "counts": c, "matches": p.cloud.matches, "world_frame": p.cloud.world_frame }),
+        )?;
+    }
+    Ok(())
+}
+
+/// Both images side by side, the masks' outlines (green), the matches (yellow lines between
+/// their points) and the rejected best candidates (grey).
+fn stereo_figure(
+    left: &image::RgbImage,
+    right: &image::RgbImage,
+    p: &posegrasp::perception::stereo::Perceived,
+) -> image::RgbImage {
+    use imageproc::drawing::{draw_hollow_circle_mut, draw_line_segment_mut};
+    let (w, h) = left.dimensions();
+    let mut img = image::RgbImage::new(2 * w, h);
+    image::imageops::replace(&mut img, left, 0, 0);
+    image::imageops::replace(&mut img, right, w as i64, 0);
+    for (mask, dx) in [(&p.left_mask, 0u32), (&p.right_mask, w)] {
+        for (x, y, v) in mask.enumerate_pixels() {
+            let edge = v[0] > 0
+                && [(-1i32, 0i32), (1, 0), (0, -1), (0, 1)].iter().any(|(ox, oy)| {
+                    let (nx, ny) = (x as i32 + ox, y as i32 + oy);
+                    nx < 0 || ny < 0 || nx >= w as i32 || ny >= h as i32 || mask.get_pixel(nx as u32, ny as u32)[0] == 0
+                });
+            if edge {
+                img.put_pixel(x + dx, y, image::Rgb([40, 220, 60]));
+            }
+        }
+    }
+    let grey = image::Rgb([150, 150, 150]);
+    for (l, r) in &p.cloud.rejected {
+        draw_line_segment_mut(&mut img, (l[0] as f32, l[1] as f32), ((r[0] + w as f64) as f32, r[1] as f32), grey);
+    }
+    let yellow = image::Rgb([255, 220, 0]);
+    for m in &p.cloud.matches {
+        let (a, b) = ((m.left[0] as f32, m.left[1] as f32), ((m.right[0] + w as f64) as f32, m.right[1] as f32));
+        draw_line_segment_mut(&mut img, a, b, yellow);
+        draw_hollow_circle_mut(&mut img, (a.0 as i32, a.1 as i32), 3, yellow);
+        draw_hollow_circle_mut(&mut img, (b.0 as i32, b.1 as i32), 3, yellow);
+    }
+    img
 }

@@ -141,3 +141,16 @@ pub fn write_xyz(path: &Path, points: &[Vector3<f64>]) -> Result<(), FileError> 
     }
     std::fs::write(path, s).map_err(|e| FileError::io(path, e))
 }
+
+/// Writes points as ASCII PLY (double-precision x, y, z).
+pub fn write_ply(path: &Path, points: &[Vector3<f64>]) -> Result<(), FileError> {
+    use std::fmt::Write;
+    let mut s = format!(
+        "ply\nformat ascii 1.0\ncomment posegrasp, metres\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nend_header\n",
+        points.len()
+    );
+    for p in points {
+        let _ = writeln!(s, "{} {} {}", p.x, p.y, p.z);
+    }
+    std::fs::write(path, s).map_err(|e| FileError::io(path, e))
+}

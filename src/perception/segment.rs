@@ -1,0 +1,293 @@
+//! Object segmentation from a rectangle on a uniformly coloured table (paper §5.1, after
+//! GrabCut's iterated colour models).
+//!
+//! How it works: each pixel is described by its colour and its chromaticity,
+//! (R, G, B, w_c·R/Σ, w_c·G/Σ) with Σ = R + G + B (+1), so that two colours are close only when
+//! both agree: the shading across a curved surface scales R, G and B together and leaves the
+//! chromaticity of a warm surface away from a grey table's, while a dark saturated colour keeps its
+//! distance in RGB from a dark background of a similar hue. The pixels outside the rectangle (table and background) train a background colour
+//! model, a Gaussian mixture with `colours` components (k-means centres, then each component's
+//! diagonal variance, floored, and weight); the pixels inside start as object and
+//! train an object model the same way. Each iteration labels every pixel inside the rectangle by
+//! the model of higher likelihood (the object's favoured by `bias` nats), then
+//! refits the object model on the pixels labelled object and the background model on the outside
+//! and the pixels labelled background. The mask is then cleaned: a morphological close and open of
+//! radius `smooth_px`, the object regions connected to the rectangle's border removed (as the
+//! paper does: what touches the rectangle is table or background), and the holes filled. No
+//! graph cut: on a uniform table the colour models alone separate object and table, and the
+//! morphology gives the smoothness a cut would.
+
+use image::{GrayImage, Luma, RgbImage};
+use imageproc::distance_transform::Norm;
+use imageproc::region_labelling::{connected_components, Connectivity};
+
+/// A rectangle in pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Roi {
+    pub x: u32,
+    pub y: u32,
+    pub w: u32,
+    pub h: u32,
+}
+
+impl Roi {
+    /// Parses `x,y,w,h`.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        let v: Vec<u32> = s
+            .split(',')
+            .map(|t| t.trim().parse::<u32>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| format!("{s:?}: expected x,y,w,h in whole pixels"))?;
+        match v[..] {
+            [x, y, w, h] if w > 0 && h > 0 => Ok(Roi { x, y, w, h }),
+            _ => Err(format!("{s:?}: expected x,y,w,h with w, h > 0")),
+        }
+    }
+
+    /// Whether the rectangle lies inside a `width × height` image.
+    pub fn fits(&self, width: u32, height: u32) -> bool {
+        self.x.saturating_add(self.w) <= width && self.y.saturating_add(self.h) <= height
+    }
+
+    fn contains(&self, x: u32, y: u32) -> bool {
+        x >= self.x && y >= self.y && x < self.x + self.w && y < self.y + self.h
+    }
+}
+
+/// Segmentation parameters.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SegmentParams {
+    /// k-means centres per colour model.
+    pub colours: usize,
+    /// Label iterations.
+    pub iterations: usize,
+    /// Log-likelihood added to the object model (nats; > 0 favours the object).
+    pub bias: f64,
+    /// Radius of the close / open (pixels).
+    pub smooth_px: u8,
+    /// Weight of the chromaticity beside RGB in the colour distance.
+    pub chroma_weight: f64,
+}
+
+impl Default for SegmentParams {
+    fn default() -> Self {
+        Self { colours: 5, iterations: 4, bias: 0.0, smooth_px: 2, chroma_weight: 300.0 }
+    }
+}
+
+type Rgb = [f64; 5];
+
+fn d2(a: &Rgb, b: &Rgb) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
+}
+
+/// k-means with a deterministic farthest-point start; empty input gives no centres.
+fn kmeans(samples: &[Rgb], k: usize) -> Vec<Rgb> {
+    if samples.is_empty() {
+        return vec![];
+    }
+    let mut centres = vec![samples[0]];
+    let mut near: Vec<f64> = samples.iter().map(|s| d2(s, &centres[0])).collect();
+    while centres.len() < k {
+        let (i, &d) = near.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).expect("non-empty");
+        if d <= 1e-6 {
+            break;
+        }
+        centres.push(samples[i]);
+        for (n, s) in near.iter_mut().zip(samples) {
+            *n = n.min(d2(s, &samples[i]));
+        }
+    }
+    for _ in 0..8 {
+        let mut sum = vec![[0.0; 5]; centres.len()];
+        let mut count = vec![0usize; centres.len()];
+        for s in samples {
+            let j = nearest(&centres, s).0;
+            for (acc, v) in sum[j].iter_mut().zip(s) {
+                *acc += v;
+            }
+            count[j] += 1;
+        }
+        for j in 0..centres.len() {
+            if count[j] > 0 {
+                centres[j] = sum[j].map(|v| v / count[j] as f64);
+            }
+        }
+    }
+    centres
+}
+
+/// A Gaussian mixture with diagonal covariances: per component its mean, variances and log weight.
+struct Mixture(Vec<(Rgb, Rgb, f64)>);
+
+/// Variance floors: RGB and chromaticity (a uniform table is one colour).
+const VAR_FLOOR: Rgb = [4.0, 4.0, 4.0, 1.0, 1.0];
+
+impl Mixture {
+    fn fit(samples: &[Rgb], k: usize) -> Self {
+        let centres = kmeans(samples, k);
+        let mut acc = vec![([0.0; 5], 0usize); centres.len()];
+        for s in samples {
+            let j = nearest(&centres, s).0;
+            for (a, (x, m)) in acc[j].0.iter_mut().zip(s.iter().zip(&centres[j])) {
+                *a += (x - m).powi(2);
+            }
+            acc[j].1 += 1;
+        }
+        let n = samples.len().max(1) as f64;
+        Mixture(
+            centres
+                .iter()
+                .zip(acc)
+                .filter(|(_, a)| a.1 > 0)
+                .map(|(c, (sq, count))| {
+                    let var = std::array::from_fn(|d| (sq[d] / count as f64).max(VAR_FLOOR[d]));
+                    (*c, var, (count as f64 / n).ln())
+                })
+                .collect(),
+        )
+    }
+
+    /// Negative log-likelihood (up to a constant) of a feature.
+    fn nll(&self, x: &Rgb) -> f64 {
+        self.0
+            .iter()
+            .map(|(m, v, lw)| {
+                let q: f64 = (0..5).map(|d| (x[d] - m[d]).powi(2) / v[d] + v[d].ln()).sum();
+                0.5 * q - lw
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+fn nearest(centres: &[Rgb], s: &Rgb) -> (usize, f64) {
+    centres
+        .iter()
+        .enumerate()
+        .map(|(j, c)| (j, d2(c, s)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((0, f64::INFINITY))
+}
+
+/// The colour feature of a pixel (see the module docs).
+fn feature(p: [u8; 3], params: &SegmentParams) -> Rgb {
+    let (r, g, b) = (p[0] as f64, p[1] as f64, p[2] as f64);
+    let sum = r + g + b + 1.0;
+    [r, g, b, params.chroma_weight * r / sum, params.chroma_weight * g / sum]
+}
+
+/// Every `step`-th pixel's colour feature where `keep` holds.
+fn sample(img: &RgbImage, step: u32, params: &SegmentParams, keep: impl Fn(u32, u32) -> bool) -> Vec<Rgb> {
+    let mut out = Vec::new();
+    for y in (0..img.height()).step_by(step as usize) {
+        for x in (0..img.width()).step_by(step as usize) {
+            if keep(x, y) {
+                out.push(feature(img.get_pixel(x, y).0, params));
+            }
+        }
+    }
+    out
+}
+
+/// The object mask (255 = object) from the rectangle `roi` (which must fit the image).
+pub fn segment(img: &RgbImage, roi: &Roi, params: &SegmentParams) -> GrayImage {
+    segment_guided(img, roi, params, None)
+}
+
+/// [`segment`] of the second image of a pair, its colour models started from the first image's
+/// segmentation (`(image, mask)`): object colours from its mask, background colours from outside
+/// it as well as from outside `roi` — so that a wide rectangle, which leaves little outside it,
+/// still has a background model.
+pub fn segment_guided(
+    img: &RgbImage,
+    roi: &Roi,
+    params: &SegmentParams,
+    guide: Option<(&RgbImage, &GrayImage)>,
+) -> GrayImage {
+    let (w, h) = img.dimensions();
+    let step = ((w as u64 * h as u64 / 40_000) as f64).sqrt().max(1.0) as u32;
+    let mut outside = sample(img, step, params, |x, y| !roi.contains(x, y));
+    let mut inside = sample(img, step, params, |x, y| roi.contains(x, y));
+    if let Some((gi, gm)) = guide {
+        outside.extend(sample(gi, step, params, |x, y| gm.get_pixel(x, y)[0] == 0));
+        inside = sample(gi, step, params, |x, y| gm.get_pixel(x, y)[0] > 0);
+    }
+    let mut bg = Mixture::fit(&outside, params.colours);
+    let mut fg = Mixture::fit(&inside, params.colours);
+    let mut mask = GrayImage::new(w, h);
+    for it in 0..params.iterations.max(1) {
+        for y in roi.y..roi.y + roi.h {
+            for x in roi.x..roi.x + roi.w {
+                let s = feature(img.get_pixel(x, y).0, params);
+                let object = fg.nll(&s) - params.bias < bg.nll(&s);
+                mask.put_pixel(x, y, Luma([if object { 255 } else { 0 }]));
+            }
+        }
+        if it + 1 < params.iterations {
+            let inside_fg = sample(img, step, params, |x, y| roi.contains(x, y) && mask.get_pixel(x, y)[0] > 0);
+            let mut inside_bg = sample(img, step, params, |x, y| roi.contains(x, y) && mask.get_pixel(x, y)[0] == 0);
+            if !inside_fg.is_empty() {
+                fg = Mixture::fit(&inside_fg, params.colours);
+            }
+            inside_bg.extend_from_slice(&outside);
+            bg = Mixture::fit(&inside_bg, params.colours);
+        }
+    }
+    if params.smooth_px > 0 {
+        mask = imageproc::morphology::close(&mask, Norm::LInf, params.smooth_px);
+        mask = imageproc::morphology::open(&mask, Norm::LInf, params.smooth_px);
+    }
+    // Object regions touching the rectangle's border are table or background.
+    let on_border = |x: u32, y: u32| x == roi.x || y == roi.y || x + 1 == roi.x + roi.w || y + 1 == roi.y + roi.h;
+    remove_components(&mut mask, roi, 255, |x, y| !roi.contains(x, y) || on_border(x, y));
+    // Holes: background regions that do not reach the rectangle's border.
+    let background = GrayImage::from_fn(w, h, |x, y| Luma([if mask.get_pixel(x, y)[0] > 0 { 0 } else { 255 }]));
+    let labels = connected_components(&background, Connectivity::Four, Luma([0u8]));
+    let n = labels.pixels().map(|p| p[0]).max().unwrap_or(0) as usize;
+    let mut open_to_border = vec![false; n + 1];
+    for (x, y, l) in labels.enumerate_pixels() {
+        if l[0] > 0 && (!roi.contains(x, y) || on_border(x, y)) {
+            open_to_border[l[0] as usize] = true;
+        }
+    }
+    for (x, y, l) in labels.enumerate_pixels() {
+        if l[0] > 0 && !open_to_border[l[0] as usize] {
+            mask.put_pixel(x, y, Luma([255]));
+        }
+    }
+    mask
+}
+
+/// Clears the `value` components of `mask` that have a pixel where `touches` holds (keeps the
+/// others); only components meeting the rectangle are looked at.
+fn remove_components(mask: &mut GrayImage, roi: &Roi, value: u8, touches: impl Fn(u32, u32) -> bool) {
+    let labels = connected_components(&*mask, Connectivity::Eight, Luma([0u8]));
+    let n = labels.pixels().map(|p| p[0]).max().unwrap_or(0) as usize;
+    let mut bad = vec![false; n + 1];
+    for (x, y, l) in labels.enumerate_pixels() {
+        if l[0] > 0 && touches(x, y) {
+            bad[l[0] as usize] = true;
+        }
+    }
+    for (x, y, l) in labels.enumerate_pixels() {
+        if l[0] > 0 && bad[l[0] as usize] && mask.get_pixel(x, y)[0] == value && roi.contains(x, y) {
+            mask.put_pixel(x, y, Luma([0]));
+        }
+    }
+}
+
+/// Intersection over union of two masks (non-zero = in).
+pub fn iou(a: &GrayImage, b: &GrayImage) -> f64 {
+    let (mut inter, mut union) = (0usize, 0usize);
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        let (x, y) = (p[0] > 0, q[0] > 0);
+        inter += (x && y) as usize;
+        union += (x || y) as usize;
+    }
+    if union == 0 {
+        1.0
+    } else {
+        inter as f64 / union as f64
+    }
+}
