@@ -135,8 +135,8 @@ enum Command {
         left: PathBuf,
         #[arg(long)]
         right: PathBuf,
-        /// Calibration: our TOML, OpenCV's stereo YAML, or the left ROS camera_info YAML (with
-        /// --calibration-right).
+        /// Calibration: our TOML, OpenCV's stereo YAML, the left ROS camera_info YAML (with
+        /// --calibration-right), or a scene file (its [cameras]).
         #[arg(long)]
         calibration: PathBuf,
         /// The right camera's ROS camera_info YAML (then --calibration is the left one's).
@@ -774,8 +774,13 @@ fn stereo(a: StereoArgs) -> Result<()> {
         Ok(image::open(p).map_err(|e| anyhow::anyhow!("{}: not a readable image: {e}", p.display()))?.to_rgb8())
     };
     let (left, right) = (read(&a.left)?, read(&a.right)?);
+    let is_scene = std::fs::read_to_string(&a.calibration)
+        .map(|t| t.lines().any(|l| l.trim_start().starts_with("[object]")))
+        .unwrap_or(false);
     let calib = match &a.calibration_right {
         Some(r) => StereoCalibration::load_ros(&a.calibration, r)?,
+        // A scene file: its [cameras].
+        None if is_scene => StereoCalibration::from_rig(&Scene::load(&a.calibration)?.rig),
         None => StereoCalibration::load(&a.calibration, Some(left.dimensions()))?,
     };
     let masking = match (&a.roi, &a.mask, &a.mask_right) {
@@ -809,7 +814,7 @@ fn stereo(a: StereoArgs) -> Result<()> {
     }
     let c = &p.cloud.counts;
     eprintln!(
-        "{} left / {} right features, {} with candidates on their epipolar band; removed: {} by descriptor distance, {} by the ratio test, {} by the left-right check; {} matches ({} frame) in {:.0} ms → {}",
+        "{} left / {} right features, {} with candidates on their epipolar band; removed: {} by descriptor distance, {} by the ratio test, {} by the left-right check; {} matches ({} frame); segmentation {:.0} ms, matching {:.0} ms, in all {:.0} ms → {}",
         c.left_features,
         c.right_features,
         c.with_candidates,
@@ -818,6 +823,8 @@ fn stereo(a: StereoArgs) -> Result<()> {
         c.removed_by_left_right,
         c.matches,
         if p.cloud.world_frame { "world" } else { "left camera" },
+        p.segment_ms,
+        p.match_ms,
         t0.elapsed().as_secs_f64() * 1e3,
         a.out.display()
     );
@@ -829,7 +836,10 @@ fn stereo(a: StereoArgs) -> Result<()> {
     if let Some(j) = &a.json {
         pipeline::write_json(
             j,
-            &serde_json::json!({ "counts": c, "matches": p.cloud.matches, "world_frame": p.cloud.world_frame }),
+            &serde_json::json!({
+                "counts": c, "matches": p.cloud.matches, "world_frame": p.cloud.world_frame,
+                "segment_ms": p.segment_ms, "match_ms": p.match_ms, "right_roi": p.right_roi,
+            }),
         )?;
     }
     Ok(())

@@ -433,7 +433,7 @@ fn trial_pipeline(
             c.points.iter().map(|p| camera * nalgebra::Point3::from(*p)).map(|p| p.coords).collect();
         let mut report = c.report.clone();
         report.points = points.iter().map(|p| [p.x, p.y, p.z]).collect();
-        state.cloud = Some(Arc::new(CloudArtifact { report, points }));
+        state.cloud = Some(Arc::new(CloudArtifact { report, points, images: c.images.clone() }));
     }
     state.run_all(&ctl).map_err(|e| e.to_string())?;
     let (est, an, grasp, icps) = (

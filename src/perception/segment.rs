@@ -20,6 +20,7 @@
 use image::{GrayImage, Luma, RgbImage};
 use imageproc::distance_transform::Norm;
 use imageproc::region_labelling::{connected_components, Connectivity};
+use rayon::prelude::*;
 
 /// A rectangle in pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -76,6 +77,18 @@ impl Default for SegmentParams {
     }
 }
 
+impl SegmentParams {
+    /// Checks the ranges (field names as in a scene's `[sensor.segmentation]`).
+    pub fn validate(&self) -> Result<(), crate::params::ParamError> {
+        use crate::params::{count_in_range, in_range};
+        count_in_range("sensor.segmentation.colours", self.colours, 1, 32)?;
+        count_in_range("sensor.segmentation.iterations", self.iterations, 1, 50)?;
+        in_range("sensor.segmentation.bias", self.bias, -50.0, 50.0)?;
+        count_in_range("sensor.segmentation.smooth_px", self.smooth_px as usize, 0, 32)?;
+        in_range("sensor.segmentation.chroma_weight", self.chroma_weight, 0.0, 10_000.0)
+    }
+}
+
 type Rgb = [f64; 5];
 
 fn d2(a: &Rgb, b: &Rgb) -> f64 {
@@ -118,7 +131,8 @@ fn kmeans(samples: &[Rgb], k: usize) -> Vec<Rgb> {
     centres
 }
 
-/// A Gaussian mixture with diagonal covariances: per component its mean, variances and log weight.
+/// A Gaussian mixture with diagonal covariances: per component its mean, inverse variances and
+/// the constant of its negative log-likelihood (½ Σ ln σ² − ln weight).
 struct Mixture(Vec<(Rgb, Rgb, f64)>);
 
 /// Variance floors: RGB and chromaticity (a uniform table is one colour).
@@ -142,21 +156,19 @@ impl Mixture {
                 .zip(acc)
                 .filter(|(_, a)| a.1 > 0)
                 .map(|(c, (sq, count))| {
-                    let var = std::array::from_fn(|d| (sq[d] / count as f64).max(VAR_FLOOR[d]));
-                    (*c, var, (count as f64 / n).ln())
+                    let var: Rgb = std::array::from_fn(|d| (sq[d] / count as f64).max(VAR_FLOOR[d]));
+                    let constant = 0.5 * var.iter().map(|v| v.ln()).sum::<f64>() - (count as f64 / n).ln();
+                    (*c, var.map(|v| 1.0 / v), constant)
                 })
                 .collect(),
         )
     }
 
-    /// Negative log-likelihood (up to a constant) of a feature.
+    /// Negative log-likelihood (up to a constant) of a feature: the best component's.
     fn nll(&self, x: &Rgb) -> f64 {
         self.0
             .iter()
-            .map(|(m, v, lw)| {
-                let q: f64 = (0..5).map(|d| (x[d] - m[d]).powi(2) / v[d] + v[d].ln()).sum();
-                0.5 * q - lw
-            })
+            .map(|(m, iv, c)| 0.5 * (0..5).map(|d| (x[d] - m[d]).powi(2) * iv[d]).sum::<f64>() + c)
             .fold(f64::INFINITY, f64::min)
     }
 }
@@ -216,12 +228,17 @@ pub fn segment_guided(
     let mut bg = Mixture::fit(&outside, params.colours);
     let mut fg = Mixture::fit(&inside, params.colours);
     let mut mask = GrayImage::new(w, h);
+    // The rectangle's features, row by row.
+    let features: Vec<Vec<Rgb>> = (roi.y..roi.y + roi.h)
+        .into_par_iter()
+        .map(|y| (roi.x..roi.x + roi.w).map(|x| feature(img.get_pixel(x, y).0, params)).collect())
+        .collect();
     for it in 0..params.iterations.max(1) {
-        for y in roi.y..roi.y + roi.h {
-            for x in roi.x..roi.x + roi.w {
-                let s = feature(img.get_pixel(x, y).0, params);
-                let object = fg.nll(&s) - params.bias < bg.nll(&s);
-                mask.put_pixel(x, y, Luma([if object { 255 } else { 0 }]));
+        let labels: Vec<Vec<bool>> =
+            features.par_iter().map(|row| row.iter().map(|s| fg.nll(s) - params.bias < bg.nll(s)).collect()).collect();
+        for (dy, row) in labels.iter().enumerate() {
+            for (dx, &object) in row.iter().enumerate() {
+                mask.put_pixel(roi.x + dx as u32, roi.y + dy as u32, Luma([if object { 255 } else { 0 }]));
             }
         }
         if it + 1 < params.iterations {

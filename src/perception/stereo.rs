@@ -69,6 +69,31 @@ impl Default for MatchParams {
     }
 }
 
+impl MatchParams {
+    /// Checks the ranges (field names as in a scene's `[sensor.matching]`).
+    pub fn validate(&self) -> Result<(), crate::params::ParamError> {
+        use crate::params::{count_in_range, in_range_open_low, ParamError};
+        count_in_range("sensor.matching.fast_threshold", self.fast_threshold as usize, 1, 254)?;
+        count_in_range("sensor.matching.nms_px", self.nms_px as usize, 1, 256)?;
+        count_in_range("sensor.matching.max_features", self.max_features, 1, 1_000_000)?;
+        in_range_open_low("sensor.matching.epipolar_px", self.epipolar_px, 0.0, 100.0)?;
+        count_in_range("sensor.matching.max_hamming", self.max_hamming as usize, 0, 256)?;
+        if let Some(r) = self.ratio {
+            in_range_open_low("sensor.matching.ratio", r, 0.0, 1.0)?;
+        }
+        let [near, far] = self.depth_range_m;
+        in_range_open_low("sensor.matching.depth_range_m[0]", near, 0.0, 1e4)?;
+        if !(far.is_finite() && far > near && far <= 1e4) {
+            return Err(ParamError::new(
+                "sensor.matching.depth_range_m[1]",
+                far,
+                format!("a finite number in ({near}, 10000]"),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// One matched feature pair and its point.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StereoMatch {
@@ -350,6 +375,9 @@ pub enum PerceptionError {
 /// Both masks, the matches and their points.
 #[derive(Debug, Clone)]
 pub struct Perceived {
+    /// Wall time of the segmentation and of the features, matching and triangulation (ms).
+    pub segment_ms: f64,
+    pub match_ms: f64,
     pub left_mask: GrayImage,
     pub right_mask: GrayImage,
     pub right_roi: Option<Roi>,
@@ -375,6 +403,7 @@ pub fn perceive(
             return Err(PerceptionError::CalibrationSize { eye, image: size, calibration: (c.width, c.height) });
         }
     }
+    let t0 = std::time::Instant::now();
     let (lm, rm, rroi) = match masking {
         Masking::Roi(roi) => {
             if !roi.fits(size.0, size.1) {
@@ -399,12 +428,15 @@ pub fn perceive(
             return Err(PerceptionError::EmptyMask { eye });
         }
     }
+    let segment_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let t1 = std::time::Instant::now();
     let cloud = match_and_triangulate(left, right, &lm, &rm, calib, p);
+    let match_ms = t1.elapsed().as_secs_f64() * 1e3;
     if cloud.counts.left_features == 0 {
         return Err(PerceptionError::NoFeatures { eye: "left", threshold: p.fast_threshold });
     }
     if cloud.counts.right_features == 0 {
         return Err(PerceptionError::NoFeatures { eye: "right", threshold: p.fast_threshold });
     }
-    Ok(Perceived { left_mask: lm, right_mask: rm, right_roi: rroi, cloud })
+    Ok(Perceived { segment_ms, match_ms, left_mask: lm, right_mask: rm, right_roi: rroi, cloud })
 }

@@ -14,6 +14,8 @@
 //! Z/f·σ_px. Optionally a fraction of the points is replaced by outliers drawn uniformly in a cube
 //! of half side `outlier_spread_m` about the object's centre.
 
+use super::segment::SegmentParams;
+use super::stereo::MatchParams;
 use super::StereoRig;
 use crate::geometry::ObjectModel;
 use crate::math::Pose;
@@ -44,6 +46,42 @@ pub struct SensorParams {
     /// Read the cloud from this file (world frame, metres) instead of simulating it; relative to
     /// the scene file.
     pub cloud: Option<String>,
+    /// Where the cloud comes from: `simulated` (the model of a stereo sensor above) or `images`
+    /// (features matched in a stereo pair, paper §5.1: the recorded pair `left`/`right`, or
+    /// without them the scene's rendered captures). The simulated sensor's fields are unused with
+    /// `images`.
+    pub source: SensorSource,
+    /// `images`: the recorded left image (PNG, JPEG, …), relative to the scene file.
+    pub left: Option<String>,
+    /// `images`: the recorded right image.
+    pub right: Option<String>,
+    /// `images`: calibration of the recorded pair — our TOML or OpenCV's stereo YAML, or the left
+    /// ROS camera_info YAML with `calibration_right`. None: the scene's `[cameras]`. A
+    /// calibration without the left camera's world pose takes it from `[cameras]`.
+    pub calibration: Option<String>,
+    /// `images`: the right ROS camera_info YAML.
+    pub calibration_right: Option<String>,
+    /// `images`: the object's rectangle in the left image, [x, y, w, h] pixels. None with rendered
+    /// captures: the bounding box of the object's projection grown by 10 % (and 4 px) on each side.
+    pub roi: Option<[u32; 4]>,
+    /// `images`: object masks (white = object) instead of the rectangle, left and right.
+    pub left_mask: Option<String>,
+    pub right_mask: Option<String>,
+    /// `images`: the segmentation's colour models.
+    pub segmentation: SegmentParams,
+    /// `images`: features and matching along the epipolar lines.
+    pub matching: MatchParams,
+}
+
+/// Where a scene's cloud comes from (`[sensor] source`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SensorSource {
+    /// The simulated stereo sensor.
+    #[default]
+    Simulated,
+    /// Features matched in a stereo pair of images.
+    Images,
 }
 
 impl Default for SensorParams {
@@ -57,6 +95,16 @@ impl Default for SensorParams {
             texture_min: None,
             texture_max: None,
             cloud: None,
+            source: SensorSource::Simulated,
+            left: None,
+            right: None,
+            calibration: None,
+            calibration_right: None,
+            roi: None,
+            left_mask: None,
+            right_mask: None,
+            segmentation: SegmentParams::default(),
+            matching: MatchParams::default(),
         }
     }
 }
@@ -89,7 +137,70 @@ impl SensorParams {
                 ))
             }
         }
-        Ok(())
+        let images = self.source == SensorSource::Images;
+        let given = |name: &str, v: &Option<String>| -> Result<(), ParamError> {
+            if v.is_some() && !images {
+                return Err(ParamError::new(
+                    &format!("sensor.{name}"),
+                    "given",
+                    "only with sensor.source = \"images\"",
+                ));
+            }
+            Ok(())
+        };
+        for (name, v) in [
+            ("left", &self.left),
+            ("right", &self.right),
+            ("calibration", &self.calibration),
+            ("calibration_right", &self.calibration_right),
+            ("left_mask", &self.left_mask),
+            ("right_mask", &self.right_mask),
+        ] {
+            given(name, v)?;
+        }
+        if images {
+            if self.cloud.is_some() {
+                return Err(ParamError::new("sensor.cloud", "given", "absent with sensor.source = \"images\""));
+            }
+            if self.left.is_some() != self.right.is_some() {
+                return Err(ParamError::new("sensor.right", "only one image", "given together with sensor.left"));
+            }
+            if self.left_mask.is_some() != self.right_mask.is_some() {
+                return Err(ParamError::new(
+                    "sensor.right_mask",
+                    "only one mask",
+                    "given together with sensor.left_mask",
+                ));
+            }
+            if self.calibration_right.is_some() && self.calibration.is_none() {
+                return Err(ParamError::new(
+                    "sensor.calibration",
+                    "absent",
+                    "the left camera_info YAML, given with sensor.calibration_right",
+                ));
+            }
+            if self.left_mask.is_some() && self.roi.is_some() {
+                return Err(ParamError::new("sensor.roi", "given with masks", "either sensor.roi or the masks"));
+            }
+            if self.left.is_some() && self.left_mask.is_none() && self.roi.is_none() {
+                return Err(ParamError::new(
+                    "sensor.roi",
+                    "absent",
+                    "the object's rectangle [x, y, w, h] in the left image (or sensor.left_mask/right_mask) for a recorded pair",
+                ));
+            }
+        }
+        if let Some(r) = self.roi {
+            if r[2] == 0 || r[3] == 0 || r[0].saturating_add(r[2]) > 16384 || r[1].saturating_add(r[3]) > 16384 {
+                return Err(ParamError::new(
+                    "sensor.roi",
+                    format!("{r:?}"),
+                    "[x, y, w, h] with w, h ≥ 1 inside the image",
+                ));
+            }
+        }
+        self.segmentation.validate()?;
+        self.matching.validate()
     }
 }
 

@@ -22,7 +22,7 @@
 //! and the stage, so re-running one stage reproduces a whole run bit for bit.
 
 use super::{
-    acquire_cloud, analyse_estimate, estimation_report, evaluate, run_icp, IcpReport, PipelineError, RunReport,
+    acquire_cloud_with, analyse_estimate, estimation_report, evaluate, run_icp, IcpReport, PipelineError, RunReport,
     SensorReport,
 };
 use crate::analysis::Analysis;
@@ -42,7 +42,7 @@ use std::time::Instant;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Stage {
-    /// The measured cloud: simulated stereo, or the scene's cloud file.
+    /// The measured cloud: simulated stereo, a stereo pair of images, or the scene's cloud file.
     Cloud,
     /// The Scaling Series particle set.
     Estimation,
@@ -114,6 +114,8 @@ pub struct CloudArtifact {
     pub report: SensorReport,
     /// The measured points, world frame.
     pub points: Vec<Vector3<f64>>,
+    /// `source = "images"`: the pair, its masks and matches.
+    pub images: Option<Arc<super::images::ImageCloud>>,
 }
 
 /// Every stage's artifact of one run, the scene they were computed from, and how often and how
@@ -132,6 +134,9 @@ pub struct RunState {
     pub wall_ms: [f64; 6],
     /// How many times each stage was executed on this state (and the states it was cloned from).
     pub executions: [usize; 6],
+    /// Renders the scene's captures for `[sensor] source = "images"` without recorded files (the
+    /// front end's renderer; the core has none).
+    pub captures: Option<super::images::Captures>,
 }
 
 impl RunState {
@@ -147,6 +152,7 @@ impl RunState {
             planning: None,
             wall_ms: [0.0; 6],
             executions: [0; 6],
+            captures: None,
         }
     }
 
@@ -260,10 +266,10 @@ impl RunState {
         ctl.enter(stage.name());
         match stage {
             Stage::Cloud => {
-                let report = acquire_cloud(&scene)?;
+                let (report, images) = acquire_cloud_with(&scene, self.captures.as_ref())?;
                 let points = report.cloud();
                 self.invalidate(Stage::Cloud);
-                self.cloud = Some(Arc::new(CloudArtifact { report, points }));
+                self.cloud = Some(Arc::new(CloudArtifact { report, points, images: images.map(Arc::new) }));
             }
             Stage::Estimation => {
                 let cloud = self.cloud.clone().ok_or(need(Stage::Cloud))?;

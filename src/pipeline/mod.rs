@@ -7,6 +7,7 @@
 //! random draws.
 
 pub mod graph;
+pub mod images;
 
 pub use graph::{CloudArtifact, RunState, Stage};
 
@@ -44,6 +45,8 @@ pub enum PipelineError {
     Sensor(#[from] SensorError),
     #[error("point cloud: {0}")]
     Cloud(#[from] FileError),
+    #[error("sensor: {0}")]
+    Images(images::ImageError),
     #[error("estimation: {0}")]
     Estimation(#[from] EstimationError),
     #[error("analysis: {0}")]
@@ -230,6 +233,9 @@ pub struct SensorReport {
     /// RMS distance of the measurements to the true surface points behind them (m), simulated only.
     pub rms_error_m: Option<f64>,
     pub wall_ms: f64,
+    /// `source = "images"`: the segmentation and matching counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub perception: Option<images::PerceptionReport>,
 }
 
 impl SensorReport {
@@ -322,18 +328,50 @@ pub fn run_icp(
         .collect()
 }
 
-/// Acquires the scene's cloud: from its file, or from the simulated stereo sensor.
+/// Acquires the scene's cloud: from its file, or from the simulated stereo sensor (a scene with
+/// `source = "images"` needs [`acquire_cloud_with`] and, for rendered captures, a renderer).
 pub fn acquire_cloud(scene: &Scene) -> Result<SensorReport, PipelineError> {
+    acquire_cloud_with(scene, None).map(|(r, _)| r)
+}
+
+/// Acquires the scene's cloud: from its file, from the simulated stereo sensor, or from a stereo
+/// pair of images (recorded, or rendered by `captures`), returned beside the report.
+pub fn acquire_cloud_with(
+    scene: &Scene,
+    captures: Option<&images::Captures>,
+) -> Result<(SensorReport, Option<images::ImageCloud>), PipelineError> {
     let t = Instant::now();
     if let Some(path) = &scene.cloud_path {
         let points = cloud_io::load_cloud(path)?;
-        return Ok(SensorReport {
+        let report = SensorReport {
             source: path.display().to_string(),
             outlier: vec![false; points.len()],
             points: points.iter().map(v3).collect(),
             rms_error_m: None,
             wall_ms: ms_since(t),
-        });
+            perception: None,
+        };
+        return Ok((report, None));
+    }
+    if scene.file.sensor.source == crate::perception::stereo_sim::SensorSource::Images {
+        let ic = images::perceive_scene(scene, captures)?;
+        let points = ic.perceived.cloud.points();
+        // Rendered captures have a truth: distances to the true surface, false matches beyond 1 cm.
+        let rendered = scene.file.sensor.left.is_none();
+        let dist: Vec<f64> = if rendered { images::surface_distances(scene, &points) } else { vec![] };
+        let outlier: Vec<bool> =
+            if rendered { dist.iter().map(|d| *d > 0.01).collect() } else { vec![false; points.len()] };
+        let inl: Vec<f64> = dist.iter().filter(|d| **d <= 0.01).map(|d| d * d).collect();
+        let rms = (!inl.is_empty()).then(|| (inl.iter().sum::<f64>() / inl.len() as f64).sqrt());
+        let report = SensorReport {
+            source: if rendered { "rendered_stereo_images".into() } else { ic.source.clone() },
+            points: points.iter().map(v3).collect(),
+            perception: Some(ic.report(rendered.then(|| outlier.iter().filter(|o| **o).count()))),
+            outlier,
+            rms_error_m: rms,
+            wall_ms: ms_since(t),
+        };
+        return Ok((report, Some(ic)));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(scene.file.seed, stage_seed::SENSOR, 0));
     let sim = simulate_stereo_cloud(
@@ -353,13 +391,15 @@ pub fn acquire_cloud(scene: &Scene) -> Result<SensorReport, PipelineError> {
         .map(|((p, q), _)| (p - q).norm_squared())
         .collect();
     let rms = (!inl.is_empty()).then(|| (inl.iter().sum::<f64>() / inl.len() as f64).sqrt());
-    Ok(SensorReport {
+    let report = SensorReport {
         source: "simulated_stereo".into(),
         points: sim.points.iter().map(v3).collect(),
         outlier: sim.outlier,
         rms_error_m: rms,
         wall_ms: ms_since(t),
-    })
+        perception: None,
+    };
+    Ok((report, None))
 }
 
 /// Runs every stage on a scene through the stage graph ([`RunState::run_all`]); `ctl` carries

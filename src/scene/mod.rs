@@ -327,6 +327,8 @@ pub struct Scene {
     pub rig: StereoRig,
     /// Cloud file to use instead of the simulated sensor, resolved.
     pub cloud_path: Option<PathBuf>,
+    /// The directory the scene's relative paths are resolved against.
+    pub dir: PathBuf,
     /// Robot, chain and hand for grasp ranking.
     pub grasp_setup: crate::grasp::GraspSetup,
 }
@@ -446,6 +448,7 @@ impl Scene {
             true_pose,
             rig,
             cloud_path,
+            dir: dir.to_path_buf(),
         })
     }
 
