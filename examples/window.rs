@@ -98,6 +98,7 @@ impl ApplicationHandler for App {
                     grasp: Some(&r.report.grasp),
                     planning: r.report.planning.as_ref(),
                     overview_grasps: 0,
+                    images: None,
                 };
                 let (w, h) = (gpu.config.width, gpu.config.height);
                 // Orbit about the object.

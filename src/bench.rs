@@ -1,7 +1,7 @@
 //! `posegrasp bench`: wall-clock medians of the hot stages on the bundled scenes and on a dense
 //! mesh, and how the filter's time grows with the number of points and of triangles.
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use nalgebra::{Point3, Vector3};
 use posegrasp::estimation::{scaling_series, ScalingSeriesParams};
 use posegrasp::geometry::{mesh::blob_mesh, ObjectModel, Shape};
@@ -305,6 +305,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
                 grasp: Some(&rep.grasp),
                 planning: rep.planning.as_ref(),
                 overview_grasps: rep.grasp.candidates.len(),
+                images: None,
             };
             let figs = posegrasp::render::views::Figures::new(&ctx, &sc)?;
             let view = posegrasp::render::views::View::Overview;
@@ -337,6 +338,52 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
                 min_ms: min,
                 ..Default::default()
             });
+        }
+    }
+    // Perception from images (paper §5.1): the rendered 640×480 pair of box_images and of the
+    // cylinder to the triangulated cloud — segmentation from the default rectangle, features,
+    // matching and triangulation; the rendering is not timed.
+    if want("perception") {
+        match posegrasp::render::RenderContext::headless(None) {
+            Err(e) => eprintln!("perception: skipped ({e})"),
+            Ok(ctx) => {
+                for name in ["box_images.toml", "cylinder_front.toml"] {
+                    let mut sc = Scene::load(&scenes.join(name))?;
+                    sc.file.sensor.source = posegrasp::perception::SensorSource::Images;
+                    let captures = posegrasp::render::views::RenderedCaptures::new(&ctx);
+                    let (l, r) = posegrasp::pipeline::images::CaptureSource::capture(&captures, &sc)
+                        .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+                    let roi = posegrasp::pipeline::images::projected_roi(&sc).context("the object is in view")?;
+                    let calib = posegrasp::perception::calibration::StereoCalibration::from_rig(&sc.rig);
+                    let masking = posegrasp::perception::stereo::Masking::Roi(roi);
+                    let s = &sc.file.sensor;
+                    let mut parts = (0.0, 0.0, 0);
+                    let (median, min, _) = time(reps, || {
+                        let p = posegrasp::perception::stereo::perceive(
+                            &l,
+                            &r,
+                            &calib,
+                            &masking,
+                            &s.segmentation,
+                            &s.matching,
+                        )
+                        .expect("perceives");
+                        parts = (p.segment_ms, p.match_ms, p.cloud.matches.len());
+                        p.cloud.matches.len()
+                    });
+                    eprintln!(
+                        "perception {name}: two 640×480 images to {} points: median {median:.1} ms, min {min:.1} ms (last run: segmentation {:.1} ms, features + matching + triangulation {:.1} ms)",
+                        parts.2, parts.0, parts.1
+                    );
+                    rows.push(Row {
+                        case: format!("perception {name} 640x480 pair to cloud"),
+                        points: parts.2,
+                        median_ms: median,
+                        min_ms: min,
+                        ..Default::default()
+                    });
+                }
+            }
         }
     }
     // The workbench: whole-window frames of box_front at 1600×1000 drawn offscreen, the 3-D view

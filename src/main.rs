@@ -291,6 +291,7 @@ fn run_view<'a>(
     est: &'a posegrasp::estimation::Estimate,
     an: &'a posegrasp::analysis::Analysis,
     cloud: &'a [Vector3<f64>],
+    images: Option<&'a pipeline::images::ImageCloud>,
 ) -> posegrasp::render::views::RunView<'a> {
     posegrasp::render::views::RunView {
         particles: &est.particles,
@@ -300,7 +301,25 @@ fn run_view<'a>(
         grasp: Some(&report.grasp),
         planning: report.planning.as_ref(),
         overview_grasps: 0,
+        images,
     }
+}
+
+/// Runs every stage of a scene, rendering its stereo captures when `[sensor] source = "images"`
+/// has no recorded pair.
+fn run_state(
+    sc: &Scene,
+    ctl: &posegrasp::control::Control,
+    backend: Option<&str>,
+) -> Result<(pipeline::RunState, pipeline::RunReport)> {
+    let captures = if posegrasp::render::views::needs_captures(sc) {
+        Some(posegrasp::render::views::RenderedCaptures::shared(&render_context(sc, backend)?))
+    } else {
+        None
+    };
+    let state = pipeline::run_scene_state(sc, ctl, captures)?;
+    let report = state.report().context("the run left a stage uncomputed")?;
+    Ok((state, report))
 }
 
 /// An offscreen context on the backend asked for, else the scene's, else `WGPU_BACKEND`'s.
@@ -314,13 +333,14 @@ fn figures(
     report: &pipeline::RunReport,
     est: &posegrasp::estimation::Estimate,
     an: &posegrasp::analysis::Analysis,
+    images: Option<&pipeline::images::ImageCloud>,
     backend: Option<&str>,
     out: &Path,
 ) -> Result<Vec<PathBuf>> {
     let ctx = render_context(sc, backend)?;
     let figs = posegrasp::render::views::Figures::new(&ctx, sc)?;
     let cloud = report.sensor.cloud();
-    Ok(figs.write_set(sc, &run_view(report, est, an, &cloud), out)?)
+    Ok(figs.write_set(sc, &run_view(report, est, an, &cloud, images), out)?)
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -410,8 +430,26 @@ fn run() -> Result<()> {
                 bar.set_message(format!("{name} {stage}: {label}"));
                 bar.set_position((f * 1000.0) as u64);
             });
-            let (report, est, an) = pipeline::run_scene(&sc, &ctl)?;
+            let (state, report) = run_state(&sc, &ctl, backend.as_deref())?;
+            let (est, an) = (state.estimate.clone().context("estimate")?, state.analysis.clone().context("analysis")?);
+            let images = state.cloud.as_ref().and_then(|c| c.images.clone());
             pb.finish_and_clear();
+            if let Some(p) = &report.sensor.perception {
+                let c = &p.counts;
+                eprintln!(
+                    "  images ({}): {} left / {} right features, {} matches (removed {} by distance, {} by ratio, {} by the left-right check){}; segmentation {:.0} ms, matching {:.0} ms",
+                    p.images,
+                    c.left_features,
+                    c.right_features,
+                    c.matches,
+                    c.removed_by_distance,
+                    c.removed_by_ratio,
+                    c.removed_by_left_right,
+                    p.false_matches.map(|f| format!(", {f} farther than 1 cm from the true surface")).unwrap_or_default(),
+                    p.segment_ms,
+                    p.match_ms
+                );
+            }
             pipeline::write_json(&out.join("report.json"), &report)?;
             pipeline::write_particles_csv(&out.join("particles.csv"), &est, &an)?;
             let pts = report.sensor.cloud();
@@ -480,7 +518,7 @@ fn run() -> Result<()> {
             eprintln!("wrote {}", out.join("report.json").display());
             if !no_figures && sc.file.render.figures {
                 let t = std::time::Instant::now();
-                let written = figures(&sc, &report, &est, &an, backend.as_deref(), &out);
+                let written = figures(&sc, &report, &est, &an, images.as_deref(), backend.as_deref(), &out);
                 match written {
                     Ok(files) => eprintln!(
                         "wrote {} figures into {} ({:.0} ms)",
@@ -513,10 +551,13 @@ fn run() -> Result<()> {
                 eprintln!("wrote {}", depth.display());
                 r.image
             } else {
-                let (report, est, an) = pipeline::run_scene(&sc, &Default::default())?;
+                let (state, report) = run_state(&sc, &Default::default(), backend.as_deref())?;
+                let (est, an) =
+                    (state.estimate.clone().context("estimate")?, state.analysis.clone().context("analysis")?);
+                let images = state.cloud.as_ref().and_then(|c| c.images.clone());
                 let (w, h) = size.unwrap_or((sc.file.render.width, sc.file.render.height));
                 let cloud = report.sensor.cloud();
-                let run = run_view(&report, &est, &an, &cloud);
+                let run = run_view(&report, &est, &an, &cloud, images.as_deref());
                 figs.view(&sc, &run, view, w, h)?
             };
             img.save(&out).with_context(|| format!("{}: cannot write the image", out.display()))?;

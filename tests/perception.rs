@@ -3,10 +3,11 @@
 //! readers round-trip; bad input is a clear error. The GPU parts run on the GL backend.
 
 use image::{GrayImage, Luma, RgbImage};
-use nalgebra::{Point2, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Point2, Vector2, Vector3};
 use posegrasp::perception::calibration::{ros_pair_yaml, CameraModel, StereoCalibration};
 use posegrasp::perception::segment::{iou, segment, Roi, SegmentParams};
 use posegrasp::perception::stereo::{perceive, Masking, MatchParams, PerceptionError};
+use posegrasp::pipeline::{RunState, Stage};
 use posegrasp::render::views::{Eye, Figures};
 use posegrasp::render::RenderContext;
 use posegrasp::scene::Scene;
@@ -136,54 +137,85 @@ fn given_masks_and_a_calibration_without_world_pose_give_points_in_the_camera_fr
 /// End to end: perceived clouds of the box at ten true poses, estimated with the scene's filter:
 /// the mean pose within 1 cm in at least 8.
 #[test]
-fn the_filter_on_perceived_clouds_finds_the_box() {
+fn source_images_end_to_end_finds_the_box_and_chooses_as_the_simulated_sensor() {
+    // Ten true poses of the box (shifted and turned on the table): the cloud stage renders the
+    // captures and perceives them; the estimate, the verdict and the grasp choice are compared
+    // with the truth and with the simulated sensor's run of the same scene.
     let ctx = context();
-    let base = scene("box_front.toml");
-    let mut good = 0;
+    let captures = posegrasp::render::views::RenderedCaptures::shared(&ctx);
+    let base = scene("box_images.toml");
+    let (mut good, mut same_verdict, mut same_grasp, mut success, mut success_sim) = (0, 0, 0, 0, 0);
     let n = 10;
     for k in 0..n {
-        let mut sc = base.clone();
-        let yaw = (k as f64 - 4.5) * 4f64.to_radians();
-        let shift = Vector3::new(0.004 * (k % 3) as f64 - 0.004, 0.006 * (k % 4) as f64 - 0.009, 0.0);
-        sc.true_pose = posegrasp::math::pose(
-            base.true_pose.translation.vector + shift,
-            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * base.true_pose.rotation,
-        );
-        let figs = Figures::new(&ctx, &sc).unwrap();
-        let pair = render_pair(&figs, &sc);
-        let calib = StereoCalibration::from_rig(&sc.rig);
-        let roi = bbox(&pair.truth_left, 15);
-        let p = perceive(
-            &pair.left,
-            &pair.right,
-            &calib,
-            &Masking::Roi(roi),
-            &SegmentParams::default(),
-            &MatchParams::default(),
-        )
-        .unwrap();
-        let cloud = p.cloud.points();
-        let (est, an) = posegrasp::pipeline::estimate_and_analyse(
-            &cloud,
-            &sc.model,
-            Some(sc.rig.viewpoint()),
-            &sc.file.filter,
-            &sc.file.analysis,
-            k as u64,
-            None,
-        )
-        .unwrap();
+        let mut file = base.file.clone();
+        let yaw = (k as f64 - 4.5) * 4.0;
+        file.object.position[0] += 0.004 * (k % 3) as f64 - 0.004;
+        file.object.position[1] += 0.006 * (k % 4) as f64 - 0.009;
+        file.object.rotation_rpy_deg[2] += yaw;
+        file.seed = 100 + k as u64;
+        file.planning.enabled = false;
+        let run = |file: posegrasp::scene::SceneFile| {
+            let sc = posegrasp::scene::Scene::from_file(file, &base.dir).unwrap();
+            let mut st = RunState::new(sc);
+            st.captures = Some(captures.clone());
+            st.run_until(Stage::Grasp, &Default::default()).unwrap();
+            st.run_until(Stage::Analysis, &Default::default()).unwrap();
+            st
+        };
+        let img = run(file.clone());
+        // The simulated sensor with as many points as the images gave.
+        let mut simulated = file.clone();
+        simulated.sensor = posegrasp::perception::SensorParams {
+            points: img.cloud.as_ref().unwrap().points.len(),
+            ..Default::default()
+        };
+        let sim = run(simulated);
+        let sc = &img.scene;
+        let cloud = img.cloud.as_ref().unwrap();
+        let perception = cloud.report.perception.as_ref().unwrap();
+        let an = img.analysis.as_ref().unwrap();
         let (e, r) = posegrasp::analysis::pose_error(&an.mean, &sc.true_pose, &sc.model.symmetry);
+        let (gi, gs) = (img.grasp.as_ref().unwrap(), sim.grasp.as_ref().unwrap());
+        let decision = |s: &RunState| s.analysis.as_ref().unwrap().verdict.decision;
+        // The chosen grasps, executed on the true pose.
+        let executes = |g: &posegrasp::grasp::GraspReport| {
+            g.best.is_some_and(|b| {
+                let c = &g.candidates[b];
+                sc.grasp_setup
+                    .hand
+                    .close(&c.candidate.pose, &sc.model, &sc.true_pose, &sc.file.grasp.hand)
+                    .is_ok_and(|o| o.success)
+            })
+        };
+        let (executes, executes_sim) = (executes(gi), executes(gs));
         eprintln!(
-            "pose {k}: {} points, mean {:.1} mm / {:.1}°, {} particles",
-            cloud.len(),
+            "pose {k}: {} points ({} false), mean {:.1} mm / {:.1}°; verdict {:?} / simulated {:?}; grasp {:?} / simulated {:?}; executes {executes} / simulated {executes_sim}",
+            cloud.points.len(),
+            perception.false_matches.unwrap(),
             e * 1e3,
             r.to_degrees(),
-            est.particles.len()
+            decision(&img),
+            decision(&sim),
+            gi.best,
+            gs.best
         );
         good += (e <= 0.01) as usize;
+        same_verdict += (decision(&img) == decision(&sim)) as usize;
+        same_grasp += (gi.best == gs.best) as usize;
+        success += executes as usize;
+        success_sim += executes_sim as usize;
     }
+    eprintln!(
+        "within 1 cm {good}/{n}, same verdict {same_verdict}/{n}, same grasp {same_grasp}/{n}, executes {success}/{n} (simulated {success_sim}/{n})"
+    );
     assert!(good >= 8, "the mean was within 1 cm for {good} of {n} poses");
+    assert!(same_verdict >= 8, "the verdict agreed with the simulated sensor's in {same_verdict} of {n}");
+    // Many candidates on the box tie within a few hundredths of a score, so the same index is not
+    // asked; the choice must be as good: it grasps the true pose as often as the simulated one's.
+    assert!(
+        success + 1 >= success_sim && success >= 8,
+        "the chosen grasp held the true box {success}/{n} (simulated {success_sim}/{n})"
+    );
 }
 
 fn distorted_rig() -> StereoCalibration {
@@ -343,5 +375,81 @@ fn bad_stereo_input_is_a_clear_error() {
     let o = run(&good, &smallp);
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && e.contains("differ in size") && !e.contains("panicked"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_recorded_pair_in_a_scene_gives_the_rendered_run_and_bad_sensor_files_are_named() {
+    // The rendered captures written as files with an OpenCV calibration (no world pose: the
+    // scene's [cameras] place it) give the cloud the rendered run gives.
+    let ctx = context();
+    let base = scene("box_images.toml");
+    let dir = std::env::temp_dir().join(format!("posegrasp-recorded-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut rendered = RunState::new(base.clone());
+    rendered.captures = Some(posegrasp::render::views::RenderedCaptures::shared(&ctx));
+    rendered.run_until(Stage::Cloud, &Default::default()).unwrap();
+    let ic = rendered.cloud.as_ref().unwrap().images.clone().unwrap();
+    ic.left.save(dir.join("l.png")).unwrap();
+    ic.right.save(dir.join("r.png")).unwrap();
+    std::fs::write(dir.join("stereo.yml"), StereoCalibration::from_rig(&base.rig).to_opencv_yaml()).unwrap();
+    let roi = ic.roi.unwrap();
+    let mut file = base.file.clone();
+    file.sensor.left = Some("l.png".into());
+    file.sensor.right = Some("r.png".into());
+    file.sensor.calibration = Some("stereo.yml".into());
+    file.sensor.roi = Some([roi.x, roi.y, roi.w, roi.h]);
+    let sc = Scene::from_file(file.clone(), &dir).unwrap();
+    let mut recorded = RunState::new(sc);
+    recorded.run_until(Stage::Cloud, &Default::default()).unwrap();
+    let (a, b) = (&rendered.cloud.as_ref().unwrap().points, &recorded.cloud.as_ref().unwrap().points);
+    assert_eq!(a.len(), b.len());
+    let worst = a.iter().zip(b).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
+    assert!(worst < 1e-9, "recorded and rendered clouds differ by {worst} m");
+    assert!(recorded.cloud.as_ref().unwrap().report.source.contains("l.png"));
+
+    // Rendered captures without a renderer: the error says what to do.
+    let mut no_gpu = RunState::new(base.clone());
+    let e = no_gpu.run_until(Stage::Cloud, &Default::default()).unwrap_err().to_string();
+    assert!(e.contains("no renderer") && e.contains("sensor.left"), "{e}");
+    // A missing image, a broken one, a missing calibration field: each named.
+    let run_with = |f: posegrasp::scene::SceneFile| {
+        let sc = Scene::from_file(f, &dir).unwrap();
+        RunState::new(sc).run_until(Stage::Cloud, &Default::default()).unwrap_err().to_string()
+    };
+    let mut f = file.clone();
+    f.sensor.left = Some("missing.png".into());
+    let e = run_with(f);
+    assert!(e.contains("missing.png") && e.contains("sensor.left"), "{e}");
+    std::fs::write(dir.join("junk.png"), "not a png").unwrap();
+    let mut f = file.clone();
+    f.sensor.right = Some("junk.png".into());
+    let e = run_with(f);
+    assert!(e.contains("junk.png") && e.contains("sensor.right"), "{e}");
+    std::fs::write(dir.join("bad.yml"), StereoCalibration::from_rig(&base.rig).to_opencv_yaml().replace("T:", "U:"))
+        .unwrap();
+    let mut f = file.clone();
+    f.sensor.calibration = Some("bad.yml".into());
+    let e = run_with(f);
+    assert!(e.contains("bad.yml") && e.contains("`T`"), "{e}");
+    let mut f = file.clone();
+    f.sensor.roi = Some([600, 400, 100, 100]);
+    let e = run_with(f);
+    assert!(e.contains("does not fit"), "{e}");
+    // Inconsistent sensor sections are refused when the scene is read.
+    let refused = |f: posegrasp::scene::SceneFile| Scene::from_file(f, &dir).unwrap_err().to_string();
+    let mut f = file.clone();
+    f.sensor.right = None;
+    assert!(refused(f).contains("sensor.right"));
+    let mut f = file.clone();
+    f.sensor.roi = None;
+    assert!(refused(f).contains("sensor.roi"));
+    let mut f = base.file.clone();
+    f.sensor.source = posegrasp::perception::SensorSource::Simulated;
+    f.sensor.left = Some("l.png".into());
+    assert!(refused(f).contains("sensor.left"));
+    let mut f = base.file.clone();
+    f.sensor.matching.depth_range_m = [1.0, 0.5];
+    assert!(refused(f).contains("sensor.matching.depth_range_m"));
     let _ = std::fs::remove_dir_all(&dir);
 }

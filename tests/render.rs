@@ -220,6 +220,7 @@ fn snapshots_of_the_bundled_scenes() {
             grasp: Some(&rep.grasp),
             planning: rep.planning.as_ref(),
             overview_grasps: 0,
+            images: None,
         };
         let figs = Figures::new(&ctx, &scene).unwrap();
         snapshot(&format!("{name}_left"), &figs.view(&scene, &run, View::Left, 0, 0).unwrap());

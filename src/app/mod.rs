@@ -213,6 +213,14 @@ const SECTIONS: [(&str, &str, Stage); 11] = [
 ];
 
 impl Workbench {
+    /// A state with nothing computed that renders its captures on the GPU, when there is one
+    /// (for `[sensor] source = "images"`).
+    fn fresh_state(scene: Scene, gpu: Option<&Gpu>) -> RunState {
+        let mut state = RunState::new(scene);
+        state.captures = gpu.map(|g| crate::render::views::RenderedCaptures::shared(g.ctx));
+        state
+    }
+
     /// A workbench on `scene`; `wake` asks the UI to repaint (from the worker thread).
     pub fn new(scene: Scene, gpu: Option<Gpu>, wake: impl Fn() + Send + Sync + Clone + 'static) -> Self {
         let draft = serde_json::to_value(&scene.file).unwrap_or(Value::Null);
@@ -220,10 +228,11 @@ impl Workbench {
         let orbit = Orbit::overview(&scene);
         let path_field = scene.path.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
         let recent = scene.path.iter().cloned().collect();
+        let state = Self::fresh_state(scene, gpu.as_ref());
         Self {
             gpu,
             figures,
-            state: RunState::new(scene),
+            state,
             draft,
             defaults: section_defaults(),
             edit_error: None,
@@ -401,7 +410,7 @@ impl Workbench {
                 self.draft = serde_json::to_value(&scene.file).unwrap_or(Value::Null);
                 self.figures = self.gpu.as_ref().and_then(|g| Figures::new(g.ctx, &scene).ok());
                 self.orbit = Orbit::overview(&scene);
-                self.state = RunState::new(scene);
+                self.state = Self::fresh_state(scene, self.gpu.as_ref());
                 self.edit_error = None;
                 self.generation += 1;
                 self.dirty_since = Some(Instant::now());
@@ -453,6 +462,7 @@ impl Workbench {
             grasp: if layers.grasps { grasp } else { None },
             planning: if layers.paths { state.planning.as_deref().and_then(|p| p.as_ref()) } else { None },
             overview_grasps: layers.top_grasps,
+            images: state.cloud.as_deref().and_then(|c| c.images.as_deref()),
         }
     }
 

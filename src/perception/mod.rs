@@ -12,4 +12,4 @@ pub mod stereo;
 pub mod stereo_sim;
 
 pub use camera::{Camera, Intrinsics, StereoRig};
-pub use stereo_sim::{simulate_stereo_cloud, SensorParams, SimulatedCloud};
+pub use stereo_sim::{simulate_stereo_cloud, SensorParams, SensorSource, SimulatedCloud};

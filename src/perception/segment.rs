@@ -4,18 +4,20 @@
 //! How it works: each pixel is described by its colour and its chromaticity,
 //! (R, G, B, w_c·R/Σ, w_c·G/Σ) with Σ = R + G + B (+1), so that two colours are close only when
 //! both agree: the shading across a curved surface scales R, G and B together and leaves the
-//! chromaticity of a warm surface away from a grey table's, while a dark saturated colour keeps its
-//! distance in RGB from a dark background of a similar hue. The pixels outside the rectangle (table and background) train a background colour
-//! model, a Gaussian mixture with `colours` components (k-means centres, then each component's
-//! diagonal variance, floored, and weight); the pixels inside start as object and
-//! train an object model the same way. Each iteration labels every pixel inside the rectangle by
-//! the model of higher likelihood (the object's favoured by `bias` nats), then
-//! refits the object model on the pixels labelled object and the background model on the outside
-//! and the pixels labelled background. The mask is then cleaned: a morphological close and open of
-//! radius `smooth_px`, the object regions connected to the rectangle's border removed (as the
-//! paper does: what touches the rectangle is table or background), and the holes filled. No
-//! graph cut: on a uniform table the colour models alone separate object and table, and the
-//! morphology gives the smoothness a cut would.
+//! chromaticity of a warm surface away from a grey table's, while a dark saturated colour keeps
+//! its distance in RGB from a dark background of a similar hue. The pixels outside the rectangle
+//! (table and background) train a background colour model, a Gaussian mixture with `colours`
+//! components (k-means centres, then each component's diagonal variance, floored, and weight);
+//! the pixels inside start as object and train an object model the same way. Each model is fitted
+//! to about 4,000 pixels on a regular grid. Each iteration labels the grid's pixels inside the
+//! rectangle by the model of higher likelihood (the object's favoured by `bias` nats), then refits
+//! the object model on those labelled object and the background model on the outside and those
+//! labelled background; the last labels every pixel of the rectangle. The mask is then cleaned,
+//! in the rectangle padded with background: a morphological close and open of radius
+//! `smooth_px`, the object regions connected to the rectangle's border removed (as the paper
+//! does: what touches the rectangle is table or background), and the holes filled. No graph cut:
+//! on a uniform table the colour models alone separate object and table, and the morphology gives
+//! the smoothness a cut would.
 
 use image::{GrayImage, Luma, RgbImage};
 use imageproc::distance_transform::Norm;
@@ -218,37 +220,63 @@ pub fn segment_guided(
     guide: Option<(&RgbImage, &GrayImage)>,
 ) -> GrayImage {
     let (w, h) = img.dimensions();
-    let step = ((w as u64 * h as u64 / 40_000) as f64).sqrt().max(1.0) as u32;
-    let mut outside = sample(img, step, params, |x, y| !roi.contains(x, y));
-    let mut inside = sample(img, step, params, |x, y| roi.contains(x, y));
+    // Colour models from about SAMPLES pixels each, on grids of whole-image coordinates.
+    let step_for = |pixels: u64| ((pixels as f64 / SAMPLES).sqrt().ceil() as u32).max(1);
+    let area = roi.w as u64 * roi.h as u64;
+    let (step_out, step_in) = (step_for((w as u64 * h as u64).saturating_sub(area)), step_for(area));
+    let mut outside = sample(img, step_out, params, |x, y| !roi.contains(x, y));
+    let mut inside = sample(img, step_in, params, |x, y| roi.contains(x, y));
     if let Some((gi, gm)) = guide {
+        let object = gm.pixels().filter(|v| v[0] > 0).count() as u64;
+        let step = step_for((gm.width() as u64 * gm.height() as u64).saturating_sub(object));
         outside.extend(sample(gi, step, params, |x, y| gm.get_pixel(x, y)[0] == 0));
-        inside = sample(gi, step, params, |x, y| gm.get_pixel(x, y)[0] > 0);
+        inside = sample(gi, step_for(object), params, |x, y| gm.get_pixel(x, y)[0] > 0);
     }
     let mut bg = Mixture::fit(&outside, params.colours);
     let mut fg = Mixture::fit(&inside, params.colours);
-    let mut mask = GrayImage::new(w, h);
     // The rectangle's features, row by row.
     let features: Vec<Vec<Rgb>> = (roi.y..roi.y + roi.h)
         .into_par_iter()
         .map(|y| (roi.x..roi.x + roi.w).map(|x| feature(img.get_pixel(x, y).0, params)).collect())
         .collect();
-    for it in 0..params.iterations.max(1) {
-        let labels: Vec<Vec<bool>> =
-            features.par_iter().map(|row| row.iter().map(|s| fg.nll(s) - params.bias < bg.nll(s)).collect()).collect();
-        for (dy, row) in labels.iter().enumerate() {
-            for (dx, &object) in row.iter().enumerate() {
-                mask.put_pixel(roi.x + dx as u32, roi.y + dy as u32, Luma([if object { 255 } else { 0 }]));
+    let label = |fg: &Mixture, bg: &Mixture, s: &Rgb| fg.nll(s) - params.bias < bg.nll(s);
+    // The refits read the labels of the sample grid only, so the iterations before the last
+    // label that grid; the last labels every pixel of the rectangle.
+    let on_grid = |v: u32| v.is_multiple_of(step_in);
+    for _ in 1..params.iterations.max(1) {
+        let (mut obj, mut back) = (Vec::new(), outside.clone());
+        for (dy, row) in features.iter().enumerate() {
+            if !on_grid(roi.y + dy as u32) {
+                continue;
+            }
+            for (dx, f) in row.iter().enumerate() {
+                if on_grid(roi.x + dx as u32) {
+                    if label(&fg, &bg, f) {
+                        obj.push(*f);
+                    } else {
+                        back.push(*f);
+                    }
+                }
             }
         }
-        if it + 1 < params.iterations {
-            let inside_fg = sample(img, step, params, |x, y| roi.contains(x, y) && mask.get_pixel(x, y)[0] > 0);
-            let mut inside_bg = sample(img, step, params, |x, y| roi.contains(x, y) && mask.get_pixel(x, y)[0] == 0);
-            if !inside_fg.is_empty() {
-                fg = Mixture::fit(&inside_fg, params.colours);
+        if !obj.is_empty() {
+            fg = Mixture::fit(&obj, params.colours);
+        }
+        bg = Mixture::fit(&back, params.colours);
+    }
+    // The cleaning works on the rectangle padded with background, so that the close and open see
+    // the rectangle's surroundings as the whole image would.
+    let pad = 2 * params.smooth_px as u32 + 2;
+    let (cw, ch) = (roi.w + 2 * pad, roi.h + 2 * pad);
+    let inner = Roi { x: pad, y: pad, w: roi.w, h: roi.h };
+    let labels: Vec<Vec<bool>> =
+        features.par_iter().map(|row| row.iter().map(|f| label(&fg, &bg, f)).collect()).collect();
+    let mut mask = GrayImage::new(cw, ch);
+    for (dy, row) in labels.iter().enumerate() {
+        for (dx, &object) in row.iter().enumerate() {
+            if object {
+                mask.put_pixel(pad + dx as u32, pad + dy as u32, Luma([255]));
             }
-            inside_bg.extend_from_slice(&outside);
-            bg = Mixture::fit(&inside_bg, params.colours);
         }
     }
     if params.smooth_px > 0 {
@@ -256,25 +284,30 @@ pub fn segment_guided(
         mask = imageproc::morphology::open(&mask, Norm::LInf, params.smooth_px);
     }
     // Object regions touching the rectangle's border are table or background.
-    let on_border = |x: u32, y: u32| x == roi.x || y == roi.y || x + 1 == roi.x + roi.w || y + 1 == roi.y + roi.h;
-    remove_components(&mut mask, roi, 255, |x, y| !roi.contains(x, y) || on_border(x, y));
+    let on_border =
+        |x: u32, y: u32| x == inner.x || y == inner.y || x + 1 == inner.x + inner.w || y + 1 == inner.y + inner.h;
+    remove_components(&mut mask, &inner, 255, |x, y| !inner.contains(x, y) || on_border(x, y));
     // Holes: background regions that do not reach the rectangle's border.
-    let background = GrayImage::from_fn(w, h, |x, y| Luma([if mask.get_pixel(x, y)[0] > 0 { 0 } else { 255 }]));
-    let labels = connected_components(&background, Connectivity::Four, Luma([0u8]));
-    let n = labels.pixels().map(|p| p[0]).max().unwrap_or(0) as usize;
+    let background = GrayImage::from_fn(cw, ch, |x, y| Luma([if mask.get_pixel(x, y)[0] > 0 { 0 } else { 255 }]));
+    let comps = connected_components(&background, Connectivity::Four, Luma([0u8]));
+    let n = comps.pixels().map(|p| p[0]).max().unwrap_or(0) as usize;
     let mut open_to_border = vec![false; n + 1];
-    for (x, y, l) in labels.enumerate_pixels() {
-        if l[0] > 0 && (!roi.contains(x, y) || on_border(x, y)) {
+    for (x, y, l) in comps.enumerate_pixels() {
+        if l[0] > 0 && (!inner.contains(x, y) || on_border(x, y)) {
             open_to_border[l[0] as usize] = true;
         }
     }
-    for (x, y, l) in labels.enumerate_pixels() {
-        if l[0] > 0 && !open_to_border[l[0] as usize] {
-            mask.put_pixel(x, y, Luma([255]));
+    let mut out = GrayImage::new(w, h);
+    for (x, y, l) in comps.enumerate_pixels() {
+        if inner.contains(x, y) && (l[0] == 0 || !open_to_border[l[0] as usize]) {
+            out.put_pixel(roi.x + x - pad, roi.y + y - pad, Luma([255]));
         }
     }
-    mask
+    out
 }
+
+/// About how many pixels each colour model is fitted to.
+const SAMPLES: f64 = 4_000.0;
 
 /// Clears the `value` components of `mask` that have a pixel where `touches` holds (keeps the
 /// others); only components meeting the rectangle are looked at.

@@ -27,6 +27,7 @@ use imageproc::distance_transform::Norm;
 use nalgebra::{Point2, Vector2, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Matching parameters.
@@ -151,14 +152,32 @@ fn test_pairs(seed: u64) -> Vec<TestPair> {
     pairs
 }
 
-/// FAST corners inside the (eroded) mask, strongest per cell.
+/// FAST corners inside the (eroded) mask, strongest per cell. The detector runs on the mask's
+/// bounding box grown by the patch, which gives the corners the whole image would.
 fn features(gray: &GrayImage, mask: &GrayImage, p: &MatchParams) -> Vec<imageproc::point::Point<u32>> {
     let (w, h) = gray.dimensions();
-    let inner = imageproc::morphology::erode(mask, Norm::LInf, 3);
-    let mut corners: Vec<_> = imageproc::corners::corners_fast9(gray, p.fast_threshold)
+    let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
+    for (x, y, v) in mask.enumerate_pixels() {
+        if v[0] > 0 {
+            (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+        }
+    }
+    if x0 > x1 {
+        return vec![];
+    }
+    let grow = PATCH + 4;
+    let (cx, cy) = (x0.saturating_sub(grow), y0.saturating_sub(grow));
+    let (cw, ch) = ((x1 + grow + 1).min(w) - cx, (y1 + grow + 1).min(h) - cy);
+    let sub = |img: &GrayImage| image::imageops::crop_imm(img, cx, cy, cw, ch).to_image();
+    let inner = imageproc::morphology::erode(&sub(mask), Norm::LInf, 3);
+    let mut corners: Vec<_> = imageproc::corners::corners_fast9(&sub(gray), p.fast_threshold)
         .into_iter()
-        .filter(|c| c.x > PATCH && c.y > PATCH && c.x + PATCH + 1 < w && c.y + PATCH + 1 < h)
         .filter(|c| inner.get_pixel(c.x, c.y)[0] > 0)
+        .map(|mut c| {
+            (c.x, c.y) = (c.x + cx, c.y + cy);
+            c
+        })
+        .filter(|c| c.x > PATCH && c.y > PATCH && c.x + PATCH + 1 < w && c.y + PATCH + 1 < h)
         .collect();
     corners.sort_by(|a, b| b.score.total_cmp(&a.score).then((a.y, a.x).cmp(&(b.y, b.x))));
     let cell = p.nms_px.max(1);
@@ -211,43 +230,48 @@ pub fn match_and_triangulate(
     calib: &StereoCalibration,
     p: &MatchParams,
 ) -> StereoCloud {
-    let gl = image::imageops::grayscale(left);
-    let gr = image::imageops::grayscale(right);
     let pairs = test_pairs(p.seed);
-    let kl = features(&gl, left_mask, p);
-    let kr = features(&gr, right_mask, p);
-    let describe = |g: &GrayImage, k: &[imageproc::point::Point<u32>]| -> Vec<BriefDescriptor> {
-        if k.is_empty() {
-            return vec![];
-        }
-        brief(g, k, 256, Some(&pairs)).map(|d| d.0).unwrap_or_default()
+    let eye = |img: &RgbImage, mask: &GrayImage| {
+        let g = image::imageops::grayscale(img);
+        let k = features(&g, mask, p);
+        let d = if k.is_empty() { vec![] } else { brief(&g, &k, 256, Some(&pairs)).map(|d| d.0).unwrap_or_default() };
+        (g, d)
     };
-    let (dl, dr) = (describe(&gl, &kl), describe(&gr, &kr));
+    let ((gl, dl), (gr, dr)) = rayon::join(|| eye(left, left_mask), || eye(right, right_mask));
     let mut counts = MatchCounts { left_features: dl.len(), right_features: dr.len(), ..Default::default() };
     let px = |d: &BriefDescriptor| Point2::new(d.position().x as f64, d.position().y as f64);
-    // The right features' undistorted normalised coordinates.
+    // The right features' undistorted normalised coordinates, and each left feature's epipolar
+    // line in them (normalised so that the dot product is the distance).
     let nr: Vec<Vector2<f64>> = dr.iter().map(|d| calib.right.normalise(&px(d))).collect();
+    let lines: Vec<Vector3<f64>> = dl
+        .iter()
+        .map(|d| {
+            let line = calib.epipolar_line(&px(d));
+            line / (line.x * line.x + line.y * line.y).sqrt().max(1e-12)
+        })
+        .collect();
     let band = p.epipolar_px / calib.right.fx.min(calib.right.fy);
+    let on_band = |i: usize, j: usize| (lines[i].x * nr[j].x + lines[i].y * nr[j].y + lines[i].z).abs() <= band;
     let depth_ok = |a: &Point2<f64>, b: &Point2<f64>| {
         calib.triangulate(a, b).is_some_and(|(q, _)| q.z >= p.depth_range_m[0] && q.z <= p.depth_range_m[1])
     };
     // Candidates of each left feature, by Hamming distance.
-    let candidates = |i: usize| -> Vec<(u32, usize)> {
-        let pl = px(&dl[i]);
-        let line = calib.epipolar_line(&pl);
-        let norm = (line.x * line.x + line.y * line.y).sqrt().max(1e-12);
-        let mut c: Vec<(u32, usize)> = (0..dr.len())
-            .filter(|&j| ((line.x * nr[j].x + line.y * nr[j].y + line.z) / norm).abs() <= band)
-            .filter(|&j| depth_ok(&pl, &px(&dr[j])))
-            .map(|j| (dl[i].hamming_distance(&dr[j]), j))
-            .collect();
-        c.sort();
-        c
-    };
+    let candidates: Vec<Vec<(u32, usize)>> = (0..dl.len())
+        .into_par_iter()
+        .map(|i| {
+            let pl = px(&dl[i]);
+            let mut c: Vec<(u32, usize)> = (0..dr.len())
+                .filter(|&j| on_band(i, j))
+                .filter(|&j| depth_ok(&pl, &px(&dr[j])))
+                .map(|j| (dl[i].hamming_distance(&dr[j]), j))
+                .collect();
+            c.sort();
+            c
+        })
+        .collect();
     let mut matches = Vec::new();
     let mut rejected = Vec::new();
-    for i in 0..dl.len() {
-        let c = candidates(i);
+    for (i, c) in candidates.iter().enumerate() {
         let Some(&(best, j)) = c.first() else { continue };
         counts.with_candidates += 1;
         let pl = px(&dl[i]);
@@ -267,14 +291,7 @@ pub fn match_and_triangulate(
         }
         if p.left_right_check {
             // The best left feature for right feature j among those whose band contains it.
-            let back = (0..dl.len())
-                .filter(|&k| {
-                    let line = calib.epipolar_line(&px(&dl[k]));
-                    let norm = (line.x * line.x + line.y * line.y).sqrt().max(1e-12);
-                    ((line.x * nr[j].x + line.y * nr[j].y + line.z) / norm).abs() <= band
-                })
-                .map(|k| (dl[k].hamming_distance(&dr[j]), k))
-                .min();
+            let back = (0..dl.len()).filter(|&k| on_band(k, j)).map(|k| (dl[k].hamming_distance(&dr[j]), k)).min();
             if back.map(|b| b.1) != Some(i) {
                 counts.removed_by_left_right += 1;
                 reject(&mut rejected);

@@ -141,7 +141,7 @@ impl SensorParams {
         let given = |name: &str, v: &Option<String>| -> Result<(), ParamError> {
             if v.is_some() && !images {
                 return Err(ParamError::new(
-                    &format!("sensor.{name}"),
+                    format!("sensor.{name}"),
                     "given",
                     "only with sensor.source = \"images\"",
                 ));

@@ -89,6 +89,30 @@ pub struct PerceptionReport {
 }
 
 impl ImageCloud {
+    /// The pinhole cameras of the pair (the calibration's intrinsics without distortion, placed
+    /// in the world), for drawing over the images.
+    pub fn cameras(&self) -> (crate::perception::Camera, crate::perception::Camera) {
+        let c = &self.calibration;
+        let k = |m: &crate::perception::calibration::CameraModel| crate::perception::Intrinsics {
+            width: m.width,
+            height: m.height,
+            fx: m.fx,
+            fy: m.fy,
+            cx: m.cx,
+            cy: m.cy,
+        };
+        let wl = c.world_from_left.unwrap_or_else(crate::math::Pose::identity);
+        (
+            crate::perception::Camera { intrinsics: k(&c.left), pose: wl },
+            crate::perception::Camera { intrinsics: k(&c.right), pose: wl * c.right_from_left.inverse() },
+        )
+    }
+
+    /// Whether the images were rendered from the scene (so that its true pose is their truth).
+    pub fn rendered(&self) -> bool {
+        self.source == "rendered"
+    }
+
     /// The report; `false_matches` as counted against the truth (rendered captures only).
     pub fn report(&self, false_matches: Option<usize>) -> PerceptionReport {
         let mut rep: Vec<f64> = self.perceived.cloud.matches.iter().map(|m| m.reprojection_px).collect();

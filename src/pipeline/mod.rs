@@ -408,13 +408,25 @@ pub fn run_scene(
     scene: &Scene,
     ctl: &crate::control::Control,
 ) -> Result<(RunReport, Estimate, Analysis), PipelineError> {
-    let mut state = RunState::new(scene.clone());
-    state.run_all(ctl)?;
+    let state = run_scene_state(scene, ctl, None)?;
     let report = state.report().ok_or(PipelineError::MissingInput { stage: Stage::Planning, input: Stage::Grasp })?;
     let (Some(est), Some(an)) = (&state.estimate, &state.analysis) else {
         return Err(PipelineError::MissingInput { stage: Stage::Analysis, input: Stage::Estimation });
     };
     Ok((report, (**est).clone(), (**an).clone()))
+}
+
+/// Runs every stage on a scene and returns the state; `captures` renders the scene's stereo pair
+/// for `[sensor] source = "images"` without recorded files.
+pub fn run_scene_state(
+    scene: &Scene,
+    ctl: &crate::control::Control,
+    captures: Option<images::Captures>,
+) -> Result<RunState, PipelineError> {
+    let mut state = RunState::new(scene.clone());
+    state.captures = captures;
+    state.run_all(ctl)?;
+    Ok(state)
 }
 
 /// Plans the reach to the best grasp, when planning is enabled (a report saying why when there is

@@ -84,6 +84,8 @@ pub struct RunView<'a> {
     pub planning: Option<&'a PlanningReport>,
     /// How many of the best grasp candidates the overview shows as ghosts (0: the default, 6).
     pub overview_grasps: usize,
+    /// `source = "images"`: the pair and its matches (the stereo view shows them).
+    pub images: Option<&'a crate::pipeline::images::ImageCloud>,
 }
 
 /// A scene's drawable geometry, tessellated once.
@@ -114,6 +116,49 @@ fn inst(pose: &Pose, colour: [f32; 4]) -> MeshInstance {
 }
 
 /// The scene camera of one eye.
+/// Renders the scene's captures for `[sensor] source = "images"` (the stage graph's
+/// [`CaptureSource`](crate::pipeline::images::CaptureSource)).
+pub struct RenderedCaptures {
+    ctx: RenderContext,
+}
+
+impl RenderedCaptures {
+    /// Captures drawn on `ctx`'s device.
+    pub fn new(ctx: &RenderContext) -> Self {
+        Self {
+            ctx: RenderContext {
+                instance: ctx.instance.clone(),
+                adapter: ctx.adapter.clone(),
+                device: ctx.device.clone(),
+                queue: ctx.queue.clone(),
+            },
+        }
+    }
+
+    /// As the stage graph takes it.
+    pub fn shared(ctx: &RenderContext) -> crate::pipeline::images::Captures {
+        crate::pipeline::images::Captures(Arc::new(Self::new(ctx)))
+    }
+}
+
+impl crate::pipeline::images::CaptureSource for RenderedCaptures {
+    fn capture(&self, scene: &Scene) -> Result<(image::RgbImage, image::RgbImage), String> {
+        let figs = Figures::new(&self.ctx, scene).map_err(|e| e.to_string())?;
+        let rgb = |eye| {
+            figs.capture(scene, eye)
+                .map(|r| image::DynamicImage::ImageRgba8(r.image).to_rgb8())
+                .map_err(|e| e.to_string())
+        };
+        Ok((rgb(Eye::Left)?, rgb(Eye::Right)?))
+    }
+}
+
+/// Whether running `scene` needs its captures rendered (`source = "images"` without files).
+pub fn needs_captures(scene: &Scene) -> bool {
+    let s = &scene.file.sensor;
+    s.source == crate::perception::stereo_sim::SensorSource::Images && s.left.is_none()
+}
+
 fn eye_camera(scene: &Scene, eye: Eye) -> Camera {
     match eye {
         Eye::Left => scene.rig.left,
@@ -328,6 +373,31 @@ fn capture_frame(g: &SceneGraphics, scene: &Scene, eye: Eye) -> Frame {
         translucent: false,
     });
     f
+}
+
+/// The perception's overlay on one eye's image: the mask's outline (green), the rejected best
+/// candidates (grey) and the matched features (yellow circles).
+fn paint_matches(img: &mut image::RgbaImage, ic: &crate::pipeline::images::ImageCloud, eye: Eye) {
+    use imageproc::drawing::{draw_filled_circle_mut, draw_hollow_circle_mut};
+    let p = &ic.perceived;
+    let mask = match eye {
+        Eye::Left => &p.left_mask,
+        Eye::Right => &p.right_mask,
+    };
+    if mask.dimensions() == img.dimensions() {
+        let m: Vec<bool> = mask.pixels().map(|v| v[0] > 0).collect();
+        paint_contour(img, &m, [40, 220, 60], 1);
+    }
+    let px = |pair: (&[f64; 2], &[f64; 2])| match eye {
+        Eye::Left => (pair.0[0].round() as i32, pair.0[1].round() as i32),
+        Eye::Right => (pair.1[0].round() as i32, pair.1[1].round() as i32),
+    };
+    for (l, r) in &p.cloud.rejected {
+        draw_filled_circle_mut(img, px((l, r)), 1, image::Rgba([160, 160, 160, 255]));
+    }
+    for m in &p.cloud.matches {
+        draw_hollow_circle_mut(img, px((&m.left, &m.right)), 2, image::Rgba([255, 220, 0, 255]));
+    }
 }
 
 /// Paints the boundary of `mask` (pixels inside with a neighbour outside), `width` pixels thick.
@@ -621,19 +691,40 @@ impl<'a> Figures<'a> {
         Ok(r.image.pixels().map(|p| p[0] > 127).collect())
     }
 
-    /// One camera's image with the overlays of the stereo view.
+    /// One camera's image with the overlays of the stereo view. With images perceived
+    /// (`run.images`) it is that image, seen by the pair's calibrated camera, with the mask's
+    /// outline (green), the matched features (yellow) and the rejected candidates (grey), as the
+    /// paper's Fig. 2a.
     pub fn stereo_image(&self, scene: &Scene, run: &RunView, eye: Eye) -> Result<image::RgbaImage, RenderError> {
         let g = &self.graphics;
-        let cam = eye_camera(scene, eye);
+        let (cam, background) = match run.images {
+            Some(ic) => {
+                let (l, r) = ic.cameras();
+                let (cam, img) = match eye {
+                    Eye::Left => (l, &ic.left),
+                    Eye::Right => (r, &ic.right),
+                };
+                (cam, image::DynamicImage::ImageRgb8(img.clone()).to_rgba8())
+            }
+            None => (eye_camera(scene, eye), self.capture(scene, eye)?.image),
+        };
         let mut f = Frame::new(cam);
-        f.background = Some(self.capture(scene, eye)?.image);
+        f.background = Some(background);
         if !run.particles.is_empty() {
             add_particles(&mut f, g, run.particles, &scene.file.render.particles, 0.25 * g.object_radius, true);
         }
-        f.points = points_batch(run.cloud, 5.0, srgb(255, 235, 59, 1.0));
+        if run.images.is_none() {
+            // With images perceived the matched features below are the cloud.
+            f.points = points_batch(run.cloud, 5.0, srgb(255, 235, 59, 1.0));
+        }
         let mut img = self.multi.render(self.ctx, &f, false)?.image;
-        let mask = self.silhouette(&cam, &scene.true_pose)?;
-        paint_contour(&mut img, &mask, [230, 20, 20], 1);
+        if run.images.is_none_or(|ic| ic.rendered()) {
+            let mask = self.silhouette(&cam, &scene.true_pose)?;
+            paint_contour(&mut img, &mask, [230, 20, 20], 1);
+        }
+        if let Some(ic) = run.images {
+            paint_matches(&mut img, ic, eye);
+        }
         paint_colour_bar(&mut img, "particle likelihood", [20, 20, 20]);
         Ok(img)
     }
