@@ -827,7 +827,8 @@ impl Workbench {
         };
         let mut order: Vec<usize> = (0..g.candidates.len()).collect();
         order.sort_by(|&a, &b| g.candidates[b].score.total_cmp(&g.candidates[a].score).then(a.cmp(&b)));
-        ui.label(format!("{} candidates, {} hypotheses; best {:?}", g.candidates.len(), g.hypotheses, g.best));
+        let best = g.best.map_or_else(|| "none kept".to_string(), |b| format!("#{b}"));
+        ui.label(format!("{} candidates, {} hypotheses; best {best}", g.candidates.len(), g.hypotheses));
         egui::ScrollArea::vertical().id_salt("grasp table").max_height(320.0).show(ui, |ui| {
             egui::Grid::new("grasps").striped(true).show(ui, |ui| {
                 for h in ["#", "approach", "roll", "offset", "score", "status"] {
