@@ -759,11 +759,17 @@ fn experiment(cli: ExperimentCli) -> Result<()> {
     let t0 = std::time::Instant::now();
     let bar = pb.clone();
     let done = move |_: &experiment::TrialRecord| bar.inc(1);
+    let captures = if posegrasp::render::views::needs_captures(&sc) {
+        Some(posegrasp::render::views::RenderedCaptures::shared(&render_context(&sc, None)?))
+    } else {
+        None
+    };
+    let captures = captures.as_ref();
     let results = if a.jobs > 1 {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(a.jobs).build().context("the trial thread pool")?;
-        pool.install(|| experiment::run_trials(&sc, &params, slice.clone(), true, &done))
+        pool.install(|| experiment::run_trials(&sc, &params, slice.clone(), true, captures, &done))
     } else {
-        experiment::run_trials(&sc, &params, slice.clone(), false, &done)
+        experiment::run_trials(&sc, &params, slice.clone(), false, captures, &done)
     };
     pb.finish_and_clear();
     let wall_s = t0.elapsed().as_secs_f64();

@@ -86,7 +86,7 @@ fn perfect_data_grasps_succeed_and_the_oracle_is_the_ceiling() {
         icp_points: vec![],
         ..Default::default()
     };
-    let records: Vec<_> = run_trials(&sc, &params, 0..20, true, &|_| {}).into_iter().map(|r| r.0).collect();
+    let records: Vec<_> = run_trials(&sc, &params, 0..20, true, None, &|_| {}).into_iter().map(|r| r.0).collect();
     let s = posegrasp::experiment::summary::summarise("box_front", sc.file.seed, "box", &params, &records);
     assert!(s.failed_trials.is_empty(), "{:?}", s.failed_trials);
     let rate = |st: Strategy| s.strategies[st as usize].success.rate;
@@ -115,7 +115,7 @@ fn the_oracle_executes_what_it_predicts_under_calibration_errors() {
         icp_points: vec![20],
         ..Default::default()
     };
-    let records: Vec<_> = run_trials(&sc, &params, 0..8, true, &|_| {}).into_iter().map(|r| r.0).collect();
+    let records: Vec<_> = run_trials(&sc, &params, 0..8, true, None, &|_| {}).into_iter().map(|r| r.0).collect();
     let mut ran = 0;
     for r in &records {
         assert!(r.base_error.iter().any(|&e| e != 0.0) && r.camera_error.iter().any(|&e| e != 0.0));

@@ -5,7 +5,7 @@
 //! surface at the current pose — the exact surface, not a sampled reference cloud, which can only
 //! help ICP — and solves for the rigid update that best aligns the pairs: in closed form by SVD
 //! (Kabsch/Umeyama) for *point-to-point*, or by the linearised least squares of the point-to-plane
-//! distances (6×6 normal equations, small damping) for *point-to-plane*. It stops when the update
+//! distances (6×6 normal equations with Levenberg–Marquardt damping) for *point-to-plane*. It stops when the update
 //! is below the tolerances or after `max_iterations`. ICP returns one pose: the local minimum its
 //! initial guess falls into, which is why it fails on sparse clouds.
 
@@ -146,7 +146,10 @@ fn point_to_plane_step(pairs: &[(Vector3<f64>, Vector3<f64>, Vector3<f64>)]) -> 
         a += j * j.transpose();
         b -= j * r;
     }
-    let damping = 1e-9 * (a.trace() + 1e-12);
+    // Levenberg–Marquardt damping: a cloud on one face leaves the normal equations nearly
+    // singular along the face (sliding, turning about its normal), where an undamped step is
+    // unbounded; λ = 10⁻² of the mean eigenvalue bounds it and barely changes the others.
+    let damping = 1e-2 * (a.trace() / 6.0) + 1e-12;
     a += Matrix6::identity() * damping;
     let Some(sol) = a.cholesky().map(|c| c.solve(&b)) else { return Pose::identity() };
     let omega = Vector3::new(sol[0], sol[1], sol[2]);
@@ -187,6 +190,33 @@ mod tests {
             let r = icp(&cloud, &model, &init, v, &IcpParams::default()).unwrap();
             assert!((r.pose.translation.vector - truth.translation.vector).norm() < 1e-4, "{v:?}: {r:?}");
             assert!(r.rms_m < 1e-5, "{v:?}: {}", r.rms_m);
+        }
+    }
+
+    #[test]
+    fn point_to_plane_stays_bounded_on_a_cloud_of_one_face() {
+        // Points on the front face only: the normal equations are singular along the face. Over
+        // seeded clouds and starting offsets, the damped steps stay within the object's size and
+        // the fit lands on the face (depth right, the rest as the face leaves it).
+        let half = Vector3::new(0.02, 0.0325, 0.06);
+        let model = ObjectModel::new(Shape::Box { half });
+        for seed in 0..20u64 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let yaw = rand::Rng::random_range(&mut rng, -15.0..15.0);
+            let truth = pose(Vector3::new(0.3, 0.0, 0.06), rotation_from_rpy_deg([0.0, 0.0, yaw]));
+            let cloud: Vec<_> = (0..40)
+                .map(|_| {
+                    let y = rand::Rng::random_range(&mut rng, -half.y..half.y);
+                    let z = rand::Rng::random_range(&mut rng, -half.z..half.z);
+                    let noise = rand::Rng::random_range(&mut rng, -0.001..0.001);
+                    (truth * Point3::new(-half.x + noise, y, z)).coords
+                })
+                .collect();
+            let r = icp(&cloud, &model, &barycentre_guess(&cloud), IcpVariant::PointToPlane, &IcpParams::default())
+                .unwrap();
+            let off = r.pose.translation.vector - truth.translation.vector;
+            assert!(off.norm() < 0.1, "seed {seed}: the fit ran {:.3} m away", off.norm());
+            assert!(r.rms_m < 0.003, "seed {seed}: rms {:.4} m", r.rms_m);
         }
     }
 }

@@ -382,7 +382,12 @@ pub fn trial_seed(scene_seed: u64, index: usize) -> u64 {
 }
 
 /// Runs trial `index` (see the module docs); a pipeline failure is recorded, not returned.
-pub fn run_trial(base: &Scene, params: &ExperimentParams, index: usize) -> TrialRecord {
+pub fn run_trial(
+    base: &Scene,
+    params: &ExperimentParams,
+    index: usize,
+    captures: Option<&crate::pipeline::images::Captures>,
+) -> TrialRecord {
     let seed = trial_seed(base.file.seed, index);
     let d = draw_trial(base, params, seed);
     let scene = &d.scene;
@@ -408,7 +413,7 @@ pub fn run_trial(base: &Scene, params: &ExperimentParams, index: usize) -> Trial
     let camera = rigid_about(&scene.rig.viewpoint(), &d.camera_error);
     let base_err = rigid_about(&scene.grasp_setup.base.translation.vector, &d.base_error);
     record.icp_sweep = icp_sweep(scene, params, &camera, seed);
-    if let Err(e) = trial_pipeline(scene, &camera, &base_err, seed, &mut record) {
+    if let Err(e) = trial_pipeline(scene, &camera, &base_err, seed, captures, &mut record) {
         record.error = Some(e);
         record.strategies.clear();
         record.paths.clear();
@@ -422,11 +427,17 @@ fn trial_pipeline(
     camera: &Pose,
     base_err: &Pose,
     seed: u64,
+    captures: Option<&crate::pipeline::images::Captures>,
     record: &mut TrialRecord,
 ) -> Result<(), String> {
     let ctl = Control::default();
     let mut state = RunState::new(scene.clone());
+    state.captures = captures.cloned();
     state.run_until(Stage::Cloud, &ctl).map_err(|e| e.to_string())?;
+    if let Some(c) = state.cloud.as_ref().filter(|c| c.images.is_some()) {
+        // Perceived from images: the cloud has as many points as were matched.
+        record.points = c.points.len();
+    }
     if *camera != Pose::identity() {
         let c = state.cloud.as_ref().expect("computed above");
         let points: Vec<Vector3<f64>> =
@@ -630,12 +641,13 @@ pub fn run_trials(
     params: &ExperimentParams,
     slice: std::ops::Range<usize>,
     parallel: bool,
+    captures: Option<&crate::pipeline::images::Captures>,
     done: &(dyn Fn(&TrialRecord) + Sync),
 ) -> Vec<(TrialRecord, f64)> {
     use rayon::prelude::*;
     let one = |k: usize| {
         let t = std::time::Instant::now();
-        let r = run_trial(base, params, k);
+        let r = run_trial(base, params, k, captures);
         done(&r);
         (r, t.elapsed().as_secs_f64() * 1e3)
     };

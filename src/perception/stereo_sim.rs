@@ -140,11 +140,7 @@ impl SensorParams {
         let images = self.source == SensorSource::Images;
         let given = |name: &str, v: &Option<String>| -> Result<(), ParamError> {
             if v.is_some() && !images {
-                return Err(ParamError::new(
-                    format!("sensor.{name}"),
-                    "given",
-                    "only with sensor.source = \"images\"",
-                ));
+                return Err(ParamError::new(format!("sensor.{name}"), "given", "only with sensor.source = \"images\""));
             }
             Ok(())
         };
