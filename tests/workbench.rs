@@ -155,3 +155,57 @@ fn the_window_renders_offscreen_and_a_selected_grasp_changes_its_pixels() {
     let stereo = off.frame(&mut wb, vec![]).unwrap();
     snapshot("workbench_box_front_stereo", &stereo);
 }
+
+#[test]
+fn the_panel_knows_each_fields_doc_variants_and_validated_range() {
+    // Probed from the scene format itself: serde's variants, validate()'s ranges, the doc comments.
+    let scene = common::load("box_front");
+    let draft = serde_json::to_value(&scene.file).unwrap();
+    let meta = posegrasp::app::probe_fields(&draft);
+    assert_eq!(
+        meta.choices.get("sensor.source").map(Vec::as_slice),
+        Some(&["simulated".to_string(), "images".to_string()][..])
+    );
+    let r = |f: &str| meta.ranges.get(f).map(|r| (r.0, r.1));
+    let (lo, hi) = r("filter.inlier_fraction").expect("inlier_fraction has a range");
+    assert!(lo >= 0.0 && hi <= 1.0 && hi > lo, "{lo} {hi}");
+    // Each probed range is the one validate() enforces: its ends pass, beyond them fails.
+    for (field, (lo, hi, allowed)) in &meta.ranges {
+        for (x, ok) in [(*hi, true), (hi + (hi.abs() + 1.0), false), (lo - (lo.abs() + 1.0), false)] {
+            let mut v = draft.clone();
+            let mut at = &mut v;
+            let (path, index) = match field.split_once('[') {
+                Some((p, i)) => (p, Some(i.trim_end_matches(']').parse::<usize>().unwrap())),
+                None => (field.as_str(), None),
+            };
+            for k in path.split('.') {
+                at = at.get_mut(k).unwrap();
+            }
+            if let Some(i) = index {
+                at = at.get_mut(i).unwrap();
+            }
+            let integer = at.is_u64() || at.is_i64();
+            *at = if integer { json!(x.max(0.0).round() as u64) } else { json!(x) };
+            if integer && x < 0.0 {
+                continue;
+            }
+            let file: posegrasp::scene::SceneFile = match serde_json::from_value(v) {
+                Ok(f) => f,
+                Err(e) => {
+                    assert!(!ok, "{field} = {x}: {e}");
+                    continue;
+                }
+            };
+            match posegrasp::scene::validate_stage_parameters(&file) {
+                Ok(()) => assert!(ok, "{field} = {x} passed (allowed {allowed})"),
+                // At an end of its own range a field may still break a constraint that couples it
+                // to another (the depth range's near end must stay below its far end).
+                Err(e) => assert!(!ok || !field.starts_with(&e.field), "{field} = {x}: {e:?} (allowed {allowed})"),
+            }
+        }
+    }
+    assert!(meta.ranges.len() >= 30, "only {} ranges probed", meta.ranges.len());
+    let doc = posegrasp::app::params_ui::field_doc("sensor.points").unwrap();
+    assert!(doc.contains("matched points"), "{doc}");
+    assert!(posegrasp::app::params_ui::field_doc("filter.noise_sigma_m[1]").is_some());
+}

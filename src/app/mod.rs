@@ -154,6 +154,8 @@ pub struct Workbench {
     /// The scene file being edited, as JSON, and the defaults of every section.
     draft: Value,
     defaults: Value,
+    /// Enum variants and validated ranges of the fields (probed from the scene format).
+    meta: params_ui::FieldMeta,
     pub edit_error: Option<FieldError>,
     pub dirty_since: Option<Instant>,
     pub auto_run: bool,
@@ -197,6 +199,17 @@ fn section_defaults() -> Value {
     })
 }
 
+/// The fields' enum variants and validated ranges (see [`params_ui::FieldMeta::probe`]).
+pub fn probe_fields(draft: &Value) -> params_ui::FieldMeta {
+    use params_ui::Refusal;
+    let sections: Vec<&str> = SECTIONS.iter().map(|s| s.1).collect();
+    params_ui::FieldMeta::probe(draft, &sections, |v| {
+        let file: SceneFile = serde_json::from_value(v.clone()).map_err(|e| Refusal::Format(e.to_string()))?;
+        crate::scene::validate_stage_parameters(&file)
+            .map_err(|e| Refusal::Param { field: e.field, allowed: e.allowed })
+    })
+}
+
 /// The sections of the panel: (title, scene-file key, first stage it changes).
 const SECTIONS: [(&str, &str, Stage); 11] = [
     ("Sensor / cloud", "sensor", Stage::Cloud),
@@ -224,6 +237,7 @@ impl Workbench {
     /// A workbench on `scene`; `wake` asks the UI to repaint (from the worker thread).
     pub fn new(scene: Scene, gpu: Option<Gpu>, wake: impl Fn() + Send + Sync + Clone + 'static) -> Self {
         let draft = serde_json::to_value(&scene.file).unwrap_or(Value::Null);
+        let meta = probe_fields(&draft);
         let figures = gpu.as_ref().and_then(|g| Figures::new(g.ctx, &scene).ok());
         let orbit = Orbit::overview(&scene);
         let path_field = scene.path.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
@@ -235,6 +249,7 @@ impl Workbench {
             state,
             draft,
             defaults: section_defaults(),
+            meta,
             edit_error: None,
             dirty_since: None,
             auto_run: true,
@@ -408,6 +423,7 @@ impl Workbench {
                 let scene = Scene::load(&abs).map_err(|e| e.to_string())?;
                 self.cancel();
                 self.draft = serde_json::to_value(&scene.file).unwrap_or(Value::Null);
+                self.meta = probe_fields(&self.draft);
                 self.figures = self.gpu.as_ref().and_then(|g| Figures::new(g.ctx, &scene).ok());
                 self.orbit = Orbit::overview(&scene);
                 self.state = Self::fresh_state(scene, self.gpu.as_ref());
@@ -687,7 +703,7 @@ impl Workbench {
                     run_from = Some(stage);
                 }
                 if let Some(v) = self.draft.get_mut(key) {
-                    edited |= params_ui::edit_object(ui, key, v, default.as_ref(), error.as_ref());
+                    edited |= params_ui::edit_object(ui, key, v, default.as_ref(), error.as_ref(), &self.meta);
                 }
             });
         }

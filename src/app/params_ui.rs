@@ -2,16 +2,176 @@
 //!
 //! How it works: a section (`[filter]`, `[grasp]`, …) is edited as its serde JSON value, so every
 //! field the scene format has appears without a hand-written widget per field and new fields
-//! appear by themselves: numbers as drag values, booleans as checkboxes, strings as text fields,
-//! arrays of numbers as rows of drag values, nested tables as collapsing groups, anything else
-//! (optional values left unset, lists of tables) as a JSON text field that is parsed when it is
-//! valid. The tooltip names the field and its default (the paper's value where the paper gives
-//! one); a reset button appears where the value differs. The caller deserialises the edited value
-//! and validates it with the stage's own `validate()`; the error it returns names the field, and
-//! that field shows the message inline.
+//! appear by themselves: numbers as drag values, booleans as checkboxes, strings as text fields
+//! (enums as combo boxes), arrays of numbers as rows of drag values, nested tables as collapsing
+//! groups, anything else (optional values left unset, lists of tables) as a JSON text field that
+//! is parsed when it is valid. What a widget knows of its field comes from the code itself: the
+//! tooltip gives the field's doc comment (extracted by `build.rs`), its path and its default (the
+//! paper's value where the paper gives one); a reset button appears where the value differs.
+//! [`FieldMeta::probe`] asks the scene format about each field once: an enum's variants are the
+//! ones serde lists when it refuses an unknown one, and a number's range is the one the stage's
+//! `validate()` names when it refuses a huge value — so the drag values stop at the ranges
+//! `validate()` enforces and the combo boxes offer exactly the variants serde accepts. The caller
+//! deserialises the edited value and validates it with the stage's own `validate()`; the error it
+//! returns names the field, and that field shows the message inline.
 
 use eframe::egui;
 use serde_json::Value;
+use std::collections::HashMap;
+
+include!(concat!(env!("OUT_DIR"), "/field_docs.rs"));
+
+/// The doc comment of a scene-file field (`filter.iterations`; an array element takes its
+/// array's).
+pub fn field_doc(field: &str) -> Option<&'static str> {
+    let field = field.split('[').next().unwrap_or(field);
+    FIELD_DOCS.iter().find(|(p, _)| *p == field).map(|(_, d)| *d)
+}
+
+/// Why a probed scene was refused.
+pub enum Refusal {
+    /// Deserialisation failed (serde's message).
+    Format(String),
+    /// `validate()` refused `field`; `allowed` is its allowed range in words.
+    Param { field: String, allowed: String },
+}
+
+/// What the panel knows of each field beyond its value (see the module docs).
+#[derive(Debug, Default, Clone)]
+pub struct FieldMeta {
+    /// Enum fields: their variants.
+    pub choices: HashMap<String, Vec<String>>,
+    /// Numbers: the range `validate()` enforces, and its words.
+    pub ranges: HashMap<String, (f64, f64, String)>,
+}
+
+/// `[lo, hi]` or `(lo, hi]` in a `validate()` message.
+fn parse_range(allowed: &str) -> Option<(f64, f64)> {
+    let start = allowed.find(['[', '('])?;
+    let end = start + allowed[start..].find([']', ')'])?;
+    let (lo, hi) = allowed[start + 1..end].split_once(',')?;
+    Some((lo.trim().parse().ok()?, hi.trim().parse().ok()?))
+}
+
+/// The variants in serde's "unknown variant `x`, expected one of `a`, `b`" (or "`a` or `b`").
+fn parse_variants(message: &str) -> Option<Vec<String>> {
+    let tail = &message[message.find("unknown variant")?..];
+    let tail = &tail[tail.find("expected")?..];
+    let v: Vec<String> = tail.split('`').skip(1).step_by(2).map(str::to_string).collect();
+    (!v.is_empty()).then_some(v)
+}
+
+impl FieldMeta {
+    /// Probes every field under `sections` of `scene` (a scene file as JSON); `check` deserialises
+    /// and validates a probed copy.
+    pub fn probe(scene: &Value, sections: &[&str], check: impl Fn(&Value) -> Result<(), Refusal>) -> Self {
+        let mut meta = FieldMeta::default();
+        let mut leaves = Vec::new();
+        for s in sections {
+            if let Some(v) = scene.get(*s) {
+                collect_leaves(v, &mut vec![s.to_string()], &mut leaves);
+            }
+        }
+        for (path, value) in leaves {
+            let dotted = dotted(&path);
+            let with = |probe: Value| {
+                let mut copy = scene.clone();
+                set_path(&mut copy, &path, probe);
+                check(&copy)
+            };
+            match value {
+                Value::String(_) => {
+                    if let Err(Refusal::Format(m)) = with(Value::from("\u{1}probe")) {
+                        if let Some(v) = parse_variants(&m) {
+                            meta.choices.insert(dotted, v);
+                        }
+                    }
+                }
+                Value::Number(n) => {
+                    let probes: Vec<Value> = if n.is_f64() {
+                        vec![Value::from(1e300)]
+                    } else {
+                        vec![Value::from(4_000_000_000u64), Value::from(255u64)]
+                    };
+                    for p in probes {
+                        if let Err(Refusal::Param { field, allowed }) = with(p) {
+                            if field == dotted {
+                                if let Some((lo, hi)) = parse_range(&allowed) {
+                                    meta.ranges.insert(dotted.clone(), (lo, hi, allowed));
+                                }
+                            }
+                            break;
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        meta
+    }
+}
+
+/// A path step: a key or an array index.
+#[derive(Clone)]
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+fn dotted(path: &[Step]) -> String {
+    let mut s = String::new();
+    for (k, step) in path.iter().enumerate() {
+        match step {
+            Step::Key(key) if k == 0 => s.push_str(key),
+            Step::Key(key) => {
+                s.push('.');
+                s.push_str(key);
+            }
+            Step::Index(i) => s.push_str(&format!("[{i}]")),
+        }
+    }
+    s
+}
+
+fn collect_leaves(v: &Value, prefix: &mut Vec<String>, out: &mut Vec<(Vec<Step>, Value)>) {
+    let base: Vec<Step> = prefix.iter().cloned().map(Step::Key).collect();
+    match v {
+        Value::Object(map) => {
+            for (k, x) in map {
+                prefix.push(k.clone());
+                collect_leaves(x, prefix, out);
+                prefix.pop();
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                if x.is_number() {
+                    let mut p = base.clone();
+                    p.push(Step::Index(i));
+                    out.push((p, x.clone()));
+                }
+            }
+        }
+        other => out.push((base, other.clone())),
+    }
+}
+
+fn set_path(v: &mut Value, path: &[Step], new: Value) {
+    let mut at = v;
+    for step in path {
+        at = match step {
+            Step::Key(k) => match at.get_mut(k) {
+                Some(x) => x,
+                None => return,
+            },
+            Step::Index(i) => match at.get_mut(*i) {
+                Some(x) => x,
+                None => return,
+            },
+        };
+    }
+    *at = new;
+}
 
 /// A validation error to show beside its field.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,6 +188,7 @@ pub fn edit_object(
     value: &mut Value,
     default: Option<&Value>,
     error: Option<&FieldError>,
+    meta: &FieldMeta,
 ) -> bool {
     let Value::Object(map) = value else { return false };
     let mut changed = false;
@@ -37,19 +198,26 @@ pub fn edit_object(
         let def = default.and_then(|d| d.get(&key));
         let v = map.get_mut(&key).expect("key taken from the map");
         if v.is_object() {
-            egui::CollapsingHeader::new(&key).id_salt(&field).show(ui, |ui| {
-                changed |= edit_object(ui, &field, v, def, error);
+            let header = egui::CollapsingHeader::new(&key).id_salt(&field).show(ui, |ui| {
+                changed |= edit_object(ui, &field, v, def, error, meta);
             });
+            if let Some(doc) = field_doc(&field) {
+                header.header_response.on_hover_text(doc);
+            }
             continue;
         }
         ui.horizontal(|ui| {
             let label = ui.label(&key);
-            let tip = match def {
-                Some(d) => format!("{field}\ndefault: {}", compact(d)),
-                None => field.clone(),
-            };
+            let mut tip = field_doc(&field).map(|d| format!("{d}\n\n")).unwrap_or_default();
+            tip.push_str(&field);
+            if let Some(d) = def {
+                tip.push_str(&format!("\ndefault: {}", compact(d)));
+            }
+            if let Some((_, _, allowed)) = meta.ranges.get(&field) {
+                tip.push_str(&format!("\nallowed: {allowed}"));
+            }
             label.on_hover_text(&tip);
-            changed |= edit_value(ui, &field, v);
+            changed |= edit_value(ui, &field, v, meta);
             if let Some(d) = def {
                 if d != v && ui.small_button("↺").on_hover_text(format!("reset to {}", compact(d))).clicked() {
                     *v = d.clone();
@@ -80,13 +248,18 @@ fn speed(x: f64) -> f64 {
     }
 }
 
-fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value) -> bool {
+fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value, meta: &FieldMeta) -> bool {
     let Value::Number(num) = n else { return false };
+    let range = meta.ranges.get(field);
     // Integers stay integers (non-negative where they are unsigned).
     if let Some(i) = num.as_i64() {
         let mut x = i;
-        let lo = if num.is_u64() { 0 } else { i64::MIN };
-        let drag = egui::DragValue::new(&mut x).speed(speed(i as f64).max(0.05)).range(lo..=i64::MAX);
+        let (lo, hi) = match range {
+            Some((lo, hi, _)) => (lo.ceil() as i64, hi.floor() as i64),
+            None => (if num.is_u64() { 0 } else { i64::MIN }, i64::MAX),
+        };
+        let drag =
+            egui::DragValue::new(&mut x).speed(speed(i as f64).max(0.05)).range(lo..=hi).clamp_existing_to_range(false);
         if ui.add(drag).on_hover_text(field).changed() {
             *n = if num.is_u64() { Value::from(x.max(0) as u64) } else { Value::from(x) };
             return true;
@@ -95,7 +268,11 @@ fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value) -> bool {
     }
     let mut x = num.as_f64().unwrap_or(0.0);
     let step = speed(x);
-    let r = ui.add(egui::DragValue::new(&mut x).speed(step).max_decimals(6)).on_hover_text(field);
+    let mut drag = egui::DragValue::new(&mut x).speed(step).max_decimals(6);
+    if let Some((lo, hi, _)) = range {
+        drag = drag.range(*lo..=*hi).clamp_existing_to_range(false);
+    }
+    let r = ui.add(drag).on_hover_text(field);
     if r.changed() {
         if let Some(v) = serde_json::Number::from_f64(x) {
             *n = Value::Number(v);
@@ -105,15 +282,29 @@ fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value) -> bool {
     false
 }
 
-fn edit_value(ui: &mut egui::Ui, field: &str, v: &mut Value) -> bool {
+fn edit_value(ui: &mut egui::Ui, field: &str, v: &mut Value, meta: &FieldMeta) -> bool {
     match v {
         Value::Bool(b) => ui.checkbox(b, "").changed(),
-        Value::Number(_) => edit_number(ui, field, v),
-        Value::String(s) => ui.add(egui::TextEdit::singleline(s).desired_width(160.0)).changed(),
+        Value::Number(_) => edit_number(ui, field, v, meta),
+        Value::String(s) => match meta.choices.get(field) {
+            Some(choices) => {
+                let mut changed = false;
+                egui::ComboBox::from_id_salt(field).selected_text(s.as_str()).show_ui(ui, |ui| {
+                    for c in choices {
+                        if ui.selectable_label(s == c, c).clicked() && s != c {
+                            s.clone_from(c);
+                            changed = true;
+                        }
+                    }
+                });
+                changed
+            }
+            None => ui.add(egui::TextEdit::singleline(s).desired_width(160.0)).changed(),
+        },
         Value::Array(a) if a.iter().all(Value::is_number) && !a.is_empty() => {
             let mut changed = false;
             for (k, x) in a.iter_mut().enumerate() {
-                changed |= edit_number(ui, &format!("{field}[{k}]"), x);
+                changed |= edit_number(ui, &format!("{field}[{k}]"), x, meta);
             }
             changed
         }
