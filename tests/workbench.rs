@@ -209,3 +209,35 @@ fn the_panel_knows_each_fields_doc_variants_and_validated_range() {
     assert!(doc.contains("matched points"), "{doc}");
     assert!(posegrasp::app::params_ui::field_doc("filter.noise_sigma_m[1]").is_some());
 }
+
+#[test]
+fn the_grasp_table_sorts_by_each_column() {
+    let scene = common::load("box_front");
+    let (rep, _, _) = posegrasp::pipeline::run_scene(&scene, &Default::default()).unwrap();
+    let g = &rep.grasp;
+    let n = g.candidates.len();
+    for column in 0..6 {
+        for descending in [false, true] {
+            let order = posegrasp::app::grasp_order(g, (column, descending));
+            let mut seen = order.clone();
+            seen.sort();
+            assert_eq!(seen, (0..n).collect::<Vec<_>>(), "a permutation");
+            for w in order.windows(2) {
+                let (a, b) = (&g.candidates[w[0]], &g.candidates[w[1]]);
+                let ord = match column {
+                    2 => a.candidate.roll.cmp(&b.candidate.roll),
+                    3 => a.candidate.offset.cmp(&b.candidate.offset),
+                    4 => a.score.total_cmp(&b.score),
+                    5 => a.status.cmp(&b.status),
+                    1 => a.candidate.approach.partial_cmp(&b.candidate.approach).unwrap(),
+                    _ => w[0].cmp(&w[1]),
+                };
+                let ord = if descending { ord.reverse() } else { ord };
+                assert!(ord != std::cmp::Ordering::Greater, "column {column}: {} before {}", w[0], w[1]);
+            }
+        }
+    }
+    // The default, score descending, puts a grasp of the best's score first.
+    let first = posegrasp::app::grasp_order(g, (4, true))[0];
+    assert_eq!(g.candidates[first].score, g.candidates[g.best.unwrap()].score);
+}

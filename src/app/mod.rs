@@ -172,6 +172,9 @@ pub struct Workbench {
     view3d: Option<View3d>,
     stereo: Option<(egui::TextureHandle, egui::TextureHandle, u64)>,
     pub selected_grasp: Option<usize>,
+    /// The grasp table's sort: column (0 #, 1 approach, 2 roll, 3 offset, 4 score, 5 status) and
+    /// whether descending.
+    pub grasp_sort: (usize, bool),
     path_field: String,
     save_field: String,
     pub recent: Vec<PathBuf>,
@@ -197,6 +200,28 @@ fn section_defaults() -> Value {
         "planning": v(crate::planning::PlanningParams::default()),
         "render": v(crate::scene::RenderSpec::default()),
     })
+}
+
+/// The grasp table's row order for `sort` (column: 0 #, 1 approach, 2 roll, 3 offset, 4 score,
+/// 5 status; descending or not); ties by index.
+pub fn grasp_order(g: &crate::grasp::GraspReport, sort: (usize, bool)) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..g.candidates.len()).collect();
+    let (column, descending) = sort;
+    order.sort_by(|&a, &b| {
+        let (x, y) = (&g.candidates[a], &g.candidates[b]);
+        let by = match column {
+            1 => (0..3).fold(std::cmp::Ordering::Equal, |o, k| {
+                o.then(x.candidate.approach[k].total_cmp(&y.candidate.approach[k]))
+            }),
+            2 => x.candidate.roll.cmp(&y.candidate.roll),
+            3 => x.candidate.offset.cmp(&y.candidate.offset),
+            4 => x.score.total_cmp(&y.score),
+            5 => x.status.cmp(&y.status),
+            _ => a.cmp(&b),
+        };
+        (if descending { by.reverse() } else { by }).then(a.cmp(&b))
+    });
+    order
 }
 
 /// The fields' enum variants and validated ranges (see [`params_ui::FieldMeta::probe`]).
@@ -266,6 +291,7 @@ impl Workbench {
             view3d: None,
             stereo: None,
             selected_grasp: None,
+            grasp_sort: (4, true),
             save_field: String::new(),
             path_field,
             recent,
@@ -841,14 +867,21 @@ impl Workbench {
             ui.label("—");
             return;
         };
-        let mut order: Vec<usize> = (0..g.candidates.len()).collect();
-        order.sort_by(|&a, &b| g.candidates[b].score.total_cmp(&g.candidates[a].score).then(a.cmp(&b)));
+        let order = grasp_order(&g, self.grasp_sort);
         let best = g.best.map_or_else(|| "none kept".to_string(), |b| format!("#{b}"));
         ui.label(format!("{} candidates, {} hypotheses; best {best}", g.candidates.len(), g.hypotheses));
         egui::ScrollArea::vertical().id_salt("grasp table").max_height(320.0).show(ui, |ui| {
             egui::Grid::new("grasps").striped(true).show(ui, |ui| {
-                for h in ["#", "approach", "roll", "offset", "score", "status"] {
-                    ui.strong(h);
+                for (k, h) in ["#", "approach", "roll", "offset", "score", "status"].into_iter().enumerate() {
+                    let mark = match self.grasp_sort {
+                        (c, true) if c == k => " ⬇",
+                        (c, false) if c == k => " ⬆",
+                        _ => "",
+                    };
+                    let header = egui::Button::new(egui::RichText::new(format!("{h}{mark}")).strong()).frame(false);
+                    if ui.add(header).on_hover_text("sort by this column (again: reverse)").clicked() {
+                        self.grasp_sort = if self.grasp_sort.0 == k { (k, !self.grasp_sort.1) } else { (k, k == 4) };
+                    }
                 }
                 ui.end_row();
                 for i in order {

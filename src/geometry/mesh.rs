@@ -450,8 +450,7 @@ impl ExactTri {
     #[inline(always)]
     fn pick(l: &EdgeLanes) -> f64 {
         let boundary = l.d2[0].min(l.d2[1]).min(l.d2[2]);
-        // A select on the bit patterns: of the forms tried (a plain `if`, `select_unpredictable`,
-        // arithmetic on 0/1, a mask through `black_box`), the fastest on the brick's queries.
+        // A branch-free select on the bit patterns (docs/performance.md: the fastest form here).
         let keep = (l.inside as u64).wrapping_neg();
         f64::from_bits(((l.s * l.s).to_bits() & keep) | (boundary.to_bits() & !keep))
     }
@@ -483,8 +482,8 @@ impl LeafTri {
     /// Closest point to `p` and its squared distance by [`closest_on_triangle`] on the record's
     /// corners: the tree queries' exact test. Their triangles are small next to the distances
     /// (most points fall in an edge or corner region), where Ericson's region tests cost less
-    /// than the edge planes of [`ExactTri::closest`] (10,000 points on 49,500 triangles took
-    /// 1.08 times as long with those); both are exact to rounding.
+    /// than the edge planes of [`ExactTri::closest`] (docs/performance.md); both are exact to
+    /// rounding.
     #[inline]
     fn closest_general(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
         let [a, b, c] = &self.corners;
