@@ -241,3 +241,45 @@ fn the_grasp_table_sorts_by_each_column() {
     let first = posegrasp::app::grasp_order(g, (4, true))[0];
     assert_eq!(g.candidates[first].score, g.candidates[g.best.unwrap()].score);
 }
+
+#[test]
+fn a_click_in_the_3d_view_picks_the_grasp_or_particle_under_it() {
+    use posegrasp::app::Picked;
+    let scene = common::load("box_front");
+    let mut wb = Workbench::new(scene, None, || {});
+    wb.start();
+    assert!(wb.wait_idle(LONG) && wb.last_error.is_none(), "{:?}", wb.last_error);
+    let (w, h) = (800, 600);
+    let cam = wb.orbit.camera(w, h);
+    let g = wb.state.grasp.clone().unwrap();
+    let best = g.best.unwrap();
+    let at = cam.project(&g.candidates[best].candidate.pose.translation.vector).unwrap();
+    match wb.pick([at.x, at.y], w, h) {
+        // Another grasp with the same palm position (another roll) is as good a hit.
+        Some(Picked::Grasp(k)) => {
+            let q = cam.project(&g.candidates[k].candidate.pose.translation.vector).unwrap();
+            assert!((q - at).norm() < 1e-6, "picked #{k} at {q:?}, clicked {at:?}");
+        }
+        other => panic!("clicked the best grasp's palm, got {other:?}"),
+    }
+    wb.click_3d([at.x + 3.0, at.y - 2.0], w, h);
+    assert!(wb.selected_grasp.is_some());
+    // With the grasps hidden, the most likely particle under the click.
+    wb.layers.grasps = false;
+    let est = wb.state.estimate.clone().unwrap();
+    let p = cam.project(&est.particles[est.most_likely].pose.translation.vector).unwrap();
+    match wb.pick([p.x, p.y], w, h) {
+        Some(Picked::Particle(k)) => {
+            let q = cam.project(&est.particles[k].pose.translation.vector).unwrap();
+            assert!((q - p).norm() < 1e-6, "picked particle {k} at {q:?}, clicked {p:?}");
+        }
+        other => panic!("clicked the most likely particle, got {other:?}"),
+    }
+    wb.click_3d([p.x, p.y], w, h);
+    let text = wb.picked_particle_text().unwrap();
+    assert!(text.contains("particle #") && text.contains("weight") && text.contains("cluster"), "{text}");
+    // Far from everything: nothing, and the particle read-out goes.
+    assert_eq!(wb.pick([1.0, 1.0], w, h), None);
+    wb.click_3d([1.0, 1.0], w, h);
+    assert!(wb.picked_particle.is_none());
+}

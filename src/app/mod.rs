@@ -65,6 +65,13 @@ pub enum Tab {
     Both,
 }
 
+/// What a click in the 3-D view hit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Picked {
+    Grasp(usize),
+    Particle(usize),
+}
+
 /// What the 3-D view draws.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Layers {
@@ -175,6 +182,8 @@ pub struct Workbench {
     /// The grasp table's sort: column (0 #, 1 approach, 2 roll, 3 offset, 4 score, 5 status) and
     /// whether descending.
     pub grasp_sort: (usize, bool),
+    /// The particle last clicked in the 3-D view.
+    pub picked_particle: Option<usize>,
     path_field: String,
     save_field: String,
     pub recent: Vec<PathBuf>,
@@ -292,6 +301,7 @@ impl Workbench {
             stereo: None,
             selected_grasp: None,
             grasp_sort: (4, true),
+            picked_particle: None,
             save_field: String::new(),
             path_field,
             recent,
@@ -905,6 +915,10 @@ impl Workbench {
             let ok = s.outcomes.iter().filter(|&&o| o).count();
             ui.label(format!("selected: succeeds on {ok} of {} hypotheses", s.outcomes.len()));
         }
+        if let Some(text) = self.picked_particle_text() {
+            ui.separator();
+            ui.label(text);
+        }
     }
 
     /// The filter's per-iteration statistics, the weights' histogram, the sorted grasp scores
@@ -1013,6 +1027,87 @@ impl Workbench {
         }
     }
 
+    /// What a click at pixel `at` of the 3-D view (`width`×`height`, the orbit camera) hits: the
+    /// nearest drawn grasp (its palm) within 12 px, else the nearest drawn particle within 8 px.
+    pub fn pick(&self, at: [f64; 2], width: u32, height: u32) -> Option<Picked> {
+        let cam = self.orbit.camera(width, height);
+        let near = |p: &Vector3<f64>| cam.project(p).map(|q| ((q.x - at[0]).powi(2) + (q.y - at[1]).powi(2)).sqrt());
+        let closest = |items: &mut dyn Iterator<Item = (usize, Vector3<f64>)>, within: f64| {
+            items
+                .filter_map(|(i, p)| near(&p).map(|d| (d, i)))
+                .filter(|(d, _)| *d <= within)
+                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+                .map(|(_, i)| i)
+        };
+        if self.layers.grasps {
+            if let Some(g) = self.state.grasp.as_deref() {
+                // The drawn ones: the best few kept, the best and the selected.
+                let mut shown: Vec<usize> = grasp_order(g, (4, true))
+                    .into_iter()
+                    .filter(|&i| g.candidates[i].status == "ok")
+                    .take(self.layers.top_grasps.max(1))
+                    .collect();
+                shown.extend(g.best.iter().chain(self.selected_grasp.iter()).copied());
+                let mut items = shown.into_iter().filter(|&i| i < g.candidates.len()).map(|i| {
+                    let t = g.candidates[i].candidate.pose.translation.vector;
+                    (i, t)
+                });
+                if let Some(i) = closest(&mut items, 12.0) {
+                    return Some(Picked::Grasp(i));
+                }
+            }
+        }
+        if self.layers.particles {
+            if let Some(est) = self.state.estimate.as_deref() {
+                let mut items = est.particles.iter().enumerate().map(|(i, p)| (i, p.pose.translation.vector));
+                if let Some(i) = closest(&mut items, 8.0) {
+                    return Some(Picked::Particle(i));
+                }
+            }
+        }
+        None
+    }
+
+    /// The picked particle's pose, weight and cluster, as the right panel shows it.
+    pub fn picked_particle_text(&self) -> Option<String> {
+        let i = self.picked_particle?;
+        let est = self.state.estimate.as_deref()?;
+        let p = est.particles.get(i)?;
+        let t = p.pose.translation.vector;
+        let (r, pi, y) = p.pose.rotation.euler_angles();
+        let total: f64 = est.particles.iter().map(|q| q.weight).sum();
+        let cluster = self
+            .state
+            .analysis
+            .as_deref()
+            .and_then(|an| an.clusters.iter().position(|c| c.members.contains(&i)))
+            .map_or_else(|| "—".to_string(), |c| c.to_string());
+        Some(format!(
+            "particle #{i}{}: position [{:.1}, {:.1}, {:.1}] mm, rpy [{:.1}, {:.1}, {:.1}]°, weight {:.3e} ({:.2} % of the total), cluster {cluster}",
+            if i == est.most_likely { " (most likely)" } else { "" },
+            t.x * 1e3,
+            t.y * 1e3,
+            t.z * 1e3,
+            r.to_degrees(),
+            pi.to_degrees(),
+            y.to_degrees(),
+            p.weight,
+            100.0 * p.weight / total.max(1e-300)
+        ))
+    }
+
+    /// Applies a click of the 3-D view: selects the grasp or shows the particle it hit.
+    pub fn click_3d(&mut self, at: [f64; 2], width: u32, height: u32) {
+        match self.pick(at, width, height) {
+            Some(Picked::Grasp(i)) => {
+                self.selected_grasp = Some(i);
+                self.picked_particle = None;
+            }
+            Some(Picked::Particle(i)) => self.picked_particle = Some(i),
+            None => self.picked_particle = None,
+        }
+    }
+
     fn show_3d(&mut self, ui: &mut egui::Ui, size: egui::Vec2, ppp: f32) {
         let px = [(size.x * ppp) as u32, (size.y * ppp) as u32];
         let Some(id) = self.update_view3d(px) else {
@@ -1022,6 +1117,12 @@ impl Workbench {
             return;
         };
         let r = ui.add(egui::Image::new(egui::load::SizedTexture::new(id, size)).sense(egui::Sense::click_and_drag()));
+        if r.clicked() {
+            if let Some(pos) = r.interact_pointer_pos() {
+                let local = (pos - r.rect.min) * ppp;
+                self.click_3d([local.x as f64, local.y as f64], px[0].clamp(16, 4096), px[1].clamp(16, 4096));
+            }
+        }
         if r.dragged_by(egui::PointerButton::Primary) {
             let d = r.drag_delta();
             self.orbit.yaw -= d.x as f64 * 0.01;
