@@ -69,6 +69,10 @@ impl Worker {
 
     /// Starts `state`'s missing stages under `control`; its progress goes to [`Worker::progress`].
     pub fn submit(&self, state: RunState, id: u64, control: &Control) {
+        // Until the worker's first report, the progress is the new run's, not the last one's.
+        if let (Ok(mut p), Some(first)) = (self.progress.lock(), Stage::ALL.into_iter().find(|s| !state.has(*s))) {
+            *p = Progress { stage: first.name().to_string(), fraction: 0.0, label: "queued".into() };
+        }
         let _ = self.jobs.send(Job { state, control: control.clone(), id });
     }
 
