@@ -283,3 +283,26 @@ fn a_click_in_the_3d_view_picks_the_grasp_or_particle_under_it() {
     wb.click_3d([1.0, 1.0], w, h);
     assert!(wb.picked_particle.is_none());
 }
+
+#[test]
+fn a_new_run_shows_its_own_first_stage_before_the_workers_first_report() {
+    use posegrasp::app::worker::{Update, Worker};
+    let worker = Worker::start(|| {});
+    let mut state = posegrasp::pipeline::RunState::new(common::load("box_front"));
+    let control = worker.control(|| {});
+    worker.submit(state.clone(), 1, &control);
+    // The whole run: its last report is the planning's.
+    loop {
+        match worker.updates.recv_timeout(LONG).expect("the run reports") {
+            Update::Stage { state: s, .. } => state = *s,
+            Update::Done { .. } => break,
+            Update::Failed { stage, message, .. } => panic!("{stage}: {message}"),
+            Update::Cancelled { stage, .. } => panic!("{stage}: cancelled"),
+        }
+    }
+    assert_eq!(worker.progress.lock().unwrap().stage, "planning");
+    state.invalidate(Stage::Estimation);
+    worker.submit(state, 2, &control);
+    // At once (the filter takes tens of milliseconds): the new run's stage, not the last one's.
+    assert_eq!(worker.progress.lock().unwrap().stage, "estimation");
+}
