@@ -312,7 +312,7 @@ fn run_state(
     ctl: &posegrasp::control::Control,
     backend: Option<&str>,
 ) -> Result<(pipeline::RunState, pipeline::RunReport)> {
-    let captures = if posegrasp::render::views::needs_captures(sc) {
+    let captures = if pipeline::images::needs_captures(sc) {
         Some(posegrasp::render::views::RenderedCaptures::shared(&render_context(sc, backend)?))
     } else {
         None
@@ -759,7 +759,7 @@ fn experiment(cli: ExperimentCli) -> Result<()> {
     let t0 = std::time::Instant::now();
     let bar = pb.clone();
     let done = move |_: &experiment::TrialRecord| bar.inc(1);
-    let captures = if posegrasp::render::views::needs_captures(&sc) {
+    let captures = if pipeline::images::needs_captures(&sc) {
         Some(posegrasp::render::views::RenderedCaptures::shared(&render_context(&sc, None)?))
     } else {
         None
@@ -901,21 +901,14 @@ fn stereo_figure(
 ) -> image::RgbImage {
     use imageproc::drawing::{draw_hollow_circle_mut, draw_line_segment_mut};
     let (w, h) = left.dimensions();
+    let outlined = |img: &image::RgbImage, mask: &image::GrayImage| {
+        let mut rgba = image::DynamicImage::ImageRgb8(img.clone()).to_rgba8();
+        posegrasp::render::views::paint_mask_outline(&mut rgba, mask, [40, 220, 60]);
+        image::DynamicImage::ImageRgba8(rgba).to_rgb8()
+    };
     let mut img = image::RgbImage::new(2 * w, h);
-    image::imageops::replace(&mut img, left, 0, 0);
-    image::imageops::replace(&mut img, right, w as i64, 0);
-    for (mask, dx) in [(&p.left_mask, 0u32), (&p.right_mask, w)] {
-        for (x, y, v) in mask.enumerate_pixels() {
-            let edge = v[0] > 0
-                && [(-1i32, 0i32), (1, 0), (0, -1), (0, 1)].iter().any(|(ox, oy)| {
-                    let (nx, ny) = (x as i32 + ox, y as i32 + oy);
-                    nx < 0 || ny < 0 || nx >= w as i32 || ny >= h as i32 || mask.get_pixel(nx as u32, ny as u32)[0] == 0
-                });
-            if edge {
-                img.put_pixel(x + dx, y, image::Rgb([40, 220, 60]));
-            }
-        }
-    }
+    image::imageops::replace(&mut img, &outlined(left, &p.left_mask), 0, 0);
+    image::imageops::replace(&mut img, &outlined(right, &p.right_mask), w as i64, 0);
     let grey = image::Rgb([150, 150, 150]);
     for (l, r) in &p.cloud.rejected {
         draw_line_segment_mut(&mut img, (l[0] as f32, l[1] as f32), ((r[0] + w as f64) as f32, r[1] as f32), grey);

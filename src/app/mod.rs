@@ -1039,33 +1039,19 @@ impl Workbench {
                 .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
                 .map(|(_, i)| i)
         };
-        if self.layers.grasps {
-            if let Some(g) = self.state.grasp.as_deref() {
-                // The drawn ones: the best few kept, the best and the selected.
-                let mut shown: Vec<usize> = grasp_order(g, (4, true))
-                    .into_iter()
-                    .filter(|&i| g.candidates[i].status == "ok")
-                    .take(self.layers.top_grasps.max(1))
-                    .collect();
-                shown.extend(g.best.iter().chain(self.selected_grasp.iter()).copied());
-                let mut items = shown.into_iter().filter(|&i| i < g.candidates.len()).map(|i| {
-                    let t = g.candidates[i].candidate.pose.translation.vector;
-                    (i, t)
-                });
-                if let Some(i) = closest(&mut items, 12.0) {
-                    return Some(Picked::Grasp(i));
-                }
+        // The grasps as the 3-D view draws them (the layers and the selection applied).
+        let shown = self.shown_grasps();
+        let run = Self::run_view(&self.state, &self.layers, shown.as_ref());
+        if let Some(g) = run.grasp {
+            let (chosen, ghosts) = crate::render::views::drawn_grasps(&run, View::Overview);
+            let mut items =
+                chosen.into_iter().chain(ghosts).map(|i| (i, g.candidates[i].candidate.pose.translation.vector));
+            if let Some(i) = closest(&mut items, 12.0) {
+                return Some(Picked::Grasp(i));
             }
         }
-        if self.layers.particles {
-            if let Some(est) = self.state.estimate.as_deref() {
-                let mut items = est.particles.iter().enumerate().map(|(i, p)| (i, p.pose.translation.vector));
-                if let Some(i) = closest(&mut items, 8.0) {
-                    return Some(Picked::Particle(i));
-                }
-            }
-        }
-        None
+        let mut items = run.particles.iter().enumerate().map(|(i, p)| (i, p.pose.translation.vector));
+        closest(&mut items, 8.0).map(Picked::Particle)
     }
 
     /// The picked particle's pose, weight and cluster, as the right panel shows it.

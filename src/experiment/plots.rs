@@ -68,6 +68,51 @@ where
     Ok(())
 }
 
+type Area<'b> = DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>;
+type Chart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// A chart on `root` with the plots' caption, margin and label areas.
+fn chart<'a, 'b>(
+    root: &'a Area<'b>,
+    caption: &str,
+    x_label_area: u32,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<Chart<'a, 'b>, Box<dyn std::error::Error>> {
+    Ok(ChartBuilder::on(root)
+        .caption(caption, ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(x_label_area)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x, y)?)
+}
+
+/// The series' legend at `position`.
+fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .border_style(BLACK)
+        .background_style(WHITE)
+        .label_font(("sans-serif", 16))
+        .draw()?;
+    Ok(())
+}
+
+/// The label of a category axis at `x`: the category's name at whole positions, else nothing.
+fn category_label(labels: &[String], x: f64) -> String {
+    let i = x.round();
+    if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
+        labels[i as usize].clone()
+    } else {
+        String::new()
+    }
+}
+
 /// Writes the four plots into `dir`.
 pub fn write_plots(dir: &Path, s: &Summary, records: &[TrialRecord]) -> Result<Vec<PathBuf>, ExperimentError> {
     Ok(vec![
@@ -80,25 +125,14 @@ pub fn write_plots(dir: &Path, s: &Summary, records: &[TrialRecord]) -> Result<V
 
 fn success(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summary) -> DrawResult {
     let n = s.strategies.len();
-    let mut chart = ChartBuilder::on(root)
-        .caption(format!("{}: grasp success on the true pose ({} trials)", s.scene, s.trials), ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(-0.5..(n as f64 - 0.5), 0.0..1.0)?;
-    let names: Vec<&str> = s.strategies.iter().map(|st| st.strategy.name()).collect();
+    let caption = format!("{}: grasp success on the true pose ({} trials)", s.scene, s.trials);
+    let mut chart = chart(root, &caption, 40, -0.5..(n as f64 - 0.5), 0.0..1.0)?;
+    let names: Vec<String> = s.strategies.iter().map(|st| st.strategy.name().to_string()).collect();
     chart
         .configure_mesh()
         .disable_x_mesh()
         .x_labels(n)
-        .x_label_formatter(&|x| {
-            let i = x.round();
-            if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
-                names[i as usize].to_string()
-            } else {
-                String::new()
-            }
-        })
+        .x_label_formatter(&|x| category_label(&names, *x))
         .y_desc("success rate (bars: 95 % Wilson interval)")
         .label_style(("sans-serif", 16))
         .draw()?;
@@ -115,12 +149,7 @@ fn success(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summar
 }
 
 fn calibration(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summary) -> DrawResult {
-    let mut chart = ChartBuilder::on(root)
-        .caption("Calibration: truth inside the α credible region", ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+    let mut chart = chart(root, "Calibration: truth inside the α credible region", 45, 0.0..1.0, 0.0..1.0)?;
     chart
         .configure_mesh()
         .x_desc("nominal level α")
@@ -142,39 +171,21 @@ fn calibration(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Su
             whisker(&mut chart, c.level + dx, get(c), 0.006, colour)?;
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .border_style(BLACK)
-        .background_style(WHITE)
-        .label_font(("sans-serif", 16))
-        .draw()?;
-    Ok(())
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)
 }
 
 fn icp_points(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summary) -> DrawResult {
     let mut sizes: Vec<usize> = s.icp_vs_points.iter().map(|i| i.points).collect();
     sizes.dedup();
     let n = sizes.len().max(1);
-    let mut chart = ChartBuilder::on(root)
-        .caption("ICP alone: failure rate against the number of points", ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(-0.5..(n as f64 - 0.5), 0.0..1.0)?;
-    let labels = sizes.clone();
+    let mut chart =
+        chart(root, "ICP alone: failure rate against the number of points", 45, -0.5..(n as f64 - 0.5), 0.0..1.0)?;
+    let labels: Vec<String> = sizes.iter().map(|n| n.to_string()).collect();
     chart
         .configure_mesh()
         .disable_x_mesh()
         .x_labels(n)
-        .x_label_formatter(&|x| {
-            let i = x.round();
-            if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < labels.len() {
-                labels[i as usize].to_string()
-            } else {
-                String::new()
-            }
-        })
+        .x_label_formatter(&|x| category_label(&labels, *x))
         .x_desc(format!(
             "points (failure: farther than {:.0} mm or {:.0}° from the truth)",
             s.params.icp_failure_m * 1e3,
@@ -204,14 +215,7 @@ fn icp_points(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Sum
             whisker(&mut chart, *x, r, 0.04, colour)?;
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .border_style(BLACK)
-        .background_style(WHITE)
-        .label_font(("sans-serif", 16))
-        .draw()?;
-    Ok(())
+    legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
 
 fn clearance(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, records: &[TrialRecord]) -> DrawResult {
@@ -240,12 +244,7 @@ fn clearance(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, records:
         })
         .collect();
     let ymax = counts.iter().flatten().copied().max().unwrap_or(1).max(1) as f64 * 1.1;
-    let mut chart = ChartBuilder::on(root)
-        .caption("Clearance of the paths to the true object", ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..top, 0.0..ymax)?;
+    let mut chart = chart(root, "Clearance of the paths to the true object", 45, 0.0..top, 0.0..ymax)?;
     chart
         .configure_mesh()
         .x_desc("smallest distance from the start to the pre-grasp (mm; 0 = touches)")
@@ -263,12 +262,5 @@ fn clearance(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, records:
             .label(*label)
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], colour.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .border_style(BLACK)
-        .background_style(WHITE)
-        .label_font(("sans-serif", 16))
-        .draw()?;
-    Ok(())
+    legend(&mut chart, SeriesLabelPosition::UpperRight)
 }

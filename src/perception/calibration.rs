@@ -53,6 +53,16 @@ impl CameraModel {
         Self { width: k.width, height: k.height, fx: k.fx, fy: k.fy, cx: k.cx, cy: k.cy, distortion: [0.0; 5] }
     }
 
+    /// The pinhole part (distortion dropped).
+    pub fn intrinsics(&self) -> Intrinsics {
+        Intrinsics { width: self.width, height: self.height, fx: self.fx, fy: self.fy, cx: self.cx, cy: self.cy }
+    }
+
+    /// The intrinsic matrix K, row-major.
+    fn k_matrix(&self) -> [f64; 9] {
+        [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0]
+    }
+
     fn check(&self, path: &Path, name: &str) -> Result<(), CalibrationError> {
         let bad = |field: &str, problem: String| CalibrationError::Field {
             path: path.to_path_buf(),
@@ -81,16 +91,20 @@ impl CameraModel {
         Ok(())
     }
 
-    /// Distorts normalised coordinates (see the module docs).
-    pub fn distort(&self, n: &Vector2<f64>) -> Vector2<f64> {
+    /// The plumb-bob model's radial factor and tangential offset at normalised coordinates `n`
+    /// (see the module docs): distorted = n · radial + tangential.
+    fn distortion_terms(&self, n: &Vector2<f64>) -> (f64, Vector2<f64>) {
         let [k1, k2, p1, p2, k3] = self.distortion;
         let (x, y) = (n.x, n.y);
         let r2 = x * x + y * y;
         let radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-        Vector2::new(
-            x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
-            y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y,
-        )
+        (radial, Vector2::new(2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x), p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y))
+    }
+
+    /// Distorts normalised coordinates (see the module docs).
+    pub fn distort(&self, n: &Vector2<f64>) -> Vector2<f64> {
+        let (radial, tangential) = self.distortion_terms(n);
+        Vector2::new(n.x * radial + tangential.x, n.y * radial + tangential.y)
     }
 
     /// Pixel of the normalised (undistorted) coordinates `n`.
@@ -105,15 +119,10 @@ impl CameraModel {
         if self.distortion == [0.0; 5] {
             return d;
         }
-        let [k1, k2, p1, p2, k3] = self.distortion;
         let mut n = d;
         for _ in 0..20 {
-            let (x, y) = (n.x, n.y);
-            let r2 = x * x + y * y;
-            let radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-            let dx = 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
-            let dy = p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
-            n = Vector2::new((d.x - dx) / radial, (d.y - dy) / radial);
+            let (radial, tangential) = self.distortion_terms(&n);
+            n = Vector2::new((d.x - tangential.x) / radial, (d.y - tangential.y) / radial);
         }
         n
     }
@@ -163,6 +172,11 @@ fn rotation_from_rows(path: &Path, field: &str, r: &[[f64; 3]; 3]) -> Result<Uni
         });
     }
     Ok(UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(&m)))
+}
+
+/// A row-major 3×3 matrix from its 9 numbers.
+fn rows_of(v: &[f64]) -> [[f64; 3]; 3] {
+    [[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]]
 }
 
 fn rows(q: &UnitQuaternion<f64>) -> [[f64; 3]; 3] {
@@ -263,13 +277,12 @@ impl StereoCalibration {
             let d: Vec<String> = data.iter().map(|v| format!("{v:e}")).collect();
             format!("{name}: !!opencv-matrix\n   rows: {r}\n   cols: {c}\n   dt: d\n   data: [ {} ]\n", d.join(", "))
         };
-        let k = |c: &CameraModel| [c.fx, 0.0, c.cx, 0.0, c.fy, c.cy, 0.0, 0.0, 1.0];
         let r = rows(&self.right_from_left.rotation);
         let t = self.right_from_left.translation.vector;
         let mut s = format!("%YAML:1.0\n---\nimage_width: {}\nimage_height: {}\n", self.left.width, self.left.height);
-        s += &m("K1", 3, 3, &k(&self.left));
+        s += &m("K1", 3, 3, &self.left.k_matrix());
         s += &m("D1", 1, 5, &self.left.distortion);
-        s += &m("K2", 3, 3, &k(&self.right));
+        s += &m("K2", 3, 3, &self.right.k_matrix());
         s += &m("D2", 1, 5, &self.right.distortion);
         s += &m("R", 3, 3, &r.concat());
         s += &m("T", 3, 1, &[t.x, t.y, t.z]);
@@ -286,17 +299,7 @@ impl StereoCalibration {
         let left_from_right = self.right_from_left.inverse();
         let o2 = left_from_right.translation.vector;
         let d2 = (left_from_right.rotation * Vector3::new(nr.x, nr.y, 1.0)).normalize();
-        let w = -o2;
-        let (b, d, e) = (d1.dot(&d2), d1.dot(&w), d2.dot(&w));
-        let denom = 1.0 - b * b;
-        if denom < 1e-12 {
-            return None;
-        }
-        let (s, t) = ((b * e - d) / denom, (e - b * d) / denom);
-        if s <= 0.0 || t <= 0.0 {
-            return None;
-        }
-        let p = (d1 * s + (o2 + d2 * t)) / 2.0;
+        let p = super::camera::ray_midpoint(&Vector3::zeros(), &d1, &o2, &d2)?;
         let ql = self.left.project(&p)?;
         let qr = self.right.project(&(self.right_from_left * nalgebra::Point3::from(p)).coords)?;
         let err = (((ql - pl).norm_squared() + (qr - pr).norm_squared()) / 2.0).sqrt();
@@ -408,7 +411,7 @@ mod opencv {
         let right = camera(path, ("K2", "D2"), &matrix(path, &doc, &["K2", "M2"], 3, 3)?, &d2, size)?;
         let r = matrix(path, &doc, &["R"], 3, 3)?;
         let t = matrix(path, &doc, &["T"], 3, 1)?;
-        let rot = rotation_from_rows(path, "R", &[[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]])?;
+        let rot = rotation_from_rows(path, "R", &rows_of(&r))?;
         let t = finite3(path, "T", &[t[0], t[1], t[2]], 100.0)?;
         Ok(StereoCalibration {
             left,
@@ -454,11 +457,7 @@ mod ros {
         if r.len() != 9 {
             return Err(missing(path, "rectification_matrix", "a 3×3 matrix"));
         }
-        let rect = rotation_from_rows(
-            path,
-            "rectification_matrix",
-            &[[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]],
-        )?;
+        let rect = rotation_from_rows(path, "rectification_matrix", &rows_of(&r))?;
         let p = data("projection_matrix")?;
         if p.len() != 12 || !(p[0].is_finite() && p[0] > 0.0) {
             return Err(missing(path, "projection_matrix", "a 3×4 matrix with a positive focal length"));
@@ -498,7 +497,7 @@ mod ros {
                  projection_matrix:\n  rows: 3\n  cols: 4\n  data: [{}]\n",
                 m.width,
                 m.height,
-                list(&[m.fx, 0.0, m.cx, 0.0, m.fy, m.cy, 0.0, 0.0, 1.0]),
+                list(&m.k_matrix()),
                 list(&m.distortion),
                 list(&[m.fx, 0.0, m.cx, tx, 0.0, m.fy, m.cy, 0.0, 0.0, 0.0, 1.0, 0.0]),
             )

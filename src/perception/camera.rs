@@ -95,23 +95,32 @@ impl StereoRig {
     /// Triangulates a left/right pixel pair: the midpoint of the shortest segment between the two
     /// viewing rays. `None` for (near-)parallel rays or a point behind the rig.
     pub fn triangulate(&self, pl: &Point2<f64>, pr: &Point2<f64>) -> Option<Vector3<f64>> {
-        let (o1, d1) = (self.left.centre(), self.left.ray(pl));
-        let (o2, d2) = (self.right.centre(), self.right.ray(pr));
-        let w = o1 - o2;
-        let b = d1.dot(&d2);
-        let d = d1.dot(&w);
-        let e = d2.dot(&w);
-        let denom = 1.0 - b * b;
-        if denom < 1e-12 {
-            return None;
-        }
-        let s = (b * e - d) / denom;
-        let t = (e - b * d) / denom;
-        if s <= 0.0 || t <= 0.0 {
-            return None;
-        }
-        Some(((o1 + d1 * s) + (o2 + d2 * t)) / 2.0)
+        ray_midpoint(&self.left.centre(), &self.left.ray(pl), &self.right.centre(), &self.right.ray(pr))
     }
+}
+
+/// The midpoint of the shortest segment between the rays o₁ + s·d₁ and o₂ + t·d₂ (unit
+/// directions). `None` for (near-)parallel rays or a closest point behind either origin.
+pub fn ray_midpoint(
+    o1: &Vector3<f64>,
+    d1: &Vector3<f64>,
+    o2: &Vector3<f64>,
+    d2: &Vector3<f64>,
+) -> Option<Vector3<f64>> {
+    let w = o1 - o2;
+    let b = d1.dot(d2);
+    let d = d1.dot(&w);
+    let e = d2.dot(&w);
+    let denom = 1.0 - b * b;
+    if denom < 1e-12 {
+        return None;
+    }
+    let s = (b * e - d) / denom;
+    let t = (e - b * d) / denom;
+    if s <= 0.0 || t <= 0.0 {
+        return None;
+    }
+    Some(((o1 + d1 * s) + (o2 + d2 * t)) / 2.0)
 }
 
 #[cfg(test)]

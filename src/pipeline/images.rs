@@ -18,7 +18,7 @@ use crate::perception::calibration::StereoCalibration;
 use crate::perception::segment::Roi;
 use crate::perception::stereo::{perceive, Masking, MatchCounts, Perceived};
 use crate::scene::Scene;
-use image::{GrayImage, RgbImage};
+use image::RgbImage;
 use nalgebra::{Point3, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -93,18 +93,10 @@ impl ImageCloud {
     /// in the world), for drawing over the images.
     pub fn cameras(&self) -> (crate::perception::Camera, crate::perception::Camera) {
         let c = &self.calibration;
-        let k = |m: &crate::perception::calibration::CameraModel| crate::perception::Intrinsics {
-            width: m.width,
-            height: m.height,
-            fx: m.fx,
-            fy: m.fy,
-            cx: m.cx,
-            cy: m.cy,
-        };
         let wl = c.world_from_left.unwrap_or_else(crate::math::Pose::identity);
         (
-            crate::perception::Camera { intrinsics: k(&c.left), pose: wl },
-            crate::perception::Camera { intrinsics: k(&c.right), pose: wl * c.right_from_left.inverse() },
+            crate::perception::Camera { intrinsics: c.left.intrinsics(), pose: wl },
+            crate::perception::Camera { intrinsics: c.right.intrinsics(), pose: wl * c.right_from_left.inverse() },
         )
     }
 
@@ -130,14 +122,16 @@ impl ImageCloud {
     }
 }
 
-fn read_rgb(path: &Path, field: &'static str) -> Result<RgbImage, ImageError> {
-    Ok(image::open(path).map_err(|e| ImageError::Image { path: path.into(), field, message: e.to_string() })?.to_rgb8())
+/// Reads the image of `sensor.{field}`.
+fn read_image(path: &Path, field: &'static str) -> Result<image::DynamicImage, ImageError> {
+    image::open(path).map_err(|e| ImageError::Image { path: path.into(), field, message: e.to_string() })
 }
 
-fn read_mask(path: &Path, field: &'static str) -> Result<GrayImage, ImageError> {
-    Ok(image::open(path)
-        .map_err(|e| ImageError::Image { path: path.into(), field, message: e.to_string() })?
-        .to_luma8())
+/// Whether running `scene` needs its captures rendered: `source = "images"` without a recorded
+/// pair.
+pub fn needs_captures(scene: &Scene) -> bool {
+    let s = &scene.file.sensor;
+    s.source == crate::perception::stereo_sim::SensorSource::Images && (s.left.is_none() || s.right.is_none())
 }
 
 /// The bounding box of the object's projection into the left camera at its true pose, grown by
@@ -175,7 +169,7 @@ fn perceive_scene_inner(scene: &Scene, captures: Option<&Captures>) -> Result<Im
     let (left, right, source) = match (&s.left, &s.right) {
         (Some(l), Some(r)) => {
             let (lp, rp) = (resolve(l), resolve(r));
-            let pair = (read_rgb(&lp, "left")?, read_rgb(&rp, "right")?);
+            let pair = (read_image(&lp, "left")?.to_rgb8(), read_image(&rp, "right")?.to_rgb8());
             (pair.0, pair.1, format!("{} / {}", lp.display(), rp.display()))
         }
         _ => {
@@ -194,7 +188,8 @@ fn perceive_scene_inner(scene: &Scene, captures: Option<&Captures>) -> Result<Im
     }
     let (masking, roi) = match (&s.left_mask, &s.right_mask) {
         (Some(l), Some(r)) => {
-            (Masking::Masks(read_mask(&resolve(l), "left_mask")?, read_mask(&resolve(r), "right_mask")?), None)
+            let (l, r) = (read_image(&resolve(l), "left_mask")?, read_image(&resolve(r), "right_mask")?);
+            (Masking::Masks(l.to_luma8(), r.to_luma8()), None)
         }
         _ => {
             let roi = match s.roi {

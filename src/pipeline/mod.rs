@@ -357,12 +357,11 @@ pub fn acquire_cloud_with(
         let ic = images::perceive_scene(scene, captures)?;
         let points = ic.perceived.cloud.points();
         // Rendered captures have a truth: distances to the true surface, false matches beyond 1 cm.
-        let rendered = scene.file.sensor.left.is_none();
+        let rendered = ic.rendered();
         let dist: Vec<f64> = if rendered { images::surface_distances(scene, &points) } else { vec![] };
         let outlier: Vec<bool> =
             if rendered { dist.iter().map(|d| *d > 0.01).collect() } else { vec![false; points.len()] };
-        let inl: Vec<f64> = dist.iter().filter(|d| **d <= 0.01).map(|d| d * d).collect();
-        let rms = (!inl.is_empty()).then(|| (inl.iter().sum::<f64>() / inl.len() as f64).sqrt());
+        let rms = rms(dist.iter().filter(|d| **d <= 0.01).map(|d| d * d));
         let report = SensorReport {
             source: if rendered { "rendered_stereo_images".into() } else { ic.source.clone() },
             points: points.iter().map(v3).collect(),
@@ -382,15 +381,13 @@ pub fn acquire_cloud_with(
         &scene.file.sensor,
         &mut rng,
     )?;
-    let inl: Vec<f64> = sim
+    let rms = rms(sim
         .points
         .iter()
         .zip(&sim.true_points)
         .zip(&sim.outlier)
         .filter(|(_, o)| !**o)
-        .map(|((p, q), _)| (p - q).norm_squared())
-        .collect();
-    let rms = (!inl.is_empty()).then(|| (inl.iter().sum::<f64>() / inl.len() as f64).sqrt());
+        .map(|((p, q), _)| (p - q).norm_squared()));
     let report = SensorReport {
         source: "simulated_stereo".into(),
         points: sim.points.iter().map(v3).collect(),
@@ -400,6 +397,12 @@ pub fn acquire_cloud_with(
         perception: None,
     };
     Ok((report, None))
+}
+
+/// The root of the mean of squared distances; `None` for none.
+fn rms(squares: impl Iterator<Item = f64>) -> Option<f64> {
+    let (sum, n) = squares.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    (n > 0).then(|| (sum / n as f64).sqrt())
 }
 
 /// Runs every stage on a scene through the stage graph ([`RunState::run_all`]); `ctl` carries

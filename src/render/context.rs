@@ -28,7 +28,8 @@ pub enum RenderError {
     Invalid(String),
 }
 
-/// A device to render with.
+/// A device to render with (a clone shares the device).
+#[derive(Clone)]
 pub struct RenderContext {
     pub instance: wgpu::Instance,
     pub adapter: wgpu::Adapter,

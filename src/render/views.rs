@@ -115,7 +115,6 @@ fn inst(pose: &Pose, colour: [f32; 4]) -> MeshInstance {
     scaled_inst(pose, Vector3::repeat(1.0), colour)
 }
 
-/// The scene camera of one eye.
 /// Renders the scene's captures for `[sensor] source = "images"` (the stage graph's
 /// [`CaptureSource`](crate::pipeline::images::CaptureSource)).
 pub struct RenderedCaptures {
@@ -125,14 +124,7 @@ pub struct RenderedCaptures {
 impl RenderedCaptures {
     /// Captures drawn on `ctx`'s device.
     pub fn new(ctx: &RenderContext) -> Self {
-        Self {
-            ctx: RenderContext {
-                instance: ctx.instance.clone(),
-                adapter: ctx.adapter.clone(),
-                device: ctx.device.clone(),
-                queue: ctx.queue.clone(),
-            },
-        }
+        Self { ctx: ctx.clone() }
     }
 
     /// As the stage graph takes it.
@@ -153,12 +145,7 @@ impl crate::pipeline::images::CaptureSource for RenderedCaptures {
     }
 }
 
-/// Whether running `scene` needs its captures rendered (`source = "images"` without files).
-pub fn needs_captures(scene: &Scene) -> bool {
-    let s = &scene.file.sensor;
-    s.source == crate::perception::stereo_sim::SensorSource::Images && s.left.is_none()
-}
-
+/// The scene camera of one eye.
 fn eye_camera(scene: &Scene, eye: Eye) -> Camera {
     match eye {
         Eye::Left => scene.rig.left,
@@ -375,6 +362,29 @@ fn capture_frame(g: &SceneGraphics, scene: &Scene, eye: Eye) -> Frame {
     f
 }
 
+/// The grasps `view` draws of `run`: the solid one — the grasp planning reached for (the
+/// best-scored one whose approach is free), else the best-scored — and the kept ones drawn as
+/// ghosts (the best `overview_grasps` in the overview, every kept one in the grasp view), the
+/// solid one left out.
+pub fn drawn_grasps(run: &RunView, view: View) -> (Option<usize>, Vec<usize>) {
+    let Some(gr) = run.grasp.filter(|_| matches!(view, View::Grasps | View::Overview)) else { return (None, vec![]) };
+    let chosen = run.planning.and_then(|p| p.grasp_candidate).or(gr.best);
+    let ranked = crate::planning::ranked(gr);
+    let keep = if run.overview_grasps == 0 { 6 } else { run.overview_grasps };
+    let mut shown: Vec<usize> = if view == View::Overview { ranked.into_iter().take(keep).collect() } else { ranked };
+    shown.retain(|&k| Some(k) != chosen);
+    (chosen, shown)
+}
+
+/// Paints the outline of `mask` (non-zero = in; the image's size, else nothing is painted) one
+/// pixel wide: the pixels inside with a 4-neighbour outside.
+pub fn paint_mask_outline(img: &mut image::RgbaImage, mask: &image::GrayImage, colour: [u8; 3]) {
+    if mask.dimensions() == img.dimensions() {
+        let m: Vec<bool> = mask.pixels().map(|v| v[0] > 0).collect();
+        paint_contour(img, &m, colour, 1);
+    }
+}
+
 /// The perception's overlay on one eye's image: the mask's outline (green), the rejected best
 /// candidates (grey) and the matched features (yellow circles).
 fn paint_matches(img: &mut image::RgbaImage, ic: &crate::pipeline::images::ImageCloud, eye: Eye) {
@@ -384,10 +394,7 @@ fn paint_matches(img: &mut image::RgbaImage, ic: &crate::pipeline::images::Image
         Eye::Left => &p.left_mask,
         Eye::Right => &p.right_mask,
     };
-    if mask.dimensions() == img.dimensions() {
-        let m: Vec<bool> = mask.pixels().map(|v| v[0] > 0).collect();
-        paint_contour(img, &m, [40, 220, 60], 1);
-    }
+    paint_mask_outline(img, mask, [40, 220, 60]);
     let px = |pair: (&[f64; 2], &[f64; 2])| match eye {
         Eye::Left => (pair.0[0].round() as i32, pair.0[1].round() as i32),
         Eye::Right => (pair.1[0].round() as i32, pair.1[1].round() as i32),
@@ -590,17 +597,12 @@ pub fn frame_3d(
         let max = gr.candidates.iter().map(|c| c.score).fold(0.0, f64::max).max(1e-12);
         let mut ghosts = Vec::new();
         let mut dropped = Vec::new();
-        let ranked = crate::planning::ranked(gr);
-        // The grasp drawn solid: the one planning reached for (the best-scored one whose approach
-        // is free), else the best-scored.
-        let chosen = run.planning.and_then(|p| p.grasp_candidate).or(gr.best);
-        let keep = if run.overview_grasps == 0 { 6 } else { run.overview_grasps };
-        let shown: Vec<usize> = if view == View::Overview { ranked.into_iter().take(keep).collect() } else { ranked };
+        let (chosen, shown) = drawn_grasps(run, view);
         for (k, c) in gr.candidates.iter().enumerate() {
             if Some(k) == chosen {
                 continue;
             }
-            if c.status == "ok" && shown.contains(&k) {
+            if shown.contains(&k) {
                 let mut col = red_to_blue(c.score / max);
                 col[3] = 0.45;
                 ghosts.push(inst(&c.candidate.pose, col));
