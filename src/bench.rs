@@ -386,55 +386,102 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
             }
         }
     }
-    // The workbench: whole-window frames of box_front at 1600×1000 drawn offscreen, the 3-D view
-    // re-painted every frame (the orbit turns), and frames where nothing changed (egui alone);
-    // both include reading the window back, which a real window does not do.
+    // The workbench: whole-window frames of box_front at 1600×1000 drawn offscreen. A frame's
+    // time is the UI pass, tessellation and egui's draw with the GPU waited for (what a window
+    // does before presenting); the read-back, which a window does not do, is timed apart.
     if want("workbench") {
         match posegrasp::app::headless::headless_gpu(None) {
             Err(e) => eprintln!("workbench: skipped ({e})"),
             Ok(gpu) => {
+                use posegrasp::app::headless::FrameTimes;
                 let sc = Scene::load(&scenes.join("box_front.toml"))?;
                 let off = posegrasp::app::headless::Offscreen::new(gpu.clone(), 1600, 1000);
-                let mut wb = posegrasp::app::Workbench::new(sc, Some(gpu), || {});
+                // Woken by the worker and the painter, as a window's event loop is.
+                let woken = Arc::new(std::sync::atomic::AtomicBool::new(false));
+                let mut wb = posegrasp::app::Workbench::new(sc, Some(gpu), {
+                    let woken = woken.clone();
+                    move || woken.store(true, std::sync::atomic::Ordering::SeqCst)
+                });
                 wb.tab = posegrasp::app::Tab::Scene3d;
                 wb.start();
                 wb.wait_idle(std::time::Duration::from_secs(600));
                 off.frame(&mut wb, vec![]).map_err(anyhow::Error::msg)?;
-                let (moving, moving_min, _) = time(reps, || {
-                    wb.orbit.yaw += 0.05;
-                    off.frame(&mut wb, vec![]).map(|_| 1).unwrap_or(0)
-                });
-                let (idle, idle_min, _) = time(reps, || off.frame(&mut wb, vec![]).map(|_| 1).unwrap_or(0));
-                eprintln!(
-                    "workbench frame 1600×1000 (with read-back): 3-D view re-painted median {moving:.1} ms (min {moving_min:.1}), unchanged median {idle:.1} ms (min {idle_min:.1})"
-                );
-                for (case, median, min) in [
-                    ("workbench frame 1600x1000, 3-D re-painted", moving, moving_min),
-                    ("workbench frame 1600x1000, unchanged", idle, idle_min),
+                let frame_ms = |t: &FrameTimes| t.ui_ms + t.tessellate_ms + t.egui_draw_ms;
+                let mut cases: Vec<(&str, Vec<FrameTimes>)> = vec![];
+                for (case, kind) in [
+                    ("workbench frame 1600x1000, unchanged", 0),
+                    ("workbench frame 1600x1000, 3-D re-painted", 1),
+                    ("workbench frame 1600x1000, orbiting (half-resolution 3-D)", 2),
                 ] {
-                    rows.push(Row { case: case.into(), median_ms: median, min_ms: min, ..Default::default() });
+                    let mut v = vec![];
+                    for k in 0..reps.max(3) + 1 {
+                        if kind > 0 {
+                            wb.orbit.yaw += 0.05;
+                        }
+                        wb.orbiting = kind == 2;
+                        let t = off.frame_timed(&mut wb, vec![], true).map_err(anyhow::Error::msg)?.1;
+                        if k > 0 {
+                            v.push(t);
+                        }
+                    }
+                    cases.push((case, v));
                 }
-                // A filter edit to the updated view: the estimation stage and what follows it.
+                wb.orbiting = false;
+                let median = |v: &mut Vec<f64>| {
+                    v.sort_by(f64::total_cmp);
+                    v[v.len() / 2]
+                };
+                for (case, v) in &cases {
+                    let part = |f: &dyn Fn(&FrameTimes) -> f64| median(&mut v.iter().map(f).collect());
+                    let (total, min) = (part(&frame_ms), v.iter().map(frame_ms).fold(f64::MAX, f64::min));
+                    eprintln!(
+                        "{case}: median {total:.1} ms (min {min:.1}) = UI pass {:.1} (of it the 3-D view built, uploaded and drawn {:.1}) + tessellation {:.1} + egui draw {:.1}; read-back {:.1} apart",
+                        part(&|t| t.ui_ms),
+                        part(&|t| t.view3d_ms),
+                        part(&|t| t.tessellate_ms),
+                        part(&|t| t.egui_draw_ms),
+                        part(&|t| t.readback_ms),
+                    );
+                    rows.push(Row { case: case.to_string(), median_ms: total, min_ms: min, ..Default::default() });
+                }
+                // A filter edit to the updated view, the frames drawn meanwhile (the stages run on
+                // the worker), and the stereo painter's time for the new estimate.
+                wb.tab = posegrasp::app::Tab::Both;
+                off.frame(&mut wb, vec![]).map_err(anyhow::Error::msg)?;
                 let t = Instant::now();
                 wb.set_param("filter.iterations", serde_json::json!(34)).map_err(anyhow::Error::msg)?;
                 wb.start();
                 let mut est_ms = None;
-                while wb.is_running() {
-                    wb.poll();
+                let mut during = vec![];
+                // Frames as an event loop draws them: when the UI asked for one, or when woken.
+                let mut next = Instant::now();
+                while wb.is_running() || wb.views_pending() {
+                    if Instant::now() < next && !woken.swap(false, std::sync::atomic::Ordering::SeqCst) {
+                        std::thread::sleep(std::time::Duration::from_millis(1));
+                        continue;
+                    }
+                    let ft = off.frame_timed(&mut wb, vec![], true).map_err(anyhow::Error::msg)?.1;
+                    next = Instant::now() + ft.repaint_after.min(std::time::Duration::from_secs(1));
+                    during.push(frame_ms(&ft));
                     if est_ms.is_none() && wb.state.estimate.is_some() {
-                        off.frame(&mut wb, vec![]).map_err(anyhow::Error::msg)?;
                         est_ms = Some(t.elapsed().as_secs_f64() * 1e3);
                     }
-                    std::thread::sleep(std::time::Duration::from_millis(1));
                 }
                 if let Some(ms) = est_ms {
-                    eprintln!("workbench filter edit to the updated 3-D view (estimate shown): {ms:.0} ms");
-                    rows.push(Row {
-                        case: "workbench filter edit to view".into(),
-                        median_ms: ms,
-                        min_ms: ms,
-                        ..Default::default()
-                    });
+                    let n = during.len();
+                    let max = during.iter().copied().fold(0.0, f64::max);
+                    let med = median(&mut during);
+                    eprintln!(
+                        "workbench filter edit to the updated 3-D view (estimate shown): {ms:.0} ms; {n} frames while the stages ran: median {med:.1} ms, max {max:.1} ms; stereo pictures painted off the UI thread in {:.0} ms",
+                        wb.stereo_ms
+                    );
+                    for (case, v) in [
+                        ("workbench filter edit to view", ms),
+                        ("workbench frame while stages run (max)", max),
+                        ("workbench stereo pictures (painter thread)", wb.stereo_ms),
+                    ] {
+                        rows.push(Row { case: case.into(), median_ms: v, min_ms: v, ..Default::default() });
+                    }
                 }
             }
         }

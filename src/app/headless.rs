@@ -19,8 +19,33 @@ const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// A headless GPU for the workbench on `backend` (see [`crate::render::backends_for`]).
 pub fn headless_gpu(backend: Option<&str>) -> Result<Gpu, RenderError> {
     let ctx: &'static RenderContext = Box::leak(Box::new(RenderContext::headless(backend)?));
-    let renderer = egui_wgpu::Renderer::new(&ctx.device, FORMAT, egui_wgpu::RendererOptions::default());
-    Ok(Gpu { ctx, egui: Arc::new(egui::mutex::RwLock::new(renderer)) })
+    let renderer = egui_wgpu::Renderer::new(
+        &ctx.device,
+        FORMAT,
+        egui_wgpu::RendererOptions { dithering: false, ..Default::default() },
+    );
+    Ok(Gpu { ctx, egui: Arc::new(egui::mutex::RwLock::new(renderer)), target_format: FORMAT })
+}
+
+/// Where one offscreen frame's time went (ms).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FrameTimes {
+    /// The UI pass: egui's layout of every panel, including the 3-D view when it is re-painted.
+    pub ui_ms: f64,
+    /// Of `ui_ms`: building and encoding the 3-D view's frame (0 when it was not re-painted).
+    pub view3d_ms: f64,
+    /// egui's tessellation of the shapes into meshes.
+    pub tessellate_ms: f64,
+    /// egui-wgpu: texture and buffer upload and the draw.
+    pub egui_draw_ms: f64,
+    /// Copying the window back to the CPU (a real window presents instead).
+    pub readback_ms: f64,
+    /// When the UI asked to be drawn again (`Duration::MAX`: not until an event or a wake).
+    pub repaint_after: std::time::Duration,
+}
+
+fn ms(t: std::time::Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
 }
 
 /// An offscreen window: the egui context and the GPU it draws with.
@@ -37,8 +62,36 @@ impl Offscreen {
         Self { ctx, gpu, size: [width.clamp(64, 8192), height.clamp(64, 8192)] }
     }
 
-    /// One frame of `bench` with `events` (pointer, keys); returns the window's pixels.
+    /// One frame of `bench` with `events` (pointer, keys), settled: when the frame asked for
+    /// pictures painted off the UI thread (the stereo view), they are waited for and the frame
+    /// is drawn again without events. Returns the window's pixels.
     pub fn frame(&self, bench: &mut Workbench, events: Vec<egui::Event>) -> Result<image::RgbaImage, String> {
+        let mut img = self.frame_timed(bench, events, false)?.0;
+        for _ in 0..4 {
+            if !bench.views_pending() {
+                break;
+            }
+            bench.wait_views(std::time::Duration::from_secs(60));
+            img = self.frame_timed(bench, vec![], false)?.0;
+        }
+        Ok(img)
+    }
+
+    /// [`Self::frame`], timed by phase; with `sync`, the GPU is waited for after each phase so that
+    /// its work is charged to the phase that queued it (a benchmark's breakdown).
+    pub fn frame_timed(
+        &self,
+        bench: &mut Workbench,
+        events: Vec<egui::Event>,
+        sync: bool,
+    ) -> Result<(image::RgbaImage, FrameTimes), String> {
+        let wait = || {
+            if sync {
+                let _ = self.gpu.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+            }
+        };
+        let mut times = FrameTimes::default();
+        let t = std::time::Instant::now();
         let [w, h] = self.size;
         let input = egui::RawInput {
             screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32, h as f32))),
@@ -46,10 +99,18 @@ impl Offscreen {
             ..Default::default()
         };
         let mut full = self.ctx.run_ui(input, |ui| bench.ui(ui));
+        times.repaint_after =
+            full.viewport_output.get(&egui::ViewportId::ROOT).map_or(std::time::Duration::MAX, |v| v.repaint_delay);
+        wait();
+        times.ui_ms = ms(t);
+        times.view3d_ms = bench.view3d_ms;
+        let t = std::time::Instant::now();
         let mut textures = std::mem::take(&mut full.textures_delta);
         let device = &self.gpu.ctx.device;
         let queue = &self.gpu.ctx.queue;
         let prims = self.ctx.tessellate(full.shapes, full.pixels_per_point);
+        times.tessellate_ms = ms(t);
+        let t = std::time::Instant::now();
         let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [w, h], pixels_per_point: full.pixels_per_point };
         let target = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("workbench window"),
@@ -62,6 +123,8 @@ impl Offscreen {
             view_formats: &[],
         });
         let view = target.create_view(&Default::default());
+        let [r, g, b, a] = super::clear_colour(&self.ctx.global_style().visuals).to_normalized_gamma_f32();
+        let clear = wgpu::Color { r: r as f64, g: g as f64, b: b as f64, a: a as f64 };
         let mut encoder = device.create_command_encoder(&Default::default());
         {
             let mut r = self.gpu.egui.write();
@@ -77,10 +140,7 @@ impl Offscreen {
                     view: &view,
                     resolve_target: None,
                     depth_slice: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
-                        store: wgpu::StoreOp::Store,
-                    },
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
                 })],
                 depth_stencil_attachment: None,
                 timestamp_writes: None,
@@ -96,6 +156,11 @@ impl Offscreen {
             }
             textures.clear();
         }
+        queue.submit([encoder.finish()]);
+        wait();
+        times.egui_draw_ms = ms(t);
+        let t = std::time::Instant::now();
+        let mut encoder = device.create_command_encoder(&Default::default());
         let bytes_per_row = (w * 4).div_ceil(256) * 256;
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("workbench read-back"),
@@ -122,7 +187,8 @@ impl Offscreen {
             let row = &data[(y * bytes_per_row) as usize..(y * bytes_per_row + w * 4) as usize];
             img.as_mut()[(y * w * 4) as usize..((y + 1) * w * 4) as usize].copy_from_slice(row);
         }
-        Ok(img)
+        times.readback_ms = ms(t);
+        Ok((img, times))
     }
 
     /// A click at `pos` (two frames: press, release).

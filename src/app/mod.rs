@@ -13,14 +13,16 @@
 //! run's estimate changes. The same drawing code renders the whole window offscreen
 //! ([`headless`]) for `--screenshot`, the README and the tests.
 
+pub mod blit;
 pub mod headless;
 pub mod params_ui;
+pub mod stereo;
 pub mod worker;
 
 use crate::control::Control;
 use crate::pipeline::{RunState, Stage};
 use crate::render::camera::look_at;
-use crate::render::views::{frame_3d, Eye, Figures, RunView, View};
+use crate::render::views::{frame_3d, Figures, RunView, View};
 use crate::render::RenderContext;
 use crate::scene::{Scene, SceneFile};
 use eframe::egui;
@@ -38,6 +40,8 @@ use std::time::{Duration, Instant};
 pub struct Gpu {
     pub ctx: &'static RenderContext,
     pub egui: Arc<egui::mutex::RwLock<egui_wgpu::Renderer>>,
+    /// The format egui draws the window in.
+    pub target_format: wgpu::TextureFormat,
 }
 
 impl Gpu {
@@ -50,12 +54,9 @@ impl Gpu {
             queue: rs.queue.clone(),
         };
         // The context lives as long as the application.
-        Self { ctx: Box::leak(Box::new(ctx)), egui: rs.renderer.clone() }
+        Self { ctx: Box::leak(Box::new(ctx)), egui: rs.renderer.clone(), target_format: rs.target_format }
     }
 }
-
-/// The 3-D view's texture as egui samples it: the renderer's sRGB bytes read without decoding.
-const SAMPLED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// The central view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -143,14 +144,49 @@ struct Running {
     started: Instant,
 }
 
-/// The 3-D view's texture and what it shows.
+/// The 3-D view's render target and the picture it is copied into.
 struct View3d {
     texture: wgpu::Texture,
-    shown: wgpu::Texture,
-    id: egui::TextureId,
+    shown: blit::Picture,
     size: [u32; 2],
     /// The inputs it was drawn from (redrawn when they change).
     key: Option<(Orbit, Layers, u64, Option<usize>)>,
+}
+
+/// What the stereo view shows of a run (the artifacts held, compared by identity).
+#[derive(Clone)]
+struct StereoInputs {
+    id: u64,
+    scene: Arc<Scene>,
+    cloud: Option<Arc<crate::pipeline::CloudArtifact>>,
+    estimate: Option<Arc<crate::estimation::Estimate>>,
+    layers: (bool, bool),
+}
+
+impl StereoInputs {
+    fn of(state: &RunState, layers: &Layers, id: u64) -> Self {
+        Self {
+            id,
+            scene: state.scene.clone(),
+            cloud: state.cloud.clone(),
+            estimate: state.estimate.clone(),
+            layers: (layers.cloud, layers.particles),
+        }
+    }
+
+    fn same(&self, other: &Self) -> bool {
+        fn eq<T>(a: &Option<Arc<T>>, b: &Option<Arc<T>>) -> bool {
+            match (a, b) {
+                (None, None) => true,
+                (Some(x), Some(y)) => Arc::ptr_eq(x, y),
+                _ => false,
+            }
+        }
+        Arc::ptr_eq(&self.scene, &other.scene)
+            && eq(&self.cloud, &other.cloud)
+            && eq(&self.estimate, &other.estimate)
+            && self.layers == other.layers
+    }
 }
 
 /// The workbench's state.
@@ -176,8 +212,16 @@ pub struct Workbench {
     pub tab: Tab,
     pub layers: Layers,
     pub orbit: Orbit,
-    view3d: Option<View3d>,
-    stereo: Option<(egui::TextureHandle, egui::TextureHandle, u64)>,
+    /// The 3-D view at full resolution, and at half while the camera is being moved.
+    view3d: [Option<View3d>; 2],
+    /// Whether the camera moved in the last frame (the next one is drawn at half resolution).
+    pub orbiting: bool,
+    /// The stereo view's pictures, the painter that makes them, what was last asked of it and
+    /// the request in flight.
+    stereo: Option<(blit::Picture, blit::Picture)>,
+    painter: Option<stereo::StereoPainter>,
+    stereo_asked: Option<StereoInputs>,
+    stereo_pending: Option<u64>,
     pub selected_grasp: Option<usize>,
     /// The grasp table's sort: column (0 #, 1 approach, 2 roll, 3 offset, 4 score, 5 status) and
     /// whether descending.
@@ -188,6 +232,10 @@ pub struct Workbench {
     save_field: String,
     pub recent: Vec<PathBuf>,
     pub stage_ms: [Option<f64>; 6],
+    /// The time the last frame spent building and encoding the 3-D view (ms; 0 if not re-painted).
+    pub view3d_ms: f64,
+    /// The painter's time for the last stereo pictures (ms).
+    pub stereo_ms: f64,
     wake: Arc<dyn Fn() + Send + Sync>,
 }
 
@@ -273,7 +321,12 @@ impl Workbench {
         let draft = serde_json::to_value(&scene.file).unwrap_or(Value::Null);
         let meta = probe_fields(&draft);
         let figures = gpu.as_ref().and_then(|g| Figures::new(g.ctx, &scene).ok());
+        if let Some(g) = &gpu {
+            blit::BlitPipeline::install(&mut g.egui.write(), &g.ctx.device, g.target_format);
+        }
         let orbit = Orbit::overview(&scene);
+        let wake: Arc<dyn Fn() + Send + Sync> = Arc::new(wake);
+        let painter = gpu.as_ref().map(|g| stereo::StereoPainter::start(g.ctx, wake.clone()));
         let path_field = scene.path.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
         let recent = scene.path.iter().cloned().collect();
         let state = Self::fresh_state(scene, gpu.as_ref());
@@ -287,8 +340,11 @@ impl Workbench {
             edit_error: None,
             dirty_since: None,
             auto_run: true,
-            worker: worker::Worker::start(wake.clone()),
-            wake: Arc::new(wake),
+            worker: worker::Worker::start({
+                let wake = wake.clone();
+                move || wake()
+            }),
+            wake,
             running: None,
             next_id: 1,
             generation: 0,
@@ -297,8 +353,12 @@ impl Workbench {
             tab: Tab::Both,
             layers: Layers::default(),
             orbit,
-            view3d: None,
+            view3d: [None, None],
+            orbiting: false,
             stereo: None,
+            painter,
+            stereo_asked: None,
+            stereo_pending: None,
             selected_grasp: None,
             grasp_sort: (4, true),
             picked_particle: None,
@@ -306,6 +366,8 @@ impl Workbench {
             path_field,
             recent,
             stage_ms: [None; 6],
+            view3d_ms: 0.0,
+            stereo_ms: 0.0,
         }
     }
 
@@ -461,6 +523,7 @@ impl Workbench {
                 self.draft = serde_json::to_value(&scene.file).unwrap_or(Value::Null);
                 self.meta = probe_fields(&self.draft);
                 self.figures = self.gpu.as_ref().and_then(|g| Figures::new(g.ctx, &scene).ok());
+                self.stereo = None;
                 self.orbit = Orbit::overview(&scene);
                 self.state = Self::fresh_state(scene, self.gpu.as_ref());
                 self.edit_error = None;
@@ -529,52 +592,36 @@ impl Workbench {
     }
 
     /// Paints the 3-D view into its texture at `size` when its inputs changed.
-    fn update_view3d(&mut self, size: [u32; 2]) -> Option<egui::TextureId> {
+    fn update_view3d(&mut self, size: [u32; 2]) -> Option<blit::Picture> {
         let gpu = self.gpu.clone()?;
-        let size = [size[0].clamp(16, 4096), size[1].clamp(16, 4096)];
+        // Half resolution while the camera moves or the worker runs (it shares the CPU).
+        let slot = usize::from(self.orbiting || self.running.is_some());
+        let size = [(size[0] >> slot).clamp(16, 4096), (size[1] >> slot).clamp(16, 4096)];
         let key = (self.orbit, self.layers, self.generation, self.selected_grasp);
         let device = &gpu.ctx.device;
-        if self.view3d.as_ref().is_none_or(|v| v.size != size) {
-            let make = |label, format, usage| {
-                device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
-            };
-            // The renderer draws sRGB; egui draws in gamma space and samples the encoded bytes as
-            // they are: the picture is copied into a linear-format texture of the same bytes.
-            let texture = make(
-                "workbench 3-D view",
-                crate::render::COLOR_FORMAT,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            );
-            let shown = make(
-                "workbench 3-D view (shown)",
-                SAMPLED_FORMAT,
-                wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            );
-            let view = shown.create_view(&Default::default());
-            let mut r = gpu.egui.write();
-            let id = match self.view3d.take() {
-                Some(old) => {
-                    r.update_egui_texture_from_wgpu_texture(device, &view, wgpu::FilterMode::Linear, old.id);
-                    old.id
-                }
-                None => r.register_native_texture(device, &view, wgpu::FilterMode::Linear),
-            };
-            self.view3d = Some(View3d { texture, shown, id, size, key: None });
+        if self.view3d[slot].as_ref().is_none_or(|v| v.size != size) {
+            // The renderer draws sRGB; the picture holds the same bytes in a linear format, which
+            // egui's gamma-space target takes as they are.
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("workbench 3-D view"),
+                size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: crate::render::COLOR_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            });
+            let shown = blit::Picture::new(device, &gpu.egui.read(), size, "workbench 3-D view (shown)")?;
+            self.view3d[slot] = Some(View3d { texture, shown, size, key: None });
         }
         // Only when the view is redrawn: the grasp report is copied to mark the selected one.
-        let stale = self.view3d.as_ref().is_some_and(|v| v.key != Some(key));
+        let stale = self.view3d[slot].as_ref().is_some_and(|v| v.key != Some(key));
         let grasps = if stale { self.shown_grasps() } else { None };
-        let v3 = self.view3d.as_mut()?;
+        let v3 = self.view3d[slot].as_mut()?;
+        self.view3d_ms = 0.0;
         if stale {
+            let t = Instant::now();
             let figs = self.figures.as_ref()?;
             let run = Self::run_view(&self.state, &self.layers, grasps.as_ref());
             let cam = self.orbit.camera(size[0], size[1]);
@@ -585,53 +632,80 @@ impl Workbench {
                     let mut enc = device.create_command_encoder(&Default::default());
                     enc.copy_texture_to_texture(
                         v3.texture.as_image_copy(),
-                        v3.shown.as_image_copy(),
+                        v3.shown.texture.as_image_copy(),
                         wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
                     );
                     gpu.ctx.queue.submit([enc.finish()]);
                     v3.key = Some(key);
+                    self.view3d_ms = t.elapsed().as_secs_f64() * 1e3;
                 }
                 Err(e) => self.last_error = Some(format!("3-D view: {e}")),
             }
         }
-        Some(v3.id)
+        Some(v3.shown.clone())
     }
 
-    /// Renders the stereo captures with their overlays when the estimate changed.
-    fn update_stereo(&mut self, ctx: &egui::Context) -> Option<(egui::TextureId, egui::TextureId, [f32; 2])> {
-        let gen = self.generation;
-        if self.stereo.as_ref().is_none_or(|s| s.2 != gen) {
-            let figs = self.figures.as_ref()?;
-            let grasps = self.shown_grasps();
-            let run = Self::run_view(&self.state, &self.layers, grasps.as_ref());
-            let mut tex = Vec::new();
-            for eye in [Eye::Left, Eye::Right] {
-                match figs.stereo_image(&self.state.scene, &run, eye) {
-                    Ok(img) => {
-                        let ci = egui::ColorImage::from_rgba_unmultiplied(
-                            [img.width() as usize, img.height() as usize],
-                            img.as_raw(),
-                        );
-                        tex.push(ctx.load_texture(format!("stereo {eye:?}"), ci, egui::TextureOptions::LINEAR));
-                    }
-                    Err(e) => {
-                        self.last_error = Some(format!("stereo view: {e}"));
-                        return None;
+    /// The stereo pictures on screen; asks the painter for new ones when what they show changed.
+    fn update_stereo(&mut self) -> Option<(blit::Picture, blit::Picture)> {
+        let painter = self.painter.as_ref()?;
+        let id = self.stereo_asked.as_ref().map_or(1, |a| a.id + 1);
+        let want = StereoInputs::of(&self.state, &self.layers, id);
+        if self.stereo_asked.as_ref().is_none_or(|a| !a.same(&want)) && painter.request(id, &self.state, self.layers) {
+            self.stereo_asked = Some(want);
+            self.stereo_pending = Some(id);
+        }
+        self.stereo.clone()
+    }
+
+    /// Takes the painter's finished pictures; true if any arrived.
+    fn poll_stereo(&mut self) -> bool {
+        let (Some(painter), Some(gpu)) = (&self.painter, &self.gpu) else { return false };
+        let mut changed = false;
+        while let Ok(p) = painter.painted.try_recv() {
+            if Some(p.id) == self.stereo_pending {
+                self.stereo_pending = None;
+            }
+            self.stereo_ms = p.ms;
+            match p.images {
+                Ok([l, r]) => {
+                    let picture = |img: &image::RgbaImage, label: &str| {
+                        blit::Picture::from_image(&gpu.ctx.device, &gpu.ctx.queue, &gpu.egui.read(), img, label)
+                    };
+                    if let (Some(l), Some(r)) = (picture(&l, "stereo left"), picture(&r, "stereo right")) {
+                        self.stereo = Some((l, r));
                     }
                 }
+                Err(e) => self.last_error = Some(format!("stereo view: {e}")),
             }
-            let r = tex.pop()?;
-            let l = tex.pop()?;
-            self.stereo = Some((l, r, gen));
+            changed = true;
         }
-        let (l, r, _) = self.stereo.as_ref()?;
-        Some((l.id(), r.id(), l.size_vec2().into()))
+        changed
+    }
+
+    /// Whether pictures asked of the painter have not arrived yet.
+    pub fn views_pending(&self) -> bool {
+        self.stereo_pending.is_some()
+    }
+
+    /// Waits until the pictures asked for have arrived (false on timeout).
+    pub fn wait_views(&mut self, timeout: Duration) -> bool {
+        let end = Instant::now() + timeout;
+        loop {
+            self.poll_stereo();
+            if !self.views_pending() {
+                return true;
+            }
+            if Instant::now() >= end {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(2));
+        }
     }
 
     /// The whole window.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
-        if self.poll() {
+        if self.poll() | self.poll_stereo() {
             ctx.request_repaint();
         }
         // Dropped files.
@@ -653,16 +727,27 @@ impl Workbench {
                 }
             }
         }
+        // The progress bar moves at 10 frames a second; finished stages wake the UI at once.
         if self.running.is_some() {
-            ctx.request_repaint_after(Duration::from_millis(30));
+            ctx.request_repaint_after(Duration::from_millis(100));
         }
-        egui::Panel::left("parameters").resizable(true).default_size(330.0).size_range(240.0..=480.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| self.left_panel(ui));
-        });
-        egui::Panel::right("results").resizable(true).default_size(400.0).size_range(300.0..=560.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| self.right_panel(ui));
-        });
-        egui::CentralPanel::default().show(ui, |ui| self.central(ui));
+        // The panels leave their background to the window's clear colour (the panel colour, see
+        // `clear_colour`): a software rasterizer then shades each pixel once less.
+        let side = egui::Frame::side_top_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+        let central = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+        egui::Panel::left("parameters").frame(side).resizable(true).default_size(330.0).size_range(240.0..=480.0).show(
+            ui,
+            |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.left_panel(ui));
+            },
+        );
+        egui::Panel::right("results").frame(side).resizable(true).default_size(400.0).size_range(300.0..=560.0).show(
+            ui,
+            |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.right_panel(ui));
+            },
+        );
+        egui::CentralPanel::default().frame(central).show(ui, |ui| self.central(ui));
     }
 
     fn left_panel(&mut self, ui: &mut egui::Ui) {
@@ -1096,13 +1181,15 @@ impl Workbench {
 
     fn show_3d(&mut self, ui: &mut egui::Ui, size: egui::Vec2, ppp: f32) {
         let px = [(size.x * ppp) as u32, (size.y * ppp) as u32];
-        let Some(id) = self.update_view3d(px) else {
+        let Some(picture) = self.update_view3d(px) else {
             ui.label(
                 "no graphics adapter: the 3-D view needs wgpu (install Mesa's drivers on a machine without a GPU)",
             );
             return;
         };
-        let r = ui.add(egui::Image::new(egui::load::SizedTexture::new(id, size)).sense(egui::Sense::click_and_drag()));
+        let (rect, r) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        picture.paint(ui.painter(), rect);
+        let before = self.orbit;
         if r.clicked() {
             if let Some(pos) = r.interact_pointer_pos() {
                 let local = (pos - r.rect.min) * ppp;
@@ -1129,21 +1216,28 @@ impl Workbench {
                 self.orbit.distance = (self.orbit.distance * (1.0 - scroll as f64 * 0.002)).clamp(0.05, 20.0);
             }
         }
+        // A moving camera is drawn at half resolution; the frame after it stops, at full.
+        let moved = self.orbit != before;
+        if moved || self.orbiting {
+            ui.ctx().request_repaint();
+        }
+        self.orbiting = moved;
     }
 
     fn show_stereo(&mut self, ui: &mut egui::Ui, size: egui::Vec2) {
-        let ctx = ui.ctx().clone();
-        let Some((l, r, img)) = self.update_stereo(&ctx) else {
+        let Some((l, r)) = self.update_stereo() else {
             ui.label("stereo view unavailable");
             return;
         };
-        let aspect = img[1] / img[0].max(1.0);
+        let aspect = l.size[1] as f32 / l.size[0].max(1) as f32;
         let width = size.x.min(ui.available_width());
         let w = (width / 2.0 - 6.0).min(size.y / aspect.max(1e-3)).max(16.0);
         let s = egui::vec2(w, w * aspect);
         ui.horizontal(|ui| {
-            ui.add(egui::Image::new(egui::load::SizedTexture::new(l, s)));
-            ui.add(egui::Image::new(egui::load::SizedTexture::new(r, s)));
+            for p in [l, r] {
+                let (rect, _) = ui.allocate_exact_size(s, egui::Sense::hover());
+                p.paint(ui.painter(), rect);
+            }
         });
     }
 }
@@ -1191,6 +1285,11 @@ pub fn save_scene(scene: &Scene, path: &Path) -> Result<(), String> {
 }
 
 /// eframe's application around the workbench.
+/// The colour the window is cleared to: the panels' (which draw no background of their own).
+pub fn clear_colour(visuals: &egui::Visuals) -> egui::Color32 {
+    visuals.panel_fill
+}
+
 pub struct GuiApp {
     pub bench: Workbench,
 }
@@ -1198,6 +1297,10 @@ pub struct GuiApp {
 impl eframe::App for GuiApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.bench.ui(ui);
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        clear_colour(visuals).to_normalized_gamma_f32()
     }
 }
 

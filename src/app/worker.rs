@@ -5,13 +5,26 @@
 //! that copy, sending the whole state back after each stage ([`Update::Stage`]) so that an
 //! artifact appears as soon as it exists while later stages continue. Progress goes to a shared
 //! [`Progress`] and the UI is woken to repaint it. A cancel (the job's [`Control`]) or a failed
-//! stage ends the job; the artifacts already sent stay valid.
+//! stage ends the job; the artifacts already sent stay valid. The stages run on the worker's own
+//! thread pool at a lower scheduling priority than the UI ([`lower_priority`]): on a machine
+//! with few cores the window keeps drawing while a stage uses them all (results do not depend
+//! on the pool).
 
 use crate::control::Control;
 use crate::pipeline::{RunState, Stage};
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
+
+/// Lowers the calling thread's scheduling priority (nice +10 on Linux; elsewhere nothing).
+pub fn lower_priority() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: setpriority takes plain integers and touches no memory of ours; on Linux, who = 0
+    // with PRIO_PROCESS names the calling thread. A failure leaves the priority as it was.
+    unsafe {
+        libc::setpriority(libc::PRIO_PROCESS, 0, 10);
+    }
+}
 
 /// What the running stage reported last.
 #[derive(Debug, Clone, Default)]
@@ -56,14 +69,22 @@ impl Worker {
         let (tx, updates) = channel();
         let progress = Arc::new(Mutex::new(Progress::default()));
         let wake = Arc::new(wake);
-        std::thread::Builder::new()
-            .name("posegrasp-worker".into())
-            .spawn(move || {
-                while let Ok(job) = rx.recv() {
-                    run_job(job, &tx, &*wake);
+        let spawned = std::thread::Builder::new().name("posegrasp-worker".into()).spawn(move || {
+            lower_priority();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .thread_name(|i| format!("posegrasp-stage-{i}"))
+                .start_handler(|_| lower_priority())
+                .build();
+            while let Ok(job) = rx.recv() {
+                match &pool {
+                    Ok(pool) => pool.install(|| run_job(job, &tx, &*wake)),
+                    Err(_) => run_job(job, &tx, &*wake),
                 }
-            })
-            .expect("the worker thread starts");
+            }
+        });
+        if let Err(e) = spawned {
+            eprintln!("the workbench's worker thread could not start: {e}");
+        }
         Self { jobs, updates, progress }
     }
 

@@ -8,11 +8,27 @@ pub struct ImageRenderer {
 }
 
 impl ImageRenderer {
+    /// For a pass with a depth attachment (the renderer's frames).
     pub fn new(
         device: &wgpu::Device,
         texture: &wgpu::BindGroupLayout,
         samples: u32,
         format: wgpu::TextureFormat,
+    ) -> Self {
+        Self::build(device, texture, samples, format, true)
+    }
+
+    /// For a pass without depth (a picture inside egui's frame).
+    pub fn without_depth(device: &wgpu::Device, texture: &wgpu::BindGroupLayout, format: wgpu::TextureFormat) -> Self {
+        Self::build(device, texture, 1, format, false)
+    }
+
+    fn build(
+        device: &wgpu::Device,
+        texture: &wgpu::BindGroupLayout,
+        samples: u32,
+        format: wgpu::TextureFormat,
+        with_depth: bool,
     ) -> Self {
         let module = shader(device, "image.wgsl");
         let pipeline = render_pipeline(
@@ -23,7 +39,7 @@ impl ImageRenderer {
                 layouts: &[Some(texture)],
                 buffers: &[],
                 topology: wgpu::PrimitiveTopology::TriangleList,
-                depth: depth(false, false),
+                depth: if with_depth { depth(false, false) } else { None },
                 blend: false,
                 samples,
                 entry: "fs_main",

@@ -60,18 +60,21 @@ impl LineRenderer {
         Self { tested: make("lines", false), on_top: make("lines on top", true) }
     }
 
+    /// A draw of `instances` of the line set whose `vertex_count` vertices are in `vertices` (a
+    /// buffer the renderer keeps per line set).
     pub fn prepare(
         device: &wgpu::Device,
-        vertices: &[LineVertex],
+        vertices: &wgpu::Buffer,
+        vertex_count: usize,
         instances: &[LineInstance],
         on_top: bool,
     ) -> Option<LineDrawData> {
-        if vertices.is_empty() || instances.is_empty() {
+        if vertex_count == 0 || instances.is_empty() {
             return None;
         }
         Some(LineDrawData {
-            vertices: buffer(device, "line vertices", vertices, wgpu::BufferUsages::VERTEX),
-            vertex_count: vertices.len() as u32,
+            vertices: vertices.clone(),
+            vertex_count: vertex_count as u32,
             instances: buffer(device, "line instances", instances, wgpu::BufferUsages::VERTEX),
             instance_count: instances.len() as u32,
             on_top,

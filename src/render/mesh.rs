@@ -71,18 +71,21 @@ impl MeshRenderer {
         }
     }
 
+    /// A draw of `instances` of the mesh whose `vertex_count` vertices are in `vertices` (a
+    /// buffer the renderer keeps per mesh).
     pub fn prepare(
         device: &wgpu::Device,
-        vertices: &[MeshVertex],
+        vertices: &wgpu::Buffer,
+        vertex_count: usize,
         instances: &[MeshInstance],
         translucent: bool,
     ) -> Option<MeshDrawData> {
-        if vertices.is_empty() || instances.is_empty() {
+        if vertex_count == 0 || instances.is_empty() {
             return None;
         }
         Some(MeshDrawData {
-            vertices: buffer(device, "mesh vertices", vertices, wgpu::BufferUsages::VERTEX),
-            vertex_count: vertices.len() as u32,
+            vertices: vertices.clone(),
+            vertex_count: vertex_count as u32,
             instances: buffer(device, "mesh instances", instances, wgpu::BufferUsages::VERTEX),
             instance_count: instances.len() as u32,
             translucent,

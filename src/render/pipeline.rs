@@ -96,6 +96,16 @@ pub fn image_bind_group(
         wgpu::util::TextureDataOrder::LayerMajor,
         image.as_raw(),
     );
+    view_bind_group(device, layout, &texture.create_view(&Default::default()), repeat)
+}
+
+/// A bind group for `layout` sampling `view` bilinearly (repeating, or clamped to the edge).
+pub fn view_bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    view: &wgpu::TextureView,
+    repeat: bool,
+) -> wgpu::BindGroup {
     let mode = if repeat { wgpu::AddressMode::Repeat } else { wgpu::AddressMode::ClampToEdge };
     let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
         label: Some("image"),
@@ -105,12 +115,11 @@ pub fn image_bind_group(
         min_filter: wgpu::FilterMode::Linear,
         ..Default::default()
     });
-    let view = texture.create_view(&Default::default());
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("image"),
         layout,
         entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) },
+            wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view) },
             wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&sampler) },
         ],
     })

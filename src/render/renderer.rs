@@ -7,6 +7,8 @@
 //! each pixel's camera depth Z as 24-bit fixed point (of the far plane) into an RGBA8 target —
 //! GL backends cannot copy depth textures to buffers, colour targets they can.
 //! Validation errors of a frame come back as [`RenderError`], not as a panic.
+//! Vertex buffers are uploaded once per mesh or line set (`Arc`) and kept while it lives, so a
+//! window that redraws the same robot, object and hand every frame uploads only the instances.
 
 use super::camera::{to_gpu, view_proj};
 use super::context::{RenderContext, RenderError};
@@ -19,7 +21,8 @@ use super::pipeline::{buffer, globals_layout, image_bind_group, texture_layout};
 use super::points::PointRenderer;
 use crate::perception::Camera;
 use nalgebra::Vector3;
-use std::sync::Arc;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, Weak};
 
 /// Instances of one mesh.
 #[derive(Debug, Clone)]
@@ -81,8 +84,47 @@ pub struct Rendered {
     pub depth: Option<Vec<f32>>,
 }
 
+/// The vertex buffers of the meshes and line sets drawn, by the address of their `Arc` (the
+/// `Weak` keeps the address from being reused while the entry lives).
+#[derive(Default)]
+struct VertexCache {
+    meshes: HashMap<usize, (Weak<MeshData>, wgpu::Buffer)>,
+    lines: HashMap<usize, (Weak<Vec<LineVertex>>, wgpu::Buffer)>,
+}
+
+impl VertexCache {
+    /// Forgets the buffers of meshes and line sets no one holds any more.
+    fn prune(&mut self) {
+        self.meshes.retain(|_, (w, _)| w.strong_count() > 0);
+        self.lines.retain(|_, (w, _)| w.strong_count() > 0);
+    }
+
+    fn mesh(&mut self, device: &wgpu::Device, mesh: &Arc<MeshData>) -> wgpu::Buffer {
+        let key = Arc::as_ptr(mesh) as usize;
+        self.meshes
+            .entry(key)
+            .or_insert_with(|| {
+                (Arc::downgrade(mesh), buffer(device, "mesh vertices", &mesh.vertices, wgpu::BufferUsages::VERTEX))
+            })
+            .1
+            .clone()
+    }
+
+    fn lines(&mut self, device: &wgpu::Device, lines: &Arc<Vec<LineVertex>>) -> wgpu::Buffer {
+        let key = Arc::as_ptr(lines) as usize;
+        self.lines
+            .entry(key)
+            .or_insert_with(|| {
+                (Arc::downgrade(lines), buffer(device, "line vertices", lines, wgpu::BufferUsages::VERTEX))
+            })
+            .1
+            .clone()
+    }
+}
+
 /// The long-lived renderers of one context, colour format and sample count.
 pub struct Renderer {
+    cache: Mutex<VertexCache>,
     samples: u32,
     format: wgpu::TextureFormat,
     globals_layout: wgpu::BindGroupLayout,
@@ -123,6 +165,7 @@ impl Renderer {
         let object_texture =
             image_bind_group(device, &ctx.queue, &texture_layout, &super::texture::object_texture(), true);
         Self {
+            cache: Mutex::default(),
             samples,
             format,
             mesh: MeshRenderer::new(device, &globals_layout, &texture_layout, samples, format),
@@ -215,16 +258,27 @@ impl Renderer {
         });
         let background =
             frame.background.as_ref().map(|img| image_bind_group(device, &ctx.queue, &self.texture_layout, img, false));
+        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        cache.prune();
         let meshes: Vec<_> = frame
             .meshes
             .iter()
-            .filter_map(|b| MeshRenderer::prepare(device, &b.mesh.vertices, &b.instances, b.translucent))
+            .filter(|b| !b.mesh.vertices.is_empty() && !b.instances.is_empty())
+            .filter_map(|b| {
+                let v = cache.mesh(device, &b.mesh);
+                MeshRenderer::prepare(device, &v, b.mesh.vertices.len(), &b.instances, b.translucent)
+            })
             .collect();
         let lines: Vec<_> = frame
             .lines
             .iter()
-            .filter_map(|b| LineRenderer::prepare(device, &b.vertices, &b.instances, b.on_top))
+            .filter(|b| !b.vertices.is_empty() && !b.instances.is_empty())
+            .filter_map(|b| {
+                let v = cache.lines(device, &b.vertices);
+                LineRenderer::prepare(device, &v, b.vertices.len(), &b.instances, b.on_top)
+            })
             .collect();
+        drop(cache);
         let points = PointRenderer::prepare(device, &frame.points);
         {
             let c = frame.clear;

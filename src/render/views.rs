@@ -100,6 +100,12 @@ pub struct SceneGraphics {
     hand: Arc<MeshData>,
     texture: Option<([f64; 3], [f64; 3])>,
     object_radius: f64,
+    /// Unit shapes drawn scaled: a cube of side 1 (axis bars), spheres for the ellipsoid and the
+    /// path's beads, and a white frame (particles).
+    cube: Arc<MeshData>,
+    sphere: Arc<MeshData>,
+    bead: Arc<MeshData>,
+    frame: Arc<Vec<super::gpu::LineVertex>>,
 }
 
 const TABLE: (u8, u8, u8) = (170, 170, 166);
@@ -195,6 +201,10 @@ impl SceneGraphics {
             hand: Arc::new(hand),
             texture,
             object_radius: scene.model.shape.bounding_radius(),
+            cube: Arc::new(MeshData::cuboid(Vector3::repeat(0.5))),
+            sphere: Arc::new(MeshData::sphere(1.0, 0.0, 32)),
+            bead: Arc::new(MeshData::sphere(1.0, 0.0, 6)),
+            frame: Arc::new(frame_lines().iter().map(|v| super::gpu::LineVertex { colour: [1.0; 4], ..*v }).collect()),
         })
     }
 
@@ -263,11 +273,10 @@ fn by_likelihood(levels: &[f64]) -> Vec<usize> {
 }
 
 /// Particle frames (one instanced draw), `size` m long, coloured by likelihood.
-fn particle_frames(particles: &[Particle], size: f64, on_top: bool) -> LineBatch {
+fn particle_frames(g: &SceneGraphics, particles: &[Particle], size: f64, on_top: bool) -> LineBatch {
     let levels = likelihood_levels(particles);
-    let white = frame_lines().iter().map(|v| super::gpu::LineVertex { colour: [1.0; 4], ..*v }).collect();
     LineBatch {
-        vertices: Arc::new(white),
+        vertices: g.frame.clone(),
         instances: by_likelihood(&levels)
             .into_iter()
             .map(|i| LineInstance {
@@ -310,7 +319,7 @@ fn add_particles(f: &mut Frame, g: &SceneGraphics, particles: &[Particle], style
                 .collect(),
             on_top,
         }),
-        _ => f.lines.push(particle_frames(particles, size, on_top)),
+        _ => f.lines.push(particle_frames(g, particles, size, on_top)),
     }
 }
 
@@ -572,11 +581,7 @@ pub fn frame_3d(
             let oc = if pa.orientation_is_symmetry_axis[k] { srgb(150, 150, 150, 1.0) } else { srgb(30, 30, 30, 1.0) };
             bars.push(bar(m, m + pa.orientation.axes[k] * olen, thick * 0.7, oc));
         }
-        f.meshes.push(MeshBatch {
-            mesh: Arc::new(MeshData::cuboid(Vector3::repeat(0.5))),
-            instances: bars,
-            translucent: false,
-        });
+        f.meshes.push(MeshBatch { mesh: g.cube.clone(), instances: bars, translucent: false });
         // The 3σ position ellipsoid.
         let axes = Matrix3::from_columns(&pa.position.axes);
         let rot =
@@ -586,9 +591,8 @@ pub fn frame_3d(
                 axes
             }));
         let scale = Vector3::from(pa.position.std.map(|s| (3.0 * s).max(1e-4)));
-        let sphere = Arc::new(MeshData::sphere(1.0, 0.0, 32));
         f.meshes.push(MeshBatch {
-            mesh: sphere,
+            mesh: g.sphere.clone(),
             instances: vec![scaled_inst(&Pose::from_parts(m.into(), rot), scale, srgb(120, 60, 200, 0.18))],
             translucent: true,
         });
@@ -627,9 +631,8 @@ pub fn frame_3d(
     if let (Some(pl), true) = (run.planning, matches!(view, View::Path | View::Overview)) {
         if pl.result.success {
             // Palm trails: T-RRT in blue, the RRT-Connect baseline in orange.
-            let ball = Arc::new(MeshData::sphere(1.0, 0.0, 12));
             f.meshes.push(MeshBatch {
-                mesh: ball.clone(),
+                mesh: g.bead.clone(),
                 instances: beads(&path_pts, 0.003, srgb(20, 80, 240, 1.0)),
                 translucent: false,
             });
@@ -637,7 +640,7 @@ pub fn frame_3d(
             if let Some(b) = pl.baseline.as_ref().filter(|b| b.success) {
                 let pts: Vec<Vector3<f64>> = b.end_effector.iter().map(|e| Vector3::from(*e)).collect();
                 f.meshes.push(MeshBatch {
-                    mesh: ball,
+                    mesh: g.bead.clone(),
                     instances: beads(&pts, 0.002, srgb(240, 120, 20, 1.0)),
                     translucent: false,
                 });
@@ -654,6 +657,15 @@ pub fn frame_3d(
         }
     }
     Ok(f)
+}
+
+/// One eye's stereo view under the overlays (see [`Figures::stereo_base`]).
+#[derive(Debug, Clone)]
+pub struct StereoBase {
+    pub camera: Camera,
+    pub image: image::RgbaImage,
+    /// The object's silhouette at its true pose, row-major (none for a photograph).
+    pub silhouette: Option<Vec<bool>>,
 }
 
 /// Renderers for captures (one sample) and figures (multisampled) on one context, with a scene's
@@ -698,8 +710,15 @@ impl<'a> Figures<'a> {
     /// outline (green), the matched features (yellow) and the rejected candidates (grey), as the
     /// paper's Fig. 2a.
     pub fn stereo_image(&self, scene: &Scene, run: &RunView, eye: Eye) -> Result<image::RgbaImage, RenderError> {
-        let g = &self.graphics;
-        let (cam, background) = match run.images {
+        let base = self.stereo_base(scene, run, eye)?;
+        self.stereo_overlay(scene, run, eye, &base)
+    }
+
+    /// What one eye's stereo view draws its overlays on: the camera, the image (the capture, or
+    /// the perceived pair's image) and the object's silhouette at its true pose (none for a
+    /// photograph). It depends on the scene alone, not on the run's estimate.
+    pub fn stereo_base(&self, scene: &Scene, run: &RunView, eye: Eye) -> Result<StereoBase, RenderError> {
+        let (camera, image) = match run.images {
             Some(ic) => {
                 let (l, r) = ic.cameras();
                 let (cam, img) = match eye {
@@ -710,8 +729,25 @@ impl<'a> Figures<'a> {
             }
             None => (eye_camera(scene, eye), self.capture(scene, eye)?.image),
         };
-        let mut f = Frame::new(cam);
-        f.background = Some(background);
+        let silhouette = match run.images.is_none_or(|ic| ic.rendered()) {
+            true => Some(self.silhouette(&camera, &scene.true_pose)?),
+            false => None,
+        };
+        Ok(StereoBase { camera, image, silhouette })
+    }
+
+    /// The stereo view of one eye on `base`: the particles reprojected, the measured points, the
+    /// true contour, the perception's matches and the colour bar.
+    pub fn stereo_overlay(
+        &self,
+        scene: &Scene,
+        run: &RunView,
+        eye: Eye,
+        base: &StereoBase,
+    ) -> Result<image::RgbaImage, RenderError> {
+        let g = &self.graphics;
+        let mut f = Frame::new(base.camera);
+        f.background = Some(base.image.clone());
         if !run.particles.is_empty() {
             add_particles(&mut f, g, run.particles, &scene.file.render.particles, 0.25 * g.object_radius, true);
         }
@@ -720,9 +756,8 @@ impl<'a> Figures<'a> {
             f.points = points_batch(run.cloud, 5.0, srgb(255, 235, 59, 1.0));
         }
         let mut img = self.multi.render(self.ctx, &f, false)?.image;
-        if run.images.is_none_or(|ic| ic.rendered()) {
-            let mask = self.silhouette(&cam, &scene.true_pose)?;
-            paint_contour(&mut img, &mask, [230, 20, 20], 1);
+        if let Some(mask) = &base.silhouette {
+            paint_contour(&mut img, mask, [230, 20, 20], 1);
         }
         if let Some(ic) = run.images {
             paint_matches(&mut img, ic, eye);
@@ -730,7 +765,6 @@ impl<'a> Figures<'a> {
         paint_colour_bar(&mut img, "particle likelihood", [20, 20, 20]);
         Ok(img)
     }
-
     /// Everything of a run in 3-D, framed for `view`, rendered with a colour bar.
     pub fn view_3d(
         &self,
