@@ -8,6 +8,7 @@
 //! `--frames N` closes the window after N frames; `--backend gl|vulkan` picks the backend.
 
 use nalgebra::Vector3;
+use posegrasp::render::layers::Layers;
 use posegrasp::render::views::{frame_3d, RunView, SceneGraphics, View};
 use posegrasp::render::{RenderContext, Renderer};
 use posegrasp::scene::Scene;
@@ -97,7 +98,7 @@ impl ApplicationHandler for App {
                     analysis: Some(&r.an),
                     grasp: Some(&r.report.grasp),
                     planning: r.report.planning.as_ref(),
-                    overview_grasps: 0,
+                    selected_grasp: None,
                     images: None,
                 };
                 let (w, h) = (gpu.config.width, gpu.config.height);
@@ -106,7 +107,9 @@ impl ApplicationHandler for App {
                 let centre = r.scene.true_pose.translation.vector;
                 let from = Vector3::new(a.cos() * 0.9 + 0.3, a.sin() * 0.9 - 0.6, 0.65);
                 let cam = posegrasp::render::camera::framing(centre, 0.45, from, 35.0, w, h);
-                let frame = frame_3d(&gpu.graphics, &r.scene, &run, View::Overview, w, h, Some(cam)).expect("a frame");
+                let layers = Layers::of_view(View::Overview, r.scene.file.render.particles);
+                let frame =
+                    frame_3d(&gpu.graphics, &r.scene, &run, View::Overview, &layers, w, h, Some(cam)).expect("a frame");
                 let view = texture.texture.create_view(&Default::default());
                 gpu.renderer.paint(&gpu.ctx, &frame, &view).unwrap_or_else(|e| panic!("{e}"));
                 gpu.ctx.queue.present(texture);

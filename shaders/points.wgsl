@@ -1,5 +1,6 @@
 // Screen-space point sprites (the point cloud): one instanced quad per point, a disc of a fixed
-// pixel diameter with a dark rim, depth-tested at the point's depth.
+// pixel diameter with a dark rim, depth-tested at the point's depth brought 5 mm towards the eye
+// (a measured point lies on the surface it measured, half of them just inside it).
 
 // `Globals` and `g` come from globals.wgsl.
 
@@ -23,7 +24,8 @@ fn vs_main(p: PointIn) -> VertexOut {
         vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
     );
     let c = corners[p.corner % 6u];
-    let centre = g.view_proj * vec4<f32>(p.position, 1.0);
+    let towards_eye = normalize(g.eye.xyz - p.position);
+    let centre = g.view_proj * vec4<f32>(p.position + towards_eye * 0.005, 1.0);
     var out: VertexOut;
     out.clip = vec4<f32>(centre.xy + c * p.size_px / g.viewport.xy * centre.w, centre.z, centre.w);
     out.offset = c;

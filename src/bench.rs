@@ -304,13 +304,22 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
                 analysis: Some(&an),
                 grasp: Some(&rep.grasp),
                 planning: rep.planning.as_ref(),
-                overview_grasps: rep.grasp.candidates.len(),
+                selected_grasp: None,
                 images: None,
+            };
+            // Every candidate as a ghost.
+            let layers = posegrasp::render::layers::Layers {
+                grasps: Some(posegrasp::render::layers::GraspSet::Feasible),
+                ..posegrasp::render::layers::Layers::of_view(
+                    posegrasp::render::views::View::Overview,
+                    Default::default(),
+                )
             };
             let figs = posegrasp::render::views::Figures::new(&ctx, &sc)?;
             let view = posegrasp::render::views::View::Overview;
-            let (median, min, _) =
-                time(reps, || figs.view(&sc, &run, view, 1280, 720).map(|i| i.width() as usize).unwrap_or(0));
+            let (median, min, _) = time(reps, || {
+                figs.view_3d_with(&sc, &run, view, &layers, 1280, 720).map(|i| i.width() as usize).unwrap_or(0)
+            });
             eprintln!(
                 "render 3-D frame 1280×720, robot + {} particle frames + {} grasp ghosts ({}, {}× MSAA): median {median:.1} ms, min {min:.1} ms",
                 particles.len(),

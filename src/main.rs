@@ -300,7 +300,7 @@ fn run_view<'a>(
         analysis: Some(an),
         grasp: Some(&report.grasp),
         planning: report.planning.as_ref(),
-        overview_grasps: 0,
+        selected_grasp: None,
         images,
     }
 }

@@ -219,7 +219,7 @@ fn snapshots_of_the_bundled_scenes() {
             analysis: Some(&an),
             grasp: Some(&rep.grasp),
             planning: rep.planning.as_ref(),
-            overview_grasps: 0,
+            selected_grasp: None,
             images: None,
         };
         let figs = Figures::new(&ctx, &scene).unwrap();
@@ -256,4 +256,105 @@ fn unknown_backend_and_bad_view_are_clear_errors() {
     std::fs::write(&p, text).unwrap();
     let e = posegrasp::scene::Scene::load(&p).unwrap_err().to_string();
     assert!(e.contains("render.fov_y_deg"), "{e}");
+}
+
+#[test]
+fn every_layer_changes_the_picture_and_each_particle_style_draws_differently() {
+    use posegrasp::render::layers::{GraspSet, Layers, ParticleStyle};
+    let ctx = context();
+    let scene = load("box_front");
+    let (rep, est, an) = posegrasp::pipeline::run_scene(&scene, &Default::default()).unwrap();
+    let cloud = rep.sensor.cloud();
+    let plan = rep.planning.as_ref().unwrap();
+    assert!(plan.result.success && plan.baseline.as_ref().is_some_and(|b| b.success), "box_front plans both paths");
+    let run = RunView {
+        particles: &est.particles,
+        most_likely: Some(est.most_likely),
+        cloud: &cloud,
+        analysis: Some(&an),
+        grasp: Some(&rep.grasp),
+        planning: rep.planning.as_ref(),
+        selected_grasp: None,
+        images: None,
+    };
+    let figs = Figures::new(&ctx, &scene).unwrap();
+    // Each layer alone against nothing at all, framed on the robot and its path and on the
+    // particles (a close-up): every layer draws something of its own.
+    let none = Layers {
+        table: false,
+        robot: false,
+        true_pose: false,
+        true_see_through: false,
+        cloud: false,
+        cloud_px: 4.0,
+        particles: None,
+        particle_size: 0.2,
+        most_likely: false,
+        mean_pose: false,
+        ellipsoid: false,
+        position_axes: false,
+        orientation_axes: false,
+        grasps: None,
+        approach: false,
+        trrt: false,
+        rrt_connect: false,
+        arm_ghosts: false,
+    };
+    let draw_in = |v: View, l: &Layers| figs.view_3d_with(&scene, &run, v, l, 640, 400).unwrap();
+    let draw = |l: &Layers| draw_in(View::Path, l);
+    let differing = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        a.pixels().zip(b.pixels()).filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 8)).count()
+    };
+    let (empty, empty_close) = (draw(&none), draw_in(View::Particles, &none));
+    type Toggle = fn(&mut Layers);
+    let frames = |l: &mut Layers| l.particles = Some(ParticleStyle::Frames);
+    let layers: [(&str, Toggle, Toggle); 18] = [
+        ("table", |_| {}, |l| l.table = true),
+        ("robot", |_| {}, |l| l.robot = true),
+        ("true pose", |_| {}, |l| l.true_pose = true),
+        ("true pose see-through", |l| l.true_pose = true, |l| l.true_see_through = true),
+        ("cloud", |_| {}, |l| l.cloud = true),
+        ("cloud point size", |l| l.cloud = true, |l| l.cloud_px = 12.0),
+        ("particles", |_| {}, frames),
+        ("particle frame length", frames, |l| l.particle_size = 1.0),
+        ("most likely", |_| {}, |l| l.most_likely = true),
+        ("mean pose", |_| {}, |l| l.mean_pose = true),
+        ("ellipsoid", |_| {}, |l| l.ellipsoid = true),
+        ("position axes", |_| {}, |l| l.position_axes = true),
+        ("orientation axes", |_| {}, |l| l.orientation_axes = true),
+        ("grasps", |_| {}, |l| l.grasps = Some(GraspSet::Top(6))),
+        ("approach line", |l| l.grasps = Some(GraspSet::Top(1)), |l| l.approach = true),
+        ("T-RRT path", |_| {}, |l| l.trrt = true),
+        ("RRT-Connect path", |_| {}, |l| l.rrt_connect = true),
+        ("arm ghosts", |_| {}, |l| l.arm_ghosts = true),
+    ];
+    for (name, before, toggle) in layers {
+        let mut off = none;
+        before(&mut off);
+        let mut on = off;
+        toggle(&mut on);
+        let (base, base_close) = if off == none {
+            (empty.clone(), empty_close.clone())
+        } else {
+            (draw(&off), draw_in(View::Particles, &off))
+        };
+        let n = differing(&base, &draw(&on)).max(differing(&base_close, &draw_in(View::Particles, &on)));
+        assert!(n >= 10, "switching the {name} layer on changed only {n} pixels");
+    }
+    let all = Layers { grasps: Some(GraspSet::All), ..none };
+    let full = draw(&all);
+    // The grasp sets: all > feasible (the rejected ones' faint ghosts) > top 1.
+    let set = |g| draw(&Layers { grasps: Some(g), ..all });
+    let (feasible, top1) = (set(GraspSet::Feasible), set(GraspSet::Top(1)));
+    assert!(differing(&full, &feasible) >= 10, "all vs feasible");
+    assert!(differing(&feasible, &top1) >= 10, "feasible vs top 1");
+    // Each particle style draws its own picture.
+    let styles: Vec<image::RgbaImage> =
+        ParticleStyle::ALL.iter().map(|&s| draw_in(View::Particles, &Layers { particles: Some(s), ..none })).collect();
+    for i in 0..styles.len() {
+        for j in i + 1..styles.len() {
+            let n = differing(&styles[i], &styles[j]);
+            assert!(n >= 10, "{:?} and {:?} differ in {n} pixels", ParticleStyle::ALL[i], ParticleStyle::ALL[j]);
+        }
+    }
 }

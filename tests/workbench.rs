@@ -146,6 +146,18 @@ fn the_window_renders_offscreen_and_a_selected_grasp_changes_its_pixels() {
         .filter(|&i| g.candidates[i].status == "ok")
         .min_by(|&a, &b| g.candidates[a].score.total_cmp(&g.candidates[b].score));
     wb.selected_grasp = worst;
+    // The selection is the solid grasp even though planning reached for another one.
+    let planned = wb.state.planning.as_deref().and_then(|p| p.as_ref()).and_then(|p| p.grasp_candidate);
+    assert!(planned.is_some() && planned != worst, "box_front plans for its best grasp, not the worst");
+    let run = posegrasp::render::views::RunView {
+        grasp: wb.state.grasp.as_deref(),
+        planning: wb.state.planning.as_deref().and_then(|p| p.as_ref()),
+        selected_grasp: worst,
+        ..Default::default()
+    };
+    let (solid, ghosts) = posegrasp::render::views::drawn_grasps(&run, &wb.layers);
+    assert_eq!(solid, worst);
+    assert!(!ghosts.contains(&worst.unwrap()) && ghosts.contains(&planned.unwrap()), "{ghosts:?}");
     let selected = off.frame(&mut wb, vec![]).unwrap();
     let changed = plain.pixels().zip(selected.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > 200, "selecting a grasp changed only {changed} pixels");
@@ -265,7 +277,7 @@ fn a_click_in_the_3d_view_picks_the_grasp_or_particle_under_it() {
     wb.click_3d([at.x + 3.0, at.y - 2.0], w, h);
     assert!(wb.selected_grasp.is_some());
     // With the grasps hidden, the most likely particle under the click.
-    wb.layers.grasps = false;
+    wb.layers.grasps = None;
     let est = wb.state.estimate.clone().unwrap();
     let p = cam.project(&est.particles[est.most_likely].pose.translation.vector).unwrap();
     match wb.pick([p.x, p.y], w, h) {

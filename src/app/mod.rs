@@ -15,6 +15,7 @@
 
 pub mod blit;
 pub mod headless;
+pub mod layers_ui;
 pub mod params_ui;
 pub mod stereo;
 pub mod worker;
@@ -73,22 +74,7 @@ pub enum Picked {
     Particle(usize),
 }
 
-/// What the 3-D view draws.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Layers {
-    pub cloud: bool,
-    pub particles: bool,
-    pub grasps: bool,
-    pub paths: bool,
-    /// How many of the best grasps are drawn as ghosts.
-    pub top_grasps: usize,
-}
-
-impl Default for Layers {
-    fn default() -> Self {
-        Self { cloud: true, particles: true, grasps: true, paths: true, top_grasps: 6 }
-    }
-}
+pub use crate::render::layers::{GraspSet, Layers, ParticleStyle};
 
 /// An orbiting camera about a target.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -160,7 +146,7 @@ struct StereoInputs {
     scene: Arc<Scene>,
     cloud: Option<Arc<crate::pipeline::CloudArtifact>>,
     estimate: Option<Arc<crate::estimation::Estimate>>,
-    layers: (bool, bool),
+    layers: (bool, u32, Option<ParticleStyle>),
 }
 
 impl StereoInputs {
@@ -170,7 +156,7 @@ impl StereoInputs {
             scene: state.scene.clone(),
             cloud: state.cloud.clone(),
             estimate: state.estimate.clone(),
-            layers: (layers.cloud, layers.particles),
+            layers: (layers.cloud, layers.cloud_px.to_bits(), layers.particles),
         }
     }
 
@@ -329,6 +315,7 @@ impl Workbench {
         let painter = gpu.as_ref().map(|g| stereo::StereoPainter::start(g.ctx, wake.clone()));
         let path_field = scene.path.as_ref().map(|p| p.display().to_string()).unwrap_or_default();
         let recent = scene.path.iter().cloned().collect();
+        let state_style = scene.file.render.particles;
         let state = Self::fresh_state(scene, gpu.as_ref());
         Self {
             gpu,
@@ -351,7 +338,8 @@ impl Workbench {
             last_error: None,
             message: None,
             tab: Tab::Both,
-            layers: Layers::default(),
+            // The overview, the true object see-through so that the particles inside it show.
+            layers: Layers { true_see_through: true, ..Layers::of_view(View::Overview, state_style) },
             orbit,
             view3d: [None, None],
             orbiting: false,
@@ -566,29 +554,19 @@ impl Workbench {
         Ok(())
     }
 
-    /// The artifacts as the views take them, with the layer toggles applied.
-    fn run_view<'a>(state: &'a RunState, layers: &Layers, grasp: Option<&'a crate::grasp::GraspReport>) -> RunView<'a> {
+    /// The artifacts as the views take them, `selected` drawn as the chosen grasp.
+    fn run_view(state: &RunState, selected: Option<usize>) -> RunView<'_> {
         let est = state.estimate.as_deref();
         RunView {
-            particles: if layers.particles { est.map(|e| e.particles.as_slice()).unwrap_or(&[]) } else { &[] },
-            most_likely: est.filter(|_| layers.particles).map(|e| e.most_likely),
-            cloud: if layers.cloud { state.cloud.as_deref().map(|c| c.points.as_slice()).unwrap_or(&[]) } else { &[] },
+            particles: est.map(|e| e.particles.as_slice()).unwrap_or(&[]),
+            most_likely: est.map(|e| e.most_likely),
+            cloud: state.cloud.as_deref().map(|c| c.points.as_slice()).unwrap_or(&[]),
             analysis: state.analysis.as_deref(),
-            grasp: if layers.grasps { grasp } else { None },
-            planning: if layers.paths { state.planning.as_deref().and_then(|p| p.as_ref()) } else { None },
-            overview_grasps: layers.top_grasps,
+            grasp: state.grasp.as_deref(),
+            selected_grasp: selected,
+            planning: state.planning.as_deref().and_then(|p| p.as_ref()),
             images: state.cloud.as_deref().and_then(|c| c.images.as_deref()),
         }
-    }
-
-    /// The grasp report with the selected candidate drawn as the best one.
-    fn shown_grasps(&self) -> Option<crate::grasp::GraspReport> {
-        let g = self.state.grasp.as_deref()?;
-        let mut g = g.clone();
-        if let Some(s) = self.selected_grasp.filter(|&s| s < g.candidates.len()) {
-            g.best = Some(s);
-        }
-        Some(g)
     }
 
     /// Paints the 3-D view into its texture at `size` when its inputs changed.
@@ -615,17 +593,16 @@ impl Workbench {
             let shown = blit::Picture::new(device, &gpu.egui.read(), size, "workbench 3-D view (shown)")?;
             self.view3d[slot] = Some(View3d { texture, shown, size, key: None });
         }
-        // Only when the view is redrawn: the grasp report is copied to mark the selected one.
         let stale = self.view3d[slot].as_ref().is_some_and(|v| v.key != Some(key));
-        let grasps = if stale { self.shown_grasps() } else { None };
         let v3 = self.view3d[slot].as_mut()?;
         self.view3d_ms = 0.0;
         if stale {
             let t = Instant::now();
             let figs = self.figures.as_ref()?;
-            let run = Self::run_view(&self.state, &self.layers, grasps.as_ref());
+            let run = Self::run_view(&self.state, self.selected_grasp);
             let cam = self.orbit.camera(size[0], size[1]);
-            let frame = frame_3d(&figs.graphics, &self.state.scene, &run, View::Overview, size[0], size[1], Some(cam));
+            let (scene, layers) = (&self.state.scene, &self.layers);
+            let frame = frame_3d(&figs.graphics, scene, &run, View::Overview, layers, size[0], size[1], Some(cam));
             let view = v3.texture.create_view(&Default::default());
             match frame.and_then(|f| figs.single.paint(gpu.ctx, &f, &view)) {
                 Ok(()) => {
@@ -894,9 +871,9 @@ impl Workbench {
     /// The current 3-D view (camera and layers) rendered offscreen at `w` × `h` with its colour bar.
     pub fn export_png(&self, path: &Path, w: u32, h: u32) -> Result<(), String> {
         let (Some(gpu), Some(figs)) = (&self.gpu, &self.figures) else { return Err("no graphics adapter".into()) };
-        let grasps = self.shown_grasps();
-        let run = Self::run_view(&self.state, &self.layers, grasps.as_ref());
-        let f = frame_3d(&figs.graphics, &self.state.scene, &run, View::Overview, w, h, Some(self.orbit.camera(w, h)))
+        let run = Self::run_view(&self.state, self.selected_grasp);
+        let cam = Some(self.orbit.camera(w, h));
+        let f = frame_3d(&figs.graphics, &self.state.scene, &run, View::Overview, &self.layers, w, h, cam)
             .map_err(|e| e.to_string())?;
         let mut img = figs.multi.render(gpu.ctx, &f, false).map_err(|e| e.to_string())?.image;
         crate::render::views::paint_colour_bar(&mut img, "likelihood / score", [20, 20, 20]);
@@ -1079,25 +1056,27 @@ impl Workbench {
             ui.selectable_value(&mut self.tab, Tab::Stereo, "Stereo");
             ui.selectable_value(&mut self.tab, Tab::Both, "Both");
             ui.separator();
-            ui.checkbox(&mut self.layers.cloud, "cloud");
-            ui.checkbox(&mut self.layers.particles, "particles");
-            ui.checkbox(&mut self.layers.grasps, "grasps");
-            ui.checkbox(&mut self.layers.paths, "paths");
-            ui.add(egui::DragValue::new(&mut self.layers.top_grasps).range(0..=144).prefix("top "));
+            let candidates = self.state.grasp.as_ref().map_or(144, |g| g.candidates.len());
+            layers_ui::toolbar(ui, &mut self.layers, candidates);
             ui.separator();
             let scene = self.state.scene.clone();
-            if ui.button("overview").clicked() {
-                self.orbit = Orbit::overview(&scene);
-            }
-            if ui.button("cameras").clicked() {
-                self.orbit = Orbit::from_cameras(&scene);
-            }
-            if ui.button("top").clicked() {
-                self.orbit = Orbit::from_direction(&scene, Vector3::new(0.01, 0.0, 1.0), 0.8);
-            }
-            if ui.button("side").clicked() {
-                self.orbit = Orbit::from_direction(&scene, Vector3::new(0.0, -1.0, 0.15), 0.8);
-            }
+            ui.menu_button("Camera", |ui| {
+                let presets = [
+                    ("overview (reset)", Orbit::overview(&scene)),
+                    ("from the stereo cameras", Orbit::from_cameras(&scene)),
+                    ("top", Orbit::from_direction(&scene, Vector3::new(0.01, 0.0, 1.0), 0.8)),
+                    ("side", Orbit::from_direction(&scene, Vector3::new(0.0, -1.0, 0.15), 0.8)),
+                    ("particle close-up", Orbit::from_direction(&scene, Vector3::new(0.9, -0.8, 0.65), 0.35)),
+                ];
+                for (name, orbit) in presets {
+                    if ui.button(name).clicked() {
+                        self.orbit = orbit;
+                        ui.close();
+                    }
+                }
+            })
+            .response
+            .on_hover_text("drag: orbit · right/middle drag: pan · scroll: zoom · click: pick a grasp or particle");
         });
         let avail = egui::vec2(ui.max_rect().width().min(ui.available_width()), ui.available_height());
         let ppp = ui.ctx().pixels_per_point();
@@ -1125,17 +1104,17 @@ impl Workbench {
                 .map(|(_, i)| i)
         };
         // The grasps as the 3-D view draws them (the layers and the selection applied).
-        let shown = self.shown_grasps();
-        let run = Self::run_view(&self.state, &self.layers, shown.as_ref());
+        let run = Self::run_view(&self.state, self.selected_grasp);
         if let Some(g) = run.grasp {
-            let (chosen, ghosts) = crate::render::views::drawn_grasps(&run, View::Overview);
+            let (chosen, ghosts) = crate::render::views::drawn_grasps(&run, &self.layers);
             let mut items =
                 chosen.into_iter().chain(ghosts).map(|i| (i, g.candidates[i].candidate.pose.translation.vector));
             if let Some(i) = closest(&mut items, 12.0) {
                 return Some(Picked::Grasp(i));
             }
         }
-        let mut items = run.particles.iter().enumerate().map(|(i, p)| (i, p.pose.translation.vector));
+        let drawn = if self.layers.particles.is_some() { run.particles } else { &[] };
+        let mut items = drawn.iter().enumerate().map(|(i, p)| (i, p.pose.translation.vector));
         closest(&mut items, 8.0).map(Picked::Particle)
     }
 

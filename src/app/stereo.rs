@@ -110,13 +110,19 @@ fn paint(
         *bases = None;
     }
     let figs = &figures.as_ref().ok_or("no figures")?.1;
-    let run = super::Workbench::run_view(state, &req.layers, None);
+    let run = super::Workbench::run_view(state, None);
+    // The stereo view draws the 3-D view's particle and cloud layers, at its own sizes.
+    let own = crate::render::layers::Layers::of_view(
+        crate::render::views::View::Stereo,
+        req.layers.particles.unwrap_or_default(),
+    );
+    let layers = crate::render::layers::Layers { cloud: req.layers.cloud, particles: req.layers.particles, ..own };
     let bk = base_key(state);
     if bases.as_ref().is_none_or(|(k, _)| !same_base(k, &bk)) {
         let base = |eye| figs.stereo_base(scene, &run, eye).map_err(|e| e.to_string());
         *bases = Some((bk, [base(Eye::Left)?, base(Eye::Right)?]));
     }
     let [l, r] = &bases.as_ref().ok_or("no captures")?.1;
-    let overlay = |eye, base| figs.stereo_overlay(scene, &run, eye, base).map_err(|e| e.to_string());
+    let overlay = |eye, base| figs.stereo_overlay(&run, eye, base, &layers).map_err(|e| e.to_string());
     Ok([overlay(Eye::Left, l)?, overlay(Eye::Right, r)?])
 }

@@ -14,6 +14,7 @@ pub mod context;
 pub mod geometry;
 pub mod gpu;
 pub mod image_quad;
+pub mod layers;
 pub mod lines;
 pub mod mesh;
 pub mod pipeline;

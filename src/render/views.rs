@@ -18,6 +18,7 @@ use super::camera::{framing, look_at, model_matrix};
 use super::context::{RenderContext, RenderError};
 use super::geometry::{frame_lines, polyline, MeshData};
 use super::gpu::{LineInstance, MeshInstance, PointInstance, IDENTITY};
+use super::layers::{GraspSet, Layers, ParticleStyle};
 use super::renderer::{Frame, LineBatch, MeshBatch, Rendered, Renderer};
 use super::{red_to_blue, srgb};
 use crate::analysis::Analysis;
@@ -82,8 +83,8 @@ pub struct RunView<'a> {
     pub analysis: Option<&'a Analysis>,
     pub grasp: Option<&'a GraspReport>,
     pub planning: Option<&'a PlanningReport>,
-    /// How many of the best grasp candidates the overview shows as ghosts (0: the default, 6).
-    pub overview_grasps: usize,
+    /// The grasp drawn solid when given (a selection), instead of the one planning reached for.
+    pub selected_grasp: Option<usize>,
     /// `source = "images"`: the pair and its matches (the stereo view shows them).
     pub images: Option<&'a crate::pipeline::images::ImageCloud>,
 }
@@ -288,12 +289,19 @@ fn particle_frames(g: &SceneGraphics, particles: &[Particle], size: f64, on_top:
     }
 }
 
-/// The particles drawn as the scene asks: frames, translucent ghosts of the object, or the
-/// object's wireframe (its feature edges), coloured by likelihood; one instanced draw.
-fn add_particles(f: &mut Frame, g: &SceneGraphics, particles: &[Particle], style: &str, size: f64, on_top: bool) {
+/// The particles drawn as `style` — frames, translucent ghosts of the object, the object's
+/// wireframe (its feature edges) or dots — coloured by likelihood; one instanced draw.
+fn add_particles(
+    f: &mut Frame,
+    g: &SceneGraphics,
+    particles: &[Particle],
+    style: ParticleStyle,
+    size: f64,
+    on_top: bool,
+) {
     let levels = likelihood_levels(particles);
     match style {
-        "ghosts" => {
+        ParticleStyle::Ghosts => {
             let alpha = (30.0 / particles.len().max(1) as f32).clamp(0.03, 0.3);
             f.meshes.push(MeshBatch {
                 mesh: g.object.clone(),
@@ -308,7 +316,7 @@ fn add_particles(f: &mut Frame, g: &SceneGraphics, particles: &[Particle], style
                 translucent: true,
             });
         }
-        "wireframe" => f.lines.push(LineBatch {
+        ParticleStyle::Wireframe => f.lines.push(LineBatch {
             vertices: g.wire.clone(),
             instances: by_likelihood(&levels)
                 .into_iter()
@@ -319,7 +327,15 @@ fn add_particles(f: &mut Frame, g: &SceneGraphics, particles: &[Particle], style
                 .collect(),
             on_top,
         }),
-        _ => f.lines.push(particle_frames(g, particles, size, on_top)),
+        ParticleStyle::Points => f.points.extend(by_likelihood(&levels).into_iter().map(|i| {
+            let p = particles[i].pose.translation.vector;
+            PointInstance {
+                position: [p.x as f32, p.y as f32, p.z as f32],
+                size_px: 4.0,
+                colour: red_to_blue(levels[i]),
+            }
+        })),
+        ParticleStyle::Frames => f.lines.push(particle_frames(g, particles, size, on_top)),
     }
 }
 
@@ -371,16 +387,18 @@ fn capture_frame(g: &SceneGraphics, scene: &Scene, eye: Eye) -> Frame {
     f
 }
 
-/// The grasps `view` draws of `run`: the solid one — the grasp planning reached for (the
-/// best-scored one whose approach is free), else the best-scored — and the kept ones drawn as
-/// ghosts (the best `overview_grasps` in the overview, every kept one in the grasp view), the
-/// solid one left out.
-pub fn drawn_grasps(run: &RunView, view: View) -> (Option<usize>, Vec<usize>) {
-    let Some(gr) = run.grasp.filter(|_| matches!(view, View::Grasps | View::Overview)) else { return (None, vec![]) };
-    let chosen = run.planning.and_then(|p| p.grasp_candidate).or(gr.best);
-    let ranked = crate::planning::ranked(gr);
-    let keep = if run.overview_grasps == 0 { 6 } else { run.overview_grasps };
-    let mut shown: Vec<usize> = if view == View::Overview { ranked.into_iter().take(keep).collect() } else { ranked };
+/// The grasps drawn of `run` with `layers`: the solid one — the selected one, else the grasp
+/// planning reached for (the best-scored one whose approach is free), else the best-scored —
+/// and those drawn as ghosts
+/// (kept ones; [`GraspSet`] says which), the solid one left out.
+pub fn drawn_grasps(run: &RunView, layers: &Layers) -> (Option<usize>, Vec<usize>) {
+    let (Some(gr), Some(set)) = (run.grasp, layers.grasps) else { return (None, vec![]) };
+    let valid = |k: &usize| *k < gr.candidates.len();
+    let chosen = run.selected_grasp.filter(valid).or(run.planning.and_then(|p| p.grasp_candidate)).or(gr.best);
+    let mut shown = crate::planning::ranked(gr);
+    if let GraspSet::Top(n) = set {
+        shown.truncate(n);
+    }
     shown.retain(|&k| Some(k) != chosen);
     (chosen, shown)
 }
@@ -505,19 +523,21 @@ pub fn view_camera(scene: &Scene, centre: Vector3<f64>, radius: f64, width: u32,
     }
 }
 
-/// The frame of a 3-D view (for an offscreen image or a window); `camera` overrides the framing.
+/// The frame of a 3-D view (for an offscreen image or a window) drawing `layers`; `view` frames
+/// it, `camera` overrides the framing.
+#[allow(clippy::too_many_arguments)]
 pub fn frame_3d(
     g: &SceneGraphics,
     scene: &Scene,
     run: &RunView,
     view: View,
+    layers: &Layers,
     width: u32,
     height: u32,
     camera: Option<Camera>,
 ) -> Result<Frame, RenderError> {
     let setup = &scene.grasp_setup;
     let obj = scene.true_pose.translation.vector;
-    let ml = run.most_likely.map(|i| run.particles[i].pose);
     // Framing.
     let path_pts: Vec<Vector3<f64>> = run
         .planning
@@ -545,44 +565,124 @@ pub fn frame_3d(
     let cam = camera.unwrap_or_else(|| view_camera(scene, centre, radius, width, height));
     let mut f = Frame::new(cam);
     f.far = 50.0;
-    f.meshes.extend(g.table_batch());
-    let robot_colour = srgb(ROBOT.0, ROBOT.1, ROBOT.2, 1.0);
-    if matches!(view, View::Overview | View::Path) {
-        f.meshes.extend(g.robot_batches(scene, &setup.start, robot_colour, false, false));
+    if layers.table {
+        f.meshes.extend(g.table_batch());
     }
-    // In the particle close-up the true object is see-through, so that the particles inside show.
-    let see_through = view == View::Particles;
-    f.meshes.push(MeshBatch {
-        mesh: g.object.clone(),
-        instances: vec![g.object_instance(&scene.true_pose, !see_through, if see_through { 0.3 } else { 1.0 })],
-        translucent: see_through,
-    });
-    if let Some(ml) = ml {
-        let ghost = inst(&ml, srgb(40, 180, 90, 0.35));
+    if layers.robot {
+        f.meshes.extend(g.robot_batches(scene, &setup.start, srgb(ROBOT.0, ROBOT.1, ROBOT.2, 1.0), false, false));
+    }
+    if layers.true_pose {
+        let see_through = layers.true_see_through;
+        f.meshes.push(MeshBatch {
+            mesh: g.object.clone(),
+            instances: vec![g.object_instance(&scene.true_pose, !see_through, if see_through { 0.3 } else { 1.0 })],
+            translucent: see_through,
+        });
+    }
+    if let Some(ml) = run.most_likely.and_then(|i| run.particles.get(i)).filter(|_| layers.most_likely) {
+        let ghost = inst(&ml.pose, srgb(40, 180, 90, 0.35));
         f.meshes.push(MeshBatch { mesh: g.object.clone(), instances: vec![ghost], translucent: true });
     }
-    f.points = points_batch(run.cloud, if view == View::Overview { 4.0 } else { 7.0 }, srgb(250, 210, 30, 1.0));
-    if matches!(view, View::Overview | View::Particles) && !run.particles.is_empty() {
-        let size = if view == View::Particles { 0.3 } else { 0.2 } * g.object_radius;
-        add_particles(&mut f, g, run.particles, &scene.file.render.particles, size, false);
+    if layers.cloud {
+        f.points = points_batch(run.cloud, layers.cloud_px, srgb(250, 210, 30, 1.0));
     }
-    if let (Some(an), true) = (run.analysis, matches!(view, View::Particles | View::Overview)) {
-        let m = an.mean.translation.vector;
-        let pa = &an.principal_axes;
-        // Position axes: bars of ±3σ (magenta, violet, cyan: largest first); orientation axes:
-        // dark bars from the mean, 1 cm per 10° of 3σ (grey along a symmetry axis).
-        let thick = 0.0015 * (radius / 0.1).clamp(0.5, 4.0);
-        let mut bars = Vec::new();
-        for k in 0..3 {
+    if let Some(style) = layers.particles.filter(|_| !run.particles.is_empty()) {
+        add_particles(&mut f, g, run.particles, style, layers.particle_size * g.object_radius, false);
+    }
+    if let Some(an) = run.analysis {
+        add_analysis(&mut f, g, an, layers, radius);
+    }
+    if let Some(gr) = run.grasp.filter(|_| layers.grasps.is_some()) {
+        let max = gr.candidates.iter().map(|c| c.score).fold(0.0, f64::max).max(1e-12);
+        let mut ghosts = Vec::new();
+        let mut dropped = Vec::new();
+        let (chosen, shown) = drawn_grasps(run, layers);
+        for (k, c) in gr.candidates.iter().enumerate() {
+            if Some(k) == chosen {
+                continue;
+            }
+            if shown.contains(&k) {
+                let mut col = red_to_blue(c.score / max);
+                col[3] = 0.45;
+                ghosts.push(inst(&c.candidate.pose, col));
+            } else if layers.grasps == Some(GraspSet::All) && c.status != "ok" {
+                dropped.push(inst(&c.candidate.pose, srgb(150, 150, 150, 0.05)));
+            }
+        }
+        f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: dropped, translucent: true });
+        f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: ghosts, translucent: true });
+        if let Some(b) = chosen {
+            let c = &gr.candidates[b];
+            f.meshes.push(MeshBatch {
+                mesh: g.hand.clone(),
+                instances: vec![inst(&c.candidate.pose, red_to_blue(c.score / max))],
+                translucent: false,
+            });
+            if layers.approach {
+                let p = c.candidate.pose.translation.vector;
+                let a = Vector3::from(c.candidate.approach);
+                f.lines.push(lines(polyline(&[p - a * 0.1, p], [0.05, 0.05, 0.05, 1.0]), true));
+            }
+        }
+    }
+    if let Some(pl) = run.planning.filter(|p| p.result.success) {
+        // Palm trails: T-RRT in blue, the RRT-Connect baseline in orange.
+        if layers.trrt {
+            f.meshes.push(MeshBatch {
+                mesh: g.bead.clone(),
+                instances: beads(&path_pts, 0.003, srgb(20, 80, 240, 1.0)),
+                translucent: false,
+            });
+            f.lines.push(lines(polyline(&path_pts, srgb(20, 80, 240, 1.0)), false));
+        }
+        if let Some(b) = pl.baseline.as_ref().filter(|b| b.success && layers.rrt_connect) {
+            let pts: Vec<Vector3<f64>> = b.end_effector.iter().map(|e| Vector3::from(*e)).collect();
+            f.meshes.push(MeshBatch {
+                mesh: g.bead.clone(),
+                instances: beads(&pts, 0.002, srgb(240, 120, 20, 1.0)),
+                translucent: false,
+            });
+            f.lines.push(lines(polyline(&pts, srgb(240, 120, 20, 1.0)), false));
+        }
+        if layers.arm_ghosts && pl.result.path.len() > 1 {
+            let n = pl.result.path.len();
+            for k in 1..=5 {
+                let x = &pl.result.path[(k * (n - 1)) / 5];
+                let q = setup.chain.configuration(&setup.robot, &setup.start, x);
+                f.meshes.extend(g.robot_batches(scene, &q, srgb(90, 140, 230, 0.25), true, true));
+            }
+        }
+    }
+    Ok(f)
+}
+
+/// The analysis layers: the mean pose (a violet ghost of the object), the position axes as bars of ±3σ
+/// (magenta, violet, cyan: largest first), the orientation axes as dark bars from the mean (1 cm
+/// per 10° of 3σ; grey along a symmetry axis) and the 3σ position ellipsoid; bars are as thick
+/// as suits a view of `radius`.
+fn add_analysis(f: &mut Frame, g: &SceneGraphics, an: &Analysis, layers: &Layers, radius: f64) {
+    let m = an.mean.translation.vector;
+    let pa = &an.principal_axes;
+    let thick = 0.0015 * (radius / 0.1).clamp(0.5, 4.0);
+    let mut bars = Vec::new();
+    for k in 0..3 {
+        if layers.position_axes {
             let len = (3.0 * pa.position.std[k]).max(0.004);
             let c = [srgb(230, 30, 160, 1.0), srgb(140, 40, 230, 1.0), srgb(30, 170, 230, 1.0)][k];
             bars.push(bar(m - pa.position.axes[k] * len, m + pa.position.axes[k] * len, thick, c));
+        }
+        if layers.orientation_axes {
             let olen = (pa.orientation_std_deg[k] * 3.0 / 10.0 * 0.01).max(0.004);
             let oc = if pa.orientation_is_symmetry_axis[k] { srgb(150, 150, 150, 1.0) } else { srgb(30, 30, 30, 1.0) };
             bars.push(bar(m, m + pa.orientation.axes[k] * olen, thick * 0.7, oc));
         }
-        f.meshes.push(MeshBatch { mesh: g.cube.clone(), instances: bars, translucent: false });
-        // The 3σ position ellipsoid.
+    }
+    f.meshes.push(MeshBatch { mesh: g.cube.clone(), instances: bars, translucent: false });
+    if layers.mean_pose {
+        let ghost = inst(&an.mean, srgb(150, 70, 220, 0.35));
+        f.meshes.push(MeshBatch { mesh: g.object.clone(), instances: vec![ghost], translucent: true });
+    }
+    if layers.ellipsoid {
         let axes = Matrix3::from_columns(&pa.position.axes);
         let rot =
             UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(if axes.determinant() < 0.0 {
@@ -597,66 +697,6 @@ pub fn frame_3d(
             translucent: true,
         });
     }
-    if let (Some(gr), true) = (run.grasp, matches!(view, View::Grasps | View::Overview)) {
-        let max = gr.candidates.iter().map(|c| c.score).fold(0.0, f64::max).max(1e-12);
-        let mut ghosts = Vec::new();
-        let mut dropped = Vec::new();
-        let (chosen, shown) = drawn_grasps(run, view);
-        for (k, c) in gr.candidates.iter().enumerate() {
-            if Some(k) == chosen {
-                continue;
-            }
-            if shown.contains(&k) {
-                let mut col = red_to_blue(c.score / max);
-                col[3] = 0.45;
-                ghosts.push(inst(&c.candidate.pose, col));
-            } else if view == View::Grasps {
-                dropped.push(inst(&c.candidate.pose, srgb(150, 150, 150, 0.05)));
-            }
-        }
-        f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: dropped, translucent: true });
-        f.meshes.push(MeshBatch { mesh: g.hand.clone(), instances: ghosts, translucent: true });
-        if let Some(b) = chosen {
-            let c = &gr.candidates[b];
-            f.meshes.push(MeshBatch {
-                mesh: g.hand.clone(),
-                instances: vec![inst(&c.candidate.pose, red_to_blue(c.score / max))],
-                translucent: false,
-            });
-            let p = c.candidate.pose.translation.vector;
-            let a = Vector3::from(c.candidate.approach);
-            f.lines.push(lines(polyline(&[p - a * 0.1, p], [0.05, 0.05, 0.05, 1.0]), true));
-        }
-    }
-    if let (Some(pl), true) = (run.planning, matches!(view, View::Path | View::Overview)) {
-        if pl.result.success {
-            // Palm trails: T-RRT in blue, the RRT-Connect baseline in orange.
-            f.meshes.push(MeshBatch {
-                mesh: g.bead.clone(),
-                instances: beads(&path_pts, 0.003, srgb(20, 80, 240, 1.0)),
-                translucent: false,
-            });
-            f.lines.push(lines(polyline(&path_pts, srgb(20, 80, 240, 1.0)), false));
-            if let Some(b) = pl.baseline.as_ref().filter(|b| b.success) {
-                let pts: Vec<Vector3<f64>> = b.end_effector.iter().map(|e| Vector3::from(*e)).collect();
-                f.meshes.push(MeshBatch {
-                    mesh: g.bead.clone(),
-                    instances: beads(&pts, 0.002, srgb(240, 120, 20, 1.0)),
-                    translucent: false,
-                });
-                f.lines.push(lines(polyline(&pts, srgb(240, 120, 20, 1.0)), false));
-            }
-            if view == View::Path {
-                let n = pl.result.path.len();
-                for k in 1..=5 {
-                    let x = &pl.result.path[(k * (n - 1)) / 5];
-                    let q = setup.chain.configuration(&setup.robot, &setup.start, x);
-                    f.meshes.extend(g.robot_batches(scene, &q, srgb(90, 140, 230, 0.25), true, true));
-                }
-            }
-        }
-    }
-    Ok(f)
 }
 
 /// One eye's stereo view under the overlays (see [`Figures::stereo_base`]).
@@ -711,7 +751,8 @@ impl<'a> Figures<'a> {
     /// paper's Fig. 2a.
     pub fn stereo_image(&self, scene: &Scene, run: &RunView, eye: Eye) -> Result<image::RgbaImage, RenderError> {
         let base = self.stereo_base(scene, run, eye)?;
-        self.stereo_overlay(scene, run, eye, &base)
+        let layers = Layers::of_view(View::Stereo, scene.file.render.particles);
+        self.stereo_overlay(run, eye, &base, &layers)
     }
 
     /// What one eye's stereo view draws its overlays on: the camera, the image (the capture, or
@@ -736,24 +777,24 @@ impl<'a> Figures<'a> {
         Ok(StereoBase { camera, image, silhouette })
     }
 
-    /// The stereo view of one eye on `base`: the particles reprojected, the measured points, the
-    /// true contour, the perception's matches and the colour bar.
+    /// The stereo view of one eye on `base`: the particles reprojected and the measured points
+    /// (as `layers` asks), the true contour, the perception's matches and the colour bar.
     pub fn stereo_overlay(
         &self,
-        scene: &Scene,
         run: &RunView,
         eye: Eye,
         base: &StereoBase,
+        layers: &Layers,
     ) -> Result<image::RgbaImage, RenderError> {
         let g = &self.graphics;
         let mut f = Frame::new(base.camera);
         f.background = Some(base.image.clone());
-        if !run.particles.is_empty() {
-            add_particles(&mut f, g, run.particles, &scene.file.render.particles, 0.25 * g.object_radius, true);
-        }
-        if run.images.is_none() {
+        if run.images.is_none() && layers.cloud {
             // With images perceived the matched features below are the cloud.
-            f.points = points_batch(run.cloud, 5.0, srgb(255, 235, 59, 1.0));
+            f.points = points_batch(run.cloud, layers.cloud_px, srgb(255, 235, 59, 1.0));
+        }
+        if let Some(style) = layers.particles.filter(|_| !run.particles.is_empty()) {
+            add_particles(&mut f, g, run.particles, style, layers.particle_size * g.object_radius, true);
         }
         let mut img = self.multi.render(self.ctx, &f, false)?.image;
         if let Some(mask) = &base.silhouette {
@@ -774,7 +815,20 @@ impl<'a> Figures<'a> {
         width: u32,
         height: u32,
     ) -> Result<image::RgbaImage, RenderError> {
-        let f = frame_3d(&self.graphics, scene, run, view, width, height, None)?;
+        self.view_3d_with(scene, run, view, &Layers::of_view(view, scene.file.render.particles), width, height)
+    }
+
+    /// [`Self::view_3d`] drawing `layers` instead of the view's own.
+    pub fn view_3d_with(
+        &self,
+        scene: &Scene,
+        run: &RunView,
+        view: View,
+        layers: &Layers,
+        width: u32,
+        height: u32,
+    ) -> Result<image::RgbaImage, RenderError> {
+        let f = frame_3d(&self.graphics, scene, run, view, layers, width, height, None)?;
         let mut img = self.multi.render(self.ctx, &f, false)?.image;
         let title = match view {
             View::Grasps => "grasp score",

@@ -69,9 +69,38 @@ pub struct RenderSpec {
     pub look_at: Option<[f64; 3]>,
     /// `gl`, `vulkan` or `all`; default `WGPU_BACKEND`, else all.
     pub backend: Option<String>,
-    /// How particles are drawn: `frames`, `ghosts` (translucent copies of the object) or
-    /// `wireframe` (the object's edges).
-    pub particles: String,
+    /// How particles are drawn: `frames`, `ghosts` (translucent copies of the object),
+    /// `wireframe` (the object's edges) or `points` (their positions).
+    pub particles: ParticleStyle,
+}
+
+/// How the views draw each particle, coloured by its likelihood.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ParticleStyle {
+    /// Its frame: three short axes.
+    #[default]
+    Frames,
+    /// A translucent copy of the object.
+    Ghosts,
+    /// The object's feature edges.
+    Wireframe,
+    /// A dot at its position.
+    Points,
+}
+
+impl ParticleStyle {
+    pub const ALL: [ParticleStyle; 4] = [Self::Frames, Self::Ghosts, Self::Wireframe, Self::Points];
+
+    /// The name the scene file uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Frames => "frames",
+            Self::Ghosts => "ghosts",
+            Self::Wireframe => "wireframe",
+            Self::Points => "points",
+        }
+    }
 }
 
 impl Default for RenderSpec {
@@ -85,7 +114,7 @@ impl Default for RenderSpec {
             eye: None,
             look_at: None,
             backend: None,
-            particles: "frames".into(),
+            particles: ParticleStyle::Frames,
         }
     }
 }
@@ -114,9 +143,6 @@ impl RenderSpec {
             if (Vector3::from(e) - Vector3::from(t)).norm() < 1e-9 {
                 return Err(ParamError::new("render.look_at", format!("{t:?}"), "a point other than render.eye"));
             }
-        }
-        if !["frames", "ghosts", "wireframe"].contains(&self.particles.as_str()) {
-            return Err(ParamError::new("render.particles", &self.particles, "frames, ghosts or wireframe"));
         }
         if let Some(b) = &self.backend {
             if !["gl", "vulkan", "all"].contains(&b.as_str()) {

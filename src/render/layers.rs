@@ -1,0 +1,94 @@
+//! What a 3-D view draws: one switch per layer (the workbench's layer toggles), and the set each
+//! of the paper's views draws by default (the figures of `posegrasp render` and `run`).
+
+use super::views::View;
+pub use crate::scene::ParticleStyle;
+
+/// Which grasp candidates are drawn as ghosts (the chosen one is always drawn, solid).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GraspSet {
+    /// Every candidate: the kept ones coloured by score, the rejected ones faint grey.
+    All,
+    /// The kept candidates (status ok).
+    Feasible,
+    /// The best `n` kept candidates.
+    Top(usize),
+}
+
+/// The layers of a 3-D view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Layers {
+    pub table: bool,
+    /// The robot at its start configuration.
+    pub robot: bool,
+    /// The object at its true pose (textured), or see-through so that the particles inside show.
+    pub true_pose: bool,
+    pub true_see_through: bool,
+    /// The measured points, drawn `cloud_px` pixels wide.
+    pub cloud: bool,
+    pub cloud_px: f32,
+    /// The particles, coloured by likelihood; their frames are `particle_size` object radii long.
+    pub particles: Option<ParticleStyle>,
+    pub particle_size: f64,
+    /// The most likely particle's pose (a green ghost) and the mean pose (a violet ghost).
+    pub most_likely: bool,
+    pub mean_pose: bool,
+    /// The 3σ position ellipsoid, the ±3σ principal axes of positions and the orientation axes.
+    pub ellipsoid: bool,
+    pub position_axes: bool,
+    pub orientation_axes: bool,
+    /// The grasp candidates as hand ghosts coloured by score, and the chosen one's approach line.
+    pub grasps: Option<GraspSet>,
+    pub approach: bool,
+    /// The palm trails of T-RRT (blue) and of the RRT-Connect baseline (orange).
+    pub trrt: bool,
+    pub rrt_connect: bool,
+    /// Translucent arms at five configurations along the T-RRT path.
+    pub arm_ghosts: bool,
+}
+
+impl Layers {
+    /// What `view` draws, particles drawn as `style`.
+    pub fn of_view(view: View, style: ParticleStyle) -> Self {
+        let none = Self {
+            table: true,
+            robot: false,
+            true_pose: true,
+            true_see_through: false,
+            cloud: true,
+            cloud_px: 7.0,
+            particles: None,
+            particle_size: 0.2,
+            most_likely: true,
+            mean_pose: false,
+            ellipsoid: false,
+            position_axes: false,
+            orientation_axes: false,
+            grasps: None,
+            approach: false,
+            trrt: false,
+            rrt_connect: false,
+            arm_ghosts: false,
+        };
+        let analysis = Self { ellipsoid: true, position_axes: true, orientation_axes: true, ..none };
+        match view {
+            View::Overview => Self {
+                robot: true,
+                cloud_px: 4.0,
+                particles: Some(style),
+                grasps: Some(GraspSet::Top(6)),
+                approach: true,
+                trrt: true,
+                rrt_connect: true,
+                ..analysis
+            },
+            View::Particles => Self { true_see_through: true, particles: Some(style), particle_size: 0.3, ..analysis },
+            View::Grasps => Self { grasps: Some(GraspSet::All), approach: true, ..none },
+            View::Path => Self { robot: true, trrt: true, rrt_connect: true, arm_ghosts: true, ..none },
+            // The stereo views draw the particles (a quarter radius) and the cloud.
+            View::Stereo | View::Left | View::Right => {
+                Self { cloud_px: 5.0, particles: Some(style), particle_size: 0.25, ..none }
+            }
+        }
+    }
+}
