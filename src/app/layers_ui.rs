@@ -6,13 +6,18 @@ use eframe::egui;
 
 /// The particle style combo: off or one of the styles.
 fn particles_combo(ui: &mut egui::Ui, layers: &mut Layers) {
+    let label = ui.label("particles").id;
     let name = layers.particles.map_or("off", ParticleStyle::name);
-    egui::ComboBox::from_id_salt("particle style").selected_text(format!("particles: {name}")).show_ui(ui, |ui| {
-        ui.selectable_value(&mut layers.particles, None, "off");
-        for s in ParticleStyle::ALL {
-            ui.selectable_value(&mut layers.particles, Some(s), s.name());
-        }
-    });
+    egui::ComboBox::from_id_salt("particle style")
+        .selected_text(name)
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut layers.particles, None, "off");
+            for s in ParticleStyle::ALL {
+                ui.selectable_value(&mut layers.particles, Some(s), s.name());
+            }
+        })
+        .response
+        .labelled_by(label);
 }
 
 /// The grasp set combo (off, all, feasible, top N) and N.
@@ -27,8 +32,9 @@ fn grasps_combo(ui: &mut egui::Ui, layers: &mut Layers, candidates: usize) {
         Some(GraspSet::Top(n)) => n,
         _ => 6,
     };
+    let label = ui.label("grasps").id;
     egui::ComboBox::from_id_salt("grasp set")
-        .selected_text(format!("grasps: {name}"))
+        .selected_text(name)
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut layers.grasps, None, "off");
             ui.selectable_value(&mut layers.grasps, Some(GraspSet::All), "all (rejected ones faint)");
@@ -36,9 +42,10 @@ fn grasps_combo(ui: &mut egui::Ui, layers: &mut Layers, candidates: usize) {
             ui.selectable_value(&mut layers.grasps, Some(GraspSet::Top(top)), "top N");
         })
         .response
+        .labelled_by(label)
         .on_hover_text("the chosen grasp (selected, else the one planned for, else the best) is always drawn solid");
     if let Some(GraspSet::Top(n)) = &mut layers.grasps {
-        ui.add(egui::DragValue::new(n).range(1..=candidates.max(1)).prefix("N "));
+        ui.add(egui::DragValue::new(n).range(1..=candidates.max(1))).labelled_by(label);
     }
 }
 

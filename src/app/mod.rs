@@ -768,7 +768,9 @@ impl Workbench {
             }
             ui.checkbox(&mut self.auto_run, "auto-run");
             if self.running.is_some() && ui.button("■ Cancel").clicked() {
+                let stage = self.worker.progress.lock().map(|p| p.stage.clone()).unwrap_or_default();
                 self.cancel();
+                self.message = Some(format!("{stage}: cancelled (the results before it are kept)"));
             }
         });
         if let Some(r) = &self.running {
@@ -806,10 +808,10 @@ impl Workbench {
             });
         }
         ui.horizontal(|ui| {
-            ui.label("seed");
+            let label = ui.label("seed").id;
             if let Some(v) = self.draft.get_mut("seed") {
                 let mut s = v.as_u64().unwrap_or(0);
-                if ui.add(egui::DragValue::new(&mut s)).changed() {
+                if ui.add(egui::DragValue::new(&mut s)).labelled_by(label).changed() {
                     *v = Value::from(s);
                     edited = true;
                 }

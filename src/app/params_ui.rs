@@ -216,8 +216,8 @@ pub fn edit_object(
             if let Some((_, _, allowed)) = meta.ranges.get(&field) {
                 tip.push_str(&format!("\nallowed: {allowed}"));
             }
-            label.on_hover_text(&tip);
-            changed |= edit_value(ui, &field, v, meta);
+            let label = label.on_hover_text(&tip).id;
+            changed |= edit_value(ui, &field, v, meta, label);
             if let Some(d) = def {
                 if d != v && ui.small_button("↺").on_hover_text(format!("reset to {}", compact(d))).clicked() {
                     *v = d.clone();
@@ -248,7 +248,8 @@ fn speed(x: f64) -> f64 {
     }
 }
 
-fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value, meta: &FieldMeta) -> bool {
+/// A number's drag value; `label` names it (for accessibility and the UI tests).
+fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value, meta: &FieldMeta, label: egui::Id) -> bool {
     let Value::Number(num) = n else { return false };
     let range = meta.ranges.get(field);
     // Integers stay integers (non-negative where they are unsigned).
@@ -260,7 +261,7 @@ fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value, meta: &FieldMeta) 
         };
         let drag =
             egui::DragValue::new(&mut x).speed(speed(i as f64).max(0.05)).range(lo..=hi).clamp_existing_to_range(false);
-        if ui.add(drag).on_hover_text(field).changed() {
+        if ui.add(drag).labelled_by(label).on_hover_text(field).changed() {
             *n = if num.is_u64() { Value::from(x.max(0) as u64) } else { Value::from(x) };
             return true;
         }
@@ -272,7 +273,7 @@ fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value, meta: &FieldMeta) 
     if let Some((lo, hi, _)) = range {
         drag = drag.range(*lo..=*hi).clamp_existing_to_range(false);
     }
-    let r = ui.add(drag).on_hover_text(field);
+    let r = ui.add(drag).labelled_by(label).on_hover_text(field);
     if r.changed() {
         if let Some(v) = serde_json::Number::from_f64(x) {
             *n = Value::Number(v);
@@ -282,10 +283,10 @@ fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value, meta: &FieldMeta) 
     false
 }
 
-fn edit_value(ui: &mut egui::Ui, field: &str, v: &mut Value, meta: &FieldMeta) -> bool {
+fn edit_value(ui: &mut egui::Ui, field: &str, v: &mut Value, meta: &FieldMeta, label: egui::Id) -> bool {
     match v {
-        Value::Bool(b) => ui.checkbox(b, "").changed(),
-        Value::Number(_) => edit_number(ui, field, v, meta),
+        Value::Bool(b) => ui.checkbox(b, "").labelled_by(label).changed(),
+        Value::Number(_) => edit_number(ui, field, v, meta, label),
         Value::String(s) => match meta.choices.get(field) {
             Some(choices) => {
                 let mut changed = false;
@@ -299,12 +300,12 @@ fn edit_value(ui: &mut egui::Ui, field: &str, v: &mut Value, meta: &FieldMeta) -
                 });
                 changed
             }
-            None => ui.add(egui::TextEdit::singleline(s).desired_width(160.0)).changed(),
+            None => ui.add(egui::TextEdit::singleline(s).desired_width(160.0)).labelled_by(label).changed(),
         },
         Value::Array(a) if a.iter().all(Value::is_number) && !a.is_empty() => {
             let mut changed = false;
             for (k, x) in a.iter_mut().enumerate() {
-                changed |= edit_number(ui, &format!("{field}[{k}]"), x, meta);
+                changed |= edit_number(ui, &format!("{field}[{k}]"), x, meta, label);
             }
             changed
         }

@@ -1,0 +1,112 @@
+//! The workbench driven through its widgets, found by their labels as a user sees them
+//! (egui_kittest on the accessibility tree): a parameter typed into the panel, "Run from", Cancel,
+//! a layer toggle and a grasp row. The window's pictures are tested in `workbench.rs`.
+
+mod common;
+
+use eframe::egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use posegrasp::app::Workbench;
+use posegrasp::pipeline::Stage;
+use std::time::{Duration, Instant};
+
+fn harness(wb: Workbench) -> Harness<'static, Workbench> {
+    Harness::builder()
+        .with_size(eframe::egui::vec2(1600.0, 1000.0))
+        .build_ui_state(|ui, wb: &mut Workbench| wb.ui(ui), wb)
+}
+
+/// Frames, in real time, until `done` holds (the worker runs meanwhile).
+fn step_until(h: &mut Harness<'_, Workbench>, what: &str, done: impl Fn(&Workbench) -> bool) {
+    let end = Instant::now() + Duration::from_secs(600);
+    while !done(h.state()) {
+        assert!(Instant::now() < end, "timed out waiting for {what}");
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    h.step();
+}
+
+fn idle(wb: &Workbench) -> bool {
+    !wb.is_running() && wb.dirty_since.is_none()
+}
+
+#[test]
+fn iterations_typed_into_the_filter_section_rerun_it_and_equal_posegrasp_run() {
+    let scene = common::load("box_front");
+    let mut h = harness(Workbench::new(scene.clone(), None, || {}));
+    h.state_mut().auto_run = false;
+    h.get_by_label("▶ Run").click();
+    step_until(&mut h, "the first run", |wb| !wb.is_running() && wb.state.has(Stage::Planning));
+    assert_eq!(h.state().state.executions, [1; 6]);
+    h.get_by_label("Filter (Scaling Series)").click();
+    h.run_steps(2);
+    h.get_by_label("iterations").focus();
+    h.run_steps(1);
+    h.get_by_label("iterations").type_text("20");
+    h.run_steps(1);
+    h.key_press(eframe::egui::Key::Enter);
+    h.run_steps(2);
+    assert_eq!(h.state().state.scene.file.filter.iterations, 20, "the typed value is the scene's");
+    h.get_by_label("Run from estimation").click();
+    step_until(&mut h, "the re-run", |wb| idle(wb) && wb.state.has(Stage::Planning));
+    assert_eq!(h.state().state.executions, [1, 2, 2, 1, 2, 2], "the cloud and ICP are kept");
+    let ui = h.state().state.report().expect("complete");
+    let mut edited = scene;
+    edited.file.filter.iterations = 20;
+    let (cli, _, _) = posegrasp::pipeline::run_scene(&edited, &Default::default()).unwrap();
+    let canonical = |v: &dyn erased::Ser| v.json();
+    assert_eq!(canonical(&ui.estimation), canonical(&cli.estimation), "the estimate and verdict");
+    assert_eq!(canonical(&ui.grasp), canonical(&cli.grasp), "the ranking");
+}
+
+#[test]
+fn cancel_clicked_during_planning_keeps_the_results_and_run_completes_afterwards() {
+    let mut h = harness(Workbench::new(common::load("box_front"), None, || {}));
+    h.get_by_label("▶ Run").click();
+    step_until(&mut h, "planning to start", |wb| wb.is_running() && wb.state.has(Stage::Grasp));
+    let t = Instant::now();
+    h.get_by_label("■ Cancel").click();
+    step_until(&mut h, "the cancel", |wb| !wb.is_running());
+    assert!(t.elapsed() < Duration::from_secs(2), "cancelled in {:?}", t.elapsed());
+    let wb = h.state();
+    assert!(wb.state.estimate.is_some() && wb.state.grasp.is_some() && !wb.state.has(Stage::Planning));
+    assert!(wb.message.as_deref().is_some_and(|m| m.contains("planning: cancelled")), "{:?}", wb.message);
+    assert!(h.query_by_label("■ Cancel").is_none(), "no Cancel button when nothing runs");
+    h.get_by_label("▶ Run").click();
+    step_until(&mut h, "the re-run", |wb| !wb.is_running() && wb.state.has(Stage::Planning));
+    assert!(h.state().last_error.is_none(), "{:?}", h.state().last_error);
+}
+
+#[test]
+fn the_toolbar_switches_layers_and_a_click_on_a_grasp_row_selects_it() {
+    let mut h = harness(Workbench::new(common::load("box_front"), None, || {}));
+    h.get_by_label("▶ Run").click();
+    step_until(&mut h, "the run", |wb| !wb.is_running() && wb.state.has(Stage::Planning));
+    assert!(h.state().layers.cloud);
+    h.get_by_role_and_label(Role::CheckBox, "cloud").click();
+    h.run_steps(1);
+    assert!(!h.state().layers.cloud, "the cloud checkbox switches the cloud layer off");
+    h.get_by_role_and_label(Role::CheckBox, "paths").click();
+    h.run_steps(1);
+    assert!(!h.state().layers.trrt && !h.state().layers.rrt_connect, "the paths checkbox switches both paths");
+    // The best grasp is the table's first row (sorted by score).
+    let best = h.state().state.grasp.as_ref().and_then(|g| g.best).expect("a best grasp");
+    h.get_by_role_and_label(Role::Button, &best.to_string()).click();
+    h.run_steps(1);
+    assert_eq!(h.state().selected_grasp, Some(best));
+    assert!(h.query_by_label_contains("selected: succeeds on").is_some(), "its outcomes are shown");
+}
+
+/// JSON of a report part without its wall times.
+mod erased {
+    pub trait Ser {
+        fn json(&self) -> serde_json::Value;
+    }
+    impl<T: serde::Serialize> Ser for T {
+        fn json(&self) -> serde_json::Value {
+            super::common::without_wall_times(self)
+        }
+    }
+}
