@@ -222,6 +222,10 @@ pub struct Workbench {
     pub view3d_ms: f64,
     /// The painter's time for the last stereo pictures (ms).
     pub stereo_ms: f64,
+    /// The time of the 3-D view's last re-paint (ms).
+    pub view3d_last_ms: f64,
+    /// The window's time for its last frame (eframe's count: UI, tessellation, drawing; ms).
+    pub window_frame_ms: Option<f64>,
     wake: Arc<dyn Fn() + Send + Sync>,
 }
 
@@ -356,6 +360,8 @@ impl Workbench {
             stage_ms: [None; 6],
             view3d_ms: 0.0,
             stereo_ms: 0.0,
+            window_frame_ms: None,
+            view3d_last_ms: 0.0,
         }
     }
 
@@ -615,6 +621,7 @@ impl Workbench {
                     gpu.ctx.queue.submit([enc.finish()]);
                     v3.key = Some(key);
                     self.view3d_ms = t.elapsed().as_secs_f64() * 1e3;
+                    self.view3d_last_ms = self.view3d_ms;
                 }
                 Err(e) => self.last_error = Some(format!("3-D view: {e}")),
             }
@@ -933,6 +940,10 @@ impl Workbench {
                 ui.end_row();
             }
         });
+        if let Some(ms) = self.window_frame_ms {
+            ui.label(format!("window frame {ms:.0} ms · 3-D view {:.0} ms · stereo view {:.0} ms", self.view3d_last_ms, self.stereo_ms))
+                .on_hover_text("the last frame's time (UI, tessellation, drawing), the last 3-D repaint within it, and the stereo pictures' time on their own thread");
+        }
         ui.separator();
         egui::CollapsingHeader::new("Plots").default_open(false).show(ui, |ui| self.plots(ui));
         ui.separator();
@@ -1276,7 +1287,8 @@ pub struct GuiApp {
 }
 
 impl eframe::App for GuiApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.bench.window_frame_ms = frame.info().cpu_usage.map(|s| s as f64 * 1e3);
         self.bench.ui(ui);
     }
 
