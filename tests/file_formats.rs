@@ -149,7 +149,7 @@ fn collada_meshes_load_in_metres_and_serve_as_robot_collision_shapes() {
     // As a URDF collision mesh: the convex hull's exact distance to a ball placed above it.
     use nalgebra::UnitQuaternion;
     use posegrasp::math::{pose, Pose};
-    use posegrasp::planning::collision::{object_shape, placed_distance, Body, Placed};
+    use posegrasp::robot::collision::{object_shape, placed_distance, Body, Placed};
     let spec = posegrasp::robot::ShapeSpec::Mesh { path: p.clone(), scale: [1.0; 3] };
     let body = Body::from_spec(&spec, &Pose::identity()).unwrap();
     let ball = posegrasp::geometry::ObjectModel::new(posegrasp::geometry::Shape::Sphere { radius: 0.01 });

@@ -78,7 +78,7 @@ fn exact_distances_between_boxes_with_parallel_axes() {
     // Ground truth: for axis-aligned boxes the distance is the norm of the per-axis gaps.
     use parry3d_f64::math::Isometry;
     use parry3d_f64::shape::{Cuboid, SharedShape};
-    use posegrasp::planning::collision::shape_distance;
+    use posegrasp::robot::collision::shape_distance;
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
     let mut v = |lo: f64, hi: f64| -> [f64; 3] { std::array::from_fn(|_| rng.random_range(lo..hi)) };

@@ -22,7 +22,7 @@ fn context() -> RenderContext {
 
 #[test]
 fn every_shader_is_valid_wgsl() {
-    use posegrasp::render::pipeline::{source, SHADERS};
+    use posegrasp::render::common::{source, SHADERS};
     // Every file in shaders/ is bundled, and every bundled shader, as compiled, validates.
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("shaders");
     let mut files = Vec::new();

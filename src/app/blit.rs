@@ -10,8 +10,8 @@
 //! software rasterizer (llvmpipe) runs for every pixel: a full-window picture costs it about
 //! eight times as much (measured in `docs/performance.md`).
 
+use crate::render::common::{texture_layout, view_bind_group};
 use crate::render::image_quad::ImageRenderer;
-use crate::render::pipeline::{texture_layout, view_bind_group};
 use eframe::egui;
 use eframe::egui_wgpu;
 

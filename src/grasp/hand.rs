@@ -101,7 +101,7 @@ pub struct HandModel {
     /// Per link, a sphere (centre, radius; link frame) around its samples.
     bounds: Vec<(Vector3<f64>, f64)>,
     /// Per link, its collision shapes for exact finger–finger distances.
-    bodies: Vec<Vec<crate::planning::collision::Body>>,
+    bodies: Vec<Vec<crate::robot::collision::Body>>,
     /// Finger pairs that already touch in the open hand (ignored as finger–finger contacts).
     open_touching: Vec<(usize, usize)>,
 }
@@ -254,7 +254,7 @@ impl HandModel {
             .links
             .iter()
             .map(|l| {
-                crate::planning::collision::link_bodies(l).map_err(|(g, detail)| RobotError::Mesh {
+                crate::robot::collision::link_bodies(l).map_err(|(g, detail)| RobotError::Mesh {
                     path: std::path::PathBuf::from(&robot.name),
                     link: l.name.clone(),
                     uri: format!("{:?}", g.shape),
@@ -319,7 +319,7 @@ impl HandModel {
 
     /// World positions of every collision sample of the hand for link poses `poses`.
     /// The collision bodies of link `l` of the hand's robot (link frame).
-    pub fn link_bodies(&self, l: usize) -> &[crate::planning::collision::Body] {
+    pub fn link_bodies(&self, l: usize) -> &[crate::robot::collision::Body] {
         &self.bodies[l]
     }
 
@@ -392,7 +392,7 @@ impl HandModel {
 
     /// Exact distance between finger `f`'s shapes (at `pf`) and finger `g`'s (at `pg`).
     fn finger_distance(&self, f: usize, g: usize, pf: &[Option<Pose>], pg: &[Option<Pose>]) -> f64 {
-        use crate::planning::collision::{placed_distance, Placed};
+        use crate::robot::collision::{placed_distance, Placed};
         let place = |links: &[usize], poses: &[Option<Pose>]| -> Vec<Placed> {
             links
                 .iter()

@@ -57,8 +57,8 @@ impl Default for GraspParams {
             standoff_m: 0.005,
             weight_share: 0.99,
             max_hypotheses: 150,
-            merge_radius_m: 0.003,
-            merge_radius_deg: 1.0,
+            merge_radius_m: MERGE_RADIUS_M,
+            merge_radius_deg: MERGE_RADIUS_DEG,
             hand: HandParams { closing_steps: 20, ..Default::default() },
             ik: IkParams { restarts: 8, ..Default::default() },
         }
@@ -78,6 +78,11 @@ impl GraspParams {
         self.ik.validate()
     }
 }
+
+/// The default merge of particles into hypotheses (ranking's `grasp.merge_radius_*`; the planning
+/// cost field merges with these): poses within 3 mm and 1° of a heavier representative join it.
+pub const MERGE_RADIUS_M: f64 = 0.003;
+pub const MERGE_RADIUS_DEG: f64 = 1.0;
 
 /// A weighted pose hypothesis scored by Eq. 7.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -8,7 +8,7 @@
 //! below the chain's tip, which the mounted hand replaces — plus the hand's own shapes at its open
 //! configuration. For a configuration q, forward kinematics places them and the distance from the
 //! robot to a shape is the exact smallest distance over the robot's shapes (parry3d, see
-//! [`collision`](super::collision)). A distance of 0 is a collision: the configuration is invalid
+//! [`collision`](crate::robot::collision)). A distance of 0 is a collision: the configuration is invalid
 //! and has no cost. The hypotheses are the particles merged into weighted representatives,
 //! heaviest first, until `weight_share` of the weight is covered (at most `max_hypotheses`), as for
 //! grasp ranking. Distances are floored at `min_distance_m` so the cost stays finite.
@@ -24,14 +24,14 @@
 //! smallest distance to the obstacles and hypotheses and half the self-distance, since two robot
 //! points can approach each other by twice the bound.
 
-use super::collision::{link_bodies, min_distance, object_shape, Body, Placed, Target};
 use super::self_collision::SelfCollision;
 use crate::estimation::Particle;
 use crate::geometry::ObjectModel;
-use crate::grasp::ranking::{representative_hypotheses, Hypothesis};
+use crate::grasp::ranking::{representative_hypotheses, Hypothesis, MERGE_RADIUS_DEG, MERGE_RADIUS_M};
 use crate::grasp::GraspSetup;
 use crate::math::Pose;
 use crate::params::{count_in_range, in_range_open_low, ParamError};
+use crate::robot::collision::{link_bodies, min_distance, object_shape, Body, Placed, Target};
 use crate::robot::model::JointKind;
 use serde::{Deserialize, Serialize};
 
@@ -155,8 +155,13 @@ impl CostField {
                 }
             }
         }
-        let (hypotheses, _) =
-            representative_hypotheses(particles, params.weight_share, params.max_hypotheses, 0.003, 1f64.to_radians());
+        let (hypotheses, _) = representative_hypotheses(
+            particles,
+            params.weight_share,
+            params.max_hypotheses,
+            MERGE_RADIUS_M,
+            MERGE_RADIUS_DEG.to_radians(),
+        );
         let shape = object_shape(object);
         let targets = hypotheses.iter().map(|h| Target::new(object, &shape, &h.pose)).collect();
         let obstacles = setup.table.iter().map(|(m, p)| Target::new(m, &object_shape(m), p)).collect::<Vec<Target>>();

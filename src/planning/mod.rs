@@ -3,7 +3,6 @@
 //! post-processing and the planning stage that joins them to the chosen grasp.
 
 pub mod bi_trrt;
-pub mod collision;
 pub mod cost;
 pub mod path;
 pub mod reach;

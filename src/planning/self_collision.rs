@@ -12,12 +12,12 @@
 //!    assistant's "default" rule) would disable them.
 //!
 //! The distance of a pair is the exact parry distance between its nearest bodies (bounding
-//! spheres first, see [`super::collision`]); 0 means the robot collides with itself. Since any
+//! spheres first, see [`crate::robot::collision`]); 0 means the robot collides with itself. Since any
 //! robot point moves at most B along a joint segment ([`super::CostField::motion_bound`]), two of
 //! its points approach each other by at most 2B: the planner certifies a segment against
 //! self-collision with half the self-distance (see [`super::cost`]).
 
-use super::collision::{placed_distance, Placed};
+use crate::robot::collision::{placed_distance, Placed};
 use crate::robot::model::{JointKind, RobotModel};
 use std::ops::Range;
 
@@ -103,7 +103,7 @@ impl SelfCollision {
 mod tests {
     use super::*;
     use crate::math::Pose;
-    use crate::planning::collision::{link_bodies, Body};
+    use crate::robot::collision::{link_bodies, Body};
     use std::path::Path;
 
     /// A fixed base block, a first link swinging about z at the base, and a second link hinged

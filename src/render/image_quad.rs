@@ -1,7 +1,7 @@
 //! The image renderer: a full-screen image behind everything else (a captured camera image under
 //! the stereo overlays); see `shaders/image.wgsl`.
 
-use super::pipeline::{depth, render_pipeline, shader, PipelineSpec};
+use super::common::{depth, render_pipeline, shader, PipelineSpec};
 
 pub struct ImageRenderer {
     pipeline: wgpu::RenderPipeline,

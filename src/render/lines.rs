@@ -2,8 +2,8 @@
 //! draw, principal axes, trails, outlines — depth-tested, or drawn on top; see
 //! `shaders/lines.wgsl`.
 
+use super::common::{buffer, depth, instance_attributes, render_pipeline, shader, PipelineSpec};
 use super::gpu::{LineInstance, LineVertex};
-use super::pipeline::{buffer, depth, instance_attributes, render_pipeline, shader, PipelineSpec};
 
 pub struct LineRenderer {
     tested: wgpu::RenderPipeline,

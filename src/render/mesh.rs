@@ -1,8 +1,8 @@
 //! The mesh renderer: lit triangle meshes, one instanced draw per mesh (a robot link, the table,
 //! the object, or thousands of particle ghosts), opaque or translucent; see `shaders/mesh.wgsl`.
 
+use super::common::{buffer, depth, instance_attributes, render_pipeline, shader, PipelineSpec};
 use super::gpu::{MeshInstance, MeshVertex};
-use super::pipeline::{buffer, depth, instance_attributes, render_pipeline, shader, PipelineSpec};
 
 pub struct MeshRenderer {
     opaque: wgpu::RenderPipeline,

@@ -7,9 +7,12 @@
 //!
 //! [`views`] turns a scene and a run's outputs (plain data from the core stages) into
 //! [`Frame`]s: the stereo captures with their depth (stage 1's input), the stereo view with the
-//! particles reprojected, and the 3-D views. Nothing outside this module imports wgpu.
+//! particles reprojected, and the 3-D views, drawing the [`layers`] asked for. [`common`] holds
+//! what the renderers share (shader sources, layouts, states, buffers). Only this module and the
+//! workbench (`app`) import wgpu; the core does not.
 
 pub mod camera;
+pub mod common;
 pub mod context;
 pub mod geometry;
 pub mod gpu;
@@ -17,7 +20,6 @@ pub mod image_quad;
 pub mod layers;
 pub mod lines;
 pub mod mesh;
-pub mod pipeline;
 pub mod points;
 pub mod renderer;
 pub mod texture;

@@ -1,8 +1,8 @@
 //! The point renderer: the point cloud as screen-space sprites of a fixed pixel size, one
 //! instanced draw; see `shaders/points.wgsl`.
 
+use super::common::{buffer, depth, render_pipeline, shader, PipelineSpec};
 use super::gpu::PointInstance;
-use super::pipeline::{buffer, depth, render_pipeline, shader, PipelineSpec};
 
 pub struct PointRenderer {
     pipeline: wgpu::RenderPipeline,

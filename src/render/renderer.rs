@@ -11,13 +11,13 @@
 //! window that redraws the same robot, object and hand every frame uploads only the instances.
 
 use super::camera::{to_gpu, view_proj};
+use super::common::{buffer, globals_layout, image_bind_group, texture_layout};
 use super::context::{RenderContext, RenderError};
 use super::geometry::MeshData;
 use super::gpu::{Globals, LineInstance, LineVertex, MeshInstance, PointInstance};
 use super::image_quad::ImageRenderer;
 use super::lines::LineRenderer;
 use super::mesh::MeshRenderer;
-use super::pipeline::{buffer, globals_layout, image_bind_group, texture_layout};
 use super::points::PointRenderer;
 use crate::perception::Camera;
 use nalgebra::Vector3;

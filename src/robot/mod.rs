@@ -1,6 +1,7 @@
 //! Robots from URDF: the kinematic tree, forward kinematics of every link, chains with their
 //! geometric Jacobian, and damped-least-squares inverse kinematics (paper §4.1.1, Buss 2004).
 
+pub mod collision;
 pub mod ik;
 pub mod model;
 
