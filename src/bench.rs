@@ -182,7 +182,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
             let (median, min, n) = time(reps.min(3), || {
                 let r = posegrasp::grasp::rank_grasps(&sc.grasp_setup, &sc.model, &est.particles, &ml, &gp, 1)
                     .expect("valid");
-                kept = r.candidates.iter().filter(|c| c.status == "ok").count();
+                kept = r.candidates.iter().filter(|c| c.status.is_ok()).count();
                 r.hypotheses
             });
             eprintln!("{label} {name:<20} 144 candidates ({kept} kept) × {n} hypotheses  median {median:>8.1} ms  min {min:>8.1} ms");
@@ -293,7 +293,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
                 k += 1;
             }
             for (i, c) in rep.grasp.candidates.iter_mut().enumerate() {
-                c.status = "ok".into();
+                c.status = posegrasp::grasp::ranking::GraspStatus::Ok;
                 c.score = (i as f64 * 0.37).fract();
             }
             let cloud = rep.sensor.cloud();

@@ -478,7 +478,7 @@ fn run() -> Result<()> {
                 );
             }
             let g = &report.grasp;
-            let kept = g.candidates.iter().filter(|c| c.status == "ok").count();
+            let kept = g.candidates.iter().filter(|c| c.status.is_ok()).count();
             match g.best {
                 Some(b) => {
                     let c = &g.candidates[b];

@@ -217,7 +217,7 @@ fn unreachable_or_colliding_goals_fail_with_the_reason() {
     let params = load("box_front").file.planning;
     // A candidate that IK could not reach.
     let mut dropped = best.clone();
-    dropped.status = "unreachable: no configuration".into();
+    dropped.status = posegrasp::grasp::ranking::GraspStatus::Dropped("unreachable: no configuration".into());
     dropped.ik = None;
     let r = plan_reach(&field, &dropped, &params, 1).unwrap();
     assert!(!r.result.success);

@@ -67,7 +67,7 @@ fn run_with_threads(threads: usize) -> RunDigest {
             .iter()
             .map(|p| (p.pose.translation.vector, p.pose.rotation.coords.into(), p.weight))
             .collect();
-        let grasps = rep.grasp.candidates.iter().map(|c| (c.status.clone(), c.score, c.outcomes.clone())).collect();
+        let grasps = rep.grasp.candidates.iter().map(|c| (c.status.to_string(), c.score, c.outcomes.clone())).collect();
         (particles, grasps)
     })
 }

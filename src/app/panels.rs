@@ -309,8 +309,7 @@ impl Workbench {
                     ui.label(c.candidate.roll.to_string());
                     ui.label(c.candidate.offset.to_string());
                     ui.label(format!("{:.3}", c.score));
-                    ui.label(if c.status == "ok" { "ok".to_string() } else { c.status.chars().take(18).collect() })
-                        .on_hover_text(&c.status);
+                    ui.label(c.status.as_str().chars().take(18).collect::<String>()).on_hover_text(c.status.as_str());
                     ui.end_row();
                 }
             });
@@ -366,7 +365,7 @@ impl Workbench {
             for (rank, &i) in order.iter().enumerate() {
                 let c = &g.candidates[i];
                 let bar = Bar::new(rank as f64, c.score.max(0.002)).width(0.8);
-                if c.status == "ok" {
+                if c.status.is_ok() {
                     ok.push(bar);
                 } else {
                     dropped.push(bar);

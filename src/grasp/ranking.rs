@@ -141,6 +141,54 @@ pub struct GraspSetup {
     pub table: Option<(ObjectModel, Pose)>,
 }
 
+/// Whether a candidate is kept, or why it was dropped. In the report it is the string `"ok"` or
+/// the reason.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub enum GraspStatus {
+    Ok,
+    Dropped(String),
+}
+
+impl GraspStatus {
+    pub fn is_ok(&self) -> bool {
+        *self == Self::Ok
+    }
+
+    /// As the report writes it.
+    pub fn as_str(&self) -> &str {
+        match self {
+            Self::Ok => "ok",
+            Self::Dropped(why) => why,
+        }
+    }
+}
+
+impl std::fmt::Display for GraspStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A status reads like its report string (`status == "ok"`).
+impl PartialEq<&str> for GraspStatus {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
+
+impl Serialize for GraspStatus {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> Deserialize<'de> for GraspStatus {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        Ok(if s == "ok" { Self::Ok } else { Self::Dropped(s) })
+    }
+}
+
 /// Everything reported about one candidate.
 #[derive(Debug, Clone, Serialize)]
 pub struct CandidateReport {
@@ -148,8 +196,8 @@ pub struct CandidateReport {
     pub candidate: Candidate,
     /// Eq. 7 score (0 when dropped).
     pub score: f64,
-    /// `"ok"` or why the candidate was dropped.
-    pub status: String,
+    /// Kept, or why the candidate was dropped (`"ok"` or the reason in the report).
+    pub status: GraspStatus,
     /// Success on each hypothesis (empty when dropped).
     pub outcomes: Vec<bool>,
     /// Joint values of the chain (its actuated joints, in chain order) at the IK solution.
@@ -264,7 +312,7 @@ pub fn first_single_pose_grasp(
             let report = CandidateReport {
                 candidate: cand.clone(),
                 score: if outcomes[k] { 1.0 } else { 0.0 },
-                status: "ok".into(),
+                status: GraspStatus::Ok,
                 outcomes: vec![outcomes[k]],
                 ik: Some(q),
             };
@@ -329,7 +377,8 @@ pub fn rank_grasps_ctl(
             let chain_q = match feasibility(setup, &robot_samples, &cand, &params.ik, derive_seed(seed, 5, k as u64))? {
                 Ok(q) => q,
                 Err((status, ik)) => {
-                    return Ok(CandidateReport { candidate: cand, score: 0.0, status, outcomes: vec![], ik })
+                    let status = GraspStatus::Dropped(status);
+                    return Ok(CandidateReport { candidate: cand, score: 0.0, status, outcomes: vec![], ik });
                 }
             };
             let mut score = 0.0;
@@ -341,14 +390,14 @@ pub fn rank_grasps_ctl(
                 }
                 outcomes.push(ok);
             }
-            Ok(CandidateReport { candidate: cand, score, status: "ok".into(), outcomes, ik: Some(chain_q) })
+            Ok(CandidateReport { candidate: cand, score, status: GraspStatus::Ok, outcomes, ik: Some(chain_q) })
         })
         .collect();
     let candidates: Vec<CandidateReport> = reports.into_iter().collect::<Result<_, _>>()?;
     let best = candidates
         .iter()
         .enumerate()
-        .filter(|(_, c)| c.status == "ok")
+        .filter(|(_, c)| c.status.is_ok())
         .fold(None::<(usize, f64)>, |acc, (i, c)| match acc {
             Some((_, s)) if s >= c.score => acc,
             _ => Some((i, c.score)),

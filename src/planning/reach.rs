@@ -298,7 +298,7 @@ pub struct PassedOver {
 /// The kept candidates of `grasp` in rank order: Eq. 7 score decreasing, index on ties (so the
 /// first is `grasp.best`).
 pub fn ranked(grasp: &GraspReport) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..grasp.candidates.len()).filter(|&i| grasp.candidates[i].status == "ok").collect();
+    let mut order: Vec<usize> = (0..grasp.candidates.len()).filter(|&i| grasp.candidates[i].status.is_ok()).collect();
     order.sort_by(|&a, &b| grasp.candidates[b].score.total_cmp(&grasp.candidates[a].score).then(a.cmp(&b)));
     order
 }
@@ -316,7 +316,7 @@ fn checked_approach(
     grasp: &CandidateReport,
     params: &PlanningParams,
 ) -> Result<Vec<Vec<f64>>, NoApproach> {
-    let Some(grasp_q) = grasp.ik.as_ref().filter(|_| grasp.status == "ok") else {
+    let Some(grasp_q) = grasp.ik.as_ref().filter(|_| grasp.status.is_ok()) else {
         return Err(NoApproach { why: format!("the grasp cannot be reached: {}", grasp.status), pregrasp: None });
     };
     let a = approach(search, field, grasp, grasp_q, params).map_err(|why| NoApproach { why, pregrasp: None })?;

@@ -240,7 +240,7 @@ pub fn frame_3d(
                 let mut col = red_to_blue(c.score / max);
                 col[3] = 0.45;
                 ghosts.push(inst(&c.candidate.pose, col));
-            } else if layers.grasps == Some(GraspSet::All) && c.status != "ok" {
+            } else if layers.grasps == Some(GraspSet::All) && !c.status.is_ok() {
                 dropped.push(inst(&c.candidate.pose, srgb(150, 150, 150, 0.05)));
             }
         }
