@@ -7,11 +7,14 @@
 //! auto-run, 250 ms after the last edit, or on "Run from here" — the state is handed to the
 //! worker thread ([`worker`]), which runs the missing stages and sends the state back after
 //! each one, so that every artifact appears as soon as it exists. The UI thread only draws: the
-//! 3-D view is painted by the project's renderer into a texture on eframe's own wgpu device
-//! (registered with egui-wgpu, no read-back), re-painted only when the camera, the size, the
-//! layers or the artifacts change; the stereo captures with their overlays are rendered when a
-//! run's estimate changes. The same drawing code renders the whole window offscreen
-//! ([`headless`]) for `--screenshot`, the README and the tests.
+//! 3-D view (`view`) is painted by the project's renderer into a texture on eframe's own wgpu
+//! device (no read-back), re-painted only when the camera, the size, the layers or the artifacts
+//! change, at half resolution while the camera moves or a stage runs; the stereo pictures are
+//! painted on their own thread ([`stereo`]) when the estimate, the cloud or the scene change.
+//! Both are shown through the workbench's blit ([`blit`]). The panels (`panels`,
+//! [`params_ui`], [`layers_ui`]) draw no background of their own: the window is cleared to
+//! their colour. The same drawing code renders the whole window offscreen ([`headless`]) for
+//! `--screenshot`, the README and the tests.
 
 pub mod blit;
 pub mod headless;

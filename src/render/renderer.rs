@@ -479,7 +479,16 @@ pub(crate) fn read_buffer(ctx: &RenderContext, buffer: &wgpu::Buffer) -> Result<
     buffer.map_async(wgpu::MapMode::Read, .., move |r| {
         let _ = tx.send(r);
     });
-    ctx.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
+    // wgpu's GL backend bounds even an indefinite wait (2.1 s, glClientWaitSync's limit); a loaded
+    // software rasterizer can take longer, so a timed-out wait is waited again, up to half a minute.
+    let mut waits = 0;
+    loop {
+        match ctx.device.poll(wgpu::PollType::wait_indefinitely()) {
+            Ok(_) => break,
+            Err(wgpu::PollError::Timeout) if waits < 15 => waits += 1,
+            Err(e) => return Err(RenderError::Readback(e.to_string())),
+        }
+    }
     rx.recv().map_err(|e| RenderError::Readback(e.to_string()))?.map_err(|e| RenderError::Readback(e.to_string()))?;
     let data = buffer.get_mapped_range(..).map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
     buffer.unmap();
