@@ -393,26 +393,7 @@ fn fps(cloud: &[Vector3<f64>], k: usize, accept: impl Fn(&Vector3<f64>) -> bool)
     let mut order: Vec<usize> = (0..cloud.len()).collect();
     order.sort_by(|&a, &b| (cloud[a] - c).norm_squared().total_cmp(&(cloud[b] - c).norm_squared()).then(a.cmp(&b)));
     let Some(first) = order.into_iter().find(|&i| accept(&cloud[i])) else { return Vec::new() };
-    let mut dist: Vec<f64> = cloud.iter().map(|p| (p - cloud[first]).norm_squared()).collect();
-    let mut out = vec![cloud[first]];
-    while out.len() < k {
-        let (i, d) = dist.iter().enumerate().fold((0, -1.0), |acc, (i, &d)| if d > acc.1 { (i, d) } else { acc });
-        if d <= 0.0 {
-            break;
-        }
-        if !accept(&cloud[i]) {
-            dist[i] = -1.0;
-            continue;
-        }
-        out.push(cloud[i]);
-        let p = cloud[i];
-        dist.par_iter_mut().zip(cloud.par_iter()).for_each(|(d, q)| {
-            if *d >= 0.0 {
-                *d = d.min((q - p).norm_squared())
-            }
-        });
-    }
-    out
+    crate::math::farthest_point_order(cloud, first, k, |i| accept(&cloud[i])).into_iter().map(|i| cloud[i]).collect()
 }
 
 /// The even density cover alone (for the tests): see [`cover_map`].

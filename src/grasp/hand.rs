@@ -203,16 +203,8 @@ fn spread_out(near: &[(f64, Vector3<f64>, Vector3<f64>)], k: usize) -> Vec<(f64,
     if near.len() <= k {
         return near.to_vec();
     }
-    let mut chosen = vec![0usize];
-    let mut dist: Vec<f64> = near.iter().map(|s| (s.1 - near[0].1).norm_squared()).collect();
-    while chosen.len() < k {
-        let (i, _) = dist.iter().enumerate().fold((0, -1.0), |acc, (i, &d)| if d > acc.1 { (i, d) } else { acc });
-        chosen.push(i);
-        for (d, s) in dist.iter_mut().zip(near) {
-            *d = d.min((s.1 - near[i].1).norm_squared());
-        }
-    }
-    chosen.into_iter().map(|i| near[i]).collect()
+    let points: Vec<Vector3<f64>> = near.iter().map(|s| s.1).collect();
+    crate::math::farthest_point_order(&points, 0, k, |_| true).into_iter().map(|i| near[i]).collect()
 }
 
 impl HandModel {

@@ -137,6 +137,47 @@ pub fn weighted_quaternion_mean(quats: &[UnitQuaternion<f64>], weights: &[f64]) 
     u
 }
 
+/// Farthest-point order (deterministic): from `first`, repeatedly the point farthest from those
+/// taken — the first index on ties — until `k` are taken or every other point coincides with one
+/// taken. Points `accept` refuses are passed over (never taken, never measured from). Large sets
+/// update their distances in parallel; the order does not depend on the thread count.
+pub fn farthest_point_order(
+    points: &[Vector3<f64>],
+    first: usize,
+    k: usize,
+    accept: impl Fn(usize) -> bool,
+) -> Vec<usize> {
+    use rayon::prelude::*;
+    if points.is_empty() || k == 0 {
+        return Vec::new();
+    }
+    let mut dist: Vec<f64> = points.iter().map(|p| (p - points[first]).norm_squared()).collect();
+    let mut out = vec![first];
+    while out.len() < k {
+        let (i, d) = dist.iter().enumerate().fold((0, -1.0), |acc, (i, &d)| if d > acc.1 { (i, d) } else { acc });
+        if d <= 0.0 {
+            break;
+        }
+        if !accept(i) {
+            dist[i] = -1.0;
+            continue;
+        }
+        out.push(i);
+        let p = points[i];
+        let update = |(d, q): (&mut f64, &Vector3<f64>)| {
+            if *d >= 0.0 {
+                *d = d.min((q - p).norm_squared())
+            }
+        };
+        if points.len() >= 4096 {
+            dist.par_iter_mut().zip(points.par_iter()).for_each(update);
+        } else {
+            dist.iter_mut().zip(points.iter()).for_each(update);
+        }
+    }
+    out
+}
+
 /// A sphere around points: their centroid and the largest distance to it (zero for none).
 pub fn bounding_sphere(points: &[Vector3<f64>]) -> (Vector3<f64>, f64) {
     if points.is_empty() {
@@ -203,6 +244,42 @@ pub fn derive_seed(seed: u64, a: u64, b: u64) -> u64 {
 mod tests {
     use super::*;
     use rand::SeedableRng;
+
+    #[test]
+    fn farthest_point_order_spreads_stops_on_coincident_points_and_skips_refused_ones() {
+        // Eleven points on a line, 1 cm apart, and a copy of the last one.
+        let mut line: Vec<Vector3<f64>> = (0..=10).map(|i| Vector3::new(i as f64 * 0.01, 0.0, 0.0)).collect();
+        line.push(line[10]);
+        assert_eq!(farthest_point_order(&line, 0, 3, |_| true), vec![0, 10, 5]);
+        // The farthest is refused: the next farthest is taken instead.
+        assert_eq!(farthest_point_order(&line, 0, 2, |i| i != 10 && i != 11), vec![0, 9]);
+        // Twelve points, eleven distinct: the order stops at eleven.
+        let all = farthest_point_order(&line, 0, 12, |_| true);
+        assert_eq!(all.len(), 11);
+        let mut sorted = all.clone();
+        sorted.sort();
+        sorted.dedup();
+        assert_eq!(sorted.len(), 11, "no point twice: {all:?}");
+        // Large sets (parallel update) give the order of the sequential update.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let cloud: Vec<Vector3<f64>> =
+            (0..5000).map(|_| Vector3::new(rng.random(), rng.random(), rng.random())).collect();
+        let par = farthest_point_order(&cloud, 7, 40, |_| true);
+        let seq: Vec<usize> = {
+            let small = &cloud[..];
+            let mut out = vec![7];
+            let mut dist: Vec<f64> = small.iter().map(|p| (p - small[7]).norm_squared()).collect();
+            while out.len() < 40 {
+                let (i, _) = dist.iter().enumerate().fold((0, -1.0), |a, (i, &d)| if d > a.1 { (i, d) } else { a });
+                out.push(i);
+                for (d, q) in dist.iter_mut().zip(small) {
+                    *d = d.min((q - small[i]).norm_squared());
+                }
+            }
+            out
+        };
+        assert_eq!(par, seq);
+    }
     use rand_chacha::ChaCha8Rng;
 
     #[test]
