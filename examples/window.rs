@@ -91,16 +91,7 @@ impl ApplicationHandler for App {
                     }
                 };
                 let r = &self.run;
-                let run = RunView {
-                    particles: &r.est.particles,
-                    most_likely: Some(r.est.most_likely),
-                    cloud: &r.cloud,
-                    analysis: Some(&r.an),
-                    grasp: Some(&r.report.grasp),
-                    planning: r.report.planning.as_ref(),
-                    selected_grasp: None,
-                    images: None,
-                };
+                let run = RunView::of_run(&r.report, &r.est, &r.an, &r.cloud);
                 let (w, h) = (gpu.config.width, gpu.config.height);
                 // Orbit about the object.
                 let a = self.t0.elapsed().as_secs_f64() * 0.3;

@@ -297,15 +297,10 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
                 c.score = (i as f64 * 0.37).fract();
             }
             let cloud = rep.sensor.cloud();
+            // 5,000 particles: the estimate's, repeated.
             let run = posegrasp::render::views::RunView {
                 particles: &particles,
-                most_likely: Some(est.most_likely),
-                cloud: &cloud,
-                analysis: Some(&an),
-                grasp: Some(&rep.grasp),
-                planning: rep.planning.as_ref(),
-                selected_grasp: None,
-                images: None,
+                ..posegrasp::render::views::RunView::of_run(&rep, &est, &an, &cloud)
             };
             // Every candidate as a ghost.
             let layers = posegrasp::render::layers::Layers {

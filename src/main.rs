@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use posegrasp::estimation::ScalingSeriesParams;
 use posegrasp::geometry::{cloud_io, mesh_io, ObjectModel, Shape, Symmetry};
 use posegrasp::pipeline;
+use posegrasp::render::views::RunView;
 use posegrasp::scene::Scene;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -286,25 +287,6 @@ fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {
     Ok(Vector3::new(v[0], v[1], v[2]))
 }
 
-fn run_view<'a>(
-    report: &'a pipeline::RunReport,
-    est: &'a posegrasp::estimation::Estimate,
-    an: &'a posegrasp::analysis::Analysis,
-    cloud: &'a [Vector3<f64>],
-    images: Option<&'a pipeline::images::ImageCloud>,
-) -> posegrasp::render::views::RunView<'a> {
-    posegrasp::render::views::RunView {
-        particles: &est.particles,
-        most_likely: Some(est.most_likely),
-        cloud,
-        analysis: Some(an),
-        grasp: Some(&report.grasp),
-        planning: report.planning.as_ref(),
-        selected_grasp: None,
-        images,
-    }
-}
-
 /// Runs every stage of a scene, rendering its stereo captures when `[sensor] source = "images"`
 /// has no recorded pair.
 fn run_state(
@@ -340,7 +322,7 @@ fn figures(
     let ctx = render_context(sc, backend)?;
     let figs = posegrasp::render::views::Figures::new(&ctx, sc)?;
     let cloud = report.sensor.cloud();
-    Ok(figs.write_set(sc, &run_view(report, est, an, &cloud, images), out)?)
+    Ok(figs.write_set(sc, &RunView { images, ..RunView::of_run(report, est, an, &cloud) }, out)?)
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -557,7 +539,7 @@ fn run() -> Result<()> {
                 let images = state.cloud.as_ref().and_then(|c| c.images.clone());
                 let (w, h) = size.unwrap_or((sc.file.render.width, sc.file.render.height));
                 let cloud = report.sensor.cloud();
-                let run = run_view(&report, &est, &an, &cloud, images.as_deref());
+                let run = RunView { images: images.as_deref(), ..RunView::of_run(&report, &est, &an, &cloud) };
                 figs.view(&sc, &run, view, w, h)?
             };
             img.save(&out).with_context(|| format!("{}: cannot write the image", out.display()))?;

@@ -212,16 +212,7 @@ fn snapshots_of_the_bundled_scenes() {
             posegrasp::pipeline::run_scene(&s, &Default::default()).unwrap()
         };
         let cloud = rep.sensor.cloud();
-        let run = RunView {
-            particles: &est.particles,
-            most_likely: Some(est.most_likely),
-            cloud: &cloud,
-            analysis: Some(&an),
-            grasp: Some(&rep.grasp),
-            planning: rep.planning.as_ref(),
-            selected_grasp: None,
-            images: None,
-        };
+        let run = RunView::of_run(&rep, &est, &an, &cloud);
         let figs = Figures::new(&ctx, &scene).unwrap();
         snapshot(&format!("{name}_left"), &figs.view(&scene, &run, View::Left, 0, 0).unwrap());
         snapshot(&format!("{name}_overview"), &figs.view(&scene, &run, View::Overview, 480, 270).unwrap());
@@ -267,39 +258,11 @@ fn every_layer_changes_the_picture_and_each_particle_style_draws_differently() {
     let cloud = rep.sensor.cloud();
     let plan = rep.planning.as_ref().unwrap();
     assert!(plan.result.success && plan.baseline.as_ref().is_some_and(|b| b.success), "box_front plans both paths");
-    let run = RunView {
-        particles: &est.particles,
-        most_likely: Some(est.most_likely),
-        cloud: &cloud,
-        analysis: Some(&an),
-        grasp: Some(&rep.grasp),
-        planning: rep.planning.as_ref(),
-        selected_grasp: None,
-        images: None,
-    };
+    let run = RunView::of_run(&rep, &est, &an, &cloud);
     let figs = Figures::new(&ctx, &scene).unwrap();
     // Each layer alone against nothing at all, framed on the robot and its path and on the
     // particles (a close-up): every layer draws something of its own.
-    let none = Layers {
-        table: false,
-        robot: false,
-        true_pose: false,
-        true_see_through: false,
-        cloud: false,
-        cloud_px: 4.0,
-        particles: None,
-        particle_size: 0.2,
-        most_likely: false,
-        mean_pose: false,
-        ellipsoid: false,
-        position_axes: false,
-        orientation_axes: false,
-        grasps: None,
-        approach: false,
-        trrt: false,
-        rrt_connect: false,
-        arm_ghosts: false,
-    };
+    let none = Layers { cloud_px: 4.0, ..Layers::NONE };
     let draw_in = |v: View, l: &Layers| figs.view_3d_with(&scene, &run, v, l, 640, 400).unwrap();
     let draw = |l: &Layers| draw_in(View::Path, l);
     let differing = |a: &image::RgbaImage, b: &image::RgbaImage| {

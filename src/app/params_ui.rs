@@ -290,14 +290,18 @@ fn edit_value(ui: &mut egui::Ui, field: &str, v: &mut Value, meta: &FieldMeta, l
         Value::String(s) => match meta.choices.get(field) {
             Some(choices) => {
                 let mut changed = false;
-                egui::ComboBox::from_id_salt(field).selected_text(s.as_str()).show_ui(ui, |ui| {
-                    for c in choices {
-                        if ui.selectable_label(s == c, c).clicked() && s != c {
-                            s.clone_from(c);
-                            changed = true;
+                egui::ComboBox::from_id_salt(field)
+                    .selected_text(s.as_str())
+                    .show_ui(ui, |ui| {
+                        for c in choices {
+                            if ui.selectable_label(s == c, c).clicked() && s != c {
+                                s.clone_from(c);
+                                changed = true;
+                            }
                         }
-                    }
-                });
+                    })
+                    .response
+                    .labelled_by(label);
                 changed
             }
             None => ui.add(egui::TextEdit::singleline(s).desired_width(160.0)).labelled_by(label).changed(),

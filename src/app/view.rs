@@ -67,7 +67,8 @@ pub(super) struct StereoInputs {
     pub(super) scene: Arc<Scene>,
     pub(super) cloud: Option<Arc<crate::pipeline::CloudArtifact>>,
     pub(super) estimate: Option<Arc<crate::estimation::Estimate>>,
-    pub(super) layers: (bool, u32, Option<ParticleStyle>),
+    /// The layers the stereo view takes from the 3-D view's (its sizes are its own).
+    pub(super) layers: (bool, Option<ParticleStyle>),
 }
 
 impl StereoInputs {
@@ -77,7 +78,7 @@ impl StereoInputs {
             scene: state.scene.clone(),
             cloud: state.cloud.clone(),
             estimate: state.estimate.clone(),
-            layers: (layers.cloud, layers.cloud_px.to_bits(), layers.particles),
+            layers: (layers.cloud, layers.particles),
         }
     }
 

@@ -48,29 +48,33 @@ pub struct Layers {
 }
 
 impl Layers {
+    /// Every layer off (sizes at their defaults: 7 px points, frames 0.2 object radii).
+    pub const NONE: Self = Self {
+        table: false,
+        robot: false,
+        true_pose: false,
+        true_see_through: false,
+        cloud: false,
+        cloud_px: 7.0,
+        particles: None,
+        particle_size: 0.2,
+        most_likely: false,
+        mean_pose: false,
+        ellipsoid: false,
+        position_axes: false,
+        orientation_axes: false,
+        grasps: None,
+        approach: false,
+        trrt: false,
+        rrt_connect: false,
+        arm_ghosts: false,
+    };
+
     /// What `view` draws, particles drawn as `style`.
     pub fn of_view(view: View, style: ParticleStyle) -> Self {
-        let none = Self {
-            table: true,
-            robot: false,
-            true_pose: true,
-            true_see_through: false,
-            cloud: true,
-            cloud_px: 7.0,
-            particles: None,
-            particle_size: 0.2,
-            most_likely: true,
-            mean_pose: false,
-            ellipsoid: false,
-            position_axes: false,
-            orientation_axes: false,
-            grasps: None,
-            approach: false,
-            trrt: false,
-            rrt_connect: false,
-            arm_ghosts: false,
-        };
-        let analysis = Self { ellipsoid: true, position_axes: true, orientation_axes: true, ..none };
+        // Every view: the table, the true pose, the cloud and the most likely pose.
+        let base = Self { table: true, true_pose: true, cloud: true, most_likely: true, ..Self::NONE };
+        let analysis = Self { ellipsoid: true, position_axes: true, orientation_axes: true, ..base };
         match view {
             View::Overview => Self {
                 robot: true,
@@ -83,11 +87,11 @@ impl Layers {
                 ..analysis
             },
             View::Particles => Self { true_see_through: true, particles: Some(style), particle_size: 0.3, ..analysis },
-            View::Grasps => Self { grasps: Some(GraspSet::All), approach: true, ..none },
-            View::Path => Self { robot: true, trrt: true, rrt_connect: true, arm_ghosts: true, ..none },
+            View::Grasps => Self { grasps: Some(GraspSet::All), approach: true, ..base },
+            View::Path => Self { robot: true, trrt: true, rrt_connect: true, arm_ghosts: true, ..base },
             // The stereo views draw the particles (a quarter radius) and the cloud.
             View::Stereo | View::Left | View::Right => {
-                Self { cloud_px: 5.0, particles: Some(style), particle_size: 0.25, ..none }
+                Self { cloud_px: 5.0, particles: Some(style), particle_size: 0.25, ..base }
             }
         }
     }

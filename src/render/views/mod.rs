@@ -95,3 +95,24 @@ pub struct RunView<'a> {
     /// `source = "images"`: the pair and its matches (the stereo view shows them).
     pub images: Option<&'a crate::pipeline::images::ImageCloud>,
 }
+
+impl<'a> RunView<'a> {
+    /// A whole run (report, estimate, analysis, measured cloud), nothing selected, no images.
+    pub fn of_run(
+        report: &'a crate::pipeline::RunReport,
+        est: &'a crate::estimation::Estimate,
+        an: &'a Analysis,
+        cloud: &'a [Vector3<f64>],
+    ) -> Self {
+        Self {
+            particles: &est.particles,
+            most_likely: Some(est.most_likely),
+            cloud,
+            analysis: Some(an),
+            grasp: Some(&report.grasp),
+            planning: report.planning.as_ref(),
+            selected_grasp: None,
+            images: None,
+        }
+    }
+}
