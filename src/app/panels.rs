@@ -180,7 +180,8 @@ impl Workbench {
             ui.add(egui::TextEdit::singleline(&mut self.save_field).hint_text("folder or file").desired_width(200.0));
         });
         let target = PathBuf::from(&self.save_field);
-        ui.horizontal(|ui| {
+        // Wrapped: the three buttons are wider than the panel at its default width.
+        ui.horizontal_wrapped(|ui| {
             if ui
                 .button("Scene TOML")
                 .on_hover_text("the edited parameters; `posegrasp run` reproduces this run")
