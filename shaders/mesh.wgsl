@@ -48,13 +48,33 @@ fn vs_main(v: VertexIn) -> VertexOut {
     return out;
 }
 
-@fragment
-fn fs_main(i: VertexOut) -> @location(0) vec4<f32> {
-    var n = normalize(i.normal);
-    let to_eye = g.eye.xyz - i.world;
-    if (dot(n, to_eye) < 0.0) {
+// Lambert shading with the ambient share, the normal turned towards the viewer.
+fn shade(base: vec3<f32>, alpha: f32, normal: vec3<f32>, world: vec3<f32>) -> vec4<f32> {
+    var n = normalize(normal);
+    if (dot(n, g.eye.xyz - world) < 0.0) {
         n = -n;
     }
+    let ambient = g.light_dir.w;
+    let diffuse = max(dot(n, normalize(g.light_dir.xyz)), 0.0);
+    return vec4<f32>(base * (ambient + (1.0 - ambient) * diffuse), alpha);
+}
+
+// What the untextured entry reads: a software rasterizer interpolates only these.
+struct PlainIn {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(4) colour: vec4<f32>,
+};
+
+// Batches without a textured instance (robot links, table, ghosts): no texture fetch.
+@fragment
+fn fs_plain(i: PlainIn) -> @location(0) vec4<f32> {
+    return shade(i.colour.rgb, i.colour.a, i.normal, i.world);
+}
+
+@fragment
+fn fs_main(i: VertexOut) -> @location(0) vec4<f32> {
     // Triplanar texture coordinates from the dominant axis of the model-frame normal.
     let an = abs(i.local_normal);
     var uv = i.local.xy;
@@ -69,9 +89,7 @@ fn fs_main(i: VertexOut) -> @location(0) vec4<f32> {
     if (i.tex_min.w > 0.5 && inside) {
         base = texel;
     }
-    let ambient = g.light_dir.w;
-    let diffuse = max(dot(n, normalize(g.light_dir.xyz)), 0.0);
-    return vec4<f32>(base * (ambient + (1.0 - ambient) * diffuse), i.colour.a);
+    return shade(base, i.colour.a, i.normal, i.world);
 }
 
 // Depth pass of the captures: camera depth Z as a 24-bit fixed-point fraction of the far plane

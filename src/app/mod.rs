@@ -527,6 +527,8 @@ pub fn run_window(scene: Scene, size: (u32, u32)) -> Result<(), String> {
             .with_title(format!("posegrasp — {}", scene.name))
             .with_drag_and_drop(true),
         renderer: eframe::Renderer::Wgpu,
+        // As the offscreen window (`headless`): the same pixels, and no noise term per pixel.
+        dithering: false,
         ..Default::default()
     };
     eframe::run_native(

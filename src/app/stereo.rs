@@ -123,6 +123,6 @@ fn paint(
         *bases = Some((bk, [base(Eye::Left)?, base(Eye::Right)?]));
     }
     let [l, r] = &bases.as_ref().ok_or("no captures")?.1;
-    let overlay = |eye, base| figs.stereo_overlay(&run, eye, base, &layers).map_err(|e| e.to_string());
+    let overlay = |eye, base| figs.stereo_overlay(&run, eye, base, &layers, false).map_err(|e| e.to_string());
     Ok([overlay(Eye::Left, l)?, overlay(Eye::Right, r)?])
 }

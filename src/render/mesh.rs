@@ -5,8 +5,8 @@ use super::common::{buffer, depth, instance_attributes, render_pipeline, shader,
 use super::gpu::{MeshInstance, MeshVertex};
 
 pub struct MeshRenderer {
-    opaque: wgpu::RenderPipeline,
-    translucent: wgpu::RenderPipeline,
+    /// Indexed by [translucent][textured].
+    lit: [[wgpu::RenderPipeline; 2]; 2],
     /// Packed camera depth into [`DEPTH_PACKED_FORMAT`] (captures; single sample).
     depth: wgpu::RenderPipeline,
 }
@@ -21,6 +21,8 @@ pub struct MeshDrawData {
     instances: wgpu::Buffer,
     instance_count: u32,
     pub translucent: bool,
+    /// Some instance is textured (the other batches take the untextured shader).
+    textured: bool,
 }
 
 impl MeshRenderer {
@@ -46,8 +48,10 @@ impl MeshRenderer {
                 attributes: &iattrs,
             }),
         ];
+        // `fragment`: an entry other than the textured one, and its target format.
         let make = |label, translucent: bool, fragment: Option<(&'static str, wgpu::TextureFormat)>| {
             let (entry, format) = fragment.unwrap_or(("fs_main", format));
+            let single = entry == "fs_depth";
             render_pipeline(
                 device,
                 PipelineSpec {
@@ -58,15 +62,20 @@ impl MeshRenderer {
                     topology: wgpu::PrimitiveTopology::TriangleList,
                     depth: depth(!translucent, true),
                     blend: translucent,
-                    samples: if fragment.is_some() { 1 } else { samples },
+                    samples: if single { 1 } else { samples },
                     entry,
                     format,
                 },
             )
         };
         Self {
-            opaque: make("mesh", false, None),
-            translucent: make("mesh translucent", true, None),
+            lit: [
+                [make("mesh", false, Some(("fs_plain", format))), make("mesh textured", false, None)],
+                [
+                    make("mesh translucent", true, Some(("fs_plain", format))),
+                    make("mesh translucent textured", true, None),
+                ],
+            ],
             depth: make("mesh depth", false, Some(("fs_depth", DEPTH_PACKED_FORMAT))),
         }
     }
@@ -89,11 +98,12 @@ impl MeshRenderer {
             instances: buffer(device, "mesh instances", instances, wgpu::BufferUsages::VERTEX),
             instance_count: instances.len() as u32,
             translucent,
+            textured: instances.iter().any(|i| i.tex_min[3] > 0.5),
         })
     }
 
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>, data: &MeshDrawData) {
-        pass.set_pipeline(if data.translucent { &self.translucent } else { &self.opaque });
+        pass.set_pipeline(&self.lit[usize::from(data.translucent)][usize::from(data.textured)]);
         Self::draw(pass, data);
     }
 

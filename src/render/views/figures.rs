@@ -121,7 +121,7 @@ impl<'a> Figures<'a> {
     pub fn stereo_image(&self, scene: &Scene, run: &RunView, eye: Eye) -> Result<image::RgbaImage, RenderError> {
         let base = self.stereo_base(scene, run, eye)?;
         let layers = Layers::of_view(View::Stereo, scene.file.render.particles);
-        self.stereo_overlay(run, eye, &base, &layers)
+        self.stereo_overlay(run, eye, &base, &layers, true)
     }
 
     /// What one eye's stereo view draws its overlays on: the camera, the image (the capture, or
@@ -147,13 +147,16 @@ impl<'a> Figures<'a> {
     }
 
     /// The stereo view of one eye on `base`: the particles reprojected and the measured points
-    /// (as `layers` asks), the true contour, the perception's matches and the colour bar.
+    /// (as `layers` asks), the true contour, the perception's matches and the colour bar;
+    /// `multisampled` as the figures are, or one sample per pixel (the workbench, which shows
+    /// the picture scaled down, at a quarter of the rasterizer's work).
     pub fn stereo_overlay(
         &self,
         run: &RunView,
         eye: Eye,
         base: &StereoBase,
         layers: &Layers,
+        multisampled: bool,
     ) -> Result<image::RgbaImage, RenderError> {
         let g = &self.graphics;
         let mut f = Frame::new(base.camera);
@@ -165,7 +168,8 @@ impl<'a> Figures<'a> {
         if let Some(style) = layers.particles.filter(|_| !run.particles.is_empty()) {
             add_particles(&mut f, g, run.particles, style, layers.particle_size * g.object_radius, true);
         }
-        let mut img = self.multi.render(self.ctx, &f, false)?.image;
+        let renderer = if multisampled { &self.multi } else { &self.single };
+        let mut img = renderer.render(self.ctx, &f, false)?.image;
         if let Some(mask) = &base.silhouette {
             paint_contour(&mut img, mask, [230, 20, 20], 1);
         }
