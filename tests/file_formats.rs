@@ -89,7 +89,7 @@ fn meshes_read_from_every_format_with_the_same_geometry() {
         assert_eq!(got.triangles.len(), 12, "{name}");
         assert!((got.area() - m.area()).abs() < 1e-9, "{name}: area {} vs {}", got.area(), m.area());
         let q = Vector3::new(0.05, 0.0, 0.0);
-        let a = got.closest_point(&q, None).unwrap().point;
+        let a = got.closest(&q, &Default::default()).unwrap().surface_point().point;
         assert!((a - Vector3::new(0.01, 0.0, 0.0)).norm() < 1e-6, "{name}: {a:?}");
     }
     // Scale: a file in millimetres.

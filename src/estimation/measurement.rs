@@ -16,7 +16,7 @@
 //! point across the poses, so that one point's tree queries for nearby poses follow each other and
 //! find the same nodes in cache; both orders give the values of pose-by-pose evaluation bit for bit.
 
-use crate::geometry::{ObjectModel, Shape};
+use crate::geometry::{MeshQuery, ObjectModel, Shape};
 use crate::math::Pose;
 use nalgebra::Vector3;
 
@@ -100,19 +100,16 @@ impl<'a> MeasurementModel<'a> {
                         scratch.terms.push(term);
                     }
                 } else {
-                    let query = m.facing_query(&scratch.facing, tolerance);
+                    let query = MeshQuery { facing: Some(&scratch.facing), tolerance, ..MeshQuery::default() };
                     for (i, d) in self.points.iter().enumerate() {
                         let dl = rt * (d - t);
-                        let hint = seed(scratch.hints[i]);
+                        let found = m.closest(&dl, &MeshQuery { hint: seed(scratch.hints[i]), ..query });
                         // C = σ²I: the squared distance alone (the same value as below).
-                        if let Some(w) = self.isotropic {
-                            if let Some((d2, token)) = query.dist2(&dl, hint) {
-                                scratch.hints[i] = token;
-                                scratch.terms.push(d2 * w);
-                                continue;
-                            }
+                        if let (Some(w), Some(c)) = (self.isotropic, &found) {
+                            scratch.hints[i] = c.token;
+                            scratch.terms.push(c.dist2 * w);
+                            continue;
                         }
-                        let found = query.closest(&dl, hint);
                         let term = self.answer_term(m, &r, &dl, found, &mut scratch.hints[i]);
                         scratch.terms.push(term);
                     }
@@ -162,7 +159,7 @@ impl<'a> MeasurementModel<'a> {
         hint: &mut u32,
         tolerance: f64,
     ) -> f64 {
-        let found = m.closest_point_within(dl, view, seed(*hint), tolerance);
+        let found = m.closest(dl, &MeshQuery { view, hint: seed(*hint), tolerance, facing: None });
         self.answer_term(m, r, dl, found, hint)
     }
 
@@ -174,15 +171,15 @@ impl<'a> MeasurementModel<'a> {
         m: &crate::geometry::TriMesh,
         r: &nalgebra::Matrix3<f64>,
         dl: &Vector3<f64>,
-        found: Option<(crate::geometry::SurfacePoint, u32)>,
+        found: Option<crate::geometry::Closest>,
         hint: &mut u32,
     ) -> f64 {
         let sp = match found {
-            Some((sp, token)) => {
-                *hint = token;
-                sp
+            Some(c) => {
+                *hint = c.token;
+                c.surface_point()
             }
-            None => m.closest_point(dl, None).expect("a mesh has triangles"),
+            None => m.closest(dl, &MeshQuery::default()).expect("a mesh has triangles").surface_point(),
         };
         self.term(r, &(dl - sp.point))
     }

@@ -7,15 +7,13 @@
 //! sensor. When nothing faces the viewpoint (it lies inside the object), the plain closest point is
 //! used, so the likelihood stays defined.
 
-mod cells;
 pub mod cloud_io;
 pub mod mesh;
 pub mod mesh_io;
 pub mod primitives;
 pub mod symmetry;
-mod wide;
 
-pub use mesh::TriMesh;
+pub use mesh::{Closest, MeshQuery, TriMesh};
 pub use symmetry::Symmetry;
 
 use nalgebra::Vector3;
@@ -50,7 +48,7 @@ impl Shape {
             Shape::Box { half } => primitives::box_closest(half, p, view),
             Shape::Cylinder { radius, half_height } => primitives::cylinder_closest(*radius, *half_height, p, view),
             Shape::Sphere { radius } => primitives::sphere_closest(*radius, p, view),
-            Shape::Mesh(m) => m.closest_point(p, view),
+            Shape::Mesh(m) => m.closest(p, &mesh::MeshQuery { view, ..Default::default() }).map(|c| c.surface_point()),
         }
     }
 

@@ -22,8 +22,8 @@
 //! answers are unchanged. The grid is built once per mesh, on first use, in parallel over cells
 //! (the result does not depend on the thread count).
 
-use super::mesh::{ExactTri, LeafTri};
-use super::wide::down;
+use super::lanes::down;
+use super::triangle::{ExactTri, LeafTri};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 

@@ -1,7 +1,7 @@
 //! Eight-wide BVH nodes for the mesh's closest-point queries (the visible-surface closest point of
 //! the paper's Eq. 4, and the plain one).
 //!
-//! The binary tree of [`super::mesh`] is collapsed into nodes of up to [`WIDTH`] children (each
+//! The binary tree of [`super`] is collapsed into nodes of up to [`WIDTH`] children (each
 //! inner binary node with the largest box is replaced by its two children until eight remain),
 //! stored as a structure of single-precision arrays relative to the mesh centre: the distance
 //! bounds (box, and disc: (|h| − thickness)₊² + (ℓ − radius)₊² for offsets h along and ℓ across
@@ -13,8 +13,9 @@
 //! reject what the double-precision triangle tests would accept: exact answers are the binary
 //! tree's (answers with a tolerance, which depend on the visiting order, may differ within it).
 
+use super::lanes::{down, lane_box_dist2, negative_lanes, up};
 /// Children per wide node.
-pub(super) const WIDTH: usize = 8;
+pub(super) const WIDTH: usize = super::lanes::LANES;
 
 /// A lane's child: an inner wide node or a leaf of the binary tree.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,19 +32,19 @@ pub(super) enum Child {
 /// and what they are.
 #[derive(Debug, Clone)]
 pub(super) struct WideNode {
-    lo: [[f32; WIDTH]; 3],
-    hi: [[f32; WIDTH]; 3],
-    axis: [[f32; WIDTH]; 3],
+    pub(super) lo: [[f32; WIDTH]; 3],
+    pub(super) hi: [[f32; WIDTH]; 3],
+    pub(super) axis: [[f32; WIDTH]; 3],
     /// Cosine and sine of the cone's half angle; a cosine ≤ 0 is never culled.
-    cos: [f32; WIDTH],
-    sin: [f32; WIDTH],
-    centre: [[f32; WIDTH]; 3],
-    radius: [f32; WIDTH],
+    pub(super) cos: [f32; WIDTH],
+    pub(super) sin: [f32; WIDTH],
+    pub(super) centre: [[f32; WIDTH]; 3],
+    pub(super) radius: [f32; WIDTH],
     /// Half thickness along `axis` and radius about it of the disc-shaped cylinder around
     /// `centre` that holds the child's triangles (rounded up to cover the single-precision axis
     /// and centre).
-    thick: [f32; WIDTH],
-    lateral: [f32; WIDTH],
+    pub(super) thick: [f32; WIDTH],
+    pub(super) lateral: [f32; WIDTH],
     pub(super) child: [Child; WIDTH],
     /// Bit l set for the lanes that hold a child.
     pub(super) occupied: u32,
@@ -67,46 +68,12 @@ pub(super) struct ChildBounds {
     pub lateral: f64,
 }
 
-/// `x` rounded to single precision towards −∞.
-pub(super) fn down(x: f64) -> f32 {
-    let f = x as f32;
-    if f as f64 > x {
-        f.next_down()
-    } else {
-        f
-    }
-}
-
-/// `x` rounded to single precision towards +∞.
-pub(super) fn up(x: f64) -> f32 {
-    let f = x as f32;
-    if (f as f64) < x {
-        f.next_up()
-    } else {
-        f
-    }
-}
-
-/// Squared distance from `q` to the box of lane `l` of boxes stored as `lo`/`hi` arrays per axis
-/// (0 inside; infinite for an empty box of +∞ lows and −∞ highs).
-#[inline]
-pub(super) fn lane_box_dist2(lo: &[[f32; WIDTH]; 3], hi: &[[f32; WIDTH]; 3], l: usize, q: [f32; 3]) -> f32 {
-    let mut s = 0f32;
-    for (k, &qk) in q.iter().enumerate() {
-        let (a, b) = (lo[k][l] - qk, qk - hi[k][l]);
-        let d = if a > b { a } else { b };
-        let d = if d > 0.0 { d } else { 0.0 };
-        s += d * d;
-    }
-    s
-}
-
 impl WideNode {
     /// Offsets of `x` (relative to the mesh centre) from lane `l`'s centre: signed along its
     /// axis, and across it (|axis × d|, from the cross product itself: no cancellation near the
     /// axis). Shared by the disc bound and the cone test.
     #[inline]
-    fn axis_offsets(&self, l: usize, x: [f32; 3]) -> (f32, f32) {
+    pub(super) fn axis_offsets(&self, l: usize, x: [f32; 3]) -> (f32, f32) {
         let d = [x[0] - self.centre[0][l], x[1] - self.centre[1][l], x[2] - self.centre[2][l]];
         let a = [self.axis[0][l], self.axis[1][l], self.axis[2][l]];
         let along = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
@@ -176,7 +143,7 @@ impl WideNode {
 
     /// Bit l set unless every triangle of child l certainly faces away from `v` (the viewpoint
     /// relative to the mesh centre): culled only when the cone test of
-    /// [`super::mesh`] holds with `margin` to spare.
+    /// [`super`] holds with `margin` to spare.
     #[inline]
     pub(super) fn may_face(&self, v: [f32; 3], margin: f32) -> u32 {
         // Per lane 1 where every triangle certainly faces away, −1 where some may face v.
@@ -186,6 +153,6 @@ impl WideNode {
             let slack = -ad * self.cos[l] - cross * self.sin[l] - self.radius[l] - margin;
             *b = if (self.cos[l] > 0.0) & (slack >= 0.0) { 1.0 } else { -1.0 };
         }
-        super::mesh::negative_lanes(&away)
+        negative_lanes(&away)
     }
 }
