@@ -207,6 +207,43 @@ fn package_meshes_resolve_against_the_package_path() {
 }
 
 #[test]
+fn collision_meshes_are_hulled_once_per_load_and_a_flat_one_names_its_link() {
+    // A box mesh as the collision of one link: its hull is built on first use, and every later
+    // call (the grasp set-up's, each planning run's) and every clone of the model gets the same
+    // shape; a mesh that cannot be read is an error naming the URDF, the link and the mesh.
+    let d = temp_dir("hull_once");
+    let brick = posegrasp::geometry::mesh::box_mesh(Vector3::new(0.01, 0.02, 0.03));
+    posegrasp::geometry::mesh_io::write_obj(&d.join("brick.obj"), &brick).unwrap();
+    std::fs::write(d.join("broken.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 7\n").unwrap();
+    let urdf = |mesh: &str| {
+        format!(
+            r#"<robot name="x"><link name="base"/><link name="paddle">
+      <collision><geometry><mesh filename="{mesh}"/></geometry></collision></link>
+      <joint name="j" type="revolute"><parent link="base"/><child link="paddle"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#
+        )
+    };
+    std::fs::write(d.join("brick.urdf"), urdf("brick.obj")).unwrap();
+    let r = RobotModel::load(&d.join("brick.urdf"), &[]).unwrap();
+    let paddle = r.link_index("paddle").unwrap();
+    let first = r.collision_bodies().unwrap()[paddle][0].shape.clone();
+    let again = r.collision_bodies().unwrap()[paddle][0].shape.clone();
+    let cloned = r.clone();
+    let of_clone = cloned.collision_bodies().unwrap()[paddle][0].shape.clone();
+    assert!(std::sync::Arc::ptr_eq(&first.0, &again.0) && std::sync::Arc::ptr_eq(&first.0, &of_clone.0));
+    assert!(r.collision_bodies().unwrap()[r.link_index("base").unwrap()].is_empty());
+    // The hull holds the brick: its bounding radius is the half diagonal (the OBJ keeps 9 digits).
+    let radius: f64 = r.collision_bodies().unwrap()[paddle][0].radius;
+    let half_diagonal: f64 = Vector3::new(0.01, 0.02, 0.03).norm();
+    assert!((radius - half_diagonal).abs() < 1e-8, "{radius}");
+
+    std::fs::write(d.join("broken.urdf"), urdf("broken.obj")).unwrap();
+    let r = RobotModel::load(&d.join("broken.urdf"), &[]).unwrap();
+    let e = r.collision_bodies().unwrap_err().to_string();
+    assert!(e.contains("broken.urdf") && e.contains("`paddle`") && e.contains("broken.obj"), "{e}");
+}
+
+#[test]
 fn robot_command_prints_joints_and_link_poses() {
     let exe = env!("CARGO_BIN_EXE_posegrasp");
     let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/icub_upper_body.urdf");

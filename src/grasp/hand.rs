@@ -242,18 +242,7 @@ impl HandModel {
             .collect();
         let speed = fingers.iter().map(|f| Self::speed_bound(&robot, f, &q_open, &q_closed, &samples)).collect();
         let bounds = samples.iter().map(|ss| crate::math::bounding_sphere(ss)).collect();
-        let bodies = robot
-            .links
-            .iter()
-            .map(|l| {
-                crate::robot::collision::link_bodies(l).map_err(|(g, detail)| RobotError::Mesh {
-                    path: std::path::PathBuf::from(&robot.name),
-                    link: l.name.clone(),
-                    uri: format!("{:?}", g.shape),
-                    detail,
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let bodies = robot.collision_bodies()?.to_vec();
         let mut hand = Self {
             robot,
             palm,
@@ -292,24 +281,11 @@ impl HandModel {
                 if robot.joints[j].kind == crate::robot::JointKind::Prismatic {
                     return dq;
                 }
-                // Reach of every link below joint j from the joint's frame origin.
-                let mut reach: std::collections::HashMap<usize, f64> =
-                    [(robot.joints[j].child, 0.0)].into_iter().collect();
-                for k in robot.subtree_joints(robot.joints[j].child) {
-                    let jk = &robot.joints[k];
-                    let r = reach[&jk.parent] + jk.origin.translation.vector.norm();
-                    reach.insert(jk.child, r);
-                }
-                let r = reach
-                    .iter()
-                    .map(|(&l, &r)| r + samples[l].iter().map(|s| s.norm()).fold(0.0, f64::max))
-                    .fold(0.0, f64::max);
-                dq * r
+                dq * robot.reach_below(j, |l| samples[l].iter().map(|s| s.norm()).fold(0.0, f64::max))
             })
             .sum::<f64>()
     }
 
-    /// World positions of every collision sample of the hand for link poses `poses`.
     /// The collision bodies of link `l` of the hand's robot (link frame).
     pub fn link_bodies(&self, l: usize) -> &[crate::robot::collision::Body] {
         &self.bodies[l]

@@ -31,7 +31,7 @@ use crate::grasp::ranking::{representative_hypotheses, Hypothesis, MERGE_RADIUS_
 use crate::grasp::GraspSetup;
 use crate::math::Pose;
 use crate::params::{count_in_range, in_range_open_low, ParamError};
-use crate::robot::collision::{link_bodies, min_distance, object_shape, Body, Placed, Target};
+use crate::robot::collision::{min_distance, object_shape, Body, Placed, Target};
 use crate::robot::model::JointKind;
 use serde::{Deserialize, Serialize};
 
@@ -126,24 +126,21 @@ impl CostField {
         let first = chain.joints.first().map(|&j| robot.joints[j].child).unwrap_or(chain.tip);
         let mut moved = vec![first];
         moved.extend(robot.subtree_joints(first).iter().map(|&j| robot.joints[j].child));
-        let bodies = |link: &crate::robot::model::Link| -> Result<Vec<Body>, ParamError> {
-            link_bodies(link)
-                .map_err(|(_, e)| ParamError::new(format!("robot link {} collision", link.name), e, "a readable mesh"))
-        };
+        let all = robot
+            .collision_bodies()
+            .map_err(|e| ParamError::new("robot collision", e.to_string(), "a readable mesh with a convex hull"))?;
         let mut arm = Vec::new();
         for &l in moved.iter().filter(|l| !below_tip.contains(l)) {
-            let b = bodies(&robot.links[l])?;
-            if !b.is_empty() {
-                arm.push((l, b));
+            if !all[l].is_empty() {
+                arm.push((l, all[l].clone()));
             }
         }
         // The links the chain does not move (e.g. the hips): only the self-collision test sees
         // them.
         let mut fixed = Vec::new();
         for l in (0..robot.links.len()).filter(|l| !moved.contains(l)) {
-            let b = bodies(&robot.links[l])?;
-            if !b.is_empty() {
-                fixed.push((l, b));
+            if !all[l].is_empty() {
+                fixed.push((l, all[l].clone()));
             }
         }
         let hand_poses = setup.hand.robot.forward_from(setup.hand.palm, &Pose::identity(), &setup.hand.q_open);
@@ -197,40 +194,18 @@ impl CostField {
         self.own.pairs()
     }
 
-    /// Per chain dof, the farthest any robot body can be from that joint's origin: the chain's
-    /// offsets beyond it plus the farthest body on the links it moves (conservative, pose-free).
+    /// Per chain dof, the farthest any robot body can be from that joint's origin
+    /// ([`crate::robot::RobotModel::reach_below`] over the arm's bodies, and the hand past the chain's tip):
+    /// conservative, pose-free. The hand's fingers are bounded the same way
+    /// (`HandModel::speed_bound`).
     fn lever_bounds(setup: &GraspSetup, arm: &[(usize, Vec<Body>)], hand: &[Body]) -> Vec<f64> {
         let robot = &setup.robot;
         let chain = &setup.chain;
         let reach = |b: &Body| b.local.translation.vector.norm() + b.radius;
-        // Per chain joint (in order), the farthest body carried by its child link, from that link.
-        let on_link: Vec<f64> = chain
-            .joints
-            .iter()
-            .map(|&j| {
-                let l = robot.joints[j].child;
-                let own =
-                    arm.iter().filter(|(al, _)| *al == l).flat_map(|(_, b)| b.iter().map(reach)).fold(0.0, f64::max);
-                // Links hanging off the chain here (e.g. the head on the chest): their subtree,
-                // from this link, bounded by the sum of offsets and bodies below.
-                let off: f64 = robot
-                    .subtree_joints(l)
-                    .iter()
-                    .map(|&k| robot.joints[k].child)
-                    .filter(|c| !chain.joints.iter().any(|&cj| robot.joints[cj].child == *c))
-                    .map(|c| {
-                        let depth: f64 = Self::path_length(robot, l, c);
-                        depth
-                            + arm
-                                .iter()
-                                .filter(|(al, _)| *al == c)
-                                .flat_map(|(_, b)| b.iter().map(reach))
-                                .fold(0.0, f64::max)
-                    })
-                    .fold(0.0, f64::max);
-                own.max(off)
-            })
-            .collect();
+        // The farthest arm body of link l from its frame (the links below the tip are replaced by
+        // the hand, which is bounded apart).
+        let arm_radius =
+            |l: usize| arm.iter().filter(|(al, _)| *al == l).flat_map(|(_, b)| b.iter().map(reach)).fold(0.0, f64::max);
         let hand_reach = setup.mount.translation.vector.norm() + hand.iter().map(reach).fold(0.0, f64::max);
         let mut levers = Vec::new();
         for (i, &j) in chain.joints.iter().enumerate() {
@@ -241,27 +216,13 @@ impl CostField {
                 levers.push(1.0);
                 continue;
             }
-            let mut best = on_link[i];
-            let mut along = 0.0;
-            for (k, &jk) in chain.joints.iter().enumerate().skip(i + 1) {
-                along += robot.joints[jk].origin.translation.vector.norm();
-                best = best.max(along + on_link[k]);
-            }
-            levers.push(best.max(along + hand_reach));
+            // Every link the joint carries (the chain below it and what hangs off it), and the
+            // hand at the end of the chain.
+            let along: f64 =
+                chain.joints.iter().skip(i + 1).map(|&jk| robot.joints[jk].origin.translation.vector.norm()).sum();
+            levers.push(robot.reach_below(j, arm_radius).max(along + hand_reach));
         }
         levers
-    }
-
-    /// Sum of joint offsets from link `from` down to its descendant `to`.
-    fn path_length(robot: &crate::robot::RobotModel, from: usize, to: usize) -> f64 {
-        let mut len = 0.0;
-        let mut l = to;
-        while l != from {
-            let Some(j) = robot.parent_joint(l).map(|j| &robot.joints[j]) else { break };
-            len += j.origin.translation.vector.norm();
-            l = j.parent;
-        }
-        len
     }
 
     /// Adds a known obstacle.

@@ -103,7 +103,7 @@ impl SelfCollision {
 mod tests {
     use super::*;
     use crate::math::Pose;
-    use crate::robot::collision::{link_bodies, Body};
+    use crate::robot::collision::Body;
     use std::path::Path;
 
     /// A fixed base block, a first link swinging about z at the base, and a second link hinged
@@ -122,7 +122,7 @@ mod tests {
     /// The robot of `urdf`, its groups, and its bodies placed at a configuration.
     fn arm(urdf: &str) -> (RobotModel, Groups, impl Fn(&[f64]) -> Vec<Placed>) {
         let robot = RobotModel::from_str(urdf, Path::new("arm.urdf"), &[]).unwrap();
-        let bodies: Vec<Vec<Body>> = robot.links.iter().map(|l| link_bodies(l).unwrap()).collect();
+        let bodies: Vec<Vec<Body>> = robot.collision_bodies().unwrap().to_vec();
         let mut groups = Vec::new();
         for (l, b) in bodies.iter().enumerate() {
             let start = groups.last().map_or(0, |g: &(usize, Range<usize>)| g.1.end);

@@ -5,7 +5,7 @@
 use super::gpu::{LineVertex, MeshVertex};
 use crate::geometry::{mesh_io, Shape, TriMesh};
 use crate::math::Pose;
-use crate::robot::model::ShapeSpec;
+use crate::robot::shape::ShapeSpec;
 use nalgebra::{Point3, Vector3};
 use std::f64::consts::{PI, TAU};
 

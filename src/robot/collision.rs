@@ -15,7 +15,7 @@
 
 use crate::geometry::{mesh_io, ObjectModel, Shape};
 use crate::math::Pose;
-use crate::robot::model::ShapeSpec;
+use crate::robot::shape::{GeometrySpec, ShapeSpec};
 use nalgebra::{Point3, Vector3};
 use parry3d_f64::math::{Isometry as PIso, Point as PPoint, Vector as PVec};
 use parry3d_f64::na::{Quaternion as PQuat, Translation3 as PTrans, UnitQuaternion as PUQuat};
@@ -86,11 +86,10 @@ impl Body {
     }
 }
 
-/// The bodies of a link's `<collision>` elements; on failure, the element and why.
-pub fn link_bodies(
-    link: &crate::robot::model::Link,
-) -> Result<Vec<Body>, (&crate::robot::model::GeometrySpec, String)> {
-    link.collisions.iter().map(|g| Body::from_spec(&g.shape, &g.origin).map_err(|e| (g, e))).collect()
+/// The bodies of a link's `<collision>` elements; on failure, the element and why (a robot's
+/// are built once: [`crate::robot::RobotModel::collision_bodies`]).
+pub fn link_bodies(collisions: &[GeometrySpec]) -> Result<Vec<Body>, (&GeometrySpec, String)> {
+    collisions.iter().map(|g| Body::from_spec(&g.shape, &g.origin).map_err(|e| (g, e))).collect()
 }
 
 /// An object model as a parry shape.

@@ -4,6 +4,8 @@
 pub mod collision;
 pub mod ik;
 pub mod model;
+pub mod shape;
 
 pub use ik::{solve_ik, IkParams, IkResult};
-pub use model::{Chain, GeometrySpec, JointKind, MeshSearch, RobotError, RobotModel, ShapeSpec};
+pub use model::{Chain, JointKind, MeshSearch, RobotError, RobotModel};
+pub use shape::{GeometrySpec, ShapeSpec};

@@ -20,6 +20,8 @@
 //! paths are taken as they are, other relative paths against the URDF's directory. A mesh found
 //! nowhere is an error naming the link and listing every place tried.
 
+use super::collision::{link_bodies, Body};
+pub use super::shape::{GeometrySpec, ShapeSpec};
 use crate::math::Pose;
 use nalgebra::{Isometry3, Matrix6xX, Translation3, Unit, UnitQuaternion, Vector3};
 use serde::Serialize;
@@ -53,25 +55,6 @@ pub struct Joint {
     pub upper: f64,
     /// Master joint index, multiplier and offset of a mimic joint.
     pub mimic: Option<(usize, f64, f64)>,
-}
-
-/// Shape of a visual or collision element.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
-pub enum ShapeSpec {
-    Box { size: [f64; 3] },
-    Cylinder { radius: f64, length: f64 },
-    Capsule { radius: f64, length: f64 },
-    Sphere { radius: f64 },
-    Mesh { path: PathBuf, scale: [f64; 3] },
-}
-
-/// A visual or collision element of a link.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GeometrySpec {
-    /// Pose in the link frame.
-    pub origin: Pose,
-    pub shape: ShapeSpec,
 }
 
 /// A link with its geometry.
@@ -121,6 +104,16 @@ pub struct RobotModel {
     pub root: usize,
     /// Source file.
     pub path: PathBuf,
+    /// Every link's collision bodies, built on first use and shared by clones.
+    bodies: std::sync::Arc<std::sync::OnceLock<Result<Vec<Vec<Body>>, BodyError>>>,
+}
+
+/// Why a link's collision element has no body: the link, the element and why.
+#[derive(Debug, Clone)]
+struct BodyError {
+    link: usize,
+    element: String,
+    detail: String,
 }
 
 fn iso(p: &urdf_rs::Pose) -> Pose {
@@ -327,7 +320,33 @@ impl RobotModel {
                 j.mimic = Some((remap[&m], k, o));
             }
         }
-        Ok(Self { name: urdf.name, links, joints: sorted, root, path: path.to_path_buf() })
+        Ok(Self { name: urdf.name, links, joints: sorted, root, path: path.to_path_buf(), bodies: Default::default() })
+    }
+
+    /// Every link's collision bodies in its frame (parry shapes; see `collision`), indexed like
+    /// `links`. They are built on first use — each `<collision>` mesh read and hulled once per
+    /// loaded robot — and shared by the model's clones, so the grasp set-up and every planning
+    /// run take the same ones. An element that has no body is an error naming the file, the link
+    /// and the element.
+    pub fn collision_bodies(&self) -> Result<&[Vec<Body>], RobotError> {
+        let built = self.bodies.get_or_init(|| {
+            let mut all = Vec::with_capacity(self.links.len());
+            for (i, l) in self.links.iter().enumerate() {
+                let b = link_bodies(&l.collisions).map_err(|(g, detail)| BodyError {
+                    link: i,
+                    element: format!("{:?}", g.shape),
+                    detail,
+                })?;
+                all.push(b);
+            }
+            Ok(all)
+        });
+        built.as_deref().map_err(|e| RobotError::Mesh {
+            path: self.path.clone(),
+            link: self.links.get(e.link).map(|l| l.name.clone()).unwrap_or_default(),
+            uri: e.element.clone(),
+            detail: e.detail.clone(),
+        })
     }
 
     /// Index of a link by name.
@@ -408,6 +427,20 @@ impl RobotModel {
             }
         }
         out
+    }
+
+    /// The farthest any point carried below joint `j` can be from the joint's origin, in every
+    /// configuration: down each path of the subtree the joint offsets, then the link's own
+    /// `radius` (the farthest of its points from its frame's origin). A bound on how far a point
+    /// moves per radian of joint `j`.
+    pub fn reach_below(&self, j: usize, radius: impl Fn(usize) -> f64) -> f64 {
+        let mut reach: HashMap<usize, f64> = [(self.joints[j].child, 0.0)].into_iter().collect();
+        for k in self.subtree_joints(self.joints[j].child) {
+            let jk = &self.joints[k];
+            let r = reach.get(&jk.parent).copied().unwrap_or(0.0) + jk.origin.translation.vector.norm();
+            reach.insert(jk.child, r);
+        }
+        reach.iter().map(|(&l, &r)| r + radius(l)).fold(0.0, f64::max)
     }
 
     /// The joint whose child is `link` (`None` for the root).
