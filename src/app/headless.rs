@@ -8,6 +8,7 @@
 //! same device, exactly as in the window.
 
 use super::{Gpu, Workbench};
+use crate::render::renderer::{begin_pass, Readback};
 use crate::render::{RenderContext, RenderError};
 use eframe::egui;
 use eframe::egui_wgpu;
@@ -134,20 +135,7 @@ impl Offscreen {
                 }
             }
             let extra = r.update_buffers(device, queue, &mut encoder, &prims, &screen);
-            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("egui"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    resolve_target: None,
-                    depth_slice: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            let mut pass = pass.forget_lifetime();
+            let mut pass = begin_pass(&mut encoder, "egui", (&view, None), clear, None).forget_lifetime();
             r.render(&mut pass, &prims, &screen);
             drop(pass);
             queue.submit(extra);
@@ -161,32 +149,11 @@ impl Offscreen {
         times.egui_draw_ms = ms(t);
         let t = std::time::Instant::now();
         let mut encoder = device.create_command_encoder(&Default::default());
-        let bytes_per_row = (w * 4).div_ceil(256) * 256;
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("workbench read-back"),
-            size: (bytes_per_row * h) as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        encoder.copy_texture_to_buffer(
-            target.as_image_copy(),
-            wgpu::TexelCopyBufferInfo {
-                buffer: &buffer,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(bytes_per_row),
-                    rows_per_image: Some(h),
-                },
-            },
-            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
-        );
+        let size = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
+        let readback = Readback::queue(device, &mut encoder, &target, size, "workbench read-back");
         queue.submit([encoder.finish()]);
-        let data = crate::render::renderer::read_buffer(self.gpu.ctx, &buffer).map_err(|e| e.to_string())?;
-        let mut img = image::RgbaImage::new(w, h);
-        for y in 0..h {
-            let row = &data[(y * bytes_per_row) as usize..(y * bytes_per_row + w * 4) as usize];
-            img.as_mut()[(y * w * 4) as usize..((y + 1) * w * 4) as usize].copy_from_slice(row);
-        }
+        let data = readback.read(self.gpu.ctx).map_err(|e| e.to_string())?;
+        let img = image::RgbaImage::from_raw(w, h, data).ok_or("the window read back is short")?;
         times.readback_ms = ms(t);
         Ok((img, times))
     }

@@ -60,7 +60,7 @@ use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-/// Stage seed of the trials (beside the pipeline's, see [`crate::pipeline::stage_seed`]).
+/// Stage seed of the trials (beside the pipeline's, see [`crate::math::stage_seed`]).
 const EXPERIMENT_SEED: u64 = 9;
 /// Sub-streams of a trial.
 const STRATEGY_SEED: u64 = 10;

@@ -19,7 +19,7 @@ use super::hand::{sample_shape, HandModel, HandParams};
 use crate::control::{Control, StageFailure};
 use crate::estimation::Particle;
 use crate::geometry::{ObjectModel, Shape};
-use crate::math::{derive_seed, rotation_angle, Pose};
+use crate::math::{derive_seed, rotation_angle, stage_seed, Pose};
 use crate::params::{count_in_range, in_range, in_range_open_low, ParamError};
 use crate::robot::{solve_ik, Chain, IkParams, RobotModel};
 use nalgebra::{Point3, Vector3};
@@ -308,7 +308,9 @@ pub fn first_single_pose_grasp(
     let robot_samples = arm_samples(setup);
     for k in order {
         let cand = &candidates[k];
-        if let Ok(q) = feasibility(setup, &robot_samples, cand, &params.ik, derive_seed(seed, 5, k as u64))? {
+        if let Ok(q) =
+            feasibility(setup, &robot_samples, cand, &params.ik, derive_seed(seed, stage_seed::GRASP, k as u64))?
+        {
             let report = CandidateReport {
                 candidate: cand.clone(),
                 score: if outcomes[k] { 1.0 } else { 0.0 },
@@ -374,7 +376,13 @@ pub fn rank_grasps_ctl(
             }
             let done = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             ctl.progress(done as f64 / total as f64, &format!("candidate {done}/{total}"));
-            let chain_q = match feasibility(setup, &robot_samples, &cand, &params.ik, derive_seed(seed, 5, k as u64))? {
+            let chain_q = match feasibility(
+                setup,
+                &robot_samples,
+                &cand,
+                &params.ik,
+                derive_seed(seed, stage_seed::GRASP, k as u64),
+            )? {
                 Ok(q) => q,
                 Err((status, ik)) => {
                     let status = GraspStatus::Dropped(status);

@@ -230,6 +230,17 @@ pub fn rotation_from_rpy_deg(rpy: [f64; 3]) -> UnitQuaternion<f64> {
     UnitQuaternion::from_euler_angles(rpy[0].to_radians(), rpy[1].to_radians(), rpy[2].to_radians())
 }
 
+/// The seed streams of [`derive_seed`]: each stage's seed is `derive_seed(scene seed, STAGE, 0)`;
+/// inside the grasp stage candidate k's IK draws from `derive_seed(stage seed, GRASP, k)`, inside
+/// planning the T-RRT from `derive_seed(stage seed, PLANNING, 0)` and RRT-Connect from `…, 1)`.
+/// Experiments take 9 and up (`experiment`).
+pub mod stage_seed {
+    pub const SENSOR: u64 = 1;
+    pub const FILTER: u64 = 3;
+    pub const GRASP: u64 = 5;
+    pub const PLANNING: u64 = 6;
+}
+
 /// SplitMix64 finaliser: derives independent, reproducible seeds for parallel tasks, so results
 /// do not depend on the number of threads.
 pub fn derive_seed(seed: u64, a: u64, b: u64) -> u64 {

@@ -30,13 +30,7 @@ use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
 
-/// Stage seeds derived from the scene seed.
-pub mod stage_seed {
-    pub const SENSOR: u64 = 1;
-    pub const FILTER: u64 = 3;
-    pub const GRASP: u64 = 5;
-    pub const PLANNING: u64 = 6;
-}
+pub use crate::math::stage_seed;
 
 /// Why a pipeline run failed.
 #[derive(Debug, thiserror::Error)]

@@ -23,7 +23,7 @@ use super::cost::{CostField, CostParams};
 use super::path::{length, profile, resample, shortcut};
 use crate::control::{Control, StageFailure};
 use crate::grasp::ranking::{CandidateReport, GraspReport};
-use crate::math::derive_seed;
+use crate::math::{derive_seed, stage_seed};
 use crate::params::{count_in_range, in_range_open_low, ParamError};
 use crate::robot::{solve_ik, IkParams};
 use rand::SeedableRng;
@@ -484,9 +484,18 @@ fn plan_from(
         Ok(a) => a,
         Err(e) => return report(PathReport::failed(e.why, [0, 0], 0, 0.0), e.pregrasp, None),
     };
-    let main = plan_one(field, params, Algorithm::BiTrrt, &start, &approach, derive_seed(seed, 6, 0), ctl);
-    let baseline = params
-        .baseline
-        .then(|| plan_one(field, params, Algorithm::RrtConnect, &start, &approach, derive_seed(seed, 6, 1), ctl));
+    let main =
+        plan_one(field, params, Algorithm::BiTrrt, &start, &approach, derive_seed(seed, stage_seed::PLANNING, 0), ctl);
+    let baseline = params.baseline.then(|| {
+        plan_one(
+            field,
+            params,
+            Algorithm::RrtConnect,
+            &start,
+            &approach,
+            derive_seed(seed, stage_seed::PLANNING, 1),
+            ctl,
+        )
+    });
     report(main, Some(approach[0].clone()), baseline)
 }

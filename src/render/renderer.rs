@@ -136,9 +136,83 @@ pub struct Renderer {
     image: ImageRenderer,
 }
 
-fn padded(width: u32, bytes: u32) -> u32 {
-    let row = width * bytes;
-    row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
+/// A 4-byte-a-texel texture copied into a mappable buffer, its rows padded to wgpu's 256-byte
+/// alignment; [`Readback::read`] returns the texels row after row without the padding.
+pub(crate) struct Readback {
+    buffer: wgpu::Buffer,
+    row: u32,
+    size: wgpu::Extent3d,
+}
+
+impl Readback {
+    /// Queues the copy of `texture` (of `size`) on `encoder`.
+    pub(crate) fn queue(
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+        size: wgpu::Extent3d,
+        label: &str,
+    ) -> Self {
+        let row = (size.width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: (row * size.height) as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(row),
+                    rows_per_image: Some(size.height),
+                },
+            },
+            size,
+        );
+        Self { buffer, row, size }
+    }
+
+    /// The texels, once the copy has been submitted: `4 · width · height` bytes.
+    pub(crate) fn read(&self, ctx: &RenderContext) -> Result<Vec<u8>, RenderError> {
+        let data = read_buffer(ctx, &self.buffer)?;
+        let (w, row) = (self.size.width as usize * 4, self.row as usize);
+        let mut out = Vec::with_capacity(w * self.size.height as usize);
+        for y in 0..self.size.height as usize {
+            out.extend_from_slice(&data[y * row..y * row + w]);
+        }
+        Ok(out)
+    }
+}
+
+/// Begins a pass drawing into `colour` (resolved into `resolve` when multisampled), cleared to
+/// `clear`, with the depth attachment `depth` cleared to 1 and kept or discarded (`store`).
+pub(crate) fn begin_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    (colour, resolve): (&wgpu::TextureView, Option<&wgpu::TextureView>),
+    clear: wgpu::Color,
+    depth: Option<(&wgpu::TextureView, wgpu::StoreOp)>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: colour,
+            depth_slice: None,
+            resolve_target: resolve,
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+        })],
+        depth_stencil_attachment: depth.map(|(view, store)| wgpu::RenderPassDepthStencilAttachment {
+            view,
+            depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }
 
 /// What one frame's encoding keeps alive until submission.
@@ -286,26 +360,9 @@ impl Renderer {
                 Some(m) => (m, Some(target)),
                 None => (target, None),
             };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("frame"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target: resolve,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r: c[0], g: c[1], b: c[2], a: c[3] }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let clear = wgpu::Color { r: c[0], g: c[1], b: c[2], a: c[3] };
+            let mut pass =
+                begin_pass(encoder, "frame", (view, resolve), clear, Some((&depth_view, wgpu::StoreOp::Store)));
             if let Some(bg) = &background {
                 self.image.paint(&mut pass, bg);
             }
@@ -378,78 +435,27 @@ impl Renderer {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let mut encoder = device.create_command_encoder(&Default::default());
         let encoded = self.encode(ctx, &mut encoder, frame, size, &resolved_view);
-        let row = padded(w, 4);
-        let readback = |label| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: (row * h) as u64,
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            })
-        };
-        let copy = |encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture, buffer: &wgpu::Buffer| {
-            encoder.copy_texture_to_buffer(
-                texture.as_image_copy(),
-                wgpu::TexelCopyBufferInfo {
-                    buffer,
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(row),
-                        rows_per_image: Some(h),
-                    },
-                },
-                size,
-            );
-        };
-        let colour_buf = readback("colour readback");
-        copy(&mut encoder, &resolved, &colour_buf);
+        let colour_buf = Readback::queue(device, &mut encoder, &resolved, size, "colour readback");
         let packed_buf = packed.as_ref().map(|t| {
             let view = t.create_view(&Default::default());
             {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("depth"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                        view: &encoded.depth_view,
-                        depth_ops: Some(wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(1.0),
-                            store: wgpu::StoreOp::Discard,
-                        }),
-                        stencil_ops: None,
-                    }),
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
+                let depth = Some((&encoded.depth_view, wgpu::StoreOp::Discard));
+                let mut pass = begin_pass(&mut encoder, "depth", (&view, None), wgpu::Color::TRANSPARENT, depth);
                 pass.set_bind_group(0, &encoded.globals, &[]);
                 pass.set_bind_group(1, &self.object_texture, &[]);
                 for m in encoded.meshes.iter().filter(|m| !m.translucent) {
                     self.mesh.paint_depth(&mut pass, m);
                 }
             }
-            let b = readback("depth readback");
-            copy(&mut encoder, t, &b);
-            b
+            Readback::queue(device, &mut encoder, t, size, "depth readback")
         });
         ctx.queue.submit([encoder.finish()]);
         drop(encoded);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(RenderError::Invalid(format!("the GPU rejected the frame: {e}")));
         }
-        let colour = read_buffer(ctx, &colour_buf)?;
-        let mut image = image::RgbaImage::new(w, h);
-        for y in 0..h {
-            let src = &colour[(y * row) as usize..(y * row + w * 4) as usize];
-            image.as_mut()[(y * w * 4) as usize..((y + 1) * w * 4) as usize].copy_from_slice(src);
-        }
+        let mut image = image::RgbaImage::from_raw(w, h, colour_buf.read(ctx)?)
+            .ok_or_else(|| RenderError::Readback("the colour read back is short".into()))?;
         if matches!(self.format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb) {
             for p in image.pixels_mut() {
                 p.0.swap(0, 2);
@@ -457,16 +463,16 @@ impl Renderer {
         }
         let depth = match packed_buf {
             Some(b) => {
-                let raw = read_buffer(ctx, &b)?;
-                let mut out = Vec::with_capacity((w * h) as usize);
-                for y in 0..h {
-                    let src = &raw[(y * row) as usize..(y * row + w * 4) as usize];
-                    for px in src.chunks_exact(4) {
-                        let v = px[0] as u32 | (px[1] as u32) << 8 | (px[2] as u32) << 16;
-                        out.push(if px[3] == 0 { f32::INFINITY } else { (v as f64 / 16_777_215.0 * frame.far) as f32 });
+                let raw = b.read(ctx)?;
+                let texel = |px: &[u8]| {
+                    let v = px[0] as u32 | (px[1] as u32) << 8 | (px[2] as u32) << 16;
+                    if px[3] == 0 {
+                        f32::INFINITY
+                    } else {
+                        (v as f64 / 16_777_215.0 * frame.far) as f32
                     }
-                }
-                Some(out)
+                };
+                Some(raw.chunks_exact(4).map(texel).collect())
             }
             None => None,
         };
@@ -474,7 +480,7 @@ impl Renderer {
     }
 }
 
-pub(crate) fn read_buffer(ctx: &RenderContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
+fn read_buffer(ctx: &RenderContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, RenderError> {
     let (tx, rx) = std::sync::mpsc::channel();
     buffer.map_async(wgpu::MapMode::Read, .., move |r| {
         let _ = tx.send(r);
