@@ -38,7 +38,7 @@ struct Gpu {
 struct App {
     run: Run,
     display: OwnedDisplayHandle,
-    backend: Option<String>,
+    backend: Option<posegrasp::render::Backend>,
     gpu: Option<Gpu>,
     frames: Option<u64>,
     drawn: u64,
@@ -54,7 +54,7 @@ impl ApplicationHandler for App {
             .with_title(format!("posegrasp — {}", self.run.scene.name))
             .with_inner_size(winit::dpi::PhysicalSize::new(1280, 720));
         let window = Arc::new(el.create_window(attrs).expect("a window"));
-        let (ctx, surface) = RenderContext::with_window(self.backend.as_deref(), self.display.clone(), window.clone())
+        let (ctx, surface) = RenderContext::with_window(self.backend, self.display.clone(), window.clone())
             .unwrap_or_else(|e| panic!("{e}"));
         let size = window.inner_size();
         let mut config =
@@ -122,6 +122,7 @@ fn main() -> anyhow::Result<()> {
     let scene_path = args.first().cloned().unwrap_or_else(|| "scenes/box_front.toml".into());
     let value = |flag: &str| args.iter().position(|a| a == flag).and_then(|i| args.get(i + 1).cloned());
     let frames = value("--frames").map(|v| v.parse()).transpose()?;
+    let backend = value("--backend").map(|v| v.parse::<posegrasp::render::Backend>()).transpose()?;
     let scene = Scene::load(std::path::Path::new(&scene_path))?;
     let (report, est, an) = posegrasp::pipeline::run_scene(&scene, &Default::default())?;
     let cloud = report.sensor.cloud();
@@ -129,7 +130,7 @@ fn main() -> anyhow::Result<()> {
     let mut app = App {
         run: Run { scene, report, est, an, cloud },
         display: event_loop.owned_display_handle(),
-        backend: value("--backend"),
+        backend,
         gpu: None,
         frames,
         drawn: 0,

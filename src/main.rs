@@ -47,7 +47,7 @@ enum Command {
         tab: String,
         /// gl, vulkan or all (the screenshot's device; default: WGPU_BACKEND, all).
         #[arg(long)]
-        backend: Option<String>,
+        backend: Option<posegrasp::render::Backend>,
     },
     /// Run every stage on a scene and write report.json and particles.csv into --out.
     Run {
@@ -62,7 +62,7 @@ enum Command {
         no_figures: bool,
         /// Graphics backend for the figures: gl, vulkan or all (default: the scene's, WGPU_BACKEND, all).
         #[arg(long)]
-        backend: Option<String>,
+        backend: Option<posegrasp::render::Backend>,
     },
     /// Run a scene and render one view of it offscreen into a PNG.
     Render {
@@ -80,7 +80,7 @@ enum Command {
         seed: Option<u64>,
         /// gl, vulkan or all (default: the scene's, WGPU_BACKEND, all).
         #[arg(long)]
-        backend: Option<String>,
+        backend: Option<posegrasp::render::Backend>,
         #[arg(long)]
         out: PathBuf,
     },
@@ -292,7 +292,7 @@ fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {
 fn run_state(
     sc: &Scene,
     ctl: &posegrasp::control::Control,
-    backend: Option<&str>,
+    backend: Option<posegrasp::render::Backend>,
 ) -> Result<(pipeline::RunState, pipeline::RunReport)> {
     let captures = if pipeline::images::needs_captures(sc) {
         Some(posegrasp::render::views::RenderedCaptures::shared(&render_context(sc, backend)?))
@@ -305,8 +305,8 @@ fn run_state(
 }
 
 /// An offscreen context on the backend asked for, else the scene's, else `WGPU_BACKEND`'s.
-fn render_context(sc: &Scene, backend: Option<&str>) -> Result<posegrasp::render::RenderContext> {
-    Ok(posegrasp::render::RenderContext::headless(backend.or(sc.file.render.backend.as_deref()))?)
+fn render_context(sc: &Scene, backend: Option<posegrasp::render::Backend>) -> Result<posegrasp::render::RenderContext> {
+    Ok(posegrasp::render::RenderContext::headless(backend.or(sc.file.render.backend))?)
 }
 
 /// The standard figure set of a run.
@@ -316,7 +316,7 @@ fn figures(
     est: &posegrasp::estimation::Estimate,
     an: &posegrasp::analysis::Analysis,
     images: Option<&pipeline::images::ImageCloud>,
-    backend: Option<&str>,
+    backend: Option<posegrasp::render::Backend>,
     out: &Path,
 ) -> Result<Vec<PathBuf>> {
     let ctx = render_context(sc, backend)?;
@@ -412,7 +412,7 @@ fn run() -> Result<()> {
                 bar.set_message(format!("{name} {stage}: {label}"));
                 bar.set_position((f * 1000.0) as u64);
             });
-            let (state, report) = run_state(&sc, &ctl, backend.as_deref())?;
+            let (state, report) = run_state(&sc, &ctl, backend)?;
             let (est, an) = (state.estimate.clone().context("estimate")?, state.analysis.clone().context("analysis")?);
             let images = state.cloud.as_ref().and_then(|c| c.images.clone());
             pb.finish_and_clear();
@@ -500,7 +500,7 @@ fn run() -> Result<()> {
             eprintln!("wrote {}", out.join("report.json").display());
             if !no_figures && sc.file.render.figures {
                 let t = std::time::Instant::now();
-                let written = figures(&sc, &report, &est, &an, images.as_deref(), backend.as_deref(), &out);
+                let written = figures(&sc, &report, &est, &an, images.as_deref(), backend, &out);
                 match written {
                     Ok(files) => eprintln!(
                         "wrote {} figures into {} ({:.0} ms)",
@@ -518,7 +518,7 @@ fn run() -> Result<()> {
                 sc.file.seed = s;
             }
             let view = posegrasp::render::views::View::parse(&view)?;
-            let ctx = render_context(&sc, backend.as_deref())?;
+            let ctx = render_context(&sc, backend)?;
             let figs = posegrasp::render::views::Figures::new(&ctx, &sc)?;
             use posegrasp::render::views::{Eye, View};
             let img = if raw {
@@ -533,7 +533,7 @@ fn run() -> Result<()> {
                 eprintln!("wrote {}", depth.display());
                 r.image
             } else {
-                let (state, report) = run_state(&sc, &Default::default(), backend.as_deref())?;
+                let (state, report) = run_state(&sc, &Default::default(), backend)?;
                 let (est, an) =
                     (state.estimate.clone().context("estimate")?, state.analysis.clone().context("analysis")?);
                 let images = state.cloud.as_ref().and_then(|c| c.images.clone());
@@ -619,7 +619,7 @@ fn run() -> Result<()> {
             match screenshot {
                 None => posegrasp::app::run_window(sc, size).map_err(anyhow::Error::msg)?,
                 Some(out) => {
-                    let gpu = posegrasp::app::headless::headless_gpu(backend.as_deref())?;
+                    let gpu = posegrasp::app::headless::headless_gpu(backend)?;
                     let off = posegrasp::app::headless::Offscreen::new(gpu.clone(), size.0, size.1);
                     let mut bench = posegrasp::app::Workbench::new(sc, Some(gpu), || {});
                     bench.tab = match tab.as_str() {

@@ -18,7 +18,8 @@ fn scene(name: &str) -> Scene {
 }
 
 fn context() -> RenderContext {
-    RenderContext::headless(Some("gl")).unwrap_or_else(|e| panic!("the perception tests need a GL adapter: {e}"))
+    RenderContext::headless(Some(posegrasp::render::Backend::Gl))
+        .unwrap_or_else(|e| panic!("the perception tests need a GL adapter: {e}"))
 }
 
 struct Pair {

@@ -14,7 +14,7 @@ use posegrasp::render::views::{likelihood_levels, Eye, Figures, RunView, View};
 use posegrasp::render::RenderContext;
 use std::path::{Path, PathBuf};
 
-const BACKEND: &str = "gl";
+const BACKEND: posegrasp::render::Backend = posegrasp::render::Backend::Gl;
 
 fn context() -> RenderContext {
     RenderContext::headless(Some(BACKEND)).unwrap_or_else(|e| panic!("the render tests need a GL adapter: {e}"))
@@ -236,8 +236,9 @@ fn likelihood_colours_run_from_red_to_blue() {
 
 #[test]
 fn unknown_backend_and_bad_view_are_clear_errors() {
-    let e = RenderContext::headless(Some("metal3000")).unwrap_err().to_string();
+    let e = "metal3000".parse::<posegrasp::render::Backend>().unwrap_err().to_string();
     assert!(e.contains("metal3000") && e.contains("allowed"), "{e}");
+    assert_eq!("GLES".parse::<posegrasp::render::Backend>().unwrap(), posegrasp::render::Backend::Gl);
     let e = View::parse("side").unwrap_err().to_string();
     assert!(e.contains("side") && e.contains("stereo"), "{e}");
     // A scene whose [render] section is out of range names the field.

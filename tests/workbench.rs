@@ -128,7 +128,7 @@ fn snapshot(name: &str, img: &image::RgbaImage) {
 
 #[test]
 fn the_window_renders_offscreen_and_a_selected_grasp_changes_its_pixels() {
-    let gpu = match headless_gpu(Some("gl")) {
+    let gpu = match headless_gpu(Some(posegrasp::render::Backend::Gl)) {
         Ok(g) => g,
         Err(e) => panic!("a GL adapter is needed (Mesa's llvmpipe): {e}"),
     };

@@ -18,7 +18,7 @@ use std::sync::Arc;
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// A headless GPU for the workbench on `backend` (see [`crate::render::backends_for`]).
-pub fn headless_gpu(backend: Option<&str>) -> Result<Gpu, RenderError> {
+pub fn headless_gpu(backend: Option<crate::render::Backend>) -> Result<Gpu, RenderError> {
     let ctx: &'static RenderContext = Box::leak(Box::new(RenderContext::headless(backend)?));
     let renderer = egui_wgpu::Renderer::new(
         &ctx.device,

@@ -144,7 +144,7 @@ pub fn trials_csv(records: &[TrialRecord]) -> String {
         let clearance = |p: &str| opt(r.paths.iter().find(|o| o.planner == p).and_then(|o| o.clearance_m));
         let common_tail = format!(
             "{},{},{},{},{},{},{},{}",
-            r.decision.as_deref().unwrap_or(""),
+            r.decision.map_or("", |d| d.as_str()),
             r.points,
             r.pixel_noise_px,
             r.outlier_fraction,

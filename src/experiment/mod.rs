@@ -41,7 +41,7 @@ pub mod files;
 pub mod plots;
 pub mod summary;
 
-use crate::analysis::pose_error;
+use crate::analysis::{pose_error, Decision};
 use crate::control::Control;
 use crate::estimation::{icp, IcpVariant, Particle};
 use crate::geometry::Symmetry;
@@ -299,8 +299,8 @@ pub struct TrialRecord {
     pub base_error: ErrorArray,
     /// Why the pipeline stopped (then no strategy ran), e.g. too few visible points.
     pub error: Option<String>,
-    /// The verdict's decision (`grasp`, `observe_again`, `no_fit`).
-    pub decision: Option<String>,
+    /// The verdict's decision (written `grasp`, `observe_again`, `no_fit`).
+    pub decision: Option<Decision>,
     pub position_std_m: Option<f64>,
     pub rotation_std_2_deg: Option<f64>,
     /// Credible level of the truth in the particle set (position, orientation): the truth is in
@@ -455,7 +455,7 @@ fn trial_pipeline(
     );
     let model = &scene.model;
     let truth = scene.true_pose;
-    record.decision = Some(an.verdict.decision.as_str().to_string());
+    record.decision = Some(an.verdict.decision);
     record.position_std_m = Some(an.verdict.position_std_m);
     record.rotation_std_2_deg = Some(an.verdict.rotation_std_2_deg);
     let (cp, co) = credible_levels(&est.particles, &an.mean, &truth, &model.symmetry);

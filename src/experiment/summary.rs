@@ -10,6 +10,7 @@
 //! the two succeeds is a fair coin, and the two-sided p-value is that of the binomial tail.
 
 use super::{ExperimentParams, Strategy, TrialRecord};
+use crate::analysis::Decision;
 use crate::estimation::IcpVariant;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -82,7 +83,7 @@ pub struct StrategySummary {
 /// Success of each strategy among the trials with one verdict.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VerdictSummary {
-    pub decision: String,
+    pub decision: Decision,
     pub trials: usize,
     pub strategies: BTreeMap<String, Rate>,
 }
@@ -211,13 +212,14 @@ pub fn summarise(
             }
         })
         .collect::<Vec<_>>();
-    let mut decisions: Vec<String> = ok.iter().filter_map(|r| r.decision.clone()).collect();
-    decisions.sort();
+    // In the order of their names, as the summary has always listed them.
+    let mut decisions: Vec<Decision> = ok.iter().filter_map(|r| r.decision).collect();
+    decisions.sort_by_key(|d| d.as_str());
     decisions.dedup();
     let by_verdict = decisions
         .into_iter()
         .map(|d| {
-            let these: Vec<&&TrialRecord> = ok.iter().filter(|r| r.decision.as_deref() == Some(d.as_str())).collect();
+            let these: Vec<&&TrialRecord> = ok.iter().filter(|r| r.decision == Some(d)).collect();
             let strategies = Strategy::ALL
                 .into_iter()
                 .map(|s| {

@@ -43,22 +43,46 @@ impl fmt::Debug for RenderContext {
     }
 }
 
-/// Backends for a setting: `Some("gl")`, `Some("vulkan")`, `Some("all")`, or `None` (then
-/// `WGPU_BACKEND`, then all).
-pub fn backends_for(setting: Option<&str>) -> Result<wgpu::Backends, RenderError> {
-    match setting.map(|s| s.trim().to_ascii_lowercase()) {
-        Some(s) if s == "gl" || s == "gles" || s == "opengl" => Ok(wgpu::Backends::GL),
-        Some(s) if s == "vulkan" || s == "vk" => Ok(wgpu::Backends::VULKAN),
-        Some(s) if s == "all" => Ok(wgpu::Backends::GL | wgpu::Backends::VULKAN),
-        Some(other) => Err(RenderError::UnknownBackend(other)),
-        None => Ok(wgpu::Backends::from_env().unwrap_or(wgpu::Backends::GL | wgpu::Backends::VULKAN)),
+/// The graphics API to render with: a scene's `[render] backend` (`gl`, `vulkan`, `all`) or
+/// `--backend` (which also takes `gles`, `opengl` and `vk`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Backend {
+    /// OpenGL (ES) through EGL: Mesa's llvmpipe on a machine without a GPU.
+    Gl,
+    /// Vulkan: lavapipe on a machine without a GPU.
+    Vulkan,
+    /// Whichever adapter either offers.
+    All,
+}
+
+impl std::str::FromStr for Backend {
+    type Err = RenderError;
+
+    fn from_str(s: &str) -> Result<Self, RenderError> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "gl" | "gles" | "opengl" => Ok(Backend::Gl),
+            "vulkan" | "vk" => Ok(Backend::Vulkan),
+            "all" => Ok(Backend::All),
+            _ => Err(RenderError::UnknownBackend(s.to_string())),
+        }
+    }
+}
+
+/// wgpu's backends for a setting; `None`: `WGPU_BACKEND`, else all.
+pub fn backends_for(setting: Option<Backend>) -> wgpu::Backends {
+    match setting {
+        Some(Backend::Gl) => wgpu::Backends::GL,
+        Some(Backend::Vulkan) => wgpu::Backends::VULKAN,
+        Some(Backend::All) => wgpu::Backends::GL | wgpu::Backends::VULKAN,
+        None => wgpu::Backends::from_env().unwrap_or(wgpu::Backends::GL | wgpu::Backends::VULKAN),
     }
 }
 
 impl RenderContext {
     /// An offscreen context on the chosen backend (see [`backends_for`]).
-    pub fn headless(backend: Option<&str>) -> Result<Self, RenderError> {
-        let backends = backends_for(backend)?;
+    pub fn headless(backend: Option<Backend>) -> Result<Self, RenderError> {
+        let backends = backends_for(backend);
         let desc = wgpu::InstanceDescriptor { backends, ..wgpu::InstanceDescriptor::new_without_display_handle() };
         let instance = wgpu::Instance::new(desc);
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
@@ -72,11 +96,11 @@ impl RenderContext {
     /// A context whose adapter presents to `window`, with that window's surface. `display` is the
     /// windowing system's display (winit's `OwnedDisplayHandle`; GL needs it to present).
     pub fn with_window(
-        backend: Option<&str>,
+        backend: Option<Backend>,
         display: impl wgpu::rwh::HasDisplayHandle + fmt::Debug + Send + Sync + 'static,
         window: impl Into<wgpu::SurfaceTarget<'static>>,
     ) -> Result<(Self, wgpu::Surface<'static>), RenderError> {
-        let backends = backends_for(backend)?;
+        let backends = backends_for(backend);
         let desc = wgpu::InstanceDescriptor {
             backends,
             ..wgpu::InstanceDescriptor::new_with_display_handle(Box::new(display))

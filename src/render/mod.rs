@@ -25,7 +25,7 @@ pub mod renderer;
 pub mod texture;
 pub mod views;
 
-pub use context::{backends_for, RenderContext, RenderError};
+pub use context::{backends_for, Backend, RenderContext, RenderError};
 pub use renderer::{Frame, LineBatch, MeshBatch, Rendered, Renderer};
 
 /// Colour target format (sRGB: shaders write linear colour).

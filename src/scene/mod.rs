@@ -68,7 +68,7 @@ pub struct RenderSpec {
     pub eye: Option<[f64; 3]>,
     pub look_at: Option<[f64; 3]>,
     /// `gl`, `vulkan` or `all`; default `WGPU_BACKEND`, else all.
-    pub backend: Option<String>,
+    pub backend: Option<crate::render::Backend>,
     /// How particles are drawn: `frames`, `ghosts` (translucent copies of the object),
     /// `wireframe` (the object's edges) or `points` (their positions).
     pub particles: ParticleStyle,
@@ -142,11 +142,6 @@ impl RenderSpec {
         if let (Some(e), Some(t)) = (self.eye, self.look_at) {
             if (Vector3::from(e) - Vector3::from(t)).norm() < 1e-9 {
                 return Err(ParamError::new("render.look_at", format!("{t:?}"), "a point other than render.eye"));
-            }
-        }
-        if let Some(b) = &self.backend {
-            if !["gl", "vulkan", "all"].contains(&b.as_str()) {
-                return Err(ParamError::new("render.backend", b, "gl, vulkan or all"));
             }
         }
         Ok(())
