@@ -237,7 +237,7 @@ fn likelihood_colours_run_from_red_to_blue() {
 #[test]
 fn unknown_backend_and_bad_view_are_clear_errors() {
     let e = "metal3000".parse::<posegrasp::render::Backend>().unwrap_err().to_string();
-    assert!(e.contains("metal3000") && e.contains("allowed"), "{e}");
+    assert!(e.contains("metal3000") && e.contains("gl, vulkan or all"), "{e}");
     assert_eq!("GLES".parse::<posegrasp::render::Backend>().unwrap(), posegrasp::render::Backend::Gl);
     let e = View::parse("side").unwrap_err().to_string();
     assert!(e.contains("side") && e.contains("stereo"), "{e}");

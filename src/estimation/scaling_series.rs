@@ -315,8 +315,7 @@ const POLISH_STARTS: usize = 4;
 /// a likelihood ratio below 1/1000) are not added to the final cover.
 const MODE_POTENTIAL_RANGE: f64 = 13.815510557964274;
 
-/// Largest coordinate magnitude accepted in a cloud (m).
-pub const MAX_COORDINATE_M: f64 = 1e6;
+pub use crate::geometry::MAX_COORDINATE_M;
 /// Largest ratio of a cloud's extent to the model's bounding radius accepted by the filter.
 pub const MAX_CLOUD_TO_MODEL: f64 = 1e4;
 

@@ -25,8 +25,8 @@ pub enum ExperimentError {
     Incomplete { have: usize, want: usize, missing: String },
     #[error("merge: no directories given")]
     Empty,
-    #[error("plot {path}: {message}")]
-    Plot { path: String, message: String },
+    #[error("{0}")]
+    Plot(#[from] super::plots::PlotError),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> ExperimentError + '_ {

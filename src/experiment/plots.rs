@@ -3,12 +3,19 @@
 //! intervals, the credible regions' calibration curve, ICP failure against the number of
 //! points, and the paths' clearance to the true object.
 
-use super::files::ExperimentError;
 use super::summary::{Rate, Summary};
 use super::TrialRecord;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::{Path, PathBuf};
+
+/// A plot that could not be drawn or written.
+#[derive(Debug, thiserror::Error)]
+#[error("plot {path}: {message}")]
+pub struct PlotError {
+    pub path: String,
+    pub message: String,
+}
 
 const SIZE: (u32, u32) = (900, 600);
 const BLUE: RGBColor = RGBColor(46, 103, 178);
@@ -32,9 +39,9 @@ type DrawResult = Result<(), Box<dyn std::error::Error>>;
 fn png(
     path: &Path,
     draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> DrawResult,
-) -> Result<PathBuf, ExperimentError> {
+) -> Result<PathBuf, PlotError> {
     register_font();
-    let err = |message: String| ExperimentError::Plot { path: path.display().to_string(), message };
+    let err = |message: String| PlotError { path: path.display().to_string(), message };
     let mut buf = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
@@ -114,7 +121,7 @@ fn category_label(labels: &[String], x: f64) -> String {
 }
 
 /// Writes the four plots into `dir`.
-pub fn write_plots(dir: &Path, s: &Summary, records: &[TrialRecord]) -> Result<Vec<PathBuf>, ExperimentError> {
+pub fn write_plots(dir: &Path, s: &Summary, records: &[TrialRecord]) -> Result<Vec<PathBuf>, PlotError> {
     Ok(vec![
         png(&dir.join("success.png"), |root| success(root, s))?,
         png(&dir.join("calibration.png"), |root| calibration(root, s))?,

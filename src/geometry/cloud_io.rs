@@ -34,7 +34,7 @@ pub fn load_cloud(path: &Path) -> Result<Vec<Vector3<f64>>, FileError> {
     if let Some(i) = points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
         return Err(FileError::malformed(path, format!("point {i} has a non-finite coordinate")));
     }
-    let limit = crate::estimation::scaling_series::MAX_COORDINATE_M;
+    let limit = super::MAX_COORDINATE_M;
     if let Some(i) = points.iter().position(|p| p.amax() > limit) {
         return Err(FileError::malformed(
             path,

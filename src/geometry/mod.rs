@@ -16,6 +16,9 @@ pub mod symmetry;
 pub use mesh::{Closest, MeshQuery, TriMesh};
 pub use symmetry::Symmetry;
 
+/// Largest coordinate magnitude accepted in a cloud or by the filter (m).
+pub const MAX_COORDINATE_M: f64 = 1e6;
+
 use nalgebra::Vector3;
 use rand::Rng;
 use std::sync::Arc;

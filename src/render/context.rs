@@ -5,6 +5,7 @@
 //! offscreen rendering uses GL through EGL (surfaceless) or Vulkan, which on a machine without a
 //! GPU are Mesa's llvmpipe and lavapipe. When no adapter exists the error says what to install.
 
+pub use crate::scene::Backend;
 use std::fmt;
 
 /// Why rendering cannot start or failed.
@@ -16,8 +17,6 @@ pub enum RenderError {
          Vulkan/lavapipe), or choose another backend with --backend or WGPU_BACKEND ({detail})"
     )]
     NoAdapter { backends: String, detail: String },
-    #[error("unknown backend '{0}': allowed gl, vulkan, all")]
-    UnknownBackend(String),
     #[error("the graphics device could not be created: {0}")]
     Device(String),
     #[error("reading the rendered image back failed: {0}")]
@@ -40,32 +39,6 @@ pub struct RenderContext {
 impl fmt::Debug for RenderContext {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.describe())
-    }
-}
-
-/// The graphics API to render with: a scene's `[render] backend` (`gl`, `vulkan`, `all`) or
-/// `--backend` (which also takes `gles`, `opengl` and `vk`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Backend {
-    /// OpenGL (ES) through EGL: Mesa's llvmpipe on a machine without a GPU.
-    Gl,
-    /// Vulkan: lavapipe on a machine without a GPU.
-    Vulkan,
-    /// Whichever adapter either offers.
-    All,
-}
-
-impl std::str::FromStr for Backend {
-    type Err = RenderError;
-
-    fn from_str(s: &str) -> Result<Self, RenderError> {
-        match s.trim().to_ascii_lowercase().as_str() {
-            "gl" | "gles" | "opengl" => Ok(Backend::Gl),
-            "vulkan" | "vk" => Ok(Backend::Vulkan),
-            "all" => Ok(Backend::All),
-            _ => Err(RenderError::UnknownBackend(s.to_string())),
-        }
     }
 }
 

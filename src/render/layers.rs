@@ -1,8 +1,45 @@
-//! What a 3-D view draws: one switch per layer (the workbench's layer toggles), and the set each
-//! of the paper's views draws by default (the figures of `posegrasp render` and `run`).
+//! Which picture of a run ([`View`]), what a 3-D view draws — one switch per layer (the
+//! workbench's layer toggles) — and the set each of the paper's views draws by default (the
+//! figures of `posegrasp render` and `run`).
 
-use super::views::View;
+use super::context::RenderError;
 pub use crate::scene::ParticleStyle;
+
+/// Which picture of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum View {
+    /// Left and right images side by side, with the overlays.
+    Stereo,
+    Left,
+    Right,
+    /// The whole scene.
+    Overview,
+    /// Close-up of the particles, principal axes and ellipsoid.
+    Particles,
+    /// Close-up of the grasp candidates.
+    Grasps,
+    /// The robot and its reaching path.
+    Path,
+}
+
+impl View {
+    pub fn parse(s: &str) -> Result<Self, RenderError> {
+        Ok(match s {
+            "stereo" => View::Stereo,
+            "left" => View::Left,
+            "right" => View::Right,
+            "3d" | "overview" => View::Overview,
+            "particles" => View::Particles,
+            "grasps" => View::Grasps,
+            "path" => View::Path,
+            _ => {
+                return Err(RenderError::Invalid(format!(
+                    "view '{s}': allowed stereo, left, right, 3d (overview), particles, grasps, path"
+                )))
+            }
+        })
+    }
+}
 
 /// Which grasp candidates are drawn as ghosts (the chosen one is always drawn, solid).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

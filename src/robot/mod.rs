@@ -4,8 +4,11 @@
 pub mod collision;
 pub mod ik;
 pub mod model;
+pub mod report;
+pub mod search;
 pub mod shape;
 
 pub use ik::{solve_ik, IkParams, IkResult};
-pub use model::{Chain, JointKind, MeshSearch, RobotError, RobotModel};
+pub use model::{Chain, JointKind, RobotError, RobotModel};
+pub use search::MeshSearch;
 pub use shape::{GeometrySpec, ShapeSpec};

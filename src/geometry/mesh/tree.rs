@@ -332,8 +332,8 @@ impl TriMesh {
             let mut lim = reach2(best.d2);
             let mut limf = up(lim).next_up();
             // Entries: a child and its box distance. Each level pops one entry and pushes at most
-            // WIDTH, so the depth test above keeps the stack within its 64 entries (1 KB; the
-            // 4 KB array of a 256-entry stack cost ≈ 5 % of a dense-mesh run to zero).
+            // WIDTH, so the depth test above keeps the stack within its 64 entries (1 KB, small
+            // enough to set up per query; see docs/performance.md).
             let mut stack = [(Child::Empty, 0f32); WIDE_STACK];
             stack[0] = (Child::Inner(0), 0f32);
             let mut top = 1usize;

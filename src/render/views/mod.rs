@@ -18,7 +18,6 @@
 //! Files: `graphics` (the tessellated scene), `frame3d` (the 3-D frame and its layers), `figures`
 //! (captures, silhouettes, the stereo view, images), `paint` (what is painted on images after).
 
-use super::context::RenderError;
 use crate::analysis::Analysis;
 use crate::estimation::Particle;
 use crate::grasp::GraspReport;
@@ -30,6 +29,7 @@ mod frame3d;
 mod graphics;
 mod paint;
 
+pub use crate::render::layers::View;
 pub use figures::{write_depth_png, Figures, RenderedCaptures, StereoBase};
 use frame3d::*;
 pub use frame3d::{drawn_grasps, frame_3d, likelihood_levels, view_camera};
@@ -43,42 +43,6 @@ pub use paint::{paint_colour_bar, paint_mask_outline, side_by_side};
 pub enum Eye {
     Left,
     Right,
-}
-
-/// Which picture of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum View {
-    /// Left and right images side by side, with the overlays.
-    Stereo,
-    Left,
-    Right,
-    /// The whole scene.
-    Overview,
-    /// Close-up of the particles, principal axes and ellipsoid.
-    Particles,
-    /// Close-up of the grasp candidates.
-    Grasps,
-    /// The robot and its reaching path.
-    Path,
-}
-
-impl View {
-    pub fn parse(s: &str) -> Result<Self, RenderError> {
-        Ok(match s {
-            "stereo" => View::Stereo,
-            "left" => View::Left,
-            "right" => View::Right,
-            "3d" | "overview" => View::Overview,
-            "particles" => View::Particles,
-            "grasps" => View::Grasps,
-            "path" => View::Path,
-            _ => {
-                return Err(RenderError::Invalid(format!(
-                    "view '{s}': allowed stereo, left, right, 3d (overview), particles, grasps, path"
-                )))
-            }
-        })
-    }
 }
 
 /// What a run produced, as the views need it (any part may be missing).

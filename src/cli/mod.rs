@@ -1,0 +1,255 @@
+//! The command line's arguments (clap) and the commands that need more than a few lines:
+//! `experiment` and `stereo`.
+
+use clap::{Parser, Subcommand};
+use nalgebra::Vector3;
+use std::path::PathBuf;
+
+mod experiment;
+mod stereo;
+
+pub(crate) use experiment::experiment;
+pub(crate) use stereo::{stereo, StereoArgs};
+
+#[derive(Parser)]
+#[command(
+    name = "posegrasp",
+    version,
+    about = "Grasping objects localized from uncertain point clouds (Saut et al. 2014)"
+)]
+pub(crate) struct Cli {
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, global = true)]
+    pub(crate) threads: Option<usize>,
+    #[command(subcommand)]
+    pub(crate) command: Command,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum Command {
+    /// Open the interactive workbench on a scene (default: the bundled box_front).
+    Gui {
+        /// Scene file (TOML).
+        scene: Option<PathBuf>,
+        /// Draw the whole window once offscreen into this PNG and exit (no display needed).
+        #[arg(long)]
+        screenshot: Option<PathBuf>,
+        /// Window size, WxH.
+        #[arg(long, value_parser = parse_size, default_value = "1600x1000")]
+        size: (u32, u32),
+        /// Set a parameter before running, `section.field=value` (TOML value), repeatable.
+        #[arg(long = "set")]
+        set: Vec<String>,
+        /// Central view of the screenshot: 3d, stereo or both.
+        #[arg(long, default_value = "both")]
+        tab: String,
+        /// gl, vulkan or all (the screenshot's device; default: WGPU_BACKEND, all).
+        #[arg(long)]
+        backend: Option<posegrasp::render::Backend>,
+    },
+    /// Run every stage on a scene and write report.json and particles.csv into --out.
+    Run {
+        scene: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Override the scene's seed.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Do not write the figures (stereo.png, overview.png, …).
+        #[arg(long)]
+        no_figures: bool,
+        /// Graphics backend for the figures: gl, vulkan or all (default: the scene's, WGPU_BACKEND, all).
+        #[arg(long)]
+        backend: Option<posegrasp::render::Backend>,
+    },
+    /// Run a scene and render one view of it offscreen into a PNG.
+    Render {
+        scene: PathBuf,
+        /// stereo | left | right | 3d | particles | grasps | path
+        #[arg(long, default_value = "3d")]
+        view: String,
+        /// Image size WxH of the 3-D views (the stereo views use the cameras' size).
+        #[arg(long, value_parser = parse_size)]
+        size: Option<(u32, u32)>,
+        /// Only the raw camera capture (left/right), and its depth as <out>.depth.png (16-bit mm).
+        #[arg(long)]
+        raw: bool,
+        #[arg(long)]
+        seed: Option<u64>,
+        /// gl, vulkan or all (default: the scene's, WGPU_BACKEND, all).
+        #[arg(long)]
+        backend: Option<posegrasp::render::Backend>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Estimate the pose distribution of a model from a point cloud file (stages 3–4).
+    Estimate {
+        /// Mesh file (obj, stl, ply, off) or primitive: box:X,Y,Z | cylinder:R,H | sphere:R (metres).
+        #[arg(long)]
+        model: String,
+        /// Point cloud (ply, pcd, xyz, csv, txt, off), same frame and unit (metres) as the model's pose.
+        #[arg(long)]
+        cloud: PathBuf,
+        /// Sensor position for the visible-surface constraint.
+        #[arg(long, value_parser = parse_vec3, conflicts_with = "no_visibility")]
+        viewpoint: Option<Vector3<f64>>,
+        /// Switch the visibility constraint off (e.g. tactile data).
+        #[arg(long)]
+        no_visibility: bool,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Mesh scale (e.g. 0.001 for millimetres).
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+        /// Cloud scale (e.g. 0.001 for a cloud in millimetres); the viewpoint stays in metres.
+        #[arg(long, default_value_t = 1.0)]
+        cloud_scale: f64,
+        /// Declare a continuous symmetry axis of a mesh (model frame), e.g. 0,0,1.
+        #[arg(long, value_parser = parse_vec3)]
+        symmetry_axis: Option<Vector3<f64>>,
+        /// TOML file with [filter] and/or [analysis] tables overriding the defaults.
+        #[arg(long)]
+        params: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Load a URDF and print its joints and every link's world pose at a configuration (JSON).
+    Robot {
+        urdf: PathBuf,
+        /// Roots searched for `package://name/…` meshes (repeatable).
+        #[arg(long = "package-path")]
+        package_path: Vec<PathBuf>,
+        /// Joint values, `name=value,…` (rad or m); unspecified joints are 0.
+        #[arg(long, default_value = "")]
+        joints: String,
+    },
+    /// Monte-Carlo grasp trials: execute each strategy's grasp on the true pose and write
+    /// trials.csv, summary.json and plots into --out; `experiment merge DIR… --out DIR` merges
+    /// slices.
+    Experiment(ExperimentCli),
+    /// Perceive a stereo pair (paper §5.1): segment the object, match features along epipolar
+    /// lines, triangulate; writes the cloud (PLY, XYZ by extension) for `posegrasp estimate`.
+    Stereo {
+        #[arg(long)]
+        left: PathBuf,
+        #[arg(long)]
+        right: PathBuf,
+        /// Calibration: our TOML, OpenCV's stereo YAML, the left ROS camera_info YAML (with
+        /// --calibration-right), or a scene file (its [cameras]).
+        #[arg(long)]
+        calibration: PathBuf,
+        /// The right camera's ROS camera_info YAML (then --calibration is the left one's).
+        #[arg(long)]
+        calibration_right: Option<PathBuf>,
+        /// The object's rectangle in the left image, x,y,w,h (pixels).
+        #[arg(long, conflicts_with = "mask")]
+        roi: Option<String>,
+        /// Object masks instead of a rectangle: the left mask PNG (non-zero = object); the right
+        /// one with --mask-right.
+        #[arg(long, requires = "mask_right")]
+        mask: Option<PathBuf>,
+        #[arg(long)]
+        mask_right: Option<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// Both images with the mask outlines, the matches as lines and the rejected candidates in grey.
+        #[arg(long)]
+        figure: Option<PathBuf>,
+        /// Counts and matches as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
+    /// Time the hot stages and print how they scale.
+    Bench {
+        /// Fewer repetitions (for a smoke test).
+        #[arg(long)]
+        quick: bool,
+        /// Also write the numbers as JSON.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Run only the cases whose name contains this text (e.g. `mesh`, `grasp`, `planning`,
+        /// `render`).
+        #[arg(long)]
+        only: Option<String>,
+    },
+}
+
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub(crate) struct ExperimentCli {
+    #[command(subcommand)]
+    pub(crate) merge: Option<ExperimentSub>,
+    #[command(flatten)]
+    pub(crate) run: ExperimentRun,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum ExperimentSub {
+    /// Merge slices (their --out directories) into the summary one run of all trials gives.
+    Merge {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// Summarise even when some trials are missing.
+        #[arg(long)]
+        partial: bool,
+        #[arg(long)]
+        no_plots: bool,
+    },
+}
+
+#[derive(clap::Args)]
+pub(crate) struct ExperimentRun {
+    /// Scene file (TOML): the trials' base.
+    #[arg(required = true)]
+    pub(crate) scene: Option<PathBuf>,
+    /// Number of trials N (default 100).
+    #[arg(long)]
+    pub(crate) trials: Option<usize>,
+    #[arg(long, required = true)]
+    pub(crate) out: Option<PathBuf>,
+    /// What varies besides the sensor noise: pose, noise, points, outliers, calibration
+    /// (comma-separated; default pose).
+    #[arg(long)]
+    pub(crate) vary: Option<String>,
+    /// Run trials A to B−1 of the N only (a job-array task), `A..B`.
+    #[arg(long)]
+    pub(crate) slice: Option<String>,
+    /// Trials run in parallel (results identical to a sequential run).
+    #[arg(long, default_value_t = 1)]
+    pub(crate) jobs: usize,
+    /// TOML file of experiment parameters (position_box_m, yaw_range_deg, camera_error, …).
+    #[arg(long)]
+    pub(crate) config: Option<PathBuf>,
+    /// `section.field=value`: a scene parameter, or `experiment.field=value` (repeatable).
+    #[arg(long = "set")]
+    pub(crate) set: Vec<String>,
+    /// Skip the reach planning (and the path checks).
+    #[arg(long)]
+    pub(crate) no_planning: bool,
+    #[arg(long)]
+    pub(crate) no_plots: bool,
+}
+
+pub(crate) fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("{s:?}: expected x,y,z"))?;
+    if v.len() != 3 || !v.iter().all(|c| c.is_finite()) {
+        return Err(format!("{s:?}: expected three finite numbers x,y,z"));
+    }
+    Ok(Vector3::new(v[0], v[1], v[2]))
+}
+
+pub(crate) fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("{s:?}: expected WIDTHxHEIGHT, e.g. 1280x720"))?;
+    let w: u32 = w.trim().parse().map_err(|_| format!("{s:?}: the width is not a whole number"))?;
+    let h: u32 = h.trim().parse().map_err(|_| format!("{s:?}: the height is not a whole number"))?;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(format!("{s:?}: width and height must be 16 to 8192 pixels"));
+    }
+    Ok((w, h))
+}
