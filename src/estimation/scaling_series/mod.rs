@@ -81,127 +81,18 @@ use super::measurement::{MeasurementModel, Scratch};
 use crate::control::Control;
 use crate::geometry::ObjectModel;
 use crate::math::{derive_seed, pose, sample_in_neighbourhood, Delta, Pose};
-use crate::params::{count_in_range, in_range_open_low, ParamError};
+use crate::params::ParamError;
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
-/// Scaling Series parameters (`[filter]` in a scene). Defaults are the paper's (Appendix A).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ScalingSeriesParams {
-    /// Number of iterations N.
-    pub iterations: usize,
-    /// Particles sampled per δ-neighbourhood M.
-    pub particles_per_neighbourhood: usize,
-    /// Position radius of V₀ (m): √3 × 0.1 m.
-    pub initial_radius_m: f64,
-    /// Orientation radius of V₀ (degrees): 180 = every orientation.
-    pub initial_radius_deg: f64,
-    /// Terminal position radius δ*,pos (m): √3 × 1 mm.
-    pub final_radius_m: f64,
-    /// Terminal orientation radius δ*,rot (degrees): 0.1°.
-    pub final_radius_deg: f64,
-    /// Sensor noise standard deviation per world axis (m), the diagonal of C^{1/2}.
-    pub noise_sigma_m: [f64; 3],
-    /// Fraction of the measurements kept by the trimmed likelihood (the paper's 80 %).
-    pub inlier_fraction: f64,
-    /// Visible-surface constraint of Eq. 4 (off e.g. for tactile data).
-    pub visibility: bool,
-    /// Most neighbourhoods kept by pruning at each iteration (bounds the cost).
-    pub max_neighbourhoods: usize,
-    /// Clouds larger than this are reduced by farthest-point sampling.
-    pub max_points: usize,
-    /// Keep the orientation radius for the next iteration when pruning saturates at
-    /// `max_neighbourhoods` and most kept centres have no other within the next orientation
-    /// radius, so that a posterior wider than the cap can tile keeps its width instead of
-    /// collapsing (see the module docs).
-    pub hold_when_scattered: bool,
-    /// η of the mesh distance tolerance: iteration n computes mesh distances within a factor
-    /// (1 + τₙ) of exact, τₙ = min(0.5, η·Tₙ / U_ref) with U_ref the best potential of the
-    /// previous iteration (at least 1), exact below τ = 0.002 and in the first and final
-    /// weighting. A particle's log-weight then moves by at most about η·U/U_ref. 0: always
-    /// exact. Analytic shapes are always exact.
-    pub distance_tolerance: f64,
-    /// k₀: the iterations weigh only the first k₀ of the N measurements (farthest-point order),
-    /// the number the temperature schedule is made for; all N weigh the final particle set at
-    /// T = 1. 0: all N in every iteration (see the module docs).
-    pub search_points: usize,
-    /// Mode search before the final cover and polish of the most likely particle (see
-    /// [`super::refine`]). Default (`None`): on without the visibility constraint — tactile
-    /// points on every side determine the pose, so the likelihood's mode is well defined — and
-    /// off with it, where a partial view leaves the likelihood flat along the face (the paper's
-    /// Fig. 2) and its mode means little.
-    pub refine_mode: Option<bool>,
-    /// Centre of V₀ (world, m); default: the cloud's barycentre.
-    pub initial_position: Option<[f64; 3]>,
-}
+mod cloud;
+mod params;
 
-impl Default for ScalingSeriesParams {
-    fn default() -> Self {
-        Self {
-            iterations: 35,
-            particles_per_neighbourhood: 15,
-            initial_radius_m: 3f64.sqrt() * 0.1,
-            initial_radius_deg: 180.0,
-            final_radius_m: 3f64.sqrt() * 0.001,
-            final_radius_deg: 0.1,
-            noise_sigma_m: [0.005; 3],
-            inlier_fraction: 0.8,
-            visibility: true,
-            max_neighbourhoods: 150,
-            max_points: 64,
-            hold_when_scattered: true,
-            distance_tolerance: 0.05,
-            search_points: 20,
-            refine_mode: None,
-            initial_position: None,
-        }
-    }
-}
-
-impl ScalingSeriesParams {
-    pub fn validate(&self) -> Result<(), ParamError> {
-        count_in_range("filter.iterations", self.iterations, 1, 1000)?;
-        count_in_range("filter.particles_per_neighbourhood", self.particles_per_neighbourhood, 1, 10_000)?;
-        in_range_open_low("filter.initial_radius_m", self.initial_radius_m, 0.0, 10.0)?;
-        in_range_open_low("filter.initial_radius_deg", self.initial_radius_deg, 0.0, 180.0)?;
-        in_range_open_low("filter.final_radius_m", self.final_radius_m, 0.0, self.initial_radius_m)?;
-        in_range_open_low("filter.final_radius_deg", self.final_radius_deg, 0.0, self.initial_radius_deg)?;
-        for (k, s) in self.noise_sigma_m.iter().enumerate() {
-            in_range_open_low(&format!("filter.noise_sigma_m[{k}]"), *s, 0.0, 1.0)?;
-        }
-        in_range_open_low("filter.inlier_fraction", self.inlier_fraction, 0.0, 1.0)?;
-        crate::params::in_range("filter.distance_tolerance", self.distance_tolerance, 0.0, 1.0)?;
-        count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;
-        count_in_range("filter.max_points", self.max_points, 3, 10_000_000)?;
-        if self.search_points != 0 && !(3..=10_000_000).contains(&self.search_points) {
-            return Err(ParamError::new(
-                "filter.search_points",
-                self.search_points,
-                "0 (off) or an integer in [3, 10000000]",
-            ));
-        }
-        if let Some(p) = self.initial_position {
-            crate::params::finite_vec("filter.initial_position", &p)?;
-        }
-        Ok(())
-    }
-
-    /// Whether the mode search and polish run (`refine_mode`, or its default).
-    pub fn refines(&self) -> bool {
-        self.refine_mode.unwrap_or(!self.visibility)
-    }
-
-    fn delta(&self, n: usize) -> Delta {
-        let s = n as f64 / self.iterations as f64;
-        let d0 = Delta { pos: self.initial_radius_m, rot: self.initial_radius_deg.to_radians() };
-        let d1 = Delta { pos: self.final_radius_m, rot: self.final_radius_deg.to_radians() };
-        Delta { pos: d0.pos * (d1.pos / d0.pos).powf(s), rot: d0.rot * (d1.rot / d0.rot).powf(s) }
-    }
-}
+pub use cloud::{barycentre, cloud_radius, farthest_point_subset, reduce_cloud, validate_cloud};
+pub use params::ScalingSeriesParams;
 
 /// One weighted pose hypothesis.
 #[derive(Debug, Clone, PartialEq)]
@@ -282,28 +173,6 @@ pub enum EstimationError {
     Param(#[from] ParamError),
 }
 
-/// Checks a cloud for the filter and ICP: enough finite, non-coincident points.
-pub fn validate_cloud(cloud: &[Vector3<f64>]) -> Result<(), EstimationError> {
-    if cloud.is_empty() {
-        return Err(EstimationError::EmptyCloud);
-    }
-    if let Some(index) = cloud.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
-        return Err(EstimationError::NonFinite { index });
-    }
-    if let Some(index) = cloud.iter().position(|p| p.amax() > MAX_COORDINATE_M) {
-        return Err(EstimationError::OutOfRange { index, value: cloud[index].amax() });
-    }
-    if cloud.len() < 3 {
-        return Err(EstimationError::TooFewPoints { count: cloud.len() });
-    }
-    let c = barycentre(cloud);
-    let spread = cloud.iter().map(|p| (p - c).norm()).fold(0.0, f64::max);
-    if spread < 1e-6 {
-        return Err(EstimationError::Degenerate { spread_m: spread });
-    }
-    Ok(())
-}
-
 /// Draws of distinct basins per iteration from which the mode search descends (`refine_mode`).
 const MODE_STARTS_PER_ITERATION: usize = 3;
 
@@ -318,82 +187,6 @@ const MODE_POTENTIAL_RANGE: f64 = 13.815510557964274;
 pub use crate::geometry::MAX_COORDINATE_M;
 /// Largest ratio of a cloud's extent to the model's bounding radius accepted by the filter.
 pub const MAX_CLOUD_TO_MODEL: f64 = 1e4;
-
-/// Largest distance of a point from the cloud's barycentre (m).
-pub fn cloud_radius(cloud: &[Vector3<f64>]) -> f64 {
-    let c = barycentre(cloud);
-    cloud.iter().map(|p| (p - c).norm()).fold(0.0, f64::max)
-}
-
-/// Mean of the points.
-pub fn barycentre(cloud: &[Vector3<f64>]) -> Vector3<f64> {
-    cloud.iter().sum::<Vector3<f64>>() / cloud.len().max(1) as f64
-}
-
-/// Deterministic farthest-point sampling of `k` points, starting from the point nearest the
-/// barycentre.
-pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f64>> {
-    fps(cloud, k, |_| true)
-}
-
-/// Neighbours whose distance measures how isolated a point is.
-const ISOLATION_NEIGHBOURS: usize = 4;
-
-/// Reduces a cloud to `k` points by farthest-point sampling that passes over isolated points.
-///
-/// Farthest-point order puts the points farthest from everything first — and false stereo matches
-/// floating off the surface are exactly those. So in a cloud larger than `k`, a point is only
-/// taken when the distance to its 4th nearest neighbour is at most max(m + 3·1.4826·MAD, 2.5·m),
-/// with m and MAD the median and median absolute deviation of that distance over an even sample
-/// of up to 256 points (robust while false matches are fewer than half); the floor of 2.5·m keeps
-/// the corners of a sampled surface, whose neighbours all lie on one side (up to 2·m). Clouds of
-/// at most `k` points are returned as they are (the trimmed likelihood deals with their false
-/// matches).
-pub fn reduce_cloud(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f64>> {
-    if cloud.len() <= k || cloud.len() <= 2 * ISOLATION_NEIGHBOURS {
-        return farthest_point_subset(cloud, k);
-    }
-    let kth = |p: &Vector3<f64>| {
-        let mut best = [f64::INFINITY; ISOLATION_NEIGHBOURS + 1];
-        for q in cloud {
-            let d = (q - p).norm_squared();
-            if d < best[ISOLATION_NEIGHBOURS] {
-                let mut i = ISOLATION_NEIGHBOURS;
-                while i > 0 && best[i - 1] > d {
-                    best[i] = best[i - 1];
-                    i -= 1;
-                }
-                best[i] = d;
-            }
-        }
-        // best[0] is the point itself (distance 0).
-        best[ISOLATION_NEIGHBOURS].sqrt()
-    };
-    let stride = cloud.len().div_ceil(256);
-    let mut sample: Vec<f64> = cloud.par_iter().step_by(stride).map(kth).collect();
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let m = median(&mut sample);
-    let mut dev: Vec<f64> = sample.iter().map(|d| (d - m).abs()).collect();
-    let mad = median(&mut dev);
-    let limit = (m + 3.0 * 1.4826 * mad).max(2.5 * m);
-    fps(cloud, k, |p| kth(p) <= limit)
-}
-
-/// Farthest-point sampling of up to `k` points from the point nearest the barycentre, taking only
-/// the points `accept` admits (each candidate is asked once, in farthest-point order).
-fn fps(cloud: &[Vector3<f64>], k: usize, accept: impl Fn(&Vector3<f64>) -> bool) -> Vec<Vector3<f64>> {
-    if cloud.len() <= k {
-        return cloud.to_vec();
-    }
-    let c = barycentre(cloud);
-    let mut order: Vec<usize> = (0..cloud.len()).collect();
-    order.sort_by(|&a, &b| (cloud[a] - c).norm_squared().total_cmp(&(cloud[b] - c).norm_squared()).then(a.cmp(&b)));
-    let Some(first) = order.into_iter().find(|&i| accept(&cloud[i])) else { return Vec::new() };
-    crate::math::farthest_point_order(cloud, first, k, |i| accept(&cloud[i])).into_iter().map(|i| cloud[i]).collect()
-}
 
 /// The even density cover alone (for the tests): see [`cover_map`].
 #[cfg(test)]
@@ -775,102 +568,4 @@ fn run(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn schedule_runs_from_initial_to_terminal_radius() {
-        let p = ScalingSeriesParams::default();
-        let d0 = p.delta(0);
-        let dn = p.delta(p.iterations);
-        assert!((d0.pos - p.initial_radius_m).abs() < 1e-12);
-        assert!((d0.rot - std::f64::consts::PI).abs() < 1e-12);
-        assert!((dn.pos - p.final_radius_m).abs() < 1e-12);
-        assert!((dn.rot.to_degrees() - 0.1).abs() < 1e-9);
-    }
-
-    #[test]
-    fn systematic_prune_keeps_heavy_particles() {
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        let w = [0.0, 0.5, 0.0, 0.5, 0.0];
-        assert_eq!(prune(&w, 5, &mut rng), vec![1, 3]);
-        let flat = [0.25; 4];
-        assert_eq!(prune(&flat, 4, &mut rng), vec![0, 1, 2, 3]);
-        assert_eq!(prune(&flat, 2, &mut rng).len(), 2);
-    }
-
-    #[test]
-    fn even_density_cover_is_even_over_overlaps() {
-        // Two identical centres: the union is one ball, so about M particles survive, not 2M.
-        let c = Pose::identity();
-        let delta = Delta { pos: 0.01, rot: 0.1 };
-        let n: usize = (0..200).map(|it| even_density_cover(&[c, c], delta, 20, 3, it).concat().len()).sum();
-        let mean = n as f64 / 200.0;
-        assert!((mean - 20.0).abs() < 1.5, "mean {mean}");
-    }
-
-    #[test]
-    fn isolation_counts_orientations_without_a_neighbour_in_angle() {
-        // Orientations 10° apart about z (positions far apart: only the angle counts).
-        let poses: Vec<Pose> = (0..5)
-            .map(|i| {
-                let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), (10.0 * i as f64).to_radians());
-                pose(Vector3::new(i as f64, 0.0, 0.0), q)
-            })
-            .collect();
-        assert_eq!(isolated_fraction(&poses, 5f64.to_radians()), 1.0);
-        assert_eq!(isolated_fraction(&poses, 10.5f64.to_radians()), 0.0);
-        let mut pair = poses[..2].to_vec();
-        pair.push(pose(Vector3::zeros(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 1.0)));
-        assert!((isolated_fraction(&pair, 10.5f64.to_radians()) - 1.0 / 3.0).abs() < 1e-12);
-        assert_eq!(isolated_fraction(&poses[..1], 1.0), 0.0);
-    }
-
-    #[test]
-    fn farthest_point_subset_spreads() {
-        let cloud: Vec<_> = (0..100).map(|i| Vector3::new(i as f64 * 0.001, 0.0, 0.0)).collect();
-        let s = farthest_point_subset(&cloud, 3);
-        assert_eq!(s.len(), 3);
-        assert!(s.contains(&cloud[0]) && s.contains(&cloud[99]));
-    }
-
-    #[test]
-    fn the_search_weighs_a_prefix_and_leaves_small_clouds_alone() {
-        assert_eq!(search_count(64, 20), 20);
-        assert_eq!(search_count(15, 20), 15);
-        assert_eq!(search_count(64, 0), 64);
-        // A cloud of at most k₀ points gives the same estimate bit for bit with k₀ = 0.
-        let model = ObjectModel::new(crate::geometry::Shape::Box { half: Vector3::new(0.02, 0.03, 0.04) });
-        let cloud: Vec<_> =
-            (0..20).map(|i| Vector3::new(0.28, -0.025 + 0.0025 * i as f64, 0.01 + 0.003 * (i % 7) as f64)).collect();
-        let view = Some(Vector3::new(0.0, 0.0, 0.2));
-        let on = ScalingSeriesParams { iterations: 12, ..Default::default() };
-        let off = ScalingSeriesParams { search_points: 0, ..on.clone() };
-        let a = scaling_series(&cloud, &model, view, &on, 3, None).unwrap();
-        let b = scaling_series(&cloud, &model, view, &off, 3, None).unwrap();
-        assert_eq!(a.particles, b.particles);
-        assert!(a.iterations.iter().all(|it| it.points == 20));
-        // Impossible values name the field and the allowed values.
-        let bad = ScalingSeriesParams { search_points: 2, ..Default::default() };
-        let err = bad.validate().unwrap_err().to_string();
-        assert!(err.contains("filter.search_points") && err.contains("0 (off)"), "{err}");
-    }
-
-    #[test]
-    fn bad_clouds_are_rejected() {
-        let model = ObjectModel::new(crate::geometry::Shape::Sphere { radius: 0.02 });
-        let p = ScalingSeriesParams::default();
-        let run = |c: &[Vector3<f64>]| scaling_series(c, &model, None, &p, 1, None).map(|_| ());
-        assert_eq!(run(&[]), Err(EstimationError::EmptyCloud));
-        assert_eq!(run(&[Vector3::zeros(), Vector3::x()]), Err(EstimationError::TooFewPoints { count: 2 }));
-        assert_eq!(
-            run(&[Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 0.0), Vector3::x()]),
-            Err(EstimationError::NonFinite { index: 1 })
-        );
-        assert!(matches!(run(&[Vector3::x(); 5]), Err(EstimationError::Degenerate { .. })));
-        let bad = ScalingSeriesParams { iterations: 0, ..Default::default() };
-        let err =
-            scaling_series(&[Vector3::zeros(), Vector3::x(), Vector3::y()], &model, None, &bad, 1, None).unwrap_err();
-        assert!(err.to_string().contains("filter.iterations"), "{err}");
-    }
-}
+mod tests;

@@ -1,0 +1,120 @@
+//! The filter's parameters (`[filter]`): the paper's defaults (Appendix A) and their ranges.
+
+use crate::math::Delta;
+use crate::params::{count_in_range, in_range_open_low, ParamError};
+use serde::{Deserialize, Serialize};
+
+/// Scaling Series parameters (`[filter]` in a scene). Defaults are the paper's (Appendix A).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ScalingSeriesParams {
+    /// Number of iterations N.
+    pub iterations: usize,
+    /// Particles sampled per δ-neighbourhood M.
+    pub particles_per_neighbourhood: usize,
+    /// Position radius of V₀ (m): √3 × 0.1 m.
+    pub initial_radius_m: f64,
+    /// Orientation radius of V₀ (degrees): 180 = every orientation.
+    pub initial_radius_deg: f64,
+    /// Terminal position radius δ*,pos (m): √3 × 1 mm.
+    pub final_radius_m: f64,
+    /// Terminal orientation radius δ*,rot (degrees): 0.1°.
+    pub final_radius_deg: f64,
+    /// Sensor noise standard deviation per world axis (m), the diagonal of C^{1/2}.
+    pub noise_sigma_m: [f64; 3],
+    /// Fraction of the measurements kept by the trimmed likelihood (the paper's 80 %).
+    pub inlier_fraction: f64,
+    /// Visible-surface constraint of Eq. 4 (off e.g. for tactile data).
+    pub visibility: bool,
+    /// Most neighbourhoods kept by pruning at each iteration (bounds the cost).
+    pub max_neighbourhoods: usize,
+    /// Clouds larger than this are reduced by farthest-point sampling.
+    pub max_points: usize,
+    /// Keep the orientation radius for the next iteration when pruning saturates at
+    /// `max_neighbourhoods` and most kept centres have no other within the next orientation
+    /// radius, so that a posterior wider than the cap can tile keeps its width instead of
+    /// collapsing (see the module docs).
+    pub hold_when_scattered: bool,
+    /// η of the mesh distance tolerance: iteration n computes mesh distances within a factor
+    /// (1 + τₙ) of exact, τₙ = min(0.5, η·Tₙ / U_ref) with U_ref the best potential of the
+    /// previous iteration (at least 1), exact below τ = 0.002 and in the first and final
+    /// weighting. A particle's log-weight then moves by at most about η·U/U_ref. 0: always
+    /// exact. Analytic shapes are always exact.
+    pub distance_tolerance: f64,
+    /// k₀: the iterations weigh only the first k₀ of the N measurements (farthest-point order),
+    /// the number the temperature schedule is made for; all N weigh the final particle set at
+    /// T = 1. 0: all N in every iteration (see the module docs).
+    pub search_points: usize,
+    /// Mode search before the final cover and polish of the most likely particle (see
+    /// [`super::refine`]). Default (`None`): on without the visibility constraint — tactile
+    /// points on every side determine the pose, so the likelihood's mode is well defined — and
+    /// off with it, where a partial view leaves the likelihood flat along the face (the paper's
+    /// Fig. 2) and its mode means little.
+    pub refine_mode: Option<bool>,
+    /// Centre of V₀ (world, m); default: the cloud's barycentre.
+    pub initial_position: Option<[f64; 3]>,
+}
+
+impl Default for ScalingSeriesParams {
+    fn default() -> Self {
+        Self {
+            iterations: 35,
+            particles_per_neighbourhood: 15,
+            initial_radius_m: 3f64.sqrt() * 0.1,
+            initial_radius_deg: 180.0,
+            final_radius_m: 3f64.sqrt() * 0.001,
+            final_radius_deg: 0.1,
+            noise_sigma_m: [0.005; 3],
+            inlier_fraction: 0.8,
+            visibility: true,
+            max_neighbourhoods: 150,
+            max_points: 64,
+            hold_when_scattered: true,
+            distance_tolerance: 0.05,
+            search_points: 20,
+            refine_mode: None,
+            initial_position: None,
+        }
+    }
+}
+
+impl ScalingSeriesParams {
+    pub fn validate(&self) -> Result<(), ParamError> {
+        count_in_range("filter.iterations", self.iterations, 1, 1000)?;
+        count_in_range("filter.particles_per_neighbourhood", self.particles_per_neighbourhood, 1, 10_000)?;
+        in_range_open_low("filter.initial_radius_m", self.initial_radius_m, 0.0, 10.0)?;
+        in_range_open_low("filter.initial_radius_deg", self.initial_radius_deg, 0.0, 180.0)?;
+        in_range_open_low("filter.final_radius_m", self.final_radius_m, 0.0, self.initial_radius_m)?;
+        in_range_open_low("filter.final_radius_deg", self.final_radius_deg, 0.0, self.initial_radius_deg)?;
+        for (k, s) in self.noise_sigma_m.iter().enumerate() {
+            in_range_open_low(&format!("filter.noise_sigma_m[{k}]"), *s, 0.0, 1.0)?;
+        }
+        in_range_open_low("filter.inlier_fraction", self.inlier_fraction, 0.0, 1.0)?;
+        crate::params::in_range("filter.distance_tolerance", self.distance_tolerance, 0.0, 1.0)?;
+        count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;
+        count_in_range("filter.max_points", self.max_points, 3, 10_000_000)?;
+        if self.search_points != 0 && !(3..=10_000_000).contains(&self.search_points) {
+            return Err(ParamError::new(
+                "filter.search_points",
+                self.search_points,
+                "0 (off) or an integer in [3, 10000000]",
+            ));
+        }
+        if let Some(p) = self.initial_position {
+            crate::params::finite_vec("filter.initial_position", &p)?;
+        }
+        Ok(())
+    }
+
+    /// Whether the mode search and polish run (`refine_mode`, or its default).
+    pub fn refines(&self) -> bool {
+        self.refine_mode.unwrap_or(!self.visibility)
+    }
+
+    pub(super) fn delta(&self, n: usize) -> Delta {
+        let s = n as f64 / self.iterations as f64;
+        let d0 = Delta { pos: self.initial_radius_m, rot: self.initial_radius_deg.to_radians() };
+        let d1 = Delta { pos: self.final_radius_m, rot: self.final_radius_deg.to_radians() };
+        Delta { pos: d0.pos * (d1.pos / d0.pos).powf(s), rot: d0.rot * (d1.rot / d0.rot).powf(s) }
+    }
+}
