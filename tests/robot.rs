@@ -207,7 +207,7 @@ fn package_meshes_resolve_against_the_package_path() {
 }
 
 #[test]
-fn collision_meshes_are_hulled_once_per_load_and_a_flat_one_names_its_link() {
+fn collision_meshes_are_hulled_once_per_load_and_an_unreadable_one_names_its_link() {
     // A box mesh as the collision of one link: its hull is built on first use, and every later
     // call (the grasp set-up's, each planning run's) and every clone of the model gets the same
     // shape; a mesh that cannot be read is an error naming the URDF, the link and the mesh.
