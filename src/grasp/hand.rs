@@ -100,8 +100,6 @@ pub struct HandModel {
     speed: Vec<f64>,
     /// Per link, a sphere (centre, radius; link frame) around its samples.
     bounds: Vec<(Vector3<f64>, f64)>,
-    /// Per link, its collision shapes for exact finger–finger distances.
-    bodies: Vec<Vec<crate::robot::collision::Body>>,
     /// Finger pairs that already touch in the open hand (ignored as finger–finger contacts).
     open_touching: Vec<(usize, usize)>,
 }
@@ -242,20 +240,10 @@ impl HandModel {
             .collect();
         let speed = fingers.iter().map(|f| Self::speed_bound(&robot, f, &q_open, &q_closed, &samples)).collect();
         let bounds = samples.iter().map(|ss| crate::math::bounding_sphere(ss)).collect();
-        let bodies = robot.collision_bodies()?.to_vec();
-        let mut hand = Self {
-            robot,
-            palm,
-            fingers,
-            q_open,
-            q_closed,
-            samples,
-            hand_links,
-            speed,
-            bounds,
-            bodies,
-            open_touching: vec![],
-        };
+        // The finger–finger distances read the robot's collision bodies: built here, once.
+        robot.collision_bodies()?;
+        let mut hand =
+            Self { robot, palm, fingers, q_open, q_closed, samples, hand_links, speed, bounds, open_touching: vec![] };
         let open = hand.robot.forward_from(hand.palm, &Pose::identity(), &hand.q_open);
         for f in 0..hand.fingers.len() {
             for g in f + 1..hand.fingers.len() {
@@ -288,7 +276,8 @@ impl HandModel {
 
     /// The collision bodies of link `l` of the hand's robot (link frame).
     pub fn link_bodies(&self, l: usize) -> &[crate::robot::collision::Body] {
-        &self.bodies[l]
+        // Built (and checked) when the hand was made; the robot keeps them.
+        self.robot.collision_bodies().ok().and_then(|b| b.get(l)).map_or(&[], |b| b.as_slice())
     }
 
     /// The hand's links (palm first, then the fingers' links).
@@ -365,7 +354,7 @@ impl HandModel {
             links
                 .iter()
                 .filter_map(|&l| poses[l].map(|p| (l, p)))
-                .flat_map(|(l, p)| self.bodies[l].iter().map(move |b| Placed::new(b, &p)))
+                .flat_map(|(l, p)| self.link_bodies(l).iter().map(move |b| Placed::new(b, &p)))
                 .collect()
         };
         let (a, b) = (place(&self.fingers[f].links, pf), place(&self.fingers[g].links, pg));

@@ -48,10 +48,7 @@ impl MeshRenderer {
                 attributes: &iattrs,
             }),
         ];
-        // `fragment`: an entry other than the textured one, and its target format.
-        let make = |label, translucent: bool, fragment: Option<(&'static str, wgpu::TextureFormat)>| {
-            let (entry, format) = fragment.unwrap_or(("fs_main", format));
-            let single = entry == "fs_depth";
+        let make = |label, translucent: bool, entry, format, samples| {
             render_pipeline(
                 device,
                 PipelineSpec {
@@ -62,21 +59,19 @@ impl MeshRenderer {
                     topology: wgpu::PrimitiveTopology::TriangleList,
                     depth: depth(!translucent, true),
                     blend: translucent,
-                    samples: if single { 1 } else { samples },
+                    samples,
                     entry,
                     format,
                 },
             )
         };
+        let lit = |label, translucent, entry| make(label, translucent, entry, format, samples);
         Self {
             lit: [
-                [make("mesh", false, Some(("fs_plain", format))), make("mesh textured", false, None)],
-                [
-                    make("mesh translucent", true, Some(("fs_plain", format))),
-                    make("mesh translucent textured", true, None),
-                ],
+                [lit("mesh", false, "fs_plain"), lit("mesh textured", false, "fs_main")],
+                [lit("mesh translucent", true, "fs_plain"), lit("mesh translucent textured", true, "fs_main")],
             ],
-            depth: make("mesh depth", false, Some(("fs_depth", DEPTH_PACKED_FORMAT))),
+            depth: make("mesh depth", false, "fs_depth", DEPTH_PACKED_FORMAT, 1),
         }
     }
 
