@@ -168,10 +168,7 @@ impl TriMesh {
     /// answer is the lexicographic minimum of (distance, token) whatever the traversal.
     pub fn closest(&self, p: &Vector3<f64>, query: &MeshQuery) -> Option<Closest<'_>> {
         let (best, point) = match query.facing {
-            Some(set) => {
-                let best = facing::FacingQuery::new(self, set, query.tolerance).search(p, query.hint);
-                (best.token != triangle::Best::NONE.token).then_some((best, None))?
-            }
+            Some(set) => (facing::FacingQuery::new(self, set, query.tolerance).search(p, query.hint).found()?, None),
             None => {
                 let (best, sp) = self.tree_closest(p, query.view, query.hint, query.tolerance)?;
                 (best, Some(sp))

@@ -387,7 +387,7 @@ impl TriMesh {
                     Child::Empty => {}
                 }
             }
-            return found(best, point);
+            return best.found().map(|b| (b, point));
         }
         // The tree is balanced (median splits), so its depth is ≤ log2(n) + 1 < 64. Each stack
         // entry carries its box distance, computed when its parent was expanded.
@@ -422,7 +422,7 @@ impl TriMesh {
                 }
             }
         }
-        found(best, point)
+        best.found().map(|b| (b, point))
     }
 
     /// Smallest ray parameter t in (ε, tmax) where `origin + t·dir` hits a triangle.
@@ -454,9 +454,4 @@ impl TriMesh {
         }
         hit.then_some(best)
     }
-}
-
-/// The answer of a search, if it found a triangle.
-pub(super) fn found(best: Best, point: SurfacePoint) -> Option<(Best, SurfacePoint)> {
-    (best.token != Best::NONE.token).then_some((best, point))
 }

@@ -33,8 +33,13 @@ pub(super) struct Best {
 impl Best {
     pub(super) const NONE: Self = Self { d2: f64::INFINITY, token: u32::MAX };
 
+    /// The best, if a triangle was taken.
+    pub(super) fn found(self) -> Option<Self> {
+        (self.token != Self::NONE.token).then_some(self)
+    }
+
     /// Takes triangle `token` at squared distance `d2` if it is nearer (ties to the smaller
-    /// token); the comparisons combined without short-circuit branches.
+    /// token); the comparisons combined without short-circuit branches. True if it was taken.
     #[inline(always)]
     pub(super) fn offer(&mut self, d2: f64, token: u32) -> bool {
         let take = (d2 < self.d2) | ((d2 == self.d2) & (token < self.token));
