@@ -77,6 +77,8 @@ fn cancel_clicked_during_planning_keeps_the_results_and_run_completes_afterwards
     h.get_by_label("▶ Run").click();
     step_until(&mut h, "the re-run", |wb| !wb.is_running() && wb.state.has(Stage::Planning));
     assert!(h.state().last_error.is_none(), "{:?}", h.state().last_error);
+    let stale = h.state().message.as_deref().is_some_and(|m| m.contains("cancelled"));
+    assert!(!stale, "the cancel notice outlives the run that completed: {:?}", h.state().message);
 }
 
 #[test]

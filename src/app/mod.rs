@@ -112,6 +112,8 @@ pub struct Workbench {
     generation: u64,
     pub last_error: Option<String>,
     pub message: Option<String>,
+    /// The message a cancel wrote (it goes when a later run starts, like the run's error).
+    cancel_message: Option<String>,
     pub tab: Tab,
     pub layers: Layers,
     pub orbit: Orbit,
@@ -236,6 +238,7 @@ impl Workbench {
             generation: 0,
             last_error: None,
             message: None,
+            cancel_message: None,
             tab: Tab::Both,
             // The overview, the true object see-through so that the particles inside it show.
             layers: Layers { true_see_through: true, ..Layers::of_view(View::Overview, state_style) },
@@ -339,7 +342,16 @@ impl Workbench {
         self.worker.submit(self.state.clone(), id, &control);
         self.running = Some(Running { id, control, started: Instant::now() });
         self.last_error = None;
+        if self.cancel_message.take().is_some_and(|m| self.message.as_ref() == Some(&m)) {
+            self.message = None;
+        }
         self.dirty_since = None;
+    }
+
+    /// Shows `message` for a cancelled run, until the next run starts.
+    pub(super) fn cancelled(&mut self, message: String) {
+        self.cancel_message = Some(message.clone());
+        self.message = Some(message);
     }
 
     fn worker_wake(&self) -> impl Fn() + Send + Sync + 'static {
@@ -375,7 +387,7 @@ impl Workbench {
                 }
                 worker::Update::Cancelled { id, stage } if Some(id) == current => {
                     self.running = None;
-                    self.message = Some(format!("{stage}: cancelled"));
+                    self.cancelled(format!("{stage}: cancelled"));
                     changed = true;
                 }
                 worker::Update::Failed { id, stage, message } if Some(id) == current => {

@@ -118,7 +118,7 @@ impl Workbench {
             if self.running.is_some() && ui.button("■ Cancel").clicked() {
                 let stage = self.worker.progress.lock().map(|p| p.stage.clone()).unwrap_or_default();
                 self.cancel();
-                self.message = Some(format!("{stage}: cancelled (the results before it are kept)"));
+                self.cancelled(format!("{stage}: cancelled (the results before it are kept)"));
             }
         });
         if let Some(r) = &self.running {
