@@ -29,5 +29,5 @@ fn vs_main(v: VertexIn) -> VertexOut {
 
 @fragment
 fn fs_main(i: VertexOut) -> @location(0) vec4<f32> {
-    return i.colour;
+    return target_colour(i.colour);
 }

@@ -56,7 +56,7 @@ fn shade(base: vec3<f32>, alpha: f32, normal: vec3<f32>, world: vec3<f32>) -> ve
     }
     let ambient = g.light_dir.w;
     let diffuse = max(dot(n, normalize(g.light_dir.xyz)), 0.0);
-    return vec4<f32>(base * (ambient + (1.0 - ambient) * diffuse), alpha);
+    return target_colour(vec4<f32>(base * (ambient + (1.0 - ambient) * diffuse), alpha));
 }
 
 // What the untextured entry reads: a software rasterizer interpolates only these.

@@ -43,5 +43,5 @@ fn fs_main(i: VertexOut) -> @location(0) vec4<f32> {
     if (r2 > 0.55) {
         rgb = rgb * 0.25;
     }
-    return vec4<f32>(rgb, i.colour.a);
+    return target_colour(vec4<f32>(rgb, i.colour.a));
 }

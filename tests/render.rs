@@ -322,3 +322,94 @@ fn every_layer_changes_the_picture_and_each_particle_style_draws_differently() {
         }
     }
 }
+
+/// The sRGB encoding of a linear value (the exact curve).
+fn encode(x: f64) -> f64 {
+    if x <= 0.0031308 {
+        x * 12.92
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+#[test]
+fn the_interactive_renderer_writes_srgb_bytes_opaque_within_a_code_and_blends_translucent_layers_on_them() {
+    use posegrasp::render::geometry::MeshData;
+    use posegrasp::render::gpu::{LineInstance, LineVertex, MeshInstance, PointInstance, IDENTITY};
+    use posegrasp::render::{Frame, LineBatch, MeshBatch, Renderer};
+    use std::sync::Arc;
+    let ctx = context();
+    let cam = posegrasp::render::camera::look_at(
+        Vector3::new(0.0, -3.0, 0.0),
+        Vector3::zeros(),
+        Vector3::z(),
+        30.0,
+        160,
+        120,
+    );
+    let at = |x: f32, z: f32, s: f32| {
+        let mut m = IDENTITY;
+        (m[0][0], m[1][1], m[2][2]) = (s, s, s);
+        (m[3][0], m[3][2]) = (x, z);
+        m
+    };
+    let cube = Arc::new(MeshData::cuboid(Vector3::repeat(1.0)));
+    let (clear, see_through) = ([0.2, 0.3, 0.5, 1.0], [0.8f32, 0.1, 0.05, 0.4]);
+    let mesh = |x, colour, translucent| MeshBatch {
+        mesh: cube.clone(),
+        instances: vec![MeshInstance { model: at(x, 0.0, 0.2), colour, tex_min: [0.0; 4], tex_max: [0.0; 4] }],
+        translucent,
+    };
+    let frame = |with_translucent: bool| {
+        let mut f = Frame::new(cam);
+        (f.clear, f.ambient) = (clear, 1.0);
+        f.meshes.push(mesh(-0.4, [0.1, 0.6, 0.2, 1.0], false));
+        if with_translucent {
+            f.meshes.push(mesh(0.4, see_through, true));
+        }
+        f.points.push(PointInstance { position: [0.0, 0.0, 0.35], size_px: 9.0, colour: [0.9, 0.8, 0.1, 1.0] });
+        let line = |z: f32| LineVertex { position: [-0.7, -0.5, z], colour: [0.05, 0.1, 0.7, 1.0] };
+        f.lines.push(LineBatch {
+            vertices: Arc::new(vec![line(-0.35), LineVertex { position: [0.0, -0.5, -0.35], ..line(-0.35) }]),
+            instances: vec![LineInstance { model: IDENTITY, colour: [1.0; 4] }],
+            on_top: false,
+        });
+        f
+    };
+    let figure = Renderer::new(&ctx, 1);
+    let interactive = Renderer::interactive(&ctx);
+    let srgb = figure.render(&ctx, &frame(true), false).unwrap().image;
+    let mine = interactive.render(&ctx, &frame(true), false).unwrap().image;
+    let opaque_only = figure.render(&ctx, &frame(false), false).unwrap().image;
+    // Where the translucent cube is: it changes the figure's pixels.
+    let ghost = differs(&srgb, &opaque_only);
+    assert!(ghost.iter().filter(|&&g| g).count() > 500, "the translucent cube is in view");
+    // Everything opaque — clear colour, mesh, point, line — within one code of the sRGB target's.
+    let mut kinds = std::collections::BTreeSet::new();
+    for ((p, q), g) in srgb.pixels().zip(mine.pixels()).zip(&ghost) {
+        if !g {
+            assert!((0..3).all(|k| p[k].abs_diff(q[k]) <= 1), "opaque pixel {p:?} (sRGB target) vs {q:?}");
+            kinds.insert((p[0] / 32, p[1] / 32, p[2] / 32));
+        }
+    }
+    assert!(kinds.len() >= 4, "clear colour, mesh, point and line all drawn: {kinds:?}");
+    // The translucent cube's middle, over the clear colour: both faces blended, in linear light on
+    // the sRGB target, on the encoded values on the interactive one.
+    let (w, h) = srgb.dimensions();
+    let xs: Vec<u32> = (0..w * h).filter(|&i| ghost[i as usize]).map(|i| i % w).collect();
+    let ys: Vec<u32> = (0..w * h).filter(|&i| ghost[i as usize]).map(|i| i / w).collect();
+    let centre = (
+        (xs.iter().min().unwrap() + xs.iter().max().unwrap()) / 2,
+        (ys.iter().min().unwrap() + ys.iter().max().unwrap()) / 2,
+    );
+    let a = see_through[3] as f64;
+    for k in 0..3 {
+        let (c, bg) = (see_through[k] as f64, clear[k]);
+        let twice = |c: f64, bg: f64| a * c + (1.0 - a) * (a * c + (1.0 - a) * bg);
+        let linear = encode(twice(c, bg)) * 255.0;
+        let gamma = twice(encode(c), encode(bg)) * 255.0;
+        let (p, q) = (srgb.get_pixel(centre.0, centre.1)[k], mine.get_pixel(centre.0, centre.1)[k]);
+        assert!((p as f64 - linear).abs() <= 1.5, "channel {k}: sRGB target {p}, linear blend {linear:.1}");
+        assert!((q as f64 - gamma).abs() <= 1.5, "channel {k}: interactive {q}, blend on encoded values {gamma:.1}");
+    }
+}

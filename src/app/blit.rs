@@ -2,7 +2,9 @@
 //! frame through egui-wgpu's paint callback.
 //!
 //! How it works: a picture is a texture of sRGB-encoded bytes in a linear format, so that
-//! sampling returns the bytes as they are — the gamma-space values egui's target expects. At
+//! sampling returns the bytes as they are — the gamma-space values egui's target expects; the
+//! 3-D view is drawn straight into its picture by the interactive renderer, which writes such
+//! bytes (`Renderer::interactive`). At
 //! paint time the callback draws one triangle covering the viewport egui set to the widget's
 //! rectangle (clipped to the panel), sampling the texture bilinearly: the project's image
 //! shader (`shaders/image.wgsl`), one texture fetch per pixel. egui's own shader would also
@@ -35,8 +37,9 @@ impl BlitPipeline {
     }
 }
 
-/// The format of a picture: egui's gamma-space bytes, sampled undecoded.
-pub const PICTURE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// The format of a picture: egui's gamma-space bytes, sampled undecoded (the interactive
+/// renderer's target format).
+pub const PICTURE_FORMAT: wgpu::TextureFormat = crate::render::renderer::INTERACTIVE_FORMAT;
 
 /// A texture the workbench shows, with the bind group that samples it.
 #[derive(Clone)]
@@ -49,6 +52,21 @@ pub struct Picture {
 impl Picture {
     /// An empty picture of `size` (written by copies: `COPY_DST`).
     pub fn new(device: &wgpu::Device, renderer: &egui_wgpu::Renderer, size: [u32; 2], label: &str) -> Option<Self> {
+        Self::make(device, renderer, size, label, wgpu::TextureUsages::COPY_DST)
+    }
+
+    /// An empty picture of `size` that a renderer draws into (`RENDER_ATTACHMENT`).
+    pub fn target(device: &wgpu::Device, renderer: &egui_wgpu::Renderer, size: [u32; 2], label: &str) -> Option<Self> {
+        Self::make(device, renderer, size, label, wgpu::TextureUsages::RENDER_ATTACHMENT)
+    }
+
+    fn make(
+        device: &wgpu::Device,
+        renderer: &egui_wgpu::Renderer,
+        size: [u32; 2],
+        label: &str,
+        usage: wgpu::TextureUsages,
+    ) -> Option<Self> {
         let pipeline = renderer.callback_resources.get::<BlitPipeline>()?;
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
@@ -57,7 +75,7 @@ impl Picture {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: PICTURE_FORMAT,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | usage,
             view_formats: &[],
         });
         let group = view_bind_group(device, &pipeline.layout, &texture.create_view(&Default::default()), false);

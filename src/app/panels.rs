@@ -286,7 +286,7 @@ impl Workbench {
         let best = g.best.map_or_else(|| "none kept".to_string(), |b| format!("#{b}"));
         ui.label(format!("{} candidates, {} hypotheses; best {best}", g.candidates.len(), g.hypotheses));
         egui::ScrollArea::vertical().id_salt("grasp table").max_height(320.0).show(ui, |ui| {
-            egui::Grid::new("grasps").striped(true).show(ui, |ui| {
+            egui::Grid::new("grasps").show(ui, |ui| {
                 for (k, h) in ["#", "approach", "roll", "offset", "score", "status"].into_iter().enumerate() {
                     let mark = match self.grasp_sort {
                         (c, true) if c == k => " ⬇",

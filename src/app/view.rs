@@ -51,9 +51,8 @@ impl Orbit {
     }
 }
 
-/// The 3-D view's render target and the picture it is copied into.
+/// The 3-D view: the picture the interactive renderer draws into, and what it was drawn from.
 pub(super) struct View3d {
-    pub(super) texture: wgpu::Texture,
     pub(super) shown: blit::Picture,
     pub(super) size: [u32; 2],
     /// The inputs it was drawn from (redrawn when they change).
@@ -122,20 +121,8 @@ impl Workbench {
         let key = (self.orbit, self.layers, self.generation, self.selected_grasp);
         let device = &gpu.ctx.device;
         if self.view3d[slot].as_ref().is_none_or(|v| v.size != size) {
-            // The renderer draws sRGB; the picture holds the same bytes in a linear format, which
-            // egui's gamma-space target takes as they are.
-            let texture = device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("workbench 3-D view"),
-                size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: crate::render::COLOR_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            });
-            let shown = blit::Picture::new(device, &gpu.egui.read(), size, "workbench 3-D view (shown)")?;
-            self.view3d[slot] = Some(View3d { texture, shown, size, key: None });
+            let shown = blit::Picture::target(device, &gpu.egui.read(), size, "workbench 3-D view")?;
+            self.view3d[slot] = Some(View3d { shown, size, key: None });
         }
         let stale = self.view3d[slot].as_ref().is_some_and(|v| v.key != Some(key));
         let v3 = self.view3d[slot].as_mut()?;
@@ -147,16 +134,9 @@ impl Workbench {
             let cam = self.orbit.camera(size[0], size[1]);
             let (scene, layers) = (&self.state.scene, &self.layers);
             let frame = frame_3d(&figs.graphics, scene, &run, View::Overview, layers, size[0], size[1], Some(cam));
-            let view = v3.texture.create_view(&Default::default());
-            match frame.and_then(|f| figs.single.paint(gpu.ctx, &f, &view)) {
+            let view = v3.shown.texture.create_view(&Default::default());
+            match frame.and_then(|f| figs.interactive().paint(gpu.ctx, &f, &view)) {
                 Ok(()) => {
-                    let mut enc = device.create_command_encoder(&Default::default());
-                    enc.copy_texture_to_texture(
-                        v3.texture.as_image_copy(),
-                        v3.shown.texture.as_image_copy(),
-                        wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-                    );
-                    gpu.ctx.queue.submit([enc.finish()]);
                     v3.key = Some(key);
                     self.view3d_ms = t.elapsed().as_secs_f64() * 1e3;
                     self.view3d_last_ms = self.view3d_ms;

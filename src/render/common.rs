@@ -72,13 +72,15 @@ pub fn texture_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     })
 }
 
-/// A texture from an RGBA image (sRGB) with a bind group for `layout`.
+/// A texture from an RGBA image (sRGB bytes) with a bind group for `layout`: decoded when sampled
+/// (`decode`), or sampled as the bytes are (an image copied to a target that takes them so).
 pub fn image_bind_group(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     layout: &wgpu::BindGroupLayout,
     image: &image::RgbaImage,
     repeat: bool,
+    decode: bool,
 ) -> wgpu::BindGroup {
     let size = wgpu::Extent3d { width: image.width(), height: image.height(), depth_or_array_layers: 1 };
     let texture = device.create_texture_with_data(
@@ -89,7 +91,7 @@ pub fn image_bind_group(
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            format: if decode { wgpu::TextureFormat::Rgba8UnormSrgb } else { wgpu::TextureFormat::Rgba8Unorm },
             usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         },
@@ -182,6 +184,14 @@ pub struct PipelineSpec<'a> {
     pub entry: &'a str,
     /// Colour target format.
     pub format: wgpu::TextureFormat,
+    /// The shader encodes its colours to sRGB (`ENCODE_SRGB` in `globals.wgsl`): a target in a
+    /// linear format that is shown as sRGB. Only for shaders with the globals.
+    pub encode: bool,
+}
+
+/// Whether the colour pipelines for `format` encode to sRGB themselves (it does not).
+pub fn encodes(format: wgpu::TextureFormat) -> bool {
+    !format.is_srgb()
 }
 
 pub fn render_pipeline(device: &wgpu::Device, spec: PipelineSpec) -> wgpu::RenderPipeline {
@@ -190,6 +200,7 @@ pub fn render_pipeline(device: &wgpu::Device, spec: PipelineSpec) -> wgpu::Rende
         bind_group_layouts: spec.layouts,
         immediate_size: 0,
     });
+    let constants: &[(&str, f64)] = if spec.encode { &[("ENCODE_SRGB", 1.0)] } else { &[] };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(spec.label),
         layout: Some(&layout),
@@ -205,7 +216,7 @@ pub fn render_pipeline(device: &wgpu::Device, spec: PipelineSpec) -> wgpu::Rende
         fragment: Some(wgpu::FragmentState {
             module: spec.shader,
             entry_point: Some(spec.entry),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             targets: &colour_target(spec.format, spec.blend),
         }),
         multiview_mask: None,

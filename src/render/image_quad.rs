@@ -44,6 +44,7 @@ impl ImageRenderer {
                 samples,
                 entry: "fs_main",
                 format,
+                encode: false,
             },
         );
         Self { pipeline }

@@ -2,7 +2,7 @@
 //! draw, principal axes, trails, outlines — depth-tested, or drawn on top; see
 //! `shaders/lines.wgsl`.
 
-use super::common::{buffer, depth, instance_attributes, render_pipeline, shader, PipelineSpec};
+use super::common::{buffer, depth, encodes, instance_attributes, render_pipeline, shader, PipelineSpec};
 use super::gpu::{LineInstance, LineVertex};
 
 pub struct LineRenderer {
@@ -54,6 +54,7 @@ impl LineRenderer {
                     samples,
                     entry: "fs_main",
                     format,
+                    encode: encodes(format),
                 },
             )
         };

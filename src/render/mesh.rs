@@ -1,7 +1,7 @@
 //! The mesh renderer: lit triangle meshes, one instanced draw per mesh (a robot link, the table,
 //! the object, or thousands of particle ghosts), opaque or translucent; see `shaders/mesh.wgsl`.
 
-use super::common::{buffer, depth, instance_attributes, render_pipeline, shader, PipelineSpec};
+use super::common::{buffer, depth, encodes, instance_attributes, render_pipeline, shader, PipelineSpec};
 use super::gpu::{MeshInstance, MeshVertex};
 
 pub struct MeshRenderer {
@@ -48,7 +48,7 @@ impl MeshRenderer {
                 attributes: &iattrs,
             }),
         ];
-        let make = |label, translucent: bool, entry, format, samples| {
+        let make = |label, translucent: bool, entry, format, samples, encode| {
             render_pipeline(
                 device,
                 PipelineSpec {
@@ -62,16 +62,17 @@ impl MeshRenderer {
                     samples,
                     entry,
                     format,
+                    encode,
                 },
             )
         };
-        let lit = |label, translucent, entry| make(label, translucent, entry, format, samples);
+        let lit = |label, translucent, entry| make(label, translucent, entry, format, samples, encodes(format));
         Self {
             lit: [
                 [lit("mesh", false, "fs_plain"), lit("mesh textured", false, "fs_main")],
                 [lit("mesh translucent", true, "fs_plain"), lit("mesh translucent textured", true, "fs_main")],
             ],
-            depth: make("mesh depth", false, "fs_depth", DEPTH_PACKED_FORMAT, 1),
+            depth: make("mesh depth", false, "fs_depth", DEPTH_PACKED_FORMAT, 1, false),
         }
     }
 

@@ -1,7 +1,7 @@
 //! The point renderer: the point cloud as screen-space sprites of a fixed pixel size, one
 //! instanced draw; see `shaders/points.wgsl`.
 
-use super::common::{buffer, depth, render_pipeline, shader, PipelineSpec};
+use super::common::{buffer, depth, encodes, render_pipeline, shader, PipelineSpec};
 use super::gpu::PointInstance;
 
 pub struct PointRenderer {
@@ -40,6 +40,7 @@ impl PointRenderer {
                 samples,
                 entry: "fs_main",
                 format,
+                encode: encodes(format),
             },
         );
         Self { pipeline }

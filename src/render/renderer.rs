@@ -6,12 +6,19 @@
 //! multisampling where the adapter has it; captures use one sample and a second pass that writes
 //! each pixel's camera depth Z as 24-bit fixed point (of the far plane) into an RGBA8 target —
 //! GL backends cannot copy depth textures to buffers, colour targets they can.
+//! Colour targets: the figures and captures draw into sRGB targets, which encode the shaders'
+//! linear colours and blend translucent layers in linear light. A target in a linear format
+//! (the workbench's pictures, [`Renderer::interactive`]) stores values as they are: the shaders
+//! then encode to sRGB themselves (`ENCODE_SRGB` in `shaders/globals.wgsl`), so opaque pixels
+//! come out within one code of the figures', while translucent layers blend on the encoded
+//! values (somewhat darker ghosts over a light background). A software rasterizer (llvmpipe)
+//! draws into such a target at 8 bits per channel, much faster than into an sRGB one.
 //! Validation errors of a frame come back as [`RenderError`], not as a panic.
 //! Vertex buffers are uploaded once per mesh or line set (`Arc`) and kept while it lives, so a
 //! window that redraws the same robot, object and hand every frame uploads only the instances.
 
 use super::camera::{to_gpu, view_proj};
-use super::common::{buffer, globals_layout, image_bind_group, texture_layout};
+use super::common::{buffer, encodes, globals_layout, image_bind_group, texture_layout};
 use super::context::{RenderContext, RenderError};
 use super::geometry::MeshData;
 use super::gpu::{Globals, LineInstance, LineVertex, MeshInstance, PointInstance};
@@ -23,6 +30,19 @@ use crate::perception::Camera;
 use nalgebra::Vector3;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, Weak};
+
+/// The sRGB encoding of a linear value in 0..1.
+fn encode(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    if x <= 0.0031308 {
+        x * 12.92
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The colour format of [`Renderer::interactive`]: sRGB bytes in a linear format.
+pub const INTERACTIVE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// Instances of one mesh.
 #[derive(Debug, Clone)]
@@ -230,14 +250,22 @@ impl Renderer {
         Self::with_format(ctx, samples, super::COLOR_FORMAT)
     }
 
-    /// Renderers for another colour format (a window surface's).
+    /// Single-sample renderers for pictures shown inside egui's gamma-space frame: a linear-format
+    /// target ([`INTERACTIVE_FORMAT`]) whose bytes are sRGB, blended as they are (see the module
+    /// docs).
+    pub fn interactive(ctx: &RenderContext) -> Self {
+        Self::with_format(ctx, 1, INTERACTIVE_FORMAT)
+    }
+
+    /// Renderers for another colour format (a window surface's); for one that is not sRGB the
+    /// shaders encode their colours themselves.
     pub fn with_format(ctx: &RenderContext, samples: u32, format: wgpu::TextureFormat) -> Self {
         let device = &ctx.device;
         let samples = ctx.sample_count(samples);
         let globals_layout = globals_layout(device);
         let texture_layout = texture_layout(device);
         let object_texture =
-            image_bind_group(device, &ctx.queue, &texture_layout, &super::texture::object_texture(), true);
+            image_bind_group(device, &ctx.queue, &texture_layout, &super::texture::object_texture(), true, true);
         Self {
             cache: Mutex::default(),
             samples,
@@ -330,8 +358,12 @@ impl Renderer {
             layout: &self.globals_layout,
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals_buffer.as_entire_binding() }],
         });
-        let background =
-            frame.background.as_ref().map(|img| image_bind_group(device, &ctx.queue, &self.texture_layout, img, false));
+        // The background's bytes reach a linear-format target as they are, an sRGB one decoded.
+        let decode = !encodes(self.format);
+        let background = frame
+            .background
+            .as_ref()
+            .map(|img| image_bind_group(device, &ctx.queue, &self.texture_layout, img, false, decode));
         let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
         cache.prune();
         let meshes: Vec<_> = frame
@@ -355,7 +387,9 @@ impl Renderer {
         drop(cache);
         let points = PointRenderer::prepare(device, &frame.points);
         {
+            // Cleared to the frame's linear colour; a linear-format target takes it encoded.
             let c = frame.clear;
+            let c = if encodes(self.format) { [encode(c[0]), encode(c[1]), encode(c[2]), c[3]] } else { c };
             let (view, resolve) = match &msaa_view {
                 Some(m) => (m, Some(target)),
                 None => (target, None),

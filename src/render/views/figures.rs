@@ -85,6 +85,9 @@ pub struct Figures<'a> {
     pub single: Renderer,
     /// Multisampled: the figures.
     pub multi: Renderer,
+    /// One sample, sRGB bytes in a linear format: the workbench's pictures (built when first
+    /// asked for).
+    interactive: std::sync::OnceLock<Renderer>,
     pub graphics: SceneGraphics,
 }
 
@@ -94,8 +97,14 @@ impl<'a> Figures<'a> {
             ctx,
             single: Renderer::new(ctx, 1),
             multi: Renderer::new(ctx, 4),
+            interactive: std::sync::OnceLock::new(),
             graphics: SceneGraphics::new(scene)?,
         })
+    }
+
+    /// The renderer of the workbench's pictures ([`Renderer::interactive`]).
+    pub fn interactive(&self) -> &Renderer {
+        self.interactive.get_or_init(|| Renderer::interactive(self.ctx))
     }
 
     /// The capture of one camera, with depth.
@@ -148,8 +157,8 @@ impl<'a> Figures<'a> {
 
     /// The stereo view of one eye on `base`: the particles reprojected and the measured points
     /// (as `layers` asks), the true contour, the perception's matches and the colour bar;
-    /// `multisampled` as the figures are, or one sample per pixel (the workbench, which shows
-    /// the picture scaled down, at a quarter of the rasterizer's work).
+    /// `multisampled` as the figures are, or by the interactive renderer (the workbench, which
+    /// shows the picture scaled down: one sample per pixel, a quarter of the rasterizer's work).
     pub fn stereo_overlay(
         &self,
         run: &RunView,
@@ -168,7 +177,7 @@ impl<'a> Figures<'a> {
         if let Some(style) = layers.particles.filter(|_| !run.particles.is_empty()) {
             add_particles(&mut f, g, run.particles, style, layers.particle_size * g.object_radius, true);
         }
-        let renderer = if multisampled { &self.multi } else { &self.single };
+        let renderer = if multisampled { &self.multi } else { self.interactive() };
         let mut img = renderer.render(self.ctx, &f, false)?.image;
         if let Some(mask) = &base.silhouette {
             paint_contour(&mut img, mask, [230, 20, 20], 1);
