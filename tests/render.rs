@@ -413,3 +413,27 @@ fn the_interactive_renderer_writes_srgb_bytes_opaque_within_a_code_and_blends_tr
         assert!((q as f64 - gamma).abs() <= 1.5, "channel {k}: interactive {q}, blend on encoded values {gamma:.1}");
     }
 }
+
+#[test]
+fn meshes_are_uploaded_indexed_with_each_distinct_vertex_once_and_the_same_triangles() {
+    use posegrasp::render::geometry::MeshData;
+    use posegrasp::render::mesh::index_triangles;
+    let same = |a: &posegrasp::render::gpu::MeshVertex, b: &posegrasp::render::gpu::MeshVertex| {
+        a.position == b.position && a.normal == b.normal
+    };
+    // A flat-shaded box: 6 faces of 4 corners. A smooth sphere: its grid points, each shared by
+    // up to six triangles (8 segments × 4 rings: 64 triangles, at most 9 × 5 points).
+    for (mesh, fewest, most) in
+        [(MeshData::cuboid(Vector3::new(0.3, 0.2, 0.1)), 24, 24), (MeshData::sphere(1.0, 0.0, 8), 26, 45)]
+    {
+        let (vertices, indices) = index_triangles(&mesh.vertices);
+        assert_eq!(indices.len(), mesh.vertices.len());
+        assert!((fewest..=most).contains(&vertices.len()), "{} distinct of {}", vertices.len(), indices.len());
+        for (v, &i) in mesh.vertices.iter().zip(&indices) {
+            assert!(same(v, &vertices[i as usize]));
+        }
+        for (k, a) in vertices.iter().enumerate() {
+            assert!(vertices[k + 1..].iter().all(|b| !same(a, b)), "vertex {k} kept twice");
+        }
+    }
+}

@@ -54,13 +54,15 @@ pub struct Offscreen {
     pub ctx: egui::Context,
     pub gpu: Gpu,
     pub size: [u32; 2],
+    /// The window's texture and its size, drawn into every frame (as a window's surface is).
+    target: std::sync::Mutex<Option<([u32; 2], wgpu::Texture)>>,
 }
 
 impl Offscreen {
     pub fn new(gpu: Gpu, width: u32, height: u32) -> Self {
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::light());
-        Self { ctx, gpu, size: [width.clamp(64, 8192), height.clamp(64, 8192)] }
+        Self { ctx, gpu, size: [width.clamp(64, 8192), height.clamp(64, 8192)], target: Default::default() }
     }
 
     /// One frame of `bench` with `events` (pointer, keys), settled: when the frame asked for
@@ -113,16 +115,25 @@ impl Offscreen {
         times.tessellate_ms = ms(t);
         let t = std::time::Instant::now();
         let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [w, h], pixels_per_point: full.pixels_per_point };
-        let target = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("workbench window"),
-            size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
+        let mut kept = self.target.lock().unwrap_or_else(|e| e.into_inner());
+        if kept.as_ref().is_none_or(|(s, _)| *s != self.size) {
+            *kept = None;
+        }
+        let (_, target) = kept.get_or_insert_with(|| {
+            let t = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("workbench window"),
+                size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            });
+            (self.size, t)
         });
+        let target = target.clone();
+        drop(kept);
         let view = target.create_view(&Default::default());
         let [r, g, b, a] = super::clear_colour(&self.ctx.global_style().visuals).to_normalized_gamma_f32();
         let clear = wgpu::Color { r: r as f64, g: g as f64, b: b as f64, a: a as f64 };

@@ -1,5 +1,10 @@
 //! The mesh renderer: lit triangle meshes, one instanced draw per mesh (a robot link, the table,
 //! the object, or thousands of particle ghosts), opaque or translucent; see `shaders/mesh.wgsl`.
+//!
+//! A mesh is uploaded indexed ([`GpuMesh`]): its triangle list's vertices that are equal
+//! (position and normal; +0 and −0 alike) become one, so the vertex shader runs once per distinct
+//! vertex — a smooth sphere's vertex is shared by up to six triangles. The triangles, and so the
+//! pixels, are the list's.
 
 use super::common::{buffer, depth, encodes, instance_attributes, render_pipeline, shader, PipelineSpec};
 use super::gpu::{MeshInstance, MeshVertex};
@@ -14,10 +19,48 @@ pub struct MeshRenderer {
 /// Format of the packed-depth target (plain bytes: no sRGB conversion).
 pub const DEPTH_PACKED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
+/// A mesh's distinct vertices and the triangle list's indices into them, on the GPU.
+#[derive(Clone)]
+pub struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+impl GpuMesh {
+    /// Uploads the triangle list `vertices` (three per triangle) indexed.
+    pub fn new(device: &wgpu::Device, vertices: &[MeshVertex]) -> Self {
+        let (distinct, indices) = index_triangles(vertices);
+        Self {
+            vertices: buffer(device, "mesh vertices", &distinct, wgpu::BufferUsages::VERTEX),
+            indices: buffer(device, "mesh indices", &indices, wgpu::BufferUsages::INDEX),
+            index_count: indices.len() as u32,
+        }
+    }
+}
+
+/// The distinct vertices of a triangle list (first occurrence order) and, for each list entry,
+/// its index among them.
+pub fn index_triangles(vertices: &[MeshVertex]) -> (Vec<MeshVertex>, Vec<u32>) {
+    let mut seen = std::collections::HashMap::with_capacity(vertices.len());
+    let mut distinct = Vec::new();
+    let indices = vertices
+        .iter()
+        .map(|v| {
+            // Adding 0.0 turns −0 into +0; equal values then have equal bits.
+            let key: [u32; 6] = bytemuck::cast([v.position.map(|x| x + 0.0), v.normal.map(|x| x + 0.0)]);
+            *seen.entry(key).or_insert_with(|| {
+                distinct.push(*v);
+                distinct.len() as u32 - 1
+            })
+        })
+        .collect();
+    (distinct, indices)
+}
+
 /// GPU buffers of one batch, ready to paint.
 pub struct MeshDrawData {
-    vertices: wgpu::Buffer,
-    vertex_count: u32,
+    mesh: GpuMesh,
     instances: wgpu::Buffer,
     instance_count: u32,
     pub translucent: bool,
@@ -76,21 +119,18 @@ impl MeshRenderer {
         }
     }
 
-    /// A draw of `instances` of the mesh whose `vertex_count` vertices are in `vertices` (a
-    /// buffer the renderer keeps per mesh).
+    /// A draw of `instances` of `mesh` (buffers the renderer keeps per mesh).
     pub fn prepare(
         device: &wgpu::Device,
-        vertices: &wgpu::Buffer,
-        vertex_count: usize,
+        mesh: &GpuMesh,
         instances: &[MeshInstance],
         translucent: bool,
     ) -> Option<MeshDrawData> {
-        if vertex_count == 0 || instances.is_empty() {
+        if mesh.index_count == 0 || instances.is_empty() {
             return None;
         }
         Some(MeshDrawData {
-            vertices: vertices.clone(),
-            vertex_count: vertex_count as u32,
+            mesh: mesh.clone(),
             instances: buffer(device, "mesh instances", instances, wgpu::BufferUsages::VERTEX),
             instance_count: instances.len() as u32,
             translucent,
@@ -110,8 +150,9 @@ impl MeshRenderer {
     }
 
     fn draw(pass: &mut wgpu::RenderPass<'_>, data: &MeshDrawData) {
-        pass.set_vertex_buffer(0, data.vertices.slice(..));
+        pass.set_vertex_buffer(0, data.mesh.vertices.slice(..));
         pass.set_vertex_buffer(1, data.instances.slice(..));
-        pass.draw(0..data.vertex_count, 0..data.instance_count);
+        pass.set_index_buffer(data.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..data.mesh.index_count, 0, 0..data.instance_count);
     }
 }

@@ -24,7 +24,7 @@ use super::geometry::MeshData;
 use super::gpu::{Globals, LineInstance, LineVertex, MeshInstance, PointInstance};
 use super::image_quad::ImageRenderer;
 use super::lines::LineRenderer;
-use super::mesh::MeshRenderer;
+use super::mesh::{GpuMesh, MeshRenderer};
 use super::points::PointRenderer;
 use crate::perception::Camera;
 use nalgebra::Vector3;
@@ -108,7 +108,7 @@ pub struct Rendered {
 /// `Weak` keeps the address from being reused while the entry lives).
 #[derive(Default)]
 struct VertexCache {
-    meshes: HashMap<usize, (Weak<MeshData>, wgpu::Buffer)>,
+    meshes: HashMap<usize, (Weak<MeshData>, GpuMesh)>,
     lines: HashMap<usize, (Weak<Vec<LineVertex>>, wgpu::Buffer)>,
 }
 
@@ -119,15 +119,9 @@ impl VertexCache {
         self.lines.retain(|_, (w, _)| w.strong_count() > 0);
     }
 
-    fn mesh(&mut self, device: &wgpu::Device, mesh: &Arc<MeshData>) -> wgpu::Buffer {
+    fn mesh(&mut self, device: &wgpu::Device, mesh: &Arc<MeshData>) -> GpuMesh {
         let key = Arc::as_ptr(mesh) as usize;
-        self.meshes
-            .entry(key)
-            .or_insert_with(|| {
-                (Arc::downgrade(mesh), buffer(device, "mesh vertices", &mesh.vertices, wgpu::BufferUsages::VERTEX))
-            })
-            .1
-            .clone()
+        self.meshes.entry(key).or_insert_with(|| (Arc::downgrade(mesh), GpuMesh::new(device, &mesh.vertices))).1.clone()
     }
 
     fn lines(&mut self, device: &wgpu::Device, lines: &Arc<Vec<LineVertex>>) -> wgpu::Buffer {
@@ -145,6 +139,8 @@ impl VertexCache {
 /// The long-lived renderers of one context, colour format and sample count.
 pub struct Renderer {
     cache: Mutex<VertexCache>,
+    /// The attachments of the last two frame sizes, most recent last.
+    attachments: Mutex<Vec<(wgpu::Extent3d, Attachments)>>,
     samples: u32,
     format: wgpu::TextureFormat,
     globals_layout: wgpu::BindGroupLayout,
@@ -241,7 +237,13 @@ struct Encoded {
     meshes: Vec<super::mesh::MeshDrawData>,
     depth_view: wgpu::TextureView,
     _buffers: Vec<wgpu::Buffer>,
-    _textures: Vec<wgpu::Texture>,
+}
+
+/// A frame's attachments besides its target.
+#[derive(Clone)]
+struct Attachments {
+    msaa: Option<wgpu::Texture>,
+    depth: wgpu::Texture,
 }
 
 impl Renderer {
@@ -268,6 +270,7 @@ impl Renderer {
             image_bind_group(device, &ctx.queue, &texture_layout, &super::texture::object_texture(), true, true);
         Self {
             cache: Mutex::default(),
+            attachments: Mutex::default(),
             samples,
             format,
             mesh: MeshRenderer::new(device, &globals_layout, &texture_layout, samples, format),
@@ -329,17 +332,7 @@ impl Renderer {
     ) -> Encoded {
         let device = &ctx.device;
         let (w, h) = (size.width, size.height);
-        let msaa = (self.samples > 1).then(|| {
-            Self::texture(ctx, size, "colour msaa", self.format, self.samples, wgpu::TextureUsages::RENDER_ATTACHMENT)
-        });
-        let depth = Self::texture(
-            ctx,
-            size,
-            "depth",
-            super::DEPTH_FORMAT,
-            self.samples,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
-        );
+        let Attachments { msaa, depth } = self.attachments(ctx, size);
         let msaa_view = msaa.as_ref().map(|t| t.create_view(&Default::default()));
         let depth_view = depth.create_view(&Default::default());
 
@@ -371,8 +364,8 @@ impl Renderer {
             .iter()
             .filter(|b| !b.mesh.vertices.is_empty() && !b.instances.is_empty())
             .filter_map(|b| {
-                let v = cache.mesh(device, &b.mesh);
-                MeshRenderer::prepare(device, &v, b.mesh.vertices.len(), &b.instances, b.translucent)
+                let m = cache.mesh(device, &b.mesh);
+                MeshRenderer::prepare(device, &m, &b.instances, b.translucent)
             })
             .collect();
         let lines: Vec<_> = frame
@@ -418,9 +411,36 @@ impl Renderer {
                 self.lines.paint(&mut pass, l);
             }
         }
-        let mut textures = vec![depth];
-        textures.extend(msaa);
-        Encoded { globals: globals_group, meshes, depth_view, _buffers: vec![globals_buffer], _textures: textures }
+        Encoded { globals: globals_group, meshes, depth_view, _buffers: vec![globals_buffer] }
+    }
+
+    /// The multisampled colour and the depth attachment for frames of `size`: kept for the last
+    /// two sizes drawn (a window's view at full and at half resolution), since a software
+    /// rasterizer pays for every fresh allocation in page faults. Every pass clears them.
+    fn attachments(&self, ctx: &RenderContext, size: wgpu::Extent3d) -> Attachments {
+        let mut kept = self.attachments.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(k) = kept.iter().position(|(s, _)| *s == size) {
+            let entry = kept.remove(k);
+            kept.push(entry);
+        } else {
+            let msaa = (self.samples > 1).then(|| {
+                Self::texture(
+                    ctx,
+                    size,
+                    "colour msaa",
+                    self.format,
+                    self.samples,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT,
+                )
+            });
+            let usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+            let depth = Self::texture(ctx, size, "depth", super::DEPTH_FORMAT, self.samples, usage);
+            if kept.len() == 2 {
+                kept.remove(0);
+            }
+            kept.push((size, Attachments { msaa, depth }));
+        }
+        kept.last().map(|(_, a)| a.clone()).expect("just kept")
     }
 
     /// Draws `frame` into `target` — e.g. a window surface's texture, whose format this renderer
