@@ -475,8 +475,11 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
                     let n = during.len();
                     let max = during.iter().copied().fold(0.0, f64::max);
                     let med = median(&mut during);
+                    // The target is the filter's own time plus a margin: say both.
+                    let filter = wb.state.wall_ms[posegrasp::pipeline::Stage::Estimation as usize];
                     eprintln!(
-                        "workbench filter edit to the updated 3-D view (estimate shown): {ms:.0} ms; {n} frames while the stages ran: median {med:.1} ms, max {max:.1} ms; stereo pictures painted off the UI thread in {:.0} ms",
+                        "workbench filter edit to the updated 3-D view (estimate shown): {ms:.0} ms = the filter stage {filter:.0} ms + {:.0} ms; {n} frames while the stages ran: median {med:.1} ms, max {max:.1} ms; stereo pictures painted off the UI thread in {:.0} ms",
+                        ms - filter,
                         wb.stereo_ms
                     );
                     for (case, v) in [

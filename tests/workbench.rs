@@ -318,3 +318,32 @@ fn a_new_run_shows_its_own_first_stage_before_the_workers_first_report() {
     // At once (the filter takes tens of milliseconds): the new run's stage, not the last one's.
     assert_eq!(worker.progress.lock().unwrap().stage, "estimation");
 }
+
+#[test]
+fn while_a_run_re_estimates_the_stereo_view_keeps_its_last_pictures() {
+    let gpu = headless_gpu(Some(posegrasp::render::Backend::Gl)).expect("a GL adapter (Mesa's llvmpipe)");
+    let off = Offscreen::new(gpu.clone(), 960, 600);
+    let mut wb = Workbench::new(common::load("box_front"), Some(gpu), || {});
+    wb.start();
+    assert!(wb.wait_idle(LONG));
+    wb.tab = Tab::Stereo;
+    off.frame(&mut wb, vec![]).unwrap();
+    assert!(!wb.views_pending(), "the stereo pictures of the finished run arrived");
+    // A slow re-estimation: frames drawn before its estimate ask the painter for nothing.
+    wb.set_param("filter.iterations", json!(400)).unwrap();
+    wb.start();
+    let (mut before, t) = (0, std::time::Instant::now());
+    while wb.state.estimate.is_none() && t.elapsed() < LONG {
+        off.frame_timed(&mut wb, vec![], false).unwrap();
+        if wb.state.estimate.is_none() {
+            before += 1;
+            assert!(!wb.views_pending(), "asked for stereo pictures without particles");
+        }
+    }
+    assert!(before > 0 && wb.state.estimate.is_some(), "{before} frames before the estimate");
+    // With the estimate, the pictures are asked for (and arrive).
+    off.frame_timed(&mut wb, vec![], false).unwrap();
+    assert!(wb.views_pending(), "the new estimate's pictures are asked for");
+    wb.cancel();
+    assert!(wb.wait_views(LONG));
+}

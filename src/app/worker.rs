@@ -105,9 +105,10 @@ impl Worker {
             if let Ok(mut p) = progress.lock() {
                 *p = Progress { stage: stage.to_string(), fraction, label: label.to_string() };
             }
-            // At most ~30 repaints a second from progress alone.
+            // At most ten repaints a second from progress alone, as the UI's own pace while a run
+            // goes on: every frame drawn is CPU time the stages (sharing the cores) do not get.
             if let Ok(mut t) = last.lock() {
-                if t.elapsed().as_millis() >= 30 || fraction == 0.0 {
+                if t.elapsed().as_millis() >= 100 || fraction == 0.0 {
                     *t = Instant::now();
                     wake();
                 }
