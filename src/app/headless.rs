@@ -117,9 +117,6 @@ impl Offscreen {
         let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [w, h], pixels_per_point: full.pixels_per_point };
         let mut kept = self.target.lock().unwrap_or_else(|e| e.into_inner());
         if kept.as_ref().is_none_or(|(s, _)| *s != self.size) {
-            *kept = None;
-        }
-        let (_, target) = kept.get_or_insert_with(|| {
             let t = device.create_texture(&wgpu::TextureDescriptor {
                 label: Some("workbench window"),
                 size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
@@ -130,9 +127,9 @@ impl Offscreen {
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
                 view_formats: &[],
             });
-            (self.size, t)
-        });
-        let target = target.clone();
+            *kept = Some((self.size, t));
+        }
+        let target = kept.as_ref().map(|(_, t)| t.clone()).ok_or("no window target")?;
         drop(kept);
         let view = target.create_view(&Default::default());
         let [r, g, b, a] = super::clear_colour(&self.ctx.global_style().visuals).to_normalized_gamma_f32();

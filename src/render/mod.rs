@@ -33,6 +33,17 @@ pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrg
 /// Depth format (read back for the captures' depth images).
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
+/// The sRGB encoding (0..1) of a linear value, clamped to 0..1: the inverse of [`srgb`]'s
+/// decoding.
+pub fn linear_to_srgb(x: f64) -> f64 {
+    let x = x.clamp(0.0, 1.0);
+    if x <= 0.0031308 {
+        x * 12.92
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    }
+}
+
 /// Linear RGBA from sRGB bytes and an opacity.
 pub fn srgb(r: u8, g: u8, b: u8, a: f32) -> [f32; 4] {
     let lin = |c: u8| {

@@ -31,16 +31,6 @@ use nalgebra::Vector3;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, Weak};
 
-/// The sRGB encoding of a linear value in 0..1.
-fn encode(x: f64) -> f64 {
-    let x = x.clamp(0.0, 1.0);
-    if x <= 0.0031308 {
-        x * 12.92
-    } else {
-        1.055 * x.powf(1.0 / 2.4) - 0.055
-    }
-}
-
 /// The colour format of [`Renderer::interactive`]: sRGB bytes in a linear format.
 pub const INTERACTIVE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
@@ -382,6 +372,7 @@ impl Renderer {
         {
             // Cleared to the frame's linear colour; a linear-format target takes it encoded.
             let c = frame.clear;
+            let encode = super::linear_to_srgb;
             let c = if encodes(self.format) { [encode(c[0]), encode(c[1]), encode(c[2]), c[3]] } else { c };
             let (view, resolve) = match &msaa_view {
                 Some(m) => (m, Some(target)),

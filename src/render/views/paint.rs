@@ -2,7 +2,7 @@
 //! 8 × 8 bitmap font, the colour bar, and two images side by side.
 
 use super::*;
-use crate::render::red_to_blue;
+use crate::render::{linear_to_srgb, red_to_blue};
 
 /// Paints the outline of `mask` (non-zero = in; the image's size, else nothing is painted) one
 /// pixel wide: the pixels inside with a 4-neighbour outside.
@@ -83,8 +83,7 @@ pub fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, text: [u8; 3]) 
     let (x0, y0) = (w.saturating_sub(bw + 12 + text_w), h.saturating_sub(bh + 12));
     for x in 0..bw {
         let c = red_to_blue(x as f64 / (bw - 1).max(1) as f64);
-        let to =
-            |v: f32| (if v <= 0.0031308 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 } * 255.0).round() as u8;
+        let to = |v: f32| (linear_to_srgb(v as f64) * 255.0).round() as u8;
         for y in 0..bh {
             img.put_pixel(x0 + x, y0 + y, image::Rgba([to(c[0]), to(c[1]), to(c[2]), 255]));
         }
