@@ -329,8 +329,12 @@ fn while_a_run_re_estimates_the_stereo_view_keeps_its_last_pictures() {
     wb.tab = Tab::Stereo;
     off.frame(&mut wb, vec![]).unwrap();
     assert!(!wb.views_pending(), "the stereo pictures of the finished run arrived");
-    // A slow re-estimation: frames drawn before its estimate ask the painter for nothing.
+    // A slow re-estimation: frames drawn before its estimate — while the auto-run waits out its
+    // debounce, and while the filter runs — ask the painter for nothing.
     wb.set_param("filter.iterations", json!(400)).unwrap();
+    assert!(wb.auto_run && wb.dirty_since.is_some() && !wb.is_running());
+    off.frame_timed(&mut wb, vec![], false).unwrap();
+    assert!(!wb.views_pending(), "asked for stereo pictures without particles before the run");
     wb.start();
     let (mut before, t) = (0, std::time::Instant::now());
     while wb.state.estimate.is_none() && t.elapsed() < LONG {

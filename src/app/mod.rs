@@ -348,6 +348,11 @@ impl Workbench {
         self.dirty_since = None;
     }
 
+    /// Whether an edit waits out the auto-run's debounce (the run starts when it has).
+    pub(super) fn auto_run_waiting(&self) -> bool {
+        self.dirty_since.is_some() && self.auto_run && self.edit_error.is_none() && self.running.is_none()
+    }
+
     /// Shows `message` for a cancelled run, until the next run starts.
     pub(super) fn cancelled(&mut self, message: String) {
         self.cancel_message = Some(message.clone());

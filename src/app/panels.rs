@@ -44,7 +44,7 @@ impl Workbench {
         }
         // Debounced auto-run.
         if let Some(t) = self.dirty_since {
-            if self.auto_run && self.edit_error.is_none() && self.running.is_none() {
+            if self.auto_run_waiting() {
                 if t.elapsed() >= Duration::from_millis(250) {
                     self.start();
                 } else {

@@ -148,11 +148,13 @@ impl Workbench {
     }
 
     /// The stereo pictures on screen; asks the painter for new ones when what they show changed.
-    /// While a run has not yet re-estimated, the last pictures stay: painting the view without
-    /// particles would only take the cores from the filter, and be replaced moments later.
+    /// While a run (running, or about to start after an edit) has not yet re-estimated, the last
+    /// pictures stay: painting the view without particles would only take the cores from the
+    /// filter, and be replaced moments later.
     pub(super) fn update_stereo(&mut self) -> Option<(blit::Picture, blit::Picture)> {
         let painter = self.painter.as_ref()?;
-        if self.running.is_some() && self.state.estimate.is_none() && self.stereo.is_some() {
+        let run_coming = self.running.is_some() || self.auto_run_waiting();
+        if run_coming && self.state.estimate.is_none() && self.stereo.is_some() {
             return self.stereo.clone();
         }
         let id = self.stereo_asked.as_ref().map_or(1, |a| a.id + 1);
