@@ -178,3 +178,79 @@ impl Offscreen {
         self.frame(bench, vec![press(false)])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::Backend;
+
+    /// A 256×4 horizontal grey ramp drawn by an egui-wgpu renderer made with `options`, read back.
+    fn ramp(ctx: &RenderContext, options: egui_wgpu::RendererOptions) -> Vec<u8> {
+        let (w, h) = (256u32, 4u32);
+        let (device, queue) = (&ctx.device, &ctx.queue);
+        let mut renderer = egui_wgpu::Renderer::new(device, FORMAT, options);
+        let white = egui::ColorImage::new([1, 1], vec![egui::Color32::WHITE]);
+        let delta = egui::epaint::ImageDelta::full(white, egui::TextureOptions::LINEAR);
+        renderer.update_texture(device, queue, egui::TextureId::default(), &delta);
+        let mut mesh = egui::Mesh::default();
+        let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32, h as f32));
+        let (dark, light) = (egui::Color32::from_gray(20), egui::Color32::from_gray(120));
+        mesh.colored_vertex(rect.left_top(), dark);
+        mesh.colored_vertex(rect.right_top(), light);
+        mesh.colored_vertex(rect.right_bottom(), light);
+        mesh.colored_vertex(rect.left_bottom(), dark);
+        mesh.add_triangle(0, 1, 2);
+        mesh.add_triangle(0, 2, 3);
+        let prims = [egui::ClippedPrimitive { clip_rect: rect, primitive: egui::epaint::Primitive::Mesh(mesh) }];
+        let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [w, h], pixels_per_point: 1.0 };
+        let size = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
+        let target = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("ramp"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = target.create_view(&Default::default());
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let extra = renderer.update_buffers(device, queue, &mut encoder, &prims, &screen);
+        {
+            let mut pass = begin_pass(&mut encoder, "ramp", (&view, None), wgpu::Color::BLACK, None).forget_lifetime();
+            renderer.render(&mut pass, &prims, &screen);
+        }
+        let readback = Readback::queue(device, &mut encoder, &target, size, "ramp read-back");
+        queue.submit(extra.into_iter().chain([encoder.finish()]));
+        readback.read(ctx).expect("the ramp reads back")
+    }
+
+    /// egui-wgpu is carried patched (`vendor/egui-wgpu`): its dithering and texture-filtering
+    /// options became pipeline constants. Each renderer still draws as its options say: without
+    /// dithering the ramp is smooth and monotone, with it a good share of the pixels move by one
+    /// code (never more), as the interleaved-gradient noise of ±0.475 of a code does.
+    #[test]
+    fn the_patched_egui_renderer_still_honours_its_options() {
+        let Ok(ctx) = RenderContext::headless(Some(Backend::Gl)) else {
+            panic!("a GL adapter (Mesa's llvmpipe) is needed");
+        };
+        let options = |dithering, predictable_texture_filtering| egui_wgpu::RendererOptions {
+            dithering,
+            predictable_texture_filtering,
+            ..Default::default()
+        };
+        let plain = ramp(&ctx, options(false, false));
+        let dithered = ramp(&ctx, options(true, false));
+        let predictable = ramp(&ctx, options(false, true));
+        let row = |img: &[u8]| img[..256 * 4].chunks(4).map(|p| p[0] as i32).collect::<Vec<_>>();
+        let (p, d) = (row(&plain), row(&dithered));
+        assert!(p.windows(2).all(|w| w[1] >= w[0]) && p[0] <= 21 && p[255] >= 119, "smooth ramp: {p:?}");
+        let moved = p.iter().zip(&d).filter(|(a, b)| a != b).count();
+        assert!(p.iter().zip(&d).all(|(a, b)| (a - b).abs() <= 1), "dithering moves a pixel by one code at most");
+        assert!(moved >= 40, "dithering moved {moved} of 256 pixels");
+        // A one-texel white texture filtered by hand (the snapshot tests' option) or by the
+        // sampler gives the same ramp.
+        assert_eq!(plain, predictable);
+    }
+}
