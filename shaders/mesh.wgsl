@@ -59,6 +59,29 @@ fn shade(base: vec3<f32>, alpha: f32, normal: vec3<f32>, world: vec3<f32>) -> ve
     return target_colour(vec4<f32>(base * (ambient + (1.0 - ambient) * diffuse), alpha));
 }
 
+// Faceted meshes (every vertex normal its triangle's: boxes, the table): the shading is the same
+// at every point of a triangle — the normal, the light and the side the eye is on are — so it is
+// computed per vertex, exactly, and a fragment only takes it.
+struct FlatOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) @interpolate(flat, either) colour: vec4<f32>,
+};
+
+@vertex
+fn vs_flat(v: VertexIn) -> FlatOut {
+    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
+    let world = model * vec4<f32>(v.position, 1.0);
+    var out: FlatOut;
+    out.clip = g.view_proj * world;
+    out.colour = shade(v.colour.rgb, v.colour.a, (model * vec4<f32>(v.normal, 0.0)).xyz, world.xyz);
+    return out;
+}
+
+@fragment
+fn fs_flat(i: FlatOut) -> @location(0) vec4<f32> {
+    return i.colour;
+}
+
 // What the untextured entry reads: a software rasterizer interpolates only these.
 struct PlainIn {
     @builtin(position) clip: vec4<f32>,

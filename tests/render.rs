@@ -437,3 +437,79 @@ fn meshes_are_uploaded_indexed_with_each_distinct_vertex_once_and_the_same_trian
         }
     }
 }
+
+#[test]
+fn a_faceted_mesh_is_shaded_per_vertex_exactly_as_per_pixel_and_as_lambert_says() {
+    use posegrasp::render::geometry::MeshData;
+    use posegrasp::render::gpu::{MeshInstance, IDENTITY};
+    use posegrasp::render::mesh::is_faceted;
+    use posegrasp::render::{Frame, MeshBatch, Renderer};
+    use std::sync::Arc;
+    // Which meshes count as faceted: flat-normal ones (a box, a file's triangles), not smooth ones,
+    // nor a box with one normal tilted by half a degree.
+    let cuboid = MeshData::cuboid(Vector3::new(0.3, 0.25, 0.2));
+    let brick = posegrasp::geometry::TriMesh::new(
+        vec![Vector3::zeros(), Vector3::x(), Vector3::y(), Vector3::z()],
+        vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+    )
+    .unwrap();
+    assert!(is_faceted(&cuboid.vertices) && is_faceted(&MeshData::from_trimesh(&brick).vertices));
+    assert!(!is_faceted(&MeshData::sphere(1.0, 0.0, 16).vertices));
+    assert!(!is_faceted(&MeshData::cylinder(1.0, 1.0, 16).vertices));
+    let mut tilted = cuboid.clone();
+    let a = 0.5f32.to_radians();
+    let n = tilted.vertices[4].normal;
+    let t = Vector3::new(n[0], n[1], n[2]).cross(&Vector3::new(1.0, 1.0, 1.0)).normalize();
+    let m = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(t), a) * Vector3::from(n);
+    tilted.vertices[4].normal = m.into();
+    assert!(!is_faceted(&tilted.vertices));
+    // The box drawn faceted (per-vertex shading) and with a smooth sphere out of view in the same
+    // mesh (so per-pixel shading): every box pixel is one of its three visible faces' Lambert
+    // colours, on the sRGB target and on the interactive one.
+    let mut smooth = cuboid.clone();
+    let mut far = MeshData::sphere(0.1, 0.0, 16);
+    far.vertices.iter_mut().for_each(|v| v.position[2] += 30.0);
+    smooth.vertices.extend(far.vertices);
+    assert!(!is_faceted(&smooth.vertices));
+    let cam = posegrasp::render::camera::look_at(
+        Vector3::new(1.6, -2.2, 1.3),
+        Vector3::zeros(),
+        Vector3::z(),
+        35.0,
+        200,
+        150,
+    );
+    let base = [0.7f32, 0.45, 0.2, 1.0];
+    let (light, ambient) = (Vector3::new(0.8, -0.3, 0.5), 0.3);
+    let frame = |mesh: &MeshData| {
+        let mut f = Frame::new(cam);
+        (f.clear, f.light_dir, f.ambient) = ([0.0, 0.0, 0.0, 1.0], light, ambient);
+        let instance = MeshInstance { model: IDENTITY, colour: base, tex_min: [0.0; 4], tex_max: [0.0; 4] };
+        f.meshes.push(MeshBatch { mesh: Arc::new(mesh.clone()), instances: vec![instance], translucent: false });
+        f
+    };
+    let l = light.normalize();
+    let faces: Vec<[f64; 3]> = [Vector3::x(), -Vector3::y(), Vector3::z()]
+        .iter()
+        .map(|n| {
+            let shade = ambient + (1.0 - ambient) * n.dot(&l).max(0.0);
+            [0, 1, 2].map(|k| encode(base[k] as f64 * shade) * 255.0)
+        })
+        .collect();
+    let ctx = context();
+    for renderer in [Renderer::new(&ctx, 1), Renderer::interactive(&ctx)] {
+        let flat = renderer.render(&ctx, &frame(&cuboid), false).unwrap().image;
+        let per_pixel = renderer.render(&ctx, &frame(&smooth), false).unwrap().image;
+        let mut counts = [0usize; 3];
+        for (p, q) in flat.pixels().zip(per_pixel.pixels()) {
+            assert!((0..3).all(|k| p[k].abs_diff(q[k]) <= 1), "per vertex {p:?}, per pixel {q:?}");
+            if p[0] == 0 && p[1] == 0 && p[2] == 0 {
+                continue;
+            }
+            let face = faces.iter().position(|c| (0..3).all(|k| (p[k] as f64 - c[k]).abs() <= 1.0));
+            let face = face.unwrap_or_else(|| panic!("box pixel {p:?} is none of the faces' colours {faces:?}"));
+            counts[face] += 1;
+        }
+        assert!(counts.iter().all(|&c| c >= 300), "every visible face drawn: {counts:?}");
+    }
+}

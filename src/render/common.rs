@@ -180,8 +180,8 @@ pub struct PipelineSpec<'a> {
     pub depth: Option<wgpu::DepthStencilState>,
     pub blend: bool,
     pub samples: u32,
-    /// Fragment entry point.
-    pub entry: &'a str,
+    /// Vertex and fragment entry points.
+    pub entries: (&'a str, &'a str),
     /// Colour target format.
     pub format: wgpu::TextureFormat,
     /// The shader encodes its colours to sRGB (`ENCODE_SRGB` in `globals.wgsl`): a target in a
@@ -206,8 +206,8 @@ pub fn render_pipeline(device: &wgpu::Device, spec: PipelineSpec) -> wgpu::Rende
         layout: Some(&layout),
         vertex: wgpu::VertexState {
             module: spec.shader,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
+            entry_point: Some(spec.entries.0),
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             buffers: spec.buffers,
         },
         primitive: wgpu::PrimitiveState { topology: spec.topology, cull_mode: None, ..Default::default() },
@@ -215,7 +215,7 @@ pub fn render_pipeline(device: &wgpu::Device, spec: PipelineSpec) -> wgpu::Rende
         multisample: wgpu::MultisampleState { count: spec.samples, ..Default::default() },
         fragment: Some(wgpu::FragmentState {
             module: spec.shader,
-            entry_point: Some(spec.entry),
+            entry_point: Some(spec.entries.1),
             compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             targets: &colour_target(spec.format, spec.blend),
         }),

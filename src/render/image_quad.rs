@@ -42,7 +42,7 @@ impl ImageRenderer {
                 depth: if with_depth { depth(false, false) } else { None },
                 blend: false,
                 samples,
-                entry: "fs_main",
+                entries: ("vs_main", "fs_main"),
                 format,
                 encode: false,
             },

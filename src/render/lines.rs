@@ -52,7 +52,7 @@ impl LineRenderer {
                     depth: depth(!on_top, !on_top),
                     blend: true,
                     samples,
-                    entry: "fs_main",
+                    entries: ("vs_main", "fs_main"),
                     format,
                     encode: encodes(format),
                 },

@@ -4,14 +4,17 @@
 //! A mesh is uploaded indexed ([`GpuMesh`]): its triangle list's vertices that are equal
 //! (position and normal; +0 and −0 alike) become one, so the vertex shader runs once per distinct
 //! vertex — a smooth sphere's vertex is shared by up to six triangles. The triangles, and so the
-//! pixels, are the list's.
+//! pixels, are the list's. A mesh whose every vertex normal is its triangle's (a box, the table)
+//! is *faceted*: its untextured batches are shaded per vertex (`vs_flat`), which is exact for
+//! it — the Lambert shade is constant over a flat triangle — and spares the fragments the
+//! lighting and the sRGB encoding.
 
 use super::common::{buffer, depth, encodes, instance_attributes, render_pipeline, shader, PipelineSpec};
 use super::gpu::{MeshInstance, MeshVertex};
 
 pub struct MeshRenderer {
-    /// Indexed by [translucent][textured].
-    lit: [[wgpu::RenderPipeline; 2]; 2],
+    /// Indexed by [translucent][`Shading`].
+    lit: [[wgpu::RenderPipeline; 3]; 2],
     /// Packed camera depth into [`DEPTH_PACKED_FORMAT`] (captures; single sample).
     depth: wgpu::RenderPipeline,
 }
@@ -25,6 +28,8 @@ pub struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
+    /// See [`is_faceted`].
+    faceted: bool,
 }
 
 impl GpuMesh {
@@ -35,8 +40,31 @@ impl GpuMesh {
             vertices: buffer(device, "mesh vertices", &distinct, wgpu::BufferUsages::VERTEX),
             indices: buffer(device, "mesh indices", &indices, wgpu::BufferUsages::INDEX),
             index_count: indices.len() as u32,
+            faceted: is_faceted(vertices),
         }
     }
+}
+
+/// Whether every vertex normal of the triangle list is its triangle's own (within 0.1°), so that
+/// per-vertex shading equals per-pixel shading. Triangles without area are passed over (they
+/// cover no pixel).
+pub fn is_faceted(vertices: &[MeshVertex]) -> bool {
+    let v = |a: [f32; 3]| nalgebra::Vector3::new(a[0] as f64, a[1] as f64, a[2] as f64);
+    vertices.chunks_exact(3).all(|t| {
+        let face = (v(t[1].position) - v(t[0].position)).cross(&(v(t[2].position) - v(t[0].position)));
+        let Some(face) = face.try_normalize(1e-12) else { return true };
+        t.iter().all(|c| v(c.normal).try_normalize(1e-12).is_some_and(|n| n.dot(&face).abs() >= 1.0 - 1.5e-6))
+    })
+}
+
+/// How a batch's fragments are shaded: per pixel ([`Shading::Plain`], `fs_plain`; with the
+/// object texture, [`Shading::Textured`], `fs_main`) or per vertex for a faceted untextured mesh
+/// ([`Shading::Flat`]).
+#[derive(Clone, Copy)]
+enum Shading {
+    Plain = 0,
+    Textured = 1,
+    Flat = 2,
 }
 
 /// The distinct vertices of a triangle list (first occurrence order) and, for each list entry,
@@ -64,8 +92,7 @@ pub struct MeshDrawData {
     instances: wgpu::Buffer,
     instance_count: u32,
     pub translucent: bool,
-    /// Some instance is textured (the other batches take the untextured shader).
-    textured: bool,
+    shading: Shading,
 }
 
 impl MeshRenderer {
@@ -91,7 +118,7 @@ impl MeshRenderer {
                 attributes: &iattrs,
             }),
         ];
-        let make = |label, translucent: bool, entry, format, samples, encode| {
+        let make = |label, translucent: bool, entries, format, samples, encode| {
             render_pipeline(
                 device,
                 PipelineSpec {
@@ -103,19 +130,24 @@ impl MeshRenderer {
                     depth: depth(!translucent, true),
                     blend: translucent,
                     samples,
-                    entry,
+                    entries,
                     format,
                     encode,
                 },
             )
         };
-        let lit = |label, translucent, entry| make(label, translucent, entry, format, samples, encodes(format));
+        let lit = |label, translucent, entries| make(label, translucent, entries, format, samples, encodes(format));
+        let (plain, textured, flat) = (("vs_main", "fs_plain"), ("vs_main", "fs_main"), ("vs_flat", "fs_flat"));
         Self {
             lit: [
-                [lit("mesh", false, "fs_plain"), lit("mesh textured", false, "fs_main")],
-                [lit("mesh translucent", true, "fs_plain"), lit("mesh translucent textured", true, "fs_main")],
+                [lit("mesh", false, plain), lit("mesh textured", false, textured), lit("mesh flat", false, flat)],
+                [
+                    lit("mesh translucent", true, plain),
+                    lit("mesh translucent textured", true, textured),
+                    lit("mesh translucent flat", true, flat),
+                ],
             ],
-            depth: make("mesh depth", false, "fs_depth", DEPTH_PACKED_FORMAT, 1, false),
+            depth: make("mesh depth", false, ("vs_main", "fs_depth"), DEPTH_PACKED_FORMAT, 1, false),
         }
     }
 
@@ -134,12 +166,18 @@ impl MeshRenderer {
             instances: buffer(device, "mesh instances", instances, wgpu::BufferUsages::VERTEX),
             instance_count: instances.len() as u32,
             translucent,
-            textured: instances.iter().any(|i| i.tex_min[3] > 0.5),
+            shading: if instances.iter().any(|i| i.tex_min[3] > 0.5) {
+                Shading::Textured
+            } else if mesh.faceted {
+                Shading::Flat
+            } else {
+                Shading::Plain
+            },
         })
     }
 
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>, data: &MeshDrawData) {
-        pass.set_pipeline(&self.lit[usize::from(data.translucent)][usize::from(data.textured)]);
+        pass.set_pipeline(&self.lit[usize::from(data.translucent)][data.shading as usize]);
         Self::draw(pass, data);
     }
 

@@ -38,7 +38,7 @@ impl PointRenderer {
                 depth: depth(true, true),
                 blend: true,
                 samples,
-                entry: "fs_main",
+                entries: ("vs_main", "fs_main"),
                 format,
                 encode: encodes(format),
             },
