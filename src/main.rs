@@ -138,11 +138,23 @@ fn load_model(spec: &str, scale: f64, axis: Option<Vector3<f64>>) -> Result<Obje
     Ok(model)
 }
 
+/// An error and its causes, each said once: a cause whose text the message before it already
+/// holds (an error that writes its source into its own message) is not repeated.
+fn said_once(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1).map(|c| c.to_string()) {
+        if !text.contains(&cause) {
+            text = format!("{text}: {cause}");
+        }
+    }
+    text
+}
+
 fn main() -> std::process::ExitCode {
     match run() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", said_once(&e));
             std::process::ExitCode::from(1)
         }
     }
@@ -267,7 +279,7 @@ fn run() -> Result<()> {
                         out.display(),
                         t.elapsed().as_secs_f64() * 1e3
                     ),
-                    Err(e) => eprintln!("warning: no figures: {e:#}"),
+                    Err(e) => eprintln!("warning: no figures: {}", said_once(&e)),
                 }
             }
         }

@@ -190,5 +190,10 @@ fn cli_reports_errors_without_panicking() {
         assert!(code == 1 || code == 2, "{args:?}: exit {code}: {err}");
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
         assert!(err.contains(needle), "{args:?}: {err}");
+        // Each cause said once (a cause written into its error's message is not appended again).
+        let parts: Vec<&str> = err.trim().split(": ").filter(|p| p.len() >= 8).collect();
+        for (i, p) in parts.iter().enumerate() {
+            assert!(!parts[i + 1..].contains(p), "{args:?}: `{p}` said twice: {err}");
+        }
     }
 }
