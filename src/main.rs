@@ -45,11 +45,12 @@ fn apply_sets(scene: &mut Scene, sets: &[String]) -> Result<()> {
         return Ok(());
     }
     let mut v: toml::Value = toml::Value::try_from(&scene.file).context("the scene as TOML")?;
+    // Each assignment read back on its own, so that a value of the wrong type names its `--set`.
+    let mut file = scene.file.clone();
     for s in sets {
         set_toml_field(&mut v, s)?;
+        file = v.clone().try_into().map_err(|e: toml::de::Error| anyhow::anyhow!("--set {s}: {}", e.message()))?;
     }
-    let file: posegrasp::scene::SceneFile =
-        v.try_into().map_err(|e: toml::de::Error| anyhow::anyhow!("--set: {}", e.message()))?;
     let mut state = posegrasp::pipeline::RunState::new(scene.clone());
     state.set_scene_file(file).map_err(|e| anyhow::anyhow!("--set: {e}"))?;
     *scene = (*state.scene).clone();

@@ -175,6 +175,12 @@ fn cli_reports_errors_without_panicking() {
     let est = |model: &str, cloud: &str, rest: &[&str]| -> Vec<String> {
         ["estimate", "--model", model, "--cloud", cloud].iter().chain(rest).map(|s| s.to_string()).collect()
     };
+    // The workbench's headless screenshot reads its `--set`s before it looks for a GPU.
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/box_front.toml");
+    let shot = d.join("shot.png");
+    let gui_set = |set: &str| -> Vec<String> {
+        ["gui", scene, "--screenshot", shot.to_str().unwrap(), "--set", set].map(String::from).to_vec()
+    };
     let cases: Vec<(Vec<String>, &str)> = vec![
         (est("box:0.04,0.06", c, &["--no-visibility", "--out", o]), "exactly 3"),
         (est("cone:1", c, &["--no-visibility", "--out", o]), "--model"),
@@ -183,6 +189,9 @@ fn cli_reports_errors_without_panicking() {
         (est("sphere:0.02", c, &["--viewpoint", "1,2", "--out", o]), "x,y,z"),
         (est("missing_mesh.stl", c, &["--no-visibility", "--out", o]), "missing_mesh.stl"),
         (["run", "/nonexistent/scene.toml", "--out", o].map(String::from).to_vec(), "scene.toml"),
+        (gui_set("filter.iterations=-3"), "--set filter.iterations=-3: invalid value"),
+        (gui_set("filter.iterations=1000000"), "`filter.iterations` = 1000000: must be an integer in"),
+        (gui_set("filter.nope=1"), "filter.nope"),
     ];
     for (args, needle) in cases {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
