@@ -106,7 +106,7 @@ impl AnalysisParams {
         if !(self.max_fit_ratio.is_finite() && self.max_fit_ratio >= 1.0 && self.max_fit_ratio <= 1e6) {
             return Err(ParamError::new(
                 "analysis.max_fit_ratio",
-                self.max_fit_ratio,
+                crate::params::number(self.max_fit_ratio),
                 "a finite number in [1, 1000000]",
             ));
         }

@@ -87,7 +87,7 @@ impl MatchParams {
         if !(far.is_finite() && far > near && far <= 1e4) {
             return Err(ParamError::new(
                 "sensor.matching.depth_range_m[1]",
-                far,
+                crate::params::number(far),
                 format!("a finite number in ({near}, 10000]"),
             ));
         }
