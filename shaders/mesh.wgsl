@@ -31,14 +31,26 @@ struct VertexOut {
     @location(7) view_depth: f32,
 };
 
-@vertex
-fn vs_main(v: VertexIn) -> VertexOut {
+// A vertex placed by its instance's model matrix: clip and world positions, world normal.
+struct Placed {
+    clip: vec4<f32>,
+    world: vec3<f32>,
+    normal: vec3<f32>,
+};
+
+fn place(v: VertexIn) -> Placed {
     let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
     let world = model * vec4<f32>(v.position, 1.0);
+    return Placed(g.view_proj * world, world.xyz, (model * vec4<f32>(v.normal, 0.0)).xyz);
+}
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    let p = place(v);
     var out: VertexOut;
-    out.clip = g.view_proj * world;
-    out.world = world.xyz;
-    out.normal = (model * vec4<f32>(v.normal, 0.0)).xyz;
+    out.clip = p.clip;
+    out.world = p.world;
+    out.normal = p.normal;
     out.local = v.position;
     out.local_normal = v.normal;
     out.colour = v.colour;
@@ -69,12 +81,8 @@ struct FlatOut {
 
 @vertex
 fn vs_flat(v: VertexIn) -> FlatOut {
-    let model = mat4x4<f32>(v.m0, v.m1, v.m2, v.m3);
-    let world = model * vec4<f32>(v.position, 1.0);
-    var out: FlatOut;
-    out.clip = g.view_proj * world;
-    out.colour = shade(v.colour.rgb, v.colour.a, (model * vec4<f32>(v.normal, 0.0)).xyz, world.xyz);
-    return out;
+    let p = place(v);
+    return FlatOut(p.clip, shade(v.colour.rgb, v.colour.a, p.normal, p.world));
 }
 
 @fragment

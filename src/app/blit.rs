@@ -6,10 +6,8 @@
 //! 3-D view is drawn straight into its picture by the interactive renderer, which writes such
 //! bytes (`Renderer::interactive`). At paint time the callback draws one triangle covering the
 //! viewport egui set to the widget's rectangle (clipped to the panel), sampling the texture
-//! bilinearly: the project's image shader (`shaders/image.wgsl`), one texture fetch per pixel. egui's own shader would also
-//! do, but it carries a second, manual-filtering path behind a uniform branch, which a
-//! software rasterizer (llvmpipe) runs for every pixel: a full-window picture costs it about
-//! eight times as much (measured in `docs/performance.md`).
+//! bilinearly: the project's image shader (`shaders/image.wgsl`), one texture fetch per pixel,
+//! with no texture registered with egui.
 
 use crate::render::common::{texture_layout, view_bind_group};
 use crate::render::image_quad::ImageRenderer;

@@ -8,7 +8,7 @@
 //! same device, exactly as in the window.
 
 use super::{Gpu, Workbench};
-use crate::render::renderer::{begin_pass, Readback};
+use crate::render::renderer::{begin_pass, Readback, Renderer};
 use crate::render::{RenderContext, RenderError};
 use eframe::egui;
 use eframe::egui_wgpu;
@@ -47,6 +47,12 @@ pub struct FrameTimes {
 
 fn ms(t: std::time::Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
+}
+
+/// A texture egui draws a window into and that is read back.
+fn window_texture(ctx: &RenderContext, size: wgpu::Extent3d, label: &str) -> wgpu::Texture {
+    let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+    Renderer::texture(ctx, size, label, FORMAT, 1, usage)
 }
 
 /// An offscreen window: the egui context and the GPU it draws with.
@@ -115,19 +121,10 @@ impl Offscreen {
         times.tessellate_ms = ms(t);
         let t = std::time::Instant::now();
         let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [w, h], pixels_per_point: full.pixels_per_point };
+        let size = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
         let mut kept = self.target.lock().unwrap_or_else(|e| e.into_inner());
         if kept.as_ref().is_none_or(|(s, _)| *s != self.size) {
-            let t = device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("workbench window"),
-                size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            });
-            *kept = Some((self.size, t));
+            *kept = Some((self.size, window_texture(self.gpu.ctx, size, "workbench window")));
         }
         let target = kept.as_ref().map(|(_, t)| t.clone()).ok_or("no window target")?;
         drop(kept);
@@ -157,7 +154,6 @@ impl Offscreen {
         times.egui_draw_ms = ms(t);
         let t = std::time::Instant::now();
         let mut encoder = device.create_command_encoder(&Default::default());
-        let size = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
         let readback = Readback::queue(device, &mut encoder, &target, size, "workbench read-back");
         queue.submit([encoder.finish()]);
         let data = readback.read(self.gpu.ctx).map_err(|e| e.to_string())?;
@@ -204,16 +200,7 @@ mod tests {
         let prims = [egui::ClippedPrimitive { clip_rect: rect, primitive: egui::epaint::Primitive::Mesh(mesh) }];
         let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [w, h], pixels_per_point: 1.0 };
         let size = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
-        let target = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("ramp"),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let target = window_texture(ctx, size, "ramp");
         let view = target.create_view(&Default::default());
         let mut encoder = device.create_command_encoder(&Default::default());
         let extra = renderer.update_buffers(device, queue, &mut encoder, &prims, &screen);
@@ -232,9 +219,7 @@ mod tests {
     /// code (never more), as the interleaved-gradient noise of ±0.475 of a code does.
     #[test]
     fn the_patched_egui_renderer_still_honours_its_options() {
-        let Ok(ctx) = RenderContext::headless(Some(Backend::Gl)) else {
-            panic!("a GL adapter (Mesa's llvmpipe) is needed");
-        };
+        let ctx = RenderContext::headless(Some(Backend::Gl)).expect("a GL adapter (Mesa's llvmpipe)");
         let options = |dithering, predictable_texture_filtering| egui_wgpu::RendererOptions {
             dithering,
             predictable_texture_filtering,

@@ -57,16 +57,6 @@ pub fn is_faceted(vertices: &[MeshVertex]) -> bool {
     })
 }
 
-/// How a batch's fragments are shaded: per pixel ([`Shading::Plain`], `fs_plain`; with the
-/// object texture, [`Shading::Textured`], `fs_main`) or per vertex for a faceted untextured mesh
-/// ([`Shading::Flat`]).
-#[derive(Clone, Copy)]
-enum Shading {
-    Plain = 0,
-    Textured = 1,
-    Flat = 2,
-}
-
 /// The distinct vertices of a triangle list (first occurrence order) and, for each list entry,
 /// its index among them.
 pub fn index_triangles(vertices: &[MeshVertex]) -> (Vec<MeshVertex>, Vec<u32>) {
@@ -84,6 +74,16 @@ pub fn index_triangles(vertices: &[MeshVertex]) -> (Vec<MeshVertex>, Vec<u32>) {
         })
         .collect();
     (distinct, indices)
+}
+
+/// How a batch's fragments are shaded: per pixel ([`Shading::Plain`], `fs_plain`; with the
+/// object texture, [`Shading::Textured`], `fs_main`) or per vertex for a faceted untextured mesh
+/// ([`Shading::Flat`]).
+#[derive(Clone, Copy)]
+enum Shading {
+    Plain = 0,
+    Textured = 1,
+    Flat = 2,
 }
 
 /// GPU buffers of one batch, ready to paint.

@@ -290,7 +290,8 @@ impl Renderer {
         Ok(wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 })
     }
 
-    fn texture(
+    /// A 2-D texture of `size` with one mip level.
+    pub(crate) fn texture(
         ctx: &RenderContext,
         size: wgpu::Extent3d,
         label: &str,
