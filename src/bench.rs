@@ -416,10 +416,13 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
                     ("workbench frame 1600x1000, unchanged", 0),
                     ("workbench frame 1600x1000, 3-D re-painted", 1),
                     ("workbench frame 1600x1000, orbiting (half-resolution 3-D)", 2),
+                    ("workbench frame 1600x1000, path playback (robot re-posed)", 3),
                 ] {
                     let mut v = vec![];
                     for k in 0..reps.max(3) + 1 {
-                        if kind > 0 {
+                        if kind == 3 {
+                            wb.layers.robot_at = (0.05 * (k + 1) as f64).min(1.0);
+                        } else if kind > 0 {
                             wb.orbit.yaw += 0.05;
                         }
                         wb.orbiting = kind == 2;
@@ -431,6 +434,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
                     cases.push((case, v));
                 }
                 wb.orbiting = false;
+                wb.layers.robot_at = 0.0;
                 let median = |v: &mut Vec<f64>| {
                     v.sort_by(f64::total_cmp);
                     v[v.len() / 2]

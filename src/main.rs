@@ -10,6 +10,7 @@ use nalgebra::Vector3;
 use posegrasp::estimation::ScalingSeriesParams;
 use posegrasp::geometry::{cloud_io, mesh_io, ObjectModel, Shape, Symmetry};
 use posegrasp::pipeline;
+use posegrasp::render::layers::Layers;
 use posegrasp::render::views::RunView;
 use posegrasp::scene::Scene;
 use std::path::{Path, PathBuf};
@@ -75,6 +76,30 @@ fn run_state(
 }
 
 /// An offscreen context on the backend asked for, else the scene's, else `WGPU_BACKEND`'s.
+/// Where along its path `render` draws the robot: one fraction (`--robot-at`), `--frames` of
+/// them from 0 to 1, or none; checked before anything runs.
+fn robot_path_fractions(
+    robot_at: Option<f64>,
+    frames: Option<usize>,
+    baseline: bool,
+    raw: bool,
+    view: posegrasp::render::views::View,
+) -> Result<Option<Vec<f64>>> {
+    use posegrasp::render::views::View;
+    let ts = match (robot_at, frames) {
+        (Some(t), _) if !(0.0..=1.0).contains(&t) => bail!("--robot-at {t}: a fraction of the path in [0, 1]"),
+        (Some(t), _) => vec![t],
+        (None, Some(n)) if !(2..=1000).contains(&n) => bail!("--frames {n}: an image count in [2, 1000]"),
+        (None, Some(n)) => (0..n).map(|k| k as f64 / (n - 1) as f64).collect(),
+        (None, None) if baseline => bail!("--baseline: follows a path with --robot-at or --frames"),
+        (None, None) => return Ok(None),
+    };
+    if raw || matches!(view, View::Stereo | View::Left | View::Right) {
+        bail!("--robot-at / --frames: the robot is drawn in the 3-D views (3d, particles, grasps, path)");
+    }
+    Ok(Some(ts))
+}
+
 fn render_context(sc: &Scene, backend: Option<posegrasp::render::Backend>) -> Result<posegrasp::render::RenderContext> {
     Ok(posegrasp::render::RenderContext::headless(backend.or(sc.file.render.backend))?)
 }
@@ -284,12 +309,13 @@ fn run() -> Result<()> {
                 }
             }
         }
-        Command::Render { scene, view, size, raw, seed, backend, out } => {
+        Command::Render { scene, view, size, raw, seed, backend, robot_at, frames, baseline, out } => {
             let mut sc = Scene::load(&scene)?;
             if let Some(s) = seed {
                 sc.file.seed = s;
             }
             let view = posegrasp::render::views::View::parse(&view)?;
+            let along = robot_path_fractions(robot_at, frames, baseline, raw, view)?;
             let ctx = render_context(&sc, backend)?;
             let figs = posegrasp::render::views::Figures::new(&ctx, &sc)?;
             use posegrasp::render::views::{Eye, View};
@@ -312,7 +338,43 @@ fn run() -> Result<()> {
                 let (w, h) = size.unwrap_or((sc.file.render.width, sc.file.render.height));
                 let cloud = report.sensor.cloud();
                 let run = RunView { images: images.as_deref(), ..RunView::of_run(&report, &est, &an, &cloud) };
-                figs.view(&sc, &run, view, w, h)?
+                if let Some(ts) = along {
+                    let followed =
+                        report.planning.as_ref().map(|p| if baseline { p.baseline.as_ref() } else { Some(&p.result) });
+                    match followed {
+                        None => bail!("{}: no path to follow: planning.enabled = false", scene.display()),
+                        Some(None) => bail!("{}: no path to follow: planning.baseline = false", scene.display()),
+                        Some(Some(p)) if !p.success => bail!(
+                            "{}: no path to follow: planning failed ({})",
+                            scene.display(),
+                            p.reason.as_deref().unwrap_or("no reason given")
+                        ),
+                        _ => {}
+                    }
+                    let base = Layers::of_view(view, sc.file.render.particles);
+                    let layers = |t: f64| Layers { robot: true, robot_at: t, robot_on_baseline: baseline, ..base };
+                    if let [t] = ts[..] {
+                        figs.view_3d_with(&sc, &run, view, &layers(t), w, h)?
+                    } else {
+                        let stem = out.file_stem().and_then(|s| s.to_str()).unwrap_or("frame").to_string();
+                        for (k, &t) in ts.iter().enumerate() {
+                            let img = figs.view_3d_with(&sc, &run, view, &layers(t), w, h)?;
+                            let path = out.with_file_name(format!("{stem}_{k:03}.png"));
+                            img.save(&path).with_context(|| format!("{}: cannot write the image", path.display()))?;
+                        }
+                        eprintln!(
+                            "wrote {} frames {}_000.png … {}_{:03}.png ({w}×{h}, {})",
+                            ts.len(),
+                            stem,
+                            stem,
+                            ts.len() - 1,
+                            ctx.describe()
+                        );
+                        return Ok(());
+                    }
+                } else {
+                    figs.view(&sc, &run, view, w, h)?
+                }
             };
             img.save(&out).with_context(|| format!("{}: cannot write the image", out.display()))?;
             eprintln!("wrote {} ({}×{}, {})", out.display(), img.width(), img.height(), ctx.describe());

@@ -181,6 +181,9 @@ fn cli_reports_errors_without_panicking() {
     let gui_set = |set: &str| -> Vec<String> {
         ["gui", scene, "--screenshot", shot.to_str().unwrap(), "--set", set].map(String::from).to_vec()
     };
+    let render = |rest: &[&str]| -> Vec<String> {
+        ["render", scene, "--out", shot.to_str().unwrap()].iter().chain(rest).map(|s| s.to_string()).collect()
+    };
     let cases: Vec<(Vec<String>, &str)> = vec![
         (est("box:0.04,0.06", c, &["--no-visibility", "--out", o]), "exactly 3"),
         (est("cone:1", c, &["--no-visibility", "--out", o]), "--model"),
@@ -192,6 +195,12 @@ fn cli_reports_errors_without_panicking() {
         (gui_set("filter.iterations=-3"), "--set filter.iterations=-3: invalid value"),
         (gui_set("filter.iterations=1000000"), "`filter.iterations` = 1000000: must be an integer in"),
         (gui_set("filter.nope=1"), "filter.nope"),
+        // The robot along its path: checked before anything runs.
+        (render(&["--view", "path", "--robot-at", "1.5"]), "--robot-at 1.5: a fraction of the path in [0, 1]"),
+        (render(&["--view", "path", "--robot-at", "NaN"]), "--robot-at NaN"),
+        (render(&["--view", "path", "--frames", "1"]), "--frames 1: an image count in [2, 1000]"),
+        (render(&["--view", "path", "--baseline"]), "--baseline: follows a path with --robot-at or --frames"),
+        (render(&["--view", "stereo", "--robot-at", "0.5"]), "the robot is drawn in the 3-D views"),
     ];
     for (args, needle) in cases {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();

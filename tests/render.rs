@@ -272,7 +272,7 @@ fn every_layer_changes_the_picture_and_each_particle_style_draws_differently() {
     let (empty, empty_close) = (draw(&none), draw_in(View::Particles, &none));
     type Toggle = fn(&mut Layers);
     let frames = |l: &mut Layers| l.particles = Some(ParticleStyle::Frames);
-    let layers: [(&str, Toggle, Toggle); 18] = [
+    let layers: [(&str, Toggle, Toggle); 20] = [
         ("table", |_| {}, |l| l.table = true),
         ("robot", |_| {}, |l| l.robot = true),
         ("true pose", |_| {}, |l| l.true_pose = true),
@@ -291,6 +291,8 @@ fn every_layer_changes_the_picture_and_each_particle_style_draws_differently() {
         ("T-RRT path", |_| {}, |l| l.trrt = true),
         ("RRT-Connect path", |_| {}, |l| l.rrt_connect = true),
         ("arm ghosts", |_| {}, |l| l.arm_ghosts = true),
+        ("robot along T-RRT", |l| l.robot = true, |l| l.robot_at = 0.6),
+        ("robot along RRT-Connect", |l| (l.robot, l.robot_at) = (true, 0.6), |l| l.robot_on_baseline = true),
     ];
     for (name, before, toggle) in layers {
         let mut off = none;
@@ -312,6 +314,7 @@ fn every_layer_changes_the_picture_and_each_particle_style_draws_differently() {
     let (feasible, top1) = (set(GraspSet::Feasible), set(GraspSet::Top(1)));
     assert!(differing(&full, &feasible) >= 10, "all vs feasible");
     assert!(differing(&feasible, &top1) >= 10, "feasible vs top 1");
+    robot_along_the_path_is_where_the_planner_put_it(&scene, &run, &figs);
     // Each particle style draws its own picture.
     let styles: Vec<image::RgbaImage> =
         ParticleStyle::ALL.iter().map(|&s| draw_in(View::Particles, &Layers { particles: Some(s), ..none })).collect();
@@ -320,6 +323,63 @@ fn every_layer_changes_the_picture_and_each_particle_style_draws_differently() {
             let n = differing(&styles[i], &styles[j]);
             assert!(n >= 10, "{:?} and {:?} differ in {n} pixels", ParticleStyle::ALL[i], ParticleStyle::ALL[j]);
         }
+    }
+}
+
+/// The robot drawn along a path (the playback, `--robot-at`): at a waypoint's share of the
+/// joint-space length its palm bead sits where the planner's report put the palm (computed there
+/// by its own forward kinematics), at 0 the picture is the start configuration's, at 1 the palm
+/// is at the grasp planning reached for; both paths.
+fn robot_along_the_path_is_where_the_planner_put_it(scene: &posegrasp::scene::Scene, run: &RunView, figs: &Figures) {
+    use posegrasp::render::layers::Layers;
+    use posegrasp::render::views::{frame_3d, PALM_BEAD_M};
+    let plan = run.planning.unwrap();
+    let base = Layers { robot: true, ..Layers::NONE };
+    let palm_beads = |l: &Layers| -> Vec<Vector3<f64>> {
+        let f = frame_3d(&figs.graphics, scene, run, View::Path, l, 320, 240, None).unwrap();
+        f.meshes
+            .iter()
+            .flat_map(|b| &b.instances)
+            .filter(|i| {
+                (Vector3::new(i.model[0][0], i.model[0][1], i.model[0][2]).norm() as f64 - PALM_BEAD_M).abs() < 1e-6
+            })
+            .map(|i| Vector3::new(i.model[3][0] as f64, i.model[3][1] as f64, i.model[3][2] as f64))
+            .collect()
+    };
+    assert!(palm_beads(&base).is_empty(), "no palm bead at the start");
+    let at_start = figs.view_3d_with(scene, run, View::Path, &base, 320, 240).unwrap();
+    let zero = figs.view_3d_with(scene, run, View::Path, &Layers { robot_at: 0.0, ..base }, 320, 240).unwrap();
+    assert!(at_start == zero, "robot_at 0 is the start configuration");
+    for baseline in [false, true] {
+        let path = if baseline { plan.baseline.as_ref().unwrap() } else { &plan.result };
+        let joint = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt();
+        let steps: Vec<f64> = path.path.windows(2).map(|w| joint(&w[0], &w[1])).collect();
+        let total: f64 = steps.iter().sum();
+        let mut walked = 0.0;
+        for (k, ee) in path.end_effector.iter().enumerate() {
+            if k > 0 {
+                walked += steps[k - 1];
+            }
+            let t = walked / total;
+            if t == 0.0 || k % 3 != 0 && k + 1 != path.end_effector.len() {
+                continue;
+            }
+            let beads = palm_beads(&Layers { robot_at: t, robot_on_baseline: baseline, ..base });
+            assert_eq!(beads.len(), 1, "one palm bead at t = {t}");
+            let miss = (beads[0] - Vector3::from(*ee)).norm();
+            assert!(
+                miss < 1e-5,
+                "baseline {baseline}: waypoint {k} (t = {t:.3}): the bead is {miss} m off the report's palm"
+            );
+        }
+        // At 1 the palm is at the grasp planned for (within the IK's tolerance).
+        let grasp = run.grasp.unwrap().candidates[plan.grasp_candidate.unwrap()].candidate.pose.translation.vector;
+        let end = palm_beads(&Layers { robot_at: 1.0, robot_on_baseline: baseline, ..base })[0];
+        assert!(
+            (end - grasp).norm() < 2e-3,
+            "baseline {baseline}: the palm ends {} m from the grasp",
+            (end - grasp).norm()
+        );
     }
 }
 
@@ -512,4 +572,45 @@ fn a_faceted_mesh_is_shaded_per_vertex_exactly_as_per_pixel_and_as_lambert_says(
         }
         assert!(counts.iter().all(|&c| c >= 300), "every visible face drawn: {counts:?}");
     }
+}
+
+/// `posegrasp render --frames`: the images of the robot moving along its path, the first one the
+/// plain path view (the robot at its start), the last one different; without a path, an error
+/// naming the scene and why.
+#[test]
+fn render_frames_along_the_path_start_at_the_plain_view() {
+    let dir = common::temp_dir("render_frames");
+    let scene = common::scene_path("box_front");
+    let cli = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_posegrasp"))
+            .arg("render")
+            .arg(&scene)
+            .args(["--view", "path", "--size", "200x150", "--backend", "gl"])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    };
+    cli(&["--frames", "3", "--out", dir.join("anim.png").to_str().unwrap()]);
+    cli(&["--out", dir.join("plain.png").to_str().unwrap()]);
+    let open = |name: &str| image::open(dir.join(name)).unwrap().to_rgba8();
+    let frames: Vec<image::RgbaImage> = (0..3).map(|k| open(&format!("anim_{k:03}.png"))).collect();
+    assert!(!dir.join("anim.png").exists(), "--frames writes the numbered images only");
+    assert!(frames[0] == open("plain.png"), "frame 0 is the robot at its start");
+    let changed = frames[0].pixels().zip(frames[2].pixels()).filter(|(a, b)| a != b).count();
+    assert!(changed > 200, "the robot at the grasp changed only {changed} pixels");
+    // The ball scene plans no path of its own when planning is switched off.
+    let text = std::fs::read_to_string(common::scene_path("ball")).unwrap() + "\n[planning]\nenabled = false\n";
+    let p = dir.join("no_plan.toml");
+    std::fs::write(&p, text).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_posegrasp"))
+        .arg("render")
+        .arg(&p)
+        .args(["--view", "path", "--robot-at", "0.5", "--backend", "gl", "--out"])
+        .arg(dir.join("x.png"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("no_plan.toml") && err.contains("planning.enabled = false"), "{err}");
 }

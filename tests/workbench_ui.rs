@@ -101,6 +101,49 @@ fn the_toolbar_switches_layers_and_a_click_on_a_grasp_row_selects_it() {
     assert!(h.query_by_label_contains("selected: succeeds on").is_some(), "its outcomes are shown");
 }
 
+#[test]
+fn play_path_moves_the_robot_along_its_path_and_pause_stops_it() {
+    let mut h = harness(Workbench::new(common::load("box_front"), None, || {}));
+    assert!(h.query_by_label("▶ play path").is_none(), "no playback before a path exists");
+    h.get_by_label("▶ Run").click();
+    step_until(&mut h, "the run", |wb| !wb.is_running() && wb.state.has(Stage::Planning));
+    h.state_mut().layers.robot = false;
+    h.get_by_label("▶ play path").click();
+    let t0 = Instant::now();
+    h.step();
+    assert!(h.state().playing && h.state().layers.robot, "playing shows the robot");
+    // Half a second of frames moves it on by about an eighth (the path takes 4 s).
+    while t0.elapsed() < Duration::from_millis(500) {
+        h.step();
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let at = h.state().layers.robot_at;
+    let bound = t0.elapsed().as_secs_f64() / posegrasp::app::PLAYBACK_S;
+    assert!(at > 0.05 && at <= bound + 1e-9, "after {:?}: robot_at {at} (at most {bound})", t0.elapsed());
+    h.get_by_label("⏸ pause").click();
+    h.step();
+    let paused = h.state().layers.robot_at;
+    assert!(!h.state().playing && paused >= at);
+    std::thread::sleep(Duration::from_millis(100));
+    h.run_steps(3);
+    assert_eq!(h.state().layers.robot_at, paused, "paused, it stays");
+    // Played to the end it stops at the grasp; played again it starts over.
+    h.state_mut().layers.robot_at = 0.99;
+    h.get_by_label("▶ play path").click();
+    h.step();
+    assert!(h.state().playing);
+    let end = Instant::now() + Duration::from_secs(5);
+    while h.state().playing {
+        assert!(Instant::now() < end, "the playback did not stop at the end");
+        h.step();
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert_eq!(h.state().layers.robot_at, 1.0);
+    h.get_by_label("▶ play path").click();
+    h.step();
+    assert!(h.state().playing && h.state().layers.robot_at < 0.1, "{}", h.state().layers.robot_at);
+}
+
 /// JSON of a report part without its wall times.
 mod erased {
     pub trait Ser {

@@ -65,7 +65,7 @@ pub fn toolbar(ui: &mut egui::Ui, layers: &mut Layers, candidates: usize) {
 /// Every layer.
 fn menu(ui: &mut egui::Ui, l: &mut Layers) {
     ui.checkbox(&mut l.table, "table");
-    ui.checkbox(&mut l.robot, "robot (start configuration)");
+    ui.checkbox(&mut l.robot, "robot (at the start, or along the path: see ▶ play path)");
     ui.checkbox(&mut l.true_pose, "true pose");
     ui.add_enabled(l.true_pose, egui::Checkbox::new(&mut l.true_see_through, "  see-through"));
     ui.separator();

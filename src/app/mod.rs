@@ -26,7 +26,7 @@ mod view;
 pub mod worker;
 
 pub use panels::grasp_order;
-pub use view::Orbit;
+pub use view::{Orbit, PLAYBACK_S};
 use view::{StereoInputs, View3d};
 
 use crate::control::Control;
@@ -116,6 +116,9 @@ pub struct Workbench {
     cancel_message: Option<String>,
     pub tab: Tab,
     pub layers: Layers,
+    /// Whether the path playback moves the robot (`layers.robot_at`), and when it last did.
+    pub playing: bool,
+    play_last: Option<Instant>,
     pub orbit: Orbit,
     /// The 3-D view at full resolution, and at half while the camera is being moved.
     view3d: [Option<View3d>; 2],
@@ -242,6 +245,8 @@ impl Workbench {
             tab: Tab::Both,
             // The overview, the true object see-through so that the particles inside it show.
             layers: Layers { true_see_through: true, ..Layers::of_view(View::Overview, state_style) },
+            playing: false,
+            play_last: None,
             orbit,
             view3d: [None, None],
             orbiting: false,

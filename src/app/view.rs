@@ -1,8 +1,12 @@
 //! The central views of the workbench: the orbiting camera, the 3-D view painted into a picture
 //! when what it shows changes (half resolution while the camera moves or a stage runs), the
-//! stereo pictures asked of their painter thread, click-picking, and the current view exported.
+//! stereo pictures asked of their painter thread, click-picking, the path playback (the robot
+//! moved along its planned path, `Layers::robot_at`), and the current view exported.
 
 use super::*;
+
+/// The path playback's time from the start configuration to the grasp (s).
+pub const PLAYBACK_S: f64 = 4.0;
 
 /// An orbiting camera about a target.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -223,7 +227,81 @@ impl Workbench {
         img.save(path).map_err(|e| format!("{}: {e}", path.display()))
     }
 
+    /// The successful path the robot follows in the playback (T-RRT's, or the baseline's).
+    fn playback_path(&self) -> Option<&crate::planning::PathReport> {
+        let pl = self.state.planning.as_deref().and_then(|p| p.as_ref())?;
+        let path = if self.layers.robot_on_baseline { pl.baseline.as_ref()? } else { &pl.result };
+        path.success.then_some(path)
+    }
+
+    /// Moves the playing robot on by the time since the last frame (the whole path in
+    /// [`PLAYBACK_S`]); it stops at the grasp, or when there is no path to follow.
+    pub fn advance_playback(&mut self, ctx: &egui::Context) {
+        if !self.playing || self.playback_path().is_none() {
+            self.playing = false;
+            self.play_last = None;
+            return;
+        }
+        let now = Instant::now();
+        if let Some(last) = self.play_last {
+            let step = now.duration_since(last).as_secs_f64() / PLAYBACK_S;
+            self.layers.robot_at = (self.layers.robot_at + step).min(1.0);
+        }
+        self.play_last = Some(now);
+        if self.layers.robot_at >= 1.0 {
+            self.playing = false;
+            self.play_last = None;
+        } else {
+            ctx.request_repaint();
+        }
+    }
+
+    /// The playback's controls (when a path was planned): play / pause, the position along the
+    /// path, and which path.
+    fn playback_controls(&mut self, ui: &mut egui::Ui) {
+        let play = if self.playing { "⏸ pause" } else { "▶ play path" };
+        let hover =
+            format!("moves the robot along the planned path at constant joint speed (end to end in {PLAYBACK_S} s)");
+        if ui.button(play).on_hover_text(hover).clicked() {
+            self.playing = !self.playing;
+            self.play_last = None;
+            if self.playing {
+                self.layers.robot = true;
+                if self.layers.robot_at >= 1.0 {
+                    self.layers.robot_at = 0.0;
+                }
+            }
+        }
+        // Shown to two decimals without rounding the value (`fixed_decimals` would round it, and the
+        // playback's small steps with it).
+        let label = ui.label("along path").id;
+        ui.spacing_mut().slider_width = 120.0;
+        let slider = egui::Slider::new(&mut self.layers.robot_at, 0.0..=1.0).custom_formatter(|v, _| format!("{v:.2}"));
+        let moved = ui
+            .add(slider)
+            .labelled_by(label)
+            .on_hover_text("0: start configuration · 1: the grasp (joint-space arc length)");
+        if moved.changed() {
+            self.layers.robot = true;
+            self.playing = false;
+        }
+        let baseline = self.state.planning.as_deref().and_then(|p| p.as_ref()).and_then(|p| p.baseline.as_ref());
+        if baseline.is_some_and(|b| b.success) || self.layers.robot_on_baseline {
+            let label = ui.label("following").id;
+            let name = if self.layers.robot_on_baseline { "RRT-Connect" } else { "T-RRT" };
+            egui::ComboBox::from_id_salt("followed path")
+                .selected_text(name)
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut self.layers.robot_on_baseline, false, "T-RRT");
+                    ui.selectable_value(&mut self.layers.robot_on_baseline, true, "RRT-Connect");
+                })
+                .response
+                .labelled_by(label);
+        }
+    }
+
     pub(super) fn central(&mut self, ui: &mut egui::Ui) {
+        self.advance_playback(ui.ctx());
         ui.horizontal_wrapped(|ui| {
             ui.selectable_value(&mut self.tab, Tab::Scene3d, "3-D");
             ui.selectable_value(&mut self.tab, Tab::Stereo, "Stereo");
@@ -251,6 +329,9 @@ impl Workbench {
             .response
             .on_hover_text("drag: orbit · right/middle drag: pan · scroll: zoom · click: pick a grasp or particle");
         });
+        if self.playback_path().is_some() || self.layers.robot_on_baseline {
+            ui.horizontal_wrapped(|ui| self.playback_controls(ui));
+        }
         let avail = egui::vec2(ui.max_rect().width().min(ui.available_width()), ui.available_height());
         let ppp = ui.ctx().pixels_per_point();
         match self.tab {

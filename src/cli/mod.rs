@@ -79,6 +79,17 @@ pub(crate) enum Command {
         /// gl, vulkan or all (default: the scene's, WGPU_BACKEND, all).
         #[arg(long)]
         backend: Option<posegrasp::render::Backend>,
+        /// 3-D views: the robot drawn this fraction of the way along its planned path (0 the
+        /// start, 1 the grasp; joint-space arc length), its palm marked.
+        #[arg(long, conflicts_with = "frames")]
+        robot_at: Option<f64>,
+        /// 3-D views: N images of the robot moving along its path (0 to 1), written as
+        /// <out stem>_000.png … beside <out>.
+        #[arg(long)]
+        frames: Option<usize>,
+        /// With --robot-at or --frames: follow the RRT-Connect baseline's path instead of T-RRT's.
+        #[arg(long)]
+        baseline: bool,
         #[arg(long)]
         out: PathBuf,
     },

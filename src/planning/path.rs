@@ -39,6 +39,29 @@ pub fn length(path: &[Vec<f64>]) -> f64 {
     path.windows(2).map(|w| dist(&w[0], &w[1])).sum()
 }
 
+/// The point a fraction `t` of the way along the polyline, by joint-space arc length (`t`
+/// clamped to [0, 1], NaN read as 0): constant joint speed when `t` grows at a constant rate —
+/// what the workbench's path playback and `posegrasp render --robot-at` pose the robot at.
+/// `None` for an empty path.
+pub fn at_fraction(path: &[Vec<f64>], t: f64) -> Option<Vec<f64>> {
+    let first = path.first()?;
+    let total = length(path);
+    let t = if t > 0.0 { t.min(1.0) } else { 0.0 };
+    if t == 0.0 || total <= 0.0 {
+        return Some(first.clone());
+    }
+    let mut left = t * total;
+    for w in path.windows(2) {
+        let d = dist(&w[0], &w[1]);
+        if left <= d && d > 0.0 {
+            let s = left / d;
+            return Some(w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect());
+        }
+        left -= d;
+    }
+    path.last().cloned()
+}
+
 /// Largest cost and trapezoid integral of the cost over arc length, for points with costs.
 pub fn profile(points: &[Vec<f64>], costs: &[f64]) -> (f64, f64) {
     let max = costs.iter().copied().fold(0.0, f64::max);
@@ -119,4 +142,50 @@ pub fn shortcut(
         d.clearance.splice(i..=j, seg_clear);
     }
     Some(d.points)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn at_fraction_moves_at_constant_joint_speed_along_the_polyline() {
+        // Segments of length 1 and 3 (a right angle), so a quarter of the way is the corner.
+        let path = vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![1.0, 3.0]];
+        let at = |t| at_fraction(&path, t).unwrap();
+        assert_eq!(at(0.0), vec![0.0, 0.0]);
+        assert_eq!(at(-2.0), vec![0.0, 0.0]);
+        assert_eq!(at(f64::NAN), vec![0.0, 0.0]);
+        assert_eq!(at(1.0), vec![1.0, 3.0]);
+        assert_eq!(at(7.0), vec![1.0, 3.0]);
+        assert!(dist(&at(0.125), &[0.5, 0.0]) < 1e-12);
+        assert!(dist(&at(0.25), &[1.0, 0.0]) < 1e-12);
+        assert!(dist(&at(0.5), &[1.0, 1.0]) < 1e-12);
+        assert_eq!(at_fraction(&[], 0.5), None);
+        assert_eq!(at_fraction(&[vec![2.0]], 0.5), Some(vec![2.0]));
+        // Repeated points (zero-length segments) are passed over.
+        let stutter = vec![vec![0.0], vec![0.0], vec![2.0], vec![2.0]];
+        assert!(dist(&at_fraction(&stutter, 0.25).unwrap(), &[0.5]) < 1e-12);
+
+        // Random 7-joint polylines: the point lies on the path, and the arc length walked to it
+        // is t of the whole (the path's length up to the point, measured independently).
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..200 {
+            let n = rng.random_range(2..12);
+            let path: Vec<Vec<f64>> = (0..n).map(|_| (0..7).map(|_| rng.random_range(-2.0..2.0)).collect()).collect();
+            let total = length(&path);
+            let t: f64 = rng.random_range(0.0..1.0);
+            let p = at_fraction(&path, t).unwrap();
+            // The segment p lies on, and the arc length up to it.
+            let (k, walked) = (0..n - 1)
+                .find_map(|k| {
+                    let (a, b) = (&path[k], &path[k + 1]);
+                    let on = (dist(a, &p) + dist(&p, b) - dist(a, b)).abs() < 1e-9;
+                    on.then(|| (k, length(&path[..=k]) + dist(a, &p)))
+                })
+                .expect("the point lies on a segment of the path");
+            assert!((walked - t * total).abs() < 1e-9 * total.max(1.0), "segment {k}: {walked} vs {}", t * total);
+        }
+    }
 }

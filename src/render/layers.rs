@@ -56,8 +56,14 @@ pub enum GraspSet {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Layers {
     pub table: bool,
-    /// The robot at its start configuration.
+    /// The robot: at its start configuration, or `robot_at` of the way along a planned path.
     pub robot: bool,
+    /// Where along the planned path the robot is drawn, by joint-space arc length: 0 the start
+    /// configuration, 1 the grasp (the path playback). Above 0 the palm is marked with a bead;
+    /// without a successful path the robot stays at the start.
+    pub robot_at: f64,
+    /// The path `robot_at` follows: the RRT-Connect baseline's instead of T-RRT's.
+    pub robot_on_baseline: bool,
     /// The object at its true pose (textured), or see-through so that the particles inside show.
     pub true_pose: bool,
     pub true_see_through: bool,
@@ -89,6 +95,8 @@ impl Layers {
     pub const NONE: Self = Self {
         table: false,
         robot: false,
+        robot_at: 0.0,
+        robot_on_baseline: false,
         true_pose: false,
         true_see_through: false,
         cloud: false,

@@ -145,6 +145,18 @@ pub fn drawn_grasps(run: &RunView, layers: &Layers) -> (Option<usize>, Vec<usize
     (chosen, shown)
 }
 
+/// Radius of the bead marking the palm of a robot drawn along its path (m).
+pub const PALM_BEAD_M: f64 = 0.008;
+
+/// The chain values `layers.robot_at` of the way along the path the robot follows (T-RRT's, or
+/// the baseline's), by joint-space arc length; `None` at the start (`robot_at` 0) or without a
+/// successful path.
+pub fn robot_along_path(run: &RunView, layers: &Layers) -> Option<Vec<f64>> {
+    let pl = run.planning?;
+    let path = if layers.robot_on_baseline { pl.baseline.as_ref()? } else { &pl.result };
+    (layers.robot_at > 0.0 && path.success).then(|| crate::planning::path::at_fraction(&path.path, layers.robot_at))?
+}
+
 /// A camera for a 3-D view: the scene's `[render]` settings when given, else framing `centre`,
 /// `radius` from the front-right, above.
 pub fn view_camera(scene: &Scene, centre: Vector3<f64>, radius: f64, width: u32, height: u32) -> Camera {
@@ -204,7 +216,21 @@ pub fn frame_3d(
         f.meshes.extend(g.table_batch());
     }
     if layers.robot {
-        f.meshes.extend(g.robot_batches(scene, &setup.start, srgb(ROBOT.0, ROBOT.1, ROBOT.2, 1.0), false, false));
+        let along = robot_along_path(run, layers);
+        let q = along
+            .as_ref()
+            .map_or_else(|| setup.start.clone(), |x| setup.chain.configuration(&setup.robot, &setup.start, x));
+        f.meshes.extend(g.robot_batches(scene, &q, srgb(ROBOT.0, ROBOT.1, ROBOT.2, 1.0), false, false));
+        if along.is_some() {
+            // The palm, marked in its path's colour.
+            let palm = (setup.robot.forward(&setup.base, &q)[setup.chain.tip] * setup.mount).translation.vector;
+            let colour = if layers.robot_on_baseline { srgb(240, 120, 20, 1.0) } else { srgb(20, 80, 240, 1.0) };
+            f.meshes.push(MeshBatch {
+                mesh: g.bead.clone(),
+                instances: beads(&[palm], PALM_BEAD_M, colour),
+                translucent: false,
+            });
+        }
     }
     if layers.true_pose {
         let see_through = layers.true_see_through;

@@ -8,7 +8,8 @@
 //! sample per pixel, and keeps the depth. The stereo view draws a capture as background, the
 //! object's contour at its true pose in red (the boundary of its silhouette mask, found on the
 //! CPU), each particle's frame coloured by likelihood from red (low) to blue (high), and the
-//! measured points. The 3-D view draws the table, the robot at its start configuration, the
+//! measured points. The 3-D view draws the table, the robot (at its start configuration, or a
+//! fraction of the way along a planned path by joint-space arc length, its palm marked), the
 //! object at its true pose and (translucent) at its most likely pose, the cloud, the particles as
 //! frames, the principal axes of positions (3σ) and orientations, the 3σ position ellipsoid, the
 //! grasp candidates as hand ghosts coloured by score (the best one opaque), and the reaching
@@ -32,7 +33,7 @@ mod paint;
 pub use crate::render::layers::View;
 pub use figures::{write_depth_png, Figures, RenderedCaptures, StereoBase};
 use frame3d::*;
-pub use frame3d::{drawn_grasps, frame_3d, likelihood_levels, view_camera};
+pub use frame3d::{drawn_grasps, frame_3d, likelihood_levels, robot_along_path, view_camera, PALM_BEAD_M};
 pub use graphics::SceneGraphics;
 use graphics::*;
 use paint::*;

@@ -75,30 +75,39 @@ pub(super) fn paint_text(img: &mut image::RgbaImage, x: i64, y: i64, text: &str,
     }
 }
 
-/// A red → blue colour bar in the lower right corner (low values red, high blue), labelled.
+/// A red → blue colour bar in the lower right corner (low values red, high blue), labelled; the
+/// title is moved left as far as it must to fit. An image too small for a legible bar gets none.
 pub fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, text: [u8; 3]) {
-    let (w, h) = (img.width(), img.height());
+    let (w, h) = (i64::from(img.width()), i64::from(img.height()));
+    let scale = if h >= 600 { 2 } else { 1 };
+    let glyph = 8 * scale;
     let (bw, bh) = ((w / 5).max(20), (h / 40).max(6));
-    let text_w = 8 * if h >= 600 { 2 } else { 1 } * 5;
-    let (x0, y0) = (w.saturating_sub(bw + 12 + text_w), h.saturating_sub(bh + 12));
+    // "low" left of the bar, "high" right of it, the title above.
+    let (x0, y0) = (w - (bw + 12 + glyph * 5), h - (bh + 12));
+    if x0 < glyph * 4 || y0 < 10 * scale + 2 {
+        return;
+    }
+    let mut put = |x: i64, y: i64, c: [u8; 3]| {
+        if (0..w).contains(&x) && (0..h).contains(&y) {
+            img.put_pixel(x as u32, y as u32, image::Rgba([c[0], c[1], c[2], 255]));
+        }
+    };
     for x in 0..bw {
         let c = red_to_blue(x as f64 / (bw - 1).max(1) as f64);
         let to = |v: f32| (linear_to_srgb(v as f64) * 255.0).round() as u8;
         for y in 0..bh {
-            img.put_pixel(x0 + x, y0 + y, image::Rgba([to(c[0]), to(c[1]), to(c[2]), 255]));
+            put(x0 + x, y0 + y, [to(c[0]), to(c[1]), to(c[2])]);
         }
     }
-    for x in 0..bw + 2 {
+    for x in -1..=bw {
         for y in [y0 - 1, y0 + bh] {
-            img.put_pixel(x0 + x - 1, y, image::Rgba([20, 20, 20, 255]));
+            put(x0 + x, y, [20, 20, 20]);
         }
     }
-    let scale = if h >= 600 { 2 } else { 1 };
-    let line = 10 * scale;
-    let (x0, y0, bw) = (x0 as i64, y0 as i64, bw as i64);
-    paint_text(img, x0, y0 - line - 2, title, scale, text);
-    paint_text(img, x0 - 8 * scale * 4, y0 + (bh as i64 - 8 * scale) / 2, "low", scale, text);
-    paint_text(img, x0 + bw + 4, y0 + (bh as i64 - 8 * scale) / 2, "high", scale, text);
+    let title_x = x0.min(w - 4 - glyph * title.chars().count() as i64).max(0);
+    paint_text(img, title_x, y0 - 10 * scale - 2, title, scale, text);
+    paint_text(img, x0 - glyph * 4, y0 + (bh - glyph) / 2, "low", scale, text);
+    paint_text(img, x0 + bw + 4, y0 + (bh - glyph) / 2, "high", scale, text);
 }
 
 /// Left and right side by side.
@@ -108,4 +117,48 @@ pub fn side_by_side(a: &image::RgbaImage, b: &image::RgbaImage) -> image::RgbaIm
     image::imageops::overlay(&mut out, a, 0, 0);
     image::imageops::overlay(&mut out, b, (a.width() + 8) as i64, 0);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The columns holding text-coloured pixels in rows `y0..y1`.
+    fn text_columns(img: &image::RgbaImage, y0: u32, y1: u32, colour: [u8; 3]) -> Vec<u32> {
+        (0..img.width()).filter(|&x| (y0..y1).any(|y| img.get_pixel(x, y).0[..3] == colour)).collect()
+    }
+
+    #[test]
+    fn the_colour_bar_fits_any_image_and_its_title_stays_inside() {
+        let ink = [20, 20, 20];
+        // Every size the CLI accepts at its small end, and some odd ones: no panic, and an image
+        // too small for a legible bar is left as it was.
+        for (w, h) in [(16, 16), (17, 300), (300, 17), (60, 60), (100, 40), (119, 90), (4000, 16), (16, 4000)] {
+            let mut img = image::RgbaImage::from_pixel(w, h, image::Rgba([255; 4]));
+            paint_colour_bar(&mut img, "likelihood / score", ink);
+            if w < 80 || h < 40 {
+                assert!(img.pixels().all(|p| p.0 == [255; 4]), "{w}×{h}: a bar where none fits");
+            }
+        }
+        // A long title on a narrow image ends inside it (it ran 36 px past the edge at 800 wide).
+        for (w, h) in [(800, 600), (640, 480), (1600, 1000), (400, 300)] {
+            let mut img = image::RgbaImage::from_pixel(w, h, image::Rgba([255; 4]));
+            paint_colour_bar(&mut img, "likelihood / score", ink);
+            let scale = if h >= 600 { 2 } else { 1 };
+            let (bh, glyph) = ((h / 40).max(6), 8 * scale);
+            let bar_top = h - (bh + 12);
+            let title = text_columns(&img, bar_top - 10 * scale - 2, bar_top - 2, ink);
+            let chars = 18;
+            assert!(title.len() as u32 >= chars * scale, "{w}×{h}: the title is drawn");
+            let (first, last) = (title[0], *title.last().unwrap());
+            assert!(last + 4 <= w, "{w}×{h}: the title ends at column {last}");
+            assert!(last - first + 1 >= (chars - 1) * glyph, "{w}×{h}: the whole title is drawn ({first}..{last})");
+            // The bar: red at its left end, blue at its right end.
+            let bw = (w / 5).max(20);
+            let x0 = w - (bw + 12 + glyph * 5);
+            let (left, right) = (img.get_pixel(x0, bar_top + bh / 2).0, img.get_pixel(x0 + bw - 1, bar_top + bh / 2).0);
+            assert!(left[0] > 200 && left[2] < 60, "{w}×{h}: left end {left:?}");
+            assert!(right[2] > 200 && right[0] < 60, "{w}×{h}: right end {right:?}");
+        }
+    }
 }
