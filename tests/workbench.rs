@@ -2,7 +2,8 @@
 //! and gives what `posegrasp run` gives; an invalid value is shown and starts nothing; Cancel
 //! during planning keeps the estimate and the ranking and a re-run completes; the saved scene
 //! reproduces the run bit for bit; a bad file names itself and changes nothing; the whole window
-//! renders offscreen (GL pinned) and selecting a grasp changes its pixels.
+//! renders offscreen (GL pinned) and selecting a grasp changes its pixels; the recent files are
+//! kept between windows.
 
 mod common;
 
@@ -102,6 +103,44 @@ fn a_bad_file_names_itself_and_changes_nothing() {
     std::fs::write(&odd, "x").unwrap();
     assert!(wb.open(&odd).unwrap_err().contains("notes.docx"));
     assert_eq!(wb.state.scene.file, before);
+}
+
+#[test]
+fn the_recent_files_outlive_the_window_and_the_path_field_says_what_it_cannot_open() {
+    let dir = common::temp_dir("workbench_recent");
+    let list = dir.join("state/posegrasp/recent.txt");
+    let cloud = dir.join("c.xyz");
+    std::fs::write(&cloud, "0.3 0 0\n0.3 0.01 0\n0.3 0 0.01\n0.31 0.01 0.01\n").unwrap();
+    let ball = common::scene_path("ball");
+    let mut wb = Workbench::new(common::load("box_front"), None, || {});
+    wb.keep_recent_in(list.clone());
+    wb.open(&ball).unwrap();
+    wb.open(&cloud).unwrap();
+    let canon = |p: &std::path::Path| std::fs::canonicalize(p).unwrap();
+    let box_front = canon(&common::scene_path("box_front"));
+    assert_eq!(wb.recent, vec![canon(&cloud), canon(&ball), box_front.clone()]);
+    assert_eq!(posegrasp::app::load_recent(&list), wb.recent, "the list is saved as it changes");
+    // The next window lists them after its own scene; a file gone since is left out.
+    std::fs::remove_file(&cloud).unwrap();
+    let mut next = Workbench::new(common::load("cylinder_front"), None, || {});
+    next.keep_recent_in(list.clone());
+    let cylinder = canon(&common::scene_path("cylinder_front"));
+    assert_eq!(next.recent, vec![cylinder, canon(&ball), box_front]);
+    // A list that cannot be written is said, not fatal.
+    let blocked = dir.join("blocked");
+    std::fs::write(&blocked, "a file where the folder should be").unwrap();
+    let mut third = Workbench::new(common::load("ball"), None, || {});
+    third.keep_recent_in(blocked.join("recent.txt"));
+    assert!(third.message.as_deref().is_some_and(|m| m.contains("recent files not saved")), "{:?}", third.message);
+    // What the path field says as a path is typed.
+    use posegrasp::app::openable;
+    assert_eq!(openable(&dir.join("nothing.toml")).unwrap_err(), "no such file");
+    let odd = dir.join("notes.docx");
+    std::fs::write(&odd, "x").unwrap();
+    let e = openable(&odd).unwrap_err();
+    assert!(e.contains("cannot open a .docx file") && e.contains("scenes .toml"), "{e}");
+    assert!(openable(&ball).is_ok());
+    assert!(openable(&dir).is_err(), "a folder is not a file");
 }
 
 /// Compares with `tests/snapshots/<name>.png` as the render tests do (per-pixel tolerance 24,

@@ -102,6 +102,37 @@ fn the_toolbar_switches_layers_and_a_click_on_a_grasp_row_selects_it() {
 }
 
 #[test]
+fn a_path_typed_into_the_field_says_what_is_wrong_and_enter_opens_it() {
+    let mut h = harness(Workbench::new(common::load("box_front"), None, || {}));
+    h.state_mut().auto_run = false;
+    let field = "scene, cloud, mesh or URDF";
+    let dir = common::temp_dir("workbench_ui_path");
+    let odd = dir.join("notes.docx");
+    std::fs::write(&odd, "x").unwrap();
+    // The field, found by its hint text, emptied, then typed into.
+    let type_path = |h: &mut Harness<'_, Workbench>, path: &std::path::Path| {
+        h.state_mut().path_field.clear();
+        h.run_steps(1);
+        h.get_by(|n| n.placeholder() == Some(field)).focus();
+        h.run_steps(1);
+        h.get_by(|n| n.placeholder() == Some(field)).type_text(path.to_str().unwrap());
+        h.run_steps(2);
+    };
+    for (typed, says) in [(dir.join("missing.toml"), "no such file"), (odd, "cannot open a .docx file")] {
+        type_path(&mut h, &typed);
+        assert_eq!(h.state().path_field, typed.to_str().unwrap());
+        assert!(h.query_by_label_contains(says).is_some(), "{typed:?}: no \"{says}\" shown");
+        assert_eq!(h.state().state.scene.name, "box_front");
+    }
+    let ball = common::scene_path("ball");
+    type_path(&mut h, &ball);
+    assert!(h.query_by_label_contains("no such file").is_none() && h.query_by_label_contains("cannot open").is_none());
+    h.key_press(eframe::egui::Key::Enter);
+    h.run_steps(2);
+    assert_eq!(h.state().state.scene.name, "ball", "Enter opened the typed scene");
+}
+
+#[test]
 fn play_path_moves_the_robot_along_its_path_and_pause_stops_it() {
     let mut h = harness(Workbench::new(common::load("box_front"), None, || {}));
     assert!(h.query_by_label("▶ play path").is_none(), "no playback before a path exists");

@@ -136,9 +136,11 @@ pub struct Workbench {
     pub grasp_sort: (usize, bool),
     /// The particle last clicked in the 3-D view.
     pub picked_particle: Option<usize>,
-    path_field: String,
+    pub path_field: String,
     save_field: String,
     pub recent: Vec<PathBuf>,
+    /// Where the recent files are kept between sessions (the window's; none in tests).
+    pub recent_file: Option<PathBuf>,
     pub stage_ms: [Option<f64>; 6],
     /// The time the last frame spent building and encoding the 3-D view (ms; 0 if not re-painted).
     pub view3d_ms: f64,
@@ -260,6 +262,7 @@ impl Workbench {
             save_field: String::new(),
             path_field,
             recent,
+            recent_file: None,
             stage_ms: [None; 6],
             view3d_ms: 0.0,
             stereo_ms: 0.0,
@@ -464,17 +467,82 @@ impl Workbench {
                 crate::robot::RobotModel::load(&abs, &[]).map_err(|e| e.to_string())?;
                 self.set_param("robot.urdf", Value::String(abs.display().to_string()))?;
             }
-            other => {
-                return Err(format!(
-                    "{}: cannot open a .{other} file (scenes .toml; clouds .ply .pcd .xyz .csv .txt .off; meshes .obj .stl .dae .off; robots .urdf)",
-                    path.display()
-                ))
+            other => return Err(format!("{}: cannot open a .{other} file ({OPENABLE})", path.display())),
+        }
+        self.remember(abs);
+        Ok(())
+    }
+
+    /// Puts `path` first in the recent files (eight kept), and saves them when they are kept.
+    fn remember(&mut self, path: PathBuf) {
+        self.recent.retain(|p| p != &path);
+        self.recent.insert(0, path);
+        self.recent.truncate(8);
+        if let Some(f) = &self.recent_file {
+            if let Err(e) = save_recent(f, &self.recent) {
+                self.message = Some(format!("recent files not saved: {e}"));
             }
         }
-        self.recent.retain(|p| p != &abs);
-        self.recent.insert(0, abs);
-        self.recent.truncate(8);
+    }
+
+    /// Keeps the recent files in `file` from now on: those listed there (still existing) follow
+    /// the ones already known.
+    pub fn keep_recent_in(&mut self, file: PathBuf) {
+        for p in load_recent(&file) {
+            if !self.recent.contains(&p) && self.recent.len() < 8 {
+                self.recent.push(p);
+            }
+        }
+        if let Err(e) = save_recent(&file, &self.recent) {
+            self.message = Some(format!("recent files not saved: {e}"));
+        }
+        self.recent_file = Some(file);
+    }
+}
+
+/// The recent-files list of the window: `$XDG_STATE_HOME/posegrasp/recent.txt`, else
+/// `~/.local/state/posegrasp/recent.txt`; `None` without either variable.
+pub fn recent_file() -> Option<PathBuf> {
+    let state = std::env::var_os("XDG_STATE_HOME").filter(|v| !v.is_empty()).map(PathBuf::from).or_else(|| {
+        std::env::var_os("HOME").filter(|v| !v.is_empty()).map(|h| PathBuf::from(h).join(".local/state"))
+    })?;
+    Some(state.join("posegrasp").join("recent.txt"))
+}
+
+/// The files listed in `file` (one path a line) that still exist; nothing if it cannot be read.
+pub fn load_recent(file: &Path) -> Vec<PathBuf> {
+    std::fs::read_to_string(file)
+        .map(|t| {
+            t.lines().map(str::trim).filter(|l| !l.is_empty()).map(PathBuf::from).filter(|p| p.is_file()).collect()
+        })
+        .unwrap_or_default()
+}
+
+/// Writes `recent` into `file` (one path a line), its folder made when missing.
+pub fn save_recent(file: &Path, recent: &[PathBuf]) -> Result<(), String> {
+    if let Some(d) = file.parent() {
+        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+    }
+    let text: String = recent.iter().map(|p| format!("{}\n", p.display())).collect();
+    std::fs::write(file, text).map_err(|e| format!("{}: {e}", file.display()))
+}
+
+/// What the workbench opens, by extension.
+const OPENABLE: &str =
+    "scenes .toml; clouds .ply .pcd .xyz .csv .txt .pts .off; meshes .obj .stl .dae .off; robots .urdf";
+
+/// Whether `path` names a file the workbench could open (checked as the path is typed); the
+/// error says what is wrong with it.
+pub fn openable(path: &Path) -> Result<(), String> {
+    if !path.is_file() {
+        return Err("no such file".into());
+    }
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let known = ["toml", "ply", "pcd", "xyz", "csv", "txt", "pts", "off", "obj", "stl", "dae", "urdf"];
+    if known.contains(&ext.as_str()) {
         Ok(())
+    } else {
+        Err(format!("cannot open a .{ext} file ({OPENABLE})"))
     }
 }
 
@@ -561,6 +629,9 @@ pub fn run_window(scene: Scene, size: (u32, u32)) -> Result<(), String> {
             let ctx = cc.egui_ctx.clone();
             let wake = move || ctx.request_repaint();
             let mut bench = Workbench::new(scene, gpu, wake);
+            if let Some(f) = recent_file() {
+                bench.keep_recent_in(f);
+            }
             bench.start();
             Ok(Box::new(GuiApp { bench }))
         }),

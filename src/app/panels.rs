@@ -77,17 +77,19 @@ impl Workbench {
 
     pub(super) fn left_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("posegrasp");
+        let verdict = super::openable(Path::new(&self.path_field));
         ui.horizontal(|ui| {
-            let ok = Path::new(&self.path_field).is_file();
             let r = ui.add(
                 egui::TextEdit::singleline(&mut self.path_field)
                     .desired_width(220.0)
                     .hint_text("scene, cloud, mesh or URDF"),
             );
-            if !self.path_field.is_empty() && !ok {
-                r.on_hover_text("no such file");
-            }
-            if ui.add_enabled(ok, egui::Button::new("Open")).clicked() {
+            let entered = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            let clicked = ui
+                .add_enabled(verdict.is_ok(), egui::Button::new("Open"))
+                .on_hover_text("or press Enter in the field; files can also be dropped on the window")
+                .clicked();
+            if verdict.is_ok() && (entered || clicked) {
                 let p = PathBuf::from(&self.path_field);
                 match self.open(&p) {
                     Ok(()) => self.message = Some(format!("opened {}", p.display())),
@@ -95,8 +97,8 @@ impl Workbench {
                 }
             }
         });
-        if !self.path_field.is_empty() && !Path::new(&self.path_field).is_file() {
-            ui.colored_label(egui::Color32::from_rgb(220, 50, 50), "no such file");
+        if let (false, Err(e)) = (self.path_field.is_empty(), &verdict) {
+            ui.colored_label(egui::Color32::from_rgb(220, 50, 50), e);
         }
         if !self.recent.is_empty() {
             egui::CollapsingHeader::new("Recent").show(ui, |ui| {
