@@ -195,11 +195,12 @@ fn run() -> Result<()> {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
     }
     match cli.command {
-        Command::Run { scene, out, seed, no_figures, backend } => {
+        Command::Run { scene, out, seed, no_figures, backend, set } => {
             let mut sc = Scene::load(&scene)?;
             if let Some(s) = seed {
                 sc.file.seed = s;
             }
+            apply_sets(&mut sc, &set)?;
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
             let pb = stage_bar();

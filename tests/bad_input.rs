@@ -43,6 +43,10 @@ fn scene_errors_name_the_field_and_range() {
     assert!(e.contains("object.height"), "{e}");
     let e = scene_err(&d, "inlier.toml", &format!("{BASE}[filter]\ninlier_fraction = 1.5\n"));
     assert!(e.contains("filter.inlier_fraction") && e.contains("(0, 1]"), "{e}");
+    for bad in ["0.0", "-1.0", "1e6", "nan"] {
+        let e = scene_err(&d, "cap.toml", &format!("{BASE}[filter]\noutlier_cap_sigma = {bad}\n"));
+        assert!(e.contains("filter.outlier_cap_sigma") && e.contains("(0, 100]"), "{bad}: {e}");
+    }
     let e = scene_err(&d, "final.toml", &format!("{BASE}[filter]\nfinal_radius_m = 1.0\n"));
     assert!(e.contains("filter.final_radius_m"), "{e}");
     let e = scene_err(
@@ -195,6 +199,12 @@ fn cli_reports_errors_without_panicking() {
         (gui_set("filter.iterations=-3"), "--set filter.iterations=-3: invalid value"),
         (gui_set("filter.iterations=1000000"), "`filter.iterations` = 1000000: must be an integer in"),
         (gui_set("filter.nope=1"), "filter.nope"),
+        (
+            ["run", scene, "--out", d.to_str().unwrap(), "--set", "filter.outlier_cap_sigma=0.0"]
+                .map(String::from)
+                .to_vec(),
+            "`filter.outlier_cap_sigma` = 0: must be a finite number in (0, 100]",
+        ),
         // The robot along its path: checked before anything runs.
         (render(&["--view", "path", "--robot-at", "1.5"]), "--robot-at 1.5: a fraction of the path in [0, 1]"),
         (render(&["--view", "path", "--robot-at", "NaN"]), "--robot-at NaN"),
@@ -214,4 +224,26 @@ fn cli_reports_errors_without_panicking() {
             assert!(!parts[i + 1..].contains(p), "{args:?}: `{p}` said twice: {err}");
         }
     }
+}
+
+#[test]
+fn run_set_changes_the_scene_before_it_runs() {
+    let d = temp_dir("run_set");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/ball.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_posegrasp"))
+        .args(["run", scene, "--no-figures", "--out"])
+        .arg(&d)
+        .args(["--set", "planning.enabled=false", "--set", "filter.outlier_cap_sigma=3.0", "--set", "seed=11"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("report.json")).unwrap()).unwrap();
+    assert_eq!(
+        report["estimation"]["filter_params"]["outlier_cap_sigma"], 3.0,
+        "{}",
+        report["estimation"]["filter_params"]
+    );
+    assert_eq!(report["seed"], 11, "the seed set");
+    assert!(report["planning"].is_null(), "planning was switched off: {}", report["planning"]);
 }

@@ -181,7 +181,13 @@ fn tactile_clouds_reach_the_brute_force_best_fit() {
 /// Runs a bundled scene's simulated stereo sensor with `points` points and the given outlier
 /// fraction, then the filter; the mean pose's position error (m).
 fn stereo_error(name: &str, points: usize, outliers: f64, seed: u64) -> f64 {
+    stereo_error_with(name, points, outliers, seed, None)
+}
+
+/// [`stereo_error`] with the filter's terms capped at `cap` σ instead of trimmed, when given.
+fn stereo_error_with(name: &str, points: usize, outliers: f64, seed: u64, cap: Option<f64>) -> f64 {
     let mut scene = common::load(name);
+    scene.file.filter.outlier_cap_sigma = cap;
     scene.file.seed = seed;
     scene.file.sensor.points = points;
     scene.file.sensor.outlier_fraction = outliers;
@@ -265,4 +271,95 @@ fn clouds_the_model_cannot_explain_never_get_grasp() {
     wide[0] = Vector3::new(5000.0, 0.0, 0.0);
     let e = estimate_and_analyse(&wide, &cube, None, &params, &AnalysisParams::default(), 1, None).unwrap_err();
     assert!(e.to_string().contains("model's size"), "{e}");
+}
+
+/// A clean dense cloud of a box with three different sides (random sizes, depth 1.4–2× its
+/// width), turned about the vertical at random and seen from a random point in front and above:
+/// 70 % of the points on its front face, 30 % on its top, 1 mm noise, `outliers` of them
+/// replaced by false matches within 3 cm of the box. Only the top's points tell the depth from
+/// the width — the third of them beyond the width, a tenth of the cloud.
+fn front_and_top_cloud(seed: u64, outliers: f64) -> (ObjectModel, Vec<Vector3<f64>>, Pose, Vector3<f64>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(1000 + seed);
+    let w = rng.random_range(0.015..0.03);
+    let half = Vector3::new(w * rng.random_range(1.4..2.0), w, rng.random_range(0.04..0.07));
+    let model = ObjectModel::new(Shape::Box { half });
+    let yaw = rng.random_range(-0.6..0.6);
+    let truth = pose(
+        Vector3::new(rng.random_range(0.25..0.4), rng.random_range(-0.1..0.1), half.z),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
+    );
+    let eye_local =
+        Vector3::new(-rng.random_range(0.3..0.5), rng.random_range(-0.08..0.08), rng.random_range(0.15..0.3));
+    let viewpoint = (truth * nalgebra::Point3::from(eye_local)).coords;
+    let noise = Normal::new(0.0, 0.001).unwrap();
+    let cloud = (0..400)
+        .map(|_| {
+            if rng.random_bool(outliers) {
+                let c = truth.translation.vector;
+                return c + Vector3::new(
+                    rng.random_range(-1.0..1.0) * (half.x + 0.03),
+                    rng.random_range(-1.0..1.0) * (half.y + 0.03),
+                    rng.random_range(-1.0..1.0) * (half.z + 0.03),
+                );
+            }
+            let local = if rng.random_bool(0.7) {
+                Vector3::new(-half.x, rng.random_range(-half.y..half.y), rng.random_range(-half.z..half.z))
+            } else {
+                Vector3::new(rng.random_range(-half.x..half.x), rng.random_range(-half.y..half.y), half.z)
+            };
+            let p = (truth * nalgebra::Point3::from(local)).coords;
+            p + Vector3::new(noise.sample(&mut rng), noise.sample(&mut rng), noise.sample(&mut rng))
+        })
+        .collect();
+    (model, cloud, truth, viewpoint)
+}
+
+/// The particle weight on the right depth orientation: within 20° of the truth, modulo the box's
+/// symmetries.
+fn weight_on_truth(est: &posegrasp::estimation::Estimate, model: &ObjectModel, truth: &Pose) -> f64 {
+    let total: f64 = est.particles.iter().map(|p| p.weight).sum();
+    let right = est
+        .particles
+        .iter()
+        .filter(|p| pose_error(&p.pose, truth, &model.symmetry).1 < 20f64.to_radians())
+        .map(|p| p.weight)
+        .sum::<f64>();
+    right / total
+}
+
+#[test]
+fn capped_terms_see_the_depth_that_the_trimming_drops_and_still_pass_over_false_matches() {
+    let capped = ScalingSeriesParams { outlier_cap_sigma: Some(3.0), ..Default::default() };
+    let (mut right, mut within_1cm) = (0, 0);
+    for seed in 0..10 {
+        let (model, cloud, truth, view) = front_and_top_cloud(seed, 0.0);
+        let run = |p: &ScalingSeriesParams| {
+            estimate_and_analyse(&cloud, &model, Some(view), p, &AnalysisParams::default(), seed, None).unwrap()
+        };
+        let (trimmed, an_t) = run(&ScalingSeriesParams::default());
+        let (est, an) = run(&capped);
+        let (wt, wc) = (weight_on_truth(&trimmed, &model, &truth), weight_on_truth(&est, &model, &truth));
+        eprintln!(
+            "seed {seed}: weight on the right depth orientation {:.2} trimmed ({:?}), {:.2} capped ({:?})",
+            wt, an_t.verdict.decision, wc, an.verdict.decision
+        );
+        right += (wc >= 0.9) as u32;
+        // Never confident on the wrong one.
+        assert!(an.verdict.decision != Decision::Grasp || wc >= 0.5, "seed {seed}: grasp with {wc:.2} on the truth");
+        // 15 % false matches: the mean stays within 1 cm.
+        let (model, cloud, truth, view) = front_and_top_cloud(seed, 0.15);
+        let (_, an) =
+            estimate_and_analyse(&cloud, &model, Some(view), &capped, &AnalysisParams::default(), seed, None).unwrap();
+        within_1cm += (pose_error(&an.mean, &truth, &model.symmetry).0 < 0.01) as u32;
+    }
+    assert!(right >= 9, "capped: ≥ 90 % of the weight on the right depth orientation in only {right}/10 seeds");
+    assert!(within_1cm >= 9, "capped, 15 % false matches: mean within 1 cm in only {within_1cm}/10 seeds");
+    // The bundled scenes' simulated stereo clouds with 20 % false matches, as the trimming does.
+    for name in ["box_front", "mesh_object"] {
+        for points in [20, 200] {
+            let dirty = (0..10).filter(|&seed| stereo_error_with(name, points, 0.2, seed, Some(3.0)) < 0.01).count();
+            eprintln!("{name}, {points} points, 20 % false matches, capped: mean within 1 cm in {dirty}/10");
+            assert!(dirty >= 9, "{name}, {points} points, capped: mean within 1 cm in only {dirty}/10");
+        }
+    }
 }

@@ -61,6 +61,9 @@ pub(crate) enum Command {
         /// Graphics backend for the figures: gl, vulkan or all (default: the scene's, WGPU_BACKEND, all).
         #[arg(long)]
         backend: Option<posegrasp::render::Backend>,
+        /// Set a parameter before running, `section.field=value` (TOML value), repeatable.
+        #[arg(long = "set")]
+        set: Vec<String>,
     },
     /// Run a scene and render one view of it offscreen into a PNG.
     Render {

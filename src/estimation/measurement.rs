@@ -7,7 +7,10 @@
 //! "5 mm", which we read as the standard deviation), expressed in the world frame (with C = σ²I,
 //! the default, the term is |eᵢ|²/σ², computed in the model frame: rotations keep lengths). The *data
 //! potential* (Eq. 6) is their sum; the trimmed potential keeps only the best `inlier_fraction`
-//! (80 %) of the terms, the paper's outlier ("median") filter. The likelihood is
+//! (80 %) of the terms, the paper's outlier ("median") filter; with `filter.outlier_cap_sigma`
+//! = c every term counts, capped at c² (a truncated quadratic: an outlier costs c² under every
+//! hypothesis, while evidence in fewer than a fifth of the points, which the trimming drops for
+//! free, still weighs). The likelihood is
 //! exp(−½·potential/T) with the annealing temperature T (Eq. 5); the constant of Eq. 4 cancels on
 //! normalisation.
 //!
@@ -30,6 +33,8 @@ pub struct MeasurementModel<'a> {
     /// 1/σ² when C = σ²I (the default), so that eᵀC⁻¹e = |dl − x|²/σ² in the model frame.
     isotropic: Option<f64>,
     keep: usize,
+    /// The cap of each term (σ units squared) instead of the trimming, when set.
+    cap: Option<f64>,
 }
 
 impl<'a> MeasurementModel<'a> {
@@ -46,12 +51,56 @@ impl<'a> MeasurementModel<'a> {
         let inv_var =
             Vector3::new(1.0 / (sigma[0] * sigma[0]), 1.0 / (sigma[1] * sigma[1]), 1.0 / (sigma[2] * sigma[2]));
         let isotropic = (inv_var.x == inv_var.y && inv_var.y == inv_var.z).then_some(inv_var.x);
-        Self { model, points, viewpoint, inv_var, isotropic, keep }
+        Self { model, points, viewpoint, inv_var, isotropic, keep, cap: None }
     }
 
-    /// Number of measurements kept by the trimmed potential.
+    /// Caps each term at `cap_sigma`² instead of trimming (`filter.outlier_cap_sigma`): the
+    /// potential is Σᵢ min(eᵢᵀC⁻¹eᵢ, c²) over every measurement, a truncated quadratic — a point
+    /// farther than c σ from the surface costs c² under every hypothesis, and none is dropped for
+    /// free. `None` keeps the trimmed potential.
+    pub fn with_cap(mut self, cap_sigma: Option<f64>) -> Self {
+        self.cap = cap_sigma.map(|c| c * c);
+        if self.cap.is_some() {
+            self.keep = self.points.len().max(1);
+        }
+        self
+    }
+
+    /// The model with its cap (when it has one) raised to a distance of at least `radius_m`:
+    /// the search's coarse iterations weigh neighbourhoods `radius_m` wide, where a cap of a few
+    /// σ would make every far-off hypothesis cost the same and leave the search no slope to
+    /// follow; as the radius shrinks to the terminal one the cap returns to `outlier_cap_sigma`.
+    pub fn widen_cap(&self, radius_m: f64) -> Self {
+        let mut m = self.clone();
+        if let (Some(c), Some(d2)) = (m.cap, self.cap_distance_sq()) {
+            m.cap = Some(c * (radius_m * radius_m / d2).max(1.0));
+        }
+        m
+    }
+
+    /// The cap of each term (σ units squared), when capping replaces the trimming.
+    pub fn cap(&self) -> Option<f64> {
+        self.cap
+    }
+
+    /// The squared distance (m²) at which a term reaches the cap, with the mean of the noise
+    /// variances per axis; `None` without a cap.
+    pub fn cap_distance_sq(&self) -> Option<f64> {
+        let mean_var = (1.0 / self.inv_var.x + 1.0 / self.inv_var.y + 1.0 / self.inv_var.z) / 3.0;
+        self.cap.map(|c| c * mean_var)
+    }
+
+    /// Number of measurements kept by the trimmed potential (all of them with a cap).
     pub fn kept(&self) -> usize {
         self.keep
+    }
+
+    /// The potential from the terms of one pose: the trimmed sum, or the capped sum.
+    fn combine(&self, terms: &mut [f64]) -> f64 {
+        match self.cap {
+            Some(c) => terms.iter().map(|t| t.min(c)).sum(),
+            None => trimmed_sum(terms, self.keep),
+        }
     }
 
     /// Per-measurement terms eᵢᵀC⁻¹eᵢ for pose `x`, written into `scratch.terms`.
@@ -213,7 +262,7 @@ impl<'a> MeasurementModel<'a> {
                 scratch.terms[j * n + i] = self.tree_term(m, r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
             }
         }
-        (0..poses.len()).map(|j| trimmed_sum(&mut scratch.terms[j * n..(j + 1) * n], self.keep)).collect()
+        (0..poses.len()).map(|j| self.combine(&mut scratch.terms[j * n..(j + 1) * n])).collect()
     }
 
     /// eᵀC⁻¹e for the residual `e_model` = dl − x₀ in the model frame (`r`: model → world).
@@ -234,12 +283,16 @@ impl<'a> MeasurementModel<'a> {
         self.potential_within(x, scratch, 0.0)
     }
 
-    /// Trimmed data potential with mesh distances within (1 + `tolerance`) of exact (see
-    /// [`Self::terms_within`]): the result lies within [1, (1 + `tolerance`)²] times the exact
-    /// potential, since the sum of the k smallest terms is monotone and homogeneous in the terms.
+    /// Trimmed (or capped) data potential with mesh distances within (1 + `tolerance`) of exact
+    /// (see [`Self::terms_within`]): the result lies within [1, (1 + `tolerance`)²] times the
+    /// exact potential, since the sum of the k smallest terms is monotone and homogeneous in the
+    /// terms (a capped term min(t, c) also lies between min(t, c) and (1 + tolerance)² of it).
     pub fn potential_within(&self, x: &Pose, scratch: &mut Scratch, tolerance: f64) -> f64 {
         self.terms_within(x, scratch, tolerance);
-        trimmed_sum(&mut scratch.terms, self.keep)
+        let mut terms = std::mem::take(&mut scratch.terms);
+        let u = self.combine(&mut terms);
+        scratch.terms = terms;
+        u
     }
 }
 
@@ -330,6 +383,38 @@ mod tests {
         let off = pose(Vector3::new(0.305, 0.0, 0.05), UnitQuaternion::identity());
         // 5 mm = 1σ per point → potential = number of points.
         assert!((m.potential(&off, &mut s) - 10.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn capped_potential_counts_every_term_up_to_the_cap_and_widens_with_the_radius() {
+        let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.04, 0.05) });
+        let truth = pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::identity());
+        // Front-face points 0, 1, …, 9 mm in front of the face (terms 0, 0.04, …, 3.24 at σ = 5
+        // mm), and one false match 10 cm away.
+        let mut pts: Vec<_> = (0..10).map(|i| Vector3::new(0.28 - 0.001 * i as f64, 0.0, 0.05)).collect();
+        pts.push(Vector3::new(0.18, 0.0, 0.05));
+        let view = Some(Vector3::new(0.0, 0.0, 0.25));
+        let trimmed = MeasurementModel::new(&model, &pts, view, [0.005; 3], 0.8);
+        let capped = trimmed.clone().with_cap(Some(1.5));
+        assert_eq!(capped.kept(), pts.len(), "nothing is trimmed");
+        let mut s = Scratch::default();
+        capped.terms(&truth, &mut s);
+        let terms = s.terms.clone();
+        for (i, t) in terms.iter().take(10).enumerate() {
+            assert!((t - (i as f64 / 5.0).powi(2)).abs() < 1e-9, "term {i}: {t}");
+        }
+        let want: f64 = terms.iter().map(|t| t.min(2.25)).sum();
+        assert!((capped.potential(&truth, &mut s) - want).abs() < 1e-12);
+        // The trimming drops the three largest (ceil(0.8 · 11) = 9 kept), the cap counts them at 2.25.
+        let mut sorted = terms.clone();
+        sorted.sort_by(f64::total_cmp);
+        assert!((trimmed.potential(&truth, &mut s) - sorted[..9].iter().sum::<f64>()).abs() < 1e-12);
+        // Widened to a radius inside the cap's distance (7.5 mm) nothing changes; beyond it the cap
+        // is that radius in σ units, squared.
+        assert_eq!(capped.widen_cap(0.005).cap(), Some(2.25));
+        assert!((capped.widen_cap(0.05).cap().unwrap() - 100.0).abs() < 1e-9);
+        assert_eq!(trimmed.widen_cap(0.05).cap(), None);
+        assert!((capped.cap_distance_sq().unwrap() - 0.0075f64.powi(2)).abs() < 1e-15);
     }
 
     #[test]

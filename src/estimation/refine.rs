@@ -7,7 +7,8 @@
 //! too coarse to reach the bottom of the basin at all. From that particle, Gauss–Newton steps on
 //! the trimmed potential of Eq. 6 descend to the mode: each step pairs every measurement with its
 //! closest (visible, Eq. 4) surface point at the current pose, keeps the `inlier_fraction` best
-//! pairs (the same trimming as the likelihood), and solves the linearised point-to-plane least
+//! pairs (the same trimming as the likelihood; with `outlier_cap_sigma`, the pairs within the
+//! cap), and solves the linearised point-to-plane least
 //! squares for a rigid update (6×6 normal equations). A step is taken only when the exact trimmed
 //! potential decreases (else it is halved, at most four times); the descent stops when no step
 //! helps or the update is below 1 µm and 1e-4°. The result is a local optimum no worse than the
@@ -33,9 +34,9 @@ pub fn refine_mode(
 ) -> (Pose, f64) {
     let mut scratch = Scratch::default();
     let (mut x, mut u) = (*start, start_potential);
-    let keep = mm.kept();
+    let (keep, within) = (mm.kept(), mm.cap_distance_sq());
     for _ in 0..MAX_STEPS {
-        let Some(step) = gauss_newton_step(model, points, view, &x, keep) else { break };
+        let Some(step) = gauss_newton_step(model, points, view, &x, keep, within) else { break };
         let (mut improved, mut scale) = (false, 1.0);
         for _ in 0..5 {
             let s = pose(
@@ -63,13 +64,16 @@ pub fn refine_mode(
 /// A measurement paired with its closest surface point.
 type Pair = (f64, Vector3<f64>, Vector3<f64>, Vector3<f64>);
 
-/// One linearised point-to-plane step on the `keep` closest pairs at pose `x`.
+/// One linearised point-to-plane step on the `keep` closest pairs at pose `x` — with a capped
+/// potential, on the pairs closer than the cap (`within`, m²; at least six), the only ones whose
+/// terms a small step changes.
 fn gauss_newton_step(
     model: &ObjectModel,
     points: &[Vector3<f64>],
     view: Option<Vector3<f64>>,
     x: &Pose,
     keep: usize,
+    within: Option<f64>,
 ) -> Option<Pose> {
     let inv = x.inverse();
     let view_local = view.map(|v| (inv * Point3::from(v)).coords);
@@ -84,6 +88,7 @@ fn gauss_newton_step(
         })
         .collect();
     pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let keep = within.map_or(keep, |w| pairs.iter().filter(|p| p.0 < w).count());
     pairs.truncate(keep.max(6).min(pairs.len()));
     let centre = pairs.iter().map(|p| p.1).sum::<Vector3<f64>>() / pairs.len() as f64;
     let mut a = Matrix6::zeros();

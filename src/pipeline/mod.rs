@@ -164,10 +164,17 @@ pub fn analyse_estimate(
     analysis: &AnalysisParams,
 ) -> Result<Analysis, ParamError> {
     let mut an = analyse(&est.particles, &model.symmetry, analysis)?;
+    // With capped terms nothing is trimmed; the check then trims as the paper's filter would.
+    let fraction = if filter.outlier_cap_sigma.is_some() { 0.8 } else { filter.inlier_fraction };
+    let kept = if filter.outlier_cap_sigma.is_some() {
+        ((est.most_likely_terms.len() as f64 * fraction).ceil() as usize).max(1)
+    } else {
+        est.kept_terms
+    };
     let fit = crate::analysis::fit_check(
         &est.most_likely_terms,
-        est.kept_terms,
-        filter.inlier_fraction,
+        kept,
+        fraction,
         filter.noise_sigma_m,
         crate::estimation::scaling_series::cloud_radius(cloud),
         model.shape.extent_radius(),

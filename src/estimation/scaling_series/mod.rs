@@ -402,8 +402,10 @@ fn run(
     }
     let points = reduce_cloud(cloud, params.max_points);
     let view = if params.visibility { viewpoint } else { None };
-    let model_of =
-        |k: usize| MeasurementModel::new(model, &points[..k], view, params.noise_sigma_m, params.inlier_fraction);
+    let model_of = |k: usize| {
+        MeasurementModel::new(model, &points[..k], view, params.noise_sigma_m, params.inlier_fraction)
+            .with_cap(params.outlier_cap_sigma)
+    };
     // The search weighs the first k₀ measurements, the final weighting all (`search_points`).
     let used = search_count(points.len(), params.search_points);
     let mm = model_of(used);
@@ -457,7 +459,10 @@ fn run(
             }
             _ => 0.0,
         };
-        let (particles, potentials) = cover_and_weigh(&mm, &centres, d_prev, n, tolerance);
+        // A capped potential resolves no farther than the neighbourhoods it weighs: the cap
+        // grows to the iteration's position radius (see `MeasurementModel::widen_cap`).
+        let mm_n = mm.widen_cap(d_prev.pos);
+        let (particles, potentials) = cover_and_weigh(&mm_n, &centres, d_prev, n, tolerance);
         if ctl.cancelled() {
             return Err(EstimationError::Cancelled);
         }

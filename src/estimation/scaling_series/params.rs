@@ -24,6 +24,12 @@ pub struct ScalingSeriesParams {
     pub noise_sigma_m: [f64; 3],
     /// Fraction of the measurements kept by the trimmed likelihood (the paper's 80 %).
     pub inlier_fraction: f64,
+    /// Instead of the trimming: every measurement's term eᵀC⁻¹e capped at this many σ, squared
+    /// (a truncated quadratic; `inlier_fraction` is then not used). An outlier costs the same
+    /// under every hypothesis while no measurement is dropped for free, so evidence held by
+    /// fewer points than the trimming drops (a fifth) still weighs — e.g. a clean dense cloud
+    /// whose few points on a second face tell the object's depth. `None`: the paper's trimming.
+    pub outlier_cap_sigma: Option<f64>,
     /// Visible-surface constraint of Eq. 4 (off e.g. for tactile data).
     pub visibility: bool,
     /// Most neighbourhoods kept by pruning at each iteration (bounds the cost).
@@ -66,6 +72,7 @@ impl Default for ScalingSeriesParams {
             final_radius_deg: 0.1,
             noise_sigma_m: [0.005; 3],
             inlier_fraction: 0.8,
+            outlier_cap_sigma: None,
             visibility: true,
             max_neighbourhoods: 150,
             max_points: 64,
@@ -90,6 +97,9 @@ impl ScalingSeriesParams {
             in_range_open_low(&format!("filter.noise_sigma_m[{k}]"), *s, 0.0, 1.0)?;
         }
         in_range_open_low("filter.inlier_fraction", self.inlier_fraction, 0.0, 1.0)?;
+        if let Some(c) = self.outlier_cap_sigma {
+            in_range_open_low("filter.outlier_cap_sigma", c, 0.0, 100.0)?;
+        }
         crate::params::in_range("filter.distance_tolerance", self.distance_tolerance, 0.0, 1.0)?;
         count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;
         count_in_range("filter.max_points", self.max_points, 3, 10_000_000)?;
