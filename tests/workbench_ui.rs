@@ -133,6 +133,24 @@ fn a_path_typed_into_the_field_says_what_is_wrong_and_enter_opens_it() {
 }
 
 #[test]
+fn a_tiny_value_is_shown_and_typed_as_itself_not_as_zero() {
+    let mut h = harness(Workbench::new(common::load("box_front"), None, || {}));
+    h.state_mut().auto_run = false;
+    h.get_by_label("ICP baseline").click();
+    h.run_steps(2);
+    // icp.tolerance_m = 1e-7 (six decimals showed "0.000000").
+    assert!(h.query_by_value("1e-7").is_some(), "tolerance_m is not shown as 1e-7");
+    h.get_by_label("tolerance_m").focus();
+    h.run_steps(1);
+    h.get_by_label("tolerance_m").type_text("2e-7");
+    h.run_steps(1);
+    h.key_press(eframe::egui::Key::Enter);
+    h.run_steps(2);
+    assert!(h.state().edit_error.is_none(), "{:?}", h.state().edit_error);
+    assert_eq!(h.state().state.scene.file.icp.tolerance_m, 2e-7, "six decimals would have made it 0, out of range");
+}
+
+#[test]
 fn play_path_moves_the_robot_along_its_path_and_pause_stops_it() {
     let mut h = harness(Workbench::new(common::load("box_front"), None, || {}));
     assert!(h.query_by_label("▶ play path").is_none(), "no playback before a path exists");

@@ -269,7 +269,7 @@ fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value, meta: &FieldMeta, 
     }
     let mut x = num.as_f64().unwrap_or(0.0);
     let step = speed(x);
-    let mut drag = egui::DragValue::new(&mut x).speed(step).max_decimals(6);
+    let mut drag = egui::DragValue::new(&mut x).speed(step).custom_formatter(shown);
     if let Some((lo, hi, _)) = range {
         drag = drag.range(*lo..=*hi).clamp_existing_to_range(false);
     }
@@ -281,6 +281,17 @@ fn edit_number(ui: &mut egui::Ui, field: &str, n: &mut Value, meta: &FieldMeta, 
         }
     }
     false
+}
+
+/// A number as its drag value shows it: tiny and huge ones in exponent form (`1e-7`, which six
+/// decimals would show as 0), the others with egui's decimals for the drag speed.
+pub fn shown(v: f64, decimals: std::ops::RangeInclusive<usize>) -> String {
+    let a = v.abs();
+    if a.is_finite() && a != 0.0 && !(1e-3..1e7).contains(&a) {
+        format!("{v:e}")
+    } else {
+        egui::emath::format_with_decimals_in_range(v, decimals)
+    }
 }
 
 fn edit_value(ui: &mut egui::Ui, field: &str, v: &mut Value, meta: &FieldMeta, label: egui::Id) -> bool {
@@ -332,5 +343,21 @@ fn edit_value(ui: &mut egui::Ui, field: &str, v: &mut Value, meta: &FieldMeta, l
             ui.data_mut(|d| d.insert_temp(id, text));
             changed
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shown;
+
+    #[test]
+    fn tiny_and_huge_numbers_are_shown_in_exponent_form_the_others_with_their_decimals() {
+        assert_eq!(shown(1e-7, 0..=6), "1e-7");
+        assert_eq!(shown(-2.5e-5, 0..=6), "-2.5e-5");
+        assert_eq!(shown(3e9, 0..=6), "3e9");
+        assert_eq!(shown(0.0, 0..=6), egui::emath::format_with_decimals_in_range(0.0, 0..=6));
+        assert_eq!(shown(0.1732050807, 6..=6), "0.173205");
+        assert_eq!(shown(0.005, 5..=5), "0.00500");
+        assert_eq!(shown(35.0, 1..=1), "35.0");
     }
 }
