@@ -17,6 +17,17 @@ fn harness(wb: Workbench) -> Harness<'static, Workbench> {
         .build_ui_state(|ui, wb: &mut Workbench| wb.ui(ui), wb)
 }
 
+/// Types `text` into the field labelled `label` (focusing it selects what it held) and presses
+/// Enter, as a user edits a value.
+fn enter_value(h: &mut Harness<'_, Workbench>, label: &str, text: &str) {
+    h.get_by_label(label).focus();
+    h.run_steps(1);
+    h.get_by_label(label).type_text(text);
+    h.run_steps(1);
+    h.key_press(eframe::egui::Key::Enter);
+    h.run_steps(2);
+}
+
 /// Frames, in real time, until `done` holds (the worker runs meanwhile).
 fn step_until(h: &mut Harness<'_, Workbench>, what: &str, done: impl Fn(&Workbench) -> bool) {
     let end = Instant::now() + Duration::from_secs(600);
@@ -42,12 +53,7 @@ fn iterations_typed_into_the_filter_section_rerun_it_and_equal_posegrasp_run() {
     assert_eq!(h.state().state.executions, [1; 6]);
     h.get_by_label("Filter (Scaling Series)").click();
     h.run_steps(2);
-    h.get_by_label("iterations").focus();
-    h.run_steps(1);
-    h.get_by_label("iterations").type_text("20");
-    h.run_steps(1);
-    h.key_press(eframe::egui::Key::Enter);
-    h.run_steps(2);
+    enter_value(&mut h, "iterations", "20");
     assert_eq!(h.state().state.scene.file.filter.iterations, 20, "the typed value is the scene's");
     h.get_by_label("Run from estimation").click();
     step_until(&mut h, "the re-run", |wb| idle(wb) && wb.state.has(Stage::Planning));
@@ -140,12 +146,7 @@ fn a_tiny_value_is_shown_and_typed_as_itself_not_as_zero() {
     h.run_steps(2);
     // icp.tolerance_m = 1e-7 (six decimals showed "0.000000").
     assert!(h.query_by_value("1e-7").is_some(), "tolerance_m is not shown as 1e-7");
-    h.get_by_label("tolerance_m").focus();
-    h.run_steps(1);
-    h.get_by_label("tolerance_m").type_text("2e-7");
-    h.run_steps(1);
-    h.key_press(eframe::egui::Key::Enter);
-    h.run_steps(2);
+    enter_value(&mut h, "tolerance_m", "2e-7");
     assert!(h.state().edit_error.is_none(), "{:?}", h.state().edit_error);
     assert_eq!(h.state().state.scene.file.icp.tolerance_m, 2e-7, "six decimals would have made it 0, out of range");
 }

@@ -478,10 +478,13 @@ impl Workbench {
         self.recent.retain(|p| p != &path);
         self.recent.insert(0, path);
         self.recent.truncate(8);
-        if let Some(f) = &self.recent_file {
-            if let Err(e) = save_recent(f, &self.recent) {
-                self.message = Some(format!("recent files not saved: {e}"));
-            }
+        self.save_recent_list();
+    }
+
+    /// Writes the recent files into their list, when they are kept; a failure is said.
+    fn save_recent_list(&mut self) {
+        if let Some(Err(e)) = self.recent_file.as_deref().map(|f| save_recent(f, &self.recent)) {
+            self.message = Some(format!("recent files not saved: {e}"));
         }
     }
 
@@ -493,10 +496,8 @@ impl Workbench {
                 self.recent.push(p);
             }
         }
-        if let Err(e) = save_recent(&file, &self.recent) {
-            self.message = Some(format!("recent files not saved: {e}"));
-        }
         self.recent_file = Some(file);
+        self.save_recent_list();
     }
 }
 

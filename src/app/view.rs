@@ -230,8 +230,7 @@ impl Workbench {
     /// The successful path the robot follows in the playback (T-RRT's, or the baseline's).
     fn playback_path(&self) -> Option<&crate::planning::PathReport> {
         let pl = self.state.planning.as_deref().and_then(|p| p.as_ref())?;
-        let path = if self.layers.robot_on_baseline { pl.baseline.as_ref()? } else { &pl.result };
-        path.success.then_some(path)
+        crate::render::views::followed_path(pl, self.layers.robot_on_baseline)
     }
 
     /// Moves the playing robot on by the time since the last frame (the whole path in
@@ -285,8 +284,10 @@ impl Workbench {
             self.layers.robot = true;
             self.playing = false;
         }
-        let baseline = self.state.planning.as_deref().and_then(|p| p.as_ref()).and_then(|p| p.baseline.as_ref());
-        if baseline.is_some_and(|b| b.success) || self.layers.robot_on_baseline {
+        let planning = self.state.planning.as_deref().and_then(|p| p.as_ref());
+        if planning.and_then(|p| crate::render::views::followed_path(p, true)).is_some()
+            || self.layers.robot_on_baseline
+        {
             let label = ui.label("following").id;
             let name = if self.layers.robot_on_baseline { "RRT-Connect" } else { "T-RRT" };
             egui::ComboBox::from_id_salt("followed path")

@@ -165,11 +165,9 @@ pub fn analyse_estimate(
 ) -> Result<Analysis, ParamError> {
     let mut an = analyse(&est.particles, &model.symmetry, analysis)?;
     // With capped terms nothing is trimmed; the check then trims as the paper's filter would.
-    let fraction = if filter.outlier_cap_sigma.is_some() { 0.8 } else { filter.inlier_fraction };
-    let kept = if filter.outlier_cap_sigma.is_some() {
-        ((est.most_likely_terms.len() as f64 * fraction).ceil() as usize).max(1)
-    } else {
-        est.kept_terms
+    let (fraction, kept) = match filter.outlier_cap_sigma {
+        Some(_) => (0.8, ((est.most_likely_terms.len() as f64 * 0.8).ceil() as usize).max(1)),
+        None => (filter.inlier_fraction, est.kept_terms),
     };
     let fit = crate::analysis::fit_check(
         &est.most_likely_terms,

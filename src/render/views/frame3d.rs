@@ -7,6 +7,7 @@ use crate::analysis::Analysis;
 use crate::estimation::Particle;
 use crate::math::Pose;
 use crate::perception::Camera;
+use crate::planning::{PathReport, PlanningReport};
 use crate::render::camera::{framing, look_at, model_matrix};
 use crate::render::context::RenderError;
 use crate::render::geometry::polyline;
@@ -148,13 +149,28 @@ pub fn drawn_grasps(run: &RunView, layers: &Layers) -> (Option<usize>, Vec<usize
 /// Radius of the bead marking the palm of a robot drawn along its path (m).
 pub const PALM_BEAD_M: f64 = 0.008;
 
+/// The colour of a planned path: T-RRT blue, the RRT-Connect baseline orange.
+fn path_colour(baseline: bool) -> [f32; 4] {
+    if baseline {
+        srgb(240, 120, 20, 1.0)
+    } else {
+        srgb(20, 80, 240, 1.0)
+    }
+}
+
+/// The successful path the robot follows: the baseline's, else T-RRT's; `None` if that planner
+/// did not run or failed.
+pub fn followed_path(planning: &PlanningReport, baseline: bool) -> Option<&PathReport> {
+    let path = if baseline { planning.baseline.as_ref()? } else { &planning.result };
+    path.success.then_some(path)
+}
+
 /// The chain values `layers.robot_at` of the way along the path the robot follows (T-RRT's, or
 /// the baseline's), by joint-space arc length; `None` at the start (`robot_at` 0) or without a
 /// successful path.
 pub fn robot_along_path(run: &RunView, layers: &Layers) -> Option<Vec<f64>> {
-    let pl = run.planning?;
-    let path = if layers.robot_on_baseline { pl.baseline.as_ref()? } else { &pl.result };
-    (layers.robot_at > 0.0 && path.success).then(|| crate::planning::path::at_fraction(&path.path, layers.robot_at))?
+    let path = followed_path(run.planning?, layers.robot_on_baseline)?;
+    (layers.robot_at > 0.0).then(|| crate::planning::path::at_fraction(&path.path, layers.robot_at))?
 }
 
 /// A camera for a 3-D view: the scene's `[render]` settings when given, else framing `centre`,
@@ -223,11 +239,10 @@ pub fn frame_3d(
         f.meshes.extend(g.robot_batches(scene, &q, srgb(ROBOT.0, ROBOT.1, ROBOT.2, 1.0), false, false));
         if along.is_some() {
             // The palm, marked in its path's colour.
-            let palm = (setup.robot.forward(&setup.base, &q)[setup.chain.tip] * setup.mount).translation.vector;
-            let colour = if layers.robot_on_baseline { srgb(240, 120, 20, 1.0) } else { srgb(20, 80, 240, 1.0) };
+            let palm = setup.chain.tip_pose(&setup.robot, &setup.base, &q, &setup.mount).translation.vector;
             f.meshes.push(MeshBatch {
                 mesh: g.bead.clone(),
-                instances: beads(&[palm], PALM_BEAD_M, colour),
+                instances: beads(&[palm], PALM_BEAD_M, path_colour(layers.robot_on_baseline)),
                 translucent: false,
             });
         }
@@ -291,19 +306,19 @@ pub fn frame_3d(
         if layers.trrt {
             f.meshes.push(MeshBatch {
                 mesh: g.bead.clone(),
-                instances: beads(&path_pts, 0.003, srgb(20, 80, 240, 1.0)),
+                instances: beads(&path_pts, 0.003, path_colour(false)),
                 translucent: false,
             });
-            f.lines.push(lines(polyline(&path_pts, srgb(20, 80, 240, 1.0)), false));
+            f.lines.push(lines(polyline(&path_pts, path_colour(false)), false));
         }
         if let Some(b) = pl.baseline.as_ref().filter(|b| b.success && layers.rrt_connect) {
             let pts: Vec<Vector3<f64>> = b.end_effector.iter().map(|e| Vector3::from(*e)).collect();
             f.meshes.push(MeshBatch {
                 mesh: g.bead.clone(),
-                instances: beads(&pts, 0.002, srgb(240, 120, 20, 1.0)),
+                instances: beads(&pts, 0.002, path_colour(true)),
                 translucent: false,
             });
-            f.lines.push(lines(polyline(&pts, srgb(240, 120, 20, 1.0)), false));
+            f.lines.push(lines(polyline(&pts, path_colour(true)), false));
         }
         if layers.arm_ghosts && pl.result.path.len() > 1 {
             let n = pl.result.path.len();

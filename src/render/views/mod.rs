@@ -33,7 +33,9 @@ mod paint;
 pub use crate::render::layers::View;
 pub use figures::{write_depth_png, Figures, RenderedCaptures, StereoBase};
 use frame3d::*;
-pub use frame3d::{drawn_grasps, frame_3d, likelihood_levels, robot_along_path, view_camera, PALM_BEAD_M};
+pub use frame3d::{
+    drawn_grasps, followed_path, frame_3d, likelihood_levels, robot_along_path, view_camera, PALM_BEAD_M,
+};
 pub use graphics::SceneGraphics;
 use graphics::*;
 use paint::*;
