@@ -170,7 +170,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
         push(&mut rows, case, model, &cloud, view, &tactile);
     }
     // Grasp ranking (stage 5) on the bundled box: IK + table checks + Eq. 7 over the hypotheses.
-    for name in ["box_front", "cylinder_front"].into_iter().filter(|_| want("grasp ranking")) {
+    for name in ["box_front", "cylinder_front", "panda_box"].into_iter().filter(|_| want("grasp ranking")) {
         let sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
         let cloud = scene_cloud(&sc, sc.file.sensor.points, 1);
         let est = scaling_series(&cloud, &sc.model, Some(sc.rig.viewpoint()), &params, 1, None)?;
@@ -234,7 +234,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
     }
     // Reaching: T-RRT from the start to the best grasp over seeded runs, and how it grows with the
     // number of pose hypotheses in the cost.
-    for name in ["box_front", "cylinder_front"].into_iter().filter(|n| want(&format!("planning {n}"))) {
+    for name in ["box_front", "cylinder_front", "panda_box"].into_iter().filter(|n| want(&format!("planning {n}"))) {
         let mut sc = Scene::load(&scenes.join(format!("{name}.toml")))?;
         sc.file.planning.enabled = false;
         let (rep, est, _) = posegrasp::pipeline::run_scene(&sc, &Default::default())?;

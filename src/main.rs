@@ -5,7 +5,7 @@ mod cli;
 
 use anyhow::{bail, Context, Result};
 use clap::Parser;
-use cli::{experiment, stereo, Cli, Command, StereoArgs};
+use cli::{experiment, grasp_check, stereo, Cli, Command, StereoArgs};
 use nalgebra::Vector3;
 use posegrasp::estimation::ScalingSeriesParams;
 use posegrasp::geometry::{cloud_io, mesh_io, ObjectModel, Shape, Symmetry};
@@ -38,6 +38,33 @@ fn set_toml_field(v: &mut toml::Value, setting: &str) -> Result<()> {
         .with_context(|| format!("--set {setting}: `{key}` is not in a table"))?
         .insert(last.to_string(), parsed);
     Ok(())
+}
+
+/// Checks before any stage runs that `out` can be written: not a folder, its folder exists, its
+/// extension one of `exts`.
+pub(crate) fn check_output_file(out: &Path, exts: &[&str]) -> Result<()> {
+    if out.is_dir() {
+        bail!("{}: is a folder; give a file name", out.display());
+    }
+    let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    if !exts.contains(&ext.as_str()) {
+        bail!("{}: cannot write a {:?} file here (allowed: {})", out.display(), ext, exts.join(", "));
+    }
+    if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        if !dir.is_dir() {
+            bail!("{}: the folder {} does not exist", out.display(), dir.display());
+        }
+    }
+    Ok(())
+}
+
+/// Prints what loading the scene's robot and hand read differently from their files (once each).
+pub(crate) fn say_load_warnings(scene: &Scene) {
+    let s = &scene.grasp_setup;
+    let all: std::collections::BTreeSet<&String> = s.robot.warnings.iter().chain(&s.hand.robot.warnings).collect();
+    for w in all {
+        eprintln!("warning: {w}");
+    }
 }
 
 /// Applies `section.field=value` settings (TOML values) to a scene, validating the result.
@@ -124,8 +151,33 @@ fn figures(
 fn stage_bar() -> indicatif::ProgressBar {
     let pb = indicatif::ProgressBar::new(1000);
     pb.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-    pb.set_style(indicatif::ProgressStyle::with_template("[{bar:30}] {msg}").unwrap().progress_chars("=> "));
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("[{bar:30}] {msg} ({elapsed}, stage ETA {eta})")
+            .unwrap()
+            .progress_chars("=> "),
+    );
     pb
+}
+
+/// A bar on the terminal for the stages of a run of `sc` (the stage, its progress and ETA), and
+/// the control that feeds it.
+fn stage_progress(sc: &Scene) -> (indicatif::ProgressBar, posegrasp::control::Control) {
+    let pb = stage_bar();
+    let name = sc.name.clone();
+    let bar = pb.clone();
+    let current = std::sync::Mutex::new(String::new());
+    let ctl = posegrasp::control::Control::with_progress(move |stage, f, label| {
+        // Each stage starts its bar (and its ETA) afresh.
+        if let Ok(mut c) = current.lock() {
+            if *c != stage {
+                *c = stage.to_string();
+                bar.reset();
+            }
+        }
+        bar.set_message(format!("{name} {stage}: {label}"));
+        bar.set_position((f * 1000.0) as u64);
+    });
+    (pb, ctl)
 }
 
 fn progress_bar(total: u64) -> indicatif::ProgressBar {
@@ -195,21 +247,16 @@ fn run() -> Result<()> {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
     }
     match cli.command {
-        Command::Run { scene, out, seed, no_figures, backend, set } => {
-            let mut sc = Scene::load(&scene)?;
+        Command::Run { scene, out, seed, no_figures, backend, set, package_path } => {
+            let mut sc = Scene::load_with_packages(&scene, &package_path)?;
+            say_load_warnings(&sc);
             if let Some(s) = seed {
                 sc.file.seed = s;
             }
             apply_sets(&mut sc, &set)?;
             std::fs::create_dir_all(&out)
                 .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
-            let pb = stage_bar();
-            let name = sc.name.clone();
-            let bar = pb.clone();
-            let ctl = posegrasp::control::Control::with_progress(move |stage, f, label| {
-                bar.set_message(format!("{name} {stage}: {label}"));
-                bar.set_position((f * 1000.0) as u64);
-            });
+            let (pb, ctl) = stage_progress(&sc);
             let (state, report) = run_state(&sc, &ctl, backend)?;
             let (est, an) = (state.estimate.clone().context("estimate")?, state.analysis.clone().context("analysis")?);
             let images = state.cloud.as_ref().and_then(|c| c.images.clone());
@@ -268,7 +315,15 @@ fn run() -> Result<()> {
                         g.candidates.len(), a[0], a[1], a[2], c.score, g.hypotheses, g.wall_ms
                     );
                 }
+                None if kept > 0 => eprintln!(
+                    "  grasp: {kept}/{} candidates kept, none succeeds on any hypothesis ({:.0} ms)",
+                    g.candidates.len(),
+                    g.wall_ms
+                ),
                 None => eprintln!("  grasp: no candidate kept of {} ({:.0} ms)", g.candidates.len(), g.wall_ms),
+            }
+            for w in &g.warnings {
+                eprintln!("  grasp: warning: {w}");
             }
             if let Some(p) = &report.planning {
                 let line = |label: &str, r: &posegrasp::planning::PathReport| {
@@ -310,8 +365,10 @@ fn run() -> Result<()> {
                 }
             }
         }
-        Command::Render { scene, view, size, raw, seed, backend, robot_at, frames, baseline, out } => {
-            let mut sc = Scene::load(&scene)?;
+        Command::Render { scene, view, size, raw, seed, backend, robot_at, frames, baseline, package_path, out } => {
+            check_output_file(&out, &["png"])?;
+            let mut sc = Scene::load_with_packages(&scene, &package_path)?;
+            say_load_warnings(&sc);
             if let Some(s) = seed {
                 sc.file.seed = s;
             }
@@ -332,7 +389,9 @@ fn run() -> Result<()> {
                 eprintln!("wrote {}", depth.display());
                 r.image
             } else {
-                let (state, report) = run_state(&sc, &Default::default(), backend)?;
+                let (pb, ctl) = stage_progress(&sc);
+                let (state, report) = run_state(&sc, &ctl, backend)?;
+                pb.finish_and_clear();
                 let (est, an) =
                     (state.estimate.clone().context("estimate")?, state.analysis.clone().context("analysis")?);
                 let images = state.cloud.as_ref().and_then(|c| c.images.clone());
@@ -432,6 +491,7 @@ fn run() -> Result<()> {
             );
         }
         Command::Experiment(e) => experiment(e)?,
+        Command::Grasp(g) => grasp_check(g)?,
         Command::Stereo { left, right, calibration, calibration_right, roi, mask, mask_right, out, figure, json } => {
             stereo(StereoArgs {
                 left,
@@ -447,9 +507,13 @@ fn run() -> Result<()> {
             })?
         }
         Command::Bench { quick, out, only } => bench::run(quick, out.as_deref(), only.as_deref())?,
-        Command::Gui { scene, screenshot, size, set, tab, backend } => {
+        Command::Gui { scene, screenshot, size, set, package_path, tab, backend } => {
             let path = scene.unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/box_front.toml"));
-            let mut sc = Scene::load(&path)?;
+            if let Some(out) = &screenshot {
+                check_output_file(out, &["png"])?;
+            }
+            let mut sc = Scene::load_with_packages(&path, &package_path)?;
+            say_load_warnings(&sc);
             apply_sets(&mut sc, &set)?;
             match screenshot {
                 None => posegrasp::app::run_window(sc, size).map_err(anyhow::Error::msg)?,

@@ -211,6 +211,21 @@ fn cli_reports_errors_without_panicking() {
         (render(&["--view", "path", "--frames", "1"]), "--frames 1: an image count in [2, 1000]"),
         (render(&["--view", "path", "--baseline"]), "--baseline: follows a path with --robot-at or --frames"),
         (render(&["--view", "stereo", "--robot-at", "0.5"]), "the robot is drawn in the 3-D views"),
+        // Output paths are checked before any stage runs.
+        (["gui", scene, "--screenshot", d.to_str().unwrap()].map(String::from).to_vec(), "is a folder"),
+        (["gui", scene, "--screenshot", "/nonexistent/dir/s.png"].map(String::from).to_vec(), "does not exist"),
+        (
+            render(&["--view", "3d"])
+                .into_iter()
+                .map(|a| if a.ends_with("shot.png") { a.replace(".png", ".pdf") } else { a })
+                .collect(),
+            "allowed: png",
+        ),
+        (
+            ["grasp", scene, "--candidate", "999"].map(String::from).to_vec(),
+            "--candidate 999: the scene has 144 candidates",
+        ),
+        (["grasp", scene, "--palm", "1,2,3"].map(String::from).to_vec(), "need 6 numbers"),
     ];
     for (args, needle) in cases {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
@@ -224,6 +239,49 @@ fn cli_reports_errors_without_panicking() {
             assert!(!parts[i + 1..].contains(p), "{args:?}: `{p}` said twice: {err}");
         }
     }
+}
+
+#[test]
+fn robot_and_hand_settings_are_checked_with_the_field_and_range() {
+    let d = temp_dir("bad_hands");
+    let e = scene_err(&d, "start.toml", &format!("{BASE}[robot]\nstart = {{ r_elbow = 7.0 }}\n"));
+    assert!(e.contains("robot.start.r_elbow") && e.contains("limits") && e.contains("7"), "{e}");
+    let e = scene_err(&d, "axis.toml", &format!("{BASE}[hand]\napproach_axis = \"w\"\n"));
+    assert!(e.contains("hand.approach_axis") && e.contains("x, y, z, -x, -y, -z"), "{e}");
+    let e = scene_err(&d, "parallel.toml", &format!("{BASE}[hand]\napproach_axis = \"z\"\nclosing_axis = \"-z\"\n"));
+    assert!(e.contains("hand.closing_axis") && e.contains("perpendicular"), "{e}");
+    let e = scene_err(&d, "tcp.toml", &format!("{BASE}[hand]\ntcp_link = \"grasp_frame\"\ncentre_xy = [0.0, 0.0]\n"));
+    assert!(e.contains("hand.centre_xy") && e.contains("tcp_link"), "{e}");
+    let e = scene_err(&d, "tcp2.toml", &format!("{BASE}[hand]\ntcp_link = \"no_such_link\"\n"));
+    assert!(e.contains("no_such_link"), "{e}");
+    let e = scene_err(&d, "push.toml", &format!("{BASE}[grasp.hand]\nmax_push_m = -0.01\n"));
+    assert!(e.contains("grasp.hand.max_push_m") && e.contains("[0, 1]"), "{e}");
+}
+
+#[test]
+fn a_hand_that_cannot_hold_the_object_is_said_and_never_planned_to() {
+    let d = temp_dir("too_wide");
+    // The bundled gripper opens 90 mm; a 12 cm cube fits no way round.
+    let p = d.join("wide.toml");
+    std::fs::write(&p, "seed = 1\n[object]\nshape = \"box\"\nsize = [0.12, 0.12, 0.12]\nposition = [0.3, 0.0, 0.06]\n")
+        .unwrap();
+    let sc = Scene::load(&p).unwrap();
+    let w = sc.grasp_setup.hand.opening_warning(&sc.model).expect("too wide");
+    assert!(w.contains("120.0 mm"), "{w}");
+    let (rep, _, _) = posegrasp::pipeline::run_scene(&sc, &Default::default()).unwrap();
+    assert!(rep.grasp.best.is_none(), "no grasp can succeed: no best");
+    assert!(rep.grasp.warnings.iter().any(|w| w.contains("does not fit")), "{:?}", rep.grasp.warnings);
+    if rep.grasp.candidates.iter().any(|c| c.status == "ok") {
+        assert!(rep.grasp.warnings.iter().any(|w| w.contains("every score is 0")), "{:?}", rep.grasp.warnings);
+    }
+    let plan = rep.planning.expect("planning on");
+    assert!(!plan.result.success && plan.grasp_candidate.is_none(), "planned to a 0-score grasp");
+    assert!(rep.chosen_grasp.is_none());
+    // `experiment` refuses it before any trial.
+    let (code, err) =
+        cli(&["experiment", p.to_str().unwrap(), "--trials", "2", "--out", d.join("exp").to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("the hand cannot grasp the object") && err.contains("does not fit"), "{err}");
 }
 
 #[test]

@@ -35,7 +35,7 @@ fn flyer_setup() -> GraspSetup {
         start,
         hand,
         mount: Pose::identity(),
-        frame: HandFrame { centre_xy: [0.0, 0.0], palm_face_m: 0.02 },
+        frame: HandFrame { palm_face_m: 0.02, ..Default::default() },
         table: None,
     }
 }
@@ -67,11 +67,22 @@ fn grasp_closing_across_the_certain_axis_wins() {
     // 90 mm opening both ways): it succeeds on every hypothesis.
     assert!(jaw_dir(best).y.abs() < 1e-6, "best jaws along {:?}", jaw_dir(best));
     assert!((best.score - 1.0).abs() < 1e-9, "best score {}", best.score);
-    // Centred grasps closing along y succeed only on the hypotheses within ≈ 1 mm of the centre.
+    // Centred grasps closing along y succeed only on the hypotheses whose box the first jaw
+    // pushes at most max_push_m (a tenth of the 45 mm stroke) back onto the centre line.
+    let max_push = 0.1 * flyer_setup().hand.stroke(0);
+    let mut checked = 0;
     for c in rep.candidates.iter().filter(|c| c.status == "ok" && c.candidate.offset == 0 && jaw_dir(c).y.abs() > 0.99)
     {
-        assert!(c.score < 0.3, "a y-closing grasp scored {}", c.score);
+        assert!(c.score < 0.8, "a y-closing grasp scored {}", c.score);
+        for (i, &ok) in c.outcomes.iter().enumerate() {
+            let dy: f64 = -0.006 + 0.012 * i as f64 / (n - 1) as f64;
+            if (dy.abs() - max_push).abs() > 6e-4 {
+                assert_eq!(ok, dy.abs() < max_push, "dy = {dy}: {:?}", c.failures[i]);
+                checked += 1;
+            }
+        }
     }
+    assert!(checked > 0);
     // Scores are Eq. 7 sums of the hypotheses' weights where the grasp succeeds.
     for c in rep.candidates.iter().filter(|c| c.status == "ok") {
         let s: f64 = c.outcomes.iter().filter(|&&o| o).count() as f64 / n as f64;

@@ -1,7 +1,7 @@
 //! The finger-closing simulation and the success test of §4.1.2 on grasps whose outcome the test
-//! constructs: a centred parallel-jaw grasp succeeds; an off-centre one fails on contact timing; a
-//! box wider than the opening fails on interpenetration; no object fails on contact; no friction
-//! fails force closure.
+//! constructs: a centred parallel-jaw grasp succeeds; an off-centre one is pushed by the first jaw
+//! (coupled jaws) or fails on contact timing (independent jaws); a box wider than the opening
+//! fails on interpenetration; no object fails on contact; no friction fails force closure.
 
 mod common;
 
@@ -40,15 +40,44 @@ fn centred_parallel_jaw_grasp_succeeds_with_simultaneous_contacts() {
     assert!(out.force_closure.unwrap().epsilon > 0.0);
 }
 
+/// The bundled gripper with its right jaw's `<mimic>` removed: two independent jaws, each
+/// closing from 45 mm to 0.
+fn independent_jaws() -> HandModel {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf");
+    let text = std::fs::read_to_string(&p)
+        .unwrap()
+        .replace(r#"<mimic joint="left_finger_joint" multiplier="1" offset="0"/>"#, "");
+    let robot = RobotModel::from_str(&text, &p, &[]).unwrap();
+    let open = [("left_finger_joint".to_string(), 0.045), ("right_finger_joint".to_string(), 0.045)];
+    let closed = [("left_finger_joint".to_string(), 0.0), ("right_finger_joint".to_string(), 0.0)];
+    let hand = HandModel::new(robot, "gripper_base", &open, &closed, 0.004).unwrap();
+    assert_eq!(hand.groups(), &[vec![0], vec![1]]);
+    hand
+}
+
 #[test]
-fn off_centre_box_fails_on_contact_timing() {
+fn off_centre_box_is_pushed_by_coupled_jaws_and_fails_on_timing_with_independent_ones() {
     let hand = common::gripper_hand();
-    // 6 mm off centre: the jaws touch at t = 19/45 and 31/45, 0.27 apart.
+    assert_eq!(hand.groups(), &[vec![0, 1]], "the right jaw mimics the left");
+    assert!((hand.stroke(0) - 0.045).abs() < 1e-9);
+    // 3 mm off centre: the first jaw pushes the box 3 mm back onto the centre line (within the
+    // default 4.5 mm, a tenth of the stroke); 6 mm is too far a push.
+    let out = hand.close(&Pose::identity(), &small_box(), &at(0.003), &HandParams::default()).unwrap();
+    assert!(out.success, "{:?}", out.reason);
+    assert!((out.push_m - 0.003).abs() < 3e-4, "pushed {}", out.push_m);
+    assert!(out.object_pose.translation.vector.y.abs() < 3e-4, "back on the centre line");
     let out = hand.close(&Pose::identity(), &small_box(), &at(0.006), &HandParams::default()).unwrap();
     assert!(!out.success);
+    assert!(out.reason.unwrap().contains("pushed the object 6.0 mm"));
+    // Independent jaws keep the paper's test: 6 mm off centre, the jaws touch at t = 19/45 and
+    // 31/45, 0.27 apart.
+    let free = independent_jaws();
+    let out = free.close(&Pose::identity(), &small_box(), &at(0.006), &HandParams::default()).unwrap();
+    assert!(!out.success);
     assert!(out.reason.unwrap().contains("contact parameters"));
+    assert_eq!(out.push_m, 0.0);
     // 0.5 mm off centre is within the 0.05 tolerance (Δt ≈ 0.022).
-    assert!(hand.close(&Pose::identity(), &small_box(), &at(0.0005), &HandParams::default()).unwrap().success);
+    assert!(free.close(&Pose::identity(), &small_box(), &at(0.0005), &HandParams::default()).unwrap().success);
 }
 
 #[test]
@@ -95,17 +124,18 @@ fn icub_hand_has_three_fingers_and_pinches_a_small_ball() {
 
 #[test]
 fn a_finger_stops_where_it_meets_another_finger() {
-    // The gripper with jaws allowed to close 5 mm past the centre, and nothing to grasp: the left
-    // jaw closes fully (past the centre), then the right jaw meets the left jaw's face at y = −5 mm,
-    // i.e. at q = 5 mm of its 45 → −5 mm stroke: t = 0.8.
+    // The gripper with jaws allowed to close 5 mm past the centre, and nothing to grasp.
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/parallel_gripper.urdf");
     let text = std::fs::read_to_string(&p).unwrap().replace("lower=\"0\"", "lower=\"-0.01\"");
-    let robot = RobotModel::from_str(&text, &p, &[]).unwrap();
-    let open = [("left_finger_joint".to_string(), 0.045)];
-    let closed = [("left_finger_joint".to_string(), -0.005)];
+    let far = pose(Vector3::new(1.0, 0.0, 0.0), UnitQuaternion::identity());
+    // Independent jaws: the left jaw closes fully (past the centre), then the right jaw meets the
+    // left jaw's face at y = −5 mm, i.e. at q = 5 mm of its 45 → −5 mm stroke: t = 0.8.
+    let free = text.replace(r#"<mimic joint="left_finger_joint" multiplier="1" offset="0"/>"#, "");
+    let robot = RobotModel::from_str(&free, &p, &[]).unwrap();
+    let open = [("left_finger_joint".to_string(), 0.045), ("right_finger_joint".to_string(), 0.045)];
+    let closed = [("left_finger_joint".to_string(), -0.005), ("right_finger_joint".to_string(), -0.005)];
     let hand = HandModel::new(robot, "gripper_base", &open, &closed, 0.004).unwrap();
     assert_eq!(hand.fingers.len(), 2);
-    let far = pose(Vector3::new(1.0, 0.0, 0.0), UnitQuaternion::identity());
     let out = hand.close(&Pose::identity(), &small_box(), &far, &HandParams::default()).unwrap();
     assert!(!out.success);
     assert!(out.fingers[0].is_none(), "the first jaw closes fully without touching anything");
@@ -113,6 +143,19 @@ fn a_finger_stops_where_it_meets_another_finger() {
     assert_eq!(second.touched_finger, Some(0));
     assert!(second.contacts.is_empty());
     assert!((second.t - 0.8).abs() < 0.01, "stops at t = {} (expected 0.8)", second.t);
+    // Coupled jaws (the mimic kept) move together and meet at the centre, q = 0: t = 0.9, each
+    // stopped by the other.
+    let robot = RobotModel::from_str(&text, &p, &[]).unwrap();
+    let hand = HandModel::new(robot, "gripper_base", &open[..1], &closed[..1], 0.004).unwrap();
+    let out = hand.close(&Pose::identity(), &small_box(), &far, &HandParams::default()).unwrap();
+    assert!(!out.success && out.reason.as_deref().unwrap().contains("met finger"), "{:?}", out.reason);
+    let met: Vec<_> = out.fingers.iter().flatten().collect();
+    assert!(!met.is_empty() && met.iter().all(|f| f.touched_finger.is_some() && f.contacts.is_empty()));
+    assert!(
+        met.iter().all(|f| (f.t - 0.9).abs() < 0.01),
+        "meet at t = {:?} (expected 0.9)",
+        met.iter().map(|f| f.t).collect::<Vec<_>>()
+    );
     // With the jaws' normal stroke they only meet at the very end, so a centred box is still
     // grasped by both jaws (no false finger contact).
     let ok = common::gripper_hand().close(&Pose::identity(), &small_box(), &at(0.0), &HandParams::default()).unwrap();

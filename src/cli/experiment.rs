@@ -19,10 +19,18 @@ pub(crate) fn experiment(cli: ExperimentCli) -> Result<()> {
     }
     let a = cli.run;
     let (Some(scene_path), Some(out)) = (a.scene, a.out) else { bail!("experiment: give a scene and --out") };
-    let mut sc = Scene::load(&scene_path)?;
+    let mut sc = Scene::load_with_packages(&scene_path, &a.package_path)?;
+    crate::say_load_warnings(&sc);
     let (exp_sets, scene_sets): (Vec<String>, Vec<String>) =
         a.set.into_iter().partition(|s| s.trim_start().starts_with("experiment."));
     apply_sets(&mut sc, &scene_sets)?;
+    // A hand that cannot grasp the object on its true pose makes every rate meaningless: said
+    // before any trial runs.
+    if let Some(why) =
+        posegrasp::grasp::ranking::cannot_grasp_at(&sc.grasp_setup, &sc.model, &sc.true_pose, &sc.file.grasp)?
+    {
+        bail!("{}: the hand cannot grasp the object: {why}", scene_path.display());
+    }
     let mut params = match &a.config {
         Some(p) => {
             let text = std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?;

@@ -6,9 +6,11 @@ use nalgebra::Vector3;
 use std::path::PathBuf;
 
 mod experiment;
+mod grasp;
 mod stereo;
 
 pub(crate) use experiment::experiment;
+pub(crate) use grasp::grasp_check;
 pub(crate) use stereo::{stereo, StereoArgs};
 
 #[derive(Parser)]
@@ -40,6 +42,10 @@ pub(crate) enum Command {
         /// Set a parameter before running, `section.field=value` (TOML value), repeatable.
         #[arg(long = "set")]
         set: Vec<String>,
+        /// Roots searched for the robot's and hand's `package://name/…` meshes, before the
+        /// scene's `robot.package_path` (repeatable).
+        #[arg(long = "package-path")]
+        package_path: Vec<PathBuf>,
         /// Central view of the screenshot: 3d, stereo or both.
         #[arg(long, default_value = "both")]
         tab: String,
@@ -64,6 +70,10 @@ pub(crate) enum Command {
         /// Set a parameter before running, `section.field=value` (TOML value), repeatable.
         #[arg(long = "set")]
         set: Vec<String>,
+        /// Roots searched for the robot's and hand's `package://name/…` meshes, before the
+        /// scene's `robot.package_path` (repeatable).
+        #[arg(long = "package-path")]
+        package_path: Vec<PathBuf>,
     },
     /// Run a scene and render one view of it offscreen into a PNG.
     Render {
@@ -93,6 +103,11 @@ pub(crate) enum Command {
         /// With --robot-at or --frames: follow the RRT-Connect baseline's path instead of T-RRT's.
         #[arg(long)]
         baseline: bool,
+        /// Roots searched for the robot's and hand's `package://name/…` meshes, before the
+        /// scene's `robot.package_path` (repeatable).
+        #[arg(long = "package-path")]
+        package_path: Vec<PathBuf>,
+
         #[arg(long)]
         out: PathBuf,
     },
@@ -137,6 +152,10 @@ pub(crate) enum Command {
         #[arg(long, default_value = "")]
         joints: String,
     },
+    /// Close the scene's hand on its object at one grasp (a candidate or a palm pose) and say what
+    /// happens: the contacts, the push, force closure, why it fails; with neither, every candidate
+    /// around the true pose. How to check a new hand. --out writes the replayable record (JSON).
+    Grasp(GraspCheck),
     /// Monte-Carlo grasp trials: execute each strategy's grasp on the true pose and write
     /// trials.csv, summary.json and plots into --out; `experiment merge DIR… --out DIR` merges
     /// slices.
@@ -214,6 +233,44 @@ pub(crate) enum ExperimentSub {
 }
 
 #[derive(clap::Args)]
+pub(crate) struct GraspCheck {
+    /// Scene file (TOML).
+    pub(crate) scene: PathBuf,
+    /// Index of the candidate among those built around the object's pose (as in report.json's
+    /// grasp.candidates when the estimate is the truth).
+    #[arg(long, conflicts_with = "palm")]
+    pub(crate) candidate: Option<usize>,
+    /// The palm link's world pose instead: x,y,z,roll,pitch,yaw (m, degrees).
+    #[arg(long, value_parser = parse_pose6, allow_hyphen_values = true)]
+    pub(crate) palm: Option<[f64; 6]>,
+    /// The object's pose instead of the scene's true pose: x,y,z,roll,pitch,yaw (m, degrees).
+    #[arg(long, value_parser = parse_pose6, allow_hyphen_values = true)]
+    pub(crate) object: Option<[f64; 6]>,
+    /// `section.field=value`: a scene parameter (repeatable).
+    #[arg(long = "set")]
+    pub(crate) set: Vec<String>,
+    /// Roots searched for `package://name/…` meshes (repeatable).
+    #[arg(long = "package-path")]
+    pub(crate) package_path: Vec<PathBuf>,
+    /// Write the closing(s) as JSON: palm pose, joint values open and at contact, contacts,
+    /// object pose before and after.
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+}
+
+/// `x,y,z,roll,pitch,yaw` (m, degrees).
+pub(crate) fn parse_pose6(s: &str) -> Result<[f64; 6], String> {
+    let v: Vec<f64> =
+        s.split(',').map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x:?}: {e}"))).collect::<Result<_, _>>()?;
+    let a: [f64; 6] =
+        v.try_into().map_err(|v: Vec<f64>| format!("need 6 numbers x,y,z,roll,pitch,yaw; got {}", v.len()))?;
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err("every number must be finite".into());
+    }
+    Ok(a)
+}
+
+#[derive(clap::Args)]
 pub(crate) struct ExperimentRun {
     /// Scene file (TOML): the trials' base.
     #[arg(required = true)]
@@ -242,6 +299,10 @@ pub(crate) struct ExperimentRun {
     /// Skip the reach planning (and the path checks).
     #[arg(long)]
     pub(crate) no_planning: bool,
+    /// Roots searched for the robot's and hand's `package://name/…` meshes, before the scene's
+    /// `robot.package_path` (repeatable).
+    #[arg(long = "package-path")]
+    pub(crate) package_path: Vec<PathBuf>,
     #[arg(long)]
     pub(crate) no_plots: bool,
 }

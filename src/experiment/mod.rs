@@ -98,6 +98,10 @@ pub struct StrategyOutcome {
     /// truth (m, degrees; modulo symmetry).
     pub position_error_m: f64,
     pub rotation_error_deg: f64,
+    /// The executed grasp as closed on the true pose (palm pose, joints, contacts, the object
+    /// before and after), to replay it in another simulator; `null` when none was feasible.
+    #[serde(default)]
+    pub replay: Option<crate::grasp::GraspReplay>,
 }
 
 /// A planned path checked against the true object.
@@ -356,13 +360,13 @@ fn trial_pipeline(
             reason: Some("no candidate has a feasible approach".into()),
             position_error_m: ep,
             rotation_error_deg: er.to_degrees(),
+            replay: None,
         };
         if let Some((_, _, _, hand)) = chosen {
-            let o = scene
-                .grasp_setup
-                .hand
-                .close(&(base_err * hand), model, &truth, &f.grasp.hand)
-                .map_err(|e| e.to_string())?;
+            let palm = base_err * hand;
+            let h = &scene.grasp_setup.hand;
+            let o = h.close(&palm, model, &truth, &f.grasp.hand).map_err(|e| e.to_string())?;
+            out.replay = Some(crate::grasp::GraspReplay::new(h, &palm, &truth, &o));
             out.success = o.success;
             out.reason = o.reason;
         }

@@ -333,6 +333,14 @@ pub fn table(s: &Summary) -> String {
             100.0 * st.mean_predicted
         );
     }
+    if let Some(o) = s.strategies.iter().find(|st| st.strategy.name() == "oracle" && st.success.trials > 0) {
+        if o.success.successes == 0 {
+            let _ = writeln!(
+                t,
+                "WARNING: the oracle (the grasp chosen on the true pose) never succeeds: the hand cannot grasp this object as set up (see the failures in summary.json); the other rates say nothing about the pose estimates"
+            );
+        }
+    }
     for c in &s.comparisons {
         let _ = writeln!(
             t,

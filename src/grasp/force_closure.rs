@@ -60,7 +60,7 @@ impl ForceClosureParams {
 }
 
 /// The verdict on one set of contacts.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ForceClosure {
     /// Origin strictly inside the hull of the contact wrenches.
     pub closed: bool,

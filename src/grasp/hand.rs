@@ -2,23 +2,37 @@
 //!
 //! How it works: a hand is the subtree of a robot below its palm link. Each joint leaving the palm
 //! starts a *finger* (its whole subtree) if some joint in it moves between `q_open` and
-//! `q_closed`; the other links belong to the palm. The collision shapes of the hand's links are
-//! sampled into surface points once (boxes on a grid of each face, cylinders on rings, spheres on a
-//! Fibonacci lattice; mesh collision shapes are not sampled yet). To evaluate a grasp on one object
-//! pose: (a) with the hand open, no sample may be inside the object (signed distance < 0); then
-//! every finger closes *independently* along the straight line from `q_open` to `q_closed`
-//! (parameter t ∈ [0, 1], mimic joints included) until one of its samples reaches the object
-//! surface, found by conservative advancement: with d the smallest signed distance of the
-//! finger's samples and v a bound on their speed (|Δq| for slides, |Δq| × the reach below the
-//! joint for turns), t advances by d / v, which cannot step over a contact, until d falls below
-//! `contact_precision_m`. Its samples within `contact_tolerance_m` of the surface at that t are its contacts
-//! (point on the surface, inward normal). (b) The contacts of all fingers must be force-closed
-//! ([`super::force_closure`]), and (c) every finger must touch, at parameters within
-//! `max_contact_spread` (0.05) of each other.
+//! `q_closed`; the other links belong to the palm. Fingers whose joints are tied by `<mimic>` to
+//! a joint of another finger form a *coupled group* (they move together, like a parallel jaw on
+//! one motor); the others close independently. The collision shapes of the hand's links are
+//! sampled into surface points once (boxes on a grid of each face, cylinders on rings, spheres on
+//! a Fibonacci lattice, meshes along every triangle's edges and over its area), so contacts,
+//! normals and closing parameters come from the fingers' real collision geometry.
 //!
-//! Fingers also stop on each other: they close one after the other, each against the fingers
+//! To evaluate a grasp on one object pose: (a) with the hand open, no sample may be inside the
+//! object (signed distance < 0). (b) Each finger moves along the straight line from `q_open` to
+//! `q_closed` (parameter t ∈ [0, 1], mimic joints included), advanced conservatively: with d the
+//! smallest signed distance of the moving samples and v a bound on their speed (|Δq| for slides,
+//! |Δq| × the reach below the joint for turns), t advances by d / v, which cannot step over a
+//! contact, until d falls below `contact_precision_m`.
+//! - An *independent* finger closes on its own until it touches the object, then stops there
+//!   (the paper's model). Its samples within `contact_tolerance_m` of the surface are its
+//!   contacts (point on the surface, inward normal). The independent fingers must touch at
+//!   parameters within `max_contact_spread` (0.05) of each other — the paper's simultaneity test.
+//! - A *coupled group* closes with one t. The first finger to touch pushes the object: from then
+//!   on the object translates with that finger's touching point (the other fingers' distances
+//!   are bounded with the object's speed added), until a second finger touches and the object is
+//!   clamped; the whole group stops there. A finger that cannot stop on its own cannot be early
+//!   or late, so the simultaneity test reads physically for it: the object may be pushed at most
+//!   `max_push_m` (default a tenth of the group's stroke) before the last finger touches. The
+//!   contacts are taken at the clamp, on the pushed object, which is where force closure is
+//!   tested and where the outcome says the object ended.
+//!
+//! (c) The contacts of all fingers must be force-closed ([`super::force_closure`]).
+//!
+//! Fingers also stop on each other: groups close one after the other, each against the fingers
 //! already closed (at their stopping parameter) and the ones still open, and the advancement step
-//! is also bounded by the exact distance (parry3d, the links' collision shapes) from the closing
+//! is also bounded by the exact distance (parry3d, the links' collision shapes) from a closing
 //! finger to every other finger. A finger that reaches another finger before the object stops
 //! there without object contact, and the grasp fails saying which finger it touched. Pairs of
 //! fingers that already touch in the open hand (side-by-side fingers) are not counted.
@@ -41,8 +55,14 @@ pub struct HandParams {
     pub contact_precision_m: f64,
     /// Samples this close to the surface at the contact parameter are contacts (m).
     pub contact_tolerance_m: f64,
-    /// Largest allowed difference between the fingers' contact parameters (paper: 0.05).
+    /// Largest allowed difference between the contact parameters of fingers that close
+    /// independently (paper: 0.05).
     pub max_contact_spread: f64,
+    /// Largest distance (m) the first of a group of coupled fingers (joints tied by `<mimic>`)
+    /// may push the object before the last of them touches it; `None`: a tenth of the group's
+    /// stroke (the largest travel of a finger point from open to closed: 4.5 mm for the bundled
+    /// gripper, 4 mm for the Panda hand).
+    pub max_push_m: Option<f64>,
     /// Most contacts kept per finger (the nearest to the surface).
     pub max_contacts_per_finger: usize,
     /// Sample spacing on the collision shapes (m).
@@ -57,6 +77,7 @@ impl Default for HandParams {
             contact_precision_m: 1e-4,
             contact_tolerance_m: 0.001,
             max_contact_spread: 0.05,
+            max_push_m: None,
             max_contacts_per_finger: 6,
             sample_spacing_m: 0.004,
             force_closure: ForceClosureParams { epsilon: false, ..Default::default() },
@@ -66,12 +87,15 @@ impl Default for HandParams {
 
 impl HandParams {
     pub fn validate(&self) -> Result<(), ParamError> {
-        count_in_range("hand.closing_steps", self.closing_steps, 2, 100_000)?;
-        in_range_open_low("hand.contact_precision_m", self.contact_precision_m, 0.0, self.contact_tolerance_m)?;
-        in_range_open_low("hand.contact_tolerance_m", self.contact_tolerance_m, 0.0, 0.1)?;
-        in_range("hand.max_contact_spread", self.max_contact_spread, 0.0, 1.0)?;
-        count_in_range("hand.max_contacts_per_finger", self.max_contacts_per_finger, 1, 1000)?;
-        in_range_open_low("hand.sample_spacing_m", self.sample_spacing_m, 1e-4, 0.1)?;
+        count_in_range("grasp.hand.closing_steps", self.closing_steps, 2, 100_000)?;
+        in_range_open_low("grasp.hand.contact_precision_m", self.contact_precision_m, 0.0, self.contact_tolerance_m)?;
+        in_range_open_low("grasp.hand.contact_tolerance_m", self.contact_tolerance_m, 0.0, 0.1)?;
+        in_range("grasp.hand.max_contact_spread", self.max_contact_spread, 0.0, 1.0)?;
+        if let Some(m) = self.max_push_m {
+            in_range("grasp.hand.max_push_m", m, 0.0, 1.0)?;
+        }
+        count_in_range("grasp.hand.max_contacts_per_finger", self.max_contacts_per_finger, 1, 1000)?;
+        in_range_open_low("grasp.hand.sample_spacing_m", self.sample_spacing_m, 1e-4, 0.1)?;
         self.force_closure.validate()
     }
 }
@@ -102,6 +126,13 @@ pub struct HandModel {
     bounds: Vec<(Vector3<f64>, f64)>,
     /// Finger pairs that already touch in the open hand (ignored as finger–finger contacts).
     open_touching: Vec<(usize, usize)>,
+    /// Fingers that move together (tied by `<mimic>`), in finger order; singletons are
+    /// independent fingers.
+    groups: Vec<Vec<usize>>,
+    /// Per group, the largest travel of a finger point from open to closed (m).
+    stroke: Vec<f64>,
+    /// The widest gap between two fingers of the open hand (m; ∞ with one finger).
+    opening: f64,
 }
 
 /// One finger's contact.
@@ -123,6 +154,13 @@ pub struct GraspOutcome {
     /// Per finger: its contact, or `None` if it closed without touching.
     pub fingers: Vec<Option<FingerContact>>,
     pub force_closure: Option<ForceClosure>,
+    /// Where the object is when the hand has closed (the pose given, moved by any push of
+    /// coupled fingers).
+    pub object_pose: Pose,
+    /// How far coupled fingers pushed the object before they all touched (m).
+    pub push_m: f64,
+    /// The hand's joint values where the closing stopped (every joint of the hand's robot).
+    pub q_final: Vec<f64>,
 }
 
 fn grid(n: f64, spacing: f64) -> usize {
@@ -184,7 +222,40 @@ pub(crate) fn sample_shape(shape: &ShapeSpec, origin: &Pose, spacing: f64) -> Ve
                 local.push(Vector3::new(r * a.cos(), r * a.sin(), z) * *radius);
             }
         }
-        ShapeSpec::Mesh { .. } => {}
+        ShapeSpec::Mesh { path, scale } => {
+            // Each triangle: its edges at `spacing`, its interior at one point per spacing² of
+            // area (the R2 low-discrepancy sequence folded into the triangle). A mesh that cannot
+            // be read has no samples here; its collision body reports the error
+            // (`RobotModel::collision_bodies`).
+            if let Ok(mesh) = crate::geometry::mesh_io::load_mesh(path, 1.0) {
+                let s = Vector3::from(*scale);
+                let v: Vec<Vector3<f64>> = mesh.vertices.iter().map(|p| p.component_mul(&s)).collect();
+                const G: f64 = 1.324_717_957_244_746; // the plastic number
+                                                      // Each edge once, however many triangles share it.
+                let mut edges = std::collections::BTreeSet::new();
+                for t in &mesh.triangles {
+                    for (i, j) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                        edges.insert((i.min(j), i.max(j)));
+                    }
+                }
+                for (i, j) in edges {
+                    let (p, q) = (v[i as usize], v[j as usize]);
+                    let n = (((q - p).norm() / spacing).ceil() as usize).max(1);
+                    local.extend((0..=n).map(|k| p + (q - p) * (k as f64 / n as f64)));
+                }
+                for t in &mesh.triangles {
+                    let [a, b, c] = t.map(|i| v[i as usize]);
+                    let area = 0.5 * (b - a).cross(&(c - a)).norm();
+                    for i in 1..=(area / (spacing * spacing)) as usize {
+                        let (mut x, mut y) = ((0.5 + i as f64 / G).fract(), (0.5 + i as f64 / (G * G)).fract());
+                        if x + y > 1.0 {
+                            (x, y) = (1.0 - x, 1.0 - y);
+                        }
+                        local.push(a + (b - a) * x + (c - a) * y);
+                    }
+                }
+            }
+        }
     }
     local.into_iter().map(|p| (origin * Point3::from(p)).coords).collect()
 }
@@ -233,6 +304,9 @@ impl HandModel {
             links.extend(robot.subtree_joints(top).iter().map(|&k| robot.joints[k].child));
             fingers.push(Finger { name: robot.joints[j].name.clone(), joints, links });
         }
+        // The finger–finger distances read the robot's collision bodies: built here, once (this
+        // also reports a collision mesh that cannot be read).
+        robot.collision_bodies()?;
         let samples: Vec<Vec<Vector3<f64>>> = robot
             .links
             .iter()
@@ -240,19 +314,79 @@ impl HandModel {
             .collect();
         let speed = fingers.iter().map(|f| Self::speed_bound(&robot, f, &q_open, &q_closed, &samples)).collect();
         let bounds = samples.iter().map(|ss| crate::math::bounding_sphere(ss)).collect();
-        // The finger–finger distances read the robot's collision bodies: built here, once.
-        robot.collision_bodies()?;
-        let mut hand =
-            Self { robot, palm, fingers, q_open, q_closed, samples, hand_links, speed, bounds, open_touching: vec![] };
-        let open = hand.robot.forward_from(hand.palm, &Pose::identity(), &hand.q_open);
+        let groups = Self::coupled_groups(&robot, &fingers);
+        let (open, shut) = (
+            robot.forward_from(palm, &Pose::identity(), &q_open),
+            robot.forward_from(palm, &Pose::identity(), &q_closed),
+        );
+        let stroke = groups
+            .iter()
+            .map(|g| {
+                g.iter()
+                    .flat_map(|&f| fingers[f].links.iter())
+                    .filter_map(|&l| Some((l, open[l]?, shut[l]?)))
+                    .flat_map(|(l, a, b)| {
+                        samples[l].iter().map(move |s| ((a * Point3::from(*s)) - (b * Point3::from(*s))).norm())
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let mut hand = Self {
+            robot,
+            palm,
+            fingers,
+            q_open,
+            q_closed,
+            samples,
+            hand_links,
+            speed,
+            bounds,
+            open_touching: vec![],
+            groups,
+            stroke,
+            opening: f64::INFINITY,
+        };
         for f in 0..hand.fingers.len() {
             for g in f + 1..hand.fingers.len() {
-                if hand.finger_distance(f, g, &open, &open) <= 1e-4 {
+                let d = hand.finger_distance(f, g, &open, &open);
+                if d <= 1e-4 {
                     hand.open_touching.push((f, g));
                 }
+                hand.opening = if hand.opening.is_finite() { hand.opening.max(d) } else { d };
             }
         }
         Ok(hand)
+    }
+
+    /// Fingers joined when a joint of one mimics a joint of another (transitively), each group in
+    /// finger order, the groups ordered by their first finger.
+    fn coupled_groups(robot: &RobotModel, fingers: &[Finger]) -> Vec<Vec<usize>> {
+        let owner = |j: usize| fingers.iter().position(|f| f.joints.contains(&j));
+        let mut root: Vec<usize> = (0..fingers.len()).collect();
+        fn find(root: &mut [usize], mut i: usize) -> usize {
+            while root[i] != i {
+                root[i] = root[root[i]];
+                i = root[i];
+            }
+            i
+        }
+        for (f, finger) in fingers.iter().enumerate() {
+            for &j in &finger.joints {
+                if let Some(g) = robot.joints[j].mimic.and_then(|(m, _, _)| owner(m)) {
+                    let (a, b) = (find(&mut root, f), find(&mut root, g));
+                    root[a.max(b)] = a.min(b);
+                }
+            }
+        }
+        let mut groups: Vec<Vec<usize>> = Vec::new();
+        for f in 0..fingers.len() {
+            let r = find(&mut root, f);
+            match groups.iter_mut().find(|g| find(&mut root, g[0]) == r) {
+                Some(g) => g.push(f),
+                None => groups.push(vec![f]),
+            }
+        }
+        groups
     }
 
     /// Σ over the finger's joints of |Δq| × (1 for a slide; for a turn, a bound on the distance from
@@ -278,6 +412,11 @@ impl HandModel {
     pub fn link_bodies(&self, l: usize) -> &[crate::robot::collision::Body] {
         // Built (and checked) when the hand was made; the robot keeps them.
         self.robot.collision_bodies().ok().and_then(|b| b.get(l)).map_or(&[], |b| b.as_slice())
+    }
+
+    /// Surface samples of link `l`'s collision shapes (link frame).
+    pub fn link_samples(&self, l: usize) -> &[Vector3<f64>] {
+        &self.samples[l]
     }
 
     /// The hand's links (palm first, then the fingers' links).
@@ -318,6 +457,21 @@ impl HandModel {
             }
         }
         out
+    }
+
+    /// Whether a sample of `links` is inside the object; a link whose samples' bounding sphere
+    /// does not reach the object's is skipped, and the first sample inside ends the search.
+    fn any_inside(&self, links: &[usize], poses: &[Option<Pose>], object: &ObjectModel, object_pose: &Pose) -> bool {
+        let reach = object.shape.bounding_radius();
+        links.iter().filter_map(|&l| poses[l].map(|p| (l, p))).any(|(l, lp)| {
+            let (c, r) = self.bounds[l];
+            if ((lp * Point3::from(c)).coords - object_pose.translation.vector).norm() - reach - r > 0.0 {
+                return false;
+            }
+            let to_object = object_pose.inv_mul(&lp);
+            let (rot, t) = (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector);
+            self.samples[l].iter().any(|s| object.signed_distance_value(&(rot * s + t)) < 0.0)
+        })
     }
 
     /// Smallest signed distance of the samples of `links`; a link whose samples' bounding sphere
@@ -361,19 +515,6 @@ impl HandModel {
         placed_distance(&a, &b)
     }
 
-    /// Configuration with finger `f` at `t`, the fingers before it at their stopping parameters
-    /// `stops`, the others open.
-    fn config_with(&self, f: usize, t: f64, stops: &[f64]) -> Vec<f64> {
-        let mut q = self.q_open.clone();
-        for (g, finger) in self.fingers.iter().enumerate() {
-            let tg = if g == f { t } else { stops[g] };
-            for &j in &finger.joints {
-                q[j] = self.q_open[j] + tg * (self.q_closed[j] - self.q_open[j]);
-            }
-        }
-        q
-    }
-
     /// Distance from finger `f` (at its link poses `poses`) to the nearest other finger, with
     /// that finger's index (pairs touching in the open hand are skipped).
     fn nearest_finger(&self, f: usize, poses: &[Option<Pose>]) -> (f64, Option<usize>) {
@@ -390,6 +531,251 @@ impl HandModel {
         best
     }
 
+    /// Configuration with the fingers of `moving` at `t`, the others at their stopping
+    /// parameters `stops`.
+    fn config_group(&self, moving: &[usize], t: f64, stops: &[f64]) -> Vec<f64> {
+        let mut q = self.q_open.clone();
+        for (g, finger) in self.fingers.iter().enumerate() {
+            let tg = if moving.contains(&g) { t } else { stops[g] };
+            for &j in &finger.joints {
+                q[j] = self.q_open[j] + tg * (self.q_closed[j] - self.q_open[j]);
+            }
+        }
+        q
+    }
+
+    /// The groups of fingers that move together (joints tied by `<mimic>` across fingers); a
+    /// finger alone in its group closes independently.
+    pub fn groups(&self) -> &[Vec<usize>] {
+        &self.groups
+    }
+
+    /// The stroke of group `g`: the largest travel of a point of its fingers from open to closed
+    /// (m).
+    pub fn stroke(&self, g: usize) -> f64 {
+        self.stroke[g]
+    }
+
+    /// The widest gap between two fingers of the open hand (exact distance between their
+    /// collision shapes, m; ∞ for a one-finger hand).
+    pub fn opening(&self) -> f64 {
+        self.opening
+    }
+
+    /// A warning when even the object's narrowest width (twice its smallest half extent along
+    /// its main axes) does not fit between the open fingers.
+    pub fn opening_warning(&self, object: &ObjectModel) -> Option<String> {
+        let width = 2.0 * object.shape.half_extents().min();
+        (width >= self.opening).then(|| {
+            format!(
+                "the object's narrowest width ({:.1} mm) does not fit the hand's opening ({:.1} mm): no grasp can close on it",
+                width * 1e3,
+                self.opening * 1e3
+            )
+        })
+    }
+
+    /// The contacts of finger `f` at link poses `poses` with the object at `object_pose`.
+    fn contacts_of(
+        &self,
+        f: usize,
+        poses: &[Option<Pose>],
+        object: &ObjectModel,
+        object_pose: &Pose,
+        params: &HandParams,
+    ) -> Vec<Contact> {
+        let mut near =
+            self.signed_samples(&self.fingers[f].links, poses, object, object_pose, params.contact_tolerance_m);
+        near.retain(|s| s.0 <= params.contact_tolerance_m);
+        near.sort_by(|a, b| a.0.total_cmp(&b.0));
+        spread_out(&near, params.max_contacts_per_finger)
+            .iter()
+            .filter_map(|(_, p, n)| Unit::try_new(-*n, 1e-9).map(|normal| Contact { point: *p, normal }))
+            .collect()
+    }
+
+    /// The sample of finger `f`'s links nearest the object (link index, sample in the link frame).
+    fn deepest_sample(
+        &self,
+        f: usize,
+        poses: &[Option<Pose>],
+        object: &ObjectModel,
+        object_pose: &Pose,
+    ) -> Option<(usize, Vector3<f64>)> {
+        let mut best: Option<(f64, usize, Vector3<f64>)> = None;
+        for &l in &self.fingers[f].links {
+            let Some(lp) = poses[l] else { continue };
+            for s in &self.samples[l] {
+                let local = object_pose.inverse_transform_point(&(lp * Point3::from(*s))).coords;
+                let d = object.signed_distance_value(&local);
+                if best.is_none_or(|b| d < b.0) {
+                    best = Some((d, l, *s));
+                }
+            }
+        }
+        best.map(|(_, l, s)| (l, s))
+    }
+
+    /// Closes one finger that moves on its own (the other fingers stand at `stops`) until it
+    /// touches the object or another finger: its stopping parameter and what it touched
+    /// (`Some(None)` the object, `Some(Some(g))` finger g, `None` nothing).
+    fn close_alone(
+        &self,
+        f: usize,
+        hand_pose: &Pose,
+        object: &ObjectModel,
+        object_pose: &Pose,
+        stops: &[f64],
+        params: &HandParams,
+    ) -> Option<(f64, Option<usize>)> {
+        // Conservative advancement: no sample moves faster than `speed` (m per unit of t), so
+        // with the smallest signed distance d nothing can reach the surface before t + d/speed.
+        let speed = self.speed[f].max(1e-12);
+        let mut t = 0.0;
+        // The other fingers stand still while this one closes, so the gap to them shrinks at
+        // most at `speed`: the exact distance is recomputed only when that bound could limit
+        // the step.
+        let mut finger_gap: Option<(f64, f64, Option<usize>)> = None;
+        for _ in 0..params.closing_steps {
+            let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_group(&[f], t, stops));
+            let d_obj = self.min_signed_distance(&self.fingers[f].links, &poses, object, object_pose);
+            let bound = finger_gap.map_or(f64::NEG_INFINITY, |(t0, d0, _)| d0 - speed * (t - t0));
+            if bound < d_obj {
+                let (d, g) = self.nearest_finger(f, &poses);
+                finger_gap = Some((t, d, g));
+            }
+            let (t0, d0, g) = finger_gap.expect("set above");
+            let d_ff = d0 - speed * (t - t0);
+            let (d, other) = if d_ff < d_obj { (d_ff, g) } else { (d_obj, None) };
+            if d <= params.contact_precision_m {
+                return Some((t, other));
+            }
+            if t >= 1.0 {
+                return None;
+            }
+            t = (t + d / speed).min(1.0);
+        }
+        None
+    }
+
+    /// Closes a group of coupled fingers together (one parameter t for all): the first to touch
+    /// pushes the object — which then translates with that finger's touching point — until a
+    /// second touches and the object is clamped, the whole group stopping there. Fills the
+    /// group's entries of `fingers` and `stops`; returns where the object ended and how far it
+    /// was pushed.
+    #[allow(clippy::too_many_arguments)]
+    fn close_coupled(
+        &self,
+        group: &[usize],
+        hand_pose: &Pose,
+        object: &ObjectModel,
+        object_pose: &Pose,
+        stops: &mut [f64],
+        fingers: &mut [Option<FingerContact>],
+        params: &HandParams,
+        max_push: f64,
+    ) -> (Pose, f64) {
+        let speed_of = |f: usize| self.speed[f].max(1e-12);
+        let mut touched: Vec<Option<(f64, Option<usize>)>> = vec![None; group.len()];
+        // The pushing finger: its member index, link, sample (link frame) and that point's world
+        // position when it touched.
+        let mut pusher: Option<(usize, usize, Vector3<f64>, Vector3<f64>)> = None;
+        let mut obj = *object_pose;
+        let mut push = 0.0;
+        let mut t = 0.0;
+        // Per member, lower bounds on its distance to the object and to the other fingers, each
+        // as (t0, d0): exact at t0, shrinking at most at `obj_rate` / `ff_rate` per unit of t. Only
+        // the bound that limits the step is made exact, so a finger far from everything is not
+        // measured at every step.
+        let mut obj_gap: Vec<Option<(f64, f64)>> = vec![None; group.len()];
+        let mut finger_gap: Vec<Option<(f64, f64, Option<usize>)>> = vec![None; group.len()];
+        let fastest = group.iter().map(|&f| speed_of(f)).fold(0.0, f64::max);
+        let steps = params.closing_steps * (group.len() + 1);
+        for _ in 0..steps {
+            let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_group(group, t, stops));
+            if let Some((_, l, s, at)) = pusher {
+                let now = (poses[l].expect("a finger link") * Point3::from(s)).coords;
+                push = (now - at).norm();
+                obj = Pose::from_parts((now - at + object_pose.translation.vector).into(), object_pose.rotation);
+                if push > max_push {
+                    break;
+                }
+            }
+            // The object moves at most at the pusher's speed towards a finger; fingers approach
+            // each other at most at the sum of their speeds.
+            let pushing = pusher.map_or(0.0, |p| speed_of(group[p.0]));
+            let obj_rate = |f: usize| speed_of(f) + pushing;
+            let ff_rate = |f: usize| speed_of(f) + fastest;
+            // The member whose bound allows the smallest step, with that bound exact at t.
+            let limiting = loop {
+                let mut best: Option<(f64, usize, bool)> = None;
+                for (m, &f) in group.iter().enumerate().filter(|(m, _)| touched[*m].is_none()) {
+                    let bo = obj_gap[m].map_or(f64::NEG_INFINITY, |(t0, d0)| d0 - obj_rate(f) * (t - t0));
+                    let bf = finger_gap[m].map_or(f64::NEG_INFINITY, |(t0, d0, _)| d0 - ff_rate(f) * (t - t0));
+                    for (time, to_finger) in [(bo / obj_rate(f), false), (bf / ff_rate(f), true)] {
+                        if best.is_none_or(|b| time < b.0) {
+                            best = Some((time, m, to_finger));
+                        }
+                    }
+                }
+                let Some((_, m, to_finger)) = best else { break None };
+                let f = group[m];
+                if to_finger {
+                    if finger_gap[m].is_some_and(|g| g.0 == t) {
+                        let (_, d, g) = finger_gap[m].expect("checked");
+                        break Some((m, d, g, ff_rate(f)));
+                    }
+                    let (d, g) = self.nearest_finger(f, &poses);
+                    finger_gap[m] = Some((t, d, g));
+                } else {
+                    if obj_gap[m].is_some_and(|g| g.0 == t) {
+                        break Some((m, obj_gap[m].expect("checked").1, None, obj_rate(f)));
+                    }
+                    let d = self.min_signed_distance(&self.fingers[f].links, &poses, object, &obj);
+                    obj_gap[m] = Some((t, d));
+                }
+            };
+            let Some((m, d, other, rate)) = limiting else { break };
+            if d <= params.contact_precision_m {
+                touched[m] = Some((t, other));
+                // Two fingers of the group meeting stop each other.
+                if let Some(k) = other.and_then(|g| group.iter().position(|&f| f == g)) {
+                    touched[k] = touched[k].or(Some((t, Some(group[m]))));
+                }
+                if other.is_none() && pusher.is_none() {
+                    if let Some((l, s)) = self.deepest_sample(group[m], &poses, object, &obj) {
+                        let at = (poses[l].expect("a finger link") * Point3::from(s)).coords;
+                        pusher = Some((m, l, s, at));
+                        // The object starts moving: the object bounds no longer hold.
+                        obj_gap.iter_mut().for_each(|g| *g = None);
+                    }
+                }
+                let on_object = touched.iter().flatten().filter(|h| h.1.is_none()).count();
+                let stopped = touched.iter().flatten().any(|h| h.1.is_some());
+                if on_object >= 2 || stopped || touched.iter().all(|h| h.is_some()) {
+                    break;
+                }
+                continue;
+            }
+            if t >= 1.0 {
+                break;
+            }
+            t = (t + d / rate).min(1.0);
+        }
+        for &f in group {
+            stops[f] = t;
+        }
+        let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_group(group, t, stops));
+        for (m, &f) in group.iter().enumerate() {
+            fingers[f] = touched[m].map(|(tm, other)| FingerContact {
+                t: tm,
+                contacts: if other.is_none() { self.contacts_of(f, &poses, object, &obj, params) } else { vec![] },
+                touched_finger: other,
+            });
+        }
+        (obj, push)
+    }
+
     /// Closes the hand placed at `hand_pose` (pose of the palm link) on `object` at `object_pose`.
     pub fn close(
         &self,
@@ -399,97 +785,117 @@ impl HandModel {
         params: &HandParams,
     ) -> Result<GraspOutcome, ParamError> {
         params.validate()?;
-        let fail = |reason: String, fingers: Vec<Option<FingerContact>>| GraspOutcome {
-            success: false,
-            reason: Some(reason),
-            fingers,
-            force_closure: None,
-        };
-        let open_poses = self.robot.forward_from(self.palm, hand_pose, &self.q_open);
-        if self.min_signed_distance(&self.hand_links, &open_poses, object, object_pose) < 0.0 {
-            return Ok(fail("the open hand interpenetrates the object".into(), vec![None; self.fingers.len()]));
-        }
-        let mut fingers = Vec::with_capacity(self.fingers.len());
-        let mut stops = vec![0.0; self.fingers.len()];
-        for f in 0..self.fingers.len() {
-            // Conservative advancement: no sample moves faster than `speed` (m per unit of t), so
-            // with the smallest signed distance d nothing can reach the surface before t + d/speed.
-            let speed = self.speed[f].max(1e-12);
-            let mut t = 0.0;
-            let mut hit = None;
-            // The other fingers stand still while this one closes, so the gap to them shrinks at
-            // most at `speed`: the exact distance is recomputed only when that bound could limit
-            // the step.
-            let mut finger_gap: Option<(f64, f64, Option<usize>)> = None;
-            for _ in 0..params.closing_steps {
-                let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_with(f, t, &stops));
-                let d_obj = self.min_signed_distance(&self.fingers[f].links, &poses, object, object_pose);
-                let bound = finger_gap.map_or(f64::NEG_INFINITY, |(t0, d0, _)| d0 - speed * (t - t0));
-                if bound < d_obj {
-                    let (d, g) = self.nearest_finger(f, &poses);
-                    finger_gap = Some((t, d, g));
-                }
-                let (t0, d0, g) = finger_gap.expect("set above");
-                let d_ff = d0 - speed * (t - t0);
-                let (d, other) = if d_ff < d_obj { (d_ff, g) } else { (d_obj, None) };
-                if d <= params.contact_precision_m {
-                    hit = Some((t, other));
-                    break;
-                }
-                if t >= 1.0 {
-                    break;
-                }
-                t = (t + d / speed).min(1.0);
-            }
-            stops[f] = hit.map_or(1.0, |h| h.0);
-            let Some((hi, other)) = hit else {
-                fingers.push(None);
-                continue;
+        let n = self.fingers.len();
+        let fail =
+            |reason: String, fingers: Vec<Option<FingerContact>>, obj: Pose, push: f64, stops: &[f64]| GraspOutcome {
+                success: false,
+                reason: Some(reason),
+                fingers,
+                force_closure: None,
+                object_pose: obj,
+                push_m: push,
+                q_final: self.config_group(&[], 0.0, stops),
             };
-            if other.is_some() {
-                fingers.push(Some(FingerContact { t: hi, contacts: vec![], touched_finger: other }));
+        let open_poses = self.robot.forward_from(self.palm, hand_pose, &self.q_open);
+        if self.any_inside(&self.hand_links, &open_poses, object, object_pose) {
+            return Ok(fail(
+                "the open hand interpenetrates the object".into(),
+                vec![None; n],
+                *object_pose,
+                0.0,
+                &vec![0.0; n],
+            ));
+        }
+        let mut fingers: Vec<Option<FingerContact>> = vec![None; n];
+        let mut stops = vec![0.0; n];
+        let mut obj = *object_pose;
+        let mut push = 0.0;
+        let mut independent_ts = Vec::new();
+        for (g, group) in self.groups.iter().enumerate() {
+            if let [f] = group[..] {
+                let hit = self.close_alone(f, hand_pose, object, &obj, &stops, params);
+                stops[f] = hit.map_or(1.0, |h| h.0);
+                fingers[f] = hit.map(|(t, other)| {
+                    let contacts = if other.is_none() {
+                        let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_group(&[f], t, &stops));
+                        self.contacts_of(f, &poses, object, &obj, params)
+                    } else {
+                        vec![]
+                    };
+                    FingerContact { t, contacts, touched_finger: other }
+                });
+                if let Some(c) = &fingers[f] {
+                    independent_ts.push(c.t);
+                }
                 continue;
             }
-            let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_with(f, hi, &stops));
-            let mut near =
-                self.signed_samples(&self.fingers[f].links, &poses, object, object_pose, params.contact_tolerance_m);
-            near.retain(|s| s.0 <= params.contact_tolerance_m);
-            near.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let near = spread_out(&near, params.max_contacts_per_finger);
-            let contacts = near
-                .iter()
-                .filter_map(|(_, p, n)| Unit::try_new(-*n, 1e-9).map(|normal| Contact { point: *p, normal }))
-                .collect();
-            fingers.push(Some(FingerContact { t: hi, contacts, touched_finger: None }));
+            let max_push = params.max_push_m.unwrap_or(0.1 * self.stroke[g]);
+            let (moved, p) =
+                self.close_coupled(group, hand_pose, object, &obj, &mut stops, &mut fingers, params, max_push);
+            if p > max_push {
+                let names: Vec<String> = group.iter().map(|&f| format!("`{}`", self.fingers[f].name)).collect();
+                return Ok(fail(
+                    format!(
+                        "the coupled fingers {} pushed the object {:.1} mm (> max_push_m {:.1} mm) before all touched",
+                        names.join(" and "),
+                        p * 1e3,
+                        max_push * 1e3
+                    ),
+                    fingers,
+                    moved,
+                    push + p,
+                    &stops,
+                ));
+            }
+            obj = moved;
+            push += p;
+            if let Some(t) = group.iter().filter_map(|&f| fingers[f].as_ref()).map(|c| c.t).reduce(f64::max) {
+                independent_ts.push(t);
+            }
         }
         if let Some(f) = fingers.iter().position(|c| c.is_none()) {
-            return Ok(fail(format!("finger `{}` closed without touching the object", self.fingers[f].name), fingers));
+            return Ok(fail(
+                format!("finger `{}` closed without touching the object", self.fingers[f].name),
+                fingers,
+                obj,
+                push,
+                &stops,
+            ));
         }
         if let Some((f, g)) =
             fingers.iter().enumerate().find_map(|(f, c)| c.as_ref().and_then(|c| c.touched_finger).map(|g| (f, g)))
         {
             let (a, b) = (&self.fingers[f].name, &self.fingers[g].name);
-            return Ok(fail(format!("finger `{a}` touched finger `{b}` before the object"), fingers));
+            return Ok(fail(
+                format!("finger `{a}` closed without touching the object: it met finger `{b}` first"),
+                fingers,
+                obj,
+                push,
+                &stops,
+            ));
         }
-        let ts: Vec<f64> = fingers.iter().flatten().map(|c| c.t).collect();
-        let spread =
-            ts.iter().copied().fold(f64::NEG_INFINITY, f64::max) - ts.iter().copied().fold(f64::INFINITY, f64::min);
+        let spread = independent_ts.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - independent_ts.iter().copied().fold(f64::INFINITY, f64::min);
         if spread > params.max_contact_spread {
             return Ok(fail(
                 format!("contact parameters differ by {spread:.3} > {}", params.max_contact_spread),
                 fingers,
+                obj,
+                push,
+                &stops,
             ));
         }
         let contacts: Vec<Contact> = fingers.iter().flatten().flat_map(|c| c.contacts.iter().copied()).collect();
-        let fc = force_closure(&contacts, &object_pose.translation.vector, &params.force_closure)?;
-        if !fc.closed {
-            return Ok(GraspOutcome {
-                success: false,
-                reason: Some("the contacts are not force-closed".into()),
-                fingers,
-                force_closure: Some(fc),
-            });
-        }
-        Ok(GraspOutcome { success: true, reason: None, fingers, force_closure: Some(fc) })
+        let fc = force_closure(&contacts, &obj.translation.vector, &params.force_closure)?;
+        let closed = fc.closed;
+        Ok(GraspOutcome {
+            success: closed,
+            reason: (!closed).then(|| "the contacts are not force-closed".into()),
+            fingers,
+            force_closure: Some(fc),
+            object_pose: obj,
+            push_m: push,
+            q_final: self.config_group(&[], 0.0, &stops),
+        })
     }
 }

@@ -200,6 +200,8 @@ pub struct CandidateReport {
     pub status: GraspStatus,
     /// Success on each hypothesis (empty when dropped).
     pub outcomes: Vec<bool>,
+    /// Why the grasp fails on each hypothesis (`None` where it succeeds; empty when dropped).
+    pub failures: Vec<Option<String>>,
     /// Joint values of the chain (its actuated joints, in chain order) at the IK solution.
     pub ik: Option<Vec<f64>>,
 }
@@ -208,8 +210,11 @@ pub struct CandidateReport {
 #[derive(Debug, Clone, Serialize)]
 pub struct GraspReport {
     pub candidates: Vec<CandidateReport>,
-    /// Index of the best candidate (highest score; first on ties), if any was kept.
+    /// Index of the best candidate (highest score; first on ties), if a kept one scores above 0.
     pub best: Option<usize>,
+    /// What the user should know before trusting the ranking: every kept candidate at 0 (with
+    /// the commonest reason), an object wider than the hand opens.
+    pub warnings: Vec<String>,
     pub chain_joints: Vec<String>,
     /// Number of pose hypotheses scored and the particle weight they cover.
     pub hypotheses: usize,
@@ -280,6 +285,19 @@ fn feasibility(
     Ok(Ok(chain_q))
 }
 
+/// The candidate hand poses around `pose`: [`candidate_poses`] in the frame of
+/// [`super::candidates::candidate_frame`].
+pub fn candidates_around(
+    setup: &GraspSetup,
+    object: &ObjectModel,
+    pose: &Pose,
+    params: &GraspParams,
+) -> Vec<Candidate> {
+    let frame = super::candidates::candidate_frame(pose, &object.symmetry);
+    let half = object.shape.half_extents();
+    candidate_poses(&frame, &half, &setup.frame, params.standoff_m, params.rolls, params.offset_m)
+}
+
 /// The grasp a planner that trusts one pose estimate would pick: the candidates built around
 /// `pose` and scored on it alone (Eq. 8, success or not), taken by score with equal scores in the
 /// order of `tie_key`, and the first that is kept (as [`rank_grasps`] would keep it, with the
@@ -296,9 +314,7 @@ pub fn first_single_pose_grasp(
     mut accept: impl FnMut(&CandidateReport) -> bool,
 ) -> Result<Option<(usize, CandidateReport)>, StageFailure> {
     params.validate()?;
-    let frame = super::candidates::candidate_frame(pose, &object.symmetry);
-    let half = object.shape.half_extents();
-    let candidates = candidate_poses(&frame, &half, &setup.frame, params.standoff_m, params.rolls, params.offset_m);
+    let candidates = candidates_around(setup, object, pose, params);
     let outcomes: Vec<bool> = candidates
         .par_iter()
         .map(|c| setup.hand.close(&c.pose, object, pose, &params.hand).map(|o| o.success))
@@ -316,6 +332,7 @@ pub fn first_single_pose_grasp(
                 score: if outcomes[k] { 1.0 } else { 0.0 },
                 status: GraspStatus::Ok,
                 outcomes: vec![outcomes[k]],
+                failures: vec![(!outcomes[k]).then(|| "fails on the estimated pose".to_string())],
                 ik: Some(q),
             };
             if accept(&report) {
@@ -324,6 +341,34 @@ pub fn first_single_pose_grasp(
         }
     }
     Ok(None)
+}
+
+/// Whether any candidate built around `pose` closes successfully on `pose` itself (reachability
+/// aside): `None` if one does, else why not (the hand's opening when the object cannot fit, or
+/// the commonest failure of the closing simulation).
+pub fn cannot_grasp_at(
+    setup: &GraspSetup,
+    object: &ObjectModel,
+    pose: &Pose,
+    params: &GraspParams,
+) -> Result<Option<String>, ParamError> {
+    params.validate()?;
+    let candidates = candidates_around(setup, object, pose, params);
+    let outcomes: Vec<super::GraspOutcome> = candidates
+        .par_iter()
+        .map(|c| setup.hand.close(&c.pose, object, pose, &params.hand))
+        .collect::<Result<_, _>>()?;
+    if outcomes.iter().any(|o| o.success) {
+        return Ok(None);
+    }
+    if let Some(w) = setup.hand.opening_warning(object) {
+        return Ok(Some(w));
+    }
+    Ok(Some(format!(
+        "none of the {} candidates closes successfully even on the true pose; commonest failure: {}",
+        outcomes.len(),
+        commonest(outcomes.iter().filter_map(|o| o.reason.as_deref())).unwrap_or_default()
+    )))
 }
 
 /// Ranks the grasps of `object` given its particle set.
@@ -354,9 +399,7 @@ pub fn rank_grasps_ctl(
 ) -> Result<GraspReport, StageFailure> {
     let start = std::time::Instant::now();
     params.validate()?;
-    let half = object.shape.half_extents();
-    let frame = super::candidates::candidate_frame(most_likely, &object.symmetry);
-    let candidates = candidate_poses(&frame, &half, &setup.frame, params.standoff_m, params.rolls, params.offset_m);
+    let candidates = candidates_around(setup, object, most_likely, params);
     let (hyps, covered) = representative_hypotheses(
         particles,
         params.weight_share,
@@ -386,19 +429,35 @@ pub fn rank_grasps_ctl(
                 Ok(q) => q,
                 Err((status, ik)) => {
                     let status = GraspStatus::Dropped(status);
-                    return Ok(CandidateReport { candidate: cand, score: 0.0, status, outcomes: vec![], ik });
+                    return Ok(CandidateReport {
+                        candidate: cand,
+                        score: 0.0,
+                        status,
+                        outcomes: vec![],
+                        failures: vec![],
+                        ik,
+                    });
                 }
             };
             let mut score = 0.0;
             let mut outcomes = Vec::with_capacity(hyps.len());
+            let mut failures = Vec::with_capacity(hyps.len());
             for h in &hyps {
-                let ok = setup.hand.close(&cand.pose, object, &h.pose, &params.hand)?.success;
-                if ok {
+                let out = setup.hand.close(&cand.pose, object, &h.pose, &params.hand)?;
+                if out.success {
                     score += h.weight;
                 }
-                outcomes.push(ok);
+                outcomes.push(out.success);
+                failures.push(out.reason);
             }
-            Ok(CandidateReport { candidate: cand, score, status: GraspStatus::Ok, outcomes, ik: Some(chain_q) })
+            Ok(CandidateReport {
+                candidate: cand,
+                score,
+                status: GraspStatus::Ok,
+                outcomes,
+                failures,
+                ik: Some(chain_q),
+            })
         })
         .collect();
     let candidates: Vec<CandidateReport> = reports.into_iter().collect::<Result<_, _>>()?;
@@ -406,19 +465,68 @@ pub fn rank_grasps_ctl(
         .iter()
         .enumerate()
         .filter(|(_, c)| c.status.is_ok())
+        .filter(|(_, c)| c.score > 0.0)
         .fold(None::<(usize, f64)>, |acc, (i, c)| match acc {
             Some((_, s)) if s >= c.score => acc,
             _ => Some((i, c.score)),
         })
         .map(|(i, _)| i);
+    let mut warnings = setup.hand.opening_warning(object).into_iter().collect::<Vec<_>>();
+    if best.is_none() && candidates.iter().any(|c| c.status.is_ok()) {
+        warnings.push(format!(
+            "no kept candidate succeeds on any pose hypothesis (every score is 0; commonest failure: {})",
+            commonest_failure(&candidates).unwrap_or_else(|| "none recorded".into())
+        ));
+    }
     Ok(GraspReport {
         candidates,
         best,
+        warnings,
         chain_joints: setup.chain.dofs.iter().map(|&d| setup.robot.joints[d].name.clone()).collect(),
         hypotheses: hyps.len(),
         weight_covered: covered,
         wall_ms: start.elapsed().as_secs_f64() * 1e3,
     })
+}
+
+/// A failure reason with its numbers replaced by `…`, so that "pushed 5.1 mm" and "pushed 6.3 mm"
+/// count as one kind of failure.
+pub fn failure_kind(reason: &str) -> String {
+    let mut out = String::with_capacity(reason.len());
+    let (mut in_number, mut prev) = (false, ' ');
+    for c in reason.chars() {
+        // A number starts a word (names such as `joint1` keep their digits).
+        let digit = if in_number {
+            c.is_ascii_digit() || c == '.'
+        } else {
+            c.is_ascii_digit() && !prev.is_alphanumeric() && prev != '_'
+        };
+        if digit && !in_number {
+            out.push('…');
+        } else if !digit {
+            out.push(c);
+        }
+        (in_number, prev) = (digit, c);
+    }
+    out
+}
+
+/// The commonest kind of per-hypothesis failure over the kept candidates ([`failure_kind`]) and
+/// how often it occurs.
+pub fn commonest_failure(candidates: &[CandidateReport]) -> Option<String> {
+    let reasons = candidates.iter().filter(|c| c.status.is_ok()).flat_map(|c| c.failures.iter().flatten());
+    commonest(reasons.map(String::as_str))
+}
+
+/// The commonest kind among `reasons` with its count, e.g. "the open hand … (12 of 30)".
+fn commonest<'a>(reasons: impl Iterator<Item = &'a str>) -> Option<String> {
+    let mut counts: std::collections::BTreeMap<String, usize> = Default::default();
+    let mut total = 0;
+    for why in reasons {
+        *counts.entry(failure_kind(why)).or_default() += 1;
+        total += 1;
+    }
+    counts.into_iter().max_by_key(|(_, n)| *n).map(|(k, n)| format!("{k} ({n} of {total})"))
 }
 
 /// A table box as an object model and its pose (top face at `top_z`).

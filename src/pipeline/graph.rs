@@ -327,6 +327,15 @@ impl RunState {
         let view = Some(scene.rig.viewpoint());
         let mut estimation = estimation_report(est, an, view, &f.filter, &f.analysis, f.seed);
         estimation.wall_ms = est.wall_ms + an.wall_ms;
+        let grasp = self.grasp.as_ref()?;
+        let planning = self.planning.as_ref()?;
+        let chosen = (**planning).as_ref().and_then(|p| p.grasp_candidate).or(grasp.best);
+        let hand = &scene.grasp_setup.hand;
+        let chosen_grasp = chosen.and_then(|k| {
+            let palm = grasp.candidates.get(k)?.candidate.pose;
+            let o = hand.close(&palm, &scene.model, &scene.true_pose, &f.grasp.hand).ok()?;
+            Some(crate::grasp::GraspReplay::new(hand, &palm, &scene.true_pose, &o))
+        });
         Some(RunReport {
             scene: scene.name.clone(),
             scene_file: scene.path.as_ref().map(|p| p.display().to_string()),
@@ -338,8 +347,9 @@ impl RunState {
             estimation,
             icp: (**self.icp.as_ref()?).clone(),
             evaluation: evaluate(est, an, &scene.true_pose, &scene.model),
-            grasp: (**self.grasp.as_ref()?).clone(),
-            planning: (**self.planning.as_ref()?).clone(),
+            grasp: (**grasp).clone(),
+            planning: (**planning).clone(),
+            chosen_grasp,
             wall_ms: self.wall_ms.iter().sum(),
         })
     }

@@ -285,6 +285,10 @@ pub struct RunReport {
     /// Stage 6: the reach to the best grasp (T-RRT on Eq. 10) and the RRT-Connect baseline;
     /// `null` when planning is disabled.
     pub planning: Option<crate::planning::PlanningReport>,
+    /// The grasp reached for (the planned one, else the best-scored) closed on the true pose: the
+    /// palm's pose, the hand's joints open and at contact, the contacts — to replay it in another
+    /// simulator. `null` when there is none.
+    pub chosen_grasp: Option<crate::grasp::GraspReplay>,
     pub wall_ms: f64,
 }
 

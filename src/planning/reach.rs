@@ -273,10 +273,15 @@ fn plan_one(
 }
 
 /// The report when no grasp was kept: nothing to reach.
-pub fn no_grasp(field: &CostField) -> PlanningReport {
+pub fn no_grasp(field: &CostField, grasp: &GraspReport) -> PlanningReport {
     let s = field.setup();
+    let why = if grasp.candidates.iter().any(|c| c.status.is_ok()) {
+        "no kept grasp candidate succeeds on any pose hypothesis (every score is 0): nothing worth reaching"
+    } else {
+        "no grasp candidate was kept: nothing to reach"
+    };
     PlanningReport {
-        result: PathReport::failed("no grasp candidate was kept: nothing to reach".into(), [0, 0], 0, 0.0),
+        result: PathReport::failed(why.into(), [0, 0], 0, 0.0),
         joint_names: s.chain.dofs.iter().map(|&d| s.robot.joints[d].name.clone()).collect(),
         hypotheses: field.hypotheses.len(),
         self_collision_pairs: field.self_collision_pairs(),
@@ -295,10 +300,13 @@ pub struct PassedOver {
     pub reason: String,
 }
 
-/// The kept candidates of `grasp` in rank order: Eq. 7 score decreasing, index on ties (so the
-/// first is `grasp.best`).
+/// The kept candidates of `grasp` that score above 0, in rank order: Eq. 7 score decreasing,
+/// index on ties (so the first is `grasp.best`). A grasp that fails on every hypothesis is never
+/// worth reaching.
 pub fn ranked(grasp: &GraspReport) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..grasp.candidates.len()).filter(|&i| grasp.candidates[i].status.is_ok()).collect();
+    let mut order: Vec<usize> = (0..grasp.candidates.len())
+        .filter(|&i| grasp.candidates[i].status.is_ok() && grasp.candidates[i].score > 0.0)
+        .collect();
     order.sort_by(|&a, &b| grasp.candidates[b].score.total_cmp(&grasp.candidates[a].score).then(a.cmp(&b)));
     order
 }
@@ -434,7 +442,7 @@ pub fn plan_ranked_ctl(
                 r.grasp_candidate = Some(best);
                 r
             }
-            None => return Ok(no_grasp(field)),
+            None => return Ok(no_grasp(field, grasp)),
         },
     };
     ctl.check()?;

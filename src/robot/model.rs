@@ -97,6 +97,9 @@ pub struct RobotModel {
     pub root: usize,
     /// Source file.
     pub path: PathBuf,
+    /// What was read differently from the file (e.g. a link drawn with its collision meshes
+    /// because its visual meshes were not found).
+    pub warnings: Vec<String>,
     /// Every link's collision bodies, built on first use and shared by clones.
     bodies: std::sync::Arc<std::sync::OnceLock<Result<Vec<Vec<Body>>, BodyError>>>,
 }
@@ -146,6 +149,7 @@ impl RobotModel {
         let dir = path.parent().unwrap_or(Path::new("."));
         let index: HashMap<&str, usize> = urdf.links.iter().enumerate().map(|(i, l)| (l.name.as_str(), i)).collect();
         let mut links = Vec::with_capacity(urdf.links.len());
+        let mut drawn_from_collisions: Vec<(String, String)> = Vec::new();
         for l in &urdf.links {
             let conv = |g: &urdf_rs::Geometry, origin: &urdf_rs::Pose| -> Result<GeometrySpec, RobotError> {
                 let shape = match g {
@@ -169,11 +173,28 @@ impl RobotModel {
                 };
                 Ok(GeometrySpec { origin: iso(origin), shape })
             };
-            links.push(Link {
-                name: l.name.clone(),
-                visuals: l.visual.iter().map(|v| conv(&v.geometry, &v.origin)).collect::<Result<_, _>>()?,
-                collisions: l.collision.iter().map(|c| conv(&c.geometry, &c.origin)).collect::<Result<_, _>>()?,
-            });
+            let collisions: Vec<GeometrySpec> =
+                l.collision.iter().map(|c| conv(&c.geometry, &c.origin)).collect::<Result<_, _>>()?;
+            // A visual mesh that cannot be found is drawn with the link's collision shapes when it
+            // has some (published robots often ship only their collision meshes); said as a warning.
+            let visuals = match l.visual.iter().map(|v| conv(&v.geometry, &v.origin)).collect::<Result<Vec<_>, _>>() {
+                Ok(v) => v,
+                Err(RobotError::Mesh { uri, .. }) if !collisions.is_empty() => {
+                    drawn_from_collisions.push((l.name.clone(), uri));
+                    collisions.clone()
+                }
+                Err(e) => return Err(e),
+            };
+            links.push(Link { name: l.name.clone(), visuals, collisions });
+        }
+        let mut warnings = Vec::new();
+        if let Some((link, uri)) = drawn_from_collisions.first() {
+            warnings.push(format!(
+                "{}: {} link(s) drawn with their collision shapes, their visual meshes not found (link `{link}`: `{uri}`{})",
+                path.display(),
+                drawn_from_collisions.len(),
+                if drawn_from_collisions.len() > 1 { ", …" } else { "" }
+            ));
         }
         let mut parent_joint: Vec<Option<usize>> = vec![None; links.len()];
         let mut joints = Vec::with_capacity(urdf.joints.len());
@@ -313,7 +334,15 @@ impl RobotModel {
                 j.mimic = Some((remap[&m], k, o));
             }
         }
-        Ok(Self { name: urdf.name, links, joints: sorted, root, path: path.to_path_buf(), bodies: Default::default() })
+        Ok(Self {
+            name: urdf.name,
+            links,
+            joints: sorted,
+            root,
+            path: path.to_path_buf(),
+            warnings,
+            bodies: Default::default(),
+        })
     }
 
     /// Every link's collision bodies in its frame (parry shapes; see `collision`), indexed like

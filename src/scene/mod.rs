@@ -97,6 +97,11 @@ impl Default for RobotSpec {
 }
 
 /// `[hand]`: which hand closes on the object and how.
+///
+/// The hand's *grasp frame* has its z axis along the approach (the direction in which the hand
+/// moves towards the object) and its y axis along the closing direction; `approach_axis` and
+/// `closing_axis` say which palm-frame axes those are. `centre_xy` and `palm_face_m` are given in
+/// the grasp frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct HandSpec {
@@ -105,15 +110,31 @@ pub struct HandSpec {
     pub urdf: Option<String>,
     /// Palm link of the hand (the root of its subtree).
     pub palm_link: String,
-    /// Pose of the palm frame in the chain tip frame (m, degrees).
+    /// Position of the palm frame in the chain tip frame (m).
     pub mount_xyz: [f64; 3],
+    /// Orientation of the palm frame in the chain tip frame (roll, pitch, yaw about the tip's
+    /// fixed x, y, z axes; degrees).
     pub mount_rpy_deg: [f64; 3],
-    /// Finger joint values when open and closed (name → value); others 0.
+    /// Finger joint values when open (joint name → rad or m); other joints 0, mimic joints follow.
     pub open: std::collections::BTreeMap<String, f64>,
+    /// Finger joint values when closed (joint name → rad or m); other joints 0, mimic joints follow.
     pub closed: std::collections::BTreeMap<String, f64>,
-    /// Grasp centre line (x, y in the palm frame) and the palm face's z (m).
-    pub centre_xy: [f64; 2],
-    pub palm_face_m: f64,
+    /// Palm-frame axis along which the hand approaches the object: "x", "y", "z", "-x", "-y" or
+    /// "-z".
+    pub approach_axis: String,
+    /// Palm-frame axis along which the fingers close, perpendicular to the approach: "x", "y",
+    /// "z", "-x", "-y" or "-z".
+    pub closing_axis: String,
+    /// Tool-centre-point link of the hand (e.g. the Panda's `panda_grasptarget`): the grasp centre
+    /// line passes through it, and it is brought no deeper than the object's centre. Instead of
+    /// `centre_xy`.
+    pub tcp_link: Option<String>,
+    /// Grasp centre line across the approach (x, y in the grasp frame, m); default [0, 0], or
+    /// through `tcp_link`.
+    pub centre_xy: Option<[f64; 2]>,
+    /// Position of the palm's front face along the approach (z in the grasp frame, m); default:
+    /// the farthest point of the palm's own collision shapes (not the fingers') along the approach.
+    pub palm_face_m: Option<f64>,
 }
 
 impl Default for HandSpec {
@@ -125,10 +146,28 @@ impl Default for HandSpec {
             mount_rpy_deg: [0.0, 0.0, 90.0],
             open: [("left_finger_joint".to_string(), 0.045)].into_iter().collect(),
             closed: [("left_finger_joint".to_string(), 0.0)].into_iter().collect(),
-            centre_xy: [0.0, 0.0],
-            palm_face_m: 0.02,
+            approach_axis: "z".into(),
+            closing_axis: "y".into(),
+            tcp_link: None,
+            centre_xy: None,
+            palm_face_m: None,
         }
     }
+}
+
+/// A palm-frame axis named `"x"`, `"-y"`, …; `field` names it in the error.
+fn named_axis(field: &str, name: &str) -> Result<Vector3<f64>, ParamError> {
+    let (sign, axis) = match name.strip_prefix('-') {
+        Some(rest) => (-1.0, rest),
+        None => (1.0, name.strip_prefix('+').unwrap_or(name)),
+    };
+    let k = match axis {
+        "x" => 0,
+        "y" => 1,
+        "z" => 2,
+        _ => return Err(ParamError::new(field, format!("{name:?}"), "one of x, y, z, -x, -y, -z")),
+    };
+    Ok(Vector3::ith(k, sign))
 }
 
 /// Kind of object model.
@@ -299,9 +338,18 @@ impl Scene {
 
     /// Reads and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        Self::load_with_packages(path, &[])
+    }
+
+    /// [`Scene::load`] with further roots for `package://` meshes (`--package-path`), searched
+    /// before the scene's own `robot.package_path`.
+    pub fn load_with_packages(path: &Path, package_path: &[PathBuf]) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.into(), source })?;
-        let file: SceneFile =
+        let mut file: SceneFile =
             toml::from_str(&text).map_err(|e| SceneError::Parse { path: path.into(), message: e.to_string() })?;
+        let cwd = std::env::current_dir().unwrap_or_default();
+        let extra = package_path.iter().map(|p| cwd.join(p).to_string_lossy().into_owned());
+        file.robot.package_path = extra.chain(file.robot.package_path).collect();
         let dir = path.parent().unwrap_or(Path::new("."));
         let mut scene = Scene::from_file(file, dir).map_err(|e| match e {
             SceneError::Invalid { source, .. } => SceneError::Invalid { path: path.into(), source },
@@ -426,6 +474,19 @@ fn build_grasp_setup(file: &SceneFile, dir: &Path) -> Result<crate::grasp::Grasp
     let base = pose(Vector3::from(r.base_position), rotation_from_rpy_deg(r.base_rpy_deg));
     let chain = robot.chain(&r.chain_base, &r.chain_tip)?;
     let start = robot.configuration(&named(&r.start, "robot.start")?)?;
+    // A start outside the joint limits would hand IK and the planner a configuration they never
+    // reach again.
+    for (name, v) in &r.start {
+        let j = &robot.joints[robot.joint_index(name)?];
+        if j.kind != crate::robot::JointKind::Fixed && (*v < j.lower - 1e-9 || *v > j.upper + 1e-9) {
+            return Err(ParamError::new(
+                format!("robot.start.{name}"),
+                v,
+                format!("a value within the joint's limits [{}, {}] ({})", j.lower, j.upper, robot.path.display()),
+            )
+            .into());
+        }
+    }
     let h = &file.hand;
     let hand_robot = match h.urdf.as_deref() {
         Some("robot") => robot.clone(),
@@ -434,8 +495,12 @@ fn build_grasp_setup(file: &SceneFile, dir: &Path) -> Result<crate::grasp::Grasp
     };
     finite_vec("hand.mount_xyz", &h.mount_xyz)?;
     finite_vec("hand.mount_rpy_deg", &h.mount_rpy_deg)?;
-    finite_vec("hand.centre_xy", &h.centre_xy)?;
-    in_range("hand.palm_face_m", h.palm_face_m, -1.0, 1.0)?;
+    if let Some(c) = &h.centre_xy {
+        finite_vec("hand.centre_xy", c)?;
+    }
+    if let Some(f) = h.palm_face_m {
+        in_range("hand.palm_face_m", f, -1.0, 1.0)?;
+    }
     let hand = crate::grasp::HandModel::new(
         hand_robot,
         &h.palm_link,
@@ -451,6 +516,32 @@ fn build_grasp_setup(file: &SceneFile, dir: &Path) -> Result<crate::grasp::Grasp
         )
         .into());
     }
+    let approach = named_axis("hand.approach_axis", &h.approach_axis)?;
+    let closing = named_axis("hand.closing_axis", &h.closing_axis)?;
+    if approach.dot(&closing) != 0.0 {
+        return Err(ParamError::new(
+            "hand.closing_axis",
+            format!("{:?}", h.closing_axis),
+            format!("an axis perpendicular to hand.approach_axis ({:?})", h.approach_axis),
+        )
+        .into());
+    }
+    if h.tcp_link.is_some() && h.centre_xy.is_some() {
+        return Err(ParamError::new(
+            "hand.centre_xy",
+            format!("{:?}", h.centre_xy.unwrap_or_default()),
+            "no value when hand.tcp_link is given (the centre line passes through the TCP)",
+        )
+        .into());
+    }
+    let frame = crate::grasp::HandFrame::from_hand(
+        &hand,
+        approach,
+        closing,
+        h.tcp_link.as_deref(),
+        h.centre_xy,
+        h.palm_face_m,
+    )?;
     let t = &file.table;
     let table = t.enabled.then(|| crate::grasp::ranking::table_box(t.top_z, t.centre_xy, t.size));
     Ok(crate::grasp::GraspSetup {
@@ -460,7 +551,7 @@ fn build_grasp_setup(file: &SceneFile, dir: &Path) -> Result<crate::grasp::Grasp
         start,
         hand,
         mount: pose(Vector3::from(h.mount_xyz), rotation_from_rpy_deg(h.mount_rpy_deg)),
-        frame: crate::grasp::HandFrame { centre_xy: h.centre_xy, palm_face_m: h.palm_face_m },
+        frame,
         table,
     })
 }

@@ -45,7 +45,7 @@ pub fn slider_setup() -> posegrasp::grasp::GraspSetup {
         chain,
         hand: gripper_hand(),
         mount: pose(Vector3::zeros(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)),
-        frame: posegrasp::grasp::HandFrame { centre_xy: [0.0, 0.0], palm_face_m: 0.02 },
+        frame: posegrasp::grasp::HandFrame { palm_face_m: 0.02, ..Default::default() },
         table: Some(posegrasp::grasp::ranking::table_box(0.0, [0.0, 0.0], [2.0, 2.0, 0.05])),
     }
 }
