@@ -260,6 +260,24 @@ pub(crate) fn sample_shape(shape: &ShapeSpec, origin: &Pose, spacing: f64) -> Ve
     local.into_iter().map(|p| (origin * Point3::from(p)).coords).collect()
 }
 
+/// A lower bound on the distance from `p` (object frame) to a mesh object's surface: its distance
+/// to the mesh's bounding box (0 inside the box); 0 for the primitives, whose exact distance is as
+/// cheap.
+#[inline]
+fn box_gap(bounds: &Option<(Vector3<f64>, Vector3<f64>)>, p: &Vector3<f64>) -> f64 {
+    let Some((lo, hi)) = bounds else { return 0.0 };
+    // The bounds are single-precision: 1 µm of slack.
+    ((lo - p).sup(&(p - hi)).sup(&Vector3::zeros()).norm() - 1e-6).max(0.0)
+}
+
+/// The mesh's bounding box, for [`box_gap`].
+fn mesh_bounds(object: &ObjectModel) -> Option<(Vector3<f64>, Vector3<f64>)> {
+    match &object.shape {
+        crate::geometry::Shape::Mesh(m) => Some(m.bounds()),
+        _ => None,
+    }
+}
+
 /// The smallest value of `f` over the samples (a monomorphic loop the compiler can unswitch).
 #[inline]
 fn min_over(samples: &[Vector3<f64>], f: impl Fn(&Vector3<f64>) -> f64) -> f64 {
@@ -442,6 +460,7 @@ impl HandModel {
         within: f64,
     ) -> Vec<(f64, Vector3<f64>, Vector3<f64>)> {
         let mut out = Vec::new();
+        let bounds = mesh_bounds(object);
         for &l in links {
             let Some(lp) = poses[l] else { continue };
             let to_object = object_pose.inv_mul(&lp);
@@ -449,7 +468,7 @@ impl HandModel {
             for s in &self.samples[l] {
                 let local = rot * s + t;
                 // The closest point (and its normal) only for the samples near enough to count.
-                if object.signed_distance_value(&local) > within {
+                if box_gap(&bounds, &local) > within || object.signed_distance_value(&local) > within {
                     continue;
                 }
                 let (d, sp) = object.signed_distance(&local);
@@ -463,6 +482,7 @@ impl HandModel {
     /// does not reach the object's is skipped, and the first sample inside ends the search.
     fn any_inside(&self, links: &[usize], poses: &[Option<Pose>], object: &ObjectModel, object_pose: &Pose) -> bool {
         let reach = object.shape.bounding_radius();
+        let bounds = mesh_bounds(object);
         links.iter().filter_map(|&l| poses[l].map(|p| (l, p))).any(|(l, lp)| {
             let (c, r) = self.bounds[l];
             if ((lp * Point3::from(c)).coords - object_pose.translation.vector).norm() - reach - r > 0.0 {
@@ -470,7 +490,10 @@ impl HandModel {
             }
             let to_object = object_pose.inv_mul(&lp);
             let (rot, t) = (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector);
-            self.samples[l].iter().any(|s| object.signed_distance_value(&(rot * s + t)) < 0.0)
+            self.samples[l].iter().any(|s| {
+                let p = rot * s + t;
+                box_gap(&bounds, &p) == 0.0 && object.signed_distance_value(&p) < 0.0
+            })
         })
     }
 
@@ -485,6 +508,7 @@ impl HandModel {
         object_pose: &Pose,
     ) -> f64 {
         let reach = object.shape.bounding_radius();
+        let bounds = mesh_bounds(object);
         let mut best = f64::INFINITY;
         for &l in links {
             let Some(lp) = poses[l] else { continue };
@@ -496,7 +520,17 @@ impl HandModel {
             // Link frame → object frame once, as a matrix: one multiply-add per sample.
             let to_object = object_pose.inv_mul(&lp);
             let (rot, t) = (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector);
-            best = best.min(min_over(&self.samples[l], |s| object.signed_distance_value(&(rot * s + t))));
+            if bounds.is_none() {
+                best = best.min(min_over(&self.samples[l], |s| object.signed_distance_value(&(rot * s + t))));
+                continue;
+            }
+            // A mesh: the exact distance only where the bounding box could make it the smallest.
+            for s in &self.samples[l] {
+                let p = rot * s + t;
+                if box_gap(&bounds, &p) < best {
+                    best = best.min(object.signed_distance_value(&p));
+                }
+            }
         }
         best
     }
@@ -603,10 +637,14 @@ impl HandModel {
         object_pose: &Pose,
     ) -> Option<(usize, Vector3<f64>)> {
         let mut best: Option<(f64, usize, Vector3<f64>)> = None;
+        let bounds = mesh_bounds(object);
         for &l in &self.fingers[f].links {
             let Some(lp) = poses[l] else { continue };
             for s in &self.samples[l] {
                 let local = object_pose.inverse_transform_point(&(lp * Point3::from(*s))).coords;
+                if best.is_some_and(|b| box_gap(&bounds, &local) >= b.0) {
+                    continue;
+                }
                 let d = object.signed_distance_value(&local);
                 if best.is_none_or(|b| d < b.0) {
                     best = Some((d, l, *s));
