@@ -58,13 +58,16 @@ pub(crate) fn check_output_file(out: &Path, exts: &[&str]) -> Result<()> {
     Ok(())
 }
 
-/// Prints what loading the scene's robot and hand read differently from their files (once each).
-pub(crate) fn say_load_warnings(scene: &Scene) {
+/// Loads a scene with the `--package-path` roots and prints what loading its robot and hand read
+/// differently from their files (once each).
+pub(crate) fn load_scene(path: &Path, package_path: &[PathBuf]) -> Result<Scene> {
+    let scene = Scene::load_with_packages(path, package_path)?;
     let s = &scene.grasp_setup;
     let all: std::collections::BTreeSet<&String> = s.robot.warnings.iter().chain(&s.hand.robot.warnings).collect();
     for w in all {
         eprintln!("warning: {w}");
     }
+    Ok(scene)
 }
 
 /// Applies `section.field=value` settings (TOML values) to a scene, validating the result.
@@ -248,8 +251,7 @@ fn run() -> Result<()> {
     }
     match cli.command {
         Command::Run { scene, out, seed, no_figures, backend, set, package_path } => {
-            let mut sc = Scene::load_with_packages(&scene, &package_path)?;
-            say_load_warnings(&sc);
+            let mut sc = load_scene(&scene, &package_path)?;
             if let Some(s) = seed {
                 sc.file.seed = s;
             }
@@ -367,8 +369,7 @@ fn run() -> Result<()> {
         }
         Command::Render { scene, view, size, raw, seed, backend, robot_at, frames, baseline, package_path, out } => {
             check_output_file(&out, &["png"])?;
-            let mut sc = Scene::load_with_packages(&scene, &package_path)?;
-            say_load_warnings(&sc);
+            let mut sc = load_scene(&scene, &package_path)?;
             if let Some(s) = seed {
                 sc.file.seed = s;
             }
@@ -512,8 +513,7 @@ fn run() -> Result<()> {
             if let Some(out) = &screenshot {
                 check_output_file(out, &["png"])?;
             }
-            let mut sc = Scene::load_with_packages(&path, &package_path)?;
-            say_load_warnings(&sc);
+            let mut sc = load_scene(&path, &package_path)?;
             apply_sets(&mut sc, &set)?;
             match screenshot {
                 None => posegrasp::app::run_window(sc, size).map_err(anyhow::Error::msg)?,

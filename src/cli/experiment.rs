@@ -4,7 +4,6 @@ use super::{ExperimentCli, ExperimentSub};
 use crate::{apply_sets, render_context, set_toml_field};
 use anyhow::{bail, Context, Result};
 use posegrasp::pipeline;
-use posegrasp::scene::Scene;
 use std::path::PathBuf;
 
 /// `posegrasp experiment …` and `posegrasp experiment merge …`.
@@ -19,8 +18,7 @@ pub(crate) fn experiment(cli: ExperimentCli) -> Result<()> {
     }
     let a = cli.run;
     let (Some(scene_path), Some(out)) = (a.scene, a.out) else { bail!("experiment: give a scene and --out") };
-    let mut sc = Scene::load_with_packages(&scene_path, &a.package_path)?;
-    crate::say_load_warnings(&sc);
+    let mut sc = crate::load_scene(&scene_path, &a.package_path)?;
     let (exp_sets, scene_sets): (Vec<String>, Vec<String>) =
         a.set.into_iter().partition(|s| s.trim_start().starts_with("experiment."));
     apply_sets(&mut sc, &scene_sets)?;

@@ -2,12 +2,11 @@
 //! the object's pose, said on the terminal and written as replayable records.
 
 use super::GraspCheck;
-use crate::{apply_sets, say_load_warnings};
+use crate::{apply_sets, load_scene};
 use anyhow::{bail, Context, Result};
-use posegrasp::grasp::ranking::{candidates_around, failure_kind};
+use posegrasp::grasp::ranking::{candidates_around, failure_counts};
 use posegrasp::grasp::GraspReplay;
 use posegrasp::math::{pose, rotation_from_rpy_deg, Pose};
-use posegrasp::scene::Scene;
 
 fn pose6(v: &[f64; 6]) -> Pose {
     pose(nalgebra::Vector3::new(v[0], v[1], v[2]), rotation_from_rpy_deg([v[3], v[4], v[5]]))
@@ -37,8 +36,7 @@ pub(crate) fn grasp_check(a: GraspCheck) -> Result<()> {
     if let Some(out) = &a.out {
         crate::check_output_file(out, &["json"])?;
     }
-    let mut sc = Scene::load_with_packages(&a.scene, &a.package_path)?;
-    say_load_warnings(&sc);
+    let mut sc = load_scene(&a.scene, &a.package_path)?;
     apply_sets(&mut sc, &a.set)?;
     let object = a.object.as_ref().map_or(sc.true_pose, pose6);
     let setup = &sc.grasp_setup;
@@ -51,6 +49,7 @@ pub(crate) fn grasp_check(a: GraspCheck) -> Result<()> {
         let o = hand.close(palm, &sc.model, &object, &params.hand).context("closing the hand")?;
         Ok(GraspReplay::new(hand, palm, &object, &o))
     };
+    let cands = candidates_around(setup, &sc.model, &object, params);
     let records: Vec<GraspReplay> = match (a.candidate, a.palm) {
         (_, Some(p)) => {
             let r = close(&pose6(&p))?;
@@ -58,7 +57,6 @@ pub(crate) fn grasp_check(a: GraspCheck) -> Result<()> {
             vec![r]
         }
         (Some(k), None) => {
-            let cands = candidates_around(setup, &sc.model, &object, params);
             let Some(c) = cands.get(k) else {
                 bail!("--candidate {k}: the scene has {} candidates (0 to {})", cands.len(), cands.len() - 1)
             };
@@ -67,13 +65,8 @@ pub(crate) fn grasp_check(a: GraspCheck) -> Result<()> {
             vec![r]
         }
         (None, None) => {
-            let cands = candidates_around(setup, &sc.model, &object, params);
             let all: Vec<GraspReplay> = cands.iter().map(|c| close(&c.pose)).collect::<Result<_>>()?;
             let ok: Vec<usize> = (0..all.len()).filter(|&i| all[i].success).collect();
-            let mut why: std::collections::BTreeMap<String, usize> = Default::default();
-            for r in all.iter().filter(|r| !r.success) {
-                *why.entry(failure_kind(r.reason.as_deref().unwrap_or("?"))).or_default() += 1;
-            }
             println!(
                 "{}: {} of {} candidates close successfully on the object's pose{}",
                 sc.name,
@@ -85,9 +78,9 @@ pub(crate) fn grasp_check(a: GraspCheck) -> Result<()> {
                     format!(" (#{})", ok.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(", #"))
                 }
             );
-            let mut why: Vec<(String, usize)> = why.into_iter().collect();
-            why.sort_by_key(|y| std::cmp::Reverse(y.1));
-            for (reason, n) in why {
+            for (reason, n) in
+                failure_counts(all.iter().filter(|r| !r.success).map(|r| r.reason.as_deref().unwrap_or("?")))
+            {
                 println!("  {n:>4} fail: {reason}");
             }
             if let Some(&k) = ok.first() {

@@ -155,12 +155,12 @@ pub fn candidate_poses(
                 let palm_rot = rot * hand.grasp_in_palm.inverse();
                 let offsets =
                     [Vector3::zeros(), u * offset_m, -u * offset_m, v * offset_m, -v * offset_m, -approach * offset_m];
+                let local = Vector3::new(hand.centre_xy[0], hand.centre_xy[1], hand.palm_face_m);
+                // The palm face `standoff_m` off the extent, the tool centre point (if any) no
+                // deeper than the centre.
+                let back =
+                    (half[axis] + standoff_m).max(hand.tcp_z.map_or(f64::NEG_INFINITY, |z| z - hand.palm_face_m));
                 for (k, off) in offsets.iter().enumerate() {
-                    let local = Vector3::new(hand.centre_xy[0], hand.centre_xy[1], hand.palm_face_m);
-                    // The palm face `standoff_m` off the extent, the tool centre point (if any) no
-                    // deeper than the centre.
-                    let back =
-                        (half[axis] + standoff_m).max(hand.tcp_z.map_or(f64::NEG_INFINITY, |z| z - hand.palm_face_m));
                     let p = c + off - approach * back - rot * local;
                     out.push(Candidate {
                         pose: Pose::from_parts(Translation3::from(p), palm_rot),

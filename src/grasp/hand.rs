@@ -17,8 +17,9 @@
 //! contact, until d falls below `contact_precision_m`.
 //! - An *independent* finger closes on its own until it touches the object, then stops there
 //!   (the paper's model). Its samples within `contact_tolerance_m` of the surface are its
-//!   contacts (point on the surface, inward normal). The independent fingers must touch at
-//!   parameters within `max_contact_spread` (0.05) of each other — the paper's simultaneity test.
+//!   contacts (point on the surface, inward normal). The independent fingers (and a coupled
+//!   group, at the parameter where it clamps) must touch within `max_contact_spread` (0.05) of
+//!   each other — the paper's simultaneity test.
 //! - A *coupled group* closes with one t. The first finger to touch pushes the object: from then
 //!   on the object translates with that finger's touching point (the other fingers' distances
 //!   are bounded with the object's speed added), until a second finger touches and the object is
@@ -230,8 +231,9 @@ pub(crate) fn sample_shape(shape: &ShapeSpec, origin: &Pose, spacing: f64) -> Ve
             if let Ok(mesh) = crate::geometry::mesh_io::load_mesh(path, 1.0) {
                 let s = Vector3::from(*scale);
                 let v: Vec<Vector3<f64>> = mesh.vertices.iter().map(|p| p.component_mul(&s)).collect();
-                const G: f64 = 1.324_717_957_244_746; // the plastic number
-                                                      // Each edge once, however many triangles share it.
+                // The plastic number, for the R2 sequence.
+                const G: f64 = 1.324_717_957_244_746;
+                // Each edge once, however many triangles share it.
                 let mut edges = std::collections::BTreeSet::new();
                 for t in &mesh.triangles {
                     for (i, j) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
@@ -268,6 +270,13 @@ fn box_gap(bounds: &Option<(Vector3<f64>, Vector3<f64>)>, p: &Vector3<f64>) -> f
     let Some((lo, hi)) = bounds else { return 0.0 };
     // The bounds are single-precision: 1 µm of slack.
     ((lo - p).sup(&(p - hi)).sup(&Vector3::zeros()).norm() - 1e-6).max(0.0)
+}
+
+/// Link frame → object frame (the link at `lp`) as a matrix and a translation: one multiply-add
+/// per sample.
+fn link_to_object(lp: &Pose, object_pose: &Pose) -> (nalgebra::Matrix3<f64>, Vector3<f64>) {
+    let to_object = object_pose.inv_mul(lp);
+    (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector)
 }
 
 /// The mesh's bounding box, for [`box_gap`].
@@ -364,15 +373,17 @@ impl HandModel {
             stroke,
             opening: f64::INFINITY,
         };
+        let mut gaps = Vec::new();
         for f in 0..hand.fingers.len() {
             for g in f + 1..hand.fingers.len() {
                 let d = hand.finger_distance(f, g, &open, &open);
                 if d <= 1e-4 {
                     hand.open_touching.push((f, g));
                 }
-                hand.opening = if hand.opening.is_finite() { hand.opening.max(d) } else { d };
+                gaps.push(d);
             }
         }
+        hand.opening = gaps.into_iter().reduce(f64::max).unwrap_or(f64::INFINITY);
         Ok(hand)
     }
 
@@ -463,8 +474,7 @@ impl HandModel {
         let bounds = mesh_bounds(object);
         for &l in links {
             let Some(lp) = poses[l] else { continue };
-            let to_object = object_pose.inv_mul(&lp);
-            let (rot, t) = (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector);
+            let (rot, t) = link_to_object(&lp, object_pose);
             for s in &self.samples[l] {
                 let local = rot * s + t;
                 // The closest point (and its normal) only for the samples near enough to count.
@@ -478,18 +488,22 @@ impl HandModel {
         out
     }
 
+    /// The gap between the bounding sphere of link `l`'s samples (the link at `lp`) and the
+    /// object's bounding sphere: no sample of the link is nearer the object than that.
+    fn sphere_gap(&self, l: usize, lp: &Pose, object: &ObjectModel, object_pose: &Pose) -> f64 {
+        let (c, r) = self.bounds[l];
+        ((lp * Point3::from(c)).coords - object_pose.translation.vector).norm() - object.shape.bounding_radius() - r
+    }
+
     /// Whether a sample of `links` is inside the object; a link whose samples' bounding sphere
     /// does not reach the object's is skipped, and the first sample inside ends the search.
     fn any_inside(&self, links: &[usize], poses: &[Option<Pose>], object: &ObjectModel, object_pose: &Pose) -> bool {
-        let reach = object.shape.bounding_radius();
         let bounds = mesh_bounds(object);
         links.iter().filter_map(|&l| poses[l].map(|p| (l, p))).any(|(l, lp)| {
-            let (c, r) = self.bounds[l];
-            if ((lp * Point3::from(c)).coords - object_pose.translation.vector).norm() - reach - r > 0.0 {
+            if self.sphere_gap(l, &lp, object, object_pose) > 0.0 {
                 return false;
             }
-            let to_object = object_pose.inv_mul(&lp);
-            let (rot, t) = (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector);
+            let (rot, t) = link_to_object(&lp, object_pose);
             self.samples[l].iter().any(|s| {
                 let p = rot * s + t;
                 box_gap(&bounds, &p) == 0.0 && object.signed_distance_value(&p) < 0.0
@@ -507,19 +521,14 @@ impl HandModel {
         object: &ObjectModel,
         object_pose: &Pose,
     ) -> f64 {
-        let reach = object.shape.bounding_radius();
         let bounds = mesh_bounds(object);
         let mut best = f64::INFINITY;
         for &l in links {
             let Some(lp) = poses[l] else { continue };
-            let (c, r) = self.bounds[l];
-            let gap = ((lp * Point3::from(c)).coords - object_pose.translation.vector).norm() - reach - r;
-            if gap >= best {
+            if self.sphere_gap(l, &lp, object, object_pose) >= best {
                 continue;
             }
-            // Link frame → object frame once, as a matrix: one multiply-add per sample.
-            let to_object = object_pose.inv_mul(&lp);
-            let (rot, t) = (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector);
+            let (rot, t) = link_to_object(&lp, object_pose);
             if bounds.is_none() {
                 best = best.min(min_over(&self.samples[l], |s| object.signed_distance_value(&(rot * s + t))));
                 continue;
@@ -848,7 +857,9 @@ impl HandModel {
         let mut stops = vec![0.0; n];
         let mut obj = *object_pose;
         let mut push = 0.0;
-        let mut independent_ts = Vec::new();
+        // One contact parameter per unit that moves on its own (a finger alone; a coupled group, at
+        // its clamp): the paper's simultaneity test compares them.
+        let mut unit_ts = Vec::new();
         for (g, group) in self.groups.iter().enumerate() {
             if let [f] = group[..] {
                 let hit = self.close_alone(f, hand_pose, object, &obj, &stops, params);
@@ -863,7 +874,7 @@ impl HandModel {
                     FingerContact { t, contacts, touched_finger: other }
                 });
                 if let Some(c) = &fingers[f] {
-                    independent_ts.push(c.t);
+                    unit_ts.push(c.t);
                 }
                 continue;
             }
@@ -888,40 +899,25 @@ impl HandModel {
             obj = moved;
             push += p;
             if let Some(t) = group.iter().filter_map(|&f| fingers[f].as_ref()).map(|c| c.t).reduce(f64::max) {
-                independent_ts.push(t);
+                unit_ts.push(t);
             }
         }
-        if let Some(f) = fingers.iter().position(|c| c.is_none()) {
-            return Ok(fail(
-                format!("finger `{}` closed without touching the object", self.fingers[f].name),
-                fingers,
-                obj,
-                push,
-                &stops,
-            ));
-        }
-        if let Some((f, g)) =
-            fingers.iter().enumerate().find_map(|(f, c)| c.as_ref().and_then(|c| c.touched_finger).map(|g| (f, g)))
-        {
+        let spread = unit_ts.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - unit_ts.iter().copied().fold(f64::INFINITY, f64::min);
+        let met =
+            fingers.iter().enumerate().find_map(|(f, c)| c.as_ref().and_then(|c| c.touched_finger).map(|g| (f, g)));
+        let failure = if let Some(f) = fingers.iter().position(|c| c.is_none()) {
+            Some(format!("finger `{}` closed without touching the object", self.fingers[f].name))
+        } else if let Some((f, g)) = met {
             let (a, b) = (&self.fingers[f].name, &self.fingers[g].name);
-            return Ok(fail(
-                format!("finger `{a}` closed without touching the object: it met finger `{b}` first"),
-                fingers,
-                obj,
-                push,
-                &stops,
-            ));
-        }
-        let spread = independent_ts.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-            - independent_ts.iter().copied().fold(f64::INFINITY, f64::min);
-        if spread > params.max_contact_spread {
-            return Ok(fail(
-                format!("contact parameters differ by {spread:.3} > {}", params.max_contact_spread),
-                fingers,
-                obj,
-                push,
-                &stops,
-            ));
+            Some(format!("finger `{a}` closed without touching the object: it met finger `{b}` first"))
+        } else if spread > params.max_contact_spread {
+            Some(format!("contact parameters differ by {spread:.3} > {}", params.max_contact_spread))
+        } else {
+            None
+        };
+        if let Some(reason) = failure {
+            return Ok(fail(reason, fingers, obj, push, &stops));
         }
         let contacts: Vec<Contact> = fingers.iter().flatten().flat_map(|c| c.contacts.iter().copied()).collect();
         let fc = force_closure(&contacts, &obj.translation.vector, &params.force_closure)?;

@@ -315,10 +315,12 @@ pub fn first_single_pose_grasp(
 ) -> Result<Option<(usize, CandidateReport)>, StageFailure> {
     params.validate()?;
     let candidates = candidates_around(setup, object, pose, params);
-    let outcomes: Vec<bool> = candidates
+    let (outcomes, reasons): (Vec<bool>, Vec<Option<String>>) = candidates
         .par_iter()
-        .map(|c| setup.hand.close(&c.pose, object, pose, &params.hand).map(|o| o.success))
-        .collect::<Result<_, _>>()?;
+        .map(|c| setup.hand.close(&c.pose, object, pose, &params.hand).map(|o| (o.success, o.reason)))
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .unzip();
     let mut order: Vec<usize> = (0..candidates.len()).collect();
     order.sort_by(|&a, &b| outcomes[b].cmp(&outcomes[a]).then(tie_key(a).cmp(&tie_key(b))));
     let robot_samples = arm_samples(setup);
@@ -332,7 +334,7 @@ pub fn first_single_pose_grasp(
                 score: if outcomes[k] { 1.0 } else { 0.0 },
                 status: GraspStatus::Ok,
                 outcomes: vec![outcomes[k]],
-                failures: vec![(!outcomes[k]).then(|| "fails on the estimated pose".to_string())],
+                failures: vec![reasons[k].clone()],
                 ik: Some(q),
             };
             if accept(&report) {
@@ -461,16 +463,7 @@ pub fn rank_grasps_ctl(
         })
         .collect();
     let candidates: Vec<CandidateReport> = reports.into_iter().collect::<Result<_, _>>()?;
-    let best = candidates
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.status.is_ok())
-        .filter(|(_, c)| c.score > 0.0)
-        .fold(None::<(usize, f64)>, |acc, (i, c)| match acc {
-            Some((_, s)) if s >= c.score => acc,
-            _ => Some((i, c.score)),
-        })
-        .map(|(i, _)| i);
+    let best = rank_order(&candidates).first().copied();
     let mut warnings = setup.hand.opening_warning(object).into_iter().collect::<Vec<_>>();
     if best.is_none() && candidates.iter().any(|c| c.status.is_ok()) {
         warnings.push(format!(
@@ -487,6 +480,16 @@ pub fn rank_grasps_ctl(
         weight_covered: covered,
         wall_ms: start.elapsed().as_secs_f64() * 1e3,
     })
+}
+
+/// The kept candidates that score above 0, in rank order: Eq. 7 score decreasing, index on ties
+/// (the first is the report's `best`). A grasp that fails on every hypothesis is never worth
+/// reaching.
+pub fn rank_order(candidates: &[CandidateReport]) -> Vec<usize> {
+    let mut order: Vec<usize> =
+        (0..candidates.len()).filter(|&i| candidates[i].status.is_ok() && candidates[i].score > 0.0).collect();
+    order.sort_by(|&a, &b| candidates[b].score.total_cmp(&candidates[a].score).then(a.cmp(&b)));
+    order
 }
 
 /// A failure reason with its numbers replaced by `…`, so that "pushed 5.1 mm" and "pushed 6.3 mm"
@@ -518,15 +521,23 @@ pub fn commonest_failure(candidates: &[CandidateReport]) -> Option<String> {
     commonest(reasons.map(String::as_str))
 }
 
-/// The commonest kind among `reasons` with its count, e.g. "the open hand … (12 of 30)".
-fn commonest<'a>(reasons: impl Iterator<Item = &'a str>) -> Option<String> {
+/// The kinds of `reasons` ([`failure_kind`]) with their counts, commonest first (equal counts
+/// in the kinds' order).
+pub fn failure_counts<'a>(reasons: impl Iterator<Item = &'a str>) -> Vec<(String, usize)> {
     let mut counts: std::collections::BTreeMap<String, usize> = Default::default();
-    let mut total = 0;
     for why in reasons {
         *counts.entry(failure_kind(why)).or_default() += 1;
-        total += 1;
     }
-    counts.into_iter().max_by_key(|(_, n)| *n).map(|(k, n)| format!("{k} ({n} of {total})"))
+    let mut counts: Vec<(String, usize)> = counts.into_iter().collect();
+    counts.sort_by_key(|c| std::cmp::Reverse(c.1));
+    counts
+}
+
+/// The commonest kind among `reasons` with its count, e.g. "the open hand … (12 of 30)".
+fn commonest<'a>(reasons: impl Iterator<Item = &'a str>) -> Option<String> {
+    let counts = failure_counts(reasons);
+    let total: usize = counts.iter().map(|c| c.1).sum();
+    counts.into_iter().next().map(|(k, n)| format!("{k} ({n} of {total})"))
 }
 
 /// A table box as an object model and its pose (top face at `top_z`).

@@ -300,15 +300,10 @@ pub struct PassedOver {
     pub reason: String,
 }
 
-/// The kept candidates of `grasp` that score above 0, in rank order: Eq. 7 score decreasing,
-/// index on ties (so the first is `grasp.best`). A grasp that fails on every hypothesis is never
-/// worth reaching.
+/// The kept candidates of `grasp` that score above 0, in rank order
+/// ([`crate::grasp::ranking::rank_order`]: the first is `grasp.best`).
 pub fn ranked(grasp: &GraspReport) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..grasp.candidates.len())
-        .filter(|&i| grasp.candidates[i].status.is_ok() && grasp.candidates[i].score > 0.0)
-        .collect();
-    order.sort_by(|&a, &b| grasp.candidates[b].score.total_cmp(&grasp.candidates[a].score).then(a.cmp(&b)));
-    order
+    crate::grasp::ranking::rank_order(&grasp.candidates)
 }
 
 /// Why a grasp has no usable straight approach, with the pre-grasp when it could be built.
