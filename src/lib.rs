@@ -62,6 +62,7 @@ pub mod estimation;
 pub mod experiment;
 pub mod geometry;
 pub mod grasp;
+pub mod heldout;
 pub mod math;
 pub mod params;
 pub mod perception;

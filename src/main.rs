@@ -5,7 +5,7 @@ mod cli;
 
 use anyhow::{bail, Context, Result};
 use clap::Parser;
-use cli::{experiment, grasp_check, stereo, Cli, Command, StereoArgs};
+use cli::{experiment, grasp_check, heldout_run, stereo, Cli, Command, StereoArgs};
 use nalgebra::Vector3;
 use posegrasp::estimation::ScalingSeriesParams;
 use posegrasp::geometry::{cloud_io, mesh_io, ObjectModel, Shape, Symmetry};
@@ -183,7 +183,7 @@ fn stage_progress(sc: &Scene) -> (indicatif::ProgressBar, posegrasp::control::Co
     (pb, ctl)
 }
 
-fn progress_bar(total: u64) -> indicatif::ProgressBar {
+pub(crate) fn progress_bar(total: u64) -> indicatif::ProgressBar {
     let pb = indicatif::ProgressBar::new(total);
     pb.set_draw_target(indicatif::ProgressDrawTarget::stderr());
     pb.set_style(
@@ -196,11 +196,22 @@ fn progress_bar(total: u64) -> indicatif::ProgressBar {
 
 #[derive(serde::Deserialize, Default)]
 #[serde(deny_unknown_fields)]
-struct ParamsFile {
+pub(crate) struct ParamsFile {
     #[serde(default)]
-    filter: ScalingSeriesParams,
+    pub(crate) filter: ScalingSeriesParams,
     #[serde(default)]
-    analysis: posegrasp::analysis::AnalysisParams,
+    pub(crate) analysis: posegrasp::analysis::AnalysisParams,
+}
+
+/// The `--params` file's [filter] and [analysis] tables (the defaults without one).
+pub(crate) fn read_params(path: Option<&Path>) -> Result<ParamsFile> {
+    match path {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?;
+            toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))
+        }
+        None => Ok(ParamsFile::default()),
+    }
 }
 
 fn load_model(spec: &str, scale: f64, axis: Option<Vector3<f64>>) -> Result<ObjectModel> {
@@ -457,13 +468,7 @@ fn run() -> Result<()> {
                 bail!("--cloud-scale {cloud_scale}: a finite number in (0, 1000000]");
             }
             let pts: Vec<Vector3<f64>> = cloud_io::load_cloud(&cloud)?.into_iter().map(|p| p * cloud_scale).collect();
-            let pf: ParamsFile = match &params {
-                Some(p) => {
-                    let text = std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?;
-                    toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?
-                }
-                None => ParamsFile::default(),
-            };
+            let pf = read_params(params.as_deref())?;
             let mut filter = pf.filter;
             if no_visibility {
                 filter.visibility = false;
@@ -493,6 +498,7 @@ fn run() -> Result<()> {
         }
         Command::Experiment(e) => experiment(e)?,
         Command::Grasp(g) => grasp_check(g)?,
+        Command::Heldout(h) => heldout_run(h)?,
         Command::Stereo { left, right, calibration, calibration_right, roi, mask, mask_right, out, figure, json } => {
             stereo(StereoArgs {
                 left,

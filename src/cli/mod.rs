@@ -7,10 +7,12 @@ use std::path::PathBuf;
 
 mod experiment;
 mod grasp;
+mod heldout;
 mod stereo;
 
 pub(crate) use experiment::experiment;
 pub(crate) use grasp::grasp_check;
+pub(crate) use heldout::heldout_run;
 pub(crate) use stereo::{stereo, StereoArgs};
 
 #[derive(Parser)]
@@ -160,6 +162,10 @@ pub(crate) enum Command {
     /// trials.csv, summary.json and plots into --out; `experiment merge DIR… --out DIR` merges
     /// slices.
     Experiment(ExperimentCli),
+    /// The filter on the held-out set (320 generated cases no default is tuned on: generated and
+    /// published meshes, depth, stereo and tactile clouds, 0–20 % false matches): search misses,
+    /// errors and verdicts against each case's truth, into --out (cases.csv, summary.json).
+    Heldout(HeldoutCli),
     /// Perceive a stereo pair (paper §5.1): segment the object, match features along epipolar
     /// lines, triangulate; writes the cloud (PLY, XYZ by extension) for `posegrasp estimate`.
     Stereo {
@@ -230,6 +236,31 @@ pub(crate) enum ExperimentSub {
         #[arg(long)]
         no_plots: bool,
     },
+}
+
+#[derive(clap::Args)]
+pub(crate) struct HeldoutCli {
+    /// `heldout` (nothing is tuned on it) or `tuning` (other meshes, another seed: choose
+    /// defaults here).
+    #[arg(long, value_enum, default_value = "heldout")]
+    pub(crate) set: posegrasp::heldout::Set,
+    /// Run the first N cases of the set (a seeded sample; default: all of it).
+    #[arg(long)]
+    pub(crate) cases: Option<usize>,
+    /// TOML file with [filter] and/or [analysis] tables overriding the defaults.
+    #[arg(long)]
+    pub(crate) params: Option<PathBuf>,
+    /// Tell the filter each case's sensor noise (filter.noise_sigma_m = the case's quoted σ).
+    #[arg(long)]
+    pub(crate) told_noise: bool,
+    /// Also write each case's cloud (PLY), mesh (OBJ) and truth (JSON) under --out/cases.
+    #[arg(long)]
+    pub(crate) export: bool,
+    /// Seed of the filter runs (the cases themselves are fixed).
+    #[arg(long, default_value_t = 0)]
+    pub(crate) seed: u64,
+    #[arg(long)]
+    pub(crate) out: PathBuf,
 }
 
 #[derive(clap::Args)]

@@ -1,0 +1,104 @@
+//! `posegrasp heldout`: the filter on the held-out set (see `posegrasp::heldout`), each case
+//! measured against its truth: search misses, errors, verdicts, confident wrong answers.
+
+use super::HeldoutCli;
+use anyhow::{bail, Context, Result};
+use posegrasp::heldout::{self, NoiseTold};
+
+pub(crate) fn heldout_run(a: HeldoutCli) -> Result<()> {
+    let total = a.cases.unwrap_or(heldout::SET_SIZE);
+    let set = a.set;
+    if total == 0 || total > 100_000 {
+        bail!("--cases {total}: an integer in [1, 100000]");
+    }
+    std::fs::create_dir_all(&a.out).with_context(|| format!("{}: cannot create", a.out.display()))?;
+    let probe = a.out.join(".posegrasp-write-test");
+    std::fs::write(&probe, b"").with_context(|| format!("{}: cannot write into it", a.out.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    let pf = crate::read_params(a.params.as_deref())?;
+    pf.filter.validate().with_context(|| "--params")?;
+    pf.analysis.validate().with_context(|| "--params")?;
+    let told = if a.told_noise { NoiseTold::CaseSigma } else { NoiseTold::AsGiven };
+    if a.export {
+        std::fs::create_dir_all(a.out.join("cases"))?;
+    }
+    let pb = crate::progress_bar(total as u64);
+    pb.set_message(format!("{set:?} cases"));
+    let mut results = Vec::with_capacity(total);
+    for i in 0..total {
+        let case = heldout::case(set, i)?;
+        if a.export {
+            export_case(&a.out.join("cases"), &case)?;
+        }
+        results.push(heldout::evaluate(&case, &pf.filter, &pf.analysis, told, a.seed));
+        pb.set_position(i as u64 + 1);
+    }
+    pb.finish_and_clear();
+    let csv = a.out.join("cases.csv");
+    std::fs::write(&csv, heldout::results_csv(&results)).with_context(|| format!("{}: cannot write", csv.display()))?;
+    let sums = heldout::summaries(&results);
+    let json = a.out.join("summary.json");
+    posegrasp::pipeline::write_json(&json, &sums)?;
+    println!(
+        "{:<8} {:>5} {:>7} {:>13} {:>6} {:>7} {:>6} {:>9} {:>14} {:>9} {:>9} {:>8}",
+        "clouds",
+        "cases",
+        "misses",
+        "miss 95 % CI",
+        "grasp",
+        "observe",
+        "no_fit",
+        "grasp>1cm",
+        "accurate→grasp",
+        "med mm",
+        "med deg",
+        "med ms"
+    );
+    for s in &sums {
+        println!(
+            "{:<8} {:>5} {:>7} {:>13} {:>6} {:>7} {:>6} {:>9} {:>14} {:>9.2} {:>9.2} {:>8.0}",
+            s.label,
+            s.cases,
+            s.search_misses,
+            format!("{:.1}–{:.1} %", 100.0 * s.miss_rate_interval[0], 100.0 * s.miss_rate_interval[1]),
+            s.grasp,
+            s.observe_again,
+            s.no_fit,
+            s.confident_wrong,
+            format!("{}/{}", s.accurate_grasp, s.accurate),
+            s.median_error_mm,
+            s.median_error_deg,
+            s.median_wall_ms
+        );
+    }
+    if sums[0].failed > 0 {
+        eprintln!("{} cases could not be estimated (see the error column of {})", sums[0].failed, csv.display());
+    }
+    eprintln!("wrote {} and {}", csv.display(), json.display());
+    Ok(())
+}
+
+/// A case's cloud (PLY, world frame), mesh (OBJ, model frame) and truth (JSON), for other tools.
+fn export_case(dir: &std::path::Path, c: &heldout::Case) -> Result<()> {
+    use posegrasp::geometry::Shape;
+    let stem = dir.join(format!("{:03}", c.index));
+    posegrasp::geometry::cloud_io::write_ply(&stem.with_extension("ply"), &c.cloud)?;
+    if let Shape::Mesh(m) = &c.model.shape {
+        posegrasp::geometry::mesh_io::write_obj(&stem.with_extension("obj"), m)?;
+    }
+    let t = &c.truth;
+    let truth = serde_json::json!({
+        "object": c.object,
+        "kind": c.kind.as_str(),
+        "position": [t.translation.vector.x, t.translation.vector.y, t.translation.vector.z],
+        "quaternion_wxyz": [t.rotation.w, t.rotation.i, t.rotation.j, t.rotation.k],
+        "viewpoint": c.viewpoint.map(|v| [v.x, v.y, v.z]),
+        "noise_sigma_m": c.noise_sigma_m,
+        "outlier_rate": c.outlier_rate,
+        "symmetry_axis": c.model.symmetry.continuous_axis.map(|v| [v.x, v.y, v.z]),
+    });
+    let path = stem.with_extension("json");
+    std::fs::write(&path, serde_json::to_string_pretty(&truth)?)
+        .with_context(|| format!("{}: cannot write", path.display()))?;
+    Ok(())
+}
