@@ -467,7 +467,10 @@ fn run() -> Result<()> {
             if !(cloud_scale.is_finite() && cloud_scale > 0.0 && cloud_scale <= 1e6) {
                 bail!("--cloud-scale {cloud_scale}: a finite number in (0, 1000000]");
             }
-            let pts: Vec<Vector3<f64>> = cloud_io::load_cloud(&cloud)?.into_iter().map(|p| p * cloud_scale).collect();
+            let (pts, cov) = cloud_io::load_cloud_with_covariance(&cloud)?;
+            let pts: Vec<Vector3<f64>> = pts.into_iter().map(|p| p * cloud_scale).collect();
+            let cov: Option<Vec<nalgebra::Matrix3<f64>>> =
+                cov.map(|c| c.into_iter().map(|m| m * (cloud_scale * cloud_scale)).collect());
             let pf = read_params(params.as_deref())?;
             let mut filter = pf.filter;
             if no_visibility {
@@ -475,44 +478,75 @@ fn run() -> Result<()> {
             } else if viewpoint.is_none() {
                 bail!("give --viewpoint x,y,z (the sensor position, for the visible-surface constraint) or --no-visibility");
             }
-            let pb = progress_bar(filter.iterations as u64);
+            let pb = progress_bar(filter.tied_to_noise().iterations as u64);
             pb.set_message("scaling series");
-            let tick = |n: usize, _| pb.set_position(n as u64);
-            let (est, an) =
-                pipeline::estimate_and_analyse(&pts, &m, viewpoint, &filter, &pf.analysis, seed, Some(&tick))
-                    .with_context(|| format!("{} with model {model}", cloud.display()))?;
+            let tick = |n: usize, total: usize| {
+                pb.set_length(total as u64);
+                pb.set_position(n as u64)
+            };
+            let (est, an) = pipeline::estimate_and_analyse_with_noise(
+                &pts,
+                cov.as_deref(),
+                &m,
+                viewpoint,
+                &filter,
+                &pf.analysis,
+                seed,
+                Some(&tick),
+            )
+            .with_context(|| format!("{} with model {model}", cloud.display()))?;
             pb.finish_and_clear();
             let rep = pipeline::estimation_report(&est, &an, viewpoint, &filter, &pf.analysis, seed);
             if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
                 std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
             }
             pipeline::write_json(&out, &rep)?;
+            let noise = match &cov {
+                Some(_) => "each point's own covariance (from the PLY)".to_string(),
+                None => format!("σ = {:?} m", filter.noise_sigma_m),
+            };
             eprintln!(
-                "{} particles, {} clusters, {:.0} ms; verdict: {}; wrote {}",
+                "{} particles, {} clusters, {:.0} ms; noise: {noise}; verdict: {}{}; wrote {}",
                 est.particles.len(),
                 an.clusters.len(),
                 rep.wall_ms,
                 rep.verdict.decision,
+                if rep.verdict.reasons.is_empty() {
+                    String::new()
+                } else {
+                    format!(" — {}", rep.verdict.reasons.join("; "))
+                },
                 out.display()
             );
         }
         Command::Experiment(e) => experiment(e)?,
         Command::Grasp(g) => grasp_check(g)?,
         Command::Heldout(h) => heldout_run(h)?,
-        Command::Stereo { left, right, calibration, calibration_right, roi, mask, mask_right, out, figure, json } => {
-            stereo(StereoArgs {
-                left,
-                right,
-                calibration,
-                calibration_right,
-                roi,
-                mask,
-                mask_right,
-                out,
-                figure,
-                json,
-            })?
-        }
+        Command::Stereo {
+            left,
+            right,
+            calibration,
+            calibration_right,
+            roi,
+            mask,
+            mask_right,
+            out,
+            figure,
+            json,
+            pixel_noise,
+        } => stereo(StereoArgs {
+            pixel_noise,
+            left,
+            right,
+            calibration,
+            calibration_right,
+            roi,
+            mask,
+            mask_right,
+            out,
+            figure,
+            json,
+        })?,
         Command::Bench { quick, out, only } => bench::run(quick, out.as_deref(), only.as_deref())?,
         Command::Gui { scene, screenshot, size, set, package_path, tab, backend } => {
             let path = scene.unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/box_front.toml"));

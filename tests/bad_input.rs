@@ -305,3 +305,96 @@ fn run_set_changes_the_scene_before_it_runs() {
     assert_eq!(report["seed"], 11, "the seed set");
     assert!(report["planning"].is_null(), "planning was switched off: {}", report["planning"]);
 }
+
+#[test]
+fn estimate_uses_the_clouds_own_noise_and_says_its_verdict_with_the_reasons() {
+    use posegrasp::geometry::cloud_io::write_ply_with_covariance;
+    let d = temp_dir("estimate_noise");
+    // A box's front face and top, 1 mm noise, seen from the front and above.
+    let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.03, 0.05) });
+    let centre = Vector3::new(0.3, 0.0, 0.05);
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(3);
+    let mut pts = Vec::new();
+    while pts.len() < 80 {
+        let sp = model.shape.sample_surface(&mut rng);
+        if sp.normal.x < -0.5 || sp.normal.z > 0.5 {
+            pts.push(centre + sp.point);
+        }
+    }
+    let cov = vec![nalgebra::Matrix3::identity() * 1e-6; pts.len()];
+    let cloud = d.join("box.ply");
+    write_ply_with_covariance(&cloud, &pts, &cov).unwrap();
+    let out = d.join("e.json");
+    let (code, err) = cli(&[
+        "estimate",
+        "--model",
+        "box:0.04,0.06,0.10",
+        "--cloud",
+        cloud.to_str().unwrap(),
+        "--viewpoint",
+        "0,0,0.4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("noise: each point's own covariance"), "{err}");
+    let rep: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let p = &rep["most_likely"]["position"];
+    let got = Vector3::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap());
+    assert!((got - centre).norm() < 0.003, "{got}");
+    // A cloud in millimetres: the verdict and its reason reach the terminal.
+    let mm: Vec<Vector3<f64>> = pts.iter().map(|p| p * 1000.0).collect();
+    let cloud_mm = d.join("box_mm.xyz");
+    posegrasp::geometry::cloud_io::write_xyz(&cloud_mm, &mm).unwrap();
+    let (code, err) = cli(&[
+        "estimate",
+        "--model",
+        "box:0.04,0.06,0.10",
+        "--cloud",
+        cloud_mm.to_str().unwrap(),
+        "--viewpoint",
+        "0,0,400",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    if code == 0 {
+        assert!(err.contains("verdict: no_fit —"), "{err}");
+    } else {
+        assert!(err.contains("--scale") || err.contains("cloud-scale"), "{err}");
+    }
+    // A covariance that is not positive definite: the point is named.
+    let mut bad = cov.clone();
+    bad[5] = -bad[5];
+    write_ply_with_covariance(&cloud, &pts, &bad).unwrap();
+    let (code, err) = cli(&[
+        "estimate",
+        "--model",
+        "box:0.04,0.06,0.10",
+        "--cloud",
+        cloud.to_str().unwrap(),
+        "--viewpoint",
+        "0,0,0.4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("box.ply") && err.contains("point 5 is not positive definite"), "{err}");
+}
+
+#[test]
+fn a_scene_says_its_cloud_files_unit() {
+    let d = temp_dir("cloud_scale");
+    let e = scene_err(&d, "scale_zero.toml", &format!("{BASE}[sensor]\ncloud = \"c.xyz\"\ncloud_scale = 0\n"));
+    assert!(e.contains("sensor.cloud_scale"), "{e}");
+    // A cloud in millimetres with cloud_scale = 0.001 reads as the same cloud in metres.
+    let metres = [Vector3::new(0.28, 0.0, 0.05), Vector3::new(0.28, 0.01, 0.06), Vector3::new(0.28, -0.01, 0.04)];
+    let mm: Vec<Vector3<f64>> = metres.iter().map(|p| p * 1000.0).collect();
+    posegrasp::geometry::cloud_io::write_xyz(&d.join("c.xyz"), &mm).unwrap();
+    let p = d.join("mm.toml");
+    std::fs::write(&p, format!("{BASE}[sensor]\ncloud = \"c.xyz\"\ncloud_scale = 0.001\n")).unwrap();
+    let sc = Scene::load(&p).unwrap();
+    let (rep, _) = posegrasp::pipeline::acquire_cloud_with(&sc, None).unwrap();
+    for (a, b) in rep.points.iter().zip(&metres) {
+        assert!((Vector3::from(*a) - b).norm() < 1e-12);
+    }
+}

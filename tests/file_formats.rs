@@ -163,3 +163,38 @@ fn collada_meshes_load_in_metres_and_serve_as_robot_collision_shapes() {
     let e = load_mesh(&bad, 1.0).unwrap_err().to_string();
     assert!(e.contains("bad.dae"), "{e}");
 }
+
+#[test]
+fn ply_clouds_carry_each_point_s_noise_covariance() {
+    use posegrasp::geometry::cloud_io::{load_cloud_with_covariance, write_ply_with_covariance};
+    let d = temp_dir("ply_covariance");
+    let p = pts();
+    let cov: Vec<nalgebra::Matrix3<f64>> = (0..p.len())
+        .map(|i| {
+            let a = nalgebra::Matrix3::new(1.0, 0.2, 0.0, 0.0, 2.0, 0.1 * i as f64, 0.3, 0.0, 1.5) * 1e-3;
+            a * a.transpose()
+        })
+        .collect();
+    let f = d.join("c.ply");
+    write_ply_with_covariance(&f, &p, &cov).unwrap();
+    let (q, c) = load_cloud_with_covariance(&f).unwrap();
+    assert_same(&p, &q, 1e-12);
+    let c = c.expect("the covariances are read back");
+    for (a, b) in cov.iter().zip(&c) {
+        assert!((a - b).amax() < 1e-12 * a.amax(), "{a} vs {b}");
+    }
+    // Without the properties: no covariance; the plain writer's file reads as before.
+    let plain = d.join("plain.ply");
+    posegrasp::geometry::cloud_io::write_ply(&plain, &p).unwrap();
+    assert!(load_cloud_with_covariance(&plain).unwrap().1.is_none());
+    // A non-finite entry: an error naming the file, the vertex and the property.
+    let text = std::fs::read_to_string(&f).unwrap();
+    let header_end = text.find("end_header\n").unwrap() + "end_header\n".len();
+    let mut lines: Vec<String> = text[header_end..].lines().map(String::from).collect();
+    // 1e400 reads as infinity.
+    lines[3] = lines[3].split(' ').take(3).collect::<Vec<_>>().join(" ") + " 1e400 0 0 1e-6 0 1e-6";
+    let broken = d.join("broken.ply");
+    std::fs::write(&broken, format!("{}{}\n", &text[..header_end], lines.join("\n"))).unwrap();
+    let e = load_cloud_with_covariance(&broken).unwrap_err().to_string();
+    assert!(e.contains("broken.ply") && e.contains("vertex 3") && e.contains("cov_xx"), "{e}");
+}

@@ -100,7 +100,7 @@ fn triangulation_covariance_matches_monte_carlo() {
     let p = Vector3::new(0.02, -0.01, 0.03);
     let (pl, pr) = (rig.left.project(&p).unwrap(), rig.right.project(&p).unwrap());
     let sigma = 0.7;
-    let c = heldout::triangulation_covariance(&rig, &pl, &pr, sigma);
+    let c = rig.triangulation_covariance(&pl, &pr, sigma);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
     let noise = Normal::new(0.0, sigma).unwrap();
     let mut j = |x: &Point2<f64>| Point2::new(x.x + noise.sample(&mut rng), x.y + noise.sample(&mut rng));

@@ -18,7 +18,11 @@ pub(crate) fn heldout_run(a: HeldoutCli) -> Result<()> {
     let pf = crate::read_params(a.params.as_deref())?;
     pf.filter.validate().with_context(|| "--params")?;
     pf.analysis.validate().with_context(|| "--params")?;
-    let told = if a.told_noise { NoiseTold::CaseSigma } else { NoiseTold::AsGiven };
+    let told = match (a.told_noise, a.point_noise) {
+        (_, true) => NoiseTold::PerPoint,
+        (true, false) => NoiseTold::CaseSigma,
+        _ => NoiseTold::AsGiven,
+    };
     if a.export {
         std::fs::create_dir_all(a.out.join("cases"))?;
     }

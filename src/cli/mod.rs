@@ -118,7 +118,10 @@ pub(crate) enum Command {
         /// Mesh file (obj, stl, ply, off) or primitive: box:X,Y,Z | cylinder:R,H | sphere:R (metres).
         #[arg(long)]
         model: String,
-        /// Point cloud (ply, pcd, xyz, csv, txt, off), same frame and unit (metres) as the model's pose.
+        /// Point cloud (ply, pcd, xyz, csv, txt, off), same frame and unit (metres) as the model's
+        /// pose. A PLY with the vertex properties cov_xx cov_xy cov_xz cov_yy cov_yz cov_zz (m², as
+        /// `posegrasp stereo` writes them) gives each point's own noise; otherwise every point has
+        /// filter.noise_sigma_m (--params; default 5 mm).
         #[arg(long)]
         cloud: PathBuf,
         /// Sensor position for the visible-surface constraint.
@@ -197,6 +200,11 @@ pub(crate) enum Command {
         /// Counts and matches as JSON.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Standard deviation of the matched features' pixel coordinates (pixels): a `.ply` --out
+        /// gets each point's noise covariance through the triangulation (vertex properties
+        /// cov_xx … cov_zz, m²), which `estimate` uses.
+        #[arg(long, default_value_t = 0.5)]
+        pixel_noise: f64,
     },
     /// Time the hot stages and print how they scale.
     Bench {
@@ -253,6 +261,9 @@ pub(crate) struct HeldoutCli {
     /// Tell the filter each case's sensor noise (filter.noise_sigma_m = the case's quoted σ).
     #[arg(long)]
     pub(crate) told_noise: bool,
+    /// Give the filter each point's own noise covariance, as the sensor measured it.
+    #[arg(long)]
+    pub(crate) point_noise: bool,
     /// Also write each case's cloud (PLY), mesh (OBJ) and truth (JSON) under --out/cases.
     #[arg(long)]
     pub(crate) export: bool,

@@ -17,6 +17,7 @@ pub(crate) struct StereoArgs {
     pub(crate) out: PathBuf,
     pub(crate) figure: Option<PathBuf>,
     pub(crate) json: Option<PathBuf>,
+    pub(crate) pixel_noise: f64,
 }
 
 /// `posegrasp stereo …`.
@@ -25,6 +26,9 @@ pub(crate) fn stereo(a: StereoArgs) -> Result<()> {
     use posegrasp::perception::segment::{Roi, SegmentParams};
     use posegrasp::perception::stereo::{perceive, Masking, MatchParams};
     let t0 = std::time::Instant::now();
+    if !(a.pixel_noise.is_finite() && a.pixel_noise > 0.0 && a.pixel_noise <= 20.0) {
+        bail!("--pixel-noise {}: a number of pixels in (0, 20]", a.pixel_noise);
+    }
     let read = |p: &Path| -> Result<image::RgbImage> {
         Ok(image::open(p).map_err(|e| anyhow::anyhow!("{}: not a readable image: {e}", p.display()))?.to_rgb8())
     };
@@ -63,7 +67,17 @@ pub(crate) fn stereo(a: StereoArgs) -> Result<()> {
     }
     let ext = a.out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     if ext == "ply" {
-        cloud_io::write_ply(&a.out, &pts)?;
+        // Each point's noise: the pixel noise through the triangulation.
+        let cov: Vec<nalgebra::Matrix3<f64>> = p
+            .cloud
+            .matches
+            .iter()
+            .map(|m| {
+                let (l, r) = (nalgebra::Point2::from(m.left), nalgebra::Point2::from(m.right));
+                calib.triangulation_covariance(&l, &r, a.pixel_noise)
+            })
+            .collect();
+        cloud_io::write_ply_with_covariance(&a.out, &pts, &cov)?;
     } else {
         cloud_io::write_xyz(&a.out, &pts)?;
     }

@@ -14,6 +14,12 @@
 //! exp(−½·potential/T) with the annealing temperature T (Eq. 5); the constant of Eq. 4 cancels on
 //! normalisation.
 //!
+//! With each measurement's own covariance Cᵢ ([`MeasurementModel::with_point_noise`]: stereo
+//! points, long along their viewing ray) the term is |eᵢ|²/(êᵢᵀCᵢêᵢ): the residual in units of
+//! the noise along its own direction, which inside a face is the model normal — Eq. 5 projected
+//! on the normal, the only component a closest-point residual measures (the noise across the
+//! surface moves the closest point with it).
+//!
 //! The filter evaluates the poses of a δ-neighbourhood together ([`MeasurementModel::potentials_within`]):
 //! small meshes pose by pose (one facing list per pose serves every point), large ones point by
 //! point across the poses, so that one point's tree queries for nearby poses follow each other and
@@ -21,7 +27,41 @@
 
 use crate::geometry::{MeshQuery, ObjectModel, Shape};
 use crate::math::Pose;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
+
+/// A measurement's own noise (world frame): its covariance Cᵢ, and 1/σᵢ² when Cᵢ = σᵢ²I.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointNoise {
+    pub covariance: Matrix3<f64>,
+    isotropic: Option<f64>,
+}
+
+impl PointNoise {
+    pub fn new(covariance: Matrix3<f64>) -> Self {
+        let d = covariance.diagonal();
+        let off = covariance.m12.abs() + covariance.m13.abs() + covariance.m23.abs();
+        let isotropic = (off == 0.0 && d.x == d.y && d.y == d.z).then(|| 1.0 / d.x);
+        Self { covariance, isotropic }
+    }
+
+    /// The term eᵀC⁻¹e of residual `e` along its own direction: |e|²/(êᵀCê), the squared
+    /// residual in units of the noise along it (the model normal inside a face, where the
+    /// closest-point residual lies).
+    #[inline]
+    fn term(&self, e_world: &Vector3<f64>) -> f64 {
+        let n2 = e_world.norm_squared();
+        match self.isotropic {
+            Some(w) => n2 * w,
+            None if n2 > 0.0 => n2 * n2 / (e_world.transpose() * self.covariance * e_world)[0],
+            None => 0.0,
+        }
+    }
+
+    /// The noise variance along unit direction `n` (m²).
+    pub fn variance_along(&self, n: &Vector3<f64>) -> f64 {
+        (n.transpose() * self.covariance * n)[0]
+    }
+}
 
 /// Evaluates the (trimmed) data potential of pose hypotheses for one cloud.
 #[derive(Debug, Clone)]
@@ -35,6 +75,8 @@ pub struct MeasurementModel<'a> {
     keep: usize,
     /// The cap of each term (σ units squared) instead of the trimming, when set.
     cap: Option<f64>,
+    /// Each measurement's own noise, replacing `inv_var` when given.
+    noise: Option<&'a [PointNoise]>,
 }
 
 impl<'a> MeasurementModel<'a> {
@@ -51,7 +93,29 @@ impl<'a> MeasurementModel<'a> {
         let inv_var =
             Vector3::new(1.0 / (sigma[0] * sigma[0]), 1.0 / (sigma[1] * sigma[1]), 1.0 / (sigma[2] * sigma[2]));
         let isotropic = (inv_var.x == inv_var.y && inv_var.y == inv_var.z).then_some(inv_var.x);
-        Self { model, points, viewpoint, inv_var, isotropic, keep, cap: None }
+        Self { model, points, viewpoint, inv_var, isotropic, keep, cap: None, noise: None }
+    }
+
+    /// Each measurement with its own noise (`noise[i]` for `points[i]`) instead of the common
+    /// per-axis σ: the term of measurement i is |eᵢ|²/(êᵢᵀCᵢêᵢ), its residual in units of its
+    /// own noise along the residual.
+    pub fn with_point_noise(mut self, noise: Option<&'a [PointNoise]>) -> Self {
+        if let Some(n) = noise {
+            debug_assert_eq!(n.len(), self.points.len());
+            self.isotropic = None;
+            // The common variance (for the cap's distance): the median of each point's mean.
+            let mut v: Vec<f64> = n.iter().map(|p| p.covariance.trace() / 3.0).collect();
+            v.sort_by(f64::total_cmp);
+            let m = v.get(v.len() / 2).copied().unwrap_or(1.0);
+            self.inv_var = Vector3::repeat(1.0 / m);
+        }
+        self.noise = noise;
+        self
+    }
+
+    /// The noise of measurement `i`, when each has its own.
+    pub fn point_noise(&self, i: usize) -> Option<&PointNoise> {
+        self.noise.map(|n| &n[i])
     }
 
     /// Caps each term at `cap_sigma`² instead of trimming (`filter.outlier_cap_sigma`): the
@@ -145,7 +209,7 @@ impl<'a> MeasurementModel<'a> {
                 if !use_list {
                     for (i, d) in self.points.iter().enumerate() {
                         let dl = rt * (d - t);
-                        let term = self.tree_term(m, &r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
+                        let term = self.tree_term(i, m, &r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
                         scratch.terms.push(term);
                     }
                 } else {
@@ -159,7 +223,7 @@ impl<'a> MeasurementModel<'a> {
                             scratch.terms.push(c.dist2 * w);
                             continue;
                         }
-                        let term = self.answer_term(m, &r, &dl, found, &mut scratch.hints[i]);
+                        let term = self.answer_term(i, m, &r, &dl, found, &mut scratch.hints[i]);
                         scratch.terms.push(term);
                     }
                 }
@@ -180,10 +244,10 @@ impl<'a> MeasurementModel<'a> {
                 }
             }
             _ => {
-                for d in self.points {
+                for (i, d) in self.points.iter().enumerate() {
                     let dl = rt * (d - t);
                     let sp = self.model.closest_visible_point(&dl, view.as_ref());
-                    scratch.terms.push(self.term(&r, &(dl - sp.point)));
+                    scratch.terms.push(self.term(i, &r, &(dl - sp.point)));
                 }
             }
         }
@@ -199,8 +263,10 @@ impl<'a> MeasurementModel<'a> {
     /// The term of the model-frame point `dl` by the tree query among the triangles facing
     /// `view` (all when `None`), seeded by and updating the point's `hint`.
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn tree_term(
         &self,
+        i: usize,
         m: &crate::geometry::TriMesh,
         r: &nalgebra::Matrix3<f64>,
         dl: &Vector3<f64>,
@@ -209,7 +275,7 @@ impl<'a> MeasurementModel<'a> {
         tolerance: f64,
     ) -> f64 {
         let found = m.closest(dl, &MeshQuery { view, hint: seed(*hint), tolerance, facing: None });
-        self.answer_term(m, r, dl, found, hint)
+        self.answer_term(i, m, r, dl, found, hint)
     }
 
     /// The term of the model-frame point `dl` from a mesh query's answer (which becomes the
@@ -217,6 +283,7 @@ impl<'a> MeasurementModel<'a> {
     #[inline]
     fn answer_term(
         &self,
+        i: usize,
         m: &crate::geometry::TriMesh,
         r: &nalgebra::Matrix3<f64>,
         dl: &Vector3<f64>,
@@ -230,7 +297,7 @@ impl<'a> MeasurementModel<'a> {
             }
             None => m.closest(dl, &MeshQuery::default()).expect("a mesh has triangles").surface_point(),
         };
-        self.term(r, &(dl - sp.point))
+        self.term(i, r, &(dl - sp.point))
     }
 
     /// Trimmed potentials of a sequence of poses, as [`Self::potential_within`] on each in
@@ -259,15 +326,20 @@ impl<'a> MeasurementModel<'a> {
         for (i, d) in self.points.iter().enumerate() {
             for (j, (r, rt, t, view)) in frames.iter().enumerate() {
                 let dl = rt * (d - t);
-                scratch.terms[j * n + i] = self.tree_term(m, r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
+                scratch.terms[j * n + i] =
+                    self.tree_term(i, m, r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
             }
         }
         (0..poses.len()).map(|j| self.combine(&mut scratch.terms[j * n..(j + 1) * n])).collect()
     }
 
-    /// eᵀC⁻¹e for the residual `e_model` = dl − x₀ in the model frame (`r`: model → world).
+    /// eᵀC⁻¹e for measurement `i`'s residual `e_model` = dl − x₀ in the model frame (`r`:
+    /// model → world).
     #[inline]
-    fn term(&self, r: &nalgebra::Matrix3<f64>, e_model: &Vector3<f64>) -> f64 {
+    fn term(&self, i: usize, r: &nalgebra::Matrix3<f64>, e_model: &Vector3<f64>) -> f64 {
+        if let Some(n) = self.noise {
+            return n[i].term(&(r * e_model));
+        }
         match self.isotropic {
             // A rotation keeps lengths: no need to turn the residual back into the world frame.
             Some(w) => e_model.norm_squared() * w,
@@ -489,6 +561,24 @@ mod tests {
             assert!((t - exact).abs() <= 1e-9 * exact.max(1.0), "{t} vs {exact}");
         }
         assert!(mesh.candidate_grid_built());
+    }
+
+    #[test]
+    fn each_points_own_noise_weighs_its_residual_along_itself() {
+        // Points 2 mm in front of the box's front face (normal −x, the world's x): a covariance
+        // of σ = 4 mm along x and 1 mm across gives (2/4)² = 0.25; turned so that its long axis
+        // lies across the residual, (2/1)² = 4; an isotropic 2 mm, 1.
+        let model = ObjectModel::new(Shape::Box { half: Vector3::new(0.02, 0.02, 0.05) });
+        let pts = vec![Vector3::new(0.278, 0.0, 0.05)];
+        let x = pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::identity());
+        let long_x = Matrix3::from_diagonal(&Vector3::new(16e-6, 1e-6, 1e-6));
+        let long_y = Matrix3::from_diagonal(&Vector3::new(1e-6, 16e-6, 1e-6));
+        for (cov, want) in [(long_x, 0.25), (long_y, 4.0), (Matrix3::identity() * 4e-6, 1.0)] {
+            let noise = [PointNoise::new(cov)];
+            let m = MeasurementModel::new(&model, &pts, None, [0.005; 3], 1.0).with_point_noise(Some(&noise));
+            let u = m.potential(&x, &mut Scratch::default());
+            assert!((u - want).abs() < 1e-9, "{cov}: {u} vs {want}");
+        }
     }
 
     #[test]

@@ -36,7 +36,7 @@ pub fn refine_mode(
     let (mut x, mut u) = (*start, start_potential);
     let (keep, within) = (mm.kept(), mm.cap_distance_sq());
     for _ in 0..MAX_STEPS {
-        let Some(step) = gauss_newton_step(model, points, view, &x, keep, within) else { break };
+        let Some(step) = gauss_newton_step(mm, model, points, view, &x, keep, within) else { break };
         let (mut improved, mut scale) = (false, 1.0);
         for _ in 0..5 {
             let s = pose(
@@ -61,13 +61,15 @@ pub fn refine_mode(
     (x, u)
 }
 
-/// A measurement paired with its closest surface point.
-type Pair = (f64, Vector3<f64>, Vector3<f64>, Vector3<f64>);
+/// A measurement paired with its closest surface point: (squared distance in noise units,
+/// surface point, normal, measurement, weight 1/σ² along the normal).
+type Pair = (f64, Vector3<f64>, Vector3<f64>, Vector3<f64>, f64);
 
 /// One linearised point-to-plane step on the `keep` closest pairs at pose `x` — with a capped
 /// potential, on the pairs closer than the cap (`within`, m²; at least six), the only ones whose
 /// terms a small step changes.
 fn gauss_newton_step(
+    mm: &MeasurementModel,
     model: &ObjectModel,
     points: &[Vector3<f64>],
     view: Option<Vector3<f64>>,
@@ -78,28 +80,42 @@ fn gauss_newton_step(
     let inv = x.inverse();
     let view_local = view.map(|v| (inv * Point3::from(v)).coords);
     // (squared distance, surface point, its normal, measurement), world frame.
+    // With each measurement's own noise, pairs are ranked and weighed in its units, and the cap
+    // is the model's (in those units) rather than the distance `within`.
     let mut pairs: Vec<Pair> = points
         .iter()
-        .map(|d| {
+        .enumerate()
+        .map(|(i, d)| {
             let local = (inv * Point3::from(*d)).coords;
             let sp = model.closest_visible_point(&local, view_local.as_ref());
             let p = (x * Point3::from(sp.point)).coords;
-            ((d - p).norm_squared(), p, x.rotation * sp.normal, *d)
+            let n = x.rotation * sp.normal;
+            match mm.point_noise(i) {
+                Some(noise) => {
+                    let w = 1.0 / noise.variance_along(&n);
+                    ((d - p).norm_squared() * w, p, n, *d, w)
+                }
+                None => ((d - p).norm_squared(), p, n, *d, 1.0),
+            }
         })
         .collect();
     pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let keep = within.map_or(keep, |w| pairs.iter().filter(|p| p.0 < w).count());
+    let limit = match (within, mm.point_noise(0).is_some()) {
+        (Some(_), true) => mm.cap(),
+        (w, _) => w,
+    };
+    let keep = limit.map_or(keep, |w| pairs.iter().filter(|p| p.0 < w).count());
     pairs.truncate(keep.max(6).min(pairs.len()));
     let centre = pairs.iter().map(|p| p.1).sum::<Vector3<f64>>() / pairs.len() as f64;
     let mut a = Matrix6::zeros();
     let mut b = Vector6::zeros();
-    for (_, p, n, d) in &pairs {
+    for (_, p, n, d, w) in &pairs {
         // Rotation about the pairs' centre keeps the normal equations well conditioned.
         let c = (p - centre).cross(n);
         let j = Vector6::new(c.x, c.y, c.z, n.x, n.y, n.z);
         let r = (p - d).dot(n);
-        a += j * j.transpose();
-        b -= j * r;
+        a += j * j.transpose() * *w;
+        b -= j * (r * w);
     }
     a += Matrix6::identity() * (1e-9 * (a.trace() + 1e-12));
     let sol = a.cholesky()?.solve(&b);

@@ -2,6 +2,10 @@
 //! pcd-rs; fields named x, y, z), XYZ / CSV / TXT (one point a line, the first three numbers,
 //! separated by spaces, tabs, commas or semicolons; `#` starts a comment; one non-numeric header
 //! line allowed) and OFF (its vertices). Every point must be finite and within ±10⁶ m; an empty cloud is an error.
+//!
+//! A PLY cloud may carry each point's noise covariance (world frame, m²) as the vertex properties
+//! `cov_xx cov_xy cov_xz cov_yy cov_yz cov_zz` (the upper triangle; `posegrasp stereo` writes
+//! them, [`load_cloud_with_covariance`] reads them): every vertex has all six, or none has.
 
 use super::mesh_io::{extension, parse_off, read_ply_raw, FileError};
 use nalgebra::Vector3;
@@ -45,6 +49,82 @@ pub fn load_cloud(path: &Path) -> Result<Vec<Vector3<f64>>, FileError> {
         ));
     }
     Ok(points)
+}
+
+/// The names of the covariance properties of a PLY vertex, upper triangle row by row.
+pub const COVARIANCE_PROPERTIES: [&str; 6] = ["cov_xx", "cov_xy", "cov_xz", "cov_yy", "cov_yz", "cov_zz"];
+
+/// A cloud's points and, when its file gives them, each point's noise covariance (m²).
+pub type CloudWithNoise = (Vec<Vector3<f64>>, Option<Vec<nalgebra::Matrix3<f64>>>);
+
+/// Reads a point cloud with each point's noise covariance when the file has one (PLY with the
+/// [`COVARIANCE_PROPERTIES`]); `None` for files without. A PLY with the properties on some
+/// vertices only, or with a non-finite entry, is an error naming the file and the vertex.
+pub fn load_cloud_with_covariance(path: &Path) -> Result<CloudWithNoise, FileError> {
+    let points = load_cloud(path)?;
+    if extension(path) != "ply" {
+        return Ok((points, None));
+    }
+    let mut f = std::fs::File::open(path).map_err(|e| FileError::io(path, e))?;
+    let parser = ply_rs_bw::parser::Parser::<ply_rs_bw::ply::DefaultElement>::new();
+    let ply = parser.read_ply(&mut f).map_err(|e| FileError::malformed(path, format!("PLY: {e}")))?;
+    let Some(verts) = ply.payload.get("vertex") else { return Ok((points, None)) };
+    let has = |v: &ply_rs_bw::ply::DefaultElement| COVARIANCE_PROPERTIES.iter().any(|k| v.contains_key(*k));
+    if !verts.iter().any(has) {
+        return Ok((points, None));
+    }
+    let mut out = Vec::with_capacity(verts.len());
+    for (i, v) in verts.iter().enumerate() {
+        let mut c = [0.0; 6];
+        for (k, name) in COVARIANCE_PROPERTIES.iter().enumerate() {
+            c[k] = match v.get(*name).and_then(super::mesh_io::ply_number) {
+                Some(x) if x.is_finite() => x,
+                Some(_) => return Err(FileError::malformed(path, format!("PLY: vertex {i}: {name} is not finite"))),
+                None => {
+                    return Err(FileError::malformed(
+                        path,
+                        format!("PLY: vertex {i} lacks {name} (the noise covariance is given for other vertices: give all six cov_* on every vertex, or none)"),
+                    ))
+                }
+            };
+        }
+        out.push(nalgebra::Matrix3::new(c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5]));
+    }
+    Ok((points, Some(out)))
+}
+
+/// Writes points with their noise covariances as ASCII PLY (x, y, z and the
+/// [`COVARIANCE_PROPERTIES`], doubles).
+pub fn write_ply_with_covariance(
+    path: &Path,
+    points: &[Vector3<f64>],
+    covariance: &[nalgebra::Matrix3<f64>],
+) -> Result<(), FileError> {
+    use std::fmt::Write;
+    let mut s = format!(
+        "ply\nformat ascii 1.0\ncomment posegrasp, metres; cov_*: each point's noise covariance (m^2, world frame)\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\n",
+        points.len()
+    );
+    for name in COVARIANCE_PROPERTIES {
+        let _ = writeln!(s, "property double {name}");
+    }
+    s.push_str("end_header\n");
+    for (p, c) in points.iter().zip(covariance) {
+        let _ = writeln!(
+            s,
+            "{} {} {} {:e} {:e} {:e} {:e} {:e} {:e}",
+            p.x,
+            p.y,
+            p.z,
+            c[(0, 0)],
+            c[(0, 1)],
+            c[(0, 2)],
+            c[(1, 1)],
+            c[(1, 2)],
+            c[(2, 2)]
+        );
+    }
+    std::fs::write(path, s).map_err(|e| FileError::io(path, e))
 }
 
 /// Parses XYZ/CSV text.

@@ -179,7 +179,7 @@ fn read_off(path: &Path) -> Result<RawMesh, FileError> {
     parse_off(path, &text, true)
 }
 
-fn ply_number(p: &ply_rs_bw::ply::Property) -> Option<f64> {
+pub(crate) fn ply_number(p: &ply_rs_bw::ply::Property) -> Option<f64> {
     use ply_rs_bw::ply::Property as P;
     Some(match p {
         P::Char(v) => *v as f64,

@@ -351,8 +351,7 @@ pub fn case(set: Set, index: usize) -> Result<Case, HeldoutError> {
                 for ((p, t), (l, r)) in sim.points.iter().zip(&sim.true_points).zip(&sim.pixels) {
                     cloud.push(*p);
                     true_points.push(Some(*t));
-                    covariance.push(triangulation_covariance(
-                        &rig,
+                    covariance.push(rig.triangulation_covariance(
                         &Point2::new(l[0], l[1]),
                         &Point2::new(r[0], r[1]),
                         px,
@@ -398,31 +397,6 @@ fn gaussian<R: Rng + ?Sized>(rng: &mut R, c: &Matrix3<f64>) -> Vector3<f64> {
     let l = c.cholesky().map(|ch| ch.l()).unwrap_or_else(|| Matrix3::from_diagonal(&c.diagonal().map(f64::sqrt)));
     let z = Vector3::from_fn(|_, _| rand_distr::Distribution::sample(&rand_distr::StandardNormal, rng));
     l * z
-}
-
-/// The covariance (world frame, m²) of a point triangulated from the pixel pair (`pl`, `pr`) when
-/// each of the four pixel coordinates carries independent noise of `sigma_px`: J·Jᵀ·σ² with J the
-/// triangulation's Jacobian by central differences (0.01 px). Long along the viewing ray: the
-/// depth's σ ≈ z²·√2·σ/(f·b).
-pub fn triangulation_covariance(rig: &StereoRig, pl: &Point2<f64>, pr: &Point2<f64>, sigma_px: f64) -> Matrix3<f64> {
-    let h = 0.01;
-    let mut j = nalgebra::Matrix3x4::zeros();
-    for k in 0..4 {
-        let shift = |s: f64| {
-            let (mut a, mut b) = (*pl, *pr);
-            match k {
-                0 => a.x += s,
-                1 => a.y += s,
-                2 => b.x += s,
-                _ => b.y += s,
-            }
-            rig.triangulate(&a, &b)
-        };
-        if let (Some(p), Some(m)) = (shift(h), shift(-h)) {
-            j.set_column(k, &((p - m) / (2.0 * h)));
-        }
-    }
-    j * j.transpose() * (sigma_px * sigma_px)
 }
 
 /// The reference log-likelihood of pose `x` for the case's cloud (see the module docs).
@@ -530,6 +504,8 @@ pub enum NoiseTold {
     AsGiven,
     /// `filter.noise_sigma_m` set to each case's quoted σ.
     CaseSigma,
+    /// Each point's own covariance, as the sensor gives it.
+    PerPoint,
 }
 
 /// Runs the filter and the analysis on `case` and measures the result against its truth.
@@ -542,9 +518,10 @@ pub fn evaluate(
 ) -> CaseResult {
     let mut filter = filter.clone();
     filter.visibility = case.viewpoint.is_some();
-    if told == NoiseTold::CaseSigma {
+    if told != NoiseTold::AsGiven {
         filter.noise_sigma_m = [case.noise_sigma_m; 3];
     }
+    let covariance = (told == NoiseTold::PerPoint).then_some(case.covariance.as_slice());
     let ll_truth = reference_log_likelihood(case, &case.truth);
     let mut r = CaseResult {
         index: case.index,
@@ -567,15 +544,20 @@ pub fn evaluate(
         error: None,
     };
     let start = std::time::Instant::now();
-    let out = crate::pipeline::estimate_and_analyse(
+    let out = crate::estimation::scaling_series::scaling_series_with_noise(
         &case.cloud,
+        covariance,
         &case.model,
         case.viewpoint,
         &filter,
-        analysis,
         derive_seed(seed, case.index as u64, 1),
         None,
-    );
+    )
+    .map_err(crate::pipeline::PipelineError::from)
+    .and_then(|est| {
+        let an = crate::pipeline::analyse_estimate(&est, &case.cloud, &case.model, &filter, analysis)?;
+        Ok((est, an))
+    });
     r.wall_ms = start.elapsed().as_secs_f64() * 1e3;
     match out {
         Err(e) => r.error = Some(e.to_string()),

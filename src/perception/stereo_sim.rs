@@ -46,6 +46,9 @@ pub struct SensorParams {
     /// Read the cloud from this file (world frame, metres) instead of simulating it; relative to
     /// the scene file.
     pub cloud: Option<String>,
+    /// The unit of `cloud`'s coordinates, in metres (e.g. 0.001 for a cloud in millimetres), as
+    /// `estimate --cloud-scale`; 1: metres. Used only with `cloud`.
+    pub cloud_scale: f64,
     /// Where the cloud comes from: `simulated` (the model of a stereo sensor above) or `images`
     /// (features matched in a stereo pair, paper §5.1: the recorded pair `left`/`right`, or
     /// without them the scene's rendered captures). The simulated sensor's fields are unused with
@@ -95,6 +98,7 @@ impl Default for SensorParams {
             texture_min: None,
             texture_max: None,
             cloud: None,
+            cloud_scale: 1.0,
             source: SensorSource::Simulated,
             left: None,
             right: None,
@@ -116,6 +120,7 @@ impl SensorParams {
         in_range("sensor.facing_exponent", self.facing_exponent, 0.0, 50.0)?;
         in_range("sensor.outlier_fraction", self.outlier_fraction, 0.0, 0.5)?;
         in_range_open_low("sensor.outlier_spread_m", self.outlier_spread_m, 0.0, 2.0)?;
+        in_range_open_low("sensor.cloud_scale", self.cloud_scale, 0.0, 1e6)?;
         match (self.texture_min, self.texture_max) {
             (None, None) => {}
             (Some(lo), Some(hi)) => {

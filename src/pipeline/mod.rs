@@ -155,6 +155,32 @@ pub fn estimate_and_analyse(
     Ok((est, an))
 }
 
+/// [`estimate_and_analyse`] with each point's own noise covariance (world frame, m²).
+#[allow(clippy::too_many_arguments)]
+pub fn estimate_and_analyse_with_noise(
+    cloud: &[Vector3<f64>],
+    covariance: Option<&[nalgebra::Matrix3<f64>]>,
+    model: &ObjectModel,
+    viewpoint: Option<Vector3<f64>>,
+    filter: &ScalingSeriesParams,
+    analysis: &AnalysisParams,
+    seed: u64,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<(Estimate, Analysis), PipelineError> {
+    analysis.validate()?;
+    let est = crate::estimation::scaling_series::scaling_series_with_noise(
+        cloud,
+        covariance,
+        model,
+        viewpoint,
+        filter,
+        derive_seed(seed, stage_seed::FILTER, 0),
+        progress,
+    )?;
+    let an = analyse_estimate(&est, cloud, model, filter, analysis)?;
+    Ok((est, an))
+}
+
 /// Stage 4: the analysis of an estimate (§3.3) with the fit test of the verdict on its cloud.
 pub fn analyse_estimate(
     est: &Estimate,
@@ -345,7 +371,8 @@ pub fn acquire_cloud_with(
 ) -> Result<(SensorReport, Option<images::ImageCloud>), PipelineError> {
     let t = Instant::now();
     if let Some(path) = &scene.cloud_path {
-        let points = cloud_io::load_cloud(path)?;
+        let scale = scene.file.sensor.cloud_scale;
+        let points: Vec<Vector3<f64>> = cloud_io::load_cloud(path)?.into_iter().map(|p| p * scale).collect();
         let report = SensorReport {
             source: path.display().to_string(),
             outlier: vec![false; points.len()],

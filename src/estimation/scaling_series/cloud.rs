@@ -42,7 +42,7 @@ pub fn barycentre(cloud: &[Vector3<f64>]) -> Vector3<f64> {
 /// Deterministic farthest-point sampling of `k` points, starting from the point nearest the
 /// barycentre.
 pub fn farthest_point_subset(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f64>> {
-    fps(cloud, k, |_| true)
+    fps(cloud, k, |_| true).into_iter().map(|i| cloud[i]).collect()
 }
 
 /// Neighbours whose distance measures how isolated a point is.
@@ -59,8 +59,13 @@ const ISOLATION_NEIGHBOURS: usize = 4;
 /// at most `k` points are returned as they are (the trimmed likelihood deals with their false
 /// matches).
 pub fn reduce_cloud(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f64>> {
+    reduce_cloud_indices(cloud, k).into_iter().map(|i| cloud[i]).collect()
+}
+
+/// The indices of the points [`reduce_cloud`] keeps, in its order.
+pub fn reduce_cloud_indices(cloud: &[Vector3<f64>], k: usize) -> Vec<usize> {
     if cloud.len() <= k || cloud.len() <= 2 * ISOLATION_NEIGHBOURS {
-        return farthest_point_subset(cloud, k);
+        return fps(cloud, k, |_| true);
     }
     let kth = |p: &Vector3<f64>| {
         let mut best = [f64::INFINITY; ISOLATION_NEIGHBOURS + 1];
@@ -93,13 +98,13 @@ pub fn reduce_cloud(cloud: &[Vector3<f64>], k: usize) -> Vec<Vector3<f64>> {
 
 /// Farthest-point sampling of up to `k` points from the point nearest the barycentre, taking only
 /// the points `accept` admits (each candidate is asked once, in farthest-point order).
-fn fps(cloud: &[Vector3<f64>], k: usize, accept: impl Fn(&Vector3<f64>) -> bool) -> Vec<Vector3<f64>> {
+fn fps(cloud: &[Vector3<f64>], k: usize, accept: impl Fn(&Vector3<f64>) -> bool) -> Vec<usize> {
     if cloud.len() <= k {
-        return cloud.to_vec();
+        return (0..cloud.len()).collect();
     }
     let c = barycentre(cloud);
     let mut order: Vec<usize> = (0..cloud.len()).collect();
     order.sort_by(|&a, &b| (cloud[a] - c).norm_squared().total_cmp(&(cloud[b] - c).norm_squared()).then(a.cmp(&b)));
     let Some(first) = order.into_iter().find(|&i| accept(&cloud[i])) else { return Vec::new() };
-    crate::math::farthest_point_order(cloud, first, k, |i| accept(&cloud[i])).into_iter().map(|i| cloud[i]).collect()
+    crate::math::farthest_point_order(cloud, first, k, |i| accept(&cloud[i]))
 }

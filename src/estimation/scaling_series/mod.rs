@@ -63,6 +63,32 @@
 //! likelihood ([`super::refine`]); the modes within 2·ln 1000 of the best potential join the last
 //! centres, so that the final cover holds every basin the search visited, weighed at T = 1.
 //!
+//! *The schedule follows the noise* (our addition, `noise_schedule`, on by default). The
+//! annealed likelihood of N points at temperature T is about σ·√(T/N) wide; the paper's
+//! Tₙ = (δₙ/δ*)² keeps that width a fixed share of δₙ for σ = 5 mm. For a smaller σ the same
+//! temperatures make the likelihood narrower than the draws can resolve (with σ = 0.5 mm the
+//! set collapsed onto a few dozen particles off the truth), so the terminal radii are scaled by
+//! s = σ/5 mm and N·ln(1/s)/ln(δ₀/δ*) iterations are added at the paper's shrink rate: the
+//! temperature Tₙ = (δₙ/δ*)²  then gives σ√Tₙ = 5 mm·δₙ/δ*,paper — the paper's annealed width at
+//! every radius — and reaches T = 1 when δ* = s·δ*,paper. With each point's own noise
+//! ([`scaling_series_with_noise`]) σ is the median of the points' σ along their viewing rays.
+//!
+//! *Each point's own noise* (Eq. 5 with Cᵢ). A stereo point's covariance is long along its
+//! viewing ray; its term is |eᵢ|²/(êᵢᵀCᵢêᵢ), the residual in units of the noise along itself
+//! (inside a face the closest-point residual lies along the model normal: Eq. 5 projected on
+//! the normal, see [`super::measurement`]).
+//!
+//! *Global check* (our addition, `global_starts`, off by default). Before the final cover, the
+//! best centre is turned about the cloud's barycentre by the 24 rotations of a cube and by
+//! random rotations, each start descended to a mode of the final likelihood ([`super::refine`]),
+//! and the modes within 2·ln 1000 of the best centre's potential join the centres: a flipped or
+//! quarter-turned basin the search never visited is weighed at T = 1 like the others.
+//!
+//! *Polish on every point* (our addition, `polish_all_points`, off by default). The particles
+//! weigh at most `max_points` measurements; the most likely pose is then descended on the
+//! likelihood of the whole cloud from the best particles of four distinct basins and replaces
+//! the heaviest particle when it explains the whole cloud better.
+//!
 //! Finally VN is covered once more and weighted at T = 1 with all measurements: the result is
 //! the weighted particle set (with the mode search, its heaviest particle is then replaced by the
 //! best of the descents from the best draws of four distinct basins of the set, and the weights
@@ -77,7 +103,7 @@
 //! over neighbourhoods but summed in a fixed order, and the resampling stream is sequential, so
 //! the result does not depend on the number of threads.
 
-use super::measurement::{MeasurementModel, Scratch};
+use super::measurement::{MeasurementModel, PointNoise, Scratch};
 use crate::control::Control;
 use crate::geometry::ObjectModel;
 use crate::math::{derive_seed, pose, sample_in_neighbourhood, Delta, Pose};
@@ -91,7 +117,7 @@ use serde::Serialize;
 mod cloud;
 mod params;
 
-pub use cloud::{barycentre, cloud_radius, farthest_point_subset, reduce_cloud, validate_cloud};
+pub use cloud::{barycentre, cloud_radius, farthest_point_subset, reduce_cloud, reduce_cloud_indices, validate_cloud};
 pub use params::ScalingSeriesParams;
 
 /// One weighted pose hypothesis.
@@ -167,6 +193,10 @@ pub enum EstimationError {
     Degenerate { spread_m: f64 },
     #[error("viewpoint has a non-finite coordinate")]
     BadViewpoint,
+    #[error("the noise covariance of point {index} {reason}")]
+    BadCovariance { index: usize, reason: String },
+    #[error("{given} noise covariances for a cloud of {points} points: one per point")]
+    CovarianceCount { given: usize, points: usize },
     #[error("cancelled")]
     Cancelled,
     #[error(transparent)]
@@ -262,6 +292,24 @@ fn cover_map<S, T: Send>(
         })
         .collect();
     per_centre
+}
+
+/// The 24 rotations that map the cube onto itself (signed permutation matrices of determinant 1).
+fn cube_rotations() -> Vec<UnitQuaternion<f64>> {
+    let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+    let mut out = Vec::with_capacity(24);
+    for p in perms {
+        for signs in 0..8 {
+            let mut m = nalgebra::Matrix3::zeros();
+            for (row, &col) in p.iter().enumerate() {
+                m[(row, col)] = if signs & (1 << row) == 0 { 1.0 } else { -1.0 };
+            }
+            if m.determinant() > 0.0 {
+                out.push(UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(m)));
+            }
+        }
+    }
+    out
 }
 
 /// Largest relative distance tolerance of an iteration.
@@ -364,6 +412,63 @@ pub fn scaling_series(
     )
 }
 
+/// [`scaling_series`] with each point's own noise covariance (world frame, m²; `None`: the
+/// common `noise_sigma_m`).
+pub fn scaling_series_with_noise(
+    cloud: &[Vector3<f64>],
+    covariance: Option<&[nalgebra::Matrix3<f64>]>,
+    model: &ObjectModel,
+    viewpoint: Option<Vector3<f64>>,
+    params: &ScalingSeriesParams,
+    seed: u64,
+    progress: Option<&(dyn Fn(usize, usize) + Sync)>,
+) -> Result<Estimate, EstimationError> {
+    let noise = match covariance {
+        None => None,
+        Some(c) => Some(checked_noise(c, cloud.len())?),
+    };
+    let report = |n: usize, total: usize| {
+        if let Some(p) = progress {
+            p(n, total)
+        }
+    };
+    run_with(cloud, noise.as_deref(), model, viewpoint, params, seed, &report, &Control::default())
+}
+
+/// Each covariance checked: finite, symmetric and positive definite, with a standard deviation
+/// of 1 µm to 1 m along every axis.
+fn checked_noise(c: &[nalgebra::Matrix3<f64>], points: usize) -> Result<Vec<PointNoise>, EstimationError> {
+    if c.len() != points {
+        return Err(EstimationError::CovarianceCount { given: c.len(), points });
+    }
+    c.iter()
+        .enumerate()
+        .map(|(index, m)| {
+            let bad = |reason: &str| EstimationError::BadCovariance { index, reason: reason.to_string() };
+            if !m.iter().all(|v| v.is_finite()) {
+                return Err(bad("has a non-finite entry"));
+            }
+            if (m - m.transpose()).amax() > 1e-9 * m.amax() {
+                return Err(bad("is not symmetric"));
+            }
+            let eig = m.symmetric_eigenvalues();
+            let (lo, hi) = (eig.min(), eig.max());
+            if lo <= 0.0 {
+                return Err(bad("is not positive definite"));
+            }
+            let (min, max) = (params::MIN_SIGMA_M, 1.0);
+            if lo.sqrt() < min || hi.sqrt() > max {
+                return Err(bad(&format!(
+                    "has standard deviations {:.3e}–{:.3e} m: each must lie in [{min:e}, {max}] m",
+                    lo.sqrt(),
+                    hi.sqrt()
+                )));
+            }
+            Ok(PointNoise::new(*m))
+        })
+        .collect()
+}
+
 /// [`scaling_series`] under a [`Control`]: progress after each iteration ("iteration n/N"), and
 /// a cancellation honoured within one δ-neighbourhood's work (`EstimationError::Cancelled`).
 pub fn scaling_series_ctl(
@@ -374,9 +479,8 @@ pub fn scaling_series_ctl(
     seed: u64,
     ctl: &Control,
 ) -> Result<Estimate, EstimationError> {
-    let total = params.iterations + 1;
-    let report =
-        |n: usize, _: usize| ctl.progress(n as f64 / total as f64, &format!("iteration {n}/{}", params.iterations));
+    let total = params.tied_to_noise().iterations + 1;
+    let report = |n: usize, _: usize| ctl.progress(n as f64 / total as f64, &format!("iteration {n}/{}", total - 1));
     run(cloud, model, viewpoint, params, seed, &report, ctl)
 }
 
@@ -389,8 +493,45 @@ fn run(
     progress: &(dyn Fn(usize, usize) + Sync),
     ctl: &Control,
 ) -> Result<Estimate, EstimationError> {
+    run_with(cloud, None, model, viewpoint, params, seed, progress, ctl)
+}
+
+/// The noise σ (m) the schedule is tied to with each point's own noise: the median over the
+/// points of the standard deviation along the viewing ray (along which a visible surface's
+/// normal mostly lies), or of √(trace/3) without a viewpoint.
+fn schedule_sigma(cloud: &[Vector3<f64>], noise: &[PointNoise], view: Option<Vector3<f64>>) -> f64 {
+    let mut s: Vec<f64> = cloud
+        .iter()
+        .zip(noise)
+        .map(|(p, n)| match view.and_then(|v| (p - v).try_normalize(1e-12)) {
+            Some(ray) => n.variance_along(&ray).sqrt(),
+            None => (n.covariance.trace() / 3.0).sqrt(),
+        })
+        .collect();
+    s.sort_by(f64::total_cmp);
+    s[s.len() / 2]
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_with(
+    cloud: &[Vector3<f64>],
+    noise: Option<&[PointNoise]>,
+    model: &ObjectModel,
+    viewpoint: Option<Vector3<f64>>,
+    params: &ScalingSeriesParams,
+    seed: u64,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    ctl: &Control,
+) -> Result<Estimate, EstimationError> {
     let start = std::time::Instant::now();
     params.validate()?;
+    // With each point's own noise, the schedule follows its typical σ.
+    let mut tied = params.clone();
+    if let Some(n) = noise {
+        let v = if params.visibility { viewpoint } else { None };
+        tied.noise_sigma_m = [schedule_sigma(cloud, n, v).max(params::MIN_SIGMA_M); 3];
+    }
+    let params = &tied.tied_to_noise();
     validate_cloud(cloud)?;
     if viewpoint.is_some_and(|v| !v.iter().all(|c| c.is_finite())) {
         return Err(EstimationError::BadViewpoint);
@@ -400,11 +541,14 @@ fn run(
     if spread_m > MAX_CLOUD_TO_MODEL * model_m {
         return Err(EstimationError::TooWide { spread_m, model_m });
     }
-    let points = reduce_cloud(cloud, params.max_points);
+    let kept_points = reduce_cloud_indices(cloud, params.max_points);
+    let points: Vec<Vector3<f64>> = kept_points.iter().map(|&i| cloud[i]).collect();
+    let points_noise: Option<Vec<PointNoise>> = noise.map(|n| kept_points.iter().map(|&i| n[i]).collect());
     let view = if params.visibility { viewpoint } else { None };
     let model_of = |k: usize| {
         MeasurementModel::new(model, &points[..k], view, params.noise_sigma_m, params.inlier_fraction)
             .with_cap(params.outlier_cap_sigma)
+            .with_point_noise(points_noise.as_deref().map(|n| &n[..k]))
     };
     // The search weighs the first k₀ measurements, the final weighting all (`search_points`).
     let used = search_count(points.len(), params.search_points);
@@ -509,6 +653,38 @@ fn run(
         progress(n, params.iterations);
     }
     let final_model = model_of(points.len());
+    if params.global_starts > 0 && !centres.is_empty() {
+        // Basins the search may never have visited (`global_starts`): the best centre turned
+        // about the cloud's barycentre by the 24 rotations of the cube and by random rotations,
+        // each descended to a mode of the final likelihood; the modes that can carry weight at
+        // T = 1 join the last centres.
+        let us: Vec<f64> = centres.par_iter().map(|x| final_model.potential(x, &mut Scratch::default())).collect();
+        let ib = (0..us.len()).min_by(|&a, &b| us[a].total_cmp(&us[b])).unwrap_or(0);
+        let (best, c) = (centres[ib], barycentre(&points));
+        let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, 0, u64::MAX - 1));
+        let turns: Vec<UnitQuaternion<f64>> = cube_rotations()
+            .into_iter()
+            .chain(
+                (0..params.global_starts.saturating_sub(24))
+                    .map(|_| crate::math::sample_rotation_in_ball(&mut rng, std::f64::consts::PI)),
+            )
+            .take(params.global_starts)
+            .collect();
+        let starts: Vec<Pose> =
+            turns.iter().map(|g| pose(c + g * (best.translation.vector - c), g * best.rotation)).collect();
+        let modes: Vec<(Pose, f64)> = starts
+            .par_iter()
+            .map(|x| {
+                let u = final_model.potential(x, &mut Scratch::default());
+                super::refine::refine_mode(&final_model, model, &points, view, x, u)
+            })
+            .collect();
+        let kept: Vec<Pose> = modes.iter().filter(|m| m.1 <= us[ib] + MODE_POTENTIAL_RANGE).map(|m| m.0).collect();
+        centres.extend(super::refine::distinct_poses(&kept, 1e-3, 1f64.to_radians()));
+        if ctl.cancelled() {
+            return Err(EstimationError::Cancelled);
+        }
+    }
     if params.refines() {
         // Modes reached by descent from each iteration's best draws of distinct basins join the
         // last centres, so that the final cover holds every basin the search visited, weighed at
@@ -549,6 +725,32 @@ fn run(
             }
         }
     }
+    // The mode on every measurement (`polish_all_points`): descents from the best particles of
+    // distinct basins on the likelihood of the whole cloud; the best, when it improves on the
+    // heaviest particle there, takes its place (with its potential on the used points).
+    let mut polished_best = None;
+    if params.polish_all_points && !final_poses.is_empty() {
+        let all = MeasurementModel::new(model, cloud, view, params.noise_sigma_m, params.inlier_fraction)
+            .with_cap(params.outlier_cap_sigma)
+            .with_point_noise(noise);
+        let best = (0..potentials.len()).min_by(|&a, &b| potentials[a].total_cmp(&potentials[b])).unwrap_or(0);
+        let starts = super::refine::distinct_starts(&final_poses, &potentials, POLISH_STARTS);
+        let polished: Vec<(Pose, f64)> = starts
+            .par_iter()
+            .map(|&i| {
+                let u = all.potential(&final_poses[i], &mut Scratch::default());
+                super::refine::refine_mode(&all, model, cloud, view, &final_poses[i], u)
+            })
+            .collect();
+        let u_best = all.potential(&final_poses[best], &mut Scratch::default());
+        if let Some(&(x, u)) = polished.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+            if u < u_best {
+                final_poses[best] = x;
+                potentials[best] = final_model.potential(&x, &mut Scratch::default());
+                polished_best = Some(best);
+            }
+        }
+    }
     let weights = normalised_weights(&potentials, 1.0);
     let particles: Vec<Particle> = final_poses
         .into_iter()
@@ -556,9 +758,12 @@ fn run(
         .zip(potentials)
         .map(|((pose, weight), potential)| Particle { pose, weight, potential })
         .collect();
-    let most_likely = (0..particles.len())
-        .max_by(|&a, &b| particles[a].weight.total_cmp(&particles[b].weight).then(b.cmp(&a)))
-        .unwrap_or(0);
+    // The polished mode is the most likely pose (the whole cloud's evidence); else the heaviest.
+    let most_likely = polished_best.unwrap_or_else(|| {
+        (0..particles.len())
+            .max_by(|&a, &b| particles[a].weight.total_cmp(&particles[b].weight).then(b.cmp(&a)))
+            .unwrap_or(0)
+    });
     let mut scratch = Scratch::default();
     final_model.terms(&particles[most_likely].pose, &mut scratch);
     Ok(Estimate {

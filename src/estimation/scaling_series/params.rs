@@ -59,7 +59,34 @@ pub struct ScalingSeriesParams {
     pub refine_mode: Option<bool>,
     /// Centre of V₀ (world, m); default: the cloud's barycentre.
     pub initial_position: Option<[f64; 3]>,
+    /// Tie the schedule to the noise: with σ (the smallest of `noise_sigma_m`) below the paper's
+    /// 5 mm, the terminal radii are scaled by σ / 5 mm and iterations are added at the same
+    /// shrink rate, so that the annealed likelihood keeps the width the paper's schedule gives it
+    /// at every radius and reaches T = 1 at the resolution σ asks for (see the module docs).
+    /// Off: the paper's fixed schedule whatever σ.
+    pub noise_schedule: bool,
+    /// Polish the most likely particle on every measurement of the cloud: Gauss–Newton descent
+    /// on the final likelihood over all N points (not only the `max_points` the particles are
+    /// weighed with), from the best particles of distinct basins; the best result becomes the
+    /// most likely pose when it explains the whole cloud better. A dense cloud's mode is then
+    /// as precise as its points allow, while the particle set keeps the conservative spread of
+    /// the reduced cloud. Off by default until the bundled scenes' results are re-measured with
+    /// it (docs/heldout.md gives its effect on the held-out set).
+    pub polish_all_points: bool,
+    /// Starts of the global check before the final cover: the search's best centre turned about
+    /// the cloud's barycentre by the 24 rotations of a cube (flips and quarter turns) and, beyond
+    /// 24, by random rotations; each is descended to a mode of the final likelihood, and the modes
+    /// that can carry weight join the final cover, so that a basin the search never visited still
+    /// gets its weight at T = 1. 0 (the default until the bundled scenes' results are
+    /// re-measured with it; docs/heldout.md gives its effect on the held-out set): off.
+    pub global_starts: usize,
 }
+
+/// The smallest noise standard deviation accepted (m): 1 µm.
+pub const MIN_SIGMA_M: f64 = 1e-6;
+
+/// The noise the paper's schedule is made for (m): σ = 5 mm with δ* = √3 mm.
+pub const SCHEDULE_SIGMA_M: f64 = 0.005;
 
 impl Default for ScalingSeriesParams {
     fn default() -> Self {
@@ -81,6 +108,9 @@ impl Default for ScalingSeriesParams {
             search_points: 20,
             refine_mode: None,
             initial_position: None,
+            noise_schedule: true,
+            polish_all_points: false,
+            global_starts: 0,
         }
     }
 }
@@ -94,7 +124,7 @@ impl ScalingSeriesParams {
         in_range_open_low("filter.final_radius_m", self.final_radius_m, 0.0, self.initial_radius_m)?;
         in_range_open_low("filter.final_radius_deg", self.final_radius_deg, 0.0, self.initial_radius_deg)?;
         for (k, s) in self.noise_sigma_m.iter().enumerate() {
-            in_range_open_low(&format!("filter.noise_sigma_m[{k}]"), *s, 0.0, 1.0)?;
+            crate::params::in_range(&format!("filter.noise_sigma_m[{k}]"), *s, MIN_SIGMA_M, 1.0)?;
         }
         in_range_open_low("filter.inlier_fraction", self.inlier_fraction, 0.0, 1.0)?;
         if let Some(c) = self.outlier_cap_sigma {
@@ -103,6 +133,9 @@ impl ScalingSeriesParams {
         crate::params::in_range("filter.distance_tolerance", self.distance_tolerance, 0.0, 1.0)?;
         count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;
         count_in_range("filter.max_points", self.max_points, 3, 10_000_000)?;
+        if self.global_starts > 10_000 {
+            return Err(ParamError::new("filter.global_starts", self.global_starts, "an integer in [0, 10000]"));
+        }
         if self.search_points != 0 && !(3..=10_000_000).contains(&self.search_points) {
             return Err(ParamError::new(
                 "filter.search_points",
@@ -119,6 +152,23 @@ impl ScalingSeriesParams {
     /// Whether the mode search and polish run (`refine_mode`, or its default).
     pub fn refines(&self) -> bool {
         self.refine_mode.unwrap_or(!self.visibility)
+    }
+
+    /// The schedule the filter runs (see `noise_schedule`): these parameters with the terminal
+    /// radii scaled by s = σ / 5 mm and N·ln(1/s)/ln(δ₀/δ*) iterations added when s < 1; the
+    /// parameters themselves otherwise.
+    pub fn tied_to_noise(&self) -> Self {
+        let sigma = self.noise_sigma_m.iter().copied().fold(f64::INFINITY, f64::min);
+        let s = sigma / SCHEDULE_SIGMA_M;
+        if !self.noise_schedule || s.is_nan() || s >= 1.0 || s <= 0.0 {
+            return self.clone();
+        }
+        let mut p = self.clone();
+        let span = (self.initial_radius_m / self.final_radius_m).ln().max(1e-9);
+        p.iterations = self.iterations + (self.iterations as f64 * (1.0 / s).ln() / span).ceil() as usize;
+        p.final_radius_m = self.final_radius_m * s;
+        p.final_radius_deg = self.final_radius_deg * s;
+        p
     }
 
     pub(super) fn delta(&self, n: usize) -> Delta {

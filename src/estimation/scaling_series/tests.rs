@@ -94,3 +94,108 @@ fn bad_clouds_are_rejected() {
     let err = scaling_series(&[Vector3::zeros(), Vector3::x(), Vector3::y()], &model, None, &bad, 1, None).unwrap_err();
     assert!(err.to_string().contains("filter.iterations"), "{err}");
 }
+
+#[test]
+fn the_schedule_follows_the_noise_below_the_papers_five_millimetres() {
+    let paper = ScalingSeriesParams::default();
+    assert_eq!(paper.tied_to_noise(), paper, "σ = 5 mm: the paper's schedule");
+    let coarse = ScalingSeriesParams { noise_sigma_m: [0.01; 3], ..Default::default() };
+    assert_eq!(coarse.tied_to_noise(), coarse, "above 5 mm: unchanged");
+    let fine = ScalingSeriesParams { noise_sigma_m: [0.002, 0.0005, 0.001], ..Default::default() };
+    let t = fine.tied_to_noise();
+    // s = 0.0005 / 0.005 = 0.1: radii × 0.1, and 35·ln 10 / ln 100 = 17.5 → 18 iterations more.
+    assert!((t.final_radius_m - paper.final_radius_m * 0.1).abs() < 1e-15);
+    assert!((t.final_radius_deg - 0.01).abs() < 1e-12);
+    assert_eq!(t.iterations, 35 + 18);
+    // The shrink rate per iteration is the paper's.
+    let rate = |p: &ScalingSeriesParams| (p.delta(1).pos / p.delta(0).pos).ln();
+    assert!((rate(&t) - rate(&paper)).abs() < 0.01 * rate(&paper).abs());
+    let off = ScalingSeriesParams { noise_schedule: false, ..fine.clone() };
+    assert_eq!(off.tied_to_noise(), off);
+}
+
+#[test]
+fn point_noise_is_checked_point_by_point() {
+    let model = ObjectModel::new(crate::geometry::Shape::Sphere { radius: 0.03 });
+    let cloud: Vec<Vector3<f64>> =
+        (0..10).map(|i| Vector3::new(0.03 * (i as f64).cos(), 0.03 * (i as f64).sin(), 0.0)).collect();
+    let p = ScalingSeriesParams { visibility: false, iterations: 3, ..Default::default() };
+    let ok = vec![nalgebra::Matrix3::identity() * 1e-6; 10];
+    let run = |c: &[nalgebra::Matrix3<f64>]| {
+        scaling_series_with_noise(&cloud, Some(c), &model, None, &p, 1, None).map(|_| ())
+    };
+    assert!(run(&ok).is_ok());
+    let mut bad = ok.clone();
+    bad[4][(0, 1)] = 1e-7;
+    let e = run(&bad).unwrap_err().to_string();
+    assert!(e.contains("point 4") && e.contains("not symmetric"), "{e}");
+    let mut bad = ok.clone();
+    bad[7] = -bad[7];
+    assert!(run(&bad).unwrap_err().to_string().contains("point 7 is not positive definite"));
+    let mut bad = ok.clone();
+    bad[2][(2, 2)] = f64::NAN;
+    assert!(run(&bad).unwrap_err().to_string().contains("point 2 has a non-finite entry"));
+    let mut bad = ok.clone();
+    bad[3] = nalgebra::Matrix3::identity() * 1e-14;
+    let e = run(&bad).unwrap_err().to_string();
+    assert!(e.contains("point 3") && e.contains("[1e-6, 1] m"), "{e}");
+    let e = run(&ok[..9]).unwrap_err().to_string();
+    assert!(e.contains("9 noise covariances for a cloud of 10 points"), "{e}");
+    let tiny = ScalingSeriesParams { noise_sigma_m: [1e-7; 3], ..p.clone() };
+    let e = scaling_series(&cloud, &model, None, &tiny, 1, None).unwrap_err().to_string();
+    assert!(e.contains("filter.noise_sigma_m[0]") && e.contains("[0.000001, 1]"), "{e}");
+}
+
+/// A thin, coarse search (2 iterations of 4 draws) rarely lands in the right basin of a box seen
+/// on two faces; the global check's descents from the cube's turns of its best centre find it
+/// in most runs (not all: a descent converges only from within its basin).
+#[test]
+fn the_global_check_finds_basins_the_search_never_visited() {
+    let model = ObjectModel::new(crate::geometry::Shape::Box { half: Vector3::new(0.02, 0.03, 0.05) });
+    let truth = pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::from_euler_angles(0.0, 0.0, 0.4));
+    let view = Vector3::new(0.0, 0.0, 0.4);
+    let thin = ScalingSeriesParams {
+        iterations: 2,
+        particles_per_neighbourhood: 4,
+        noise_sigma_m: [0.001; 3],
+        noise_schedule: false,
+        ..Default::default()
+    };
+    let with = ScalingSeriesParams { global_starts: 48, polish_all_points: true, ..thin.clone() };
+    let (mut found, mut found_without) = (0, 0);
+    for seed in 0..20u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let eye = truth.inverse_transform_point(&nalgebra::Point3::from(view)).coords;
+        let mut cloud = Vec::new();
+        while cloud.len() < 60 {
+            let sp = model.shape.sample_surface(&mut rng);
+            if sp.normal.dot(&(eye - sp.point)) > 0.0 {
+                cloud.push((truth * nalgebra::Point3::from(sp.point)).coords);
+            }
+        }
+        let right = |p: &ScalingSeriesParams| {
+            let est = scaling_series(&cloud, &model, Some(view), p, seed, None).unwrap();
+            let x = est.particles[est.most_likely].pose;
+            let (e, a) = crate::analysis::pose_error(&x, &truth, &model.symmetry);
+            e < 0.002 && a.to_degrees() < 2.0
+        };
+        found += right(&with) as usize;
+        found_without += right(&thin) as usize;
+    }
+    assert!(found >= 14, "with the global check: {found}/20 (without: {found_without}/20)");
+    assert!(found >= found_without + 10, "with {found}/20, without {found_without}/20");
+}
+
+#[test]
+fn the_cube_has_24_distinct_rotations() {
+    let r = cube_rotations();
+    assert_eq!(r.len(), 24);
+    for (i, a) in r.iter().enumerate() {
+        for b in &r[i + 1..] {
+            assert!(a.angle_to(b) > 1.0, "two turns coincide");
+        }
+        // Each maps the axes onto axes.
+        let m = a.to_rotation_matrix().into_inner();
+        assert!(m.iter().all(|v| v.abs() < 1e-12 || (v.abs() - 1.0).abs() < 1e-12));
+    }
+}
