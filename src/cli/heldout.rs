@@ -82,11 +82,12 @@ pub(crate) fn heldout_run(a: HeldoutCli) -> Result<()> {
     Ok(())
 }
 
-/// A case's cloud (PLY, world frame), mesh (OBJ, model frame) and truth (JSON), for other tools.
+/// A case's cloud (PLY, world frame, with each point's covariance), mesh (OBJ, model frame) and
+/// truth (JSON), for other tools and for `posegrasp estimate`.
 fn export_case(dir: &std::path::Path, c: &heldout::Case) -> Result<()> {
     use posegrasp::geometry::Shape;
     let stem = dir.join(format!("{:03}", c.index));
-    posegrasp::geometry::cloud_io::write_ply(&stem.with_extension("ply"), &c.cloud)?;
+    posegrasp::geometry::cloud_io::write_ply_with_covariance(&stem.with_extension("ply"), &c.cloud, &c.covariance)?;
     if let Shape::Mesh(m) = &c.model.shape {
         posegrasp::geometry::mesh_io::write_obj(&stem.with_extension("obj"), m)?;
     }

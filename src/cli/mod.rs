@@ -264,7 +264,8 @@ pub(crate) struct HeldoutCli {
     /// Give the filter each point's own noise covariance, as the sensor measured it.
     #[arg(long)]
     pub(crate) point_noise: bool,
-    /// Also write each case's cloud (PLY), mesh (OBJ) and truth (JSON) under --out/cases.
+    /// Also write each case's cloud (PLY with each point's covariance), mesh (OBJ) and truth
+    /// (JSON) under --out/cases.
     #[arg(long)]
     pub(crate) export: bool,
     /// Seed of the filter runs (the cases themselves are fixed).
