@@ -339,6 +339,8 @@ fn estimate_uses_the_clouds_own_noise_and_says_its_verdict_with_the_reasons() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("noise: each point's own covariance"), "{err}");
     let rep: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(rep["noise"]["kind"], "per_point", "{}", rep["noise"]);
+    assert_eq!(rep["noise"]["points"], 80);
     let p = &rep["most_likely"]["position"];
     let got = Vector3::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap());
     assert!((got - centre).norm() < 0.003, "{got}");

@@ -113,6 +113,8 @@ pub struct PrincipalAxesJson {
 /// The estimation object: top level of `estimate`'s file, `estimation` in `report.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct EstimationReport {
+    /// The measurement noise the filter used.
+    pub noise: crate::estimation::scaling_series::NoiseModel,
     pub most_likely: PoseJson,
     pub mean: PoseJson,
     pub particles: Vec<ParticleJson>,
@@ -218,6 +220,7 @@ pub fn estimation_report(
 ) -> EstimationReport {
     let pa = &an.principal_axes;
     EstimationReport {
+        noise: est.noise.clone(),
         most_likely: PoseJson::from(&est.particles[est.most_likely].pose),
         mean: PoseJson::from(&an.mean),
         particles: est

@@ -156,9 +156,22 @@ pub struct IterationStats {
     pub wall_ms: f64,
 }
 
+/// The measurement noise the filter used (reported with the estimate).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum NoiseModel {
+    /// One σ per world axis for every point (`filter.noise_sigma_m`).
+    Common { sigma_m: [f64; 3] },
+    /// Each point's own covariance (a stereo PLY's `cov_*`); σ the schedule followed: the median
+    /// along the viewing rays.
+    PerPoint { points: usize, schedule_sigma_m: f64 },
+}
+
 /// The filter's result.
 #[derive(Debug, Clone)]
 pub struct Estimate {
+    /// The noise model of the terms.
+    pub noise: NoiseModel,
     /// Final weighted particle set.
     pub particles: Vec<Particle>,
     /// Index of the heaviest particle.
@@ -767,6 +780,10 @@ fn run_with(
     let mut scratch = Scratch::default();
     final_model.terms(&particles[most_likely].pose, &mut scratch);
     Ok(Estimate {
+        noise: match noise {
+            Some(n) => NoiseModel::PerPoint { points: n.len(), schedule_sigma_m: params.noise_sigma_m[0] },
+            None => NoiseModel::Common { sigma_m: params.noise_sigma_m },
+        },
         particles,
         most_likely,
         most_likely_terms: scratch.terms,
