@@ -132,11 +132,17 @@ fn mesh_object_keeps_the_orientation_width_it_cannot_resolve() {
     // The brick seen by 20 stereo points leaves its orientation uncertain by tens of degrees
     // (beyond its declared quarter turns). The particle set must keep that width — contain the
     // truth, find a hypothesis as good as the truth, and never claim confidence while the mean
-    // is far off — which the capped set does not do when its radius keeps shrinking.
+    // is far off — which the capped set does not do when its radius keeps shrinking (measured
+    // with the search alone: the global check's descents also bring the truth's basin back).
     let scene = load("mesh_object");
-    let count = |hold: bool| {
+    let count = |hold: bool, global: bool| {
         let mut s = scene.clone();
         s.file.filter.hold_when_scattered = hold;
+        if !global {
+            s.file.filter.global_starts = 0;
+            s.file.filter.polish_all_points = false;
+            s.file.filter.evidence_cap_sigma = 0.0;
+        }
         let (mut support, mut optimum, mut overconfident) = (0, 0, 0);
         for seed in 100..110 {
             let (rep, est, an) = run_seed(&s, seed);
@@ -147,16 +153,20 @@ fn mesh_object_keeps_the_orientation_width_it_cannot_resolve() {
         }
         (support, optimum, overconfident)
     };
-    let (support, optimum, overconfident) = count(true);
-    let (support_off, _, overconfident_off) = count(false);
+    let (support, optimum, overconfident) = count(true, true);
+    let (support_alone, _, _) = count(true, false);
+    let (support_off, _, overconfident_off) = count(false, false);
     eprintln!(
-        "mesh_object over 10 seeds: truth in support {support} (radius always shrinking: {support_off}), \
+        "mesh_object over 10 seeds: truth in support {support} (search alone {support_alone}, radius always shrinking: {support_off}), \
          optimum found {optimum}, confident while > 15° off {overconfident} (always shrinking: {overconfident_off})"
     );
     assert!(support >= 7, "truth inside the support in only {support}/10 runs");
     assert!(optimum >= 9, "optimum found in only {optimum}/10 runs");
     assert!(overconfident <= 1, "confident verdict with the mean > 15° off in {overconfident}/10 runs");
-    assert!(support > support_off, "holding the radius does not widen the support ({support} vs {support_off})");
+    assert!(
+        support_alone > support_off,
+        "holding the radius does not widen the search's support ({support_alone} vs {support_off})"
+    );
 }
 
 #[test]

@@ -117,7 +117,8 @@ fn mean_residuals(model: &ObjectModel, cloud: &[Vector3<f64>], x: &Pose) -> (f64
 
 /// The best fit by brute force: from the truth and from 120 random starts (uniform orientations,
 /// the model's bounding-box centre on the cloud's barycentre), point-to-plane ICP and then a
-/// descent on the trimmed potential; the smallest trimmed mean residual.
+/// descent on the filter's evidence likelihood (every point, terms capped at 5σ; σ = 5 mm); the
+/// smallest mean residual over every point, and the trimmed mean residual there.
 fn brute_force_best(model: &ObjectModel, cloud: &[Vector3<f64>], truth: &Pose, seed: u64) -> (f64, f64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xb007);
     let centre = match &model.shape {
@@ -129,7 +130,7 @@ fn brute_force_best(model: &ObjectModel, cloud: &[Vector3<f64>], truth: &Pose, s
     };
     let bary = cloud.iter().sum::<Vector3<f64>>() / cloud.len() as f64;
     let params = IcpParams { max_iterations: 60, ..Default::default() };
-    let mm = MeasurementModel::new(model, cloud, None, [0.005; 3], 0.8);
+    let mm = MeasurementModel::new(model, cloud, None, [0.005; 3], 0.8).with_cap(Some(5.0));
     let mut starts = vec![*truth];
     for _ in 0..120 {
         let q = uniform_rotation(&mut rng);
@@ -143,7 +144,7 @@ fn brute_force_best(model: &ObjectModel, cloud: &[Vector3<f64>], truth: &Pose, s
             let (x, _) = refine_mode(&mm, model, cloud, None, &r.pose, u);
             mean_residuals(model, cloud, &x)
         })
-        .fold((f64::INFINITY, f64::INFINITY), |a, b| if b.0 < a.0 { b } else { a })
+        .fold((f64::INFINITY, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a })
 }
 
 #[test]
@@ -159,15 +160,15 @@ fn tactile_clouds_reach_the_brute_force_best_fit() {
         let cloud_used = &est.points_used;
         let (ours, ours_all) = mean_residuals(&model, cloud_used, &est.particles[est.most_likely].pose);
         let (best, best_all) = brute_force_best(&model, cloud_used, &truth, seed);
-        let ratio = ours / best;
+        let ratio = ours_all / best_all;
         ratios.push(ratio);
         ok += (ratio <= 1.1) as u32;
         eprintln!(
-            "seed {seed}: {what}: kept residuals {:.2} mm, brute force {:.2} mm, ratio {ratio:.3} (all residuals {:.2} / {:.2} mm), {:.0} ms, verdict {}",
-            ours * 1e3,
-            best * 1e3,
+            "seed {seed}: {what}: mean residual {:.2} mm, brute force {:.2} mm, ratio {ratio:.3} (kept residuals {:.2} / {:.2} mm), {:.0} ms, verdict {}",
             ours_all * 1e3,
             best_all * 1e3,
+            ours * 1e3,
+            best * 1e3,
             times.last().unwrap(),
             an.verdict.decision
         );

@@ -227,7 +227,11 @@ fn likelihood_colours_run_from_red_to_blue() {
     let scene = load("ball");
     let (_, est, _) = run_seed(&scene, 1);
     let levels = likelihood_levels(&est.particles);
-    assert!((levels[est.most_likely] - 1.0).abs() < 1e-12, "the likeliest particle is at the blue end");
+    // The colours are the particle weights: the heaviest particle is at the blue end (the most
+    // likely pose, chosen on every point of the cloud, need not be the heaviest on the reduced one).
+    let heaviest =
+        (0..est.particles.len()).max_by(|&a, &b| est.particles[a].weight.total_cmp(&est.particles[b].weight)).unwrap();
+    assert!((levels[heaviest] - 1.0).abs() < 1e-12, "the heaviest particle is at the blue end");
     assert!(levels.iter().all(|l| (0.0..=1.0).contains(l)));
     let red = posegrasp::render::red_to_blue(0.0);
     let blue = posegrasp::render::red_to_blue(1.0);

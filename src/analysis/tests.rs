@@ -129,3 +129,48 @@ fn twist_about_cylinder_axis_is_flagged() {
     assert!(a.verdict.rotation_std_1_deg < 1.0, "twist must not count: {:?}", a.verdict);
     assert!(a.verdict.confident);
 }
+
+#[test]
+fn a_competing_mode_within_the_margin_makes_the_verdict_observe_again_and_is_listed() {
+    let base = pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::identity());
+    let ps = blob(base, 400, 3, 1.0 / 400.0);
+    let params = AnalysisParams::default();
+    let grasp = analyse(&ps, &Symmetry::none(), &params).unwrap().verdict;
+    assert_eq!(grasp.decision, Decision::Grasp);
+    // The object flipped about x, 40 mm off, and a mode 5 mm / 3° off (the same basin).
+    let flip =
+        pose(Vector3::new(0.3, 0.04, 0.05), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+    let near = pose(Vector3::new(0.305, 0.0, 0.05), UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.05));
+    let u_ml = 40.0;
+    let verdict_with = |gap: f64, sym: &Symmetry| {
+        let mut v = grasp.clone();
+        apply_competing_modes(&mut v, &base, u_ml, &[(near, u_ml + 0.5), (flip, u_ml + gap)], sym, &params);
+        v
+    };
+    // ΔU = 2: a likelihood ratio of e⁻¹, within 2·ln 100.
+    let v = verdict_with(2.0, &Symmetry::none());
+    assert_eq!(v.decision, Decision::ObserveAgain);
+    assert!(v.reasons.iter().any(|r| r.contains("competing mode 40 mm and 180°")), "{:?}", v.reasons);
+    assert_eq!(v.competing_modes.len(), 1, "the near mode belongs to the main basin");
+    assert!((v.competing_modes[0].likelihood_ratio - (-1.0f64).exp()).abs() < 1e-12);
+    assert!((v.competing_modes[0].distance_m - 0.04).abs() < 1e-12);
+    // Beyond the margin it is listed but the verdict stands; beyond 2·ln 1000 it is not listed.
+    let v = verdict_with(11.0, &Symmetry::none());
+    assert_eq!((v.decision, v.competing_modes.len()), (Decision::Grasp, 1));
+    let v = verdict_with(14.0, &Symmetry::none());
+    assert_eq!((v.decision, v.competing_modes.len()), (Decision::Grasp, 0));
+    // A better mode the search left behind is said as such.
+    let v = verdict_with(-3.0, &Symmetry::none());
+    assert!(v.reasons.iter().any(|r| r.contains("explains the cloud better")), "{:?}", v.reasons);
+    // A mode that a declared symmetry relates to the most likely pose competes with nothing: a
+    // cylinder-like object's flip about x, at the same place.
+    let same_place = pose(base.translation.vector, flip.rotation);
+    let mut v = grasp.clone();
+    apply_competing_modes(&mut v, &base, u_ml, &[(same_place, u_ml)], &Symmetry::cylinder_like(), &params);
+    assert_eq!((v.decision, v.competing_modes.len()), (Decision::Grasp, 0));
+    // A no_fit stays a no_fit.
+    let mut v = grasp.clone();
+    v.decision = Decision::NoFit;
+    apply_competing_modes(&mut v, &base, u_ml, &[(flip, u_ml)], &Symmetry::none(), &params);
+    assert_eq!(v.decision, Decision::NoFit);
+}

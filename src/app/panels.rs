@@ -244,6 +244,17 @@ impl Workbench {
                 for r in &v.reasons {
                     ui.label(format!("• {r}"));
                 }
+                if !v.competing_modes.is_empty() {
+                    ui.label("competing modes (not related by a symmetry):");
+                    for c in &v.competing_modes {
+                        ui.label(format!(
+                            "  {:.0} mm, {:.0}° away · likelihood 1 : {:.3}",
+                            c.distance_m * 1e3,
+                            c.angle_deg,
+                            1.0 / c.likelihood_ratio
+                        ));
+                    }
+                }
                 if let Some(est) = self.state.estimate.as_deref() {
                     ui.label(format!("{} particles, {} clusters", est.particles.len(), an.clusters.len()));
                 }

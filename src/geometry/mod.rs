@@ -142,6 +142,22 @@ impl Shape {
         }
     }
 
+    /// Centre of the model's bounding box (model frame; the origin for the primitives).
+    pub fn box_centre(&self) -> Vector3<f64> {
+        match self {
+            Shape::Mesh(m) if !m.vertices.is_empty() => {
+                let (lo, hi) = m
+                    .vertices
+                    .iter()
+                    .fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
+                        (lo.inf(v), hi.sup(v))
+                    });
+                0.5 * (hi + lo)
+            }
+            _ => Vector3::zeros(),
+        }
+    }
+
     /// Half extents along the model axes (for a mesh: the largest |coordinate| per axis).
     pub fn half_extents(&self) -> Vector3<f64> {
         match self {

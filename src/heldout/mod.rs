@@ -36,7 +36,8 @@
 pub mod shapes;
 
 use crate::analysis::{pose_error, AnalysisParams, Decision};
-use crate::estimation::ScalingSeriesParams;
+use crate::estimation::measurement::{PointNoise, Scratch};
+use crate::estimation::{MeasurementModel, ScalingSeriesParams};
 use crate::geometry::{ObjectModel, Shape, Symmetry, TriMesh};
 use crate::math::{derive_seed, pose, sample_rotation_in_ball, sample_unit_vector, Pose};
 use crate::perception::{Intrinsics, StereoRig};
@@ -492,6 +493,17 @@ pub struct CaseResult {
     pub decision: Decision,
     /// `grasp` on a most likely pose more than 1 cm or 10° from the truth.
     pub confident_wrong: bool,
+    /// The fit test's ratio at the most likely pose.
+    pub fit_ratio: f64,
+    /// The best competing mode's potential gap, and its distance (m) and angle (degrees) from
+    /// the truth (NaN when none was listed).
+    pub competing_gap: f64,
+    pub competing_error_m: f64,
+    pub competing_error_deg: f64,
+    /// The filter's own potential (its likelihood on the whole cloud) at the truth minus at the
+    /// most likely pose: negative when the search missed the filter's own best fit, positive when
+    /// the filter's likelihood prefers a pose the reference model does not.
+    pub own_potential_gap: f64,
     pub wall_ms: f64,
     /// Why the filter could not run, if it could not.
     pub error: Option<String>,
@@ -540,6 +552,11 @@ pub fn evaluate(
         search_miss: false,
         decision: Decision::NoFit,
         confident_wrong: false,
+        fit_ratio: f64::NAN,
+        competing_gap: f64::NAN,
+        competing_error_m: f64::NAN,
+        competing_error_deg: f64::NAN,
+        own_potential_gap: f64::NAN,
         wall_ms: 0.0,
         error: None,
     };
@@ -573,6 +590,25 @@ pub fn evaluate(
             r.search_miss = ll_truth - r.ll_estimate > MISS_MARGIN;
             r.decision = an.verdict.decision;
             r.confident_wrong = r.decision == Decision::Grasp && (e > 0.01 || r.error_deg > 10.0);
+            r.fit_ratio = an.verdict.fit.map_or(f64::NAN, |f| f.ratio);
+            let noise: Option<Vec<PointNoise>> = covariance.map(|c| c.iter().map(|m| PointNoise::new(*m)).collect());
+            let own = MeasurementModel::new(
+                &case.model,
+                &case.cloud,
+                case.viewpoint,
+                filter.noise_sigma_m,
+                filter.inlier_fraction,
+            )
+            .with_cap(filter.outlier_cap_sigma)
+            .with_point_noise(noise.as_deref());
+            let mut scratch = Scratch::default();
+            r.own_potential_gap = own.potential(&case.truth, &mut scratch) - own.potential(&ml, &mut scratch);
+            if let Some(c) = an.verdict.competing_modes.first() {
+                let (ce, ca) = pose_error(&c.pose, &case.truth, &case.model.symmetry);
+                r.competing_gap = c.potential_gap;
+                r.competing_error_m = ce;
+                r.competing_error_deg = ca.to_degrees();
+            }
         }
     }
     r
@@ -648,11 +684,11 @@ pub fn summaries(results: &[CaseResult]) -> Vec<Summary> {
 /// The results as CSV (one row per case).
 pub fn results_csv(results: &[CaseResult]) -> String {
     let mut s = String::from(
-        "index,object,kind,points,outlier_rate,noise_sigma_m,resting,error_m,error_deg,mean_error_m,mean_error_deg,ll_truth,ll_estimate,search_miss,decision,confident_wrong,wall_ms,error\n",
+        "index,object,kind,points,outlier_rate,noise_sigma_m,resting,error_m,error_deg,mean_error_m,mean_error_deg,ll_truth,ll_estimate,search_miss,decision,confident_wrong,fit_ratio,competing_gap,competing_error_m,competing_error_deg,own_potential_gap,wall_ms,error\n",
     );
     for r in results {
         s.push_str(&format!(
-            "{},{},{},{},{},{:.3e},{},{:.5},{:.3},{:.5},{:.3},{:.3},{:.3},{},{},{},{:.1},{}\n",
+            "{},{},{},{},{},{:.3e},{},{:.5},{:.3},{:.5},{:.3},{:.3},{:.3},{},{},{},{:.3},{:.3},{:.5},{:.3},{:.3},{:.1},{}\n",
             r.index,
             r.object,
             r.kind.as_str(),
@@ -669,6 +705,11 @@ pub fn results_csv(results: &[CaseResult]) -> String {
             r.search_miss,
             r.decision,
             r.confident_wrong,
+            r.fit_ratio,
+            r.competing_gap,
+            r.competing_error_m,
+            r.competing_error_deg,
+            r.own_potential_gap,
             r.wall_ms,
             r.error.as_deref().unwrap_or("").replace(',', ";"),
         ));

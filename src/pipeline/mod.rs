@@ -206,6 +206,17 @@ pub fn analyse_estimate(
         model.shape.extent_radius(),
     );
     crate::analysis::apply_fit(&mut an.verdict, fit, analysis);
+    if let Some((first, rest)) = est.modes.split_first() {
+        let others: Vec<(Pose, f64)> = rest.iter().map(|m| (m.pose, m.potential)).collect();
+        crate::analysis::apply_competing_modes(
+            &mut an.verdict,
+            &first.pose,
+            first.potential,
+            &others,
+            &model.symmetry,
+            analysis,
+        );
+    }
     Ok(an)
 }
 

@@ -78,16 +78,30 @@
 //! (inside a face the closest-point residual lies along the model normal: Eq. 5 projected on
 //! the normal, see [`super::measurement`]).
 //!
-//! *Global check* (our addition, `global_starts`, off by default). Before the final cover, the
-//! best centre is turned about the cloud's barycentre by the 24 rotations of a cube and by
-//! random rotations, each start descended to a mode of the final likelihood ([`super::refine`]),
-//! and the modes within 2·ln 1000 of the best centre's potential join the centres: a flipped or
-//! quarter-turned basin the search never visited is weighed at T = 1 like the others.
+//! *Each point's noise along its viewing ray.* A sensor's point is long along the ray from the
+//! viewpoint through it; where its Euclidean closest surface point lies across an edge, the
+//! surface point on that ray explains it better, and the smaller of the two Mahalanobis terms
+//! counts (see [`super::measurement`]).
 //!
-//! *Polish on every point* (our addition, `polish_all_points`, off by default). The particles
-//! weigh at most `max_points` measurements; the most likely pose is then descended on the
-//! likelihood of the whole cloud from the best particles of four distinct basins and replaces
-//! the heaviest particle when it explains the whole cloud better.
+//! *Global check* (our addition, `global_starts`, 48 by default). Before the final cover, the
+//! best centre is turned by the 24 rotations of a cube about the object's own centre (a one-sided
+//! cloud's turned object stays behind the seen surface) and about the cloud's barycentre, and
+//! beyond 48 by random rotations; each start is descended to a mode of the final likelihood
+//! ([`super::refine`]), and the modes within 2·ln 1000 of the best centre's potential join the
+//! centres: a flipped or quarter-turned basin the search never visited is weighed at T = 1 like
+//! the others.
+//!
+//! *Evidence and polish on every point* (our additions, `evidence_cap_sigma`,
+//! `polish_all_points`, on by default). The trimmed likelihood drops a fifth of the points for
+//! free under every hypothesis, so a wrong basin that explains four fifths of the cloud can beat
+//! the truth on it. The modes the search reached (the global check's, each iteration's best
+//! basins', the final set's best of distinct basins) are therefore weighed on the *evidence*: every
+//! measurement (up to 10,000), each term capped at c² = 5² (a truncated quadratic: a false match
+//! costs c² under every hypothesis, and no point is dropped for free). The best modes are
+//! descended on it, and the best result is the most likely pose. The search itself keeps the
+//! trimmed likelihood, which a far-off hypothesis can follow; the particle weights stay those of
+//! the reduced cloud at T = 1, a conservative spread. [`Estimate::modes`] lists the distinct
+//! modes with their evidence, for the analysis's competing-mode test.
 //!
 //! Finally VN is covered once more and weighted at T = 1 with all measurements: the result is
 //! the weighted particle set (with the mode search, its heaviest particle is then replaced by the
@@ -167,14 +181,30 @@ pub enum NoiseModel {
     PerPoint { points: usize, schedule_sigma_m: f64 },
 }
 
+/// A mode of the likelihood the search reached by descent (the global check's starts, each
+/// iteration's best basins, the polish), with its potential on every measurement of the cloud.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    pub pose: Pose,
+    /// Trimmed (or capped) potential Σ eᵢᵀC⁻¹eᵢ over the whole cloud: a mode's likelihood
+    /// relative to another's is exp(−ΔU/2).
+    pub potential: f64,
+}
+
 /// The filter's result.
 #[derive(Debug, Clone)]
 pub struct Estimate {
     /// The noise model of the terms.
     pub noise: NoiseModel,
+    /// The distinct modes the search reached (1 mm and 1° apart): the most likely pose first,
+    /// then the others, least potential first. Their potentials are on the whole cloud with
+    /// `polish_all_points`, else on the used measurements.
+    pub modes: Vec<Mode>,
     /// Final weighted particle set.
     pub particles: Vec<Particle>,
-    /// Index of the heaviest particle.
+    /// Index of the most likely pose: with `polish_all_points`, the best of the polished modes
+    /// on the evidence (every point), which need not be the heaviest particle (the weights are
+    /// those of the reduced cloud); otherwise the heaviest particle.
     pub most_likely: usize,
     /// The measurements actually used (after farthest-point reduction).
     pub points_used: Vec<Vector3<f64>>,
@@ -374,6 +404,24 @@ fn normalised_weights(potentials: &[f64], temperature: f64) -> Vec<f64> {
     let s: f64 = w.iter().sum();
     w.iter_mut().for_each(|x| *x /= s);
     w
+}
+
+/// The model's bounding-box centre and principal axes (model frame; the primitives' own axes):
+/// the frame the global check turns the object in.
+fn model_frame(model: &ObjectModel) -> (Vector3<f64>, UnitQuaternion<f64>) {
+    let centre = model.shape.box_centre();
+    let axes = match &model.shape {
+        crate::geometry::Shape::Mesh(m) if m.vertices.len() >= 4 => {
+            let pca = crate::math::weighted_pca(&m.vertices, &vec![1.0; m.vertices.len()]);
+            let [a, b, _] = pca.axes;
+            let c = a.cross(&b);
+            UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(
+                nalgebra::Matrix3::from_columns(&[a, b, c]),
+            ))
+        }
+        _ => UnitQuaternion::identity(),
+    };
+    (centre, axes)
 }
 
 /// Systematic resampling of `k` draws; returns the distinct drawn indices in increasing order.
@@ -666,6 +714,8 @@ fn run_with(
         progress(n, params.iterations);
     }
     let final_model = model_of(points.len());
+    // The modes reached by descent, for the report (`Estimate::modes`).
+    let mut reached: Vec<Pose> = Vec::new();
     if params.global_starts > 0 && !centres.is_empty() {
         // Basins the search may never have visited (`global_starts`): the best centre turned
         // about the cloud's barycentre by the 24 rotations of the cube and by random rotations,
@@ -673,18 +723,30 @@ fn run_with(
         // T = 1 join the last centres.
         let us: Vec<f64> = centres.par_iter().map(|x| final_model.potential(x, &mut Scratch::default())).collect();
         let ib = (0..us.len()).min_by(|&a, &b| us[a].total_cmp(&us[b])).unwrap_or(0);
-        let (best, c) = (centres[ib], barycentre(&points));
+        // The cube's turns about the object's own principal axes and centre (a one-sided
+        // cloud's turned object stays behind the seen surface; an upside-down object is a half
+        // turn about one of its own axes), then about the world axes through the cloud's
+        // barycentre, then random turns about the object's centre.
+        let best = centres[ib];
+        let (centre_m, axes) = model_frame(model);
+        let centre_w = best * nalgebra::Point3::from(centre_m);
+        let bary = barycentre(&points);
         let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, 0, u64::MAX - 1));
-        let turns: Vec<UnitQuaternion<f64>> = cube_rotations()
-            .into_iter()
+        let cube = cube_rotations();
+        let about_centre = |g: &UnitQuaternion<f64>| {
+            let r = best.rotation * axes * g * axes.inverse();
+            pose(centre_w.coords - r * centre_m, r)
+        };
+        let starts: Vec<Pose> = cube
+            .iter()
+            .map(about_centre)
+            .chain(cube.iter().map(|g| pose(bary + g * (best.translation.vector - bary), g * best.rotation)))
             .chain(
-                (0..params.global_starts.saturating_sub(24))
-                    .map(|_| crate::math::sample_rotation_in_ball(&mut rng, std::f64::consts::PI)),
+                (0..params.global_starts.saturating_sub(2 * cube.len()))
+                    .map(|_| about_centre(&crate::math::sample_rotation_in_ball(&mut rng, std::f64::consts::PI))),
             )
             .take(params.global_starts)
             .collect();
-        let starts: Vec<Pose> =
-            turns.iter().map(|g| pose(c + g * (best.translation.vector - c), g * best.rotation)).collect();
         let modes: Vec<(Pose, f64)> = starts
             .par_iter()
             .map(|x| {
@@ -693,6 +755,7 @@ fn run_with(
             })
             .collect();
         let kept: Vec<Pose> = modes.iter().filter(|m| m.1 <= us[ib] + MODE_POTENTIAL_RANGE).map(|m| m.0).collect();
+        reached.extend(modes.iter().map(|m| m.0));
         centres.extend(super::refine::distinct_poses(&kept, 1e-3, 1f64.to_radians()));
         if ctl.cancelled() {
             return Err(EstimationError::Cancelled);
@@ -714,6 +777,7 @@ fn run_with(
         // (a likelihood ratio above 1/1000).
         let u_best = modes.iter().map(|m| m.1).fold(f64::INFINITY, f64::min);
         let kept: Vec<Pose> = modes.iter().filter(|m| m.1 <= u_best + MODE_POTENTIAL_RANGE).map(|m| m.0).collect();
+        reached.extend(modes.iter().map(|m| m.0));
         centres.extend(super::refine::distinct_poses(&kept, 1e-3, 1f64.to_radians()));
     }
     let (mut final_poses, mut potentials) =
@@ -738,31 +802,51 @@ fn run_with(
             }
         }
     }
-    // The mode on every measurement (`polish_all_points`): descents from the best particles of
-    // distinct basins on the likelihood of the whole cloud; the best, when it improves on the
-    // heaviest particle there, takes its place (with its potential on the used points).
+    // The mode on every measurement (`polish_all_points`): descents on the likelihood of the
+    // whole cloud from the best particles of distinct basins of the final set and from the best
+    // of the modes reached before; the best, when it improves on the heaviest particle there,
+    // takes its place (with its potential on the used points).
     let mut polished_best = None;
-    if params.polish_all_points && !final_poses.is_empty() {
-        let all = MeasurementModel::new(model, cloud, view, params.noise_sigma_m, params.inlier_fraction)
-            .with_cap(params.outlier_cap_sigma)
-            .with_point_noise(noise);
+    let evidence_idx = reduce_cloud_indices(cloud, params::EVIDENCE_POINTS);
+    let evidence_points: Vec<Vector3<f64>> = evidence_idx.iter().map(|&i| cloud[i]).collect();
+    let evidence_noise: Option<Vec<PointNoise>> = noise.map(|n| evidence_idx.iter().map(|&i| n[i]).collect());
+    let cap = params.outlier_cap_sigma.or((params.evidence_cap_sigma > 0.0).then_some(params.evidence_cap_sigma));
+    let all = params.polish_all_points.then(|| {
+        MeasurementModel::new(model, &evidence_points, view, params.noise_sigma_m, params.inlier_fraction)
+            .with_cap(cap)
+            .with_point_noise(evidence_noise.as_deref())
+    });
+    let evidence = all.as_ref().unwrap_or(&final_model);
+    let mut reached: Vec<Mode> = reached
+        .par_iter()
+        .map(|x| Mode { pose: *x, potential: evidence.potential(x, &mut Scratch::default()) })
+        .collect();
+    reached.sort_by(|a, b| a.potential.total_cmp(&b.potential));
+    if let (Some(all), false) = (&all, final_poses.is_empty()) {
         let best = (0..potentials.len()).min_by(|&a, &b| potentials[a].total_cmp(&potentials[b])).unwrap_or(0);
-        let starts = super::refine::distinct_starts(&final_poses, &potentials, POLISH_STARTS);
-        let polished: Vec<(Pose, f64)> = starts
+        let mut starts: Vec<Pose> = super::refine::distinct_starts(&final_poses, &potentials, POLISH_STARTS)
+            .into_iter()
+            .map(|i| final_poses[i])
+            .collect();
+        starts.extend(reached.iter().take(POLISH_STARTS).map(|m| m.pose));
+        let starts = super::refine::distinct_poses(&starts, 1e-3, 1f64.to_radians());
+        let polished: Vec<Mode> = starts
             .par_iter()
-            .map(|&i| {
-                let u = all.potential(&final_poses[i], &mut Scratch::default());
-                super::refine::refine_mode(&all, model, cloud, view, &final_poses[i], u)
+            .map(|x| {
+                let u = all.potential(x, &mut Scratch::default());
+                let (pose, potential) = super::refine::refine_mode(all, model, &evidence_points, view, x, u);
+                Mode { pose, potential }
             })
             .collect();
         let u_best = all.potential(&final_poses[best], &mut Scratch::default());
-        if let Some(&(x, u)) = polished.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
-            if u < u_best {
-                final_poses[best] = x;
-                potentials[best] = final_model.potential(&x, &mut Scratch::default());
+        if let Some(m) = polished.iter().min_by(|a, b| a.potential.total_cmp(&b.potential)) {
+            if m.potential < u_best {
+                final_poses[best] = m.pose;
+                potentials[best] = final_model.potential(&m.pose, &mut Scratch::default());
                 polished_best = Some(best);
             }
         }
+        reached.extend(polished);
     }
     let weights = normalised_weights(&potentials, 1.0);
     let particles: Vec<Particle> = final_poses
@@ -779,11 +863,25 @@ fn run_with(
     });
     let mut scratch = Scratch::default();
     final_model.terms(&particles[most_likely].pose, &mut scratch);
+    let ml = particles[most_likely].pose;
+    reached.push(Mode { pose: ml, potential: evidence.potential(&ml, &mut Scratch::default()) });
+    reached.sort_by(|a, b| a.potential.total_cmp(&b.potential));
+    // The most likely pose first, then each distinct mode once (1 mm and 1° apart).
+    let mut modes: Vec<Mode> = Vec::with_capacity(reached.len());
+    for m in std::iter::once(*reached.iter().find(|m| m.pose == ml).unwrap_or(&reached[0])).chain(reached) {
+        if modes.iter().all(|q| {
+            (m.pose.translation.vector - q.pose.translation.vector).norm() > 1e-3
+                || m.pose.rotation.angle_to(&q.pose.rotation) > 1f64.to_radians()
+        }) {
+            modes.push(m);
+        }
+    }
     Ok(Estimate {
         noise: match noise {
             Some(n) => NoiseModel::PerPoint { points: n.len(), schedule_sigma_m: params.noise_sigma_m[0] },
             None => NoiseModel::Common { sigma_m: params.noise_sigma_m },
         },
+        modes,
         particles,
         most_likely,
         most_likely_terms: scratch.terms,

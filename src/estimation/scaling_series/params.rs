@@ -65,22 +65,35 @@ pub struct ScalingSeriesParams {
     /// at every radius and reaches T = 1 at the resolution σ asks for (see the module docs).
     /// Off: the paper's fixed schedule whatever σ.
     pub noise_schedule: bool,
-    /// Polish the most likely particle on every measurement of the cloud: Gauss–Newton descent
-    /// on the final likelihood over all N points (not only the `max_points` the particles are
-    /// weighed with), from the best particles of distinct basins; the best result becomes the
-    /// most likely pose when it explains the whole cloud better. A dense cloud's mode is then
-    /// as precise as its points allow, while the particle set keeps the conservative spread of
-    /// the reduced cloud. Off by default until the bundled scenes' results are re-measured with
-    /// it (docs/heldout.md gives its effect on the held-out set).
+    /// Polish the most likely particle on every measurement of the cloud (up to
+    /// [`EVIDENCE_POINTS`], farthest-point reduced beyond): Gauss–Newton descent on the evidence
+    /// likelihood (`evidence_cap_sigma`) over those points (not only the `max_points` the
+    /// particles are weighed with), from the best particles of distinct basins of the final set
+    /// and from the best modes the search reached; the best result becomes the most likely pose
+    /// when it explains the cloud better. A dense cloud's mode is then as precise as its points
+    /// allow, while the particle set keeps the conservative spread of the reduced cloud.
     pub polish_all_points: bool,
-    /// Starts of the global check before the final cover: the search's best centre turned about
-    /// the cloud's barycentre by the 24 rotations of a cube (flips and quarter turns) and, beyond
-    /// 24, by random rotations; each is descended to a mode of the final likelihood, and the modes
-    /// that can carry weight join the final cover, so that a basin the search never visited still
-    /// gets its weight at T = 1. 0 (the default until the bundled scenes' results are
-    /// re-measured with it; docs/heldout.md gives its effect on the held-out set): off.
+    /// The evidence likelihood that chooses the most likely pose among the modes reached and
+    /// polishes it (with `polish_all_points`): every measurement counts, its term capped at this
+    /// many σ, squared — a truncated quadratic. The search itself keeps the trimming, whose
+    /// landscape it can follow from far off; the trimming drops a fifth of the points for free
+    /// under every hypothesis, so a wrong basin that explains four fifths of the cloud can beat
+    /// the truth on it, which the capped terms do not allow. Chosen on the tuning set (2.5, 3.5,
+    /// 5 and 8: 38, 37, 36 and 45 search misses of 160). 0: the search's own likelihood.
+    /// Ignored with `outlier_cap_sigma`, whose cap then serves both.
+    pub evidence_cap_sigma: f64,
+    /// Starts of the global check before the final cover: the search's best centre turned by
+    /// the 24 rotations of a cube (flips and quarter turns) about the object's own centre and,
+    /// from the 25th start, about the cloud's barycentre, then (beyond 48) by random rotations;
+    /// each is descended to a mode of the final likelihood, and the modes that can carry weight
+    /// join the final cover, so that a basin the search never visited still gets its weight at
+    /// T = 1 and a chance to be the most likely pose. 0: off.
     pub global_starts: usize,
 }
+
+/// The most measurements the polish on every point and the evidence likelihood weigh; larger
+/// clouds are reduced to these by farthest-point sampling.
+pub const EVIDENCE_POINTS: usize = 10_000;
 
 /// The smallest noise standard deviation accepted (m): 1 µm.
 pub const MIN_SIGMA_M: f64 = 1e-6;
@@ -109,8 +122,9 @@ impl Default for ScalingSeriesParams {
             refine_mode: None,
             initial_position: None,
             noise_schedule: true,
-            polish_all_points: false,
-            global_starts: 0,
+            polish_all_points: true,
+            evidence_cap_sigma: 5.0,
+            global_starts: 48,
         }
     }
 }
@@ -129,6 +143,17 @@ impl ScalingSeriesParams {
         in_range_open_low("filter.inlier_fraction", self.inlier_fraction, 0.0, 1.0)?;
         if let Some(c) = self.outlier_cap_sigma {
             in_range_open_low("filter.outlier_cap_sigma", c, 0.0, 100.0)?;
+        }
+        if self.evidence_cap_sigma != 0.0 {
+            crate::params::in_range("filter.evidence_cap_sigma", self.evidence_cap_sigma, 1.0, 100.0).map_err(
+                |_| {
+                    ParamError::new(
+                        "filter.evidence_cap_sigma",
+                        crate::params::number(self.evidence_cap_sigma),
+                        "0 (the search's own likelihood) or a number in [1, 100]",
+                    )
+                },
+            )?;
         }
         crate::params::in_range("filter.distance_tolerance", self.distance_tolerance, 0.0, 1.0)?;
         count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;

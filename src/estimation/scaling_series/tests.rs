@@ -159,9 +159,13 @@ fn the_global_check_finds_basins_the_search_never_visited() {
         particles_per_neighbourhood: 4,
         noise_sigma_m: [0.001; 3],
         noise_schedule: false,
+        global_starts: 0,
+        polish_all_points: false,
+        evidence_cap_sigma: 0.0,
         ..Default::default()
     };
-    let with = ScalingSeriesParams { global_starts: 48, polish_all_points: true, ..thin.clone() };
+    let with =
+        ScalingSeriesParams { global_starts: 48, polish_all_points: true, evidence_cap_sigma: 5.0, ..thin.clone() };
     let (mut found, mut found_without) = (0, 0);
     for seed in 0..20u64 {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
