@@ -159,3 +159,33 @@ fn posegrasp_heldout_runs_a_sample_and_reports_every_case() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--cases 0"));
 }
+
+/// The search additions on the tuning set's first 24 cases, each point's own noise: the evidence
+/// likelihood, the polish on every point and the global check (the defaults) against the search
+/// alone. Measured when they were made the defaults: 6 search misses and 1 confident wrong
+/// answer against 15 and 6.
+#[test]
+fn the_evidence_and_the_global_check_find_fits_the_search_alone_misses() {
+    let dir = common::temp_dir("heldout_tuning_sample");
+    let before = dir.as_path().join("before.toml");
+    std::fs::write(&before, "[filter]\npolish_all_points = false\nevidence_cap_sigma = 0.0\nglobal_starts = 0\n")
+        .unwrap();
+    let run = |params: Option<&std::path::Path>, sub: &str| {
+        let out_dir = dir.as_path().join(sub);
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_posegrasp"));
+        cmd.args(["heldout", "--set", "tuning", "--point-noise", "--cases", "24", "--out"]).arg(&out_dir);
+        if let Some(p) = params {
+            cmd.arg("--params").arg(p);
+        }
+        let out = cmd.output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap()).unwrap();
+        (summary[0]["search_misses"].as_u64().unwrap(), summary[0]["confident_wrong"].as_u64().unwrap())
+    };
+    let (misses, wrong) = run(None, "defaults");
+    let (misses_before, wrong_before) = run(Some(&before), "before");
+    eprintln!("tuning 24: misses {misses} (search alone {misses_before}), grasp > 1 cm {wrong} ({wrong_before})");
+    assert!(misses <= 8 && misses + 5 <= misses_before, "misses {misses}, search alone {misses_before}");
+    assert!(wrong <= 2 && wrong < wrong_before, "confident wrong {wrong}, search alone {wrong_before}");
+}
