@@ -208,7 +208,7 @@ pub(crate) fn read_params(path: Option<&Path>) -> Result<ParamsFile> {
     match path {
         Some(p) => {
             let text = std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?;
-            toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))
+            posegrasp::params::parse_toml_with_preset(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))
         }
         None => Ok(ParamsFile::default()),
     }

@@ -66,9 +66,76 @@ pub fn finite_vec(field: &str, v: &[f64]) -> Result<(), ParamError> {
     }
 }
 
+/// The named presets a scene or parameter file may ask for with `preset = "…"` at its top.
+pub const PRESETS: [&str; 1] = ["paper"];
+
+/// Parses a scene or parameter file, applying its `preset` first: `preset = "paper"` gives the
+/// `[filter]` fields the file does not set the paper's values
+/// ([`crate::estimation::ScalingSeriesParams::paper`]: σ = 5 mm, 80 % trimming, its fixed
+/// schedule, no evidence likelihood, polish or global check), so that the paper's claims can be
+/// reproduced beside the defaults. Without a preset the file is read as it is.
+pub fn parse_toml_with_preset<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    let mut table: toml::Table = match text.parse() {
+        Ok(t) => t,
+        Err(e) => return Err(e.to_string()),
+    };
+    let Some(preset) = table.remove("preset") else {
+        return toml::from_str(text).map_err(|e| e.to_string());
+    };
+    let base = match preset.as_str() {
+        Some("paper") => crate::estimation::ScalingSeriesParams::paper(),
+        _ => {
+            return Err(format!(
+                "preset = {preset}: must be one of {}",
+                PRESETS.iter().map(|p| format!("\"{p}\"")).collect::<Vec<_>>().join(", ")
+            ))
+        }
+    };
+    let toml::Value::Table(base) = toml::Value::try_from(base).map_err(|e| e.to_string())? else {
+        unreachable!("the filter's parameters serialise to a table")
+    };
+    let filter = table.entry("filter").or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    let toml::Value::Table(filter) = filter else {
+        return Err("filter: must be a table ([filter])".into());
+    };
+    for (k, v) in base {
+        filter.entry(k).or_insert(v);
+    }
+    toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| e.to_string())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[derive(serde::Deserialize, Debug)]
+    #[serde(deny_unknown_fields)]
+    struct File {
+        #[serde(default)]
+        filter: crate::estimation::ScalingSeriesParams,
+        #[serde(default)]
+        other: Option<i64>,
+    }
+
+    #[test]
+    fn the_paper_preset_fills_the_fields_a_file_does_not_set() {
+        use crate::estimation::ScalingSeriesParams;
+        let plain: File = parse_toml_with_preset("other = 3\n[filter]\niterations = 30\n").unwrap();
+        assert_eq!(plain.filter, ScalingSeriesParams { iterations: 30, ..Default::default() });
+        let paper: File = parse_toml_with_preset("preset = \"paper\"\nother = 3\n").unwrap();
+        assert_eq!(paper.filter, ScalingSeriesParams::paper());
+        assert_ne!(paper.filter, ScalingSeriesParams::default());
+        assert_eq!((paper.filter.global_starts, paper.filter.evidence_cap_sigma), (0, 0.0));
+        assert!(!paper.filter.polish_all_points && !paper.filter.noise_schedule);
+        assert_eq!(paper.other, Some(3));
+        // What the file sets wins over the preset.
+        let mixed: File = parse_toml_with_preset("preset = \"paper\"\n[filter]\nglobal_starts = 24\n").unwrap();
+        assert_eq!(mixed.filter, ScalingSeriesParams { global_starts: 24, ..ScalingSeriesParams::paper() });
+        let e = parse_toml_with_preset::<File>("preset = \"papr\"\n").unwrap_err();
+        assert!(e.contains("preset = \"papr\"") && e.contains("\"paper\""), "{e}");
+        let e = parse_toml_with_preset::<File>("preset = \"paper\"\n[filter]\nbogus = 1\n").unwrap_err();
+        assert!(e.contains("bogus"), "{e}");
+    }
 
     #[test]
     fn a_huge_or_tiny_value_is_shown_in_exponent_form_and_an_ordinary_one_as_written() {

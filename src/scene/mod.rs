@@ -345,8 +345,8 @@ impl Scene {
     /// before the scene's own `robot.package_path`.
     pub fn load_with_packages(path: &Path, package_path: &[PathBuf]) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.into(), source })?;
-        let mut file: SceneFile =
-            toml::from_str(&text).map_err(|e| SceneError::Parse { path: path.into(), message: e.to_string() })?;
+        let mut file: SceneFile = crate::params::parse_toml_with_preset(&text)
+            .map_err(|message| SceneError::Parse { path: path.into(), message })?;
         let cwd = std::env::current_dir().unwrap_or_default();
         let extra = package_path.iter().map(|p| cwd.join(p).to_string_lossy().into_owned());
         file.robot.package_path = extra.chain(file.robot.package_path).collect();

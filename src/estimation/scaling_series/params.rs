@@ -130,6 +130,19 @@ impl Default for ScalingSeriesParams {
 }
 
 impl ScalingSeriesParams {
+    /// The paper's filter (`preset = "paper"`): σ = 5 mm, 80 % trimming and the fixed schedule
+    /// of Appendix A, without the additions made since (the noise-tied schedule, the evidence
+    /// likelihood, the polish on every point, the global check).
+    pub fn paper() -> Self {
+        Self {
+            noise_schedule: false,
+            polish_all_points: false,
+            evidence_cap_sigma: 0.0,
+            global_starts: 0,
+            ..Self::default()
+        }
+    }
+
     pub fn validate(&self) -> Result<(), ParamError> {
         count_in_range("filter.iterations", self.iterations, 1, 1000)?;
         count_in_range("filter.particles_per_neighbourhood", self.particles_per_neighbourhood, 1, 10_000)?;
