@@ -73,7 +73,8 @@ pub struct AnalysisParams {
     pub max_fit_ratio: f64,
     /// Competing modes: a mode the search reached that no symmetry relates to the most likely
     /// pose, whose potential exceeds the most likely pose's by less than this (ΔU = 2·Δ ln L; the
-    /// default 2·ln 100 is a likelihood ratio of 1 : 100), makes the estimate ambiguous.
+    /// default 2·ln 100 is a likelihood ratio of 1 : 100), makes the estimate ambiguous. At most
+    /// 2·ln 1000 (13.8): modes farther than that are not listed.
     pub competing_mode_margin: f64,
 }
 
@@ -115,7 +116,7 @@ impl AnalysisParams {
                 "a finite number in [1, 1000000]",
             ));
         }
-        in_range("analysis.competing_mode_margin", self.competing_mode_margin, 0.0, 1e6)?;
+        in_range("analysis.competing_mode_margin", self.competing_mode_margin, 0.0, LISTED_MODE_RANGE)?;
         Ok(())
     }
 }
@@ -141,6 +142,8 @@ pub struct CompetingMode {
     pub distance_m: f64,
     pub angle_deg: f64,
 }
+
+/// One cluster of the neighbourhood graph.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Cluster {
     /// Indices of its particles.

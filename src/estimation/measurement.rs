@@ -22,7 +22,7 @@
 //! from the Mahalanobis-closest one: a stereo point displaced along its ray past a silhouette is
 //! closest, Euclidean, to a face across the edge, in a direction where its noise is small. With a
 //! viewpoint, the surface point on the ray from the viewpoint through the measurement is a second
-//! candidate, its full term (d − y)ᵀCᵢ⁻¹(d − y) — an upper bound of the exact Mahalanobis
+//! candidate (meshes; the primitives' shapes cast no rays), its full term (d − y)ᵀCᵢ⁻¹(d − y) — an upper bound of the exact Mahalanobis
 //! distance to the surface, since y lies on it; the smaller of the two counts. (On the tuning set's stereo clouds, at the true pose, the closest-point term
 //! alone exceeded the exact distance to the visible surface by more than 4 on 5–10 % of the
 //! points; with the ray candidate on none.)

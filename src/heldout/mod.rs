@@ -500,8 +500,9 @@ pub struct CaseResult {
     pub competing_gap: f64,
     pub competing_error_m: f64,
     pub competing_error_deg: f64,
-    /// The filter's own potential (its likelihood on the whole cloud) at the truth minus at the
-    /// most likely pose: negative when the search missed the filter's own best fit, positive when
+    /// The filter's own potential at the truth minus at the most likely pose, on the likelihood
+    /// it chose that pose on (the evidence with `polish_all_points`, else the search's own; the
+    /// whole cloud): negative when the search missed the filter's own best fit, positive when
     /// the filter's likelihood prefers a pose the reference model does not.
     pub own_potential_gap: f64,
     pub wall_ms: f64,
@@ -592,6 +593,11 @@ pub fn evaluate(
             r.confident_wrong = r.decision == Decision::Grasp && (e > 0.01 || r.error_deg > 10.0);
             r.fit_ratio = an.verdict.fit.map_or(f64::NAN, |f| f.ratio);
             let noise: Option<Vec<PointNoise>> = covariance.map(|c| c.iter().map(|m| PointNoise::new(*m)).collect());
+            // The likelihood the filter chose its most likely pose on: the evidence with the
+            // polish on every point, else the search's own (on the whole cloud).
+            let cap = filter
+                .outlier_cap_sigma
+                .or((filter.polish_all_points && filter.evidence_cap_sigma > 0.0).then_some(filter.evidence_cap_sigma));
             let own = MeasurementModel::new(
                 &case.model,
                 &case.cloud,
@@ -599,7 +605,7 @@ pub fn evaluate(
                 filter.noise_sigma_m,
                 filter.inlier_fraction,
             )
-            .with_cap(filter.outlier_cap_sigma)
+            .with_cap(cap)
             .with_point_noise(noise.as_deref());
             let mut scratch = Scratch::default();
             r.own_potential_gap = own.potential(&case.truth, &mut scratch) - own.potential(&ml, &mut scratch);

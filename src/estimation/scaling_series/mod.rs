@@ -81,7 +81,8 @@
 //! *Each point's noise along its viewing ray.* A sensor's point is long along the ray from the
 //! viewpoint through it; where its Euclidean closest surface point lies across an edge, the
 //! surface point on that ray explains it better, and the smaller of the two Mahalanobis terms
-//! counts (see [`super::measurement`]).
+//! counts (see [`super::measurement`]; meshes only: the primitives' faces are handled exactly
+//! by the closest-point term's plane inside a face, and their ray casts are not implemented).
 //!
 //! *Global check* (our addition, `global_starts`, 48 by default). Before the final cover, the
 //! best centre is turned by the 24 rotations of a cube about the object's own centre (a one-sided
@@ -203,8 +204,9 @@ pub struct Estimate {
     /// Final weighted particle set.
     pub particles: Vec<Particle>,
     /// Index of the most likely pose: with `polish_all_points`, the best of the polished modes
-    /// on the evidence (every point), which need not be the heaviest particle (the weights are
-    /// those of the reduced cloud); otherwise the heaviest particle.
+    /// on the evidence (every point) when it improves on the heaviest particle there — it need
+    /// not be the heaviest (the weights are those of the reduced cloud); otherwise the heaviest
+    /// particle.
     pub most_likely: usize,
     /// The measurements actually used (after farthest-point reduction).
     pub points_used: Vec<Vector3<f64>>,
@@ -718,9 +720,8 @@ fn run_with(
     let mut reached: Vec<Pose> = Vec::new();
     if params.global_starts > 0 && !centres.is_empty() {
         // Basins the search may never have visited (`global_starts`): the best centre turned
-        // about the cloud's barycentre by the 24 rotations of the cube and by random rotations,
-        // each descended to a mode of the final likelihood; the modes that can carry weight at
-        // T = 1 join the last centres.
+        // by the cube's 24 rotations (see below), each descended to a mode of the final
+        // likelihood; the modes that can carry weight at T = 1 join the last centres.
         let us: Vec<f64> = centres.par_iter().map(|x| final_model.potential(x, &mut Scratch::default())).collect();
         let ib = (0..us.len()).min_by(|&a, &b| us[a].total_cmp(&us[b])).unwrap_or(0);
         // The cube's turns about the object's own principal axes and centre (a one-sided
@@ -807,7 +808,8 @@ fn run_with(
     // of the modes reached before; the best, when it improves on the heaviest particle there,
     // takes its place (with its potential on the used points).
     let mut polished_best = None;
-    let evidence_idx = reduce_cloud_indices(cloud, params::EVIDENCE_POINTS);
+    let evidence_idx =
+        if params.polish_all_points { reduce_cloud_indices(cloud, params::EVIDENCE_POINTS) } else { Vec::new() };
     let evidence_points: Vec<Vector3<f64>> = evidence_idx.iter().map(|&i| cloud[i]).collect();
     let evidence_noise: Option<Vec<PointNoise>> = noise.map(|n| evidence_idx.iter().map(|&i| n[i]).collect());
     let cap = params.outlier_cap_sigma.or((params.evidence_cap_sigma > 0.0).then_some(params.evidence_cap_sigma));

@@ -131,8 +131,10 @@ impl Default for ScalingSeriesParams {
 
 impl ScalingSeriesParams {
     /// The paper's filter (`preset = "paper"`): σ = 5 mm, 80 % trimming and the fixed schedule
-    /// of Appendix A, without the additions made since (the noise-tied schedule, the evidence
-    /// likelihood, the polish on every point, the global check).
+    /// of Appendix A, without the noise-tied schedule, the evidence likelihood, the polish on
+    /// every point and the global check. The cost controls that the bundled scenes' claims were
+    /// measured with stay (`max_points`, `search_points`, `distance_tolerance`,
+    /// `hold_when_scattered`).
     pub fn paper() -> Self {
         Self {
             noise_schedule: false,
