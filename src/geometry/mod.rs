@@ -128,33 +128,28 @@ impl Shape {
 
     /// Half the diagonal of the model's bounding box: its size wherever its frame's origin lies.
     pub fn extent_radius(&self) -> f64 {
-        match self {
-            Shape::Mesh(m) if !m.vertices.is_empty() => {
-                let (lo, hi) = m
-                    .vertices
-                    .iter()
-                    .fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
-                        (lo.inf(v), hi.sup(v))
-                    });
-                0.5 * (hi - lo).norm()
-            }
-            _ => self.bounding_radius(),
+        match self.vertex_bounds() {
+            Some((lo, hi)) => 0.5 * (hi - lo).norm(),
+            None => self.bounding_radius(),
         }
     }
 
     /// Centre of the model's bounding box (model frame; the origin for the primitives).
     pub fn box_centre(&self) -> Vector3<f64> {
+        self.vertex_bounds().map_or_else(Vector3::zeros, |(lo, hi)| 0.5 * (hi + lo))
+    }
+
+    /// A mesh's smallest and largest vertex coordinates (every vertex); `None` for the primitives.
+    fn vertex_bounds(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
         match self {
-            Shape::Mesh(m) if !m.vertices.is_empty() => {
-                let (lo, hi) = m
-                    .vertices
+            Shape::Mesh(m) if !m.vertices.is_empty() => Some(
+                m.vertices
                     .iter()
                     .fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
                         (lo.inf(v), hi.sup(v))
-                    });
-                0.5 * (hi + lo)
-            }
-            _ => Vector3::zeros(),
+                    }),
+            ),
+            _ => None,
         }
     }
 

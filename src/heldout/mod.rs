@@ -595,9 +595,7 @@ pub fn evaluate(
             let noise: Option<Vec<PointNoise>> = covariance.map(|c| c.iter().map(|m| PointNoise::new(*m)).collect());
             // The likelihood the filter chose its most likely pose on: the evidence with the
             // polish on every point, else the search's own (on the whole cloud).
-            let cap = filter
-                .outlier_cap_sigma
-                .or((filter.polish_all_points && filter.evidence_cap_sigma > 0.0).then_some(filter.evidence_cap_sigma));
+            let cap = if filter.polish_all_points { filter.evidence_cap() } else { filter.outlier_cap_sigma };
             let own = MeasurementModel::new(
                 &case.model,
                 &case.cloud,

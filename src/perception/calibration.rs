@@ -312,24 +312,7 @@ impl StereoCalibration {
     /// points (the world when the calibration has the left camera's pose, else the left optical
     /// frame). Long along the viewing ray: the depth's σ grows as z²·σ/(f·b).
     pub fn triangulation_covariance(&self, pl: &Point2<f64>, pr: &Point2<f64>, sigma_px: f64) -> Matrix3<f64> {
-        let h = 0.01;
-        let mut j = nalgebra::Matrix3x4::zeros();
-        for k in 0..4 {
-            let at = |s: f64| {
-                let (mut a, mut b) = (*pl, *pr);
-                match k {
-                    0 => a.x += s,
-                    1 => a.y += s,
-                    2 => b.x += s,
-                    _ => b.y += s,
-                }
-                self.triangulate(&a, &b).map(|t| t.0)
-            };
-            if let (Some(p), Some(m)) = (at(h), at(-h)) {
-                j.set_column(k, &((p - m) / (2.0 * h)));
-            }
-        }
-        let c = j * j.transpose() * (sigma_px * sigma_px);
+        let c = super::camera::pixel_noise_covariance(pl, pr, sigma_px, |a, b| self.triangulate(a, b).map(|t| t.0));
         match &self.world_from_left {
             Some(w) => {
                 let r = w.rotation.to_rotation_matrix().into_inner();

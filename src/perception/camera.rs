@@ -103,25 +103,37 @@ impl StereoRig {
     /// J·Jᵀ·σ² with J the triangulation's Jacobian by central differences (0.01 px). Long along
     /// the viewing ray: the depth's σ ≈ z²·√2·σ/(f·b), the lateral one ≈ z·σ/(√2·f).
     pub fn triangulation_covariance(&self, pl: &Point2<f64>, pr: &Point2<f64>, sigma_px: f64) -> Matrix3<f64> {
-        let h = 0.01;
-        let mut j = nalgebra::Matrix3x4::zeros();
-        for k in 0..4 {
-            let shift = |s: f64| {
-                let (mut a, mut b) = (*pl, *pr);
-                match k {
-                    0 => a.x += s,
-                    1 => a.y += s,
-                    2 => b.x += s,
-                    _ => b.y += s,
-                }
-                self.triangulate(&a, &b)
-            };
-            if let (Some(p), Some(m)) = (shift(h), shift(-h)) {
-                j.set_column(k, &((p - m) / (2.0 * h)));
-            }
-        }
-        j * j.transpose() * (sigma_px * sigma_px)
+        pixel_noise_covariance(pl, pr, sigma_px, |a, b| self.triangulate(a, b))
     }
+}
+
+/// J·Jᵀ·σ² for the point `triangulate` makes of the pixel pair (`pl`, `pr`) when each of the
+/// four pixel coordinates carries independent noise of `sigma_px`, J by central differences
+/// (0.01 px); a column stays 0 where a shifted pair does not triangulate.
+pub(crate) fn pixel_noise_covariance(
+    pl: &Point2<f64>,
+    pr: &Point2<f64>,
+    sigma_px: f64,
+    triangulate: impl Fn(&Point2<f64>, &Point2<f64>) -> Option<Vector3<f64>>,
+) -> Matrix3<f64> {
+    let h = 0.01;
+    let mut j = nalgebra::Matrix3x4::zeros();
+    for k in 0..4 {
+        let shift = |s: f64| {
+            let (mut a, mut b) = (*pl, *pr);
+            match k {
+                0 => a.x += s,
+                1 => a.y += s,
+                2 => b.x += s,
+                _ => b.y += s,
+            }
+            triangulate(&a, &b)
+        };
+        if let (Some(p), Some(m)) = (shift(h), shift(-h)) {
+            j.set_column(k, &((p - m) / (2.0 * h)));
+        }
+    }
+    j * j.transpose() * (sigma_px * sigma_px)
 }
 
 /// The midpoint of the shortest segment between the rays o₁ + s·d₁ and o₂ + t·d₂ (unit

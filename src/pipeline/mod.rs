@@ -14,8 +14,7 @@ pub use graph::{CloudArtifact, RunState, Stage};
 use crate::analysis::{analyse, pose_error, Analysis, AnalysisParams, Cluster, Verdict};
 use crate::estimation::icp::barycentre_guess;
 use crate::estimation::{
-    icp, scaling_series, Estimate, EstimationError, IcpParams, IcpResult, IcpVariant, IterationStats,
-    ScalingSeriesParams,
+    icp, Estimate, EstimationError, IcpParams, IcpResult, IcpVariant, IterationStats, ScalingSeriesParams,
 };
 use crate::geometry::{cloud_io, mesh_io::FileError, ObjectModel};
 use crate::math::{derive_seed, Pose};
@@ -151,10 +150,7 @@ pub fn estimate_and_analyse(
     seed: u64,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
 ) -> Result<(Estimate, Analysis), PipelineError> {
-    analysis.validate()?;
-    let est = scaling_series(cloud, model, viewpoint, filter, derive_seed(seed, stage_seed::FILTER, 0), progress)?;
-    let an = analyse_estimate(&est, cloud, model, filter, analysis)?;
-    Ok((est, an))
+    estimate_and_analyse_with_noise(cloud, None, model, viewpoint, filter, analysis, seed, progress)
 }
 
 /// [`estimate_and_analyse`] with each point's own noise covariance (world frame, m²).

@@ -408,6 +408,24 @@ fn normalised_weights(potentials: &[f64], temperature: f64) -> Vec<f64> {
     w
 }
 
+/// Each start descended to a mode of `mm`'s likelihood on `points` ([`super::refine::refine_mode`]),
+/// in parallel, in the starts' order.
+fn descend_all(
+    mm: &MeasurementModel,
+    model: &ObjectModel,
+    points: &[Vector3<f64>],
+    view: Option<Vector3<f64>>,
+    starts: &[Pose],
+) -> Vec<(Pose, f64)> {
+    starts
+        .par_iter()
+        .map(|x| {
+            let u = mm.potential(x, &mut Scratch::default());
+            super::refine::refine_mode(mm, model, points, view, x, u)
+        })
+        .collect()
+}
+
 /// The model's bounding-box centre and principal axes (model frame; the primitives' own axes):
 /// the frame the global check turns the object in.
 fn model_frame(model: &ObjectModel) -> (Vector3<f64>, UnitQuaternion<f64>) {
@@ -748,13 +766,7 @@ fn run_with(
             )
             .take(params.global_starts)
             .collect();
-        let modes: Vec<(Pose, f64)> = starts
-            .par_iter()
-            .map(|x| {
-                let u = final_model.potential(x, &mut Scratch::default());
-                super::refine::refine_mode(&final_model, model, &points, view, x, u)
-            })
-            .collect();
+        let modes = descend_all(&final_model, model, &points, view, &starts);
         let kept: Vec<Pose> = modes.iter().filter(|m| m.1 <= us[ib] + MODE_POTENTIAL_RANGE).map(|m| m.0).collect();
         reached.extend(modes.iter().map(|m| m.0));
         centres.extend(super::refine::distinct_poses(&kept, 1e-3, 1f64.to_radians()));
@@ -767,13 +779,7 @@ fn run_with(
         // last centres, so that the final cover holds every basin the search visited, weighed at
         // T = 1.
         let starts = super::refine::distinct_poses(&iteration_bests, 0.005, 5f64.to_radians());
-        let modes: Vec<(Pose, f64)> = starts
-            .par_iter()
-            .map(|x| {
-                let u = final_model.potential(x, &mut Scratch::default());
-                super::refine::refine_mode(&final_model, model, &points, view, x, u)
-            })
-            .collect();
+        let modes = descend_all(&final_model, model, &points, view, &starts);
         // Only modes that can carry weight at T = 1: within 2·ln(1000) of the best potential
         // (a likelihood ratio above 1/1000).
         let u_best = modes.iter().map(|m| m.1).fold(f64::INFINITY, f64::min);
@@ -812,10 +818,9 @@ fn run_with(
         if params.polish_all_points { reduce_cloud_indices(cloud, params::EVIDENCE_POINTS) } else { Vec::new() };
     let evidence_points: Vec<Vector3<f64>> = evidence_idx.iter().map(|&i| cloud[i]).collect();
     let evidence_noise: Option<Vec<PointNoise>> = noise.map(|n| evidence_idx.iter().map(|&i| n[i]).collect());
-    let cap = params.outlier_cap_sigma.or((params.evidence_cap_sigma > 0.0).then_some(params.evidence_cap_sigma));
     let all = params.polish_all_points.then(|| {
         MeasurementModel::new(model, &evidence_points, view, params.noise_sigma_m, params.inlier_fraction)
-            .with_cap(cap)
+            .with_cap(params.evidence_cap())
             .with_point_noise(evidence_noise.as_deref())
     });
     let evidence = all.as_ref().unwrap_or(&final_model);
@@ -832,13 +837,9 @@ fn run_with(
             .collect();
         starts.extend(reached.iter().take(POLISH_STARTS).map(|m| m.pose));
         let starts = super::refine::distinct_poses(&starts, 1e-3, 1f64.to_radians());
-        let polished: Vec<Mode> = starts
-            .par_iter()
-            .map(|x| {
-                let u = all.potential(x, &mut Scratch::default());
-                let (pose, potential) = super::refine::refine_mode(all, model, &evidence_points, view, x, u);
-                Mode { pose, potential }
-            })
+        let polished: Vec<Mode> = descend_all(all, model, &evidence_points, view, &starts)
+            .into_iter()
+            .map(|(pose, potential)| Mode { pose, potential })
             .collect();
         let u_best = all.potential(&final_poses[best], &mut Scratch::default());
         if let Some(m) = polished.iter().min_by(|a, b| a.potential.total_cmp(&b.potential)) {

@@ -189,6 +189,13 @@ impl ScalingSeriesParams {
         Ok(())
     }
 
+    /// The cap (σ units) of the evidence likelihood's terms: `outlier_cap_sigma` when set (it
+    /// then serves the search and the evidence), else `evidence_cap_sigma` (`None` for 0: the
+    /// search's own trimmed likelihood).
+    pub fn evidence_cap(&self) -> Option<f64> {
+        self.outlier_cap_sigma.or((self.evidence_cap_sigma > 0.0).then_some(self.evidence_cap_sigma))
+    }
+
     /// Whether the mode search and polish run (`refine_mode`, or its default).
     pub fn refines(&self) -> bool {
         self.refine_mode.unwrap_or(!self.visibility)
