@@ -241,7 +241,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
         if rep.grasp.best.is_none() {
             continue;
         }
-        let runs = if reps <= 3 { 10 } else { 30 };
+        let runs = if reps <= 3 { 10 } else { 100 };
         for hyps in [1usize, 10, 30, 100] {
             if hyps != 30 && name != "box_front" {
                 continue;
@@ -274,6 +274,71 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
                 ..Default::default()
             });
         }
+    }
+    // Reaching with real meshes: the Panda (its published collision meshes) and the 4,512-triangle
+    // mug. The distribution is drawn about the true pose (200 particles, σ 5 mm and 5°), so the
+    // case times the planner, not the estimate.
+    if want("planning panda_mug") {
+        use rand_distr::Distribution;
+        let mut sc = Scene::load(&scenes.join("panda_mug.toml"))?;
+        sc.file.planning.baseline = false;
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let n = rand_distr::Normal::new(0.0, 1.0).expect("valid");
+        let particles: Vec<posegrasp::estimation::Particle> = (0..200)
+            .map(|_| {
+                let dt = Vector3::from_fn(|_, _| 0.005 * n.sample(&mut rng));
+                let dr = Vector3::from_fn(|_, _| 5f64.to_radians() * n.sample(&mut rng));
+                let jitter = nalgebra::Isometry3::new(dt, dr);
+                let mut p = sc.true_pose;
+                p.translation.vector += jitter.translation.vector;
+                p.rotation = jitter.rotation * p.rotation;
+                posegrasp::estimation::Particle { pose: p, weight: 1.0 / 200.0, potential: 0.0 }
+            })
+            .collect();
+        let t = Instant::now();
+        let grasp =
+            posegrasp::grasp::rank_grasps(&sc.grasp_setup, &sc.model, &particles, &sc.true_pose, &sc.file.grasp, 1)?;
+        let rank_ms = t.elapsed().as_secs_f64() * 1e3;
+        eprintln!("grasp ranking panda_mug (distribution about the truth): {rank_ms:.0} ms");
+        rows.push(Row {
+            case: "grasp ranking panda_mug (distribution about the truth)".into(),
+            points: grasp.hypotheses,
+            median_ms: rank_ms,
+            min_ms: rank_ms,
+            particles: grasp.candidates.iter().filter(|c| c.status.is_ok()).count(),
+            ..Default::default()
+        });
+        let params = sc.file.planning.clone();
+        let t = Instant::now();
+        let field = posegrasp::planning::CostField::new(&sc.grasp_setup, &sc.model, &particles, &params.cost)?;
+        eprintln!(
+            "cost field panda_mug: {} hypotheses, built in {:.0} ms",
+            field.hypotheses.len(),
+            t.elapsed().as_secs_f64() * 1e3
+        );
+        let runs = if reps <= 3 { 10 } else { 100 };
+        let mut ts = Vec::new();
+        let mut ok = 0;
+        for seed in 0..runs {
+            let r = posegrasp::planning::plan_ranked(&field, &grasp, &params, seed)?;
+            ok += r.result.success as usize;
+            ts.push(r.result.wall_ms);
+        }
+        ts.sort_by(f64::total_cmp);
+        let (median, p90) = (ts[ts.len() / 2], ts[ts.len() * 9 / 10]);
+        eprintln!(
+            "planning panda_mug (T-RRT, {} hypotheses): median {median:.0} ms, 90th percentile {p90:.0} ms, {ok}/{runs} succeeded",
+            field.hypotheses.len()
+        );
+        rows.push(Row {
+            case: "planning panda_mug (T-RRT), hypotheses in `points`, successes in `particles`".into(),
+            points: field.hypotheses.len(),
+            median_ms: median,
+            min_ms: ts[0],
+            p90_ms: Some(p90),
+            particles: ok,
+            ..Default::default()
+        });
     }
     // Rendering (llvmpipe here): one 1280×720 3-D frame with the robot, 5,000 particle frames and
     // 144 grasp ghosts, read back; and the capture of both 640×480 camera images.

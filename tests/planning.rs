@@ -184,11 +184,11 @@ fn certified_segments_never_cross_a_thin_wall() {
     let params = PlanningParams::default();
     let search = Search::new(&field, &params.search, Algorithm::BiTrrt);
     let (a, b) = (vec![-0.3, 0.0, 0.3], vec![0.3, 0.0, 0.3]);
-    let (ca, cb) = (field.clearance(&search.full(&a), 0.0), field.clearance(&search.full(&b), 0.0));
+    let (ca, cb) = (field.clearance(&search.full(&a), f64::INFINITY), field.clearance(&search.full(&b), f64::INFINITY));
     assert!(ca > 0.1 && cb > 0.1, "both ends are free ({ca}, {cb})");
     assert!(!search.segment_free(&a, ca, &b, cb), "the segment through the wall is not certified");
     let (c, d) = (vec![-0.3, 0.6, 0.3], vec![0.3, 0.6, 0.3]);
-    let (cc, cd) = (field.clearance(&search.full(&c), 0.0), field.clearance(&search.full(&d), 0.0));
+    let (cc, cd) = (field.clearance(&search.full(&c), f64::INFINITY), field.clearance(&search.full(&d), f64::INFINITY));
     assert!(search.segment_free(&c, cc, &d, cd), "past the wall's end the segment is free");
 }
 
@@ -281,5 +281,5 @@ fn the_hand_driven_into_the_chest_is_a_self_collision() {
     let d = field.distances(&r.q);
     assert_eq!(d.own, 0.0, "hand inside the chest, yet {} m apart", d.own);
     assert!(field.cost(&r.q).is_none(), "a self-colliding configuration has no cost");
-    assert_eq!(field.clearance(&r.q, 0.0), 0.0);
+    assert_eq!(field.clearance(&r.q, f64::INFINITY), 0.0);
 }

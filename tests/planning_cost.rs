@@ -91,3 +91,122 @@ fn exact_distances_between_boxes_with_parallel_axes() {
         assert!((d - exact).abs() < 1e-9, "{d} vs {exact}");
     }
 }
+
+/// A closed cup (outer radius `R`, inner `RI`, height `H`, floor `B` thick) of `N`-gon walls,
+/// triangles counter-clockwise from outside.
+fn cup(n: u32) -> posegrasp::geometry::TriMesh {
+    const R: f64 = 0.04;
+    const RI: f64 = 0.035;
+    const H: f64 = 0.09;
+    const B: f64 = 0.005;
+    let mut v = Vec::new();
+    // Rings: outer bottom, outer top, inner top, inner floor; then two centres.
+    for (r, z) in [(R, 0.0), (R, H), (RI, H), (RI, B)] {
+        for k in 0..n {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            v.push(Vector3::new(r * a.cos(), r * a.sin(), z));
+        }
+    }
+    v.push(Vector3::new(0.0, 0.0, 0.0));
+    v.push(Vector3::new(0.0, 0.0, B));
+    let (bottom, floor) = (4 * n, 4 * n + 1);
+    let mut t = Vec::new();
+    let ring = |i: u32, k: u32| i * n + (k % n);
+    for k in 0..n {
+        // Outer wall, rim, inner wall: quads between consecutive rings, facing outward, up, inward.
+        for i in 0..3 {
+            let (a, b, c, d) = (ring(i, k), ring(i, k + 1), ring(i + 1, k + 1), ring(i + 1, k));
+            t.push([a, b, c]);
+            t.push([a, c, d]);
+        }
+        t.push([bottom, ring(0, k + 1), ring(0, k)]);
+        t.push([floor, ring(3, k), ring(3, k + 1)]);
+    }
+    posegrasp::geometry::TriMesh::new(v, t).expect("a valid cup")
+}
+
+/// Distance from a point to the cup's solid: the cross-section in (r, z) is the wall
+/// [RI, R] × [0, H] and the floor [0, R] × [0, B].
+fn cup_distance(p: &Vector3<f64>) -> f64 {
+    let r = p.xy().norm();
+    let rect = |r0: f64, r1: f64, z0: f64, z1: f64| {
+        let dr = (r0 - r).max(r - r1).max(0.0);
+        let dz = (z0 - p.z).max(p.z - z1).max(0.0);
+        dr.hypot(dz)
+    };
+    rect(0.035, 0.04, 0.0, 0.09).min(rect(0.0, 0.04, 0.0, 0.005))
+}
+
+#[test]
+fn a_mesh_object_is_convex_parts_that_bound_the_distance_to_its_surface_from_below() {
+    // Ground truth: the cup's distance in closed form. The parts cover the surface, so distances
+    // to them are never larger than the cup's; they are smaller where a part bridges a concave
+    // corner (3.9 mm at worst, in the cavity's floor–wall corner); the cavity stays open (a probe
+    // inside the cup is not in collision).
+    use parry3d_f64::math::Isometry;
+    use parry3d_f64::shape::SharedShape;
+    use posegrasp::robot::collision::{mesh_parts, shape_distance};
+    use rand::{Rng, SeedableRng};
+    let mesh = cup(96);
+    let parts = mesh_parts(&mesh);
+    let n = parts.as_compound().expect("convex parts").shapes().len();
+    assert!((2..200).contains(&n), "{n} parts");
+    let probe = SharedShape::ball(1e-4);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+    let (mut worst, mut over) = (0.0f64, 0.0f64);
+    for _ in 0..3000 {
+        let p =
+            Vector3::new(rng.random_range(-0.07..0.07), rng.random_range(-0.07..0.07), rng.random_range(-0.03..0.12));
+        let exact = (cup_distance(&p) - 1e-4).max(0.0);
+        if exact <= 0.0 {
+            continue;
+        }
+        let d = shape_distance(&Isometry::translation(p.x, p.y, p.z), &probe, &Isometry::identity(), &parts).unwrap();
+        // The 96-gon lies inside the circle by R(1 − cos(π/96)) ≈ 0.02 mm.
+        over = over.max(d - exact - 0.03e-3);
+        worst = worst.max(exact - d);
+    }
+    assert!(over <= 1e-9, "a part distance exceeds the surface's by {over} m");
+    assert!(worst < 5e-3, "parts stand out of the surface by up to {worst} m");
+    // In the middle of the cavity, 2.5 cm from the inner wall and 4 cm above the floor.
+    let mid = Isometry::translation(0.0, 0.0, 0.045);
+    let d = shape_distance(&mid, &SharedShape::ball(0.01), &Isometry::identity(), &parts).unwrap();
+    assert!(d > 0.015, "the cavity is filled: {d} m from a ball 2.5 cm from the wall");
+    // The same mesh again is the cached decomposition.
+    assert!(std::ptr::eq(mesh_parts(&cup(96)).as_compound().unwrap(), mesh_parts(&mesh).as_compound().unwrap()));
+}
+
+#[test]
+fn a_reduced_hull_holds_the_full_hull_and_stands_out_by_at_most_its_border() {
+    // Ground truth: parry's exact hull of 2,000 points on an ellipsoid (hundreds of vertices).
+    use parry3d_f64::math::{Isometry, Point};
+    use parry3d_f64::shape::{ConvexPolyhedron, SharedShape};
+    use posegrasp::robot::collision::{reduced_hull, shape_distance, HULL_MAX_VERTICES};
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    let pts: Vec<Point<f64>> = (0..2000)
+        .map(|_| {
+            let d = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                .normalize();
+            Point::new(0.1 * d.x, 0.05 * d.y, 0.03 * d.z)
+        })
+        .collect();
+    let full = ConvexPolyhedron::from_convex_hull(&pts).unwrap();
+    assert!(full.points().len() > HULL_MAX_VERTICES);
+    let (reduced, border) = reduced_hull(full.clone());
+    assert!(border > 0.0 && border < 0.01, "border {border} m");
+    for p in full.points() {
+        assert!(reduced.contains_point(&Isometry::identity(), p), "a hull vertex is outside");
+    }
+    let full = SharedShape::new(full);
+    let probe = SharedShape::ball(1e-4);
+    for _ in 0..500 {
+        let c = Vector3::new(rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2));
+        let at = Isometry::translation(c.x, c.y, c.z);
+        let (df, dr) = (
+            shape_distance(&at, &probe, &Isometry::identity(), &full).unwrap(),
+            shape_distance(&at, &probe, &Isometry::identity(), &reduced).unwrap(),
+        );
+        assert!(dr <= df + 1e-9 && dr >= df - border - 1e-9, "{dr} vs {df} (border {border})");
+    }
+}

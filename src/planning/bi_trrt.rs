@@ -223,11 +223,20 @@ impl<'a> Search<'a> {
     /// Whether every configuration on the straight segment a → b is collision-free, given the
     /// clearances at the ends (see the module docs).
     pub fn segment_free(&self, a: &[f64], ca: f64, b: &[f64], cb: f64) -> bool {
-        self.segment_free_with(a, ca, b, cb, &|x: &[f64]| self.field.clearance(&self.full(x), 0.0))
+        self.segment_free_with(a, ca, b, cb, &|x: &[f64], enough| self.field.clearance(&self.full(x), enough))
     }
 
-    /// [`Self::segment_free`] for another clearance function (e.g. the obstacles only).
-    pub fn segment_free_with(&self, a: &[f64], ca: f64, b: &[f64], cb: f64, clear: &dyn Fn(&[f64]) -> f64) -> bool {
+    /// [`Self::segment_free`] for another clearance function (e.g. the obstacles only);
+    /// `clear(x, enough)` may return any lower bound of at least `enough` in place of the exact
+    /// clearance at `x`.
+    pub fn segment_free_with(
+        &self,
+        a: &[f64],
+        ca: f64,
+        b: &[f64],
+        cb: f64,
+        clear: &dyn Fn(&[f64], f64) -> f64,
+    ) -> bool {
         if ca <= 0.0 || cb <= 0.0 {
             return false;
         }
@@ -239,7 +248,10 @@ impl<'a> Search<'a> {
             return false;
         }
         let m: Vec<f64> = a.iter().zip(b).map(|(x, y)| 0.5 * (x + y)).collect();
-        let cm = clear(&m);
+        // A clearance at the midpoint above both halves' needs certifies them at once; only a
+        // smaller one must be known exactly to split further.
+        let need = (self.field.motion_bound(a, &m) - ca).max(self.field.motion_bound(&m, b) - cb);
+        let cm = clear(&m, need * (1.0 + 1e-9) + 1e-12);
         self.segment_free_with(a, ca, &m, cm, clear) && self.segment_free_with(&m, cm, b, cb, clear)
     }
 

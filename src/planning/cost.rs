@@ -31,7 +31,7 @@ use crate::grasp::ranking::{representative_hypotheses, Hypothesis, MERGE_RADIUS_
 use crate::grasp::GraspSetup;
 use crate::math::Pose;
 use crate::params::{count_in_range, in_range_open_low, ParamError};
-use crate::robot::collision::{min_distance, object_shape, Body, Placed, Target};
+use crate::robot::collision::{min_distance, min_distance_up_to, object_shape, Body, Placed, Target};
 use crate::robot::model::JointKind;
 use serde::{Deserialize, Serialize};
 
@@ -279,16 +279,17 @@ impl CostField {
         }
     }
 
-    /// The certifying clearance at `q` (see [`Distances::clearance`]; 0 in collision); exact
-    /// above `floor`, and some value ≤ `floor` once it is known to be that small.
-    pub fn clearance(&self, q: &[f64], floor: f64) -> f64 {
+    /// The certifying clearance at `q` (see [`Distances::clearance`]; 0 in collision): exact up
+    /// to `enough`, and some lower bound of at least `enough` once the bounding spheres show the
+    /// clearance is that large (certifying a segment needs no more).
+    pub fn clearance(&self, q: &[f64], enough: f64) -> f64 {
         let placed = self.placed(q);
         let mut best = 0.5 * self.own.distance(&placed);
         for t in self.obstacles.iter().chain(&self.targets) {
-            if best <= floor {
+            if best <= 0.0 {
                 break;
             }
-            best = best.min(min_distance(&placed[..self.moving], t, floor));
+            best = best.min(min_distance_up_to(&placed[..self.moving], t, enough.min(best)));
         }
         best
     }

@@ -107,32 +107,37 @@ pub fn shortcut(
         if length(&seg) >= old_len - 1e-9 && !cost_aware {
             continue;
         }
+        // The stretch's largest and integral cost: a cost-aware candidate is dropped as soon as
+        // a point's cost or the running integral exceeds them (costs are positive, so the
+        // integral only grows), before the rest of the segment is evaluated.
+        let (old_max, old_int) =
+            if cost_aware { profile(&d.points[i..=j], &d.cost[i..=j]) } else { (f64::INFINITY, f64::INFINITY) };
         let mut seg_cost = vec![d.cost[i]];
         let mut seg_clear = vec![d.clearance[i]];
+        let mut int = 0.0;
         let mut ok = true;
-        for p in &seg[1..seg.len() - 1] {
-            match search.evaluate(p) {
-                Some((c, l)) => {
-                    seg_cost.push(c);
-                    seg_clear.push(l);
+        for (k, p) in seg.iter().enumerate().skip(1) {
+            let (c, l) = if k + 1 == seg.len() {
+                (d.cost[j], d.clearance[j])
+            } else {
+                match search.evaluate(p) {
+                    Some(e) => e,
+                    None => {
+                        ok = false;
+                        break;
+                    }
                 }
-                None => {
-                    ok = false;
-                    break;
-                }
+            };
+            int += 0.5 * (seg_cost[k - 1] + c) * dist(&seg[k - 1], p);
+            seg_cost.push(c);
+            seg_clear.push(l);
+            if c > old_max || int > old_int {
+                ok = false;
+                break;
             }
         }
         if !ok {
             continue;
-        }
-        seg_cost.push(d.cost[j]);
-        seg_clear.push(d.clearance[j]);
-        if cost_aware {
-            let (old_max, old_int) = profile(&d.points[i..=j], &d.cost[i..=j]);
-            let (new_max, new_int) = profile(&seg, &seg_cost);
-            if new_max > old_max || new_int > old_int {
-                continue;
-            }
         }
         if !seg.windows(2).zip(seg_clear.windows(2)).all(|(p, c)| search.segment_free(&p[0], c[0], &p[1], c[1])) {
             continue;

@@ -187,8 +187,8 @@ fn approach(
         }
         walk.push(s.chain.values(&r.q));
     }
-    let clear = |x: &[f64]| field.obstacle_clearance(&search.full(x));
-    let cl: Vec<f64> = walk.iter().map(|x| clear(x)).collect();
+    let clear = |x: &[f64], _enough: f64| field.obstacle_clearance(&search.full(x));
+    let cl: Vec<f64> = walk.iter().map(|x| clear(x, f64::INFINITY)).collect();
     if cl[0] <= 0.0 {
         return Err("the grasp configuration collides with an obstacle or the robot itself".into());
     }
