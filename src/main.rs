@@ -568,9 +568,26 @@ fn run() -> Result<()> {
                         other => bail!("--tab {other}: allowed 3d, stereo, both"),
                     };
                     bench.start();
-                    if !bench.wait_idle(std::time::Duration::from_secs(600)) {
-                        bail!("the run did not finish in 10 minutes");
+                    // The run's stages on the terminal while it goes (the window shows them in its
+                    // status bar).
+                    let pb = stage_bar();
+                    let t = std::time::Instant::now();
+                    let mut stage = String::new();
+                    while !bench.wait_idle(std::time::Duration::from_millis(100)) {
+                        if t.elapsed() > std::time::Duration::from_secs(600) {
+                            pb.abandon();
+                            bail!("the run did not finish in 10 minutes");
+                        }
+                        if let Some(p) = bench.progress() {
+                            if p.stage != stage {
+                                stage.clone_from(&p.stage);
+                                pb.reset();
+                            }
+                            pb.set_message(format!("{} {}: {}", bench.state.scene.name, p.stage, p.label));
+                            pb.set_position((p.fraction * 1000.0) as u64);
+                        }
                     }
+                    pb.finish_and_clear();
                     if let Some(e) = &bench.last_error {
                         eprintln!("warning: {e}");
                     }

@@ -148,6 +148,7 @@ fn a_mesh_object_is_convex_parts_that_bound_the_distance_to_its_surface_from_bel
     use posegrasp::robot::collision::{mesh_parts, shape_distance};
     use rand::{Rng, SeedableRng};
     let mesh = cup(96);
+    let mesh = std::sync::Arc::new(mesh);
     let parts = mesh_parts(&mesh);
     let n = parts.as_compound().expect("convex parts").shapes().len();
     assert!((2..200).contains(&n), "{n} parts");
@@ -173,7 +174,10 @@ fn a_mesh_object_is_convex_parts_that_bound_the_distance_to_its_surface_from_bel
     let d = shape_distance(&mid, &SharedShape::ball(0.01), &Isometry::identity(), &parts).unwrap();
     assert!(d > 0.015, "the cavity is filled: {d} m from a ball 2.5 cm from the wall");
     // The same mesh again is the cached decomposition.
-    assert!(std::ptr::eq(mesh_parts(&cup(96)).as_compound().unwrap(), mesh_parts(&mesh).as_compound().unwrap()));
+    assert!(std::ptr::eq(
+        mesh_parts(&std::sync::Arc::new(cup(96))).as_compound().unwrap(),
+        mesh_parts(&mesh).as_compound().unwrap()
+    ));
 }
 
 #[test]

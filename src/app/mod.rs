@@ -414,6 +414,12 @@ impl Workbench {
         changed
     }
 
+    /// What the running stage reported last; `None` when no run is in progress.
+    pub fn progress(&self) -> Option<worker::Progress> {
+        self.running.as_ref()?;
+        self.worker.progress.lock().ok().map(|p| p.clone())
+    }
+
     /// Waits (polling) until no run is in progress or `timeout` passes; for tests and headless use.
     pub fn wait_idle(&mut self, timeout: Duration) -> bool {
         let t = Instant::now();

@@ -511,17 +511,25 @@ impl HandModel {
         })
     }
 
-    /// Smallest signed distance of the samples of `links`; a link whose samples' bounding sphere
-    /// is farther from the object's bounding sphere than the best so far is skipped (its samples
-    /// cannot be nearer).
+    /// Smallest signed distance of the samples of `links`, exact up to `exact_below`; a link whose
+    /// samples' bounding sphere is farther from the object's bounding sphere than the best so far
+    /// is skipped (its samples cannot be nearer). For a mesh object, a link whose collision
+    /// shapes are farther than `exact_below` from the object's convex parts
+    /// ([`crate::robot::collision::mesh_parts`]) counts at that distance — a lower bound, since
+    /// its samples lie in its shapes and the parts contain the object's surface — and its samples
+    /// are not visited.
     fn min_signed_distance(
         &self,
         links: &[usize],
         poses: &[Option<Pose>],
         object: &ObjectModel,
         object_pose: &Pose,
+        exact_below: f64,
     ) -> f64 {
+        use crate::robot::collision::{min_distance, object_shape, Placed, Target};
         let bounds = mesh_bounds(object);
+        let parts = bounds.is_some().then(|| object_shape(object)).filter(|s| s.as_compound().is_some());
+        let target = parts.map(|s| Target::new(object, &s, object_pose));
         let mut best = f64::INFINITY;
         for &l in links {
             let Some(lp) = poses[l] else { continue };
@@ -532,6 +540,14 @@ impl HandModel {
             if bounds.is_none() {
                 best = best.min(min_over(&self.samples[l], |s| object.signed_distance_value(&(rot * s + t))));
                 continue;
+            }
+            if let Some(target) = &target {
+                let placed: Vec<Placed> = self.link_bodies(l).iter().map(|b| Placed::new(b, &lp)).collect();
+                let lower = min_distance(&placed, target, 0.0);
+                if lower > exact_below {
+                    best = best.min(lower);
+                    continue;
+                }
             }
             // A mesh: the exact distance only where the bounding box could make it the smallest.
             for s in &self.samples[l] {
@@ -685,7 +701,13 @@ impl HandModel {
         let mut finger_gap: Option<(f64, f64, Option<usize>)> = None;
         for _ in 0..params.closing_steps {
             let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_group(&[f], t, stops));
-            let d_obj = self.min_signed_distance(&self.fingers[f].links, &poses, object, object_pose);
+            let d_obj = self.min_signed_distance(
+                &self.fingers[f].links,
+                &poses,
+                object,
+                object_pose,
+                params.contact_precision_m,
+            );
             let bound = finger_gap.map_or(f64::NEG_INFINITY, |(t0, d0, _)| d0 - speed * (t - t0));
             if bound < d_obj {
                 let (d, g) = self.nearest_finger(f, &poses);
@@ -778,7 +800,13 @@ impl HandModel {
                     if obj_gap[m].is_some_and(|g| g.0 == t) {
                         break Some((m, obj_gap[m].expect("checked").1, None, obj_rate(f)));
                     }
-                    let d = self.min_signed_distance(&self.fingers[f].links, &poses, object, &obj);
+                    let d = self.min_signed_distance(
+                        &self.fingers[f].links,
+                        &poses,
+                        object,
+                        &obj,
+                        params.contact_precision_m,
+                    );
                     obj_gap[m] = Some((t, d));
                 }
             };

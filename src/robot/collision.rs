@@ -164,21 +164,43 @@ pub const MESH_PART_CONCAVITY: f64 = 0.01;
 /// inner floor–wall corner (`tests/planning_cost.rs`), 1.0 mm about the mug's outside. Parts with more
 /// than [`HULL_MAX_VERTICES`] vertices are reduced as robot hulls are. A mesh whose decomposition
 /// yields nothing stays a triangle mesh.
-pub fn mesh_parts(m: &crate::geometry::TriMesh) -> SharedShape {
+pub fn mesh_parts(m: &Arc<crate::geometry::TriMesh>) -> SharedShape {
     use std::collections::HashMap;
     use std::hash::{Hash, Hasher};
-    use std::sync::{Mutex, OnceLock};
-    static CACHE: OnceLock<Mutex<HashMap<u64, SharedShape>>> = OnceLock::new();
+    use std::sync::{Mutex, OnceLock, Weak};
+    type ByAddress = HashMap<usize, (Weak<crate::geometry::TriMesh>, SharedShape)>;
+    // By the mesh's address (checked against a weak reference, so a freed mesh's address
+    // reused by another is not mistaken for it), then by its content.
+    static BY_ADDRESS: OnceLock<Mutex<ByAddress>> = OnceLock::new();
+    static BY_CONTENT: OnceLock<Mutex<HashMap<u64, SharedShape>>> = OnceLock::new();
+    let address = Arc::as_ptr(m) as usize;
+    let by_address = BY_ADDRESS.get_or_init(Default::default);
+    if let Some((w, s)) = by_address.lock().unwrap_or_else(|e| e.into_inner()).get(&address) {
+        if w.upgrade().is_some_and(|a| Arc::ptr_eq(&a, m)) {
+            return s.clone();
+        }
+    }
     let mut h = std::collections::hash_map::DefaultHasher::new();
     for v in &m.vertices {
         v.iter().for_each(|x| x.to_bits().hash(&mut h));
     }
     m.triangles.hash(&mut h);
     let key = h.finish();
-    let cache = CACHE.get_or_init(Default::default);
-    if let Some(s) = cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key) {
-        return s.clone();
-    }
+    let cache = BY_CONTENT.get_or_init(Default::default);
+    let known = cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key).cloned();
+    let shape = known.unwrap_or_else(|| {
+        let shape = decompose(m);
+        cache.lock().unwrap_or_else(|e| e.into_inner()).insert(key, shape.clone());
+        shape
+    });
+    let mut by_address = by_address.lock().unwrap_or_else(|e| e.into_inner());
+    by_address.retain(|_, (w, _)| w.strong_count() > 0);
+    by_address.insert(address, (Arc::downgrade(m), shape.clone()));
+    shape
+}
+
+/// V-HACD's parts of a mesh, reduced (see [`mesh_parts`]).
+fn decompose(m: &crate::geometry::TriMesh) -> SharedShape {
     let v: Vec<PPoint<f64>> = m.vertices.iter().map(|p| PPoint::from(pvec(p))).collect();
     let params =
         parry3d_f64::transformation::vhacd::VHACDParameters { concavity: MESH_PART_CONCAVITY, ..Default::default() };
@@ -195,14 +217,12 @@ pub fn mesh_parts(m: &crate::geometry::TriMesh) -> SharedShape {
                 .collect()
         })
         .unwrap_or_default();
-    let shape = if !parts.is_empty() {
+    if !parts.is_empty() {
         SharedShape::compound(parts)
     } else {
         // Our meshes are validated on load (finite, indexed, non-empty), which is all parry asks.
         SharedShape::trimesh(v, m.triangles.clone()).unwrap_or_else(|_| SharedShape::ball(m_radius(m)))
-    };
-    cache.lock().unwrap_or_else(|e| e.into_inner()).insert(key, shape.clone());
-    shape
+    }
 }
 
 fn m_radius(m: &crate::geometry::TriMesh) -> f64 {
