@@ -495,6 +495,40 @@ impl HandModel {
         ((lp * Point3::from(c)).coords - object_pose.translation.vector).norm() - object.shape.bounding_radius() - r
     }
 
+    /// The object's convex parts placed at `object_pose`, for a mesh object
+    /// ([`crate::robot::collision::mesh_parts`]); `None` for the primitives.
+    fn parts_target(object: &ObjectModel, object_pose: &Pose) -> Option<crate::robot::collision::Target> {
+        use crate::robot::collision::{object_shape, Target};
+        mesh_bounds(object)?;
+        let shape = object_shape(object);
+        shape.as_compound().is_some().then(|| Target::new(object, &shape, object_pose))
+    }
+
+    /// A lower bound on the signed distance of link `l`'s samples (at `lp`) when it exceeds
+    /// `margin`: the distance from the link's collision shapes to the object's convex parts,
+    /// provided the centre of its samples is outside the object. The samples lie in the shapes
+    /// and the parts contain the object's surface, so a sample outside is no nearer; a sample
+    /// inside would put the link across the surface (touching the parts) or wholly inside (its
+    /// centre inside). `None`: the samples must be visited.
+    fn parts_bound(
+        &self,
+        l: usize,
+        lp: &Pose,
+        object: &ObjectModel,
+        object_pose: &Pose,
+        parts: &crate::robot::collision::Target,
+        margin: f64,
+    ) -> Option<f64> {
+        use crate::robot::collision::{min_distance, Placed};
+        let placed: Vec<Placed> = self.link_bodies(l).iter().map(|b| Placed::new(b, lp)).collect();
+        let lower = min_distance(&placed, parts, 0.0);
+        if lower <= margin {
+            return None;
+        }
+        let centre = object_pose.inverse_transform_point(&(lp * Point3::from(self.bounds[l].0))).coords;
+        (object.signed_distance_value(&centre) > 0.0).then_some(lower)
+    }
+
     /// Whether a sample of `links` is inside the object; a link whose samples' bounding sphere
     /// does not reach the object's is skipped, and the first sample inside ends the search.
     fn any_inside(&self, links: &[usize], poses: &[Option<Pose>], object: &ObjectModel, object_pose: &Pose) -> bool {
@@ -513,11 +547,9 @@ impl HandModel {
 
     /// Smallest signed distance of the samples of `links`, exact up to `exact_below`; a link whose
     /// samples' bounding sphere is farther from the object's bounding sphere than the best so far
-    /// is skipped (its samples cannot be nearer). For a mesh object, a link whose collision
-    /// shapes are farther than `exact_below` from the object's convex parts
-    /// ([`crate::robot::collision::mesh_parts`]) counts at that distance — a lower bound, since
-    /// its samples lie in its shapes and the parts contain the object's surface — and its samples
-    /// are not visited.
+    /// is skipped (its samples cannot be nearer). For a mesh object, a link farther than
+    /// `exact_below` from the object's convex parts counts at that lower bound
+    /// ([`Self::parts_bound`]) and its samples are not visited.
     fn min_signed_distance(
         &self,
         links: &[usize],
@@ -526,10 +558,8 @@ impl HandModel {
         object_pose: &Pose,
         exact_below: f64,
     ) -> f64 {
-        use crate::robot::collision::{min_distance, object_shape, Placed, Target};
         let bounds = mesh_bounds(object);
-        let parts = bounds.is_some().then(|| object_shape(object)).filter(|s| s.as_compound().is_some());
-        let target = parts.map(|s| Target::new(object, &s, object_pose));
+        let parts = Self::parts_target(object, object_pose);
         let mut best = f64::INFINITY;
         for &l in links {
             let Some(lp) = poses[l] else { continue };
@@ -541,13 +571,11 @@ impl HandModel {
                 best = best.min(min_over(&self.samples[l], |s| object.signed_distance_value(&(rot * s + t))));
                 continue;
             }
-            if let Some(target) = &target {
-                let placed: Vec<Placed> = self.link_bodies(l).iter().map(|b| Placed::new(b, &lp)).collect();
-                let lower = min_distance(&placed, target, 0.0);
-                if lower > exact_below {
-                    best = best.min(lower);
-                    continue;
-                }
+            if let Some(lower) =
+                parts.as_ref().and_then(|p| self.parts_bound(l, &lp, object, object_pose, p, exact_below))
+            {
+                best = best.min(lower);
+                continue;
             }
             // A mesh: the exact distance only where the bounding box could make it the smallest.
             for s in &self.samples[l] {
