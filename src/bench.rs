@@ -50,6 +50,39 @@ fn scene_cloud(scene: &Scene, points: usize, seed: u64) -> Vec<Vector3<f64>> {
         .points
 }
 
+/// T-RRT from the start to the ranked grasps over seeds `0..runs`: the bench row (median, 90th
+/// percentile and fastest wall time; hypotheses in `points`, successes in `particles`), printed.
+fn plan_seeds(
+    name: &str,
+    field: &posegrasp::planning::CostField,
+    grasp: &posegrasp::grasp::GraspReport,
+    params: &posegrasp::planning::PlanningParams,
+    runs: u64,
+) -> Result<Row> {
+    let mut ts = Vec::new();
+    let mut ok = 0;
+    for seed in 0..runs {
+        let r = posegrasp::planning::plan_ranked(field, grasp, params, seed)?;
+        ok += r.result.success as usize;
+        ts.push(r.result.wall_ms);
+    }
+    ts.sort_by(f64::total_cmp);
+    let (median, p90) = (ts[ts.len() / 2], ts[ts.len() * 9 / 10]);
+    eprintln!(
+        "planning {name} (T-RRT, {} hypotheses): median {median:.0} ms, 90th percentile {p90:.0} ms, {ok}/{runs} succeeded",
+        field.hypotheses.len()
+    );
+    Ok(Row {
+        case: format!("planning {name} (T-RRT), hypotheses in `points`, successes in `particles`"),
+        points: field.hypotheses.len(),
+        median_ms: median,
+        min_ms: ts[0],
+        p90_ms: Some(p90),
+        particles: ok,
+        ..Default::default()
+    })
+}
+
 pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
     let want = |case: &str| only.is_none_or(|o| case.contains(o));
     let reps = if quick { 3 } else { 9 };
@@ -251,28 +284,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
             params.cost.max_hypotheses = hyps;
             params.cost.weight_share = if hyps == 30 { params.cost.weight_share } else { 1.0 };
             let field = posegrasp::planning::CostField::new(&sc.grasp_setup, &sc.model, &est.particles, &params.cost)?;
-            let mut ts = Vec::new();
-            let mut ok = 0;
-            for seed in 0..runs {
-                let r = posegrasp::planning::plan_ranked(&field, &rep.grasp, &params, seed)?;
-                ok += r.result.success as usize;
-                ts.push(r.result.wall_ms);
-            }
-            ts.sort_by(f64::total_cmp);
-            let (median, p90) = (ts[ts.len() / 2], ts[ts.len() * 9 / 10]);
-            eprintln!(
-                "planning {name} (T-RRT, {} hypotheses): median {median:.0} ms, 90th percentile {p90:.0} ms, {ok}/{runs} succeeded",
-                field.hypotheses.len()
-            );
-            rows.push(Row {
-                case: format!("planning {name} (T-RRT), hypotheses in `points`, successes in `particles`"),
-                points: field.hypotheses.len(),
-                median_ms: median,
-                min_ms: ts[0],
-                p90_ms: Some(p90),
-                particles: ok,
-                ..Default::default()
-            });
+            rows.push(plan_seeds(name, &field, &rep.grasp, &params, runs)?);
         }
     }
     // Reaching with real meshes: the Panda (its published collision meshes) and the 4,512-triangle
@@ -317,28 +329,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
             t.elapsed().as_secs_f64() * 1e3
         );
         let runs = if reps <= 3 { 10 } else { 100 };
-        let mut ts = Vec::new();
-        let mut ok = 0;
-        for seed in 0..runs {
-            let r = posegrasp::planning::plan_ranked(&field, &grasp, &params, seed)?;
-            ok += r.result.success as usize;
-            ts.push(r.result.wall_ms);
-        }
-        ts.sort_by(f64::total_cmp);
-        let (median, p90) = (ts[ts.len() / 2], ts[ts.len() * 9 / 10]);
-        eprintln!(
-            "planning panda_mug (T-RRT, {} hypotheses): median {median:.0} ms, 90th percentile {p90:.0} ms, {ok}/{runs} succeeded",
-            field.hypotheses.len()
-        );
-        rows.push(Row {
-            case: "planning panda_mug (T-RRT), hypotheses in `points`, successes in `particles`".into(),
-            points: field.hypotheses.len(),
-            median_ms: median,
-            min_ms: ts[0],
-            p90_ms: Some(p90),
-            particles: ok,
-            ..Default::default()
-        });
+        rows.push(plan_seeds("panda_mug", &field, &grasp, &params, runs)?);
     }
     // Rendering (llvmpipe here): one 1280×720 3-D frame with the robot, 5,000 particle frames and
     // 144 grasp ghosts, read back; and the capture of both 640×480 camera images.
