@@ -1,7 +1,8 @@
 //! The finger-closing simulation and the success test of §4.1.2 on grasps whose outcome the test
 //! constructs: a centred parallel-jaw grasp succeeds; an off-centre one is pushed by the first jaw
 //! (coupled jaws) or fails on contact timing (independent jaws); a box wider than the opening
-//! fails on interpenetration; no object fails on contact; no friction fails force closure.
+//! fails on interpenetration; no object fails on contact; no friction fails force closure; the
+//! iCub-like hand's three independent fingers meet a centred rod together.
 
 mod common;
 
@@ -101,25 +102,59 @@ fn missing_object_and_frictionless_contacts_fail() {
     assert!(!out.success && out.reason.unwrap().contains("force-closed"));
 }
 
-#[test]
-fn icub_hand_has_three_fingers_and_pinches_a_small_ball() {
+/// The bundled iCub-like hand as `scenes/icub_hand.toml` sets it: every finger open at 0.35 rad,
+/// closed at 1.5.
+fn icub_hand() -> HandModel {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/robots/icub_upper_body.urdf");
     let robot = RobotModel::load(&p, &[]).unwrap();
-    let open: Vec<(String, f64)> = vec![("r_thumb_opposition".into(), 0.0)];
-    let closed: Vec<(String, f64)> =
-        ["r_index_proximal", "r_middle_proximal", "r_thumb_proximal"].iter().map(|n| (n.to_string(), 1.5)).collect();
-    let hand = HandModel::new(robot, "r_hand", &open, &closed, 0.003).unwrap();
+    let fingers = ["r_index_proximal", "r_middle_proximal", "r_thumb_proximal"];
+    let open: Vec<(String, f64)> = fingers.iter().map(|n| (n.to_string(), 0.35)).collect();
+    let closed: Vec<(String, f64)> = fingers.iter().map(|n| (n.to_string(), 1.5)).collect();
+    HandModel::new(robot, "r_hand", &open, &closed, 0.003).unwrap()
+}
+
+#[test]
+fn icub_hand_pinches_a_centred_cylinder_with_three_simultaneous_fingers() {
+    let hand = icub_hand();
     assert_eq!(hand.fingers.len(), 3);
     let names: Vec<&str> = hand.fingers.iter().map(|f| f.name.as_str()).collect();
     assert!(names.contains(&"r_thumb_opposition") && names.contains(&"r_index_proximal"));
-    // Every finger touches a ball held in front of the palm (the closing itself is what is tested
-    // here; whether this particular pinch is force-closed depends on the hand design).
-    let ball = ObjectModel::new(Shape::Sphere { radius: 0.015 });
-    let ball_pose = pose(Vector3::new(0.03, 0.0, 0.028), UnitQuaternion::identity());
-    let out = hand
-        .close(&Pose::identity(), &ball, &ball_pose, &HandParams { max_contact_spread: 1.0, ..Default::default() })
-        .unwrap();
-    assert!(out.fingers.iter().all(|f| f.is_some()), "{:?}", out.reason);
+    // The thumb mirrors the fingers across the palm centre, so a cylinder lying across the palm
+    // (its axis along the palm's y, every finger's plane cutting the same circle) is met by all
+    // three at the same fraction of the closing: the paper's test (0.05) passes unrelaxed, every
+    // contact lies on the cylinder, and the thumb touches the side opposite the fingers.
+    let across = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2);
+    for (radius, height) in [(0.015, 0.04), (0.02, 0.042), (0.01, 0.035)] {
+        let rod = ObjectModel::new(Shape::Cylinder { radius, half_height: 0.05 });
+        let centre = Vector3::new(0.0, 0.0, height);
+        let out = hand.close(&Pose::identity(), &rod, &pose(centre, across), &HandParams::default()).unwrap();
+        assert!(out.success, "rod r = {radius}: {:?}", out.reason);
+        let t: Vec<f64> = out.fingers.iter().map(|f| f.as_ref().unwrap().t).collect();
+        let spread = t.iter().cloned().fold(f64::MIN, f64::max) - t.iter().cloned().fold(f64::MAX, f64::min);
+        assert!(spread <= 0.05, "rod r = {radius}: contact parameters {t:?}");
+        for f in out.fingers.iter().flatten() {
+            for c in &f.contacts {
+                let d = (c.point - centre).xz().norm();
+                assert!((d - radius).abs() < 1e-3, "contact {d} from the axis of a rod of radius {radius}");
+            }
+        }
+        let thumb = out.fingers[names.iter().position(|n| *n == "r_thumb_opposition").unwrap()].as_ref().unwrap();
+        assert!(thumb.contacts.iter().all(|c| c.point.x < 0.0), "the thumb touches the rod's −x side");
+    }
+}
+
+#[test]
+fn icub_hand_grasps_the_3_cm_cylinder_and_a_3_by_3_by_8_cm_box_on_their_true_poses() {
+    // The oracle of `experiment` with the paper's simultaneity test, 100 poses each.
+    let sc = common::load("icub_hand");
+    assert_eq!(sc.grasp_setup.hand.groups().len(), 3, "three independent fingers");
+    let rate = common::oracle_rate(&sc, &sc.model.clone(), 100);
+    assert!(rate >= 0.95, "cylinder: oracle {rate}");
+    let mut boxed = sc.clone();
+    boxed.model = ObjectModel::new(Shape::Box { half: Vector3::new(0.015, 0.015, 0.04) });
+    boxed.true_pose = pose(Vector3::new(0.3, 0.0, 0.04), UnitQuaternion::identity());
+    let rate = common::oracle_rate(&boxed, &boxed.model.clone(), 100);
+    assert!(rate >= 0.95, "3 × 3 × 8 cm box: oracle {rate}");
 }
 
 #[test]

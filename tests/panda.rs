@@ -8,9 +8,8 @@ mod common;
 
 use nalgebra::{UnitQuaternion, Vector3};
 use posegrasp::geometry::{ObjectModel, Shape};
-use posegrasp::grasp::{first_single_pose_grasp, HandParams};
+use posegrasp::grasp::HandParams;
 use posegrasp::math::{pose, Pose};
-use rand::{Rng, SeedableRng};
 
 /// The palm pose that points the Panda hand straight down (its z = world −z) with its fingers
 /// closing along world `closing` (x or y), the finger pads' centre (the TCP, 10.5 cm out) at `at`.
@@ -117,38 +116,14 @@ fn an_object_wider_than_the_panda_hand_opens_is_reported() {
     assert!(hand.opening_warning(&can).is_none());
 }
 
-/// The oracle of `experiment`: the grasp the candidates built around the true pose pick, executed
-/// on that pose, for `trials` poses moved within ±2 cm and turned within ±20° about the vertical.
-fn oracle_rate(sc: &posegrasp::scene::Scene, model: &ObjectModel, trials: usize) -> f64 {
-    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
-    let mut ok = 0;
-    for k in 0..trials {
-        let d = Vector3::new(rng.random_range(-0.02..0.02), rng.random_range(-0.02..0.02), 0.0);
-        let yaw = rng.random_range(-20f64..20.0).to_radians();
-        let truth = pose(
-            sc.true_pose.translation.vector + d,
-            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * sc.true_pose.rotation,
-        );
-        let chosen =
-            first_single_pose_grasp(&sc.grasp_setup, model, &truth, &sc.file.grasp, k as u64, |i| i as u64, |_| true)
-                .unwrap();
-        if let Some((_, r)) = chosen {
-            if sc.grasp_setup.hand.close(&r.candidate.pose, model, &truth, &sc.file.grasp.hand).unwrap().success {
-                ok += 1;
-            }
-        }
-    }
-    ok as f64 / trials as f64
-}
-
 #[test]
 fn the_panda_hand_grasps_a_box_and_a_6_cm_cylinder_on_their_true_poses() {
     let (sc, model) = panda_box();
-    let rate = oracle_rate(&sc, &model, 100);
+    let rate = common::oracle_rate(&sc, &model, 100);
     assert!(rate >= 0.95, "box: oracle {rate}");
     let mut cyl = sc.clone();
     cyl.model = ObjectModel::new(Shape::Cylinder { radius: 0.03, half_height: 0.05 });
-    let rate = oracle_rate(&cyl, &cyl.model.clone(), 100);
+    let rate = common::oracle_rate(&cyl, &cyl.model.clone(), 100);
     assert!(rate >= 0.95, "cylinder: oracle {rate}");
 }
 

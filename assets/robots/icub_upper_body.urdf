@@ -180,9 +180,9 @@
     <inertial><origin xyz="0.00000 0.00000 0.00000" rpy="0.000000 0.000000 0.000000"/><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
   </link>
   <joint name="r_thumb_opposition" type="revolute">
-    <origin xyz="-0.02200 0.00000 0.00800" rpy="0.000000 -1.570796 0.000000"/>
+    <origin xyz="-0.03000 0.00000 0.00000" rpy="0.000000 0.000000 3.141593"/>
     <parent link="r_hand"/><child link="r_thumb_base"/>
-    <axis xyz="1 0 0"/>
+    <axis xyz="0 0 1"/>
     <limit lower="-0.523599" upper="1.047198" effort="10" velocity="2"/>
   </joint>
   <link name="r_thumb_base">
@@ -191,18 +191,18 @@
   <joint name="r_thumb_proximal" type="revolute">
     <origin xyz="0.00000 0.00000 0.00000" rpy="0.000000 0.000000 0.000000"/>
     <parent link="r_thumb_base"/><child link="r_thumb_proximal"/>
-    <axis xyz="0 1 0"/>
+    <axis xyz="0 -1 0"/>
     <limit lower="0.000000" upper="1.570796" effort="10" velocity="2"/>
   </joint>
   <link name="r_thumb_proximal">
     <inertial><origin xyz="0.00000 0.00000 0.00000" rpy="0.000000 0.000000 0.000000"/><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
-    <visual><origin xyz="0.01250 0.00000 0.00000" rpy="0.000000 1.570796 0.000000"/><geometry><cylinder radius="0.0065" length="0.025"/></geometry><material name="white"/></visual>
-    <collision><origin xyz="0.01250 0.00000 0.00000" rpy="0.000000 1.570796 0.000000"/><geometry><cylinder radius="0.0065" length="0.025"/></geometry></collision>
+    <visual><origin xyz="0.01350 0.00000 0.00000" rpy="0.000000 1.570796 0.000000"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry><material name="white"/></visual>
+    <collision><origin xyz="0.01350 0.00000 0.00000" rpy="0.000000 1.570796 0.000000"/><geometry><cylinder radius="0.0065" length="0.027"/></geometry></collision>
   </link>
   <joint name="r_thumb_distal" type="revolute">
-    <origin xyz="0.02500 0.00000 0.00000" rpy="0.000000 0.000000 0.000000"/>
+    <origin xyz="0.02700 0.00000 0.00000" rpy="0.000000 0.000000 0.000000"/>
     <parent link="r_thumb_proximal"/><child link="r_thumb_distal"/>
-    <axis xyz="0 1 0"/>
+    <axis xyz="0 -1 0"/>
     <limit lower="0.000000" upper="1.570796" effort="10" velocity="2"/>
     <mimic joint="r_thumb_proximal" multiplier="1" offset="0"/>
   </joint>
@@ -218,6 +218,13 @@
     <parent link="r_thumb_distal"/><child link="r_thumb_tip"/>
   </joint>
   <link name="r_thumb_tip">
+    <inertial><origin xyz="0.00000 0.00000 0.00000" rpy="0.000000 0.000000 0.000000"/><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
+  </link>
+  <joint name="r_hand_grasp_fixed" type="fixed">
+    <origin xyz="0.00000 0.00000 0.04000" rpy="0.000000 0.000000 0.000000"/>
+    <parent link="r_hand"/><child link="r_hand_grasp"/>
+  </joint>
+  <link name="r_hand_grasp">
     <inertial><origin xyz="0.00000 0.00000 0.00000" rpy="0.000000 0.000000 0.000000"/><mass value="0.1"/><inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial>
   </link>
   <joint name="neck_pitch" type="revolute">

@@ -109,10 +109,17 @@ def finger(name, base_xyz, base_rpy, lengths, flex_axis, abduction=None):
 # Index and middle leave the distal edge of the palm and curl towards the palm side (+z).
 finger("index", (0.03, 0.012, 0.0), (0, 0, 0), (0.026, 0.022), (0, -1, 0))
 finger("middle", (0.03, -0.012, 0.0), (0, 0, 0), (0.028, 0.022), (0, -1, 0))
-# The thumb stands up from the proximal edge of the palm (its x along the palm normal) and curls
-# towards the fingers; the opposition joint swings it about the palm's x axis.
-finger("thumb", (-0.022, 0.0, 0.008), (0, -math.pi / 2, 0), (0.025, 0.022), (0, 1, 0),
-       abduction=((1, 0, 0), (-30, 60)))
+# The thumb leaves the proximal edge of the palm opposite the two fingers: the fingers' kinematics
+# mirrored (its x pointing back along −x at zero, curling towards the palm side), so that an object
+# centred over the palm is met by the thumb and the fingers at the same fraction of their motion,
+# as the paper's simultaneity test for independent fingers asks. The opposition joint swings it
+# about the palm normal.
+finger("thumb", (-0.03, 0.0, 0.0), (0, 0, math.pi), (0.027, 0.022), (0, -1, 0),
+       abduction=((0, 0, 1), (-30, 60)))
+# The grasp centre (tool centre point): where the three fingertips pinch an object 3 cm wide, 40 mm
+# over the palm.
+joint("r_hand_grasp_fixed", "fixed", "r_hand", "r_hand_grasp", origin((0.0, 0.0, 0.04)))
+link("r_hand_grasp")
 # Head: neck pitch, roll, yaw above the chest; eye cameras (optical z forward, x right, y down).
 joint("neck_pitch", "revolute", "chest", "neck_1", origin((0.0, 0, 0.2233)), (0, 1, 0), (-40, 30))
 link("neck_1", [cyl_z(0.04, 0.02)])

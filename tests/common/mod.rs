@@ -1,10 +1,14 @@
 //! Shared helpers for the integration tests.
 #![allow(dead_code)]
 
+use nalgebra::{UnitQuaternion, Vector3};
 use posegrasp::analysis::Analysis;
 use posegrasp::estimation::Estimate;
+use posegrasp::grasp::first_single_pose_grasp;
+use posegrasp::math::pose;
 use posegrasp::pipeline::{run_scene, RunReport};
 use posegrasp::scene::Scene;
+use rand::{Rng, SeedableRng};
 use std::path::PathBuf;
 
 pub fn scene_path(name: &str) -> PathBuf {
@@ -82,4 +86,28 @@ pub fn without_wall_times<T: serde::Serialize>(value: &T) -> serde_json::Value {
     let mut v = serde_json::to_value(value).unwrap();
     strip(&mut v);
     v
+}
+
+/// The oracle of `experiment`: the grasp the candidates built around the true pose pick, executed
+/// on that pose, for `trials` poses moved within ±2 cm and turned within ±20° about the vertical.
+pub fn oracle_rate(sc: &Scene, model: &posegrasp::geometry::ObjectModel, trials: usize) -> f64 {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(5);
+    let mut ok = 0;
+    for k in 0..trials {
+        let d = Vector3::new(rng.random_range(-0.02..0.02), rng.random_range(-0.02..0.02), 0.0);
+        let yaw = rng.random_range(-20f64..20.0).to_radians();
+        let truth = pose(
+            sc.true_pose.translation.vector + d,
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * sc.true_pose.rotation,
+        );
+        let chosen =
+            first_single_pose_grasp(&sc.grasp_setup, model, &truth, &sc.file.grasp, k as u64, |i| i as u64, |_| true)
+                .unwrap();
+        if let Some((_, r)) = chosen {
+            if sc.grasp_setup.hand.close(&r.candidate.pose, model, &truth, &sc.file.grasp.hand).unwrap().success {
+                ok += 1;
+            }
+        }
+    }
+    ok as f64 / trials as f64
 }
