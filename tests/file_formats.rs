@@ -117,6 +117,48 @@ fn bundled_brick_mesh_is_outward_wound_with_about_150_triangles() {
     assert!((vol - expected).abs() < 0.02 * expected, "volume {vol} vs {expected}");
 }
 
+#[test]
+fn bundled_mug_is_closed_consistently_wound_and_every_part_outward() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/objects/mug.obj");
+    let m = load_mesh(&path, 1.0).unwrap();
+    assert_eq!(m.triangles.len(), 4512);
+    // Closed and consistently wound: every directed edge once, and its reverse once.
+    let mut edges = std::collections::HashMap::new();
+    for (k, t) in m.triangles.iter().enumerate() {
+        for i in 0..3 {
+            let e = (t[i], t[(i + 1) % 3]);
+            assert!(edges.insert(e, k).is_none(), "edge {e:?} twice in the same direction");
+        }
+    }
+    assert!(edges.keys().all(|&(a, b)| edges.contains_key(&(b, a))), "an edge without its reverse");
+    // Each connected part (the cup, the handle sunk into its wall) is wound outward: positive
+    // signed volume. The handle alone is a torus section of tube radius 5 mm along half a circle
+    // of radius 28 mm: π·r²·(π·R) ≈ 6.9 cm³, 2.6 % less as a 16-sided tube.
+    let mut part: Vec<usize> = (0..m.triangles.len()).collect();
+    fn root(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    for (&(a, b), &k) in &edges {
+        let (r1, r2) = (root(&mut part, k), root(&mut part, edges[&(b, a)]));
+        part[r1] = r2;
+    }
+    let mut volumes = std::collections::BTreeMap::new();
+    for (k, t) in m.triangles.iter().enumerate() {
+        let [a, b, c] = t.map(|i| m.vertices[i as usize]);
+        *volumes.entry(root(&mut part, k)).or_insert(0.0) += a.dot(&b.cross(&c)) / 6.0;
+    }
+    let mut v: Vec<f64> = volumes.into_values().collect();
+    v.sort_by(f64::total_cmp);
+    assert_eq!(v.len(), 2, "the cup and the handle: {v:?}");
+    let handle = std::f64::consts::PI * 0.005f64.powi(2) * std::f64::consts::PI * 0.028;
+    assert!((v[0] - 0.974 * handle).abs() < 0.02 * handle, "handle volume {} (expected ≈ {handle})", v[0]);
+    assert!(v[1] > 0.0, "cup volume {}", v[1]);
+}
+
 /// A tetrahedron in centimetres, as COLLADA (what many ROS URDFs reference).
 const TET_DAE: &str = r##"<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">

@@ -1,8 +1,9 @@
 """Writes mug.obj: a mug authored for posegrasp (metres, origin at the centre of its base, z up).
 
 A cylindrical cup (outer radius 36 mm, wall 3 mm, height 95 mm, base 5 mm thick) with a rounded
-rim and a handle (a half torus on the +x side), closed and consistently wound (counter-clockwise
-seen from outside); about 4,000 triangles. Run: python3 make_mug.py > mug.obj
+rim and a handle (a tube along a half circle on the +x side, its two ends sunk into the wall): two
+closed surfaces, each consistently wound counter-clockwise seen from outside (outward normals);
+4,512 triangles. Run: python3 make_mug.py > mug.obj
 """
 import math
 
@@ -75,8 +76,9 @@ for s in range(STEPS + 1):
 for a, b in zip(rings, rings[1:]):
     for k in range(SIDES):
         m = (k + 1) % SIDES
-        faces.append((a[k], b[k], b[m]))
-        faces.append((a[k], b[m], a[m]))
+        faces.append((a[k], b[m], b[k]))
+        faces.append((a[k], a[m], b[m]))
+# The tube's two end caps (buried in the wall), wound with the tube: outward normals.
 for end, flip in ((rings[0], True), (rings[-1], False)):
     c = v(sum(verts[i - 1][0] for i in end) / SIDES, 0.0, sum(verts[i - 1][2] for i in end) / SIDES)
     for k in range(SIDES):

@@ -290,7 +290,7 @@ impl<'a> MeasurementModel<'a> {
         hint: &mut u32,
         tolerance: f64,
     ) -> f64 {
-        let found = m.closest(dl, &MeshQuery { view, hint: seed(*hint), tolerance, facing: None });
+        let found = m.closest(dl, &MeshQuery { view, hint: seed(*hint), tolerance, facing: None, within: None });
         self.answer_term(i, m, r, dl, view, found, hint)
     }
 

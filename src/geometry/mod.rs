@@ -246,6 +246,35 @@ impl ObjectModel {
     /// closest point x (exact away from edges of non-convex parts).
     pub fn signed_distance(&self, p: &Vector3<f64>) -> (f64, SurfacePoint) {
         let sp = self.closest_point(p);
+        (self.signed_at(p, &sp), sp)
+    }
+
+    /// [`Self::signed_distance`] where the signed distance is at most `within`, `None` beyond.
+    /// A mesh's search starts from that bound on the distance to the surface (a far point is
+    /// rejected near the tree's root), so a point deeper inside than `within` is not found
+    /// either; it takes `hint` (the token returned for a nearby point) as its first guess, which
+    /// only speeds it up, and returns the closest triangle's token for the next query.
+    pub fn signed_distance_within(
+        &self,
+        p: &Vector3<f64>,
+        within: f64,
+        hint: Option<u32>,
+    ) -> Option<(f64, SurfacePoint, Option<u32>)> {
+        let Shape::Mesh(m) = &self.shape else {
+            if self.signed_distance_value(p) > within {
+                return None;
+            }
+            let (d, sp) = self.signed_distance(p);
+            return Some((d, sp, None));
+        };
+        let c = m.closest(p, &mesh::MeshQuery { hint, within: Some(within), ..Default::default() })?;
+        let sp = c.surface_point();
+        let d = self.signed_at(p, &sp);
+        (d <= within).then_some((d, sp, Some(c.token)))
+    }
+
+    /// The signed distance of `p` whose closest surface point is `sp`: negative inside.
+    fn signed_at(&self, p: &Vector3<f64>, sp: &SurfacePoint) -> f64 {
         let d = (p - sp.point).norm();
         let inside = match &self.shape {
             Shape::Box { half } => (0..3).all(|k| p[k].abs() < half[k]),
@@ -253,7 +282,11 @@ impl ObjectModel {
             Shape::Sphere { radius } => p.norm() < *radius,
             Shape::Mesh(_) => (p - sp.point).dot(&sp.normal) < 0.0,
         };
-        (if inside { -d } else { d }, sp)
+        if inside {
+            -d
+        } else {
+            d
+        }
     }
 }
 

@@ -280,6 +280,21 @@ fn link_to_object(lp: &Pose, object_pose: &Pose) -> (nalgebra::Matrix3<f64>, Vec
 }
 
 /// The mesh's bounding box, for [`box_gap`].
+/// The signed distance of sample `p` (object frame) if it is nearer than `best` (with the closest
+/// triangle's token, the next sample's hint), `None` otherwise. The search is bounded by `best`:
+/// a far sample is rejected near the top of the mesh's tree. That bound is on the unsigned
+/// distance, which equals the signed one here: during a closing every sample is outside the
+/// object — the open hand was tested ([`HandModel::any_inside`]) and no step moves a sample
+/// farther than the smallest distance, so none crosses the surface.
+fn nearer_than(object: &ObjectModel, p: &Vector3<f64>, best: f64, hint: Option<u32>) -> Option<(f64, Option<u32>)> {
+    if !matches!(object.shape, crate::geometry::Shape::Mesh(_)) {
+        let d = object.signed_distance_value(p);
+        return (d < best).then_some((d, hint));
+    }
+    let (d, _, token) = object.signed_distance_within(p, best, hint)?;
+    (d < best).then_some((d, token.or(hint)))
+}
+
 fn mesh_bounds(object: &ObjectModel) -> Option<(Vector3<f64>, Vector3<f64>)> {
     match &object.shape {
         crate::geometry::Shape::Mesh(m) => Some(m.bounds()),
@@ -475,13 +490,16 @@ impl HandModel {
         for &l in links {
             let Some(lp) = poses[l] else { continue };
             let (rot, t) = link_to_object(&lp, object_pose);
+            let mut hint = None;
             for s in &self.samples[l] {
                 let local = rot * s + t;
-                // The closest point (and its normal) only for the samples near enough to count.
-                if box_gap(&bounds, &local) > within || object.signed_distance_value(&local) > within {
+                // The closest point (and its normal) only for the samples near enough to count;
+                // every sample is outside (see `nearer_than`), so the search stops at `within`.
+                if box_gap(&bounds, &local) > within {
                     continue;
                 }
-                let (d, sp) = object.signed_distance(&local);
+                let Some((d, sp, token)) = object.signed_distance_within(&local, within, hint) else { continue };
+                hint = token.or(hint);
                 out.push((d, (object_pose * Point3::from(sp.point)).coords, object_pose.rotation * sp.normal));
             }
         }
@@ -577,11 +595,16 @@ impl HandModel {
                 best = best.min(lower);
                 continue;
             }
-            // A mesh: the exact distance only where the bounding box could make it the smallest.
+            // A mesh: the exact distance only where the bounding box could make it the smallest,
+            // searched within the best so far (see `nearer_than`).
+            let mut hint = None;
             for s in &self.samples[l] {
                 let p = rot * s + t;
                 if box_gap(&bounds, &p) < best {
-                    best = best.min(object.signed_distance_value(&p));
+                    if let Some((d, token)) = nearer_than(object, &p, best, hint) {
+                        best = best.min(d);
+                        hint = token;
+                    }
                 }
             }
         }
@@ -693,14 +716,16 @@ impl HandModel {
         let bounds = mesh_bounds(object);
         for &l in &self.fingers[f].links {
             let Some(lp) = poses[l] else { continue };
+            let mut hint = None;
             for s in &self.samples[l] {
                 let local = object_pose.inverse_transform_point(&(lp * Point3::from(*s))).coords;
-                if best.is_some_and(|b| box_gap(&bounds, &local) >= b.0) {
+                let bound = best.map_or(f64::INFINITY, |b| b.0);
+                if box_gap(&bounds, &local) >= bound {
                     continue;
                 }
-                let d = object.signed_distance_value(&local);
-                if best.is_none_or(|b| d < b.0) {
+                if let Some((d, token)) = nearer_than(object, &local, bound, hint) {
                     best = Some((d, l, *s));
+                    hint = token;
                 }
             }
         }

@@ -140,6 +140,9 @@ pub struct MeshQuery<'a> {
     /// whatever cannot be closer than best/(1 + τ) is skipped. With τ > 0 the answer may depend
     /// on the hint: pass none where results must not depend on evaluation order.
     pub tolerance: f64,
+    /// Only triangles within this distance (m): a point farther from every triangle gets no
+    /// answer, found sooner (the search starts with this bound instead of ∞). `None`: no bound.
+    pub within: Option<f64>,
 }
 
 /// The answer of [`TriMesh::closest`]: the squared distance, the triangle's token (its position
@@ -168,12 +171,18 @@ impl TriMesh {
     /// answer is the lexicographic minimum of (distance, token) whatever the traversal.
     pub fn closest(&self, p: &Vector3<f64>, query: &MeshQuery) -> Option<Closest<'_>> {
         let (best, point) = match query.facing {
-            Some(set) => (facing::FacingQuery::new(self, set, query.tolerance).search(p, query.hint).found()?, None),
+            Some(set) => {
+                let best = facing::FacingQuery::new(self, set, query.tolerance).search(p, query.hint).found()?;
+                (best, None)
+            }
             None => {
-                let (best, sp) = self.tree_closest(p, query.view, query.hint, query.tolerance)?;
+                let (best, sp) = self.tree_closest(p, query.view, query.hint, query.tolerance, query.within)?;
                 (best, Some(sp))
             }
         };
+        if query.within.is_some_and(|w| best.d2 > w * w) {
+            return None;
+        }
         Some(Closest { dist2: best.d2, token: best.token, mesh: self, p: *p, point })
     }
 

@@ -26,7 +26,8 @@ fn tree(
     hint: Option<u32>,
     tolerance: f64,
 ) -> Option<(SurfacePoint, u32)> {
-    mesh.closest(p, &MeshQuery { view, hint, tolerance, facing: None }).map(|c| (c.surface_point(), c.token))
+    mesh.closest(p, &MeshQuery { view, hint, tolerance, facing: None, within: None })
+        .map(|c| (c.surface_point(), c.token))
 }
 
 fn brute(mesh: &TriMesh, p: &Vector3<f64>, view: Option<&Vector3<f64>>) -> Option<f64> {
@@ -55,6 +56,32 @@ fn bvh_query_equals_brute_force() {
             }
         }
     }
+}
+
+#[test]
+fn a_bounded_query_answers_exactly_within_its_bound_and_nothing_beyond() {
+    let mesh = blob_mesh(0.04, 20, 30);
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let (mut near, mut far) = (0, 0);
+    for _ in 0..400 {
+        let p = crate::math::sample_unit_ball(&mut rng) * 0.1;
+        let want = brute(&mesh, &p, None).unwrap();
+        let hint = Some(rng.random_range(0..mesh.triangles.len() as u32));
+        let within = rng.random_range(0.0..0.05);
+        let got = mesh.closest(&p, &MeshQuery { within: Some(within), hint, ..MeshQuery::default() });
+        match got {
+            Some(c) => {
+                near += 1;
+                assert!(want <= within && (c.dist2.sqrt() - want).abs() < 1e-12, "{} vs {want}", c.dist2.sqrt());
+                assert!(((c.surface_point().point - p).norm() - want).abs() < 1e-12);
+            }
+            None => {
+                far += 1;
+                assert!(want > within, "nothing found within {within}, but the surface is {want} away");
+            }
+        }
+    }
+    assert!(near > 50 && far > 50, "both cases met: {near} near, {far} far");
 }
 
 #[test]

@@ -266,15 +266,17 @@ impl TriMesh {
     /// The tree search of [`TriMesh::closest`]: depth-first through the wide nodes (the binary
     /// tree for points or viewpoints beyond f32's comfortable range), nearer children first,
     /// skipping whatever the pruning rule allows; inside a leaf, sphere and plane bounds, the
-    /// facing test, then Ericson's exact test. Returns the best (distance, token) and its point.
+    /// facing test, then Ericson's exact test. Returns the best (distance, token) and its point;
+    /// with `within`, the search starts from that distance and answers nothing beyond it.
     pub(super) fn tree_closest(
         &self,
         p: &Vector3<f64>,
         view: Option<&Vector3<f64>>,
         hint: Option<u32>,
         tolerance: f64,
+        within: Option<f64>,
     ) -> Option<(Best, SurfacePoint)> {
-        let mut best = Best::NONE;
+        let mut best = within.map_or(Best::NONE, |w| Best { d2: w * w, token: Best::NONE.token });
         let mut point = SurfacePoint { point: Vector3::zeros(), normal: Vector3::zeros() };
         let consider = |t: usize,
                         normal: &Vector3<f64>,
