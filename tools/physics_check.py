@@ -14,7 +14,8 @@ the palm top-down over the box's nominal centre, fingers closing across the box'
 It prints a table and writes it as CSV (--out).
 
     pip install pybullet==3.2.7 numpy
-    python3 tools/physics_check.py --posegrasp /tmp/hw/posegrasp_cb57 --out /tmp/physics_check.csv
+    cargo build --release
+    python3 tools/physics_check.py --out /tmp/physics_check.csv
     python3 tools/physics_check.py --offsets-mm 0 --yaws-deg 0 -v     # the centred case only
 
 Run it from anywhere; posegrasp is run from the repository root (the scene's paths are relative).
