@@ -142,13 +142,7 @@ impl Shape {
     /// A mesh's smallest and largest vertex coordinates (every vertex); `None` for the primitives.
     fn vertex_bounds(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
         match self {
-            Shape::Mesh(m) if !m.vertices.is_empty() => Some(
-                m.vertices
-                    .iter()
-                    .fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
-                        (lo.inf(v), hi.sup(v))
-                    }),
-            ),
+            Shape::Mesh(m) if !m.vertices.is_empty() => Some(m.vertex_extremes()),
             _ => None,
         }
     }

@@ -548,11 +548,18 @@ impl HandModel {
     }
 
     /// Whether a sample of `links` is inside the object; a link whose samples' bounding sphere
-    /// does not reach the object's is skipped, and the first sample inside ends the search.
+    /// does not reach the object's, or which is clear of a mesh object's convex parts, is
+    /// skipped, and the first sample inside ends the search.
     fn any_inside(&self, links: &[usize], poses: &[Option<Pose>], object: &ObjectModel, object_pose: &Pose) -> bool {
         let bounds = mesh_bounds(object);
+        let parts = Self::parts_target(object, object_pose);
         links.iter().filter_map(|&l| poses[l].map(|p| (l, p))).any(|(l, lp)| {
             if self.sphere_gap(l, &lp, object, object_pose) > 0.0 {
+                return false;
+            }
+            // A link clear of a mesh object's convex parts, its centre outside, has no sample
+            // inside (the reasoning of `parts_bound`).
+            if parts.as_ref().is_some_and(|p| self.parts_bound(l, &lp, object, object_pose, p, 0.0).is_some()) {
                 return false;
             }
             let (rot, t) = link_to_object(&lp, object_pose);

@@ -108,6 +108,8 @@ pub struct TriMesh {
     /// Candidate cells of the facing scan (see `cells`), built on first use for meshes of at
     /// most [`GRID_MAX_TRIANGLES`] triangles.
     grid: std::sync::OnceLock<Option<CandidateGrid>>,
+    /// The smallest and largest coordinates over every vertex (exact, in double precision).
+    vertex_extremes: (Vector3<f64>, Vector3<f64>),
 }
 
 /// Why a triangle list cannot make a mesh.
@@ -236,7 +238,14 @@ impl TriMesh {
             wide: Vec::new(),
             wide_depth: 0,
             grid: std::sync::OnceLock::new(),
+            vertex_extremes: (Vector3::zeros(), Vector3::zeros()),
         };
+        mesh.vertex_extremes = mesh
+            .vertices
+            .iter()
+            .fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
+                (lo.inf(v), hi.sup(v))
+            });
         mesh.build_bvh();
         mesh.build_scan_blocks();
         Ok(mesh)
@@ -250,6 +259,12 @@ impl TriMesh {
     /// The three corners of triangle `t`.
     pub fn corners(&self, t: usize) -> [Vector3<f64>; 3] {
         self.triangles[t].map(|i| self.vertices[i as usize])
+    }
+
+    /// The smallest and largest coordinates over every vertex, unreferenced ones included
+    /// (exact; [`Self::bounds`] is the tree's single-precision box).
+    pub fn vertex_extremes(&self) -> (Vector3<f64>, Vector3<f64>) {
+        self.vertex_extremes
     }
 
     /// Axis-aligned bounds (min, max) of the vertices.
