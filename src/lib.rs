@@ -50,8 +50,8 @@
 //! assert!((best - centre).norm() < 0.005, "centre found within 5 mm");
 //! ```
 //!
-//! Everything but [`render`] is the pure, deterministic core: no GPU or UI code (a test checks
-//! that only `render` imports wgpu). A scene's seed
+//! Everything but [`render`] and [`app`] is the pure, deterministic core: no GPU or UI code (a
+//! test checks that only `render` and `app` import wgpu, winit or egui). A scene's seed
 //! fixes every random draw, and parallel work derives its random streams from that seed per task,
 //! so results do not depend on the number of threads.
 
