@@ -21,6 +21,11 @@ use std::collections::HashMap;
 
 include!(concat!(env!("OUT_DIR"), "/field_docs.rs"));
 
+/// Every scene-file field's dotted path and doc comment, in the order of the format's structs.
+pub fn field_docs() -> &'static [(&'static str, &'static str)] {
+    FIELD_DOCS
+}
+
 /// The doc comment of a scene-file field (`filter.iterations`; an array element takes its
 /// array's).
 pub fn field_doc(field: &str) -> Option<&'static str> {

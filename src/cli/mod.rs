@@ -371,3 +371,27 @@ pub(crate) fn parse_size(s: &str) -> Result<(u32, u32), String> {
     }
     Ok((w, h))
 }
+
+#[cfg(test)]
+mod tests {
+    /// `docs/cli.md` is generated from the definitions above (clap-markdown): this fails when the
+    /// committed page is stale; `POSEGRASP_UPDATE_DOCS=1 cargo test --bin posegrasp` rewrites it.
+    #[test]
+    fn the_committed_command_line_reference_is_generated_from_these_definitions() {
+        let options = clap_markdown::MarkdownOptions::new().title("Command-line reference".into()).show_footer(false);
+        let header = "<!-- Generated from src/cli/mod.rs by clap-markdown: do not edit; \
+                      `POSEGRASP_UPDATE_DOCS=1 cargo test --bin posegrasp` rewrites it. -->\n\n\
+                      [← README](../README.md) · [user guide](guide.md) (the commands at a glance) · \
+                      [scene files](scene-format.md) · [output files](output.md)\n\n";
+        let text = format!("{header}{}", clap_markdown::help_markdown_custom::<super::Cli>(&options));
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/cli.md");
+        if std::env::var_os("POSEGRASP_UPDATE_DOCS").is_some() {
+            std::fs::write(&path, &text).unwrap();
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == text,
+            "docs/cli.md is stale: run `POSEGRASP_UPDATE_DOCS=1 cargo test --bin posegrasp` and commit it"
+        );
+    }
+}
