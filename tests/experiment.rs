@@ -309,3 +309,73 @@ fn bad_experiment_input_is_a_clear_error() {
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("nowhere"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The text inside every `<text>` element of an SVG document.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| Some(t.split_once('>')?.1.split_once("</text>")?.0.trim().to_string()))
+        .collect()
+}
+
+/// Plots for papers: each SVG parses (usvg) and holds its axis labels as text, each PDF opens in
+/// lopdf and its extracted text holds them too, a PNG at 300 dpi is 7 in × 300 px wide, and a run
+/// without planning writes no (empty) clearance plot and says why.
+#[test]
+fn plots_are_vector_with_their_labels_as_text_or_png_at_a_chosen_resolution_and_never_empty() {
+    let d = tmp("formats");
+    let box_front = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/box_front.toml");
+    let run = |extra: &[&str], out: &Path| {
+        exe()
+            .arg("experiment")
+            .arg(&box_front)
+            .args(["--trials", "4", "--jobs", "2", "--no-planning"])
+            .args(extra)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let labels: [(&str, &[&str]); 3] = [
+        ("success", &["success rate (bars: 95 % Wilson interval)", "distribution", "oracle"]),
+        ("calibration", &["nominal level α", "observed frequency", "position"]),
+        ("icp_points", &["failure rate", "PointToPlane"]),
+    ];
+    let svg_dir = d.join("svg");
+    let out = run(&["--format", "svg"], &svg_dir);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("plot not written: clearance: no path was planned"), "{err}");
+    assert!(!svg_dir.join("clearance.svg").exists() && !svg_dir.join("clearance.png").exists());
+    for (name, want) in labels {
+        let text = std::fs::read_to_string(svg_dir.join(format!("{name}.svg"))).unwrap();
+        svg2pdf::usvg::Tree::from_str(&text, &svg2pdf::usvg::Options::default())
+            .unwrap_or_else(|e| panic!("{name}.svg does not parse: {e}"));
+        assert!(text.contains(r#"width="7in""#), "{name}.svg is not sized in inches");
+        let texts = svg_texts(&text);
+        for w in want {
+            assert!(texts.iter().any(|t| t.contains(w)), "{name}.svg lacks the text {w:?}: {texts:?}");
+        }
+    }
+    let pdf_dir = d.join("pdf");
+    let out = run(&["--format", "pdf"], &pdf_dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for (name, want) in labels {
+        let doc = lopdf::Document::load(pdf_dir.join(format!("{name}.pdf"))).expect("the PDF opens");
+        // svg2pdf places the glyphs one by one; lopdf returns each on its own line.
+        let text = doc.extract_text(&[1]).expect("its text extracts").replace('\n', "");
+        for w in want {
+            assert!(text.contains(w), "{name}.pdf lacks the text {w:?}: {text:?}");
+        }
+    }
+    let png_dir = d.join("png");
+    let out = run(&["--dpi", "300"], &png_dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(image::image_dimensions(png_dir.join("success.png")).unwrap(), (2100, 1400));
+    // --dpi is for PNG only, and checked before any trial runs.
+    let out = run(&["--format", "svg", "--dpi", "300"], &d.join("bad"));
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--dpi applies to --format png"));
+    let out = run(&["--dpi", "5"], &d.join("bad2"));
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--dpi"));
+    let _ = std::fs::remove_dir_all(&d);
+}

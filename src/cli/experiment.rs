@@ -9,14 +9,17 @@ use std::path::PathBuf;
 /// `posegrasp experiment …` and `posegrasp experiment merge …`.
 pub(crate) fn experiment(cli: ExperimentCli) -> Result<()> {
     use posegrasp::experiment::{self, files, summary, ExperimentParams, Vary};
-    if let Some(ExperimentSub::Merge { dirs, out, partial, no_plots }) = cli.merge {
+    if let Some(ExperimentSub::Merge { dirs, out, partial, no_plots, plots }) = cli.merge {
+        let options = plots.options()?;
         let merged = files::merge(&dirs, partial)?;
-        let (summary, written) = files::write_outputs(&out, &merged, !no_plots)?;
+        let (summary, written, skipped) = files::write_outputs(&out, &merged, (!no_plots).then_some(&options))?;
+        say_skipped(&skipped);
         print!("{}", summary::table(&summary));
         eprintln!("merged {} trials from {} slices; wrote {}", merged.records.len(), dirs.len(), list(&written));
         return Ok(());
     }
     let a = cli.run;
+    let plot_options = a.plots.options()?;
     let (Some(scene_path), Some(out)) = (a.scene, a.out) else { bail!("experiment: give a scene and --out") };
     let mut sc = crate::load_scene(&scene_path, &a.package_path)?;
     let (exp_sets, scene_sets): (Vec<String>, Vec<String>) =
@@ -106,7 +109,8 @@ pub(crate) fn experiment(cli: ExperimentCli) -> Result<()> {
         slice: [slice.start, slice.end],
         records: results.into_iter().map(|r| r.0).collect(),
     };
-    let (summary, mut written) = files::write_outputs(&out, &file, !a.no_plots)?;
+    let (summary, mut written, skipped) = files::write_outputs(&out, &file, (!a.no_plots).then_some(&plot_options))?;
+    say_skipped(&skipped);
     let timing = serde_json::json!({
         "trials": trials_ms.len(), "jobs": a.jobs, "wall_s": wall_s, "trial_ms": trials_ms,
     });
@@ -120,4 +124,11 @@ pub(crate) fn experiment(cli: ExperimentCli) -> Result<()> {
 
 fn list(paths: &[PathBuf]) -> String {
     paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+}
+
+/// Says which plots were left out and why.
+fn say_skipped(skipped: &[String]) {
+    for why in skipped {
+        eprintln!("plot not written: {why}");
+    }
 }

@@ -243,6 +243,8 @@ pub(crate) enum ExperimentSub {
         partial: bool,
         #[arg(long)]
         no_plots: bool,
+        #[command(flatten)]
+        plots: PlotArgs,
     },
 }
 
@@ -348,6 +350,34 @@ pub(crate) struct ExperimentRun {
     pub(crate) package_path: Vec<PathBuf>,
     #[arg(long)]
     pub(crate) no_plots: bool,
+    #[command(flatten)]
+    pub(crate) plots: PlotArgs,
+}
+
+/// How the experiment's plots are written.
+#[derive(clap::Args)]
+pub(crate) struct PlotArgs {
+    /// The plots' format: PNG (900 × 600 px), SVG or PDF (vector, 7 × 4.67 in, labels as text in
+    /// an embedded font).
+    #[arg(long, value_enum, default_value = "png")]
+    pub(crate) format: posegrasp::experiment::plots::PlotFormat,
+    /// Resolution of PNG plots: dots per inch of the 7-inch-wide figure, in [10, 2400] (default:
+    /// the 900-pixel canvas).
+    #[arg(long)]
+    pub(crate) dpi: Option<f64>,
+}
+
+impl PlotArgs {
+    /// The plot options, checked (before any trial runs).
+    pub(crate) fn options(&self) -> anyhow::Result<posegrasp::experiment::plots::PlotOptions> {
+        use posegrasp::experiment::plots::{PlotFormat, PlotOptions};
+        if self.dpi.is_some() && self.format != PlotFormat::Png {
+            anyhow::bail!("--dpi applies to --format png only (SVG and PDF are vector, 7 in wide)");
+        }
+        let options = PlotOptions { format: self.format, dpi: self.dpi };
+        options.validate()?;
+        Ok(options)
+    }
 }
 
 pub(crate) fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {

@@ -190,9 +190,13 @@ fn write(path: &Path, text: &str) -> Result<PathBuf, ExperimentError> {
     Ok(path.to_path_buf())
 }
 
-/// Writes `trials.json`, `trials.csv`, `summary.json` and (when `plots`) the plots into `dir`;
-/// returns the summary and the files written.
-pub fn write_outputs(dir: &Path, file: &TrialsFile, plots: bool) -> Result<(Summary, Vec<PathBuf>), ExperimentError> {
+/// Writes `trials.json`, `trials.csv`, `summary.json` and (when `plots` are asked for) the plots
+/// into `dir`; returns the summary, the files written and why a plot was left out.
+pub fn write_outputs(
+    dir: &Path,
+    file: &TrialsFile,
+    plots: Option<&super::plots::PlotOptions>,
+) -> Result<(Summary, Vec<PathBuf>, Vec<String>), ExperimentError> {
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let mut written = vec![
         write(&dir.join("trials.json"), &pretty(file))?,
@@ -200,10 +204,13 @@ pub fn write_outputs(dir: &Path, file: &TrialsFile, plots: bool) -> Result<(Summ
     ];
     let summary = file.summary();
     written.push(write(&dir.join("summary.json"), &pretty(&summary))?);
-    if plots {
-        written.extend(super::plots::write_plots(dir, &summary, &file.records)?);
+    let mut skipped = Vec::new();
+    if let Some(options) = plots {
+        let (plotted, left_out) = super::plots::write_plots(dir, &summary, &file.records, options)?;
+        written.extend(plotted);
+        skipped = left_out;
     }
-    Ok((summary, written))
+    Ok((summary, written, skipped))
 }
 
 /// Pretty JSON with a final newline.

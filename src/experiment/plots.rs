@@ -1,7 +1,13 @@
-//! The experiment's plots (PNG, drawn with `plotters` into a pixel buffer and written with
-//! `image`; text in egui's bundled Ubuntu Light face): success per strategy with Wilson 95 %
-//! intervals, the credible regions' calibration curve, ICP failure against the number of
-//! points, and the paths' clearance to the true object.
+//! The experiment's plots: success per strategy with Wilson 95 % intervals, the credible regions'
+//! calibration curve, ICP failure against the number of points, and the paths' clearance to the
+//! true object (not written when no path was planned: a plot without data says nothing).
+//!
+//! Each is drawn once with `plotters` on a 900 × 600 canvas, text in egui's bundled Ubuntu Light
+//! face, and written as PNG (the canvas drawn into a pixel buffer, 900 × 600 px; with a `dpi`,
+//! the SVG below rasterised by `resvg` at that resolution, text scaling with it), SVG
+//! (`plotters`' SVG backend: labels stay text; printed 7 × 4.67 in, axis labels 7 pt, titles 11
+//! pt) or PDF (that SVG through `svg2pdf`, the bundled font embedded, so the labels are real text
+//! even on a machine with no system fonts).
 
 use super::summary::{Rate, Summary};
 use super::TrialRecord;
@@ -18,6 +24,53 @@ pub struct PlotError {
 }
 
 const SIZE: (u32, u32) = (900, 600);
+/// The printed size of the vector plots (inches): 900 canvas units over 7 in.
+const PAGE_IN: (f64, f64) = (7.0, 7.0 * 600.0 / 900.0);
+
+/// The plots' file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PlotFormat {
+    #[default]
+    Png,
+    Svg,
+    Pdf,
+}
+
+impl PlotFormat {
+    /// The file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            PlotFormat::Png => "png",
+            PlotFormat::Svg => "svg",
+            PlotFormat::Pdf => "pdf",
+        }
+    }
+}
+
+/// How the plots are written: the format and, for PNG, the resolution (dots per inch of the
+/// 7-inch-wide figure; none: the 900-pixel canvas).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlotOptions {
+    pub format: PlotFormat,
+    pub dpi: Option<f64>,
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        Self { format: PlotFormat::Png, dpi: None }
+    }
+}
+
+impl PlotOptions {
+    /// `dpi`, when given, in [10, 2400] (a 70–16,800-pixel-wide PNG).
+    pub fn validate(&self) -> Result<(), crate::params::ParamError> {
+        if let Some(d) = self.dpi {
+            crate::params::in_range("--dpi", d, 10.0, 2400.0)?;
+        }
+        Ok(())
+    }
+}
 const BLUE: RGBColor = RGBColor(46, 103, 178);
 const ORANGE: RGBColor = RGBColor(224, 123, 32);
 const GREY: RGBColor = RGBColor(150, 150, 150);
@@ -35,23 +88,90 @@ type CoverageOf = fn(&super::summary::Coverage) -> &Rate;
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
-/// Draws into an RGB buffer with `draw` and writes it as PNG.
-fn png(
-    path: &Path,
-    draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> DrawResult,
-) -> Result<PathBuf, PlotError> {
+/// One plot, drawn on any backend.
+trait Plot {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Draws `plot` and writes it to `path` (its extension chosen by `options`).
+fn write_plot(path: &Path, options: &PlotOptions, plot: &impl Plot) -> Result<PathBuf, PlotError> {
     register_font();
+    let path = path.with_extension(options.format.extension());
     let err = |message: String| PlotError { path: path.display().to_string(), message };
-    let mut buf = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-        draw(&root).map_err(|e| err(e.to_string()))?;
-        root.present().map_err(|e| err(e.to_string()))?;
+    match options.format {
+        PlotFormat::Png => match options.dpi {
+            None => {
+                let mut buf = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+                {
+                    let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
+                    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+                    plot.draw(&root).map_err(|e| err(e.to_string()))?;
+                    root.present().map_err(|e| err(e.to_string()))?;
+                }
+                let img = image::RgbImage::from_raw(SIZE.0, SIZE.1, buf).ok_or_else(|| err("buffer size".into()))?;
+                img.save(&path).map_err(|e| err(e.to_string()))?;
+            }
+            // At a chosen resolution: the SVG rasterised (resvg), the text scaling with it.
+            Some(dpi) => {
+                let svg = svg_of(plot).map_err(|e| err(e.to_string()))?;
+                let tree = svg_tree(&svg).map_err(err)?;
+                // usvg sizes the page in CSS pixels (96 per inch).
+                let scale = (dpi / 96.0) as f32;
+                let (w, h) = ((PAGE_IN.0 * dpi).round() as u32, (PAGE_IN.1 * dpi).round() as u32);
+                let mut pixmap = resvg::tiny_skia::Pixmap::new(w, h).ok_or_else(|| err("image size".into()))?;
+                pixmap.fill(resvg::tiny_skia::Color::WHITE);
+                resvg::render(&tree, resvg::tiny_skia::Transform::from_scale(scale, scale), &mut pixmap.as_mut());
+                let rgba = image::RgbaImage::from_raw(w, h, pixmap.take()).ok_or_else(|| err("buffer size".into()))?;
+                image::DynamicImage::ImageRgba8(rgba).to_rgb8().save(&path).map_err(|e| err(e.to_string()))?;
+            }
+        },
+        PlotFormat::Svg | PlotFormat::Pdf => {
+            let svg = svg_of(plot).map_err(|e| err(e.to_string()))?;
+            let bytes = match options.format {
+                PlotFormat::Svg => svg.into_bytes(),
+                _ => pdf_of(&svg).map_err(err)?,
+            };
+            std::fs::write(&path, bytes).map_err(|e| err(e.to_string()))?;
+        }
     }
-    let img = image::RgbImage::from_raw(SIZE.0, SIZE.1, buf).ok_or_else(|| err("buffer size".into()))?;
-    img.save(path).map_err(|e| err(e.to_string()))?;
-    Ok(path.to_path_buf())
+    Ok(path)
+}
+
+/// The plot as an SVG document printed 7 inches wide.
+fn svg_of(plot: &impl Plot) -> Result<String, Box<dyn std::error::Error>> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        root.fill(&WHITE)?;
+        plot.draw(&root)?;
+        root.present()?;
+    }
+    let sized = format!(r#"width="{}in" height="{:.3}in""#, PAGE_IN.0, PAGE_IN.1);
+    Ok(svg.replacen(&format!(r#"width="{}" height="{}""#, SIZE.0, SIZE.1), &sized, 1))
+}
+
+/// An SVG document parsed with the bundled font as its sans-serif face (a fresh machine has no
+/// system fonts, and text without a face would be dropped).
+fn svg_tree(svg: &str) -> Result<svg2pdf::usvg::Tree, String> {
+    use svg2pdf::usvg;
+    let mut fonts = usvg::fontdb::Database::new();
+    fonts.load_font_data(epaint_default_fonts::UBUNTU_LIGHT.to_vec());
+    let family = fonts.faces().next().and_then(|f| f.families.first()).map(|f| f.0.clone());
+    if let Some(family) = family {
+        fonts.set_sans_serif_family(family);
+    }
+    let options = usvg::Options { fontdb: std::sync::Arc::new(fonts), ..Default::default() };
+    usvg::Tree::from_str(svg, &options).map_err(|e| e.to_string())
+}
+
+/// An SVG document as PDF, its text set in the bundled font (embedded).
+fn pdf_of(svg: &str) -> Result<Vec<u8>, String> {
+    let tree = svg_tree(svg)?;
+    // usvg reads the page size in CSS pixels (96 per inch).
+    svg2pdf::to_pdf(&tree, svg2pdf::ConversionOptions::default(), svg2pdf::PageOptions { dpi: 96.0 })
+        .map_err(|e| e.to_string())
 }
 
 fn whisker<DB: DrawingBackend>(
@@ -75,21 +195,21 @@ where
     Ok(())
 }
 
-type Area<'b> = DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>;
-type Chart<'a, 'b> = ChartContext<
-    'a,
-    BitMapBackend<'b>,
-    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
->;
+type Area<DB> = DrawingArea<DB, plotters::coord::Shift>;
+type Chart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
 
 /// A chart on `root` with the plots' caption, margin and label areas.
-fn chart<'a, 'b>(
-    root: &'a Area<'b>,
+fn chart<'a, DB: DrawingBackend>(
+    root: &'a Area<DB>,
     caption: &str,
     x_label_area: u32,
     x: std::ops::Range<f64>,
     y: std::ops::Range<f64>,
-) -> Result<Chart<'a, 'b>, Box<dyn std::error::Error>> {
+) -> Result<Chart<'a, DB>, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
     Ok(ChartBuilder::on(root)
         .caption(caption, ("sans-serif", 24))
         .margin(15)
@@ -99,7 +219,10 @@ fn chart<'a, 'b>(
 }
 
 /// The series' legend at `position`.
-fn legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> DrawResult {
+fn legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>, position: SeriesLabelPosition) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     chart
         .configure_series_labels()
         .position(position)
@@ -120,17 +243,59 @@ fn category_label(labels: &[String], x: f64) -> String {
     }
 }
 
-/// Writes the four plots into `dir`.
-pub fn write_plots(dir: &Path, s: &Summary, records: &[TrialRecord]) -> Result<Vec<PathBuf>, PlotError> {
-    Ok(vec![
-        png(&dir.join("success.png"), |root| success(root, s))?,
-        png(&dir.join("calibration.png"), |root| calibration(root, s))?,
-        png(&dir.join("icp_points.png"), |root| icp_points(root, s))?,
-        png(&dir.join("clearance.png"), |root| clearance(root, records))?,
-    ])
+/// The four plots, each drawn by its function.
+struct Success<'a>(&'a Summary);
+struct Calibration<'a>(&'a Summary);
+struct IcpPoints<'a>(&'a Summary);
+struct Clearance<'a>(&'a [TrialRecord]);
+
+macro_rules! plot_by {
+    ($ty:ident, $f:ident) => {
+        impl Plot for $ty<'_> {
+            fn draw<DB: DrawingBackend>(&self, root: &Area<DB>) -> DrawResult
+            where
+                DB::ErrorType: 'static,
+            {
+                $f(root, self.0)
+            }
+        }
+    };
+}
+plot_by!(Success, success);
+plot_by!(Calibration, calibration);
+plot_by!(IcpPoints, icp_points);
+plot_by!(Clearance, clearance);
+
+/// Writes the plots into `dir` in `options`' format: the files written, and for each plot left
+/// out, why (a plot without data is not written).
+pub fn write_plots(
+    dir: &Path,
+    s: &Summary,
+    records: &[TrialRecord],
+    options: &PlotOptions,
+) -> Result<(Vec<PathBuf>, Vec<String>), PlotError> {
+    let mut written = vec![
+        write_plot(&dir.join("success"), options, &Success(s))?,
+        write_plot(&dir.join("calibration"), options, &Calibration(s))?,
+    ];
+    let mut skipped = Vec::new();
+    if s.icp_vs_points.is_empty() {
+        skipped.push("icp_points: no ICP sweep in these trials".to_string());
+    } else {
+        written.push(write_plot(&dir.join("icp_points"), options, &IcpPoints(s))?);
+    }
+    if records.iter().any(|r| r.paths.iter().any(|o| o.clearance_m.is_some())) {
+        written.push(write_plot(&dir.join("clearance"), options, &Clearance(records))?);
+    } else {
+        skipped.push("clearance: no path was planned (--no-planning, or every plan failed)".to_string());
+    }
+    Ok((written, skipped))
 }
 
-fn success(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summary) -> DrawResult {
+fn success<DB: DrawingBackend>(root: &Area<DB>, s: &Summary) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let n = s.strategies.len();
     let caption = format!("{}: grasp success on the true pose ({} trials)", s.scene, s.trials);
     let mut chart = chart(root, &caption, 40, -0.5..(n as f64 - 0.5), 0.0..1.0)?;
@@ -155,7 +320,10 @@ fn success(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summar
     Ok(())
 }
 
-fn calibration(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summary) -> DrawResult {
+fn calibration<DB: DrawingBackend>(root: &Area<DB>, s: &Summary) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let mut chart = chart(root, "Calibration: truth inside the α credible region", 45, 0.0..1.0, 0.0..1.0)?;
     chart
         .configure_mesh()
@@ -181,7 +349,10 @@ fn calibration(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Su
     legend(&mut chart, SeriesLabelPosition::UpperLeft)
 }
 
-fn icp_points(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Summary) -> DrawResult {
+fn icp_points<DB: DrawingBackend>(root: &Area<DB>, s: &Summary) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let mut sizes: Vec<usize> = s.icp_vs_points.iter().map(|i| i.points).collect();
     sizes.dedup();
     let n = sizes.len().max(1);
@@ -225,7 +396,10 @@ fn icp_points(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, s: &Sum
     legend(&mut chart, SeriesLabelPosition::UpperRight)
 }
 
-fn clearance(root: &DrawingArea<BitMapBackend, plotters::coord::Shift>, records: &[TrialRecord]) -> DrawResult {
+fn clearance<DB: DrawingBackend>(root: &Area<DB>, records: &[TrialRecord]) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let planners = [("trrt", "T-RRT (Eq. 10)", BLUE), ("rrt_connect", "RRT-Connect", ORANGE)];
     let values: Vec<Vec<f64>> = planners
         .iter()
