@@ -82,9 +82,8 @@ fn walk(structs: &BTreeMap<String, Vec<Field>>, ty: &str, prefix: &str, depth: u
     }
     for f in fields {
         let path = if prefix.is_empty() { f.name.clone() } else { format!("{prefix}.{}", f.name) };
-        if !f.doc.is_empty() {
-            out.push((path.clone(), f.doc.clone()));
-        }
+        // Every field, documented or not: a test fails on one without a doc comment.
+        out.push((path.clone(), f.doc.clone()));
         walk(structs, &f.ty, &path, depth + 1, out);
     }
 }

@@ -51,9 +51,20 @@ fn generated_table() -> String {
             out.push_str("| field | default | allowed | meaning |\n|---|---|---|---|\n");
         }
         // What the minimal scene had to set is required (the size only for a box).
+        let docs = posegrasp::app::params_ui::field_docs();
+        let has_fields = docs.iter().any(|(q, _)| q.starts_with(&format!("{path}.")));
         let value = match *path {
             "seed" | "object.shape" | "object.position" => "required".to_string(),
             "object.size" => "unset (a box needs it)".to_string(),
+            // A table of its own: its fields follow.
+            _ if has_fields && at(&draft, path).is_none_or(|v| v.is_object() || v.is_null()) => {
+                if at(&draft, path).is_some_and(|v| v.is_null()) {
+                    "unset (the fields below)"
+                } else {
+                    "the fields below"
+                }
+                .to_string()
+            }
             _ => shown(at(&draft, path)),
         };
         // A range probed on the field itself, or on each element of an array field.

@@ -60,9 +60,10 @@ cap(inner[-1], BASE, True)     # the cup's floor, facing up
 cap(outer[0], 0.0, False)      # the base underneath, facing down
 
 # Handle: a tube (radius 5 mm, 16 sides) along a half circle of radius 28 mm in the x–z plane,
-# centred 2 mm outside the wall at mid height, its two ends buried in the wall.
+# centred at mid height 1.5 mm inside the outer wall, so that its two end caps (34.5–34.9 mm from
+# the axis) lie within the 3 mm wall.
 TUBE, SIDES, STEPS, BEND = 0.005, 16, 24, 0.028
-cx, cz = R_OUT - 0.004, H / 2
+cx, cz = R_OUT - 0.0015, H / 2
 rings = []
 for s in range(STEPS + 1):
     a = -math.pi / 2 + math.pi * s / STEPS

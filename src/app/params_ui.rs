@@ -30,7 +30,7 @@ pub fn field_docs() -> &'static [(&'static str, &'static str)] {
 /// array's).
 pub fn field_doc(field: &str) -> Option<&'static str> {
     let field = field.split('[').next().unwrap_or(field);
-    FIELD_DOCS.iter().find(|(p, _)| *p == field).map(|(_, d)| *d)
+    FIELD_DOCS.iter().find(|(p, d)| *p == field && !d.is_empty()).map(|(_, d)| *d)
 }
 
 /// Why a probed scene was refused.

@@ -223,7 +223,12 @@ impl Workbench {
         let f = frame_3d(&figs.graphics, &self.state.scene, &run, View::Overview, &self.layers, w, h, cam)
             .map_err(|e| e.to_string())?;
         let mut img = figs.multi.render(gpu.ctx, &f, false).map_err(|e| e.to_string())?.image;
-        crate::render::views::paint_colour_bar(&mut img, "likelihood / score", [20, 20, 20]);
+        crate::render::views::paint_colour_bar(
+            &mut img,
+            "particle weight / grasp score, relative to the largest",
+            1.0,
+            [20, 20, 20],
+        );
         img.save(path).map_err(|e| format!("{}: {e}", path.display()))
     }
 

@@ -357,8 +357,8 @@ pub(crate) struct ExperimentRun {
 /// How the experiment's plots are written.
 #[derive(clap::Args)]
 pub(crate) struct PlotArgs {
-    /// The plots' format: PNG (900 × 600 px), SVG or PDF (vector, 7 × 4.67 in, labels as text in
-    /// an embedded font).
+    /// The plots' format: PNG (900 × 600 px), SVG (vector, 7 × 4.67 in, labels as text) or PDF
+    /// (the same, its font embedded).
     #[arg(long, value_enum, default_value = "png")]
     pub(crate) format: posegrasp::experiment::plots::PlotFormat,
     /// Resolution of PNG plots: dots per inch of the 7-inch-wide figure, in [10, 2400] (default:

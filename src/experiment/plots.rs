@@ -5,9 +5,9 @@
 //! Each is drawn once with `plotters` on a 900 × 600 canvas, text in egui's bundled Ubuntu Light
 //! face, and written as PNG (the canvas drawn into a pixel buffer, 900 × 600 px; with a `dpi`,
 //! the SVG below rasterised by `resvg` at that resolution, text scaling with it), SVG
-//! (`plotters`' SVG backend: labels stay text; printed 7 × 4.67 in, axis labels 7 pt, titles 11
-//! pt) or PDF (that SVG through `svg2pdf`, the bundled font embedded, so the labels are real text
-//! even on a machine with no system fonts).
+//! (`plotters`' SVG backend: labels stay text in a generic `sans-serif` family; printed 7 × 4.67
+//! in, axis labels 7 pt, titles 11 pt) or PDF (that SVG through `svg2pdf` with the bundled face
+//! as its sans-serif, embedded, so the labels are real text even on a machine with no fonts).
 
 use super::summary::{Rate, Summary};
 use super::TrialRecord;
@@ -274,6 +274,17 @@ pub fn write_plots(
     records: &[TrialRecord],
     options: &PlotOptions,
 ) -> Result<(Vec<PathBuf>, Vec<String>), PlotError> {
+    // A plot of another format, or one left out this time, from an earlier run in `dir` would
+    // read as this run's: removed first.
+    for name in ["success", "calibration", "icp_points", "clearance"] {
+        for format in [PlotFormat::Png, PlotFormat::Svg, PlotFormat::Pdf] {
+            let old = dir.join(name).with_extension(format.extension());
+            if old.exists() {
+                std::fs::remove_file(&old)
+                    .map_err(|e| PlotError { path: old.display().to_string(), message: e.to_string() })?;
+            }
+        }
+    }
     let mut written = vec![
         write_plot(&dir.join("success"), options, &Success(s))?,
         write_plot(&dir.join("calibration"), options, &Calibration(s))?,

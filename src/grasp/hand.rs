@@ -68,6 +68,7 @@ pub struct HandParams {
     pub max_contacts_per_finger: usize,
     /// Sample spacing on the collision shapes (m).
     pub sample_spacing_m: f64,
+    /// The force-closure test of the contacts (friction, cone edges).
     pub force_closure: ForceClosureParams,
 }
 
@@ -279,15 +280,21 @@ fn link_to_object(lp: &Pose, object_pose: &Pose) -> (nalgebra::Matrix3<f64>, Vec
     (to_object.rotation.to_rotation_matrix().into_inner(), to_object.translation.vector)
 }
 
-/// The mesh's bounding box, for [`box_gap`].
 /// The signed distance of sample `p` (object frame) if it is nearer than `best` (with the closest
-/// triangle's token, the next sample's hint), `None` otherwise. The search is bounded by `best`:
-/// a far sample is rejected near the top of the mesh's tree. That bound is on the unsigned
-/// distance, which equals the signed one here: during a closing every sample is outside the
-/// object — the open hand was tested ([`HandModel::any_inside`]) and no step moves a sample
-/// farther than the smallest distance, so none crosses the surface.
-fn nearer_than(object: &ObjectModel, p: &Vector3<f64>, best: f64, hint: Option<u32>) -> Option<(f64, Option<u32>)> {
-    if !matches!(object.shape, crate::geometry::Shape::Mesh(_)) {
+/// triangle's token, the next sample's hint), `None` otherwise. When `bounded`, a mesh's search
+/// is bounded by `best`, so a far sample is rejected near the top of its tree. That bound is on
+/// the unsigned distance, which equals the signed one while every sample is outside the object:
+/// in a closing, the open hand was tested ([`HandModel::any_inside`]) and no step moves a sample
+/// farther than the smallest distance, so none crosses the surface — unless an earlier group's
+/// push moved the object onto the fingers still open (then `bounded` is false).
+fn nearer_than(
+    object: &ObjectModel,
+    p: &Vector3<f64>,
+    best: f64,
+    hint: Option<u32>,
+    bounded: bool,
+) -> Option<(f64, Option<u32>)> {
+    if !bounded || !matches!(object.shape, crate::geometry::Shape::Mesh(_)) {
         let d = object.signed_distance_value(p);
         return (d < best).then_some((d, hint));
     }
@@ -295,6 +302,7 @@ fn nearer_than(object: &ObjectModel, p: &Vector3<f64>, best: f64, hint: Option<u
     (d < best).then_some((d, token.or(hint)))
 }
 
+/// The mesh's bounding box, for [`box_gap`].
 fn mesh_bounds(object: &ObjectModel) -> Option<(Vector3<f64>, Vector3<f64>)> {
     match &object.shape {
         crate::geometry::Shape::Mesh(m) => Some(m.bounds()),
@@ -490,16 +498,22 @@ impl HandModel {
         for &l in links {
             let Some(lp) = poses[l] else { continue };
             let (rot, t) = link_to_object(&lp, object_pose);
-            let mut hint = None;
             for s in &self.samples[l] {
                 let local = rot * s + t;
-                // The closest point (and its normal) only for the samples near enough to count;
-                // every sample is outside (see `nearer_than`), so the search stops at `within`.
+                // The closest point (and its normal) only for the samples near enough to count
+                // (one query for a mesh; the closed form first for the primitives). A sample
+                // deep inside counts too (a pusher turning into the object), so no bound here.
                 if box_gap(&bounds, &local) > within {
                     continue;
                 }
-                let Some((d, sp, token)) = object.signed_distance_within(&local, within, hint) else { continue };
-                hint = token.or(hint);
+                let (d, sp) = match &object.shape {
+                    crate::geometry::Shape::Mesh(_) => object.signed_distance(&local),
+                    _ if object.signed_distance_value(&local) > within => continue,
+                    _ => object.signed_distance(&local),
+                };
+                if d > within {
+                    continue;
+                }
                 out.push((d, (object_pose * Point3::from(sp.point)).coords, object_pose.rotation * sp.normal));
             }
         }
@@ -582,6 +596,7 @@ impl HandModel {
         object: &ObjectModel,
         object_pose: &Pose,
         exact_below: f64,
+        bounded: bool,
     ) -> f64 {
         let bounds = mesh_bounds(object);
         let parts = Self::parts_target(object, object_pose);
@@ -608,7 +623,7 @@ impl HandModel {
             for s in &self.samples[l] {
                 let p = rot * s + t;
                 if box_gap(&bounds, &p) < best {
-                    if let Some((d, token)) = nearer_than(object, &p, best, hint) {
+                    if let Some((d, token)) = nearer_than(object, &p, best, hint, bounded) {
                         best = best.min(d);
                         hint = token;
                     }
@@ -711,13 +726,15 @@ impl HandModel {
             .collect()
     }
 
-    /// The sample of finger `f`'s links nearest the object (link index, sample in the link frame).
+    /// The sample of finger `f`'s links nearest the object (link index, sample in the link frame);
+    /// `bounded` as in [`nearer_than`].
     fn deepest_sample(
         &self,
         f: usize,
         poses: &[Option<Pose>],
         object: &ObjectModel,
         object_pose: &Pose,
+        bounded: bool,
     ) -> Option<(usize, Vector3<f64>)> {
         let mut best: Option<(f64, usize, Vector3<f64>)> = None;
         let bounds = mesh_bounds(object);
@@ -730,7 +747,7 @@ impl HandModel {
                 if box_gap(&bounds, &local) >= bound {
                     continue;
                 }
-                if let Some((d, token)) = nearer_than(object, &local, bound, hint) {
+                if let Some((d, token)) = nearer_than(object, &local, bound, hint, bounded) {
                     best = Some((d, l, *s));
                     hint = token;
                 }
@@ -741,7 +758,9 @@ impl HandModel {
 
     /// Closes one finger that moves on its own (the other fingers stand at `stops`) until it
     /// touches the object or another finger: its stopping parameter and what it touched
-    /// (`Some(None)` the object, `Some(Some(g))` finger g, `None` nothing).
+    /// (`Some(None)` the object, `Some(Some(g))` finger g, `None` nothing). `bounded`: no earlier
+    /// group pushed the object (see [`nearer_than`]).
+    #[allow(clippy::too_many_arguments)]
     fn close_alone(
         &self,
         f: usize,
@@ -750,6 +769,7 @@ impl HandModel {
         object_pose: &Pose,
         stops: &[f64],
         params: &HandParams,
+        bounded: bool,
     ) -> Option<(f64, Option<usize>)> {
         // Conservative advancement: no sample moves faster than `speed` (m per unit of t), so
         // with the smallest signed distance d nothing can reach the surface before t + d/speed.
@@ -767,6 +787,7 @@ impl HandModel {
                 object,
                 object_pose,
                 params.contact_precision_m,
+                bounded,
             );
             let bound = finger_gap.map_or(f64::NEG_INFINITY, |(t0, d0, _)| d0 - speed * (t - t0));
             if bound < d_obj {
@@ -803,6 +824,7 @@ impl HandModel {
         fingers: &mut [Option<FingerContact>],
         params: &HandParams,
         max_push: f64,
+        bounded: bool,
     ) -> (Pose, f64) {
         let speed_of = |f: usize| self.speed[f].max(1e-12);
         let mut touched: Vec<Option<(f64, Option<usize>)>> = vec![None; group.len()];
@@ -866,6 +888,7 @@ impl HandModel {
                         object,
                         &obj,
                         params.contact_precision_m,
+                        bounded,
                     );
                     obj_gap[m] = Some((t, d));
                 }
@@ -878,7 +901,7 @@ impl HandModel {
                     touched[k] = touched[k].or(Some((t, Some(group[m]))));
                 }
                 if other.is_none() && pusher.is_none() {
-                    if let Some((l, s)) = self.deepest_sample(group[m], &poses, object, &obj) {
+                    if let Some((l, s)) = self.deepest_sample(group[m], &poses, object, &obj, bounded) {
                         let at = (poses[l].expect("a finger link") * Point3::from(s)).coords;
                         pusher = Some((m, l, s, at));
                         // The object starts moving: the object bounds no longer hold.
@@ -950,7 +973,7 @@ impl HandModel {
         let mut unit_ts = Vec::new();
         for (g, group) in self.groups.iter().enumerate() {
             if let [f] = group[..] {
-                let hit = self.close_alone(f, hand_pose, object, &obj, &stops, params);
+                let hit = self.close_alone(f, hand_pose, object, &obj, &stops, params, push == 0.0);
                 stops[f] = hit.map_or(1.0, |h| h.0);
                 fingers[f] = hit.map(|(t, other)| {
                     let contacts = if other.is_none() {
@@ -967,8 +990,17 @@ impl HandModel {
                 continue;
             }
             let max_push = params.max_push_m.unwrap_or(0.1 * self.stroke[g]);
-            let (moved, p) =
-                self.close_coupled(group, hand_pose, object, &obj, &mut stops, &mut fingers, params, max_push);
+            let (moved, p) = self.close_coupled(
+                group,
+                hand_pose,
+                object,
+                &obj,
+                &mut stops,
+                &mut fingers,
+                params,
+                max_push,
+                push == 0.0,
+            );
             if p > max_push {
                 let names: Vec<String> = group.iter().map(|&f| format!("`{}`", self.fingers[f].name)).collect();
                 return Ok(fail(

@@ -40,8 +40,9 @@ pub struct GraspParams {
     pub weight_share: f64,
     /// Most pose hypotheses scored.
     pub max_hypotheses: usize,
-    /// Particles this close to a heavier one are merged into it (m, degrees).
+    /// Particles this close to a heavier one are merged into it: position (m) …
     pub merge_radius_m: f64,
+    /// … and orientation (degrees).
     pub merge_radius_deg: f64,
     /// Closing simulation and success test.
     pub hand: HandParams,

@@ -38,6 +38,7 @@ pub struct MatchParams {
     pub fast_threshold: u8,
     /// One corner per cell of this side (pixels).
     pub nms_px: u32,
+    /// Most corners kept per image (the strongest).
     pub max_features: usize,
     /// Largest distance of a candidate to the epipolar line (pixels; the paper: 1.5).
     pub epipolar_px: f64,
@@ -45,7 +46,10 @@ pub struct MatchParams {
     pub max_hamming: u32,
     /// Lowe's ratio test (best / second best < ratio); none: off.
     pub ratio: Option<f64>,
+    /// Keep a match only if the right feature's best match back in the left image is the same.
     pub left_right_check: bool,
+    /// Refine each match along the epipolar line to a fraction of a pixel (a parabola through the
+    /// image correlation at −1, 0 and +1 px).
     pub subpixel: bool,
     /// Depth range of the matched points in the left camera (m).
     pub depth_range_m: [f64; 2],

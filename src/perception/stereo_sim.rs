@@ -67,8 +67,9 @@ pub struct SensorParams {
     /// `images`: the object's rectangle in the left image, [x, y, w, h] pixels. None with rendered
     /// captures: the bounding box of the object's projection grown by 10 % (and 4 px) on each side.
     pub roi: Option<[u32; 4]>,
-    /// `images`: object masks (white = object) instead of the rectangle, left and right.
+    /// `images`: the left image's object mask (white = object) instead of the rectangle.
     pub left_mask: Option<String>,
+    /// `images`: the right image's object mask (with `left_mask`).
     pub right_mask: Option<String>,
     /// `images`: the segmentation's colour models.
     pub segmentation: SegmentParams,

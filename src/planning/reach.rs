@@ -37,7 +37,9 @@ use std::time::Instant;
 pub struct PlanningParams {
     /// Plan at all (the stage is skipped when false).
     pub enabled: bool,
+    /// The Eq. 10 cost field over the pose hypotheses.
     pub cost: CostParams,
+    /// The T-RRT search and its time limits.
     pub search: SearchParams,
     /// Distance of the pre-grasp pose back along the approach (m).
     pub pregrasp_distance_m: f64,

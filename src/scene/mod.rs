@@ -29,27 +29,39 @@ pub struct SceneFile {
     pub name: Option<String>,
     /// Seed of every random draw of the run.
     pub seed: u64,
+    /// `[object]`: the object — its shape or mesh, size and true pose.
     pub object: ObjectSpec,
+    /// `[table]`: the table the object stands on.
     #[serde(default)]
     pub table: TableSpec,
+    /// `[cameras]`: the simulated stereo rig.
     #[serde(default)]
     pub cameras: CameraSpec,
+    /// `[sensor]`: how the point cloud is made (simulated stereo, rendered images or a file).
     #[serde(default)]
     pub sensor: SensorParams,
+    /// `[filter]`: the Scaling Series particle filter (paper Alg. 1).
     #[serde(default)]
     pub filter: ScalingSeriesParams,
+    /// `[analysis]`: the verdict (grasp, observe again, no fit) from the distribution.
     #[serde(default)]
     pub analysis: AnalysisParams,
+    /// `[icp]`: the ICP baselines.
     #[serde(default)]
     pub icp: IcpParams,
+    /// `[robot]`: the robot and the chain that places the hand.
     #[serde(default)]
     pub robot: RobotSpec,
+    /// `[hand]`: the hand that closes on the object.
     #[serde(default)]
     pub hand: HandSpec,
+    /// `[grasp]`: the grasp candidates, the closing simulation and Eq. 7's ranking.
     #[serde(default)]
     pub grasp: crate::grasp::GraspParams,
+    /// `[planning]`: the reach (T-RRT on the Eq. 10 cost, and the RRT-Connect baseline).
     #[serde(default)]
     pub planning: crate::planning::PlanningParams,
+    /// `[render]`: the figures `run` writes and the graphics backend.
     #[serde(default)]
     pub render: RenderSpec,
 }
@@ -67,11 +79,14 @@ pub struct RobotSpec {
     pub urdf: Option<String>,
     /// Roots searched for `package://` meshes.
     pub package_path: Vec<String>,
-    /// Pose of the robot's root link in the world (m, degrees).
+    /// Position of the robot's root link in the world (m).
     pub base_position: [f64; 3],
+    /// Orientation of the robot's root link in the world (roll, pitch, yaw about the fixed x, y,
+    /// z axes; degrees).
     pub base_rpy_deg: [f64; 3],
-    /// The chain moved by IK (torso + arm: 10 DoF by default).
+    /// First link of the chain moved by IK (torso + arm: 10 DoF by default).
     pub chain_base: String,
+    /// Last link of that chain (the hand is mounted on it).
     pub chain_tip: String,
     /// Start configuration (joint name → value, rad or m); other joints 0.
     pub start: std::collections::BTreeMap<String, f64>,
@@ -220,8 +235,10 @@ fn one() -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SymmetrySpec {
+    /// Discrete turns that map the object onto itself.
     #[serde(default)]
     pub turns: Vec<TurnSpec>,
+    /// An axis of continuous symmetry (model frame, through the origin; any length but zero).
     #[serde(default)]
     pub continuous_axis: Option<[f64; 3]>,
 }
@@ -230,7 +247,9 @@ pub struct SymmetrySpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TurnSpec {
+    /// The turn's axis (model frame, through the origin; any length but zero).
     pub axis: [f64; 3],
+    /// The turn's angle (degrees).
     pub angle_deg: f64,
 }
 
@@ -258,6 +277,7 @@ impl Default for TableSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct CameraSpec {
+    /// Both cameras' intrinsics (pinhole, pixels).
     pub intrinsics: Intrinsics,
     /// Midpoint between the optical centres (world, m).
     pub position: [f64; 3],

@@ -10,15 +10,17 @@ use serde::{Deserialize, Serialize};
 pub struct RenderSpec {
     /// Write the figure set with `posegrasp run`.
     pub figures: bool,
-    /// Size of the 3-D figures (pixels).
+    /// Width of the 3-D figures (pixels).
     pub width: u32,
+    /// Height of the 3-D figures (pixels).
     pub height: u32,
     /// Vertical field of view of the 3-D views (degrees).
     pub fov_y_deg: f64,
     /// Direction from the framed centre towards the eye (world); default front-right, above.
     pub view_from: Option<[f64; 3]>,
-    /// A fixed eye and target instead of the automatic framing (both or neither).
+    /// A fixed eye instead of the automatic framing (world, m; with `look_at`, or neither).
     pub eye: Option<[f64; 3]>,
+    /// The point the fixed eye looks at (world, m; with `eye`).
     pub look_at: Option<[f64; 3]>,
     /// `gl`, `vulkan` or `all`; default `WGPU_BACKEND`, else all.
     pub backend: Option<Backend>,

@@ -142,8 +142,10 @@ pub struct MeshQuery<'a> {
     /// whatever cannot be closer than best/(1 + τ) is skipped. With τ > 0 the answer may depend
     /// on the hint: pass none where results must not depend on evaluation order.
     pub tolerance: f64,
-    /// Only triangles within this distance (m): a point farther from every triangle gets no
-    /// answer, found sooner (the search starts with this bound instead of ∞). `None`: no bound.
+    /// Only triangles within this distance (m, a negative one counts as 0): a point farther from
+    /// every triangle gets no answer, found sooner (the search starts with this bound instead of
+    /// ∞). `None`: no bound. With `tolerance` τ > 0 a triangle within the bound but not within
+    /// bound/(1 + τ) may be missed.
     pub within: Option<f64>,
 }
 
@@ -169,7 +171,7 @@ impl Closest<'_> {
 impl TriMesh {
     /// The closest point to `p` (model frame) among the triangles `query` names: the tree
     /// search, or the facing scan when `query.facing` is given. `None` only when no triangle
-    /// faces the viewpoint. Ties go to the smaller token and pruning keeps near-ties, so an exact
+    /// faces the viewpoint or none lies within `query.within`. Ties go to the smaller token and pruning keeps near-ties, so an exact
     /// answer is the lexicographic minimum of (distance, token) whatever the traversal.
     pub fn closest(&self, p: &Vector3<f64>, query: &MeshQuery) -> Option<Closest<'_>> {
         let (best, point) = match query.facing {
@@ -178,7 +180,8 @@ impl TriMesh {
                 (best, None)
             }
             None => {
-                let (best, sp) = self.tree_closest(p, query.view, query.hint, query.tolerance, query.within)?;
+                let within = query.within.map(|w| w.max(0.0));
+                let (best, sp) = self.tree_closest(p, query.view, query.hint, query.tolerance, within)?;
                 (best, Some(sp))
             }
         };

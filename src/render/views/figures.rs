@@ -185,7 +185,7 @@ impl<'a> Figures<'a> {
         if let Some(ic) = run.images {
             paint_matches(&mut img, ic, eye);
         }
-        paint_colour_bar(&mut img, "particle likelihood", [20, 20, 20]);
+        paint_colour_bar(&mut img, "particle weight (relative to the heaviest)", 1.0, [20, 20, 20]);
         Ok(img)
     }
     /// Everything of a run in 3-D, framed for `view`, rendered with a colour bar.
@@ -212,12 +212,15 @@ impl<'a> Figures<'a> {
     ) -> Result<image::RgbaImage, RenderError> {
         let f = frame_3d(&self.graphics, scene, run, view, layers, width, height, None)?;
         let mut img = self.multi.render(self.ctx, &f, false)?.image;
-        let title = match view {
-            View::Grasps => "grasp score",
-            View::Particles => "particle likelihood",
-            _ => "likelihood / score",
+        // The grasps are coloured by score over the best one's; the particles by weight over
+        // the heaviest's.
+        let best = run.grasp.map(|g| g.candidates.iter().map(|c| c.score).fold(0.0, f64::max));
+        let (title, top) = match view {
+            View::Grasps => ("grasp score (success probability)", best.unwrap_or(1.0)),
+            View::Particles => ("particle weight (relative to the heaviest)", 1.0),
+            _ => ("particle weight / grasp score, relative to the largest", 1.0),
         };
-        paint_colour_bar(&mut img, title, [20, 20, 20]);
+        paint_colour_bar(&mut img, title, top, [20, 20, 20]);
         Ok(img)
     }
 

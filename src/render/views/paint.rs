@@ -1,5 +1,6 @@
-//! Painting on images after rendering: mask outlines and contours, the perception's matches, the
-//! 8 × 8 bitmap font, the colour bar, and two images side by side.
+//! Painting on images after rendering: mask outlines and contours, the perception's matches,
+//! anti-aliased labels in the bundled face (scaled with the image), the colour bar with its
+//! quantity and numbered ticks, and two images side by side.
 
 use super::*;
 use crate::render::{linear_to_srgb, red_to_blue};
@@ -52,39 +53,63 @@ pub(super) fn paint_contour(img: &mut image::RgbaImage, mask: &[bool], colour: [
     }
 }
 
-/// Writes `text` with the 8 × 8 bitmap font at `scale`, top-left corner (x, y).
-pub(super) fn paint_text(img: &mut image::RgbaImage, x: i64, y: i64, text: &str, scale: i64, colour: [u8; 3]) {
-    use font8x8::UnicodeFonts;
-    for (k, ch) in text.chars().enumerate() {
-        let Some(rows) = font8x8::BASIC_FONTS.get(ch) else { continue };
-        for (r, bits) in rows.iter().enumerate() {
-            for c in 0..8 {
-                if bits & (1 << c) == 0 {
-                    continue;
-                }
-                for dy in 0..scale {
-                    for dx in 0..scale {
-                        let (px, py) = (x + (k as i64 * 8 + c) * scale + dx, y + r as i64 * scale + dy);
-                        if px >= 0 && py >= 0 && px < img.width() as i64 && py < img.height() as i64 {
-                            img.put_pixel(px as u32, py as u32, image::Rgba([colour[0], colour[1], colour[2], 255]));
-                        }
-                    }
-                }
-            }
-        }
+/// The face of every label painted on a figure: egui's bundled Ubuntu Light (a fresh machine has
+/// no system fonts).
+fn face() -> &'static ab_glyph::FontRef<'static> {
+    static FACE: std::sync::OnceLock<ab_glyph::FontRef<'static>> = std::sync::OnceLock::new();
+    FACE.get_or_init(|| {
+        ab_glyph::FontRef::try_from_slice(epaint_default_fonts::UBUNTU_LIGHT).expect("egui's bundled face parses")
+    })
+}
+
+/// The labels' height for an image `h` pixels tall: a 40th of it (18 px at 720, 54 px at 2160),
+/// at least 11 px — the text scales with the image.
+pub fn label_px(h: u32) -> f32 {
+    (h as f32 / 40.0).max(11.0)
+}
+
+/// Writes `text`, anti-aliased, `px` pixels tall, its top-left corner at (x, y).
+pub(super) fn paint_text(img: &mut image::RgbaImage, x: i64, y: i64, text: &str, px: f32, colour: [u8; 3]) {
+    let ink = image::Rgba([colour[0], colour[1], colour[2], 255]);
+    imageproc::drawing::draw_text_mut(img, ink, x as i32, y as i32, ab_glyph::PxScale::from(px), face(), text);
+}
+
+/// The width of `text` painted `px` pixels tall.
+fn text_width(text: &str, px: f32) -> i64 {
+    i64::from(imageproc::drawing::text_size(ab_glyph::PxScale::from(px), face(), text).0)
+}
+
+/// A value as a tick label: at most two decimals, trailing zeros dropped.
+fn tick_label(v: f64) -> String {
+    let s = format!("{v:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() || s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
     }
 }
 
-/// A red → blue colour bar in the lower right corner (low values red, high blue), labelled; the
-/// title is moved left as far as it must to fit. An image too small for a legible bar gets none.
-pub fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, text: [u8; 3]) {
+/// A red → blue colour bar in the lower right corner: `title` (the quantity and its unit) above
+/// it, ticks at 0, `top` / 2 and `top` below it (the colours run from 0, red, to `top`, blue).
+/// The labels scale with the image ([`label_px`]); the title is moved left as far as it must to
+/// fit. An image too small for a legible bar gets none.
+pub fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, top: f64, text: [u8; 3]) {
     let (w, h) = (i64::from(img.width()), i64::from(img.height()));
-    let scale = if h >= 600 { 2 } else { 1 };
-    let glyph = 8 * scale;
+    let px = label_px(img.height());
+    let pxi = px.ceil() as i64;
+    let margin = (px * 0.6).ceil() as i64;
     let (bw, bh) = ((w / 5).max(20), (h / 40).max(6));
-    // "low" left of the bar, "high" right of it, the title above.
-    let (x0, y0) = (w - (bw + 12 + glyph * 5), h - (bh + 12));
-    if x0 < glyph * 4 || y0 < 10 * scale + 2 {
+    let ticks: Vec<(f64, String)> = [0.0, 0.5, 1.0].iter().map(|&f| (f, tick_label(f * top))).collect();
+    let last_half = text_width(&ticks[2].1, px) / 2;
+    // From the bottom: the tick labels, the ticks, the bar, the title.
+    let x1 = w - margin - last_half;
+    let x0 = x1 - bw;
+    let ticks_y = h - margin - pxi;
+    let y1 = ticks_y - pxi / 3;
+    let y0 = y1 - bh;
+    let title_y = y0 - pxi - pxi / 4;
+    if x0 < margin || title_y < 0 || w < 80 || h < 40 {
         return;
     }
     let mut put = |x: i64, y: i64, c: [u8; 3]| {
@@ -99,15 +124,26 @@ pub fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, text: [u8; 3]) 
             put(x0 + x, y0 + y, [to(c[0]), to(c[1]), to(c[2])]);
         }
     }
-    for x in -1..=bw {
-        for y in [y0 - 1, y0 + bh] {
-            put(x0 + x, y, [20, 20, 20]);
+    let line = (pxi / 12).max(1);
+    for x in -line..bw + line {
+        for t in 0..line {
+            put(x0 + x, y0 - 1 - t, [20, 20, 20]);
+            put(x0 + x, y1 + t, [20, 20, 20]);
         }
     }
-    let title_x = x0.min(w - 4 - glyph * title.chars().count() as i64).max(0);
-    paint_text(img, title_x, y0 - 10 * scale - 2, title, scale, text);
-    paint_text(img, x0 - glyph * 4, y0 + (bh - glyph) / 2, "low", scale, text);
-    paint_text(img, x0 + bw + 4, y0 + (bh - glyph) / 2, "high", scale, text);
+    let tick_x: Vec<i64> = ticks.iter().map(|(f, _)| x0 + ((bw - 1) as f64 * f).round() as i64).collect();
+    for &x in &tick_x {
+        for y in y1..y1 + pxi / 4 {
+            for t in 0..line {
+                put(x + t, y, [20, 20, 20]);
+            }
+        }
+    }
+    for (x, (_, label)) in tick_x.iter().zip(&ticks) {
+        paint_text(img, x - text_width(label, px) / 2, ticks_y, label, px, text);
+    }
+    let title_x = (x1 - text_width(title, px)).min(w - 4 - text_width(title, px)).max(0);
+    paint_text(img, title_x, title_y, title, px, text);
 }
 
 /// Left and right side by side.
@@ -123,42 +159,70 @@ pub fn side_by_side(a: &image::RgbaImage, b: &image::RgbaImage) -> image::RgbaIm
 mod tests {
     use super::*;
 
-    /// The columns holding text-coloured pixels in rows `y0..y1`.
-    fn text_columns(img: &image::RgbaImage, y0: u32, y1: u32, colour: [u8; 3]) -> Vec<u32> {
-        (0..img.width()).filter(|&x| (y0..y1).any(|y| img.get_pixel(x, y).0[..3] == colour)).collect()
+    /// The rows and columns (first, last) holding ink (dark pixels) in the rectangle.
+    fn ink_extent(img: &image::RgbaImage, x: (u32, u32), y: (u32, u32)) -> Option<((u32, u32), (u32, u32))> {
+        let dark = |p: &image::Rgba<u8>| p.0[..3].iter().map(|&c| u32::from(c)).sum::<u32>() < 3 * 128;
+        let mut cols = (u32::MAX, 0);
+        let mut rows = (u32::MAX, 0);
+        for yy in y.0..y.1.min(img.height()) {
+            for xx in x.0..x.1.min(img.width()) {
+                if dark(img.get_pixel(xx, yy)) {
+                    cols = (cols.0.min(xx), cols.1.max(xx));
+                    rows = (rows.0.min(yy), rows.1.max(yy));
+                }
+            }
+        }
+        (cols.0 != u32::MAX).then_some((cols, rows))
     }
 
     #[test]
-    fn the_colour_bar_fits_any_image_and_its_title_stays_inside() {
+    fn the_colour_bar_fits_any_image_and_its_labels_stay_inside_and_scale_with_it() {
         let ink = [20, 20, 20];
         // Every size the CLI accepts at its small end, and some odd ones: no panic, and an image
         // too small for a legible bar is left as it was.
         for (w, h) in [(16, 16), (17, 300), (300, 17), (60, 60), (100, 40), (119, 90), (4000, 16), (16, 4000)] {
             let mut img = image::RgbaImage::from_pixel(w, h, image::Rgba([255; 4]));
-            paint_colour_bar(&mut img, "likelihood / score", ink);
+            paint_colour_bar(&mut img, "grasp score (success probability)", 0.94, ink);
             if w < 80 || h < 40 {
                 assert!(img.pixels().all(|p| p.0 == [255; 4]), "{w}×{h}: a bar where none fits");
             }
         }
-        // A long title on a narrow image ends inside it (it ran 36 px past the edge at 800 wide).
-        for (w, h) in [(800, 600), (640, 480), (1600, 1000), (400, 300)] {
+        // A long title on a narrow image ends inside it; the bar runs red to blue; the text's
+        // height follows the image's (a 4K figure's labels three times a 720p one's).
+        let mut heights = Vec::new();
+        for (w, h) in [(800, 600), (640, 480), (1280, 720), (1600, 1000), (400, 300), (3840, 2160)] {
             let mut img = image::RgbaImage::from_pixel(w, h, image::Rgba([255; 4]));
-            paint_colour_bar(&mut img, "likelihood / score", ink);
-            let scale = if h >= 600 { 2 } else { 1 };
-            let (bh, glyph) = ((h / 40).max(6), 8 * scale);
-            let bar_top = h - (bh + 12);
-            let title = text_columns(&img, bar_top - 10 * scale - 2, bar_top - 2, ink);
-            let chars = 18;
-            assert!(title.len() as u32 >= chars * scale, "{w}×{h}: the title is drawn");
-            let (first, last) = (title[0], *title.last().unwrap());
+            paint_colour_bar(&mut img, "particle weight (relative to the heaviest)", 1.0, ink);
+            // The bar's bottom row: the lowest holding its blue end.
+            let row = (0..h).rev().find(|&y| {
+                (w / 2..w).any(|x| {
+                    let p = img.get_pixel(x, y).0;
+                    p[2] > 200 && p[0] < 60
+                })
+            });
+            let row = row.unwrap_or_else(|| panic!("{w}×{h}: no bar"));
+            let pxi = label_px(h).ceil() as u32;
+            let (bh, line) = ((h / 40).max(6), (pxi / 12).max(1));
+            let y0 = row + 1 - bh;
+            let ((first, last), (top, bottom)) = ink_extent(&img, (0, w), (0, y0 - line - 1)).expect("a title");
             assert!(last + 4 <= w, "{w}×{h}: the title ends at column {last}");
-            assert!(last - first + 1 >= (chars - 1) * glyph, "{w}×{h}: the whole title is drawn ({first}..{last})");
-            // The bar: red at its left end, blue at its right end.
-            let bw = (w / 5).max(20);
-            let x0 = w - (bw + 12 + glyph * 5);
-            let (left, right) = (img.get_pixel(x0, bar_top + bh / 2).0, img.get_pixel(x0 + bw - 1, bar_top + bh / 2).0);
-            assert!(left[0] > 200 && left[2] < 60, "{w}×{h}: left end {left:?}");
-            assert!(right[2] > 200 && right[0] < 60, "{w}×{h}: right end {right:?}");
+            assert!((last - first) as f32 > 10.0 * label_px(h), "{w}×{h}: the whole title is drawn ({first}..{last})");
+            let (left, right) = (0..w).fold((None, None), |(l, r), x| {
+                let p = img.get_pixel(x, row).0;
+                let red = p[0] > 200 && p[2] < 60;
+                (l.or(red.then_some(x)), if p[2] > 200 && p[0] < 60 { Some(x) } else { r })
+            });
+            assert!(left.is_some() && right > left, "{w}×{h}: red at the bar's left end, blue at its right");
+            heights.push((h, bottom - top + 1));
+            // The ticks' labels below the bar: "0", "0.5", "1".
+            let below = ink_extent(&img, (0, w), (row + line + 1, h)).expect("tick labels");
+            assert!(below.0 .1 < w && below.0 .0 > w / 2, "{w}×{h}: ticks at {:?}", below.0);
         }
+        let at = |h: u32| heights.iter().find(|x| x.0 == h).unwrap().1 as f64;
+        let ratio = at(2160) / at(720);
+        assert!((2.5..3.5).contains(&ratio), "label height 720p {} px, 4K {} px", at(720), at(2160));
+        assert_eq!(tick_label(0.94 / 2.0), "0.47");
+        assert_eq!(tick_label(1.0), "1");
+        assert_eq!(tick_label(0.0), "0");
     }
 }
