@@ -144,6 +144,17 @@ fn icub_hand_pinches_a_centred_cylinder_with_three_simultaneous_fingers() {
 }
 
 #[test]
+fn a_curling_hand_warns_that_a_wide_object_may_not_fit_a_sliding_one_that_it_cannot() {
+    // Curling fingers reach beyond the gap between their open shapes, so for them the opening
+    // check is a caution, not a verdict; the parallel jaws' is definite.
+    let wide = ObjectModel::new(Shape::Box { half: Vector3::new(0.05, 0.05, 0.05) });
+    let curl = icub_hand().opening_warning(&wide).expect("10 cm is wider than the open fingers' gap");
+    assert!(curl.contains("may not fit") && !curl.contains("no grasp can close"), "{curl}");
+    let jaws = common::gripper_hand().opening_warning(&wide).expect("10 cm does not fit 45 mm jaws");
+    assert!(jaws.contains("does not fit") && jaws.contains("no grasp can close"), "{jaws}");
+}
+
+#[test]
 fn icub_hand_grasps_the_3_cm_cylinder_and_a_3_by_3_by_8_cm_box_on_their_true_poses() {
     // The oracle of `experiment` with the paper's simultaneity test, 100 poses each.
     let sc = common::load("icub_hand");

@@ -695,15 +695,25 @@ impl HandModel {
     }
 
     /// A warning when even the object's narrowest width (twice its smallest half extent along
-    /// its main axes) does not fit between the open fingers.
+    /// its main axes) does not fit between the open fingers. Definite for sliding (prismatic)
+    /// fingers; fingers that curl reach beyond the gap between their open shapes (often measured
+    /// at their bases), so for them it says the object may not fit.
     pub fn opening_warning(&self, object: &ObjectModel) -> Option<String> {
+        use crate::robot::JointKind;
         let width = 2.0 * object.shape.half_extents().min();
+        let sliding =
+            self.fingers.iter().flat_map(|f| &f.joints).all(|&j| {
+                self.q_open[j] == self.q_closed[j] || matches!(self.robot.joints[j].kind, JointKind::Prismatic)
+            });
         (width >= self.opening).then(|| {
-            format!(
-                "the object's narrowest width ({:.1} mm) does not fit the hand's opening ({:.1} mm): no grasp can close on it",
-                width * 1e3,
-                self.opening * 1e3
-            )
+            let (w, o) = (width * 1e3, self.opening * 1e3);
+            if sliding {
+                format!("the object's narrowest width ({w:.1} mm) does not fit the hand's opening ({o:.1} mm): no grasp can close on it")
+            } else {
+                format!(
+                    "the object's narrowest width ({w:.1} mm) is wider than the gap between the open fingers ({o:.1} mm): it may not fit (curling fingers can close on an object beyond that gap)"
+                )
+            }
         })
     }
 
