@@ -28,8 +28,7 @@ const SIZE: (u32, u32) = (900, 600);
 const PAGE_IN: (f64, f64) = (7.0, 7.0 * 600.0 / 900.0);
 
 /// The plots' file format.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum PlotFormat {
     #[default]
     Png,
@@ -50,16 +49,10 @@ impl PlotFormat {
 
 /// How the plots are written: the format and, for PNG, the resolution (dots per inch of the
 /// 7-inch-wide figure; none: the 900-pixel canvas).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PlotOptions {
     pub format: PlotFormat,
     pub dpi: Option<f64>,
-}
-
-impl Default for PlotOptions {
-    fn default() -> Self {
-        Self { format: PlotFormat::Png, dpi: None }
-    }
 }
 
 impl PlotOptions {
