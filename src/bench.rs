@@ -136,7 +136,7 @@ pub fn run(quick: bool, out: Option<&Path>, only: Option<&str>) -> Result<()> {
             s.run_stage(Stage::Estimation, &ctl).expect("bundled scene runs");
             s.estimate.as_ref().map_or(0, |e| e.particles.len())
         });
-        let points = state.cloud.as_ref().map_or(0, |c| c.points.len());
+        let points = state.cloud.as_ref().map_or(0, |c| c.points().len());
         let tris = match &sc.model.shape {
             Shape::Mesh(m) => m.triangles.len(),
             _ => 0,

@@ -501,9 +501,15 @@ fn run() -> Result<()> {
                 std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
             }
             pipeline::write_json(&out, &rep)?;
-            let noise = match &cov {
-                Some(_) => "each point's own covariance (from the PLY)".to_string(),
-                None => format!("σ = {:?} m", filter.noise_sigma_m),
+            let noise = match &est.noise {
+                posegrasp::estimation::scaling_series::NoiseModel::PerPoint { schedule_sigma_m, .. } => format!(
+                    "each point's own covariance (from the PLY; median σ along the rays {:.2} mm)",
+                    schedule_sigma_m * 1e3
+                ),
+                posegrasp::estimation::scaling_series::NoiseModel::Common { sigma_m } => match &cov {
+                    Some(_) => format!("σ = {sigma_m:?} m for every point (filter.noise_model = \"common\"; the PLY's covariances not used)"),
+                    None => format!("σ = {sigma_m:?} m"),
+                },
             };
             eprintln!(
                 "{} particles, {} clusters, {:.0} ms; noise: {noise}; verdict: {}{}; wrote {}",

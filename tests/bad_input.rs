@@ -395,7 +395,7 @@ fn a_scene_says_its_cloud_files_unit() {
     let p = d.join("mm.toml");
     std::fs::write(&p, format!("{BASE}[sensor]\ncloud = \"c.xyz\"\ncloud_scale = 0.001\n")).unwrap();
     let sc = Scene::load(&p).unwrap();
-    let (rep, _) = posegrasp::pipeline::acquire_cloud_with(&sc, None).unwrap();
+    let (rep, _, _) = posegrasp::pipeline::acquire_cloud_with(&sc, None).unwrap();
     for (a, b) in rep.points.iter().zip(&metres) {
         assert!((Vector3::from(*a) - b).norm() < 1e-12);
     }

@@ -167,7 +167,7 @@ fn source_images_end_to_end_finds_the_box_and_chooses_as_the_simulated_sensor() 
         // The simulated sensor with as many points as the images gave.
         let mut simulated = file.clone();
         simulated.sensor = posegrasp::perception::SensorParams {
-            points: img.cloud.as_ref().unwrap().points.len(),
+            points: img.cloud.as_ref().unwrap().points().len(),
             ..Default::default()
         };
         let sim = run(simulated);
@@ -191,7 +191,7 @@ fn source_images_end_to_end_finds_the_box_and_chooses_as_the_simulated_sensor() 
         let (executes, executes_sim) = (executes(gi), executes(gs));
         eprintln!(
             "pose {k}: {} points ({} false), mean {:.1} mm / {:.1}°; verdict {:?} / simulated {:?}; grasp {:?} / simulated {:?}; executes {executes} / simulated {executes_sim}",
-            cloud.points.len(),
+            cloud.points().len(),
             perception.false_matches.unwrap(),
             e * 1e3,
             r.to_degrees(),
@@ -403,7 +403,7 @@ fn a_recorded_pair_in_a_scene_gives_the_rendered_run_and_bad_sensor_files_are_na
     let sc = Scene::from_file(file.clone(), &dir).unwrap();
     let mut recorded = RunState::new(sc);
     recorded.run_until(Stage::Cloud, &Default::default()).unwrap();
-    let (a, b) = (&rendered.cloud.as_ref().unwrap().points, &recorded.cloud.as_ref().unwrap().points);
+    let (a, b) = (rendered.cloud.as_ref().unwrap().points(), recorded.cloud.as_ref().unwrap().points());
     assert_eq!(a.len(), b.len());
     let worst = a.iter().zip(b).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max);
     assert!(worst < 1e-9, "recorded and rendered clouds differ by {worst} m");

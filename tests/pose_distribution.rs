@@ -5,6 +5,7 @@ mod common;
 
 use common::{load, run_seed};
 use nalgebra::Vector3;
+use posegrasp::estimation::measurement::PointNoise;
 use posegrasp::estimation::Estimate;
 use posegrasp::pipeline::RunReport;
 use posegrasp::scene::Scene;
@@ -12,18 +13,40 @@ use posegrasp::scene::Scene;
 const SEEDS: std::ops::Range<u64> = 100..120;
 
 /// Whether the filter found a hypothesis at least as good as the truth (within 1 unit of
-/// potential), the truth's potential measured on the run's own cloud with the default model.
+/// potential), the truth's potential measured on the measurements the run used with the noise
+/// the filter weighed them with (each point's own covariance, or the common σ).
 fn found_optimum(scene: &Scene, rep: &RunReport, est: &Estimate) -> bool {
-    let cloud = rep.sensor.cloud();
+    let mut s = scene.clone();
+    s.file.seed = rep.seed;
+    let mut state = posegrasp::pipeline::RunState::new(s);
+    state.run_until(posegrasp::pipeline::Stage::Cloud, &Default::default()).unwrap();
+    let set = &state.cloud.as_ref().unwrap().set;
+    let noise: Option<Vec<PointNoise>> = match (&est.noise, &set.covariance) {
+        (posegrasp::estimation::scaling_series::NoiseModel::PerPoint { .. }, Some(c)) => Some(
+            est.points_used
+                .iter()
+                .map(|p| PointNoise::new(c[set.points.iter().position(|q| q == p).expect("a used point is measured")]))
+                .collect(),
+        ),
+        _ => None,
+    };
     let mm = posegrasp::estimation::MeasurementModel::new(
         &scene.model,
-        &cloud,
+        &est.points_used,
         Some(scene.rig.viewpoint()),
-        [0.005; 3],
-        0.8,
-    );
+        scene.file.filter.noise_sigma_m,
+        scene.file.filter.inlier_fraction,
+    )
+    .with_point_noise(noise.as_deref());
     let truth_u = mm.potential(&scene.true_pose, &mut Default::default());
     est.particles[est.most_likely].potential <= truth_u + 1.0
+}
+
+/// `scene` with the paper's common noise (σ = 5 mm for every point), for the claims and
+/// mechanisms measured under it.
+fn with_common_noise(mut scene: Scene) -> Scene {
+    scene.file.filter.noise_model = posegrasp::estimation::scaling_series::NoiseChoice::Common;
+    scene
 }
 
 #[test]
@@ -90,8 +113,10 @@ fn cylinder_front_spreads_along_its_axis_and_merges_the_flipped_cluster() {
 
 #[test]
 fn ball_has_no_dominant_axis_unlike_the_box() {
-    let ball = load("ball");
-    let boxs = load("box_front");
+    // The paper's claim, under its noise: the same σ along every axis. (Each stereo point's own
+    // noise, long along its ray, makes the ball's spread longer along the viewing direction.)
+    let ball = with_common_noise(load("ball"));
+    let boxs = with_common_noise(load("box_front"));
     let (mut ball_iso, mut box_aniso) = (0, 0);
     for seed in SEEDS {
         let (rep, _, an) = run_seed(&ball, seed);
@@ -134,7 +159,10 @@ fn mesh_object_keeps_the_orientation_width_it_cannot_resolve() {
     // truth, find a hypothesis as good as the truth, and never claim confidence while the mean
     // is far off — which the capped set does not do when its radius keeps shrinking (measured
     // with the search alone: the global check's descents also bring the truth's basin back).
-    let scene = load("mesh_object");
+    // Under the paper's σ = 5 mm: with each stereo point's own noise the final set is narrower
+    // than the orientation's posterior (truth in the support in 3 of these 10 seeds; see
+    // docs/results.md) — the schedule does not yet follow that likelihood's sharpness.
+    let scene = with_common_noise(load("mesh_object"));
     let count = |hold: bool, global: bool| {
         let mut s = scene.clone();
         s.file.filter.hold_when_scattered = hold;
@@ -237,7 +265,8 @@ fn a_large_cloud_is_searched_on_the_papers_point_count_and_weighed_on_all() {
     // The brick, 300 stereo points: weighing all 64 in every iteration sharpens the annealed
     // likelihood below the sampling resolution and the search misses the truth's basin; the
     // paper's count finds it.
-    let mut brick = load("mesh_object");
+    // Under the paper's σ = 5 mm, the noise the schedule's temperatures are made for.
+    let mut brick = with_common_noise(load("mesh_object"));
     brick.file.sensor.points = 300;
     let mut brick_all = brick.clone();
     brick_all.file.filter.search_points = 0;
@@ -261,7 +290,7 @@ fn a_large_cloud_is_searched_on_the_papers_point_count_and_weighed_on_all() {
     assert!(found >= 7 && held >= 7, "brick: optimum found {found}/10, truth in support {held}/10");
     // The box, 200 stereo points: as good as weighing all of them throughout, with a spread of the
     // same size, for well under half the measurement evaluations.
-    let mut boxs = load("box_front");
+    let mut boxs = with_common_noise(load("box_front"));
     boxs.file.sensor.points = 200;
     let mut box_all = boxs.clone();
     box_all.file.filter.search_points = 0;
@@ -288,4 +317,28 @@ fn a_large_cloud_is_searched_on_the_papers_point_count_and_weighed_on_all() {
     assert!(ok[0] + 1 >= ok_all[0] && ok[1] + 1 >= ok_all[1], "box: {ok:?} worse than all points {ok_all:?}");
     assert!((0.6..1.6).contains(&median), "spread ratio {median}");
     assert!(share < 0.5, "the search weighed {share:.2} of the measurements");
+}
+
+/// An upright mug seen from above and in front (its inside, rim and handle in view) is not taken
+/// for the mug upside down: turned over, its base would hide the inner wall the cameras saw.
+/// Facing alone cannot tell the two apart (the inner wall faces the cameras either way); the
+/// occlusion term does.
+#[test]
+fn an_upright_mug_seen_from_above_is_not_estimated_upside_down() {
+    use posegrasp::pipeline::{RunState, Stage};
+    let scene = load("panda_mug");
+    let mut upright = 0;
+    for seed in 0..6u64 {
+        let mut s = scene.clone();
+        s.file.seed = seed;
+        let mut state = RunState::new(s);
+        state.run_until(Stage::Estimation, &Default::default()).unwrap();
+        let est = state.estimate.as_ref().unwrap();
+        let ml = est.particles[est.most_likely].pose;
+        let up = ml.rotation * Vector3::z();
+        let tilt = up.z.clamp(-1.0, 1.0).acos().to_degrees();
+        let dz = (ml.translation.vector - scene.true_pose.translation.vector).z;
+        upright += (tilt < 15.0 && dz.abs() < 0.01) as u32;
+    }
+    assert!(upright >= 5, "upright (tilt < 15°, base within 1 cm) in {upright} of 6 seeds");
 }

@@ -194,3 +194,56 @@ fn core_is_free_of_gpu_and_ui_imports() {
         }
     }
 }
+
+/// Each simulated stereo point's covariance is its pixel noise through the triangulation: the
+/// measured errors are distributed as those covariances say (eᵀC⁻¹e ~ χ²₃, mean 3), long along
+/// the viewing ray, and the scene's cloud stage hands them to the filter as a stereo measurement
+/// set, which `filter.noise_model = "common"` ignores.
+#[test]
+fn each_stereo_point_carries_its_triangulation_noise_into_the_filter() {
+    use posegrasp::estimation::scaling_series::NoiseModel;
+    use posegrasp::estimation::SensorNoise;
+    use posegrasp::pipeline::{RunState, Stage};
+    let scene = load("box_front");
+    let mut params = scene.file.sensor.clone();
+    params.points = 2000;
+    params.pixel_noise_px = 0.8;
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let sim = simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), &params, &mut rng)
+        .unwrap();
+    let cov = sim.covariances(&scene.rig, params.pixel_noise_px);
+    let eye = scene.rig.viewpoint();
+    let (f, b) = (scene.rig.left.intrinsics.fx, scene.file.cameras.baseline);
+    let mut chi2 = 0.0;
+    for ((m, t), c) in sim.points.iter().zip(&sim.true_points).zip(&cov) {
+        let e = m - t;
+        chi2 += (e.transpose() * c.try_inverse().unwrap() * e)[0];
+        let eig = c.symmetric_eigen();
+        let k = eig.eigenvalues.imax();
+        let long = eig.eigenvectors.column(k).into_owned();
+        let ray = (t - eye).normalize();
+        assert!(long.dot(&ray).abs() > 0.99, "the long axis lies along the viewing ray");
+        // Depth σ ≈ z²·√2·σ_px/(f·b) (z along the optical axis ≈ the range here).
+        let z = (t - eye).norm();
+        let depth = z * z * 2f64.sqrt() * params.pixel_noise_px / (f * b);
+        let s = eig.eigenvalues[k].sqrt();
+        assert!((s / depth - 1.0).abs() < 0.3, "depth σ {s:.5} m, z²√2σ/(fb) = {depth:.5} m");
+    }
+    let mean = chi2 / sim.points.len() as f64;
+    assert!((mean - 3.0).abs() < 0.3, "mean eᵀC⁻¹e = {mean:.3}, χ²₃ has 3");
+
+    let mut state = RunState::new(scene.clone());
+    state.run_until(Stage::Estimation, &Default::default()).unwrap();
+    let set = &state.cloud.as_ref().unwrap().set;
+    assert_eq!(set.noise, SensorNoise::Stereo { pixel_noise_px: scene.file.sensor.pixel_noise_px });
+    assert_eq!(set.covariance.as_ref().map(Vec::len), Some(set.points.len()));
+    assert!(matches!(state.estimate.as_ref().unwrap().noise, NoiseModel::PerPoint { .. }));
+    let report = state.cloud.as_ref().unwrap().report.clone();
+    assert_eq!(report.sets.len(), 1);
+    let mut file = scene.file.clone();
+    file.filter.noise_model = posegrasp::estimation::scaling_series::NoiseChoice::Common;
+    state.set_scene_file(file).unwrap();
+    assert!(state.cloud.is_some() && state.estimate.is_none(), "the filter's choice keeps the cloud");
+    state.run_until(Stage::Estimation, &Default::default()).unwrap();
+    assert!(matches!(state.estimate.as_ref().unwrap().noise, NoiseModel::Common { .. }));
+}

@@ -71,6 +71,7 @@ fn menu(ui: &mut egui::Ui, l: &mut Layers) {
     ui.separator();
     ui.checkbox(&mut l.cloud, "cloud");
     ui.add_enabled(l.cloud, egui::Slider::new(&mut l.cloud_px, 1.0..=12.0).text("point size (px)"));
+    ui.checkbox(&mut l.noise_ellipsoids, "points' 2σ noise ellipsoids (each point's own covariance)");
     ui.horizontal(|ui| particles_combo(ui, l));
     ui.add_enabled(
         l.particles == Some(ParticleStyle::Frames),

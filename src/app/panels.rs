@@ -238,6 +238,10 @@ impl Workbench {
                     v.rotation_std_1_deg,
                     v.rotation_std_2_deg
                 ));
+                if let Some(est) = self.state.estimate.as_deref() {
+                    let set = self.state.cloud.as_deref().map(|c| &c.set.noise);
+                    ui.label(format!("noise: {}", noise_words(&est.noise, set)));
+                }
                 if let Some(f) = &v.fit {
                     ui.label(format!("fit ratio {:.2} (kept RMS {:.1} mm)", f.ratio, f.kept_rms_m * 1e3));
                 }
@@ -402,6 +406,28 @@ impl Workbench {
                     p.line(Line::new("RRT-Connect", pts(b)).color(egui::Color32::from_rgb(240, 130, 20)));
                 }
             });
+        }
+    }
+}
+
+/// The noise model the filter weighed with, in words (the Verdict panel).
+fn noise_words(
+    noise: &crate::estimation::scaling_series::NoiseModel,
+    sensor: Option<&crate::estimation::SensorNoise>,
+) -> String {
+    use crate::estimation::scaling_series::NoiseModel;
+    use crate::estimation::SensorNoise;
+    match noise {
+        NoiseModel::Common { sigma_m } => {
+            format!("σ {:.1} / {:.1} / {:.1} mm for every point", sigma_m[0] * 1e3, sigma_m[1] * 1e3, sigma_m[2] * 1e3)
+        }
+        NoiseModel::PerPoint { schedule_sigma_m, .. } => {
+            let from = match sensor {
+                Some(SensorNoise::Stereo { pixel_noise_px }) => format!("stereo, {pixel_noise_px} px"),
+                Some(SensorNoise::File) => "the cloud file's".to_string(),
+                _ => "given".to_string(),
+            };
+            format!("each point's own ({from}; median σ along the rays {:.1} mm)", schedule_sigma_m * 1e3)
         }
     }
 }

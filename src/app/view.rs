@@ -107,7 +107,8 @@ impl Workbench {
         RunView {
             particles: est.map(|e| e.particles.as_slice()).unwrap_or(&[]),
             most_likely: est.map(|e| e.most_likely),
-            cloud: state.cloud.as_deref().map(|c| c.points.as_slice()).unwrap_or(&[]),
+            cloud: state.cloud.as_deref().map(|c| c.points()).unwrap_or(&[]),
+            cloud_covariance: state.cloud.as_deref().and_then(|c| c.set.covariance.as_deref()),
             analysis: state.analysis.as_deref(),
             grasp: state.grasp.as_deref(),
             selected_grasp: selected,

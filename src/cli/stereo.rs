@@ -68,15 +68,7 @@ pub(crate) fn stereo(a: StereoArgs) -> Result<()> {
     let ext = a.out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     if ext == "ply" {
         // Each point's noise: the pixel noise through the triangulation.
-        let cov: Vec<nalgebra::Matrix3<f64>> = p
-            .cloud
-            .matches
-            .iter()
-            .map(|m| {
-                let (l, r) = (nalgebra::Point2::from(m.left), nalgebra::Point2::from(m.right));
-                calib.triangulation_covariance(&l, &r, a.pixel_noise)
-            })
-            .collect();
+        let cov = p.cloud.covariances(&calib, a.pixel_noise);
         cloud_io::write_ply_with_covariance(&a.out, &pts, &cov)?;
     } else {
         cloud_io::write_xyz(&a.out, &pts)?;

@@ -22,10 +22,23 @@
 //! from the Mahalanobis-closest one: a stereo point displaced along its ray past a silhouette is
 //! closest, Euclidean, to a face across the edge, in a direction where its noise is small. With a
 //! viewpoint, the surface point on the ray from the viewpoint through the measurement is a second
-//! candidate (meshes; the primitives' shapes cast no rays), its full term (d − y)ᵀCᵢ⁻¹(d − y) — an upper bound of the exact Mahalanobis
-//! distance to the surface, since y lies on it; the smaller of the two counts. (On the tuning set's stereo clouds, at the true pose, the closest-point term
+//! candidate (meshes; the primitives' shapes cast no rays), its full term (d − y)ᵀCᵢ⁻¹(d − y) — an
+//! upper bound of the exact Mahalanobis distance to the surface, since y lies on it; the smaller
+//! of the two counts. (On the tuning set's stereo clouds, at the true pose, the closest-point term
 //! alone exceeded the exact distance to the visible surface by more than 4 on 5–10 % of the
 //! points; with the ray candidate on none.)
+//!
+//! *Occlusion* (the same points). Eq. 4's visible surface is the part that faces the sensor; a
+//! non-convex object also hides faces that face it — a mug turned upside down shows its inner
+//! wall to a camera above as much as the upright one does, so on facing alone the two explain a
+//! cloud of the inside equally well. So where the ray from the viewpoint through a measurement
+//! meets the model *before* the measurement, and the closest facing point x₀ is hidden by another
+//! part of the object (the ray to x₀ meets the surface more than 10σ⊥ from it, σ⊥ the noise across
+//! the ray, and so do the rays to x₀ moved by 2σ⊥ to either side in both directions across the
+//! ray — a point seen just past an occluding contour, which the lateral noise moves behind it, is
+//! not taken for hidden), the sensor cannot have seen x₀: the surface the ray meets first is what
+//! it saw there, and its term (d − y)ᵀCᵢ⁻¹(d − y) counts (measured on the tuning set:
+//! `docs/heldout.md`).
 //!
 //! The filter evaluates the poses of a δ-neighbourhood together ([`MeasurementModel::potentials_within`]):
 //! small meshes pose by pose (one facing list per pose serves every point), large ones point by
@@ -43,6 +56,8 @@ pub struct PointNoise {
     isotropic: Option<f64>,
     /// C⁻¹, for the full Mahalanobis term of the viewing-ray candidate.
     inverse: Matrix3<f64>,
+    /// √ of Cᵢ's smallest eigenvalue: the noise across the viewing ray (m).
+    lateral_sigma: f64,
 }
 
 impl PointNoise {
@@ -51,7 +66,8 @@ impl PointNoise {
         let off = covariance.m12.abs() + covariance.m13.abs() + covariance.m23.abs();
         let isotropic = (off == 0.0 && d.x == d.y && d.y == d.z).then(|| 1.0 / d.x);
         let inverse = covariance.try_inverse().unwrap_or_else(|| Matrix3::identity() / d.max().max(1e-30));
-        Self { covariance, isotropic, inverse }
+        let lateral_sigma = covariance.symmetric_eigenvalues().min().max(0.0).sqrt();
+        Self { covariance, isotropic, inverse, lateral_sigma }
     }
 
     /// The full Mahalanobis term eᵀC⁻¹e of residual `e` (world frame).
@@ -373,6 +389,11 @@ impl<'a> MeasurementModel<'a> {
                     let ray = dl - v;
                     let len = ray.norm();
                     match self.model.shape.ray_cast(v, &(ray / len), 2.0 * len) {
+                        // The model at this pose hides the measurement behind the surface the ray
+                        // meets first: that surface is what the sensor saw along this ray.
+                        Some(t) if t < len && self.hidden(&(dl - e_model), v, n.lateral_sigma) => {
+                            n.mahalanobis(&(r * (ray * (1.0 - t / len))))
+                        }
                         Some(t) => term.min(n.mahalanobis(&(r * (ray * (1.0 - t / len))))),
                         None => term,
                     }
@@ -388,6 +409,34 @@ impl<'a> MeasurementModel<'a> {
                 e.component_mul(&e).dot(&self.inv_var)
             }
         }
+    }
+
+    /// Whether model-frame surface point `x` is hidden from model-frame `view` by another part
+    /// of the object, also when moved by 2σ (`sigma`: the noise across the viewing ray) to
+    /// either side in both directions across the ray — so that a point seen just past an
+    /// occluding contour, whose closest surface point the lateral noise put behind it, is not
+    /// taken for hidden. A ray counts as blocked when it meets the surface before its target and
+    /// more than 10σ from it (not the target's own face, met early at a grazing angle).
+    fn hidden(&self, x: &Vector3<f64>, view: &Vector3<f64>, sigma: f64) -> bool {
+        let blocked = |target: &Vector3<f64>| {
+            let d = target - view;
+            let len = d.norm();
+            let u = d / len;
+            len > 0.0
+                && self
+                    .model
+                    .shape
+                    .ray_cast(view, &u, len)
+                    .is_some_and(|t| (view + u * t - target).norm() > 10.0 * sigma)
+        };
+        if !blocked(x) {
+            return false;
+        }
+        let u = (x - view).normalize();
+        let a = u.cross(&if u.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() }).normalize();
+        let b = u.cross(&a);
+        let step = 2.0 * sigma;
+        [a, -a, b, -b].iter().all(|o| blocked(&(x + o * step)))
     }
 
     /// Trimmed data potential (Eq. 6 over the best `inlier_fraction` of the measurements).
@@ -484,16 +533,23 @@ mod tests {
     use rand::SeedableRng;
 
     /// Exact Mahalanobis distance² from `d` to the triangles of `m` facing `v` (brute force in
-    /// the frame whitened by C^{-1/2}).
-    fn exact_mahalanobis(m: &crate::geometry::TriMesh, v: &Vector3<f64>, d: &Vector3<f64>, c: &Matrix3<f64>) -> f64 {
+    /// the frame whitened by C^{-1/2}), and the surface point where it is reached.
+    fn exact_mahalanobis(
+        m: &crate::geometry::TriMesh,
+        v: &Vector3<f64>,
+        d: &Vector3<f64>,
+        c: &Matrix3<f64>,
+    ) -> (f64, Vector3<f64>) {
         let w = c.cholesky().unwrap().l().try_inverse().unwrap();
+        let back = w.try_inverse().unwrap();
         (0..m.triangles.len())
             .filter(|&t| m.faces(t, v))
             .map(|t| {
                 let [a, b, cc] = m.corners(t).map(|p| w * p);
-                (w * d - crate::geometry::mesh::closest_on_triangle(&(w * d), &a, &b, &cc)).norm_squared()
+                let y = crate::geometry::mesh::closest_on_triangle(&(w * d), &a, &b, &cc);
+                ((w * d - y).norm_squared(), back * y)
             })
-            .fold(f64::INFINITY, f64::min)
+            .fold((f64::INFINITY, Vector3::zeros()), |a, b| if b.0 < a.0 { b } else { a })
     }
 
     #[test]
@@ -529,8 +585,14 @@ mod tests {
         mm.terms(&Pose::identity(), &mut s);
         let (mut far_ray, mut far_closest) = (0, 0);
         for (i, d) in pts.iter().enumerate() {
-            let exact = exact_mahalanobis(&mesh, &view, d, &noise[i].covariance);
+            let (exact, y) = exact_mahalanobis(&mesh, &view, d, &noise[i].covariance);
             assert!(s.terms[i].is_finite(), "point {i}");
+            // Where the facing point nearest in noise units is hidden by a bump, the facing
+            // surface is not what the sensor saw (the occlusion rule): no reference here.
+            let (u, len) = ((y - view).normalize(), (y - view).norm());
+            if model.shape.ray_cast(&view, &u, len).is_some_and(|t| t < len - 1e-4) {
+                continue;
+            }
             far_ray += usize::from(s.terms[i] > exact + 4.0);
             // The closest-point term alone, for comparison.
             let c = mesh.closest(d, &crate::geometry::MeshQuery { view: Some(&view), ..Default::default() }).unwrap();

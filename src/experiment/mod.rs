@@ -277,15 +277,14 @@ fn trial_pipeline(
     state.run_until(Stage::Cloud, &ctl).map_err(|e| e.to_string())?;
     if let Some(c) = state.cloud.as_ref().filter(|c| c.images.is_some()) {
         // Perceived from images: the cloud has as many points as were matched.
-        record.points = c.points.len();
+        record.points = c.points().len();
     }
     if *camera != Pose::identity() {
         let c = state.cloud.as_ref().expect("computed above");
-        let points: Vec<Vector3<f64>> =
-            c.points.iter().map(|p| camera * nalgebra::Point3::from(*p)).map(|p| p.coords).collect();
+        let set = c.set.transformed(camera);
         let mut report = c.report.clone();
-        report.points = points.iter().map(|p| [p.x, p.y, p.z]).collect();
-        state.cloud = Some(Arc::new(CloudArtifact { report, points, images: c.images.clone() }));
+        report.points = set.points.iter().map(|p| [p.x, p.y, p.z]).collect();
+        state.cloud = Some(Arc::new(CloudArtifact { report, set, images: c.images.clone() }));
     }
     state.run_all(&ctl).map_err(|e| e.to_string())?;
     let (est, an, grasp, icps) = (

@@ -137,6 +137,22 @@ impl StereoCloud {
     pub fn points(&self) -> Vec<Vector3<f64>> {
         self.matches.iter().map(|m| Vector3::from(m.point)).collect()
     }
+
+    /// Each match's noise covariance (m², the frame of its point): `sigma_px` on each of its
+    /// four pixel coordinates through `calibration`'s triangulation.
+    pub fn covariances(
+        &self,
+        calibration: &super::calibration::StereoCalibration,
+        sigma_px: f64,
+    ) -> Vec<nalgebra::Matrix3<f64>> {
+        self.matches
+            .iter()
+            .map(|m| {
+                let (l, r) = (nalgebra::Point2::from(m.left), nalgebra::Point2::from(m.right));
+                calibration.triangulation_covariance(&l, &r, sigma_px)
+            })
+            .collect()
+    }
 }
 
 const PATCH: u32 = 16;

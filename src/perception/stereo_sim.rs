@@ -31,7 +31,9 @@ use serde::{Deserialize, Serialize};
 pub struct SensorParams {
     /// Number of matched points to produce (the paper had 8–20; a depth camera 10,000).
     pub points: usize,
-    /// Standard deviation of the pixel noise on each image coordinate (pixels).
+    /// Standard deviation of the pixel noise on each image coordinate (pixels): the simulated
+    /// sensor's noise, and for a stereo pair of images (`source = "images"`) the matches' assumed
+    /// noise; either way each point's covariance is this noise through the triangulation.
     pub pixel_noise_px: f64,
     /// Exponent k of the facing bias cos^k θ (0 = no bias).
     pub facing_exponent: f64,
@@ -217,6 +219,25 @@ pub struct SimulatedCloud {
     pub outlier: Vec<bool>,
     /// Left/right pixel coordinates of each measurement (after noise).
     pub pixels: Vec<([f64; 2], [f64; 2])>,
+}
+
+impl SimulatedCloud {
+    /// Each point's noise covariance (world frame, m²): `sigma_px` on each of its four pixel
+    /// coordinates through `rig`'s triangulation. A false match takes the covariance at its
+    /// pixels, as a real one would; one that projects outside an image, the inliers' mean.
+    pub fn covariances(&self, rig: &StereoRig, sigma_px: f64) -> Vec<nalgebra::Matrix3<f64>> {
+        let mut cov: Vec<Option<nalgebra::Matrix3<f64>>> = self
+            .pixels
+            .iter()
+            .map(|(l, r)| {
+                let ok = l.iter().chain(r).all(|c| c.is_finite());
+                ok.then(|| rig.triangulation_covariance(&Point2::from(*l), &Point2::from(*r), sigma_px))
+            })
+            .collect();
+        let known: Vec<_> = cov.iter().flatten().copied().collect();
+        let mean = known.iter().sum::<nalgebra::Matrix3<f64>>() / known.len().max(1) as f64;
+        cov.iter_mut().map(|c| c.take().unwrap_or(mean)).collect()
+    }
 }
 
 /// Why a cloud could not be simulated.

@@ -27,8 +27,9 @@ use super::{
 };
 use crate::analysis::Analysis;
 use crate::control::Control;
-use crate::estimation::scaling_series::scaling_series_ctl;
+use crate::estimation::scaling_series::scaling_series_set;
 use crate::estimation::Estimate;
+use crate::estimation::MeasurementSet;
 use crate::grasp::GraspReport;
 use crate::math::derive_seed;
 use crate::planning::PlanningReport;
@@ -112,8 +113,8 @@ impl std::fmt::Display for Stage {
 pub struct CloudArtifact {
     /// As reported (source, points, outlier flags, error against the truth).
     pub report: SensorReport,
-    /// The measured points, world frame.
-    pub points: Vec<Vector3<f64>>,
+    /// The measurements: the points (world frame) with their noise model and viewpoint.
+    pub set: MeasurementSet,
     /// `source = "images"`: the pair, its masks and matches.
     pub images: Option<Arc<super::images::ImageCloud>>,
 }
@@ -137,6 +138,13 @@ pub struct RunState {
     /// Renders the scene's captures for `[sensor] source = "images"` without recorded files (the
     /// front end's renderer; the core has none).
     pub captures: Option<super::images::Captures>,
+}
+
+impl CloudArtifact {
+    /// The measured points, world frame.
+    pub fn points(&self) -> &[Vector3<f64>] {
+        &self.set.points
+    }
 }
 
 impl RunState {
@@ -266,16 +274,17 @@ impl RunState {
         ctl.enter(stage.name());
         match stage {
             Stage::Cloud => {
-                let (report, images) = acquire_cloud_with(&scene, self.captures.as_ref())?;
-                let points = report.cloud();
+                let (report, set, images) = acquire_cloud_with(&scene, self.captures.as_ref())?;
                 self.invalidate(Stage::Cloud);
-                self.cloud = Some(Arc::new(CloudArtifact { report, points, images: images.map(Arc::new) }));
+                self.cloud = Some(Arc::new(CloudArtifact { report, set, images: images.map(Arc::new) }));
             }
             Stage::Estimation => {
                 let cloud = self.cloud.clone().ok_or(need(Stage::Cloud))?;
-                let view = Some(scene.rig.viewpoint());
                 let seed = derive_seed(f.seed, super::stage_seed::FILTER, 0);
-                let est = scaling_series_ctl(&cloud.points, &scene.model, view, &f.filter, seed, ctl)
+                let progress = |n: usize, total: usize| {
+                    ctl.progress(n as f64 / total.max(1) as f64, &format!("iteration {n}/{}", total.saturating_sub(1)))
+                };
+                let est = scaling_series_set(&cloud.set, &scene.model, &f.filter, seed, &progress, ctl)
                     .map_err(|e| PipelineError::from_estimation(e, stage))?;
                 self.invalidate(Stage::Estimation);
                 self.estimate = Some(Arc::new(est));
@@ -283,12 +292,12 @@ impl RunState {
             Stage::Analysis => {
                 let cloud = self.cloud.clone().ok_or(need(Stage::Cloud))?;
                 let est = self.estimate.clone().ok_or(need(Stage::Estimation))?;
-                let an = analyse_estimate(&est, &cloud.points, &scene.model, &f.filter, &f.analysis)?;
+                let an = analyse_estimate(&est, cloud.points(), &scene.model, &f.filter, &f.analysis)?;
                 self.analysis = Some(Arc::new(an));
             }
             Stage::Icp => {
                 let cloud = self.cloud.clone().ok_or(need(Stage::Cloud))?;
-                self.icp = Some(Arc::new(run_icp(&cloud.points, &scene.model, &f.icp, &scene.true_pose)?));
+                self.icp = Some(Arc::new(run_icp(cloud.points(), &scene.model, &f.icp, &scene.true_pose)?));
             }
             Stage::Grasp => {
                 let est = self.estimate.clone().ok_or(need(Stage::Estimation))?;

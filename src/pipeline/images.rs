@@ -100,6 +100,11 @@ impl ImageCloud {
         )
     }
 
+    /// Each perceived point's noise covariance (world frame, m²) for `sigma_px` of matching noise.
+    pub fn covariances(&self, sigma_px: f64) -> Vec<nalgebra::Matrix3<f64>> {
+        self.perceived.cloud.covariances(&self.calibration, sigma_px)
+    }
+
     /// Whether the images were rendered from the scene (so that its true pose is their truth).
     pub fn rendered(&self) -> bool {
         self.source == "rendered"

@@ -13,8 +13,10 @@ pub use graph::{CloudArtifact, RunState, Stage};
 
 use crate::analysis::{analyse, pose_error, Analysis, AnalysisParams, Cluster, Verdict};
 use crate::estimation::icp::barycentre_guess;
+use crate::estimation::sets::SetSummary;
 use crate::estimation::{
-    icp, Estimate, EstimationError, IcpParams, IcpResult, IcpVariant, IterationStats, ScalingSeriesParams,
+    icp, Estimate, EstimationError, IcpParams, IcpResult, IcpVariant, IterationStats, MeasurementSet,
+    ScalingSeriesParams, SensorNoise,
 };
 use crate::geometry::{cloud_io, mesh_io::FileError, ObjectModel};
 use crate::math::{derive_seed, Pose};
@@ -22,7 +24,7 @@ use crate::params::ParamError;
 use crate::perception::stereo_sim::{simulate_stereo_cloud, SensorError};
 use crate::report::{ms_since, serialize_pose, PoseJson};
 use crate::scene::Scene;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -271,6 +273,9 @@ pub struct SensorReport {
     /// `source = "images"`: the segmentation and matching counts.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub perception: Option<images::PerceptionReport>,
+    /// The measurement sets the cloud is made of (one today), each with its noise model and
+    /// viewpoint.
+    pub sets: Vec<SetSummary>,
 }
 
 impl SensorReport {
@@ -370,30 +375,53 @@ pub fn run_icp(
 /// Acquires the scene's cloud: from its file, or from the simulated stereo sensor (a scene with
 /// `source = "images"` needs [`acquire_cloud_with`] and, for rendered captures, a renderer).
 pub fn acquire_cloud(scene: &Scene) -> Result<SensorReport, PipelineError> {
-    acquire_cloud_with(scene, None).map(|(r, _)| r)
+    acquire_cloud_with(scene, None).map(|(r, _, _)| r)
 }
 
-/// Acquires the scene's cloud: from its file, from the simulated stereo sensor, or from a stereo
-/// pair of images (recorded, or rendered by `captures`), returned beside the report.
+/// Acquires the scene's cloud as a measurement set — from its file (with the covariances a PLY
+/// carries), from the simulated stereo sensor or from a stereo pair of images (recorded, or
+/// rendered by `captures`), the stereo points with the rig's triangulation of
+/// `sensor.pixel_noise_px` — returned with its report and the perceived images.
 pub fn acquire_cloud_with(
     scene: &Scene,
     captures: Option<&images::Captures>,
-) -> Result<(SensorReport, Option<images::ImageCloud>), PipelineError> {
+) -> Result<(SensorReport, MeasurementSet, Option<images::ImageCloud>), PipelineError> {
     let t = Instant::now();
+    let view = Some(scene.rig.viewpoint());
+    let sensor = &scene.file.sensor;
+    let stereo = SensorNoise::Stereo { pixel_noise_px: sensor.pixel_noise_px };
+    let with_stereo_noise = |source: String, points: Vec<Vector3<f64>>, cov: Vec<Matrix3<f64>>| {
+        if sensor.pixel_noise_px > 0.0 {
+            MeasurementSet::with_covariance(source, points, cov, stereo.clone(), view)
+        } else {
+            MeasurementSet::common(source, points, view)
+        }
+    };
     if let Some(path) = &scene.cloud_path {
-        let scale = scene.file.sensor.cloud_scale;
-        let points: Vec<Vector3<f64>> = cloud_io::load_cloud(path)?.into_iter().map(|p| p * scale).collect();
+        let scale = sensor.cloud_scale;
+        let (points, cov) = cloud_io::load_cloud_with_covariance(path)?;
+        let points: Vec<Vector3<f64>> = points.into_iter().map(|p| p * scale).collect();
+        let source = path.display().to_string();
+        let mut set = match cov {
+            Some(c) => {
+                let c = c.into_iter().map(|m| m * (scale * scale)).collect();
+                MeasurementSet::with_covariance(source.clone(), points, c, SensorNoise::File, view)
+            }
+            None => MeasurementSet::common(source.clone(), points, view),
+        };
+        set.scale = scale;
         let report = SensorReport {
-            source: path.display().to_string(),
-            outlier: vec![false; points.len()],
-            points: points.iter().map(v3).collect(),
+            source,
+            outlier: vec![false; set.points.len()],
+            points: set.points.iter().map(v3).collect(),
             rms_error_m: None,
             wall_ms: ms_since(t),
             perception: None,
+            sets: vec![set.summary()],
         };
-        return Ok((report, None));
+        return Ok((report, set, None));
     }
-    if scene.file.sensor.source == crate::perception::stereo_sim::SensorSource::Images {
+    if sensor.source == crate::perception::stereo_sim::SensorSource::Images {
         let ic = images::perceive_scene(scene, captures)?;
         let points = ic.perceived.cloud.points();
         // Rendered captures have a truth: distances to the true surface, false matches beyond 1 cm.
@@ -402,25 +430,21 @@ pub fn acquire_cloud_with(
         let outlier: Vec<bool> =
             if rendered { dist.iter().map(|d| *d > 0.01).collect() } else { vec![false; points.len()] };
         let rms = rms(dist.iter().filter(|d| **d <= 0.01).map(|d| d * d));
+        let source = if rendered { "rendered_stereo_images".to_string() } else { ic.source.clone() };
+        let set = with_stereo_noise(source.clone(), points, ic.covariances(sensor.pixel_noise_px));
         let report = SensorReport {
-            source: if rendered { "rendered_stereo_images".into() } else { ic.source.clone() },
-            points: points.iter().map(v3).collect(),
+            source,
+            points: set.points.iter().map(v3).collect(),
             perception: Some(ic.report(rendered.then(|| outlier.iter().filter(|o| **o).count()))),
             outlier,
             rms_error_m: rms,
             wall_ms: ms_since(t),
+            sets: vec![set.summary()],
         };
-        return Ok((report, Some(ic)));
+        return Ok((report, set, Some(ic)));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(scene.file.seed, stage_seed::SENSOR, 0));
-    let sim = simulate_stereo_cloud(
-        &scene.model,
-        &scene.true_pose,
-        &scene.rig,
-        scene.table_top(),
-        &scene.file.sensor,
-        &mut rng,
-    )?;
+    let sim = simulate_stereo_cloud(&scene.model, &scene.true_pose, &scene.rig, scene.table_top(), sensor, &mut rng)?;
     let rms = rms(sim
         .points
         .iter()
@@ -428,15 +452,18 @@ pub fn acquire_cloud_with(
         .zip(&sim.outlier)
         .filter(|(_, o)| !**o)
         .map(|((p, q), _)| (p - q).norm_squared()));
+    let cov = sim.covariances(&scene.rig, sensor.pixel_noise_px);
+    let set = with_stereo_noise("simulated_stereo".into(), sim.points, cov);
     let report = SensorReport {
         source: "simulated_stereo".into(),
-        points: sim.points.iter().map(v3).collect(),
+        points: set.points.iter().map(v3).collect(),
         outlier: sim.outlier,
         rms_error_m: rms,
         wall_ms: ms_since(t),
         perception: None,
+        sets: vec![set.summary()],
     };
-    Ok((report, None))
+    Ok((report, set, None))
 }
 
 /// The root of the mean of squared distances; `None` for none.

@@ -70,6 +70,9 @@ pub struct Layers {
     /// The measured points, drawn `cloud_px` pixels wide.
     pub cloud: bool,
     pub cloud_px: f32,
+    /// Each measured point's 2σ noise ellipsoid, from its own covariance (stereo points: long
+    /// along the viewing ray), where the sensor gives one.
+    pub noise_ellipsoids: bool,
     /// The particles, coloured by likelihood; their frames are `particle_size` object radii long.
     pub particles: Option<ParticleStyle>,
     pub particle_size: f64,
@@ -101,6 +104,7 @@ impl Layers {
         true_see_through: false,
         cloud: false,
         cloud_px: 7.0,
+        noise_ellipsoids: false,
         particles: None,
         particle_size: 0.2,
         most_likely: false,

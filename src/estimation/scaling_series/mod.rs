@@ -133,7 +133,7 @@ mod cloud;
 mod params;
 
 pub use cloud::{barycentre, cloud_radius, farthest_point_subset, reduce_cloud, reduce_cloud_indices, validate_cloud};
-pub use params::ScalingSeriesParams;
+pub use params::{NoiseChoice, ScalingSeriesParams};
 
 /// One weighted pose hypothesis.
 #[derive(Debug, Clone, PartialEq)]
@@ -494,7 +494,7 @@ pub fn scaling_series(
 }
 
 /// [`scaling_series`] with each point's own noise covariance (world frame, m²; `None`: the
-/// common `noise_sigma_m`).
+/// common `noise_sigma_m`, as with `params.noise_model = "common"`).
 pub fn scaling_series_with_noise(
     cloud: &[Vector3<f64>],
     covariance: Option<&[nalgebra::Matrix3<f64>]>,
@@ -504,16 +504,44 @@ pub fn scaling_series_with_noise(
     seed: u64,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
 ) -> Result<Estimate, EstimationError> {
-    let noise = match covariance {
-        None => None,
-        Some(c) => Some(checked_noise(c, cloud.len())?),
-    };
     let report = |n: usize, total: usize| {
         if let Some(p) = progress {
             p(n, total)
         }
     };
-    run_with(cloud, noise.as_deref(), model, viewpoint, params, seed, &report, &Control::default())
+    run_noisy(cloud, covariance, model, viewpoint, params, seed, &report, &Control::default())
+}
+
+/// The filter on one measurement set (its points, its noise model as `params.noise_model`
+/// allows, its viewpoint) under a [`Control`]: `progress(n, total)` after each iteration, and a
+/// cancellation honoured within one δ-neighbourhood's work (`EstimationError::Cancelled`).
+pub fn scaling_series_set(
+    set: &super::MeasurementSet,
+    model: &ObjectModel,
+    params: &ScalingSeriesParams,
+    seed: u64,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    ctl: &Control,
+) -> Result<Estimate, EstimationError> {
+    run_noisy(&set.points, set.covariance.as_deref(), model, set.viewpoint, params, seed, progress, ctl)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_noisy(
+    cloud: &[Vector3<f64>],
+    covariance: Option<&[nalgebra::Matrix3<f64>]>,
+    model: &ObjectModel,
+    viewpoint: Option<Vector3<f64>>,
+    params: &ScalingSeriesParams,
+    seed: u64,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    ctl: &Control,
+) -> Result<Estimate, EstimationError> {
+    let noise = match covariance {
+        Some(c) if params.noise_model == NoiseChoice::Sensor => Some(checked_noise(c, cloud.len())?),
+        _ => None,
+    };
+    run_with(cloud, noise.as_deref(), model, viewpoint, params, seed, progress, ctl)
 }
 
 /// Each covariance checked: finite, symmetric and positive definite, with a standard deviation
@@ -548,21 +576,6 @@ fn checked_noise(c: &[nalgebra::Matrix3<f64>], points: usize) -> Result<Vec<Poin
             Ok(PointNoise::new(*m))
         })
         .collect()
-}
-
-/// [`scaling_series`] under a [`Control`]: progress after each iteration ("iteration n/N"), and
-/// a cancellation honoured within one δ-neighbourhood's work (`EstimationError::Cancelled`).
-pub fn scaling_series_ctl(
-    cloud: &[Vector3<f64>],
-    model: &ObjectModel,
-    viewpoint: Option<Vector3<f64>>,
-    params: &ScalingSeriesParams,
-    seed: u64,
-    ctl: &Control,
-) -> Result<Estimate, EstimationError> {
-    let total = params.tied_to_noise().iterations + 1;
-    let report = |n: usize, _: usize| ctl.progress(n as f64 / total as f64, &format!("iteration {n}/{}", total - 1));
-    run(cloud, model, viewpoint, params, seed, &report, ctl)
 }
 
 fn run(

@@ -20,8 +20,15 @@ pub struct ScalingSeriesParams {
     pub final_radius_m: f64,
     /// Terminal orientation radius δ*,rot (degrees): 0.1°.
     pub final_radius_deg: f64,
-    /// Sensor noise standard deviation per world axis (m), the diagonal of C^{1/2}.
+    /// Sensor noise standard deviation per world axis (m), the diagonal of C^{1/2}: the noise of
+    /// every point with `noise_model = "common"`, and of the points whose sensor gives no
+    /// covariance (plain cloud files, touch) otherwise.
     pub noise_sigma_m: [f64; 3],
+    /// Which noise Eq. 5 weighs each point with: `sensor` — its own covariance where the
+    /// measurement set gives one (a stereo point's pixel noise through the triangulation, long
+    /// along its viewing ray; a PLY's `cov_*`), `noise_sigma_m` where it gives none; `common` —
+    /// `noise_sigma_m` for every point, whatever the sensor (the paper's single C).
+    pub noise_model: NoiseChoice,
     /// Fraction of the measurements kept by the trimmed likelihood (the paper's 80 %).
     pub inlier_fraction: f64,
     /// Instead of the trimming: every measurement's term eᵀC⁻¹e capped at this many σ, squared
@@ -91,6 +98,17 @@ pub struct ScalingSeriesParams {
     pub global_starts: usize,
 }
 
+/// Which noise the filter weighs each point with (`filter.noise_model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NoiseChoice {
+    /// Each point's own covariance where its measurement set gives one, `noise_sigma_m` elsewhere.
+    #[default]
+    Sensor,
+    /// `noise_sigma_m` for every point (the paper).
+    Common,
+}
+
 /// The most measurements the polish on every point and the evidence likelihood weigh; larger
 /// clouds are reduced to these by farthest-point sampling.
 pub const EVIDENCE_POINTS: usize = 10_000;
@@ -111,6 +129,7 @@ impl Default for ScalingSeriesParams {
             final_radius_m: 3f64.sqrt() * 0.001,
             final_radius_deg: 0.1,
             noise_sigma_m: [0.005; 3],
+            noise_model: NoiseChoice::Sensor,
             inlier_fraction: 0.8,
             outlier_cap_sigma: None,
             visibility: true,
@@ -130,13 +149,15 @@ impl Default for ScalingSeriesParams {
 }
 
 impl ScalingSeriesParams {
-    /// The paper's filter (`preset = "paper"`): σ = 5 mm, 80 % trimming and the fixed schedule
+    /// The paper's filter (`preset = "paper"`): σ = 5 mm for every point (the common noise,
+    /// whatever the sensor says), 80 % trimming and the fixed schedule
     /// of Appendix A, without the noise-tied schedule, the evidence likelihood, the polish on
     /// every point and the global check. The cost controls that the bundled scenes' claims were
     /// measured with stay (`max_points`, `search_points`, `distance_tolerance`,
     /// `hold_when_scattered`).
     pub fn paper() -> Self {
         Self {
+            noise_model: NoiseChoice::Common,
             noise_schedule: false,
             polish_all_points: false,
             evidence_cap_sigma: 0.0,

@@ -262,6 +262,10 @@ pub fn frame_3d(
     if layers.cloud {
         f.points = points_batch(run.cloud, layers.cloud_px, srgb(250, 210, 30, 1.0));
     }
+    if let Some(cov) = run.cloud_covariance.filter(|c| layers.noise_ellipsoids && c.len() == run.cloud.len()) {
+        let instances = run.cloud.iter().zip(cov).map(|(p, c)| noise_ellipsoid(p, c)).collect();
+        f.meshes.push(MeshBatch { mesh: g.sphere.clone(), instances, translucent: true });
+    }
     if let Some(style) = layers.particles.filter(|_| !run.particles.is_empty()) {
         add_particles(&mut f, g, run.particles, style, layers.particle_size * g.object_radius, false);
     }
@@ -332,6 +336,19 @@ pub fn frame_3d(
     Ok(f)
 }
 
+/// The 2σ ellipsoid of covariance `c` (m²) about point `p`: the unit sphere scaled by twice the
+/// square roots of its eigenvalues along its eigenvectors.
+fn noise_ellipsoid(p: &Vector3<f64>, c: &Matrix3<f64>) -> MeshInstance {
+    let eig = c.symmetric_eigen();
+    let mut axes = eig.eigenvectors;
+    if axes.determinant() < 0.0 {
+        axes.set_column(2, &-axes.column(2));
+    }
+    let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(axes));
+    let scale = eig.eigenvalues.map(|v| 2.0 * v.max(0.0).sqrt().max(1e-5));
+    scaled_inst(&Pose::from_parts((*p).into(), rot), scale, srgb(250, 190, 30, 0.25))
+}
+
 /// The analysis layers: the mean pose (a violet ghost of the object), the position axes as bars of ±3σ
 /// (magenta, violet, cyan: largest first), the orientation axes as dark bars from the mean (1 cm
 /// per 10° of 3σ; grey along a symmetry axis) and the 3σ position ellipsoid; bars are as thick
@@ -372,5 +389,26 @@ pub(super) fn add_analysis(f: &mut Frame, g: &SceneGraphics, an: &Analysis, laye
             instances: vec![scaled_inst(&Pose::from_parts(m.into(), rot), scale, srgb(120, 60, 200, 0.18))],
             translucent: true,
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_noise_ellipsoid_is_the_unit_sphere_stretched_to_twice_the_covariances_sigmas() {
+        // Long (3 mm) along a slanted ray, 0.4 mm across it.
+        let u = Vector3::new(1.0, 2.0, -0.5).normalize();
+        let c = Matrix3::identity() * 0.0004f64.powi(2) + u * u.transpose() * (0.003f64.powi(2) - 0.0004f64.powi(2));
+        let p = Vector3::new(0.3, -0.1, 0.05);
+        let m = noise_ellipsoid(&p, &c).model;
+        // Columns 0–2: the linear part A (column-major); A·Aᵀ = (2σ)²-scaled covariance = 4C.
+        let a = Matrix3::from_fn(|r, k| m[k][r] as f64);
+        let aat = a * a.transpose();
+        assert!((aat - c * 4.0).amax() < 1e-9, "{aat} vs {}", c * 4.0);
+        assert!(a.determinant() > 0.0, "a proper rotation");
+        let centre = Vector3::new(m[3][0] as f64, m[3][1] as f64, m[3][2] as f64);
+        assert!((centre - p).norm() < 1e-6);
     }
 }

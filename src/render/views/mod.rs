@@ -54,6 +54,8 @@ pub struct RunView<'a> {
     pub particles: &'a [Particle],
     pub most_likely: Option<usize>,
     pub cloud: &'a [Vector3<f64>],
+    /// Each measured point's noise covariance (world frame, m²), where the sensor gives one.
+    pub cloud_covariance: Option<&'a [nalgebra::Matrix3<f64>]>,
     pub analysis: Option<&'a Analysis>,
     pub grasp: Option<&'a GraspReport>,
     pub planning: Option<&'a PlanningReport>,
@@ -75,6 +77,7 @@ impl<'a> RunView<'a> {
             particles: &est.particles,
             most_likely: Some(est.most_likely),
             cloud,
+            cloud_covariance: None,
             analysis: Some(an),
             grasp: Some(&report.grasp),
             planning: report.planning.as_ref(),
