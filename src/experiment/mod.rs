@@ -46,6 +46,7 @@ pub use params::{ExperimentParams, Strategy, Vary};
 
 use crate::analysis::{pose_error, Decision};
 use crate::control::Control;
+use crate::estimation::SensorNoise;
 use crate::estimation::{icp, IcpVariant, Particle};
 use crate::geometry::Symmetry;
 use crate::grasp::first_single_pose_grasp;
@@ -254,7 +255,9 @@ pub fn run_trial(
     let camera = rigid_about(&scene.rig.viewpoint(), &d.camera_error);
     let base_err = rigid_about(&scene.grasp_setup.base.translation.vector, &d.base_error);
     record.icp_sweep = icp_sweep(scene, params, &camera, seed);
-    if let Err(e) = trial_pipeline(scene, &camera, &base_err, seed, captures, &mut record) {
+    // The filter is told the scene's pixel noise, not the trial's (`--vary noise`).
+    let told = base.file.sensor.pixel_noise_px;
+    if let Err(e) = trial_pipeline(scene, &camera, &base_err, told, seed, captures, &mut record) {
         record.error = Some(e);
         record.strategies.clear();
         record.paths.clear();
@@ -263,10 +266,12 @@ pub fn run_trial(
 }
 
 /// Steps 2–6 of a trial, filling `record`.
+#[allow(clippy::too_many_arguments)]
 fn trial_pipeline(
     scene: &Scene,
     camera: &Pose,
     base_err: &Pose,
+    told_pixel_noise_px: f64,
     seed: u64,
     captures: Option<&crate::pipeline::images::Captures>,
     record: &mut TrialRecord,
@@ -278,6 +283,19 @@ fn trial_pipeline(
     if let Some(c) = state.cloud.as_ref().filter(|c| c.images.is_some()) {
         // Perceived from images: the cloud has as many points as were matched.
         record.points = c.points().len();
+    }
+    let c = state.cloud.as_ref().expect("computed above");
+    if let (SensorNoise::Stereo { pixel_noise_px }, Some(cov)) = (&c.set.noise, &c.set.covariance) {
+        // The covariances the filter is given follow the pixel noise it is told: J·Jᵀ·σ².
+        if *pixel_noise_px != told_pixel_noise_px && *pixel_noise_px > 0.0 && told_pixel_noise_px > 0.0 {
+            let k = (told_pixel_noise_px / pixel_noise_px).powi(2);
+            let mut set = c.set.clone();
+            set.covariance = Some(cov.iter().map(|m| m * k).collect());
+            set.noise = SensorNoise::Stereo { pixel_noise_px: told_pixel_noise_px };
+            let mut report = c.report.clone();
+            report.sets = vec![set.summary()];
+            state.cloud = Some(Arc::new(CloudArtifact { report, set, images: c.images.clone() }));
+        }
     }
     if *camera != Pose::identity() {
         let c = state.cloud.as_ref().expect("computed above");
