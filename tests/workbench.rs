@@ -201,6 +201,23 @@ fn the_window_renders_offscreen_and_a_selected_grasp_changes_its_pixels() {
     let changed = plain.pixels().zip(selected.pixels()).filter(|(a, b)| a != b).count();
     assert!(changed > 200, "selecting a grasp changed only {changed} pixels");
     wb.selected_grasp = None;
+    // Each point's noise ellipsoid: the layer draws one per measured point where they are
+    // (seen from the stereo cameras, the long axes point at the eye: the close-up from the side).
+    let (orbit, layers) = (wb.orbit, wb.layers);
+    wb.orbit = posegrasp::app::Orbit::from_direction(&wb.state.scene, nalgebra::Vector3::new(0.0, -1.0, 0.15), 0.25);
+    wb.layers = posegrasp::app::Layers {
+        true_pose: false,
+        ..posegrasp::app::Layers::of_view(posegrasp::render::views::View::Particles, Default::default())
+    };
+    off.frame(&mut wb, vec![]).unwrap();
+    let before = off.frame(&mut wb, vec![]).unwrap();
+    wb.layers.noise_ellipsoids = true;
+    off.frame(&mut wb, vec![]).unwrap();
+    let ellipsoids = off.frame(&mut wb, vec![]).unwrap();
+    let changed = before.pixels().zip(ellipsoids.pixels()).filter(|(a, b)| a != b).count();
+    ellipsoids.save(std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("workbench_noise_ellipsoids.png")).unwrap();
+    assert!(changed > 500, "the noise ellipsoids changed only {changed} pixels");
+    (wb.orbit, wb.layers) = (orbit, layers);
     wb.tab = Tab::Stereo;
     off.frame(&mut wb, vec![]).unwrap();
     let stereo = off.frame(&mut wb, vec![]).unwrap();

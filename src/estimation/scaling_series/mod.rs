@@ -478,8 +478,9 @@ pub fn scaling_series(
     seed: u64,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
 ) -> Result<Estimate, EstimationError> {
-    run(
+    run_with(
         cloud,
+        None,
         model,
         viewpoint,
         params,
@@ -576,18 +577,6 @@ fn checked_noise(c: &[nalgebra::Matrix3<f64>], points: usize) -> Result<Vec<Poin
             Ok(PointNoise::new(*m))
         })
         .collect()
-}
-
-fn run(
-    cloud: &[Vector3<f64>],
-    model: &ObjectModel,
-    viewpoint: Option<Vector3<f64>>,
-    params: &ScalingSeriesParams,
-    seed: u64,
-    progress: &(dyn Fn(usize, usize) + Sync),
-    ctl: &Control,
-) -> Result<Estimate, EstimationError> {
-    run_with(cloud, None, model, viewpoint, params, seed, progress, ctl)
 }
 
 /// The noise σ (m) the schedule is tied to with each point's own noise: the median over the
