@@ -381,6 +381,16 @@ fn estimate_uses_the_clouds_own_noise_and_says_its_verdict_with_the_reasons() {
     ]);
     assert_ne!(code, 0);
     assert!(err.contains("box.ply") && err.contains("point 5 is not positive definite"), "{err}");
+    // The same file as a scene's cloud: its covariances are read, and the bad one names the file.
+    std::fs::write(d.join("box.toml"), format!("{BASE}[sensor]\ncloud = \"box.ply\"\n")).unwrap();
+    let sc = Scene::load(&d.join("box.toml")).unwrap();
+    let mut state = posegrasp::pipeline::RunState::new(sc);
+    state.run_until(posegrasp::pipeline::Stage::Cloud, &Default::default()).unwrap();
+    let set = &state.cloud.as_ref().unwrap().set;
+    assert_eq!(set.noise, posegrasp::estimation::SensorNoise::File);
+    assert_eq!(set.covariance.as_ref().map(Vec::len), Some(pts.len()));
+    let e = state.run_until(posegrasp::pipeline::Stage::Estimation, &Default::default()).unwrap_err().to_string();
+    assert!(e.contains("box.ply") && e.contains("point 5 is not positive definite"), "{e}");
 }
 
 #[test]

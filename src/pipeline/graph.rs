@@ -29,7 +29,7 @@ use crate::analysis::Analysis;
 use crate::control::Control;
 use crate::estimation::scaling_series::scaling_series_set;
 use crate::estimation::Estimate;
-use crate::estimation::MeasurementSet;
+use crate::estimation::{EstimationError, MeasurementSet};
 use crate::grasp::GraspReport;
 use crate::math::derive_seed;
 use crate::planning::PlanningReport;
@@ -284,8 +284,15 @@ impl RunState {
                 let progress = |n: usize, total: usize| {
                     ctl.progress(n as f64 / total.max(1) as f64, &format!("iteration {n}/{}", total.saturating_sub(1)))
                 };
-                let est = scaling_series_set(&cloud.set, &scene.model, &f.filter, seed, &progress, ctl)
-                    .map_err(|e| PipelineError::from_estimation(e, stage))?;
+                let est = scaling_series_set(&cloud.set, &scene.model, &f.filter, seed, &progress, ctl).map_err(
+                    |e| match e {
+                        // The set's own data is at fault: name its file.
+                        EstimationError::BadCovariance { .. } | EstimationError::CovarianceCount { .. } => {
+                            PipelineError::Set { set: cloud.set.source.clone(), error: e }
+                        }
+                        e => PipelineError::from_estimation(e, stage),
+                    },
+                )?;
                 self.invalidate(Stage::Estimation);
                 self.estimate = Some(Arc::new(est));
             }

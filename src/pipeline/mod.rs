@@ -44,6 +44,9 @@ pub enum PipelineError {
     Images(images::ImageError),
     #[error("estimation: {0}")]
     Estimation(#[from] EstimationError),
+    /// A measurement set the filter cannot read (e.g. a covariance that is not positive definite).
+    #[error("{set}: {error}")]
+    Set { set: String, error: EstimationError },
     #[error("analysis: {0}")]
     Analysis(#[from] ParamError),
     #[error("{path}: {source}")]
