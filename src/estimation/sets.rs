@@ -2,11 +2,12 @@
 //!
 //! A set is one sensor's cloud in the world frame (metres, after its unit's scale), the noise
 //! model that says how far each point may lie from the surface, and the viewpoint the visible-
-//! surface constraint reads (none for touch). Every front end builds its measurements as sets:
-//! the scene's simulated stereo view, a stereo pair of images, a cloud file (with the covariances
-//! a PLY may carry), `posegrasp estimate`'s `--cloud`. The filter weighs one set today
-//! ([`super::scaling_series::scaling_series_set`]); the design holds several (each with its own
-//! noise model and viewpoint) without a second one.
+//! surface constraint reads (none for touch). A scene's cloud stage builds its measurements as a
+//! set: the simulated stereo view, a stereo pair of images, a cloud file (with the covariances a
+//! PLY may carry). `posegrasp estimate` and the held-out runner hand the filter the same parts
+//! (points, covariances, viewpoint) through `scaling_series_with_noise`. The filter weighs one
+//! set today ([`super::scaling_series::scaling_series_set`]); the design holds several (each with
+//! its own noise model and viewpoint) without a second one.
 //!
 //! Noise models (Eq. 5's Cᵢ): a stereo point's covariance is the pixel noise of its two image
 //! coordinates pushed through the triangulation (first order, by finite differences,
@@ -71,9 +72,12 @@ impl MeasurementSet {
         let r = t.rotation.to_rotation_matrix();
         let r = r.matrix();
         Self {
+            source: self.source.clone(),
             points: self.points.iter().map(|p| (t * nalgebra::Point3::from(*p)).coords).collect(),
             covariance: self.covariance.as_ref().map(|c| c.iter().map(|m| r * m * r.transpose()).collect()),
-            ..self.clone()
+            noise: self.noise.clone(),
+            viewpoint: self.viewpoint,
+            scale: self.scale,
         }
     }
 

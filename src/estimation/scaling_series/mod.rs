@@ -478,20 +478,7 @@ pub fn scaling_series(
     seed: u64,
     progress: Option<&(dyn Fn(usize, usize) + Sync)>,
 ) -> Result<Estimate, EstimationError> {
-    run_with(
-        cloud,
-        None,
-        model,
-        viewpoint,
-        params,
-        seed,
-        &|n, total| {
-            if let Some(p) = progress {
-                p(n, total)
-            }
-        },
-        &Control::default(),
-    )
+    scaling_series_with_noise(cloud, None, model, viewpoint, params, seed, progress)
 }
 
 /// [`scaling_series`] with each point's own noise covariance (world frame, m²; `None`: the
@@ -510,7 +497,7 @@ pub fn scaling_series_with_noise(
             p(n, total)
         }
     };
-    run_noisy(cloud, covariance, model, viewpoint, params, seed, &report, &Control::default())
+    run_with(cloud, covariance, model, viewpoint, params, seed, &report, &Control::default())
 }
 
 /// The filter on one measurement set (its points, its noise model as `params.noise_model`
@@ -524,25 +511,7 @@ pub fn scaling_series_set(
     progress: &(dyn Fn(usize, usize) + Sync),
     ctl: &Control,
 ) -> Result<Estimate, EstimationError> {
-    run_noisy(&set.points, set.covariance.as_deref(), model, set.viewpoint, params, seed, progress, ctl)
-}
-
-#[allow(clippy::too_many_arguments)]
-fn run_noisy(
-    cloud: &[Vector3<f64>],
-    covariance: Option<&[nalgebra::Matrix3<f64>]>,
-    model: &ObjectModel,
-    viewpoint: Option<Vector3<f64>>,
-    params: &ScalingSeriesParams,
-    seed: u64,
-    progress: &(dyn Fn(usize, usize) + Sync),
-    ctl: &Control,
-) -> Result<Estimate, EstimationError> {
-    let noise = match covariance {
-        Some(c) if params.noise_model == NoiseChoice::Sensor => Some(checked_noise(c, cloud.len())?),
-        _ => None,
-    };
-    run_with(cloud, noise.as_deref(), model, viewpoint, params, seed, progress, ctl)
+    run_with(&set.points, set.covariance.as_deref(), model, set.viewpoint, params, seed, progress, ctl)
 }
 
 /// Each covariance checked: finite, symmetric and positive definite, with a standard deviation
@@ -596,9 +565,11 @@ fn schedule_sigma(cloud: &[Vector3<f64>], noise: &[PointNoise], view: Option<Vec
 }
 
 #[allow(clippy::too_many_arguments)]
+/// The filter on `cloud` with each point's `covariance` where given and `params.noise_model`
+/// allows it (checked point by point), the common `noise_sigma_m` otherwise.
 fn run_with(
     cloud: &[Vector3<f64>],
-    noise: Option<&[PointNoise]>,
+    covariance: Option<&[nalgebra::Matrix3<f64>]>,
     model: &ObjectModel,
     viewpoint: Option<Vector3<f64>>,
     params: &ScalingSeriesParams,
@@ -608,6 +579,11 @@ fn run_with(
 ) -> Result<Estimate, EstimationError> {
     let start = std::time::Instant::now();
     params.validate()?;
+    let noise = match covariance {
+        Some(c) if params.noise_model == NoiseChoice::Sensor => Some(checked_noise(c, cloud.len())?),
+        _ => None,
+    };
+    let noise = noise.as_deref();
     // With each point's own noise, the schedule follows its typical σ.
     let mut tied = params.clone();
     if let Some(n) = noise {
