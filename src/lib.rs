@@ -23,52 +23,16 @@
 //!              report (JSON / CSV)    render (wgpu: captures, stereo and 3-D figures)
 //! ```
 //!
-//! ## Example: the pose distribution of a ball from eight points
+//! The example of the pose distribution of a ball from eight points is in `posegrasp_core`'s
+//! documentation.
 //!
-//! ```
-//! use nalgebra::Vector3;
-//! use posegrasp::estimation::{scaling_series, ScalingSeriesParams};
-//! use posegrasp::geometry::{ObjectModel, Shape};
-//!
-//! let ball = ObjectModel::new(Shape::Sphere { radius: 0.03 });
-//! let centre = Vector3::new(0.3, 0.0, 0.03);
-//! let eye = Vector3::new(0.0, 0.0, 0.2);
-//! // Eight points on the cap of the ball that faces the sensor.
-//! let towards_eye = (eye - centre).normalize();
-//! let side = towards_eye.cross(&Vector3::z()).normalize();
-//! let up = side.cross(&towards_eye);
-//! let cloud: Vec<Vector3<f64>> = (0..8)
-//!     .map(|k| {
-//!         let a = k as f64 * std::f64::consts::TAU / 8.0;
-//!         centre + (towards_eye * 0.8 + (side * a.cos() + up * a.sin()) * 0.6).normalize() * 0.03
-//!     })
-//!     .collect();
-//! let est = scaling_series(&cloud, &ball, Some(eye), &ScalingSeriesParams::default(), 7, None).unwrap();
-//! let total: f64 = est.particles.iter().map(|p| p.weight).sum();
-//! assert!((total - 1.0).abs() < 1e-9);
-//! let best = est.particles[est.most_likely].pose.translation.vector;
-//! assert!((best - centre).norm() < 0.005, "centre found within 5 mm");
-//! ```
-//!
-//! Everything but [`render`] and [`app`] is the pure, deterministic core: no GPU or UI code (a
-//! test checks that only `render` and `app` import wgpu, winit or egui). A scene's seed
+//! Everything but [`render`] and [`app`] is the pure, deterministic core, the `posegrasp-core`
+//! crate (in `crates/core`), re-exported here: it has no GPU or UI code and does not depend on
+//! wgpu, winit or egui. A scene's seed
 //! fixes every random draw, and parallel work derives its random streams from that seed per task,
 //! so results do not depend on the number of threads.
 
-pub mod analysis;
+pub use posegrasp_core::*;
+
 pub mod app;
-pub mod control;
-pub mod estimation;
-pub mod experiment;
-pub mod geometry;
-pub mod grasp;
-pub mod heldout;
-pub mod math;
-pub mod params;
-pub mod perception;
-pub mod pipeline;
-pub mod planning;
 pub mod render;
-pub mod report;
-pub mod robot;
-pub mod scene;

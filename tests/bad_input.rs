@@ -1,11 +1,13 @@
 //! Every bad input gets a clear error that names the file, field or range — never a panic.
 
+#[path = "../crates/core/tests/common/mod.rs"]
 mod common;
 
 use common::temp_dir;
 use nalgebra::Vector3;
 use posegrasp::estimation::{scaling_series, EstimationError, ScalingSeriesParams};
 use posegrasp::geometry::{cloud_io::load_cloud, mesh_io::load_mesh, ObjectModel, Shape};
+use posegrasp::report::Chained;
 use posegrasp::scene::Scene;
 use std::path::Path;
 use std::process::Command;
@@ -13,7 +15,7 @@ use std::process::Command;
 fn scene_err(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
-    let e = Scene::load(&p).expect_err("scene must be rejected").to_string();
+    let e = Scene::load(&p).expect_err("scene must be rejected").chained();
     assert!(e.contains(name), "error does not name the file: {e}");
     e
 }
@@ -83,7 +85,7 @@ fn scene_errors_name_the_field_and_range() {
     assert!(e.contains("hand.closed"), "{e}");
     let e = scene_err(&d, "rolls.toml", &format!("{BASE}[grasp]\nrolls = 0\n"));
     assert!(e.contains("grasp.rolls"), "{e}");
-    assert!(Scene::load(&d.join("missing.toml")).unwrap_err().to_string().contains("missing.toml"));
+    assert!(Scene::load(&d.join("missing.toml")).unwrap_err().chained().contains("missing.toml"));
 }
 
 #[test]
@@ -93,7 +95,7 @@ fn invisible_object_is_a_clear_error() {
     // Cameras looking away from the object.
     std::fs::write(&p, format!("{BASE}[cameras]\nposition = [0.0, 0.0, 0.25]\nlook_at = [-1.0, 0.0, 0.25]\n")).unwrap();
     let scene = Scene::load(&p).unwrap();
-    let e = posegrasp::pipeline::run_scene(&scene, &Default::default()).unwrap_err().to_string();
+    let e = posegrasp::pipeline::run_scene(&scene, &Default::default()).unwrap_err().chained();
     assert!(e.contains("visible"), "{e}");
 }
 
@@ -119,10 +121,10 @@ fn malformed_meshes_are_rejected_with_the_file_name() {
     ];
     for (name, bytes) in cases {
         let p = write(&d, name, bytes);
-        let e = load_mesh(&p, 1.0).expect_err(name).to_string();
+        let e = load_mesh(&p, 1.0).expect_err(name).chained();
         assert!(e.contains(name), "{name}: {e}");
     }
-    let e = load_mesh(&d.join("absent.stl"), 1.0).unwrap_err().to_string();
+    let e = load_mesh(&d.join("absent.stl"), 1.0).unwrap_err().chained();
     assert!(e.contains("absent.stl"), "{e}");
 }
 
@@ -142,7 +144,7 @@ fn malformed_clouds_are_rejected_with_the_file_and_line() {
     ];
     for (name, bytes, needle) in cases {
         let p = write(&d, name, bytes);
-        let e = load_cloud(&p).expect_err(name).to_string();
+        let e = load_cloud(&p).expect_err(name).chained();
         assert!(e.contains(name) && e.contains(needle), "{name}: {e}");
     }
 }
@@ -158,9 +160,9 @@ fn degenerate_clouds_and_impossible_parameters_are_errors() {
     assert_eq!(run(&[], &p), Err(EstimationError::EmptyCloud));
     assert!(matches!(run(&[Vector3::new(0.3, 0.0, 0.0); 10], &p), Err(EstimationError::Degenerate { .. })));
     let bad = ScalingSeriesParams { particles_per_neighbourhood: 0, ..p.clone() };
-    assert!(run(&good, &bad).unwrap_err().to_string().contains("filter.particles_per_neighbourhood"));
+    assert!(run(&good, &bad).unwrap_err().chained().contains("filter.particles_per_neighbourhood"));
     let bad = ScalingSeriesParams { final_radius_deg: f64::NAN, ..p.clone() };
-    assert!(run(&good, &bad).unwrap_err().to_string().contains("filter.final_radius_deg"));
+    assert!(run(&good, &bad).unwrap_err().chained().contains("filter.final_radius_deg"));
     let e = scaling_series(&good, &model, Some(Vector3::new(f64::NAN, 0.0, 0.0)), &p, 0, None).unwrap_err();
     assert_eq!(e, EstimationError::BadViewpoint);
 }
@@ -389,7 +391,7 @@ fn estimate_uses_the_clouds_own_noise_and_says_its_verdict_with_the_reasons() {
     let set = &state.cloud.as_ref().unwrap().set;
     assert_eq!(set.noise, posegrasp::estimation::SensorNoise::File);
     assert_eq!(set.covariance.as_ref().map(Vec::len), Some(pts.len()));
-    let e = state.run_until(posegrasp::pipeline::Stage::Estimation, &Default::default()).unwrap_err().to_string();
+    let e = state.run_until(posegrasp::pipeline::Stage::Estimation, &Default::default()).unwrap_err().chained();
     assert!(e.contains("box.ply") && e.contains("point 5 is not positive definite"), "{e}");
 }
 

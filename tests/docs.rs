@@ -12,8 +12,8 @@ const END: &str = "<!-- end of generated scene fields -->";
 /// A scene with nothing but what the format requires (a seed and an object's shape, size and
 /// position): every other field at its default.
 fn defaults() -> Value {
-    let text = "seed = 0\n[object]\nshape = \"box\"\nsize = [0.04, 0.05, 0.1]\nposition = [0.3, 0.0, 0.05]\n";
-    let file: posegrasp::scene::SceneFile = toml::from_str(text).expect("the minimal scene parses");
+    let file: posegrasp::scene::SceneFile =
+        toml::from_str(posegrasp::scene::SceneFile::MINIMAL).expect("the minimal scene parses");
     serde_json::to_value(&file).unwrap()
 }
 
@@ -35,24 +35,41 @@ fn cell(text: &str) -> String {
     text.replace('|', "\\|").replace('\n', " ")
 }
 
+/// What editing a section re-runs, from the stage graph's table.
+fn reruns(key: &str) -> String {
+    use posegrasp::pipeline::Rebuild;
+    let Some(s) = posegrasp::pipeline::section(key) else { return String::new() };
+    let what = match s.rebuild {
+        Rebuild::Scene => " (the scene is rebuilt)",
+        Rebuild::GraspSetup => " (the robot and hand are rebuilt)",
+        Rebuild::Parameters => "",
+    };
+    match s.first_stage {
+        Some(st) => format!("Editing it re-runs the `{st}` stage and every stage after it{what}."),
+        None => "Editing it re-runs no stage.".to_string(),
+    }
+}
+
 fn generated_table() -> String {
     let draft = defaults();
     let meta = posegrasp::app::probe_fields(&draft);
-    let mut out = String::new();
-    let mut section = None;
-    for (path, doc) in posegrasp::app::params_ui::field_docs() {
+    let docs = posegrasp::app::params_ui::field_docs();
+    let mut out = String::from("\n### Top level\n\n| field | default | allowed | meaning |\n|---|---|---|---|\n");
+    for (path, doc) in docs {
         let top = path.split_once('.').map(|(s, _)| s);
-        if section != Some(top) {
-            section = Some(top);
-            match top {
-                Some(s) => out.push_str(&format!("\n### `[{s}]`\n\n")),
-                None => out.push_str("\n### Top level\n\n"),
-            }
-            out.push_str("| field | default | allowed | meaning |\n|---|---|---|---|\n");
+        let has_fields = docs.iter().any(|(q, _)| q.starts_with(&format!("{path}.")));
+        // A section: its heading, its doc and what an edit re-runs, then its fields.
+        if top.is_none() && has_fields {
+            let what = doc.trim_start_matches(&format!("`[{path}]`: "));
+            let mut c = what.chars();
+            let what: String = c.next().map(|f| f.to_uppercase().chain(c).collect()).unwrap_or_default();
+            out.push_str(&format!(
+                "\n### `[{path}]`\n\n{what} {}\n\n| field | default | allowed | meaning |\n|---|---|---|---|\n",
+                reruns(path)
+            ));
+            continue;
         }
         // What the minimal scene had to set is required (the size only for a box).
-        let docs = posegrasp::app::params_ui::field_docs();
-        let has_fields = docs.iter().any(|(q, _)| q.starts_with(&format!("{path}.")));
         let value = match *path {
             "seed" | "object.shape" | "object.position" => "required".to_string(),
             "object.size" => "unset (a box needs it)".to_string(),

@@ -9,6 +9,7 @@ use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
 use std::process::Command;
 
+#[path = "../crates/core/tests/common/mod.rs"]
 mod common;
 
 #[test]

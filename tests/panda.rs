@@ -4,6 +4,7 @@
 //! push (an object off the closing centre by e is pushed by exactly e before the second finger
 //! touches), and the true pose itself for the oracle grasp.
 
+#[path = "../crates/core/tests/common/mod.rs"]
 mod common;
 
 use nalgebra::{UnitQuaternion, Vector3};

@@ -10,6 +10,7 @@ use posegrasp::perception::stereo::{perceive, Masking, MatchParams, PerceptionEr
 use posegrasp::pipeline::{RunState, Stage};
 use posegrasp::render::views::{Eye, Figures};
 use posegrasp::render::RenderContext;
+use posegrasp::report::Chained;
 use posegrasp::scene::Scene;
 use std::path::Path;
 
@@ -272,7 +273,7 @@ fn calibration_formats_give_the_same_rig_and_distortion_round_trips() {
               T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.068, 0., 0. ]\n";
     let p = dir.join("opencv.yml");
     std::fs::write(&p, cv).unwrap();
-    let e = StereoCalibration::load(&p, None).unwrap_err().to_string();
+    let e = StereoCalibration::load(&p, None).unwrap_err().chained();
     assert!(e.contains("image_width"), "{e}");
     let from_cv2 = StereoCalibration::load(&p, Some((640, 480))).unwrap();
     assert_eq!(from_cv2.right.fx, 471.0);
@@ -311,7 +312,7 @@ fn bad_stereo_input_is_a_clear_error() {
     assert!(matches!(perceive(&grey, &small, &c, &roi, &sp, &mp), Err(PerceptionError::SizeMismatch { .. })));
     assert!(matches!(perceive(&small, &small, &c, &roi, &sp, &mp), Err(PerceptionError::CalibrationSize { .. })));
     let outside = Masking::Roi(Roi { x: 600, y: 100, w: 100, h: 50 });
-    let e = perceive(&grey, &grey, &c, &outside, &sp, &mp).unwrap_err().to_string();
+    let e = perceive(&grey, &grey, &c, &outside, &sp, &mp).unwrap_err().chained();
     assert!(e.contains("does not fit the 640×480 image"), "{e}");
     // A textureless object: a plain square on a plain table.
     let mut plain = grey.clone();
@@ -335,17 +336,17 @@ fn bad_stereo_input_is_a_clear_error() {
     // Calibration files: a missing field is named; a broken rotation too; not YAML at all.
     let p = dir.join("c.toml");
     std::fs::write(&p, c.to_toml().replace("fx = 470.0\n", "")).unwrap();
-    let e = StereoCalibration::load(&p, None).unwrap_err().to_string();
+    let e = StereoCalibration::load(&p, None).unwrap_err().chained();
     assert!(e.contains("c.toml") && e.contains("fx"), "{e}");
     std::fs::write(&p, c.to_toml().replace("rotation = [[1.0", "rotation = [[2.0")).unwrap();
-    let e = StereoCalibration::load(&p, None).unwrap_err().to_string();
+    let e = StereoCalibration::load(&p, None).unwrap_err().chained();
     assert!(e.contains("rotation") && e.contains("not a rotation"), "{e}");
     let y = dir.join("c.yml");
     std::fs::write(&y, c.to_opencv_yaml().replace("D2:", "X2:")).unwrap();
-    let e = StereoCalibration::load(&y, None).unwrap_err().to_string();
+    let e = StereoCalibration::load(&y, None).unwrap_err().chained();
     assert!(e.contains("`D2`"), "{e}");
     std::fs::write(&y, "K1: [1, 2\n  : ]]").unwrap();
-    let e = StereoCalibration::load(&y, None).unwrap_err().to_string();
+    let e = StereoCalibration::load(&y, None).unwrap_err().chained();
     assert!(e.contains("c.yml") && e.contains("not YAML"), "{e}");
     // The CLI: not an image; images of different sizes.
     let exe = env!("CARGO_BIN_EXE_posegrasp");
@@ -411,12 +412,12 @@ fn a_recorded_pair_in_a_scene_gives_the_rendered_run_and_bad_sensor_files_are_na
 
     // Rendered captures without a renderer: the error says what to do.
     let mut no_gpu = RunState::new(base.clone());
-    let e = no_gpu.run_until(Stage::Cloud, &Default::default()).unwrap_err().to_string();
+    let e = no_gpu.run_until(Stage::Cloud, &Default::default()).unwrap_err().chained();
     assert!(e.contains("no renderer") && e.contains("sensor.left"), "{e}");
     // A missing image, a broken one, a missing calibration field: each named.
     let run_with = |f: posegrasp::scene::SceneFile| {
         let sc = Scene::from_file(f, &dir).unwrap();
-        RunState::new(sc).run_until(Stage::Cloud, &Default::default()).unwrap_err().to_string()
+        RunState::new(sc).run_until(Stage::Cloud, &Default::default()).unwrap_err().chained()
     };
     let mut f = file.clone();
     f.sensor.left = Some("missing.png".into());
@@ -438,7 +439,7 @@ fn a_recorded_pair_in_a_scene_gives_the_rendered_run_and_bad_sensor_files_are_na
     let e = run_with(f);
     assert!(e.contains("does not fit"), "{e}");
     // Inconsistent sensor sections are refused when the scene is read.
-    let refused = |f: posegrasp::scene::SceneFile| Scene::from_file(f, &dir).unwrap_err().to_string();
+    let refused = |f: posegrasp::scene::SceneFile| Scene::from_file(f, &dir).unwrap_err().chained();
     let mut f = file.clone();
     f.sensor.right = None;
     assert!(refused(f).contains("sensor.right"));

@@ -6,12 +6,14 @@
 //! rewrites the references in `tests/snapshots/`; on a mismatch the new image and a difference
 //! image are written next to the test binary's temporary folder.
 
+#[path = "../crates/core/tests/common/mod.rs"]
 mod common;
 
 use common::{load, run_seed};
 use nalgebra::{Point2, Vector3};
 use posegrasp::render::views::{likelihood_levels, Eye, Figures, RunView, View};
 use posegrasp::render::RenderContext;
+use posegrasp::report::Chained;
 use std::path::{Path, PathBuf};
 
 const BACKEND: posegrasp::render::Backend = posegrasp::render::Backend::Gl;
@@ -240,17 +242,17 @@ fn likelihood_colours_run_from_red_to_blue() {
 
 #[test]
 fn unknown_backend_and_bad_view_are_clear_errors() {
-    let e = "metal3000".parse::<posegrasp::render::Backend>().unwrap_err().to_string();
+    let e = "metal3000".parse::<posegrasp::render::Backend>().unwrap_err().chained();
     assert!(e.contains("metal3000") && e.contains("gl, vulkan or all"), "{e}");
     assert_eq!("GLES".parse::<posegrasp::render::Backend>().unwrap(), posegrasp::render::Backend::Gl);
-    let e = View::parse("side").unwrap_err().to_string();
+    let e = View::parse("side").unwrap_err().chained();
     assert!(e.contains("side") && e.contains("stereo"), "{e}");
     // A scene whose [render] section is out of range names the field.
     let text = std::fs::read_to_string(common::scene_path("ball")).unwrap() + "\n[render]\nfov_y_deg = 500.0\n";
     let dir = common::temp_dir("bad_render");
     let p = dir.join("bad.toml");
     std::fs::write(&p, text).unwrap();
-    let e = posegrasp::scene::Scene::load(&p).unwrap_err().to_string();
+    let e = posegrasp::scene::Scene::load(&p).unwrap_err().chained();
     assert!(e.contains("render.fov_y_deg"), "{e}");
 }
 

@@ -1,11 +1,13 @@
 //! Robot models from URDF: forward kinematics against hand-computed poses, the Jacobian against
 //! finite differences, IK round trips on the default arm, and every bad-URDF case.
 
+#[path = "../crates/core/tests/common/mod.rs"]
 mod common;
 
 use common::temp_dir;
 use nalgebra::{UnitQuaternion, Vector3};
 use posegrasp::math::{pose, Pose};
+use posegrasp::report::Chained;
 use posegrasp::robot::{solve_ik, IkParams, RobotModel};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -128,7 +130,7 @@ fn mimic_joints_follow_their_masters() {
 fn load_err(dir: &Path, name: &str, text: &str, pkg: &[PathBuf]) -> String {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
-    let e = RobotModel::load(&p, pkg).expect_err(name).to_string();
+    let e = RobotModel::load(&p, pkg).expect_err(name).chained();
     assert!(e.contains(name), "error does not name the file: {e}");
     e
 }
@@ -173,7 +175,7 @@ fn bad_urdfs_are_rejected_naming_file_and_element() {
       <limit lower="1" upper="-1" effort="1" velocity="1"/></joint></robot>"#;
     let e = load_err(&d, "limits.urdf", limits, &[]);
     assert!(e.contains("`r`") && e.contains("lower"), "{e}");
-    assert!(RobotModel::load(&d.join("absent.urdf"), &[]).unwrap_err().to_string().contains("absent.urdf"));
+    assert!(RobotModel::load(&d.join("absent.urdf"), &[]).unwrap_err().chained().contains("absent.urdf"));
 }
 
 #[test]
@@ -239,7 +241,7 @@ fn collision_meshes_are_hulled_once_per_load_and_an_unreadable_one_names_its_lin
 
     std::fs::write(d.join("broken.urdf"), urdf("broken.obj")).unwrap();
     let r = RobotModel::load(&d.join("broken.urdf"), &[]).unwrap();
-    let e = r.collision_bodies().unwrap_err().to_string();
+    let e = r.collision_bodies().unwrap_err().chained();
     assert!(e.contains("broken.urdf") && e.contains("`paddle`") && e.contains("broken.obj"), "{e}");
 }
 

@@ -1,6 +1,7 @@
 //! The simulated stereo sensor has a stereo rig's error structure; every result is fixed by the
 //! seed whatever the number of threads; the CLI writes the documented report.
 
+#[path = "../crates/core/tests/common/mod.rs"]
 mod common;
 
 use common::{load, scene_path, temp_dir};
@@ -170,17 +171,26 @@ fn cli_run_and_estimate_write_the_documented_json() {
     assert!((pos - Vector3::new(0.30, 0.0, 0.06)).norm() < 0.02, "estimate far from the box: {pos:?}");
 }
 
+/// The core crate depends on no GPU or UI crate (so nothing in it can import one) and its
+/// sources name none.
 #[test]
 fn core_is_free_of_gpu_and_ui_imports() {
-    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut stack = vec![src];
+    let core = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/core");
+    let manifest: toml::Table = toml::from_str(&std::fs::read_to_string(core.join("Cargo.toml")).unwrap()).unwrap();
+    let banned = ["wgpu", "winit", "egui", "eframe", "egui_plot", "egui-wgpu"];
+    for table in ["dependencies", "dev-dependencies", "build-dependencies"] {
+        if let Some(deps) = manifest.get(table).and_then(|d| d.as_table()) {
+            for b in banned {
+                assert!(!deps.contains_key(b), "crates/core depends on {b} ([{table}])");
+            }
+        }
+    }
+    let mut stack = vec![core.join("src")];
     while let Some(d) = stack.pop() {
         for e in std::fs::read_dir(&d).unwrap() {
             let p = e.unwrap().path();
             if p.is_dir() {
-                if !p.ends_with("render") && !p.ends_with("app") {
-                    stack.push(p);
-                }
+                stack.push(p);
             } else if p.extension().is_some_and(|x| x == "rs") {
                 let text = std::fs::read_to_string(&p).unwrap();
                 for banned in ["wgpu", "winit", "egui"] {

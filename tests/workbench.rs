@@ -5,6 +5,7 @@
 //! renders offscreen (GL pinned) and selecting a grasp changes its pixels; the recent files are
 //! kept between windows.
 
+#[path = "../crates/core/tests/common/mod.rs"]
 mod common;
 
 use posegrasp::app::headless::{headless_gpu, Offscreen};

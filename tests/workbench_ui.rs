@@ -2,6 +2,7 @@
 //! (egui_kittest on the accessibility tree): a parameter typed into the panel, "Run from", Cancel,
 //! a layer toggle and a grasp row. The window's pictures are tested in `workbench.rs`.
 
+#[path = "../crates/core/tests/common/mod.rs"]
 mod common;
 
 use eframe::egui::accesskit::Role;

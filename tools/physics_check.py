@@ -94,7 +94,7 @@ def load_scene(path):
         position=np.array(t["object"]["position"], float),
         table_xy=np.array(t["table"]["centre_xy"], float),
         table_size=np.array(t["table"]["size"], float),
-        # posegrasp's default (src/grasp/force_closure.rs: ForceClosureParams::default).
+        # posegrasp's default (crates/core/src/grasp/force_closure.rs: ForceClosureParams::default).
         friction=float(fc.get("friction", 0.5)),
     )
 

@@ -156,7 +156,7 @@ impl Offscreen {
         let mut encoder = device.create_command_encoder(&Default::default());
         let readback = Readback::queue(device, &mut encoder, &target, size, "workbench read-back");
         queue.submit([encoder.finish()]);
-        let data = readback.read(self.gpu.ctx).map_err(|e| e.to_string())?;
+        let data = readback.read(self.gpu.ctx).map_err(|e| crate::report::chain(&e))?;
         let img = image::RgbaImage::from_raw(w, h, data).ok_or("the window read back is short")?;
         times.readback_ms = ms(t);
         Ok((img, times))

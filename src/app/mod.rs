@@ -69,8 +69,9 @@ impl Gpu {
 }
 
 /// The central view.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Tab {
+    #[value(name = "3d")]
     Scene3d,
     Stereo,
     Both,
@@ -153,51 +154,25 @@ pub struct Workbench {
     wake: Arc<dyn Fn() + Send + Sync>,
 }
 
-/// The defaults of every section that has them (the object has none: it is the scene's).
-fn section_defaults() -> Value {
-    fn v<T: serde::Serialize>(t: T) -> Value {
-        serde_json::to_value(t).unwrap_or(Value::Null)
-    }
-    serde_json::json!({
-        "table": v(crate::scene::TableSpec::default()),
-        "cameras": v(crate::scene::CameraSpec::default()),
-        "sensor": v(crate::perception::stereo_sim::SensorParams::default()),
-        "filter": v(crate::estimation::ScalingSeriesParams::default()),
-        "analysis": v(crate::analysis::AnalysisParams::default()),
-        "icp": v(crate::estimation::IcpParams::default()),
-        "robot": v(crate::scene::RobotSpec::default()),
-        "hand": v(crate::scene::HandSpec::default()),
-        "grasp": v(crate::grasp::GraspParams::default()),
-        "planning": v(crate::planning::PlanningParams::default()),
-        "render": v(crate::scene::RenderSpec::default()),
-    })
-}
-
 /// The fields' enum variants and validated ranges (see [`params_ui::FieldMeta::probe`]).
 pub fn probe_fields(draft: &Value) -> params_ui::FieldMeta {
     use params_ui::Refusal;
-    let sections: Vec<&str> = SECTIONS.iter().map(|s| s.1).collect();
+    let sections: Vec<&str> = panel_sections().map(|s| s.1).collect();
     params_ui::FieldMeta::probe(draft, &sections, |v| {
         let file: SceneFile = serde_json::from_value(v.clone()).map_err(|e| Refusal::Format(e.to_string()))?;
-        crate::scene::validate_stage_parameters(&file)
-            .map_err(|e| Refusal::Param { field: e.field, allowed: e.allowed })
+        crate::scene::validate_stage_parameters(&file).map_err(|e| Refusal::Param {
+            field: e.field,
+            allowed: e.allowed,
+            range: e.range,
+        })
     })
 }
 
-/// The sections of the panel: (title, scene-file key, first stage it changes).
-const SECTIONS: [(&str, &str, Stage); 11] = [
-    ("Sensor / cloud", "sensor", Stage::Cloud),
-    ("Object", "object", Stage::Cloud),
-    ("Cameras", "cameras", Stage::Cloud),
-    ("Table", "table", Stage::Cloud),
-    ("Filter (Scaling Series)", "filter", Stage::Estimation),
-    ("Analysis", "analysis", Stage::Analysis),
-    ("ICP baseline", "icp", Stage::Icp),
-    ("Robot", "robot", Stage::Grasp),
-    ("Hand", "hand", Stage::Grasp),
-    ("Grasp ranking", "grasp", Stage::Grasp),
-    ("Planning", "planning", Stage::Planning),
-];
+/// The sections of the panel, in the stage graph's order: (title, scene-file key, first stage
+/// an edit re-runs), from the graph's table.
+fn panel_sections() -> impl Iterator<Item = (&'static str, &'static str, Stage)> {
+    crate::pipeline::SECTIONS.iter().filter_map(|s| Some((s.title?, s.key, s.first_stage?)))
+}
 
 impl Workbench {
     /// A state with nothing computed that renders its captures on the GPU, when there is one
@@ -228,7 +203,7 @@ impl Workbench {
             figures,
             state,
             draft,
-            defaults: section_defaults(),
+            defaults: SceneFile::section_defaults(),
             meta,
             edit_error: None,
             dirty_since: None,
@@ -296,7 +271,7 @@ impl Workbench {
         let file: SceneFile = match serde_json::from_value(self.draft.clone()) {
             Ok(f) => f,
             Err(e) => {
-                self.edit_error = Some(FieldError { field: String::new(), message: e.to_string() });
+                self.edit_error = Some(FieldError { field: String::new(), message: crate::report::chain(&e) });
                 return;
             }
         };
@@ -438,7 +413,7 @@ impl Workbench {
         let abs = std::fs::canonicalize(path).map_err(|e| format!("{}: {e}", path.display()))?;
         match ext.as_str() {
             "toml" => {
-                let scene = Scene::load(&abs).map_err(|e| e.to_string())?;
+                let scene = Scene::load(&abs).map_err(|e| crate::report::chain(&e))?;
                 self.cancel();
                 self.draft = serde_json::to_value(&scene.file).unwrap_or(Value::Null);
                 self.meta = probe_fields(&self.draft);
@@ -451,11 +426,11 @@ impl Workbench {
                 self.dirty_since = Some(Instant::now());
             }
             "ply" | "pcd" | "xyz" | "csv" | "txt" | "pts" | "off" if ext != "off" || is_cloud_off(&abs) => {
-                crate::geometry::cloud_io::load_cloud(&abs).map_err(|e| e.to_string())?;
+                crate::geometry::cloud_io::load_cloud(&abs).map_err(|e| crate::report::chain(&e))?;
                 self.set_param("sensor.cloud", Value::String(abs.display().to_string()))?;
             }
             "obj" | "stl" | "dae" | "off" => {
-                crate::geometry::mesh_io::load_mesh(&abs, 1.0).map_err(|e| e.to_string())?;
+                crate::geometry::mesh_io::load_mesh(&abs, 1.0).map_err(|e| crate::report::chain(&e))?;
                 let old = self.draft.get("object").cloned();
                 if let Some(o) = self.draft.get_mut("object") {
                     o["shape"] = Value::String("mesh".into());
@@ -470,7 +445,7 @@ impl Workbench {
                 }
             }
             "urdf" => {
-                crate::robot::RobotModel::load(&abs, &[]).map_err(|e| e.to_string())?;
+                crate::robot::RobotModel::load(&abs, &[]).map_err(|e| crate::report::chain(&e))?;
                 self.set_param("robot.urdf", Value::String(abs.display().to_string()))?;
             }
             other => return Err(format!("{}: cannot open a .{other} file ({OPENABLE})", path.display())),

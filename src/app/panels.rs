@@ -144,7 +144,7 @@ impl Workbench {
         ui.separator();
         let mut edited = false;
         let mut run_from = None;
-        for (title, key, stage) in SECTIONS {
+        for (title, key, stage) in super::panel_sections() {
             let default = self.defaults.get(key).cloned();
             let error = self.edit_error.clone().filter(|e| e.field.starts_with(&format!("{key}.")));
             let open = error.is_some();
@@ -214,9 +214,10 @@ impl Workbench {
     pub(super) fn save_report(&self, dir: &Path) -> Result<String, String> {
         let rep = self.state.report().ok_or("the run is not complete")?;
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        crate::pipeline::write_json(&dir.join("report.json"), &rep).map_err(|e| e.to_string())?;
+        crate::pipeline::write_json(&dir.join("report.json"), &rep).map_err(|e| crate::report::chain(&e))?;
         if let (Some(est), Some(an)) = (&self.state.estimate, &self.state.analysis) {
-            crate::pipeline::write_particles_csv(&dir.join("particles.csv"), est, an).map_err(|e| e.to_string())?;
+            crate::pipeline::write_particles_csv(&dir.join("particles.csv"), est, an)
+                .map_err(|e| crate::report::chain(&e))?;
         }
         Ok(format!("wrote report.json and particles.csv into {}", dir.display()))
     }

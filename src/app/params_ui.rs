@@ -6,11 +6,12 @@
 //! (enums as combo boxes), arrays of numbers as rows of drag values, nested tables as collapsing
 //! groups, anything else (optional values left unset, lists of tables) as a JSON text field that
 //! is parsed when it is valid. What a widget knows of its field comes from the code itself: the
-//! tooltip gives the field's doc comment (extracted by `build.rs`), its path and its default (the
+//! tooltip gives the field's doc comment (extracted by the core's `build.rs`), its path and its default (the
 //! paper's value where the paper gives one); a reset button appears where the value differs.
 //! [`FieldMeta::probe`] asks the scene format about each field once: an enum's variants are the
-//! ones serde lists when it refuses an unknown one, and a number's range is the one the stage's
-//! `validate()` names when it refuses a huge value — so the drag values stop at the ranges
+//! ones serde lists when it refuses an unknown one, and a number's range is the interval the
+//! stage's `validate()` returns as data (`ParamError::range`, set by the range checks of
+//! `params`) when it refuses a huge value — so the drag values stop at the ranges
 //! `validate()` enforces and the combo boxes offer exactly the variants serde accepts. The caller
 //! deserialises the edited value and validates it with the stage's own `validate()`; the error it
 //! returns names the field, and that field shows the message inline.
@@ -19,26 +20,15 @@ use eframe::egui;
 use serde_json::Value;
 use std::collections::HashMap;
 
-include!(concat!(env!("OUT_DIR"), "/field_docs.rs"));
-
-/// Every scene-file field's dotted path and doc comment, in the order of the format's structs.
-pub fn field_docs() -> &'static [(&'static str, &'static str)] {
-    FIELD_DOCS
-}
-
-/// The doc comment of a scene-file field (`filter.iterations`; an array element takes its
-/// array's).
-pub fn field_doc(field: &str) -> Option<&'static str> {
-    let field = field.split('[').next().unwrap_or(field);
-    FIELD_DOCS.iter().find(|(p, d)| *p == field && !d.is_empty()).map(|(_, d)| *d)
-}
+pub use crate::scene::docs::{field_doc, field_docs};
 
 /// Why a probed scene was refused.
 pub enum Refusal {
     /// Deserialisation failed (serde's message).
     Format(String),
-    /// `validate()` refused `field`; `allowed` is its allowed range in words.
-    Param { field: String, allowed: String },
+    /// `validate()` refused `field`; `allowed` is its allowed range in words, `range` the
+    /// interval as numbers when it is one.
+    Param { field: String, allowed: String, range: Option<[f64; 2]> },
 }
 
 /// What the panel knows of each field beyond its value (see the module docs).
@@ -48,14 +38,6 @@ pub struct FieldMeta {
     pub choices: HashMap<String, Vec<String>>,
     /// Numbers: the range `validate()` enforces, and its words.
     pub ranges: HashMap<String, (f64, f64, String)>,
-}
-
-/// `[lo, hi]` or `(lo, hi]` in a `validate()` message.
-fn parse_range(allowed: &str) -> Option<(f64, f64)> {
-    let start = allowed.find(['[', '('])?;
-    let end = start + allowed[start..].find([']', ')'])?;
-    let (lo, hi) = allowed[start + 1..end].split_once(',')?;
-    Some((lo.trim().parse().ok()?, hi.trim().parse().ok()?))
 }
 
 /// The variants in serde's "unknown variant `x`, expected one of `a`, `b`" (or "`a` or `b`").
@@ -99,9 +81,9 @@ impl FieldMeta {
                         vec![Value::from(4_000_000_000u64), Value::from(255u64)]
                     };
                     for p in probes {
-                        if let Err(Refusal::Param { field, allowed }) = with(p) {
+                        if let Err(Refusal::Param { field, allowed, range }) = with(p) {
                             if field == dotted {
-                                if let Some((lo, hi)) = parse_range(&allowed) {
+                                if let Some([lo, hi]) = range {
                                     meta.ranges.insert(dotted.clone(), (lo, hi, allowed));
                                 }
                             }

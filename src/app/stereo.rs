@@ -106,7 +106,7 @@ fn paint(
     let scene = &state.scene;
     let gk = geometry_key(state);
     if figures.as_ref().is_none_or(|(k, _)| *k != gk) {
-        *figures = Some((gk.clone(), Figures::new(ctx, scene).map_err(|e| e.to_string())?));
+        *figures = Some((gk.clone(), Figures::new(ctx, scene).map_err(|e| crate::report::chain(&e))?));
         *bases = None;
     }
     let figs = &figures.as_ref().ok_or("no figures")?.1;
@@ -119,10 +119,11 @@ fn paint(
     let layers = crate::render::layers::Layers { cloud: req.layers.cloud, particles: req.layers.particles, ..own };
     let bk = base_key(state);
     if bases.as_ref().is_none_or(|(k, _)| !same_base(k, &bk)) {
-        let base = |eye| figs.stereo_base(scene, &run, eye).map_err(|e| e.to_string());
+        let base = |eye| figs.stereo_base(scene, &run, eye).map_err(|e| crate::report::chain(&e));
         *bases = Some((bk, [base(Eye::Left)?, base(Eye::Right)?]));
     }
     let [l, r] = &bases.as_ref().ok_or("no captures")?.1;
-    let overlay = |eye, base| figs.stereo_overlay(&run, eye, base, &layers, false).map_err(|e| e.to_string());
+    let overlay =
+        |eye, base| figs.stereo_overlay(&run, eye, base, &layers, false).map_err(|e| crate::report::chain(&e));
     Ok([overlay(Eye::Left, l)?, overlay(Eye::Right, r)?])
 }

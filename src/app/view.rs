@@ -222,8 +222,8 @@ impl Workbench {
         let run = Self::run_view(&self.state, self.selected_grasp);
         let cam = Some(self.orbit.camera(w, h));
         let f = frame_3d(&figs.graphics, &self.state.scene, &run, View::Overview, &self.layers, w, h, cam)
-            .map_err(|e| e.to_string())?;
-        let mut img = figs.multi.render(gpu.ctx, &f, false).map_err(|e| e.to_string())?.image;
+            .map_err(|e| crate::report::chain(&e))?;
+        let mut img = figs.multi.render(gpu.ctx, &f, false).map_err(|e| crate::report::chain(&e))?.image;
         crate::render::views::paint_colour_bar(
             &mut img,
             "particle weight / grasp score, relative to the largest",

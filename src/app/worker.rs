@@ -135,7 +135,7 @@ fn run_job(job: Job, tx: &Sender<Update>, wake: &(dyn Fn() + Send + Sync)) {
                 return;
             }
             Err(e) => {
-                let _ = tx.send(Update::Failed { id, stage, message: e.to_string() });
+                let _ = tx.send(Update::Failed { id, stage, message: crate::report::chain(&e) });
                 wake();
                 return;
             }

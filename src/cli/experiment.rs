@@ -1,13 +1,105 @@
 //! `posegrasp experiment …` and `posegrasp experiment merge …`.
 
-use super::{ExperimentCli, ExperimentSub};
-use crate::{apply_sets, render_context, set_toml_field};
+use super::common::{apply_sets, load_scene, render_context, set_toml_field};
 use anyhow::{bail, Context, Result};
+use clap::Subcommand;
 use posegrasp::pipeline;
 use std::path::PathBuf;
 
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub(crate) struct ExperimentCli {
+    #[command(subcommand)]
+    pub(crate) merge: Option<ExperimentSub>,
+    #[command(flatten)]
+    pub(crate) run: ExperimentRun,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum ExperimentSub {
+    /// Merge slices (their --out directories) into the summary one run of all trials gives.
+    Merge {
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+        /// Summarise even when some trials are missing.
+        #[arg(long)]
+        partial: bool,
+        #[arg(long)]
+        no_plots: bool,
+        #[command(flatten)]
+        plots: PlotArgs,
+    },
+}
+
+#[derive(clap::Args)]
+pub(crate) struct ExperimentRun {
+    /// Scene file (TOML): the trials' base.
+    #[arg(required = true)]
+    pub(crate) scene: Option<PathBuf>,
+    /// Number of trials N (default 100).
+    #[arg(long)]
+    pub(crate) trials: Option<usize>,
+    #[arg(long, required = true)]
+    pub(crate) out: Option<PathBuf>,
+    /// What varies besides the sensor noise: pose, noise, points, outliers, calibration
+    /// (comma-separated; default pose).
+    #[arg(long)]
+    pub(crate) vary: Option<String>,
+    /// Run trials A to B−1 of the N only (a job-array task), `A..B`.
+    #[arg(long)]
+    pub(crate) slice: Option<String>,
+    /// Trials run in parallel (results identical to a sequential run).
+    #[arg(long, default_value_t = 1)]
+    pub(crate) jobs: usize,
+    /// TOML file of experiment parameters (position_box_m, yaw_range_deg, camera_error, …).
+    #[arg(long)]
+    pub(crate) config: Option<PathBuf>,
+    /// `section.field=value`: a scene parameter, or `experiment.field=value` (repeatable).
+    #[arg(long = "set")]
+    pub(crate) set: Vec<String>,
+    /// Skip the reach planning (and the path checks).
+    #[arg(long)]
+    pub(crate) no_planning: bool,
+    /// Roots searched for the robot's and hand's `package://name/…` meshes, before the scene's
+    /// `robot.package_path` (repeatable).
+    #[arg(long = "package-path")]
+    pub(crate) package_path: Vec<PathBuf>,
+    #[arg(long)]
+    pub(crate) no_plots: bool,
+    #[command(flatten)]
+    pub(crate) plots: PlotArgs,
+}
+
+/// How the experiment's plots are written.
+#[derive(clap::Args)]
+pub(crate) struct PlotArgs {
+    /// The plots' format: PNG (900 × 600 px), SVG (vector, 7 × 4.67 in, labels as text) or PDF
+    /// (the same, its font embedded).
+    #[arg(long, value_enum, default_value = "png")]
+    pub(crate) format: posegrasp::experiment::plots::PlotFormat,
+    /// Resolution of PNG plots: dots per inch of the 7-inch-wide figure, in [10, 2400] (default:
+    /// the 900-pixel canvas).
+    #[arg(long)]
+    pub(crate) dpi: Option<f64>,
+}
+
+impl PlotArgs {
+    /// The plot options, checked (before any trial runs).
+    pub(crate) fn options(&self) -> anyhow::Result<posegrasp::experiment::plots::PlotOptions> {
+        use posegrasp::experiment::plots::{PlotFormat, PlotOptions};
+        if self.dpi.is_some() && self.format != PlotFormat::Png {
+            anyhow::bail!("--dpi applies to --format png only (SVG and PDF are vector, 7 in wide)");
+        }
+        let options = PlotOptions { format: self.format, dpi: self.dpi };
+        options.validate()?;
+        Ok(options)
+    }
+}
+
 /// `posegrasp experiment …` and `posegrasp experiment merge …`.
-pub(crate) fn experiment(cli: ExperimentCli) -> Result<()> {
+pub(crate) fn run(cli: ExperimentCli) -> Result<()> {
     use posegrasp::experiment::{self, files, summary, ExperimentParams, Vary};
     if let Some(ExperimentSub::Merge { dirs, out, partial, no_plots, plots }) = cli.merge {
         let options = plots.options()?;
@@ -21,7 +113,7 @@ pub(crate) fn experiment(cli: ExperimentCli) -> Result<()> {
     let a = cli.run;
     let plot_options = a.plots.options()?;
     let (Some(scene_path), Some(out)) = (a.scene, a.out) else { bail!("experiment: give a scene and --out") };
-    let mut sc = crate::load_scene(&scene_path, &a.package_path)?;
+    let mut sc = load_scene(&scene_path, &a.package_path)?;
     let (exp_sets, scene_sets): (Vec<String>, Vec<String>) =
         a.set.into_iter().partition(|s| s.trim_start().starts_with("experiment."));
     apply_sets(&mut sc, &scene_sets)?;

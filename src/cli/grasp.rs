@@ -1,12 +1,50 @@
 //! `posegrasp grasp`: the hand closed on the object at one grasp, or at every candidate around
 //! the object's pose, said on the terminal and written as replayable records.
 
-use super::GraspCheck;
-use crate::{apply_sets, load_scene};
+use super::common::{apply_sets, check_output_file, load_scene};
 use anyhow::{bail, Context, Result};
 use posegrasp::grasp::ranking::{candidates_around, failure_counts};
 use posegrasp::grasp::GraspReplay;
 use posegrasp::math::{pose, rotation_from_rpy_deg, Pose};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub(crate) struct GraspCheck {
+    /// Scene file (TOML).
+    pub(crate) scene: PathBuf,
+    /// Index of the candidate among those built around the object's pose (as in report.json's
+    /// grasp.candidates when the estimate is the truth).
+    #[arg(long, conflicts_with = "palm")]
+    pub(crate) candidate: Option<usize>,
+    /// The palm link's world pose instead: x,y,z,roll,pitch,yaw (m, degrees).
+    #[arg(long, value_parser = parse_pose6, allow_hyphen_values = true)]
+    pub(crate) palm: Option<[f64; 6]>,
+    /// The object's pose instead of the scene's true pose: x,y,z,roll,pitch,yaw (m, degrees).
+    #[arg(long, value_parser = parse_pose6, allow_hyphen_values = true)]
+    pub(crate) object: Option<[f64; 6]>,
+    /// `section.field=value`: a scene parameter (repeatable).
+    #[arg(long = "set")]
+    pub(crate) set: Vec<String>,
+    /// Roots searched for `package://name/…` meshes (repeatable).
+    #[arg(long = "package-path")]
+    pub(crate) package_path: Vec<PathBuf>,
+    /// Write the closing(s) as JSON: palm pose, joint values open and at contact, contacts,
+    /// object pose before and after.
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+}
+
+/// `x,y,z,roll,pitch,yaw` (m, degrees).
+pub(crate) fn parse_pose6(s: &str) -> Result<[f64; 6], String> {
+    let v: Vec<f64> =
+        s.split(',').map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x:?}: {e}"))).collect::<Result<_, _>>()?;
+    let a: [f64; 6] =
+        v.try_into().map_err(|v: Vec<f64>| format!("need 6 numbers x,y,z,roll,pitch,yaw; got {}", v.len()))?;
+    if a.iter().any(|x| !x.is_finite()) {
+        return Err("every number must be finite".into());
+    }
+    Ok(a)
+}
 
 fn pose6(v: &[f64; 6]) -> Pose {
     pose(nalgebra::Vector3::new(v[0], v[1], v[2]), rotation_from_rpy_deg([v[3], v[4], v[5]]))
@@ -32,9 +70,9 @@ fn say(label: &str, r: &GraspReplay) {
     );
 }
 
-pub(crate) fn grasp_check(a: GraspCheck) -> Result<()> {
+pub(crate) fn run(a: GraspCheck) -> Result<()> {
     if let Some(out) = &a.out {
-        crate::check_output_file(out, &["json"])?;
+        check_output_file(out, &["json"])?;
     }
     let mut sc = load_scene(&a.scene, &a.package_path)?;
     apply_sets(&mut sc, &a.set)?;

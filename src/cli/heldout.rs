@@ -1,11 +1,40 @@
 //! `posegrasp heldout`: the filter on the held-out set (see `posegrasp::heldout`), each case
 //! measured against its truth: search misses, errors, verdicts, confident wrong answers.
 
-use super::HeldoutCli;
 use anyhow::{bail, Context, Result};
 use posegrasp::heldout::{self, NoiseTold};
+use std::path::PathBuf;
 
-pub(crate) fn heldout_run(a: HeldoutCli) -> Result<()> {
+#[derive(clap::Args)]
+pub(crate) struct HeldoutCli {
+    /// `heldout` (nothing is tuned on it) or `tuning` (other meshes, another seed: choose
+    /// defaults here).
+    #[arg(long, value_enum, default_value = "heldout")]
+    pub(crate) set: posegrasp::heldout::Set,
+    /// Run the first N cases of the set (a seeded sample; default: all of it).
+    #[arg(long)]
+    pub(crate) cases: Option<usize>,
+    /// TOML file with [filter] and/or [analysis] tables overriding the defaults.
+    #[arg(long)]
+    pub(crate) params: Option<PathBuf>,
+    /// Tell the filter each case's sensor noise (filter.noise_sigma_m = the case's quoted σ).
+    #[arg(long)]
+    pub(crate) told_noise: bool,
+    /// Give the filter each point's own noise covariance, as the sensor measured it.
+    #[arg(long)]
+    pub(crate) point_noise: bool,
+    /// Also write each case's cloud (PLY with each point's covariance), mesh (OBJ) and truth
+    /// (JSON) under --out/cases.
+    #[arg(long)]
+    pub(crate) export: bool,
+    /// Seed of the filter runs (the cases themselves are fixed).
+    #[arg(long, default_value_t = 0)]
+    pub(crate) seed: u64,
+    #[arg(long)]
+    pub(crate) out: PathBuf,
+}
+
+pub(crate) fn run(a: HeldoutCli) -> Result<()> {
     let total = a.cases.unwrap_or(heldout::SET_SIZE);
     let set = a.set;
     if total == 0 || total > 100_000 {
@@ -15,7 +44,7 @@ pub(crate) fn heldout_run(a: HeldoutCli) -> Result<()> {
     let probe = a.out.join(".posegrasp-write-test");
     std::fs::write(&probe, b"").with_context(|| format!("{}: cannot write into it", a.out.display()))?;
     let _ = std::fs::remove_file(&probe);
-    let pf = crate::read_params(a.params.as_deref())?;
+    let pf = super::common::read_params(a.params.as_deref())?;
     pf.filter.validate().with_context(|| "--params")?;
     pf.analysis.validate().with_context(|| "--params")?;
     let told = match (a.told_noise, a.point_noise) {
@@ -26,7 +55,7 @@ pub(crate) fn heldout_run(a: HeldoutCli) -> Result<()> {
     if a.export {
         std::fs::create_dir_all(a.out.join("cases"))?;
     }
-    let pb = crate::progress_bar(total as u64);
+    let pb = super::common::progress_bar(total as u64);
     pb.set_message(format!("{set:?} cases"));
     let mut results = Vec::with_capacity(total);
     for i in 0..total {

@@ -6,22 +6,47 @@ use posegrasp::pipeline;
 use posegrasp::scene::Scene;
 use std::path::{Path, PathBuf};
 
+/// Perceive a stereo pair (paper §5.1): segment the object, match features along epipolar
+/// lines, triangulate; writes the cloud (PLY, XYZ by extension) for `posegrasp estimate`.
+#[derive(clap::Args)]
 pub(crate) struct StereoArgs {
+    #[arg(long)]
     pub(crate) left: PathBuf,
+    #[arg(long)]
     pub(crate) right: PathBuf,
+    /// Calibration: our TOML, OpenCV's stereo YAML, the left ROS camera_info YAML (with
+    /// --calibration-right), or a scene file (its [cameras]).
+    #[arg(long)]
     pub(crate) calibration: PathBuf,
+    /// The right camera's ROS camera_info YAML (then --calibration is the left one's).
+    #[arg(long)]
     pub(crate) calibration_right: Option<PathBuf>,
+    /// The object's rectangle in the left image, x,y,w,h (pixels).
+    #[arg(long, conflicts_with = "mask")]
     pub(crate) roi: Option<String>,
+    /// Object masks instead of a rectangle: the left mask PNG (non-zero = object); the right
+    /// one with --mask-right.
+    #[arg(long, requires = "mask_right")]
     pub(crate) mask: Option<PathBuf>,
+    #[arg(long)]
     pub(crate) mask_right: Option<PathBuf>,
+    #[arg(long)]
     pub(crate) out: PathBuf,
+    /// Both images with the mask outlines, the matches as lines and the rejected candidates in grey.
+    #[arg(long)]
     pub(crate) figure: Option<PathBuf>,
+    /// Counts and matches as JSON.
+    #[arg(long)]
     pub(crate) json: Option<PathBuf>,
+    /// Standard deviation of the matched features' pixel coordinates (pixels): a `.ply` --out
+    /// gets each point's noise covariance through the triangulation (vertex properties
+    /// cov_xx … cov_zz, m²), which `estimate` uses.
+    #[arg(long, default_value_t = 0.5)]
     pub(crate) pixel_noise: f64,
 }
 
 /// `posegrasp stereo …`.
-pub(crate) fn stereo(a: StereoArgs) -> Result<()> {
+pub(crate) fn run(a: StereoArgs) -> Result<()> {
     use posegrasp::perception::calibration::StereoCalibration;
     use posegrasp::perception::segment::{Roi, SegmentParams};
     use posegrasp::perception::stereo::{perceive, Masking, MatchParams};

@@ -142,7 +142,7 @@ impl MeshData {
             ShapeSpec::Capsule { radius, length } => Self::sphere(*radius, length / 2.0, 24),
             ShapeSpec::Sphere { radius } => Self::sphere(*radius, 0.0, 24),
             ShapeSpec::Mesh { path, scale } => {
-                let mut mesh = mesh_io::load_mesh(path, 1.0).map_err(|e| e.to_string())?;
+                let mut mesh = mesh_io::load_mesh(path, 1.0).map_err(|e| crate::report::chain(&e))?;
                 for p in &mut mesh.vertices {
                     *p = p.component_mul(&Vector3::from(*scale));
                 }

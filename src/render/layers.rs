@@ -5,14 +5,17 @@
 use super::context::RenderError;
 pub use crate::scene::ParticleStyle;
 
-/// Which picture of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Which picture of a run (`render --view`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum View {
     /// Left and right images side by side, with the overlays.
     Stereo,
+    /// The left camera's image with the overlays.
     Left,
+    /// The right camera's image with the overlays.
     Right,
     /// The whole scene.
+    #[value(name = "3d", alias = "overview")]
     Overview,
     /// Close-up of the particles, principal axes and ellipsoid.
     Particles,
@@ -23,20 +26,12 @@ pub enum View {
 }
 
 impl View {
+    /// The view named `s` (as `render --view` takes it).
     pub fn parse(s: &str) -> Result<Self, RenderError> {
-        Ok(match s {
-            "stereo" => View::Stereo,
-            "left" => View::Left,
-            "right" => View::Right,
-            "3d" | "overview" => View::Overview,
-            "particles" => View::Particles,
-            "grasps" => View::Grasps,
-            "path" => View::Path,
-            _ => {
-                return Err(RenderError::Invalid(format!(
-                    "view '{s}': allowed stereo, left, right, 3d (overview), particles, grasps, path"
-                )))
-            }
+        <Self as clap::ValueEnum>::from_str(s, false).map_err(|_| {
+            RenderError::Invalid(format!(
+                "view '{s}': allowed stereo, left, right, 3d (overview), particles, grasps, path"
+            ))
         })
     }
 }

@@ -34,11 +34,11 @@ impl RenderedCaptures {
 
 impl crate::pipeline::images::CaptureSource for RenderedCaptures {
     fn capture(&self, scene: &Scene) -> Result<(image::RgbImage, image::RgbImage), String> {
-        let figs = Figures::new(&self.ctx, scene).map_err(|e| e.to_string())?;
+        let figs = Figures::new(&self.ctx, scene).map_err(|e| crate::report::chain(&e))?;
         let rgb = |eye| {
             figs.capture(scene, eye)
                 .map(|r| image::DynamicImage::ImageRgba8(r.image).to_rgb8())
-                .map_err(|e| e.to_string())
+                .map_err(|e| crate::report::chain(&e))
         };
         Ok((rgb(Eye::Left)?, rgb(Eye::Right)?))
     }

@@ -1,0 +1,206 @@
+use super::*;
+use crate::report::Chained;
+
+#[test]
+fn schedule_runs_from_initial_to_terminal_radius() {
+    let p = ScalingSeriesParams::default();
+    let d0 = p.delta(0);
+    let dn = p.delta(p.iterations);
+    assert!((d0.pos - p.initial_radius_m).abs() < 1e-12);
+    assert!((d0.rot - std::f64::consts::PI).abs() < 1e-12);
+    assert!((dn.pos - p.final_radius_m).abs() < 1e-12);
+    assert!((dn.rot.to_degrees() - 0.1).abs() < 1e-9);
+}
+
+#[test]
+fn systematic_prune_keeps_heavy_particles() {
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let w = [0.0, 0.5, 0.0, 0.5, 0.0];
+    assert_eq!(prune(&w, 5, &mut rng), vec![1, 3]);
+    let flat = [0.25; 4];
+    assert_eq!(prune(&flat, 4, &mut rng), vec![0, 1, 2, 3]);
+    assert_eq!(prune(&flat, 2, &mut rng).len(), 2);
+}
+
+#[test]
+fn even_density_cover_is_even_over_overlaps() {
+    // Two identical centres: the union is one ball, so about M particles survive, not 2M.
+    let c = Pose::identity();
+    let delta = Delta { pos: 0.01, rot: 0.1 };
+    let n: usize = (0..200).map(|it| even_density_cover(&[c, c], delta, 20, 3, it).concat().len()).sum();
+    let mean = n as f64 / 200.0;
+    assert!((mean - 20.0).abs() < 1.5, "mean {mean}");
+}
+
+#[test]
+fn isolation_counts_orientations_without_a_neighbour_in_angle() {
+    // Orientations 10° apart about z (positions far apart: only the angle counts).
+    let poses: Vec<Pose> = (0..5)
+        .map(|i| {
+            let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), (10.0 * i as f64).to_radians());
+            pose(Vector3::new(i as f64, 0.0, 0.0), q)
+        })
+        .collect();
+    assert_eq!(isolated_fraction(&poses, 5f64.to_radians()), 1.0);
+    assert_eq!(isolated_fraction(&poses, 10.5f64.to_radians()), 0.0);
+    let mut pair = poses[..2].to_vec();
+    pair.push(pose(Vector3::zeros(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 1.0)));
+    assert!((isolated_fraction(&pair, 10.5f64.to_radians()) - 1.0 / 3.0).abs() < 1e-12);
+    assert_eq!(isolated_fraction(&poses[..1], 1.0), 0.0);
+}
+
+#[test]
+fn farthest_point_subset_spreads() {
+    let cloud: Vec<_> = (0..100).map(|i| Vector3::new(i as f64 * 0.001, 0.0, 0.0)).collect();
+    let s = farthest_point_subset(&cloud, 3);
+    assert_eq!(s.len(), 3);
+    assert!(s.contains(&cloud[0]) && s.contains(&cloud[99]));
+}
+
+#[test]
+fn the_search_weighs_a_prefix_and_leaves_small_clouds_alone() {
+    assert_eq!(search_count(64, 20), 20);
+    assert_eq!(search_count(15, 20), 15);
+    assert_eq!(search_count(64, 0), 64);
+    // A cloud of at most k₀ points gives the same estimate bit for bit with k₀ = 0.
+    let model = ObjectModel::new(crate::geometry::Shape::Box { half: Vector3::new(0.02, 0.03, 0.04) });
+    let cloud: Vec<_> =
+        (0..20).map(|i| Vector3::new(0.28, -0.025 + 0.0025 * i as f64, 0.01 + 0.003 * (i % 7) as f64)).collect();
+    let view = Some(Vector3::new(0.0, 0.0, 0.2));
+    let on = ScalingSeriesParams { iterations: 12, ..Default::default() };
+    let off = ScalingSeriesParams { search_points: 0, ..on.clone() };
+    let a = scaling_series(&cloud, &model, view, &on, 3, None).unwrap();
+    let b = scaling_series(&cloud, &model, view, &off, 3, None).unwrap();
+    assert_eq!(a.particles, b.particles);
+    assert!(a.iterations.iter().all(|it| it.points == 20));
+    // Impossible values name the field and the allowed values.
+    let bad = ScalingSeriesParams { search_points: 2, ..Default::default() };
+    let err = bad.validate().unwrap_err().chained();
+    assert!(err.contains("filter.search_points") && err.contains("0 (off)"), "{err}");
+}
+
+#[test]
+fn bad_clouds_are_rejected() {
+    let model = ObjectModel::new(crate::geometry::Shape::Sphere { radius: 0.02 });
+    let p = ScalingSeriesParams::default();
+    let run = |c: &[Vector3<f64>]| scaling_series(c, &model, None, &p, 1, None).map(|_| ());
+    assert_eq!(run(&[]), Err(EstimationError::EmptyCloud));
+    assert_eq!(run(&[Vector3::zeros(), Vector3::x()]), Err(EstimationError::TooFewPoints { count: 2 }));
+    assert_eq!(
+        run(&[Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 0.0), Vector3::x()]),
+        Err(EstimationError::NonFinite { index: 1 })
+    );
+    assert!(matches!(run(&[Vector3::x(); 5]), Err(EstimationError::Degenerate { .. })));
+    let bad = ScalingSeriesParams { iterations: 0, ..Default::default() };
+    let err = scaling_series(&[Vector3::zeros(), Vector3::x(), Vector3::y()], &model, None, &bad, 1, None).unwrap_err();
+    assert!(err.to_string().contains("filter.iterations"), "{err}");
+}
+
+#[test]
+fn the_schedule_follows_the_noise_below_the_papers_five_millimetres() {
+    let paper = ScalingSeriesParams::default();
+    assert_eq!(paper.tied_to_noise(), paper, "σ = 5 mm: the paper's schedule");
+    let coarse = ScalingSeriesParams { noise_sigma_m: [0.01; 3], ..Default::default() };
+    assert_eq!(coarse.tied_to_noise(), coarse, "above 5 mm: unchanged");
+    let fine = ScalingSeriesParams { noise_sigma_m: [0.002, 0.0005, 0.001], ..Default::default() };
+    let t = fine.tied_to_noise();
+    // s = 0.0005 / 0.005 = 0.1: radii × 0.1, and 35·ln 10 / ln 100 = 17.5 → 18 iterations more.
+    assert!((t.final_radius_m - paper.final_radius_m * 0.1).abs() < 1e-15);
+    assert!((t.final_radius_deg - 0.01).abs() < 1e-12);
+    assert_eq!(t.iterations, 35 + 18);
+    // The shrink rate per iteration is the paper's.
+    let rate = |p: &ScalingSeriesParams| (p.delta(1).pos / p.delta(0).pos).ln();
+    assert!((rate(&t) - rate(&paper)).abs() < 0.01 * rate(&paper).abs());
+    let off = ScalingSeriesParams { noise_schedule: false, ..fine.clone() };
+    assert_eq!(off.tied_to_noise(), off);
+}
+
+#[test]
+fn point_noise_is_checked_point_by_point() {
+    let model = ObjectModel::new(crate::geometry::Shape::Sphere { radius: 0.03 });
+    let cloud: Vec<Vector3<f64>> =
+        (0..10).map(|i| Vector3::new(0.03 * (i as f64).cos(), 0.03 * (i as f64).sin(), 0.0)).collect();
+    let p = ScalingSeriesParams { visibility: false, iterations: 3, ..Default::default() };
+    let ok = vec![nalgebra::Matrix3::identity() * 1e-6; 10];
+    let run = |c: &[nalgebra::Matrix3<f64>]| {
+        scaling_series_with_noise(&cloud, Some(c), &model, None, &p, 1, None).map(|_| ())
+    };
+    assert!(run(&ok).is_ok());
+    let mut bad = ok.clone();
+    bad[4][(0, 1)] = 1e-7;
+    let e = run(&bad).unwrap_err().chained();
+    assert!(e.contains("point 4") && e.contains("not symmetric"), "{e}");
+    let mut bad = ok.clone();
+    bad[7] = -bad[7];
+    assert!(run(&bad).unwrap_err().chained().contains("point 7 is not positive definite"));
+    let mut bad = ok.clone();
+    bad[2][(2, 2)] = f64::NAN;
+    assert!(run(&bad).unwrap_err().chained().contains("point 2 has a non-finite entry"));
+    let mut bad = ok.clone();
+    bad[3] = nalgebra::Matrix3::identity() * 1e-14;
+    let e = run(&bad).unwrap_err().chained();
+    assert!(e.contains("point 3") && e.contains("[1e-6, 1] m"), "{e}");
+    let e = run(&ok[..9]).unwrap_err().chained();
+    assert!(e.contains("9 noise covariances for a cloud of 10 points"), "{e}");
+    let tiny = ScalingSeriesParams { noise_sigma_m: [1e-7; 3], ..p.clone() };
+    let e = scaling_series(&cloud, &model, None, &tiny, 1, None).unwrap_err().chained();
+    assert!(e.contains("filter.noise_sigma_m[0]") && e.contains("[0.000001, 1]"), "{e}");
+}
+
+/// A thin, coarse search (2 iterations of 4 draws) rarely lands in the right basin of a box seen
+/// on two faces; the global check's descents from the cube's turns of its best centre find it
+/// in most runs (not all: a descent converges only from within its basin).
+#[test]
+fn the_global_check_finds_basins_the_search_never_visited() {
+    let model = ObjectModel::new(crate::geometry::Shape::Box { half: Vector3::new(0.02, 0.03, 0.05) });
+    let truth = pose(Vector3::new(0.3, 0.0, 0.05), UnitQuaternion::from_euler_angles(0.0, 0.0, 0.4));
+    let view = Vector3::new(0.0, 0.0, 0.4);
+    let thin = ScalingSeriesParams {
+        iterations: 2,
+        particles_per_neighbourhood: 4,
+        noise_sigma_m: [0.001; 3],
+        noise_schedule: false,
+        global_starts: 0,
+        polish_all_points: false,
+        evidence_cap_sigma: 0.0,
+        ..Default::default()
+    };
+    let with =
+        ScalingSeriesParams { global_starts: 48, polish_all_points: true, evidence_cap_sigma: 5.0, ..thin.clone() };
+    let (mut found, mut found_without) = (0, 0);
+    for seed in 0..20u64 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let eye = truth.inverse_transform_point(&nalgebra::Point3::from(view)).coords;
+        let mut cloud = Vec::new();
+        while cloud.len() < 60 {
+            let sp = model.shape.sample_surface(&mut rng);
+            if sp.normal.dot(&(eye - sp.point)) > 0.0 {
+                cloud.push((truth * nalgebra::Point3::from(sp.point)).coords);
+            }
+        }
+        let right = |p: &ScalingSeriesParams| {
+            let est = scaling_series(&cloud, &model, Some(view), p, seed, None).unwrap();
+            let x = est.particles[est.most_likely].pose;
+            let (e, a) = crate::analysis::pose_error(&x, &truth, &model.symmetry);
+            e < 0.002 && a.to_degrees() < 2.0
+        };
+        found += right(&with) as usize;
+        found_without += right(&thin) as usize;
+    }
+    assert!(found >= 14, "with the global check: {found}/20 (without: {found_without}/20)");
+    assert!(found >= found_without + 10, "with {found}/20, without {found_without}/20");
+}
+
+#[test]
+fn the_cube_has_24_distinct_rotations() {
+    let r = cube_rotations();
+    assert_eq!(r.len(), 24);
+    for (i, a) in r.iter().enumerate() {
+        for b in &r[i + 1..] {
+            assert!(a.angle_to(b) > 1.0, "two turns coincide");
+        }
+        // Each maps the axes onto axes.
+        let m = a.to_rotation_matrix().into_inner();
+        assert!(m.iter().all(|v| v.abs() < 1e-12 || (v.abs() - 1.0).abs() < 1e-12));
+    }
+}
