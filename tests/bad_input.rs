@@ -219,9 +219,9 @@ fn cli_reports_errors_without_panicking() {
         (
             render(&["--view", "3d"])
                 .into_iter()
-                .map(|a| if a.ends_with("shot.png") { a.replace(".png", ".pdf") } else { a })
+                .map(|a| if a.ends_with("shot.png") { a.replace(".png", ".jpg") } else { a })
                 .collect(),
-            "allowed: png",
+            "allowed: png, svg, pdf",
         ),
         (
             ["grasp", scene, "--candidate", "999"].map(String::from).to_vec(),

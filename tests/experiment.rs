@@ -379,3 +379,59 @@ fn plots_are_vector_with_their_labels_as_text_or_png_at_a_chosen_resolution_and_
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--dpi"));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `run` writes the stage plots the workbench shows beside its figures, in the format asked for:
+/// each SVG parses and holds its axis labels as text, the PDF opens with them in its text; with
+/// planning off the path-cost plot is not written and the log says why; a `--dpi` the format
+/// cannot take is refused before anything runs.
+#[test]
+fn run_writes_the_stage_plots_as_figures_for_papers_with_their_labels_as_text() {
+    let d = tmp("stage_plots");
+    let ball = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/ball.toml");
+    let run = |extra: &[&str], out: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_posegrasp"))
+            .arg("run")
+            .arg(&ball)
+            .args(["--set", "render.width=160", "--set", "render.height=120", "--backend", "gl"])
+            .args(extra)
+            .arg("--out")
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let labels: [(&str, &[&str]); 4] = [
+        ("filter_iterations", &["iteration n", "log₁₀ of the value", "temperature T", "δ position (mm)"]),
+        ("particle_weights", &["log₁₀ normalised weight", "particles"]),
+        ("grasp_scores", &["score (success probability)", "kept"]),
+        ("path_cost", &["cost c(q)", "T-RRT (Eq. 10)", "RRT-Connect"]),
+    ];
+    let svg_dir = d.join("svg");
+    let out = run(&["--format", "svg"], &svg_dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for (name, want) in labels {
+        let text = std::fs::read_to_string(svg_dir.join(format!("{name}.svg"))).unwrap();
+        svg2pdf::usvg::Tree::from_str(&text, &svg2pdf::usvg::Options::default())
+            .unwrap_or_else(|e| panic!("{name}.svg does not parse: {e}"));
+        let texts = svg_texts(&text);
+        for w in want {
+            assert!(texts.iter().any(|t| t.contains(w)), "{name}.svg lacks the text {w:?}: {texts:?}");
+        }
+    }
+    let pdf_dir = d.join("pdf");
+    let out = run(&["--format", "pdf"], &pdf_dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc = lopdf::Document::load(pdf_dir.join("grasp_scores.pdf")).expect("the PDF opens");
+    let text = doc.extract_text(&[1]).expect("its text extracts").replace('\n', "");
+    assert!(text.contains("score (success probability)"), "{text:?}");
+    let plain = d.join("no_planning");
+    let out = run(&["--set", "planning.enabled=false"], &plain);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("plot not written: path_cost: no path was planned (planning.enabled = false)"), "{err}");
+    assert!(plain.join("filter_iterations.png").exists() && !plain.join("path_cost.png").exists());
+    let bad = d.join("bad");
+    let out = run(&["--format", "svg", "--dpi", "300"], &bad);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--dpi applies to --format png"));
+    assert!(!bad.exists(), "refused before anything ran");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -620,3 +620,41 @@ fn render_frames_along_the_path_start_at_the_plain_view() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("no_plan.toml") && err.contains("planning.enabled = false"), "{err}");
 }
+
+/// `render --out x.svg` / `x.pdf`: a 3-D view as its rendered raster (embedded) with the colour
+/// bar over it as vector shapes and text — the SVG parses and holds the bar's title and ticks as
+/// text, the PDF opens and its extracted text holds the title; the stereo views, which have two
+/// bars on two images, are refused before anything runs.
+#[test]
+fn render_writes_3d_views_as_svg_and_pdf_with_the_colour_bar_as_text() {
+    let dir = common::temp_dir("render_vector");
+    let scene = common::scene_path("ball");
+    let cli = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_posegrasp"))
+            .arg("render")
+            .arg(&scene)
+            .args(["--size", "400x300", "--backend", "gl"])
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let svg = dir.join("grasps.svg");
+    let out = cli(&["--view", "grasps", "--out", svg.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let tree = svg2pdf::usvg::Tree::from_str(&text, &svg2pdf::usvg::Options::default()).expect("the SVG parses");
+    assert_eq!((tree.size().width(), tree.size().height()), (400.0, 300.0));
+    assert!(text.contains("data:image/png;base64,"), "the rendered image is embedded");
+    for label in [">grasp score (success probability)</text>", ">0</text>"] {
+        assert!(text.contains(label), "the SVG lacks {label}");
+    }
+    let pdf = dir.join("grasps.pdf");
+    let out = cli(&["--view", "grasps", "--out", pdf.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc = lopdf::Document::load(&pdf).expect("the PDF opens");
+    let extracted = doc.extract_text(&[1]).expect("its text extracts").replace('\n', "");
+    assert!(extracted.contains("grasp score (success probability)"), "{extracted:?}");
+    let out = cli(&["--view", "stereo", "--out", dir.join("s.svg").to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("written as PNG"), "{err}");
+}

@@ -54,7 +54,7 @@ fn iterations_typed_into_the_filter_section_rerun_it_and_equal_posegrasp_run() {
     assert_eq!(h.state().state.executions, [1; 6]);
     h.get_by_label("Filter (Scaling Series)").click();
     h.run_steps(2);
-    enter_value(&mut h, "iterations", "20");
+    enter_value(&mut h, "iterations, N", "20");
     assert_eq!(h.state().state.scene.file.filter.iterations, 20, "the typed value is the scene's");
     h.get_by_label("Run from estimation").click();
     step_until(&mut h, "the re-run", |wb| idle(wb) && wb.state.has(Stage::Planning));
@@ -147,7 +147,7 @@ fn a_tiny_value_is_shown_and_typed_as_itself_not_as_zero() {
     h.run_steps(2);
     // icp.tolerance_m = 1e-7 (six decimals showed "0.000000").
     assert!(h.query_by_value("1e-7").is_some(), "tolerance_m is not shown as 1e-7");
-    enter_value(&mut h, "tolerance_m", "2e-7");
+    enter_value(&mut h, "tolerance (m)", "2e-7");
     assert!(h.state().edit_error.is_none(), "{:?}", h.state().edit_error);
     assert_eq!(h.state().state.scene.file.icp.tolerance_m, 2e-7, "six decimals would have made it 0, out of range");
 }
@@ -205,4 +205,30 @@ mod erased {
             super::common::without_wall_times(self)
         }
     }
+}
+
+/// The parameter panel lists a section's fields as the format declares them — the filter's in the
+/// paper's order N, M, δ₀, δ* — each with a readable label and its name as the file writes it; an
+/// optional field is a checkbox beside what it holds: ticked, it is set to a value its range
+/// allows; unticked, it is unset again (never JSON text).
+#[test]
+fn the_panel_lists_fields_in_the_formats_order_and_an_optional_one_is_a_checkbox() {
+    let mut h = harness(Workbench::new(common::load("box_front"), None, || {}));
+    h.state_mut().auto_run = false;
+    h.get_by_label("Filter (Scaling Series)").click();
+    h.run_steps(2);
+    let order = ["iterations, N", "particles per neighbourhood, M", "initial radius (m), δ₀", "final radius (m), δ*"];
+    let ys: Vec<f32> = order.iter().map(|l| h.get_by_label(l).rect().top()).collect();
+    assert!(ys.windows(2).all(|w| w[0] < w[1]), "{order:?} at {ys:?}");
+    for name in ["particles_per_neighbourhood", "initial_radius_m", "outlier_cap_sigma"] {
+        assert!(h.query_by_label(name).is_some(), "the field's name {name} is not shown");
+    }
+    assert_eq!(h.state().state.scene.file.filter.outlier_cap_sigma, None);
+    h.get_by_role_and_label(Role::CheckBox, "outlier cap sigma").click();
+    h.run_steps(3);
+    assert!(h.state().edit_error.is_none(), "{:?}", h.state().edit_error);
+    assert_eq!(h.state().state.scene.file.filter.outlier_cap_sigma, Some(1.0), "set inside (0, 100]");
+    h.get_by_role_and_label(Role::CheckBox, "outlier cap sigma").click();
+    h.run_steps(3);
+    assert_eq!(h.state().state.scene.file.filter.outlier_cap_sigma, None, "unset again");
 }

@@ -67,7 +67,7 @@ pub struct Offscreen {
 impl Offscreen {
     pub fn new(gpu: Gpu, width: u32, height: u32) -> Self {
         let ctx = egui::Context::default();
-        ctx.set_visuals(egui::Visuals::light());
+        ctx.set_theme(super::THEME);
         Self { ctx, gpu, size: [width.clamp(64, 8192), height.clamp(64, 8192)], target: Default::default() }
     }
 

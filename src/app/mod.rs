@@ -68,6 +68,10 @@ impl Gpu {
     }
 }
 
+/// The workbench's theme, in the window and in its headless screenshots alike (light: the
+/// figures it shows are drawn on white).
+pub const THEME: egui::Theme = egui::Theme::Light;
+
 /// The central view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Tab {
@@ -608,6 +612,7 @@ pub fn run_window(scene: Scene, size: (u32, u32)) -> Result<(), String> {
         options,
         Box::new(move |cc| {
             let gpu = cc.wgpu_render_state.as_ref().map(Gpu::from_eframe);
+            cc.egui_ctx.set_theme(THEME);
             let ctx = cc.egui_ctx.clone();
             let wake = move || ctx.request_repaint();
             let mut bench = Workbench::new(scene, gpu, wake);

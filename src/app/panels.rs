@@ -195,7 +195,13 @@ impl Workbench {
                     Err(e) => e,
                 });
             }
-            if ui.button("report.json + particles.csv").clicked() {
+            if ui
+                .button("report.json + particles.csv + plots")
+                .on_hover_text(
+                    "the run's report, its particles and the stage plots (PNG), as `posegrasp run` writes them",
+                )
+                .clicked()
+            {
                 self.message = Some(match self.save_report(&target) {
                     Ok(m) => m,
                     Err(e) => e,
@@ -219,7 +225,18 @@ impl Workbench {
             crate::pipeline::write_particles_csv(&dir.join("particles.csv"), est, an)
                 .map_err(|e| crate::report::chain(&e))?;
         }
-        Ok(format!("wrote report.json and particles.csv into {}", dir.display()))
+        let (est, grasp) = (self.state.estimate.as_deref(), self.state.grasp.as_deref());
+        let planning = self.state.planning.as_deref().and_then(Option::as_ref);
+        let plots = match (est, grasp) {
+            (Some(est), Some(grasp)) => {
+                crate::pipeline::plots::write_stage_plots(dir, est, grasp, planning, &Default::default())
+                    .map_err(|e| crate::report::chain(&e))?
+                    .0
+                    .len()
+            }
+            _ => 0,
+        };
+        Ok(format!("wrote report.json, particles.csv and {plots} stage plots into {}", dir.display()))
     }
 
     pub(super) fn right_panel(&mut self, ui: &mut egui::Ui) {
@@ -360,15 +377,7 @@ impl Workbench {
                 p.line(Line::new("log₁₀ T", series(&|it| it.temperature.max(1e-9).log10())));
             });
             ui.label("particle weights (log₁₀, histogram)");
-            let logs: Vec<f64> = est.particles.iter().map(|p| p.weight.max(1e-300).log10()).collect();
-            let lo = logs.iter().copied().fold(f64::INFINITY, f64::min).max(-30.0);
-            let hi = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let bins = 30usize;
-            let width = ((hi - lo) / bins as f64).max(1e-6);
-            let mut counts = vec![0usize; bins];
-            for &l in &logs {
-                counts[(((l.max(lo) - lo) / width) as usize).min(bins - 1)] += 1;
-            }
+            let (lo, width, counts) = crate::pipeline::plots::weight_histogram(est, 30);
             let bars = counts
                 .iter()
                 .enumerate()
@@ -378,13 +387,10 @@ impl Workbench {
         }
         if let Some(g) = self.state.grasp.as_deref() {
             ui.label("grasp scores, sorted (green: kept, grey: dropped)");
-            let mut order: Vec<usize> = (0..g.candidates.len()).collect();
-            order.sort_by(|&a, &b| g.candidates[b].score.total_cmp(&g.candidates[a].score).then(a.cmp(&b)));
             let (mut ok, mut dropped) = (Vec::new(), Vec::new());
-            for (rank, &i) in order.iter().enumerate() {
-                let c = &g.candidates[i];
-                let bar = Bar::new(rank as f64, c.score.max(0.002)).width(0.8);
-                if c.status.is_ok() {
+            for (rank, (score, kept)) in crate::pipeline::plots::sorted_scores(g).into_iter().enumerate() {
+                let bar = Bar::new(rank as f64, score.max(0.002)).width(0.8);
+                if kept {
                     ok.push(bar);
                 } else {
                     dropped.push(bar);
@@ -397,10 +403,7 @@ impl Workbench {
         }
         if let Some(Some(plan)) = self.state.planning.as_deref() {
             ui.label("Eq. 10 cost along the paths (T-RRT blue, RRT-Connect orange)");
-            let pts = |r: &crate::planning::PathReport| -> Vec<[f64; 2]> {
-                let n = r.cost.len().max(2) as f64 - 1.0;
-                r.cost.iter().enumerate().filter_map(|(i, c)| c.map(|c| [i as f64 / n, c])).collect()
-            };
+            let pts = crate::pipeline::plots::path_cost;
             Plot::new("cost").height(h).legend(Legend::default()).show(ui, |p| {
                 p.line(Line::new("T-RRT", pts(&plan.result)).color(egui::Color32::from_rgb(30, 80, 220)));
                 if let Some(b) = &plan.baseline {

@@ -4,8 +4,11 @@
 //! field the scene format has appears without a hand-written widget per field and new fields
 //! appear by themselves: numbers as drag values, booleans as checkboxes, strings as text fields
 //! (enums as combo boxes), arrays of numbers as rows of drag values, nested tables as collapsing
-//! groups, anything else (optional values left unset, lists of tables) as a JSON text field that
-//! is parsed when it is valid. What a widget knows of its field comes from the code itself: the
+//! groups, an optional field as a checkbox (set or unset) beside the widget of what it holds (its
+//! Rust type, `Option<T>`, comes from `build.rs` too), anything else (lists of tables, an unset
+//! optional table) as a JSON text field that is parsed when it is valid. Fields are listed in the
+//! order the format declares them (the paper's for the filter: N, M, δ₀, δ*, σ, …), each with a
+//! readable label (`scene::docs::field_label`) and its name as the file writes it. What a widget knows of its field comes from the code itself: the
 //! tooltip gives the field's doc comment (extracted by the core's `build.rs`), its path and its default (the
 //! paper's value where the paper gives one); a reset button appears where the value differs.
 //! [`FieldMeta::probe`] asks the scene format about each field once: an enum's variants are the
@@ -21,6 +24,7 @@ use serde_json::Value;
 use std::collections::HashMap;
 
 pub use crate::scene::docs::{field_doc, field_docs};
+use crate::scene::docs::{field_label, field_order, optional_inner};
 
 /// Why a probed scene was refused.
 pub enum Refusal {
@@ -74,6 +78,25 @@ impl FieldMeta {
                         }
                     }
                 }
+                // An optional field left unset: probed as the value it holds when set.
+                Value::Null => match optional_inner(&dotted).map(Held::of) {
+                    Some(Held::Choice) => {
+                        if let Err(Refusal::Format(m)) = with(Value::from("\u{1}probe")) {
+                            if let Some(v) = parse_variants(&m) {
+                                meta.choices.insert(dotted, v);
+                            }
+                        }
+                    }
+                    Some(Held::Number { integer }) => {
+                        let p = if integer { Value::from(4_000_000_000u64) } else { Value::from(1e300) };
+                        if let Err(Refusal::Param { field, allowed, range: Some([lo, hi]) }) = with(p) {
+                            if field == dotted {
+                                meta.ranges.insert(dotted, (lo, hi, allowed));
+                            }
+                        }
+                    }
+                    _ => {}
+                },
                 Value::Number(n) => {
                     let probes: Vec<Value> = if n.is_f64() {
                         vec![Value::from(1e300)]
@@ -95,6 +118,64 @@ impl FieldMeta {
             }
         }
         meta
+    }
+}
+
+/// What an optional field holds when it is set, from its Rust type (`Option<T>`'s `T`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Held {
+    Number {
+        integer: bool,
+    },
+    Flag,
+    Text,
+    /// Numbers in a fixed-length array.
+    Numbers(usize),
+    /// A variant of an enum (its variants probed from serde).
+    Choice,
+    /// A table or a list: edited as JSON text.
+    Other,
+}
+
+impl Held {
+    fn of(inner: &str) -> Self {
+        match inner {
+            "f64" | "f32" => Held::Number { integer: false },
+            "usize" | "u64" | "u32" | "u16" | "u8" | "i64" | "i32" => Held::Number { integer: true },
+            "bool" => Held::Flag,
+            "String" | "PathBuf" => Held::Text,
+            t if t.starts_with('[') => {
+                let n = t.rsplit_once("; ").and_then(|(_, n)| n.trim_end_matches(']').parse().ok());
+                match n {
+                    Some(n) if t.starts_with("[f64;") => Held::Numbers(n),
+                    _ => Held::Other,
+                }
+            }
+            t if t.contains('<') || t.contains('(') => Held::Other,
+            // A named type: an enum when serde lists variants for it, else a table.
+            _ => Held::Choice,
+        }
+    }
+
+    /// The value a newly set field starts from: inside the range `validate()` allows, the first
+    /// variant of an enum.
+    fn first_value(self, field: &str, meta: &FieldMeta) -> Option<Value> {
+        let inside = |lo: f64, hi: f64| if (lo..=hi).contains(&1.0) { 1.0 } else { lo.max(-1e300).min(hi) };
+        Some(match self {
+            Held::Number { integer } => {
+                let x = meta.ranges.get(field).map_or(1.0, |(lo, hi, _)| inside(*lo, *hi));
+                if integer {
+                    Value::from(x.ceil() as u64)
+                } else {
+                    Value::from(x)
+                }
+            }
+            Held::Flag => Value::Bool(false),
+            Held::Text => Value::String(String::new()),
+            Held::Numbers(n) => Value::Array(vec![Value::from(0.0); n]),
+            Held::Choice => Value::String(meta.choices.get(field)?.first()?.clone()),
+            Held::Other => return None,
+        })
     }
 }
 
@@ -179,7 +260,9 @@ pub fn edit_object(
 ) -> bool {
     let Value::Object(map) = value else { return false };
     let mut changed = false;
-    let keys: Vec<String> = map.keys().cloned().collect();
+    // In the order the format declares its fields (the paper's for the filter), not the map's.
+    let mut keys: Vec<String> = map.keys().cloned().collect();
+    keys.sort_by_key(|k| field_order(&format!("{path}.{k}")));
     for key in keys {
         let field = format!("{path}.{key}");
         let def = default.and_then(|d| d.get(&key));
@@ -194,7 +277,9 @@ pub fn edit_object(
             continue;
         }
         ui.horizontal(|ui| {
-            let label = ui.label(&key);
+            // The readable label, the field's name beside it (as the file writes it).
+            let label = ui.label(field_label(&field));
+            ui.label(egui::RichText::new(&key).monospace().small().weak());
             let mut tip = field_doc(&field).map(|d| format!("{d}\n\n")).unwrap_or_default();
             tip.push_str(&field);
             if let Some(d) = def {
@@ -204,7 +289,10 @@ pub fn edit_object(
                 tip.push_str(&format!("\nallowed: {allowed}"));
             }
             let label = label.on_hover_text(&tip).id;
-            changed |= edit_value(ui, &field, v, meta, label);
+            changed |= match optional_inner(&field).map(Held::of).filter(|h| *h != Held::Other) {
+                Some(held) => edit_optional(ui, &field, v, held, meta, label),
+                None => edit_value(ui, &field, v, meta, label),
+            };
             if let Some(d) = def {
                 if d != v && ui.small_button("↺").on_hover_text(format!("reset to {}", compact(d))).clicked() {
                     *v = d.clone();
@@ -279,6 +367,30 @@ pub fn shown(v: f64, decimals: std::ops::RangeInclusive<usize>) -> String {
     } else {
         egui::emath::format_with_decimals_in_range(v, decimals)
     }
+}
+
+/// An optional field: a checkbox (set or not) and, when set, the widget of what it holds.
+fn edit_optional(ui: &mut egui::Ui, field: &str, v: &mut Value, held: Held, meta: &FieldMeta, label: egui::Id) -> bool {
+    let mut set = !v.is_null();
+    let mut changed = false;
+    let r = ui.checkbox(&mut set, "").labelled_by(label).on_hover_text("set (unticked: unset, the automatic choice)");
+    if r.changed() {
+        if set {
+            if let Some(first) = held.first_value(field, meta) {
+                *v = first;
+                changed = true;
+            }
+        } else {
+            *v = Value::Null;
+            changed = true;
+        }
+    }
+    if v.is_null() {
+        ui.weak("unset");
+    } else {
+        changed |= edit_value(ui, field, v, meta, label);
+    }
+    changed
 }
 
 fn edit_value(ui: &mut egui::Ui, field: &str, v: &mut Value, meta: &FieldMeta, label: egui::Id) -> bool {

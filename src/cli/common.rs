@@ -170,3 +170,29 @@ pub(crate) fn read_params(path: Option<&Path>) -> Result<ParamsFile> {
         None => Ok(ParamsFile::default()),
     }
 }
+
+/// How plots are written (`experiment`'s and `run`'s).
+#[derive(clap::Args)]
+pub(crate) struct PlotArgs {
+    /// The plots' format: PNG (900 × 600 px), SVG (vector, 7 × 4.67 in, labels as text) or PDF
+    /// (the same, its font embedded).
+    #[arg(long, value_enum, default_value = "png")]
+    pub(crate) format: posegrasp::plots::PlotFormat,
+    /// Resolution of PNG plots: dots per inch of the 7-inch-wide figure, in [10, 2400] (default:
+    /// the 900-pixel canvas).
+    #[arg(long)]
+    pub(crate) dpi: Option<f64>,
+}
+
+impl PlotArgs {
+    /// The plot options, checked (before anything runs).
+    pub(crate) fn options(&self) -> anyhow::Result<posegrasp::plots::PlotOptions> {
+        use posegrasp::plots::{PlotFormat, PlotOptions};
+        if self.dpi.is_some() && self.format != PlotFormat::Png {
+            anyhow::bail!("--dpi applies to --format png only (SVG and PDF are vector, 7 in wide)");
+        }
+        let options = PlotOptions { format: self.format, dpi: self.dpi };
+        options.validate()?;
+        Ok(options)
+    }
+}

@@ -1,6 +1,6 @@
 //! `posegrasp experiment …` and `posegrasp experiment merge …`.
 
-use super::common::{apply_sets, load_scene, render_context, set_toml_field};
+use super::common::{apply_sets, load_scene, render_context, set_toml_field, PlotArgs};
 use anyhow::{bail, Context, Result};
 use clap::Subcommand;
 use posegrasp::pipeline;
@@ -70,32 +70,6 @@ pub(crate) struct ExperimentRun {
     pub(crate) no_plots: bool,
     #[command(flatten)]
     pub(crate) plots: PlotArgs,
-}
-
-/// How the experiment's plots are written.
-#[derive(clap::Args)]
-pub(crate) struct PlotArgs {
-    /// The plots' format: PNG (900 × 600 px), SVG (vector, 7 × 4.67 in, labels as text) or PDF
-    /// (the same, its font embedded).
-    #[arg(long, value_enum, default_value = "png")]
-    pub(crate) format: posegrasp::experiment::plots::PlotFormat,
-    /// Resolution of PNG plots: dots per inch of the 7-inch-wide figure, in [10, 2400] (default:
-    /// the 900-pixel canvas).
-    #[arg(long)]
-    pub(crate) dpi: Option<f64>,
-}
-
-impl PlotArgs {
-    /// The plot options, checked (before any trial runs).
-    pub(crate) fn options(&self) -> anyhow::Result<posegrasp::experiment::plots::PlotOptions> {
-        use posegrasp::experiment::plots::{PlotFormat, PlotOptions};
-        if self.dpi.is_some() && self.format != PlotFormat::Png {
-            anyhow::bail!("--dpi applies to --format png only (SVG and PDF are vector, 7 in wide)");
-        }
-        let options = PlotOptions { format: self.format, dpi: self.dpi };
-        options.validate()?;
-        Ok(options)
-    }
 }
 
 /// `posegrasp experiment …` and `posegrasp experiment merge …`.

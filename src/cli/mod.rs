@@ -34,7 +34,8 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// Open the interactive workbench on a scene (default: the bundled box_front).
     Gui(gui::GuiArgs),
-    /// Run every stage on a scene and write report.json and particles.csv into --out.
+    /// Run every stage on a scene and write report.json, particles.csv, the figures and the stage
+    /// plots into --out.
     Run(run::RunArgs),
     /// Run a scene and render one view of it offscreen into a PNG.
     Render(render::RenderArgs),

@@ -8,7 +8,8 @@ use posegrasp::render::layers::Layers;
 use posegrasp::render::views::{Eye, RunView, View};
 use std::path::PathBuf;
 
-/// Run a scene and render one view of it offscreen into a PNG.
+/// Run a scene and render one view of it offscreen into a PNG, or a 3-D view into SVG or PDF (the
+/// rendered image with its colour bar as text and shapes over it).
 #[derive(clap::Args)]
 pub(crate) struct RenderArgs {
     scene: PathBuf,
@@ -41,9 +42,43 @@ pub(crate) struct RenderArgs {
     /// scene's `robot.package_path` (repeatable).
     #[arg(long = "package-path")]
     package_path: Vec<PathBuf>,
-
+    /// The image: `.png`, or for the 3-D views `.svg` / `.pdf` (the rendered image embedded, the
+    /// colour bar's labels as text).
     #[arg(long)]
     out: PathBuf,
+}
+
+/// The file kind `--out` asks for.
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    Png,
+    Svg,
+    Pdf,
+}
+
+impl Kind {
+    fn of(out: &std::path::Path) -> Kind {
+        match out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("svg") => Kind::Svg,
+            Some("pdf") => Kind::Pdf,
+            _ => Kind::Png,
+        }
+    }
+}
+
+/// Writes a 3-D figure in the kind `path` names.
+fn write_figure(path: &std::path::Path, fig: posegrasp::render::views::Figure3d) -> Result<()> {
+    let bytes = match Kind::of(path) {
+        Kind::Svg => fig.svg()?.into_bytes(),
+        Kind::Pdf => fig.pdf()?,
+        Kind::Png => {
+            let mut raster = fig.raster;
+            posegrasp::render::views::paint_colour_bar(&mut raster, fig.bar_title, fig.bar_top, [20, 20, 20]);
+            raster.save(path).with_context(|| format!("{}: cannot write the image", path.display()))?;
+            return Ok(());
+        }
+    };
+    std::fs::write(path, bytes).with_context(|| format!("{}: cannot write the figure", path.display()))
 }
 
 /// Where along its path `render` draws the robot: one fraction (`--robot-at`), `--frames` of
@@ -66,7 +101,14 @@ fn robot_path_fractions(a: &RenderArgs) -> Result<Option<Vec<f64>>> {
 /// `posegrasp render …`.
 pub(crate) fn run(a: RenderArgs) -> Result<()> {
     let out = &a.out;
-    check_output_file(out, &["png"])?;
+    check_output_file(out, &["png", "svg", "pdf"])?;
+    let kind = Kind::of(out);
+    if kind != Kind::Png && (a.raw || matches!(a.view, View::Stereo | View::Left | View::Right)) {
+        bail!(
+            "{}: the camera images and stereo views are written as PNG; SVG and PDF hold the 3-D views (3d, particles, grasps, path)",
+            out.display()
+        );
+    }
     let mut sc = load_scene(&a.scene, &a.package_path)?;
     if let Some(s) = a.seed {
         sc.file.seed = s;
@@ -96,6 +138,12 @@ pub(crate) fn run(a: RenderArgs) -> Result<()> {
         let cloud = report.sensor.cloud();
         let run = RunView { images: images.as_deref(), ..RunView::of_run(&report, &est, &an, &cloud) };
         let Some(ts) = along else {
+            if kind != Kind::Png {
+                let layers = Layers::of_view(view, sc.file.render.particles);
+                write_figure(out, figs.view_3d_parts(&sc, &run, view, &layers, w, h)?)?;
+                eprintln!("wrote {} ({w}×{h}, {})", out.display(), ctx.describe());
+                return Ok(());
+            }
             let img = figs.view(&sc, &run, view, w, h)?;
             img.save(out).with_context(|| format!("{}: cannot write the image", out.display()))?;
             eprintln!("wrote {} ({}×{}, {})", out.display(), img.width(), img.height(), ctx.describe());
@@ -114,23 +162,24 @@ pub(crate) fn run(a: RenderArgs) -> Result<()> {
         }
         let base = Layers::of_view(view, sc.file.render.particles);
         let layers = |t: f64| Layers { robot: true, robot_at: t, robot_on_baseline: a.baseline, ..base };
+        let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("png").to_string();
         if let [t] = ts[..] {
-            figs.view_3d_with(&sc, &run, view, &layers(t), w, h)?
+            write_figure(out, figs.view_3d_parts(&sc, &run, view, &layers(t), w, h)?)?;
+            eprintln!("wrote {} ({w}×{h}, {})", out.display(), ctx.describe());
         } else {
             let stem = out.file_stem().and_then(|s| s.to_str()).unwrap_or("frame").to_string();
             for (k, &t) in ts.iter().enumerate() {
-                let img = figs.view_3d_with(&sc, &run, view, &layers(t), w, h)?;
-                let path = out.with_file_name(format!("{stem}_{k:03}.png"));
-                img.save(&path).with_context(|| format!("{}: cannot write the image", path.display()))?;
+                let path = out.with_file_name(format!("{stem}_{k:03}.{ext}"));
+                write_figure(&path, figs.view_3d_parts(&sc, &run, view, &layers(t), w, h)?)?;
             }
             eprintln!(
-                "wrote {} frames {stem}_000.png … {stem}_{:03}.png ({w}×{h}, {})",
+                "wrote {} frames {stem}_000.{ext} … {stem}_{:03}.{ext} ({w}×{h}, {})",
                 ts.len(),
                 ts.len() - 1,
                 ctx.describe()
             );
-            return Ok(());
         }
+        return Ok(());
     };
     img.save(out).with_context(|| format!("{}: cannot write the image", out.display()))?;
     eprintln!("wrote {} ({}×{}, {})", out.display(), img.width(), img.height(), ctx.describe());

@@ -1,7 +1,7 @@
 //! `posegrasp run SCENE --out DIR`: every stage headless; report.json, particles.csv, cloud.xyz
 //! and the figures into the folder, a summary on the terminal.
 
-use super::common::{apply_sets, load_scene, render_context, run_state, stage_progress};
+use super::common::{apply_sets, load_scene, render_context, run_state, stage_progress, PlotArgs};
 use anyhow::{Context, Result};
 use posegrasp::geometry::cloud_io;
 use posegrasp::pipeline;
@@ -9,7 +9,8 @@ use posegrasp::render::views::RunView;
 use posegrasp::scene::Scene;
 use std::path::{Path, PathBuf};
 
-/// Run every stage on a scene and write report.json and particles.csv into --out.
+/// Run every stage on a scene and write report.json, particles.csv, the figures and the stage
+/// plots into --out.
 #[derive(clap::Args)]
 pub(crate) struct RunArgs {
     scene: PathBuf,
@@ -18,9 +19,12 @@ pub(crate) struct RunArgs {
     /// Override the scene's seed.
     #[arg(long)]
     seed: Option<u64>,
-    /// Do not write the figures (stereo.png, overview.png, …).
+    /// Do not write the figures (stereo.png, overview.png, …) nor the stage plots
+    /// (filter_iterations, particle_weights, grasp_scores, path_cost).
     #[arg(long)]
     no_figures: bool,
+    #[command(flatten)]
+    plots: PlotArgs,
     /// Graphics backend for the figures: gl, vulkan or all (default: the scene's, WGPU_BACKEND, all).
     #[arg(long)]
     backend: Option<posegrasp::render::Backend>,
@@ -120,6 +124,7 @@ fn say_planning(p: &posegrasp::planning::PlanningReport) {
 
 /// `posegrasp run …`.
 pub(crate) fn run(a: RunArgs) -> Result<()> {
+    let plot_options = a.plots.options()?;
     let mut sc = load_scene(&a.scene, &a.package_path)?;
     if let Some(s) = a.seed {
         sc.file.seed = s;
@@ -168,6 +173,12 @@ pub(crate) fn run(a: RunArgs) -> Result<()> {
     }
     eprintln!("wrote {}", out.join("report.json").display());
     if !a.no_figures && sc.file.render.figures {
+        let planning = report.planning.as_ref();
+        let (written, skipped) = pipeline::plots::write_stage_plots(out, &est, &report.grasp, planning, &plot_options)?;
+        for why in skipped {
+            eprintln!("  plot not written: {why}");
+        }
+        eprintln!("wrote {} stage plots ({})", written.len(), plot_options.format.extension());
         let t = std::time::Instant::now();
         match figures(&sc, &report, &est, &an, images.as_deref(), a.backend, out) {
             Ok(files) => eprintln!(

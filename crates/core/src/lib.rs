@@ -74,6 +74,7 @@ pub mod params;
 pub mod perception;
 pub mod pipeline;
 pub mod planning;
+pub mod plots;
 pub mod report;
 pub mod robot;
 pub mod scene;

@@ -185,7 +185,7 @@ impl<'a> Figures<'a> {
         if let Some(ic) = run.images {
             paint_matches(&mut img, ic, eye);
         }
-        paint_colour_bar(&mut img, "particle weight (relative to the heaviest)", 1.0, [20, 20, 20]);
+        paint_colour_bar(&mut img, "particle weight (relative to the heaviest)", 1.0, FIGURE_INK);
         Ok(img)
     }
     /// Everything of a run in 3-D, framed for `view`, rendered with a colour bar.
@@ -210,18 +210,33 @@ impl<'a> Figures<'a> {
         width: u32,
         height: u32,
     ) -> Result<image::RgbaImage, RenderError> {
+        let mut fig = self.view_3d_parts(scene, run, view, layers, width, height)?;
+        paint_colour_bar(&mut fig.raster, fig.bar_title, fig.bar_top, FIGURE_INK);
+        Ok(fig.raster)
+    }
+
+    /// [`Self::view_3d_with`] as its parts: the rendered raster and its colour bar, which a
+    /// vector figure ([`Figure3d::svg`]) draws as text and shapes over the raster.
+    pub fn view_3d_parts(
+        &self,
+        scene: &Scene,
+        run: &RunView,
+        view: View,
+        layers: &Layers,
+        width: u32,
+        height: u32,
+    ) -> Result<Figure3d, RenderError> {
         let f = frame_3d(&self.graphics, scene, run, view, layers, width, height, None)?;
-        let mut img = self.multi.render(self.ctx, &f, false)?.image;
+        let raster = self.multi.render(self.ctx, &f, false)?.image;
         // The grasps are coloured by score over the best one's; the particles by weight over
         // the heaviest's.
         let best = run.grasp.map(|g| g.candidates.iter().map(|c| c.score).fold(0.0, f64::max));
-        let (title, top) = match view {
+        let (bar_title, bar_top) = match view {
             View::Grasps => ("grasp score (success probability)", best.unwrap_or(1.0)),
             View::Particles => ("particle weight (relative to the heaviest)", 1.0),
             _ => ("particle weight / grasp score, relative to the largest", 1.0),
         };
-        paint_colour_bar(&mut img, title, top, [20, 20, 20]);
-        Ok(img)
+        Ok(Figure3d { raster, bar_title, bar_top })
     }
 
     /// One view of a run at `width` × `height` (the stereo views at the cameras' size).
@@ -289,4 +304,40 @@ pub fn write_depth_png(path: &std::path::Path, r: &Rendered) -> Result<(), Rende
         image::Luma([if d.is_finite() { (d * 1000.0).round().clamp(0.0, 65535.0) as u16 } else { 0 }])
     });
     img.save(path).map_err(|e| RenderError::Write { path: path.display().to_string(), detail: e.to_string() })
+}
+
+/// The colour of a figure's labels.
+const FIGURE_INK: [u8; 3] = [20, 20, 20];
+
+/// A 3-D figure before its colour bar is drawn: the rendered raster, and the bar's title (the
+/// quantity) and top value.
+pub struct Figure3d {
+    pub raster: image::RgbaImage,
+    pub bar_title: &'static str,
+    pub bar_top: f64,
+}
+
+impl Figure3d {
+    /// The figure as SVG: the raster embedded as PNG (its pixels, `width` × `height` units) and
+    /// the colour bar over it as vector shapes and text, at the positions and sizes the PNG
+    /// figure paints them.
+    pub fn svg(&self) -> Result<String, RenderError> {
+        use base64::Engine;
+        let (w, h) = self.raster.dimensions();
+        let mut png = Vec::new();
+        image::DynamicImage::ImageRgba8(self.raster.clone())
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .map_err(|e| RenderError::Invalid(format!("the figure as PNG: {e}")))?;
+        let data = base64::engine::general_purpose::STANDARD.encode(&png);
+        Ok(format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">\n<image x=\"0\" y=\"0\" width=\"{w}\" height=\"{h}\" xlink:href=\"data:image/png;base64,{data}\"/>\n{}</svg>\n",
+            colour_bar_svg(w, h, self.bar_title, self.bar_top, FIGURE_INK)
+        ))
+    }
+
+    /// The figure as PDF: [`Self::svg`] through svg2pdf, its text in the bundled face
+    /// (embedded), one page of `width` × `height` pixels at 96 per inch.
+    pub fn pdf(&self) -> Result<Vec<u8>, RenderError> {
+        crate::plots::pdf_of(&self.svg()?).map_err(|e| RenderError::Invalid(format!("the figure as PDF: {e}")))
+    }
 }

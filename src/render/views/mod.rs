@@ -31,7 +31,7 @@ mod graphics;
 mod paint;
 
 pub use crate::render::layers::View;
-pub use figures::{write_depth_png, Figures, RenderedCaptures, StereoBase};
+pub use figures::{write_depth_png, Figure3d, Figures, RenderedCaptures, StereoBase};
 use frame3d::*;
 pub use frame3d::{
     drawn_grasps, followed_path, frame_3d, likelihood_levels, robot_along_path, view_camera, PALM_BEAD_M,
@@ -39,7 +39,7 @@ pub use frame3d::{
 pub use graphics::SceneGraphics;
 use graphics::*;
 use paint::*;
-pub use paint::{paint_colour_bar, paint_mask_outline, side_by_side};
+pub use paint::{colour_bar_svg, paint_colour_bar, paint_mask_outline, side_by_side};
 
 /// Which camera of the rig.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -90,18 +90,35 @@ fn tick_label(v: f64) -> String {
     }
 }
 
-/// A red → blue colour bar in the lower right corner: `title` (the quantity and its unit) above
-/// it, ticks at 0, `top` / 2 and `top` below it (the colours run from 0, red, to `top`, blue).
-/// The labels scale with the image ([`label_px`]); the title is moved left as far as it must to
-/// fit. An image too small for a legible bar gets none.
-pub fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, top: f64, text: [u8; 3]) {
-    let (w, h) = (i64::from(img.width()), i64::from(img.height()));
-    let px = label_px(img.height());
+/// Where a colour bar's parts go on an image (pixels, top-left origin).
+struct BarLayout {
+    /// The bar's left and right ends, its top and bottom rows.
+    x0: i64,
+    x1: i64,
+    y0: i64,
+    y1: i64,
+    /// The labels' height and the lines' width.
+    px: f32,
+    line: i64,
+    /// Each tick's column and label (drawn centred under it, its top at `ticks_y`).
+    ticks: Vec<(i64, String)>,
+    ticks_y: i64,
+    /// The title's top-left corner.
+    title_x: i64,
+    title_y: i64,
+}
+
+/// The layout of a red → blue colour bar in the lower right corner of a `w` × `h` image: `title`
+/// (the quantity and its unit) above it, ticks at 0, `top` / 2 and `top` below it (the colours
+/// run from 0, red, to `top`, blue). The labels scale with the image ([`label_px`]); the title is
+/// moved left as far as it must to fit. `None`: the image is too small for a legible bar.
+fn bar_layout(w: i64, h: i64, title: &str, top: f64) -> Option<BarLayout> {
+    let px = label_px(h as u32);
     let pxi = px.ceil() as i64;
     let margin = (px * 0.6).ceil() as i64;
     let (bw, bh) = ((w / 5).max(20), (h / 40).max(6));
-    let ticks: Vec<(f64, String)> = [0.0, 0.5, 1.0].iter().map(|&f| (f, tick_label(f * top))).collect();
-    let last_half = text_width(&ticks[2].1, px) / 2;
+    let labels: Vec<(f64, String)> = [0.0, 0.5, 1.0].iter().map(|&f| (f, tick_label(f * top))).collect();
+    let last_half = text_width(&labels[2].1, px) / 2;
     // From the bottom: the tick labels, the ticks, the bar, the title.
     let x1 = w - margin - last_half;
     let x0 = x1 - bw;
@@ -110,40 +127,115 @@ pub fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, top: f64, text:
     let y0 = y1 - bh;
     let title_y = y0 - pxi - pxi / 4;
     if x0 < margin || title_y < 0 || w < 80 || h < 40 {
-        return;
+        return None;
     }
+    let ticks = labels.into_iter().map(|(f, l)| (x0 + ((bw - 1) as f64 * f).round() as i64, l)).collect();
+    let title_x = (x1 - text_width(title, px)).min(w - 4 - text_width(title, px)).max(0);
+    Some(BarLayout { x0, x1, y0, y1, px, line: (pxi / 12).max(1), ticks, ticks_y, title_x, title_y })
+}
+
+/// Paints the colour bar of [`bar_layout`] into `img`, its labels in `text`'s colour; an image
+/// too small for a legible bar gets none.
+pub fn paint_colour_bar(img: &mut image::RgbaImage, title: &str, top: f64, text: [u8; 3]) {
+    let (w, h) = (i64::from(img.width()), i64::from(img.height()));
+    let Some(l) = bar_layout(w, h, title, top) else { return };
+    let (bw, bh) = (l.x1 - l.x0, l.y1 - l.y0);
     let mut put = |x: i64, y: i64, c: [u8; 3]| {
         if (0..w).contains(&x) && (0..h).contains(&y) {
             img.put_pixel(x as u32, y as u32, image::Rgba([c[0], c[1], c[2], 255]));
         }
     };
     for x in 0..bw {
-        let c = red_to_blue(x as f64 / (bw - 1).max(1) as f64);
-        let to = |v: f32| (linear_to_srgb(v as f64) * 255.0).round() as u8;
+        let c = bar_colour(x as f64 / (bw - 1).max(1) as f64);
         for y in 0..bh {
-            put(x0 + x, y0 + y, [to(c[0]), to(c[1]), to(c[2])]);
+            put(l.x0 + x, l.y0 + y, c);
         }
     }
-    let line = (pxi / 12).max(1);
-    for x in -line..bw + line {
-        for t in 0..line {
-            put(x0 + x, y0 - 1 - t, [20, 20, 20]);
-            put(x0 + x, y1 + t, [20, 20, 20]);
+    for x in -l.line..bw + l.line {
+        for t in 0..l.line {
+            put(l.x0 + x, l.y0 - 1 - t, [20, 20, 20]);
+            put(l.x0 + x, l.y1 + t, [20, 20, 20]);
         }
     }
-    let tick_x: Vec<i64> = ticks.iter().map(|(f, _)| x0 + ((bw - 1) as f64 * f).round() as i64).collect();
-    for &x in &tick_x {
-        for y in y1..y1 + pxi / 4 {
-            for t in 0..line {
+    let pxi = l.px.ceil() as i64;
+    for &(x, _) in &l.ticks {
+        for y in l.y1..l.y1 + pxi / 4 {
+            for t in 0..l.line {
                 put(x + t, y, [20, 20, 20]);
             }
         }
     }
-    for (x, (_, label)) in tick_x.iter().zip(&ticks) {
-        paint_text(img, x - text_width(label, px) / 2, ticks_y, label, px, text);
+    for (x, label) in &l.ticks {
+        paint_text(img, x - text_width(label, l.px) / 2, l.ticks_y, label, l.px, text);
     }
-    let title_x = (x1 - text_width(title, px)).min(w - 4 - text_width(title, px)).max(0);
-    paint_text(img, title_x, title_y, title, px, text);
+    paint_text(img, l.title_x, l.title_y, title, l.px, text);
+}
+
+/// The bar's colour at `t` in [0, 1] (sRGB bytes).
+fn bar_colour(t: f64) -> [u8; 3] {
+    let c = red_to_blue(t);
+    let to = |v: f32| (linear_to_srgb(v as f64) * 255.0).round() as u8;
+    [to(c[0]), to(c[1]), to(c[2])]
+}
+
+/// The colour bar of [`bar_layout`] as SVG elements for a `w` × `h` figure: the bar a gradient,
+/// its lines and ticks rectangles, its title and tick labels text in the `sans-serif` family
+/// (the bundled Ubuntu Light when the SVG is made a PDF), at the sizes the raster figure paints
+/// them. Empty where the raster figure has no bar.
+pub fn colour_bar_svg(w: u32, h: u32, title: &str, top: f64, text: [u8; 3]) -> String {
+    let Some(l) = bar_layout(i64::from(w), i64::from(h), title, top) else { return String::new() };
+    let rgb = |c: [u8; 3]| format!("rgb({},{},{})", c[0], c[1], c[2]);
+    let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+    // A label's top at `y`: its baseline one ascent below.
+    let ascent = {
+        use ab_glyph::{Font, ScaleFont};
+        face().as_scaled(ab_glyph::PxScale::from(l.px)).ascent()
+    };
+    let mut out = String::from("<defs><linearGradient id=\"colour-bar\" x1=\"0\" x2=\"1\" y1=\"0\" y2=\"0\">");
+    for k in 0..=10 {
+        let t = k as f64 / 10.0;
+        out.push_str(&format!("<stop offset=\"{t}\" stop-color=\"{}\"/>", rgb(bar_colour(t))));
+    }
+    out.push_str("</linearGradient></defs>\n");
+    let (bw, bh) = (l.x1 - l.x0, l.y1 - l.y0);
+    out.push_str(&format!(
+        "<rect x=\"{}\" y=\"{}\" width=\"{bw}\" height=\"{bh}\" fill=\"url(#colour-bar)\"/>\n",
+        l.x0, l.y0
+    ));
+    let ink = "rgb(20,20,20)";
+    let lw = bw + 2 * l.line;
+    for y in [l.y0 - l.line, l.y1] {
+        out.push_str(&format!(
+            "<rect x=\"{}\" y=\"{y}\" width=\"{lw}\" height=\"{}\" fill=\"{ink}\"/>\n",
+            l.x0 - l.line,
+            l.line
+        ));
+    }
+    let pxi = l.px.ceil() as i64;
+    for (x, label) in &l.ticks {
+        out.push_str(&format!(
+            "<rect x=\"{x}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{ink}\"/>\n",
+            l.y1,
+            l.line,
+            pxi / 4
+        ));
+        out.push_str(&format!(
+            "<text x=\"{x}\" y=\"{:.1}\" font-family=\"sans-serif\" font-size=\"{:.1}\" text-anchor=\"middle\" fill=\"{}\">{}</text>\n",
+            l.ticks_y as f32 + ascent,
+            l.px,
+            rgb(text),
+            esc(label)
+        ));
+    }
+    out.push_str(&format!(
+        "<text x=\"{}\" y=\"{:.1}\" font-family=\"sans-serif\" font-size=\"{:.1}\" fill=\"{}\">{}</text>\n",
+        l.title_x,
+        l.title_y as f32 + ascent,
+        l.px,
+        rgb(text),
+        esc(title)
+    ));
+    out
 }
 
 /// Left and right side by side.

@@ -32,7 +32,7 @@ pub struct Contact {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ForceClosureParams {
-    /// Coulomb friction coefficient μ.
+    /// Coulomb friction coefficient μ (unitless).
     pub friction: f64,
     /// Edges of the linearised friction cone.
     pub cone_edges: usize,

@@ -56,8 +56,8 @@ pub struct HandParams {
     pub contact_precision_m: f64,
     /// Samples this close to the surface at the contact parameter are contacts (m).
     pub contact_tolerance_m: f64,
-    /// Largest allowed difference between the contact parameters of fingers that close
-    /// independently (paper: 0.05).
+    /// Largest allowed difference between the contact parameters (fractions of the closing
+    /// motion) of fingers that close independently (paper: 0.05).
     pub max_contact_spread: f64,
     /// Largest distance (m) the first of a group of coupled fingers (joints tied by `<mimic>`)
     /// may push the object before the last of them touches it; `None`: a tenth of the group's

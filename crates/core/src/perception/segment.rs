@@ -69,7 +69,7 @@ pub struct SegmentParams {
     pub bias: f64,
     /// Radius of the close / open (pixels).
     pub smooth_px: u8,
-    /// Weight of the chromaticity beside RGB in the colour distance.
+    /// Weight of the chromaticity beside RGB in the colour distance (unitless).
     pub chroma_weight: f64,
 }
 

@@ -8,6 +8,7 @@
 
 pub mod graph;
 pub mod images;
+pub mod plots;
 
 pub use graph::{section, CloudArtifact, Rebuild, RunState, Section, Stage, SECTIONS};
 

@@ -25,7 +25,7 @@ pub struct IkParams {
     pub max_iterations: usize,
     /// Random restarts after the first attempt.
     pub restarts: usize,
-    /// Damping λ of the least squares.
+    /// Damping λ of the least squares (unitless: λ² is added to JJᵀ).
     pub damping: f64,
     /// Position tolerance (m).
     pub position_tolerance_m: f64,
