@@ -1,6 +1,6 @@
 //! The generated part of `docs/scene-format.md` — the table of every scene-file field with its
 //! default, allowed values and doc comment — is what the code says: the doc comments that feed
-//! the workbench's tooltips (extracted by `build.rs`), the defaults serde fills in, and the ranges
+//! the workbench's tooltips (extracted by `crates/core/build.rs`), the defaults serde fills in, and the ranges
 //! `validate()` enforces (probed as the workbench probes them). `POSEGRASP_UPDATE_DOCS=1 cargo
 //! test --test docs` rewrites it.
 

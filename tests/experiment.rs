@@ -318,6 +318,18 @@ fn svg_texts(svg: &str) -> Vec<String> {
         .collect()
 }
 
+/// `dir/name.svg`, checked to parse (usvg) and to hold each of `want` as text; its text.
+fn svg_with_texts(dir: &Path, name: &str, want: &[&str]) -> String {
+    let text = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
+    svg2pdf::usvg::Tree::from_str(&text, &svg2pdf::usvg::Options::default())
+        .unwrap_or_else(|e| panic!("{name}.svg does not parse: {e}"));
+    let texts = svg_texts(&text);
+    for w in want {
+        assert!(texts.iter().any(|t| t.contains(w)), "{name}.svg lacks the text {w:?}: {texts:?}");
+    }
+    text
+}
+
 /// Plots for papers: each SVG parses (usvg) and holds its axis labels as text, each PDF opens in
 /// lopdf and its extracted text holds them too, a PNG at 300 dpi is 7 in × 300 px wide, and a run
 /// without planning writes no (empty) clearance plot and says why.
@@ -348,14 +360,8 @@ fn plots_are_vector_with_their_labels_as_text_or_png_at_a_chosen_resolution_and_
     assert!(err.contains("plot not written: clearance: no path was planned"), "{err}");
     assert!(!svg_dir.join("clearance.svg").exists() && !svg_dir.join("clearance.png").exists());
     for (name, want) in labels {
-        let text = std::fs::read_to_string(svg_dir.join(format!("{name}.svg"))).unwrap();
-        svg2pdf::usvg::Tree::from_str(&text, &svg2pdf::usvg::Options::default())
-            .unwrap_or_else(|e| panic!("{name}.svg does not parse: {e}"));
+        let text = svg_with_texts(&svg_dir, name, want);
         assert!(text.contains(r#"width="7in""#), "{name}.svg is not sized in inches");
-        let texts = svg_texts(&text);
-        for w in want {
-            assert!(texts.iter().any(|t| t.contains(w)), "{name}.svg lacks the text {w:?}: {texts:?}");
-        }
     }
     let pdf_dir = d.join("pdf");
     let out = run(&["--format", "pdf"], &pdf_dir);
@@ -409,13 +415,7 @@ fn run_writes_the_stage_plots_as_figures_for_papers_with_their_labels_as_text() 
     let out = run(&["--format", "svg"], &svg_dir);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     for (name, want) in labels {
-        let text = std::fs::read_to_string(svg_dir.join(format!("{name}.svg"))).unwrap();
-        svg2pdf::usvg::Tree::from_str(&text, &svg2pdf::usvg::Options::default())
-            .unwrap_or_else(|e| panic!("{name}.svg does not parse: {e}"));
-        let texts = svg_texts(&text);
-        for w in want {
-            assert!(texts.iter().any(|t| t.contains(w)), "{name}.svg lacks the text {w:?}: {texts:?}");
-        }
+        svg_with_texts(&svg_dir, name, want);
     }
     let pdf_dir = d.join("pdf");
     let out = run(&["--format", "pdf"], &pdf_dir);

@@ -48,7 +48,7 @@ fn inner_type(ty: &syn::Type) -> String {
     String::new()
 }
 
-/// A type as written, without spaces but after `;` (`Option<[f64; 3]>`, `Vec<Turn>`).
+/// A type as written (`Option<[f64; 3]>`, `Vec<Turn>`; lifetimes and const arguments left out).
 fn written(ty: &syn::Type) -> String {
     match ty {
         syn::Type::Path(p) => p

@@ -299,7 +299,7 @@ impl Workbench {
                     crate::scene::SceneError::Invalid { source, .. } => {
                         (source.field.clone(), format!("{}: must be {}", source.value, source.allowed))
                     }
-                    other => (String::new(), other.to_string()),
+                    other => (String::new(), crate::report::chain(other)),
                 };
                 self.edit_error = Some(FieldError { field, message });
             }

@@ -5,7 +5,7 @@
 //! appear by themselves: numbers as drag values, booleans as checkboxes, strings as text fields
 //! (enums as combo boxes), arrays of numbers as rows of drag values, nested tables as collapsing
 //! groups, an optional field as a checkbox (set or unset) beside the widget of what it holds (its
-//! Rust type, `Option<T>`, comes from `build.rs` too), anything else (lists of tables, an unset
+//! Rust type, `Option<T>`, comes from the core's `build.rs` too), anything else (lists of tables, an unset
 //! optional table) as a JSON text field that is parsed when it is valid. Fields are listed in the
 //! order the format declares them (the paper's for the filter: N, M, δ₀, δ*, σ, …), each with a
 //! readable label (`scene::docs::field_label`) and its name as the file writes it. What a widget knows of its field comes from the code itself: the
@@ -289,7 +289,11 @@ pub fn edit_object(
                 tip.push_str(&format!("\nallowed: {allowed}"));
             }
             let label = label.on_hover_text(&tip).id;
-            changed |= match optional_inner(&field).map(Held::of).filter(|h| *h != Held::Other) {
+            // A named type is an enum when serde listed its variants; else a table (JSON text).
+            let held = optional_inner(&field)
+                .map(Held::of)
+                .filter(|h| *h != Held::Other && (*h != Held::Choice || meta.choices.contains_key(&field)));
+            changed |= match held {
                 Some(held) => edit_optional(ui, &field, v, held, meta, label),
                 None => edit_value(ui, &field, v, meta, label),
             };

@@ -37,7 +37,8 @@ pub(crate) enum Command {
     /// Run every stage on a scene and write report.json, particles.csv, the figures and the stage
     /// plots into --out.
     Run(run::RunArgs),
-    /// Run a scene and render one view of it offscreen into a PNG.
+    /// Run a scene and render one view of it offscreen into a PNG, or a 3-D view into SVG or PDF
+    /// (the rendered image with its colour bar as text and shapes over it).
     Render(render::RenderArgs),
     /// Estimate the pose distribution of a model from a point cloud file (stages 3–4).
     Estimate(estimate::EstimateArgs),
@@ -80,10 +81,10 @@ impl Command {
     }
 }
 
-/// An error and its causes, outermost first, joined by ": " (each error's message leaves its
-/// source out, so each is said once).
+/// An error and its causes, outermost first, joined by ": " ([`posegrasp::report::chain`]).
 pub(crate) fn chain(e: &anyhow::Error) -> String {
-    e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ")
+    let e: &(dyn std::error::Error + 'static) = e.as_ref();
+    posegrasp::report::chain(e)
 }
 
 pub(crate) fn parse_vec3(s: &str) -> Result<Vector3<f64>, String> {
@@ -115,7 +116,7 @@ mod tests {
     #[test]
     fn the_committed_command_line_reference_is_generated_from_these_definitions() {
         let options = clap_markdown::MarkdownOptions::new().title("Command-line reference".into()).show_footer(false);
-        let header = "<!-- Generated from src/cli/mod.rs by clap-markdown: do not edit; \
+        let header = "<!-- Generated from src/cli/ by clap-markdown: do not edit; \
                       `POSEGRASP_UPDATE_DOCS=1 cargo test --bin posegrasp` rewrites it. -->\n\n\
                       [← README](../README.md) · [user guide](guide.md) (the commands at a glance) · \
                       [scene files](scene-format.md) · [output files](output.md)\n\n";

@@ -32,7 +32,7 @@ pub(crate) struct RenderArgs {
     #[arg(long, conflicts_with = "frames")]
     robot_at: Option<f64>,
     /// 3-D views: N images of the robot moving along its path (0 to 1), written as
-    /// <out stem>_000.png … beside <out>.
+    /// <out stem>_000.<ext> … beside <out> (in its format).
     #[arg(long)]
     frames: Option<usize>,
     /// With --robot-at or --frames: follow the RRT-Connect baseline's path instead of T-RRT's.
@@ -162,7 +162,7 @@ pub(crate) fn run(a: RenderArgs) -> Result<()> {
         }
         let base = Layers::of_view(view, sc.file.render.particles);
         let layers = |t: f64| Layers { robot: true, robot_at: t, robot_on_baseline: a.baseline, ..base };
-        let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("png").to_string();
+        let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("png").to_ascii_lowercase();
         if let [t] = ts[..] {
             write_figure(out, figs.view_3d_parts(&sc, &run, view, &layers(t), w, h)?)?;
             eprintln!("wrote {} ({w}×{h}, {})", out.display(), ctx.describe());

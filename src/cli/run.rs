@@ -174,11 +174,15 @@ pub(crate) fn run(a: RunArgs) -> Result<()> {
     eprintln!("wrote {}", out.join("report.json").display());
     if !a.no_figures && sc.file.render.figures {
         let planning = report.planning.as_ref();
-        let (written, skipped) = pipeline::plots::write_stage_plots(out, &est, &report.grasp, planning, &plot_options)?;
-        for why in skipped {
-            eprintln!("  plot not written: {why}");
+        match pipeline::plots::write_stage_plots(out, &est, &report.grasp, planning, &plot_options) {
+            Ok((written, skipped)) => {
+                for why in skipped {
+                    eprintln!("  plot not written: {why}");
+                }
+                eprintln!("wrote {} stage plots ({})", written.len(), plot_options.format.extension());
+            }
+            Err(e) => eprintln!("warning: no stage plots: {}", posegrasp::report::chain(&e)),
         }
-        eprintln!("wrote {} stage plots ({})", written.len(), plot_options.format.extension());
         let t = std::time::Instant::now();
         match figures(&sc, &report, &est, &an, images.as_deref(), a.backend, out) {
             Ok(files) => eprintln!(

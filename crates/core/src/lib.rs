@@ -24,7 +24,7 @@
 //!              planning     (§4.2, Eq. 9–10: bidirectional T-RRT, RRT-Connect baseline)
 //!                    │
 //!                    ▼
-//!              report (JSON / CSV)    render (wgpu: captures, stereo and 3-D figures)
+//!              report (JSON / CSV)    (the renderer, in the `posegrasp` package: captures, figures)
 //! ```
 //!
 //! ## Example: the pose distribution of a ball from eight points

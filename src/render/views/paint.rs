@@ -186,10 +186,14 @@ pub fn colour_bar_svg(w: u32, h: u32, title: &str, top: f64, text: [u8; 3]) -> S
     let Some(l) = bar_layout(i64::from(w), i64::from(h), title, top) else { return String::new() };
     let rgb = |c: [u8; 3]| format!("rgb({},{},{})", c[0], c[1], c[2]);
     let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
-    // A label's top at `y`: its baseline one ascent below.
-    let ascent = {
+    // The raster's labels are `px` from ascent to descent (ab_glyph's scale); SVG's font size is
+    // the em: the same glyphs are `px` × em / (ascent − descent) in SVG. A label's top at `y`:
+    // its baseline one ascent below.
+    let (ascent, size) = {
         use ab_glyph::{Font, ScaleFont};
-        face().as_scaled(ab_glyph::PxScale::from(l.px)).ascent()
+        let f = face();
+        let em = f.units_per_em().unwrap_or(1000.0);
+        (f.as_scaled(ab_glyph::PxScale::from(l.px)).ascent(), l.px * em / f.height_unscaled())
     };
     let mut out = String::from("<defs><linearGradient id=\"colour-bar\" x1=\"0\" x2=\"1\" y1=\"0\" y2=\"0\">");
     for k in 0..=10 {
@@ -222,7 +226,7 @@ pub fn colour_bar_svg(w: u32, h: u32, title: &str, top: f64, text: [u8; 3]) -> S
         out.push_str(&format!(
             "<text x=\"{x}\" y=\"{:.1}\" font-family=\"sans-serif\" font-size=\"{:.1}\" text-anchor=\"middle\" fill=\"{}\">{}</text>\n",
             l.ticks_y as f32 + ascent,
-            l.px,
+            size,
             rgb(text),
             esc(label)
         ));
@@ -231,7 +235,7 @@ pub fn colour_bar_svg(w: u32, h: u32, title: &str, top: f64, text: [u8; 3]) -> S
         "<text x=\"{}\" y=\"{:.1}\" font-family=\"sans-serif\" font-size=\"{:.1}\" fill=\"{}\">{}</text>\n",
         l.title_x,
         l.title_y as f32 + ascent,
-        l.px,
+        size,
         rgb(text),
         esc(title)
     ));

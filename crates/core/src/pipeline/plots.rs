@@ -77,8 +77,11 @@ pub fn write_stage_plots(
     } else {
         written.push(write_plot(&dir.join(NAMES[2]), options, &Scores(grasp))?);
     }
+    let planned = |p: &PlanningReport| {
+        !path_cost(&p.result).is_empty() || p.baseline.as_ref().is_some_and(|b| !path_cost(b).is_empty())
+    };
     match planning {
-        Some(p) if !path_cost(&p.result).is_empty() => {
+        Some(p) if planned(p) => {
             written.push(write_plot(&dir.join(NAMES[3]), options, &Cost(p))?);
         }
         Some(_) => skipped.push("path_cost: no path was planned (planning failed)".to_string()),
@@ -93,7 +96,8 @@ impl Plot for Iterations<'_> {
         DB::ErrorType: 'static,
     {
         let it = &self.0.iterations;
-        let log = |x: f64| x.max(1e-30).log10();
+        // As the workbench's plot: a zero (no neighbourhood kept) at 10⁻⁹, not flattening the rest.
+        let log = |x: f64| x.max(1e-9).log10();
         let series: [(&str, RGBColor, Of); 5] = [
             ("δ position (mm)", BLUE, |s| s.delta_pos_m * 1e3),
             ("δ rotation (°)", ORANGE, |s| s.delta_rot_deg),

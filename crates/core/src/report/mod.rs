@@ -50,15 +50,19 @@ pub fn ms_since(t: std::time::Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
-/// An error and its causes, outermost first, joined by ": ". Each error's message leaves its
-/// source out (the source is returned by [`std::error::Error::source`]), so each is said once;
-/// this is how every front end shows an error.
+/// An error and its causes, outermost first, joined by ": ". Our errors' messages leave their
+/// source out (it is returned by [`std::error::Error::source`]), so each is said once; a foreign
+/// error that writes its source into its message as well (the `image` crate's) is not repeated.
+/// This is how every front end shows an error.
 pub fn chain(e: &(dyn std::error::Error + 'static)) -> String {
     let mut text = e.to_string();
     let mut cause = e.source();
     while let Some(c) = cause {
-        text.push_str(": ");
-        text.push_str(&c.to_string());
+        let said = c.to_string();
+        if !text.contains(&said) {
+            text.push_str(": ");
+            text.push_str(&said);
+        }
         cause = c.source();
     }
     text

@@ -112,9 +112,11 @@ mod units {
     use super::*;
 
     const SUFFIXES: [&str; 10] = ["_m", "_deg", "_rad", "_px", "_ms", "_s", "_mm", "_m2", "_n", "_kg"];
-    const WORDS: [&str; 32] = [
-        "(m",
-        "m)",
+    const WORDS: [&str; 34] = [
+        "(m)",
+        "(m,",
+        "(m;",
+        " m)",
         ", m;",
         "m²",
         "metre",

@@ -259,7 +259,7 @@ pub struct SymmetrySpec {
     /// Discrete turns that map the object onto itself.
     #[serde(default)]
     pub turns: Vec<TurnSpec>,
-    /// An axis of continuous symmetry (model frame, through the origin; any length but zero).
+    /// An axis of continuous symmetry, a direction (model frame, through the origin; any length but zero).
     #[serde(default)]
     pub continuous_axis: Option<[f64; 3]>,
 }
@@ -268,7 +268,7 @@ pub struct SymmetrySpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TurnSpec {
-    /// The turn's axis (model frame, through the origin; any length but zero).
+    /// The turn's axis, a direction (model frame, through the origin; any length but zero).
     pub axis: [f64; 3],
     /// The turn's angle (degrees).
     pub angle_deg: f64,
