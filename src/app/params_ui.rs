@@ -70,38 +70,27 @@ impl FieldMeta {
                 set_path(&mut copy, &path, probe);
                 check(&copy)
             };
-            match value {
-                Value::String(_) => {
+            // A string is probed for an enum's variants, a number for its range; an unset
+            // optional field as the value it holds when set.
+            let held = match &value {
+                Value::String(_) => Held::Choice,
+                Value::Number(n) => Held::Number { integer: !n.is_f64() },
+                Value::Null => optional_inner(&dotted).map_or(Held::Other, Held::of),
+                _ => Held::Other,
+            };
+            match held {
+                Held::Choice => {
                     if let Err(Refusal::Format(m)) = with(Value::from("\u{1}probe")) {
                         if let Some(v) = parse_variants(&m) {
                             meta.choices.insert(dotted, v);
                         }
                     }
                 }
-                // An optional field left unset: probed as the value it holds when set.
-                Value::Null => match optional_inner(&dotted).map(Held::of) {
-                    Some(Held::Choice) => {
-                        if let Err(Refusal::Format(m)) = with(Value::from("\u{1}probe")) {
-                            if let Some(v) = parse_variants(&m) {
-                                meta.choices.insert(dotted, v);
-                            }
-                        }
-                    }
-                    Some(Held::Number { integer }) => {
-                        let p = if integer { Value::from(4_000_000_000u64) } else { Value::from(1e300) };
-                        if let Err(Refusal::Param { field, allowed, range: Some([lo, hi]) }) = with(p) {
-                            if field == dotted {
-                                meta.ranges.insert(dotted, (lo, hi, allowed));
-                            }
-                        }
-                    }
-                    _ => {}
-                },
-                Value::Number(n) => {
-                    let probes: Vec<Value> = if n.is_f64() {
-                        vec![Value::from(1e300)]
-                    } else {
+                Held::Number { integer } => {
+                    let probes: Vec<Value> = if integer {
                         vec![Value::from(4_000_000_000u64), Value::from(255u64)]
+                    } else {
+                        vec![Value::from(1e300)]
                     };
                     for p in probes {
                         if let Err(Refusal::Param { field, allowed, range }) = with(p) {

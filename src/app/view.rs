@@ -223,14 +223,9 @@ impl Workbench {
         let cam = Some(self.orbit.camera(w, h));
         let f = frame_3d(&figs.graphics, &self.state.scene, &run, View::Overview, &self.layers, w, h, cam)
             .map_err(|e| crate::report::chain(&e))?;
-        let mut img = figs.multi.render(gpu.ctx, &f, false).map_err(|e| crate::report::chain(&e))?.image;
-        crate::render::views::paint_colour_bar(
-            &mut img,
-            "particle weight / grasp score, relative to the largest",
-            1.0,
-            [20, 20, 20],
-        );
-        img.save(path).map_err(|e| format!("{}: {e}", path.display()))
+        let raster = figs.multi.render(gpu.ctx, &f, false).map_err(|e| crate::report::chain(&e))?.image;
+        let fig = crate::render::views::Figure3d::of(raster, View::Overview, &run);
+        fig.png().save(path).map_err(|e| format!("{}: {e}", path.display()))
     }
 
     /// The successful path the robot follows in the playback (T-RRT's, or the baseline's).

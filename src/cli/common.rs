@@ -80,11 +80,10 @@ pub(crate) fn apply_sets(scene: &mut Scene, sets: &[String]) -> Result<()> {
     Ok(())
 }
 
-/// Runs every stage of a scene, rendering its stereo captures when `[sensor] source = "images"`
-/// has no recorded pair.
+/// Runs every stage of a scene with its progress on the terminal, rendering its stereo captures
+/// when `[sensor] source = "images"` has no recorded pair.
 pub(crate) fn run_state(
     sc: &Scene,
-    ctl: &posegrasp::control::Control,
     backend: Option<posegrasp::render::Backend>,
 ) -> Result<(pipeline::RunState, pipeline::RunReport)> {
     let captures = if pipeline::images::needs_captures(sc) {
@@ -92,7 +91,9 @@ pub(crate) fn run_state(
     } else {
         None
     };
-    let state = pipeline::run_scene_state(sc, ctl, captures)?;
+    let (pb, ctl) = stage_progress(sc);
+    let state = pipeline::run_scene_state(sc, &ctl, captures)?;
+    pb.finish_and_clear();
     let report = state.report().context("the run left a stage uncomputed")?;
     Ok((state, report))
 }
@@ -119,7 +120,7 @@ pub(crate) fn stage_bar() -> indicatif::ProgressBar {
 
 /// A bar on the terminal for the stages of a run of `sc` (the stage, its progress and ETA), and
 /// the control that feeds it.
-pub(crate) fn stage_progress(sc: &Scene) -> (indicatif::ProgressBar, posegrasp::control::Control) {
+fn stage_progress(sc: &Scene) -> (indicatif::ProgressBar, posegrasp::control::Control) {
     let pb = stage_bar();
     let name = sc.name.clone();
     let bar = pb.clone();

@@ -1,7 +1,7 @@
 //! `posegrasp render SCENE --view V --out FILE.png`: one view of a run offscreen, a camera's raw
 //! capture, or frames of the robot along its path.
 
-use super::common::{check_output_file, load_scene, render_context, run_state, stage_progress};
+use super::common::{check_output_file, load_scene, render_context, run_state};
 use super::parse_size;
 use anyhow::{bail, Context, Result};
 use posegrasp::render::layers::Layers;
@@ -72,9 +72,7 @@ fn write_figure(path: &std::path::Path, fig: posegrasp::render::views::Figure3d)
         Kind::Svg => fig.svg()?.into_bytes(),
         Kind::Pdf => fig.pdf()?,
         Kind::Png => {
-            let mut raster = fig.raster;
-            posegrasp::render::views::paint_colour_bar(&mut raster, fig.bar_title, fig.bar_top, [20, 20, 20]);
-            raster.save(path).with_context(|| format!("{}: cannot write the image", path.display()))?;
+            fig.png().save(path).with_context(|| format!("{}: cannot write the image", path.display()))?;
             return Ok(());
         }
     };
@@ -129,9 +127,7 @@ pub(crate) fn run(a: RenderArgs) -> Result<()> {
         eprintln!("wrote {}", depth.display());
         r.image
     } else {
-        let (pb, ctl) = stage_progress(&sc);
-        let (state, report) = run_state(&sc, &ctl, a.backend)?;
-        pb.finish_and_clear();
+        let (state, report) = run_state(&sc, a.backend)?;
         let (est, an) = (state.estimate.clone().context("estimate")?, state.analysis.clone().context("analysis")?);
         let images = state.cloud.as_ref().and_then(|c| c.images.clone());
         let (w, h) = a.size.unwrap_or((sc.file.render.width, sc.file.render.height));

@@ -1,7 +1,7 @@
 //! `posegrasp run SCENE --out DIR`: every stage headless; report.json, particles.csv, cloud.xyz
 //! and the figures into the folder, a summary on the terminal.
 
-use super::common::{apply_sets, load_scene, render_context, run_state, stage_progress, PlotArgs};
+use super::common::{apply_sets, load_scene, render_context, run_state, PlotArgs};
 use anyhow::{Context, Result};
 use posegrasp::geometry::cloud_io;
 use posegrasp::pipeline;
@@ -132,11 +132,9 @@ pub(crate) fn run(a: RunArgs) -> Result<()> {
     apply_sets(&mut sc, &a.set)?;
     let out = &a.out;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
-    let (pb, ctl) = stage_progress(&sc);
-    let (state, report) = run_state(&sc, &ctl, a.backend)?;
+    let (state, report) = run_state(&sc, a.backend)?;
     let (est, an) = (state.estimate.clone().context("estimate")?, state.analysis.clone().context("analysis")?);
     let images = state.cloud.as_ref().and_then(|c| c.images.clone());
-    pb.finish_and_clear();
     if let Some(p) = &report.sensor.perception {
         say_perception(p);
     }

@@ -210,9 +210,7 @@ impl<'a> Figures<'a> {
         width: u32,
         height: u32,
     ) -> Result<image::RgbaImage, RenderError> {
-        let mut fig = self.view_3d_parts(scene, run, view, layers, width, height)?;
-        paint_colour_bar(&mut fig.raster, fig.bar_title, fig.bar_top, FIGURE_INK);
-        Ok(fig.raster)
+        Ok(self.view_3d_parts(scene, run, view, layers, width, height)?.png())
     }
 
     /// [`Self::view_3d_with`] as its parts: the rendered raster and its colour bar, which a
@@ -227,16 +225,7 @@ impl<'a> Figures<'a> {
         height: u32,
     ) -> Result<Figure3d, RenderError> {
         let f = frame_3d(&self.graphics, scene, run, view, layers, width, height, None)?;
-        let raster = self.multi.render(self.ctx, &f, false)?.image;
-        // The grasps are coloured by score over the best one's; the particles by weight over
-        // the heaviest's.
-        let best = run.grasp.map(|g| g.candidates.iter().map(|c| c.score).fold(0.0, f64::max));
-        let (bar_title, bar_top) = match view {
-            View::Grasps => ("grasp score (success probability)", best.unwrap_or(1.0)),
-            View::Particles => ("particle weight (relative to the heaviest)", 1.0),
-            _ => ("particle weight / grasp score, relative to the largest", 1.0),
-        };
-        Ok(Figure3d { raster, bar_title, bar_top })
+        Ok(Figure3d::of(self.multi.render(self.ctx, &f, false)?.image, view, run))
     }
 
     /// One view of a run at `width` × `height` (the stereo views at the cameras' size).
@@ -318,6 +307,25 @@ pub struct Figure3d {
 }
 
 impl Figure3d {
+    /// `raster`, a rendering of `view` of `run`, with the colour bar that view has: the grasps
+    /// coloured by score over the best one's, the particles by weight over the heaviest's.
+    pub fn of(raster: image::RgbaImage, view: View, run: &RunView) -> Self {
+        let best = run.grasp.map(|g| g.candidates.iter().map(|c| c.score).fold(0.0, f64::max));
+        let (bar_title, bar_top) = match view {
+            View::Grasps => ("grasp score (success probability)", best.unwrap_or(1.0)),
+            View::Particles => ("particle weight (relative to the heaviest)", 1.0),
+            _ => ("particle weight / grasp score, relative to the largest", 1.0),
+        };
+        Figure3d { raster, bar_title, bar_top }
+    }
+
+    /// The figure as a raster: the colour bar painted on the image.
+    pub fn png(self) -> image::RgbaImage {
+        let mut raster = self.raster;
+        paint_colour_bar(&mut raster, self.bar_title, self.bar_top, FIGURE_INK);
+        raster
+    }
+
     /// The figure as SVG: the raster embedded as PNG (its pixels, `width` × `height` units) and
     /// the colour bar over it as vector shapes and text, at the positions and sizes the PNG
     /// figure paints them.

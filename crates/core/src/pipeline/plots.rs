@@ -77,9 +77,8 @@ pub fn write_stage_plots(
     } else {
         written.push(write_plot(&dir.join(NAMES[2]), options, &Scores(grasp))?);
     }
-    let planned = |p: &PlanningReport| {
-        !path_cost(&p.result).is_empty() || p.baseline.as_ref().is_some_and(|b| !path_cost(b).is_empty())
-    };
+    let has_cost = |r: &PathReport| r.cost.iter().any(Option::is_some);
+    let planned = |p: &PlanningReport| has_cost(&p.result) || p.baseline.as_ref().is_some_and(has_cost);
     match planning {
         Some(p) if planned(p) => {
             written.push(write_plot(&dir.join(NAMES[3]), options, &Cost(p))?);
