@@ -195,6 +195,9 @@ fn cli_reports_errors_without_panicking() {
         (est("cone:1", c, &["--no-visibility", "--out", o]), "--model"),
         (est("sphere:0.02", "/nonexistent/c.ply", &["--no-visibility", "--out", o]), "c.ply"),
         (est("sphere:0.02", c, &["--out", o]), "--viewpoint"),
+        (est("sphere:0.02", &format!("{c};bogus"), &["--no-visibility", "--out", o]), "unknown setting"),
+        (est("sphere:0.02", &format!("{c};sigma=0"), &["--no-visibility", "--out", o]), "sigma"),
+        (est("sphere:0.02", &format!("{c};viewpoint=1,2"), &["--out", o]), "viewpoint"),
         (est("sphere:0.02", c, &["--viewpoint", "1,2", "--out", o]), "x,y,z"),
         (est("missing_mesh.stl", c, &["--no-visibility", "--out", o]), "missing_mesh.stl"),
         (["run", "/nonexistent/scene.toml", "--out", o].map(String::from).to_vec(), "scene.toml"),
@@ -388,7 +391,7 @@ fn estimate_uses_the_clouds_own_noise_and_says_its_verdict_with_the_reasons() {
     let sc = Scene::load(&d.join("box.toml")).unwrap();
     let mut state = posegrasp::pipeline::RunState::new(sc);
     state.run_until(posegrasp::pipeline::Stage::Cloud, &Default::default()).unwrap();
-    let set = &state.cloud.as_ref().unwrap().set;
+    let set = state.cloud.as_ref().unwrap().first();
     assert_eq!(set.noise, posegrasp::estimation::SensorNoise::File);
     assert_eq!(set.covariance.as_ref().map(Vec::len), Some(pts.len()));
     let e = state.run_until(posegrasp::pipeline::Stage::Estimation, &Default::default()).unwrap_err().chained();

@@ -169,6 +169,26 @@ fn cli_run_and_estimate_write_the_documented_json() {
     let p = e["mean"]["position"].as_array().unwrap();
     let pos = Vector3::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap());
     assert!((pos - Vector3::new(0.30, 0.0, 0.06)).norm() < 0.02, "estimate far from the box: {pos:?}");
+    // Two sets: the stereo cloud and four contacts on the box's back face (no viewpoint, σ 1 mm).
+    let touch = d.join("touch.xyz");
+    std::fs::write(&touch, "0.32 0.02 0.03\n0.32 -0.02 0.03\n0.32 0.02 0.09\n0.32 -0.025 0.1\n").unwrap();
+    let out2 = d.join("est2.json");
+    let touch_arg = format!("{};touch;sigma=0.001", touch.display());
+    let st = std::process::Command::new(exe)
+        .args(["estimate", "--model", "box:0.04,0.065,0.12", "--cloud", d.join("cloud.xyz").to_str().unwrap()])
+        .args(["--cloud", &touch_arg, "--viewpoint", "0,0,0.2", "--seed", "3", "--out", out2.to_str().unwrap()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let e: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out2).unwrap()).unwrap();
+    let sets = e["sets"].as_array().unwrap();
+    assert_eq!(sets.len(), 2);
+    assert_eq!(sets[1]["points"], 4);
+    assert!(sets[1]["viewpoint"].is_null());
+    assert_eq!(sets[1]["noise"]["kind"], "isotropic");
+    let p = e["mean"]["position"].as_array().unwrap();
+    let pos = Vector3::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap());
+    assert!((pos - Vector3::new(0.30, 0.0, 0.06)).norm() < 0.02, "two-set estimate far from the box: {pos:?}");
 }
 
 /// The core crate depends on no GPU or UI crate (so nothing in it can import one) and its
@@ -244,7 +264,7 @@ fn each_stereo_point_carries_its_triangulation_noise_into_the_filter() {
 
     let mut state = RunState::new(scene.clone());
     state.run_until(Stage::Estimation, &Default::default()).unwrap();
-    let set = &state.cloud.as_ref().unwrap().set;
+    let set = state.cloud.as_ref().unwrap().first();
     assert_eq!(set.noise, SensorNoise::Stereo { pixel_noise_px: scene.file.sensor.pixel_noise_px });
     assert_eq!(set.covariance.as_ref().map(Vec::len), Some(set.points.len()));
     assert!(matches!(state.estimate.as_ref().unwrap().noise, NoiseModel::PerPoint { .. }));

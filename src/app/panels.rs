@@ -257,7 +257,7 @@ impl Workbench {
                     v.rotation_std_2_deg
                 ));
                 if let Some(est) = self.state.estimate.as_deref() {
-                    let set = self.state.cloud.as_deref().map(|c| &c.set.noise);
+                    let set = self.state.cloud.as_deref().map(|c| &c.first().noise);
                     ui.label(format!("noise: {}", noise_words(&est.noise, set)));
                 }
                 if let Some(f) = &v.fit {

@@ -108,7 +108,7 @@ impl Workbench {
             particles: est.map(|e| e.particles.as_slice()).unwrap_or(&[]),
             most_likely: est.map(|e| e.most_likely),
             cloud: state.cloud.as_deref().map(|c| c.points()).unwrap_or(&[]),
-            cloud_covariance: state.cloud.as_deref().and_then(|c| c.set.covariance.as_deref()),
+            cloud_covariance: state.cloud.as_deref().and_then(|c| c.covariance()),
             analysis: state.analysis.as_deref(),
             grasp: state.grasp.as_deref(),
             selected_grasp: selected,

@@ -20,7 +20,7 @@ fn found_optimum(scene: &Scene, rep: &RunReport, est: &Estimate) -> bool {
     s.file.seed = rep.seed;
     let mut state = posegrasp_core::pipeline::RunState::new(s);
     state.run_until(posegrasp_core::pipeline::Stage::Cloud, &Default::default()).unwrap();
-    let set = &state.cloud.as_ref().unwrap().set;
+    let set = state.cloud.as_ref().unwrap().first();
     let noise: Option<Vec<PointNoise>> = match (&est.noise, &set.covariance) {
         (posegrasp_core::estimation::scaling_series::NoiseModel::PerPoint { .. }, Some(c)) => Some(
             est.points_used

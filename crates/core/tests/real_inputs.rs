@@ -142,7 +142,7 @@ fn brute_force_best(model: &ObjectModel, cloud: &[Vector3<f64>], truth: &Pose, s
         .filter_map(|s| icp(cloud, model, s, IcpVariant::PointToPlane, &params).ok())
         .map(|r| {
             let u = mm.potential(&r.pose, &mut Default::default());
-            let (x, _) = refine_mode(&mm, model, cloud, None, &r.pose, u);
+            let (x, _) = refine_mode(&mm, &r.pose, u);
             mean_residuals(model, cloud, &x)
         })
         .fold((f64::INFINITY, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a })

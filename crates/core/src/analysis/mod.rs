@@ -608,3 +608,47 @@ pub fn angle(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
 
 #[cfg(test)]
 mod tests;
+
+/// The volumes of a distribution's `level` credible regions about `mean` (e.g. 0.9): of the
+/// positions, the ellipsoid of the particles' weighted covariance about the mean position that
+/// holds `level` of the weight (4/3·π·r³·√det Σ, r the weighted `level`-quantile of the
+/// particles' Mahalanobis distance; m³); of the orientations, the ball about the mean
+/// orientation (modulo `symmetry`) holding `level` of the weight, as 4/3·π·θ³ in angle-axis
+/// coordinates (rad³). They compare distributions of one object: a sharper one has smaller
+/// regions.
+pub fn credible_region_volumes(particles: &[Particle], mean: &Pose, symmetry: &Symmetry, level: f64) -> (f64, f64) {
+    let w: f64 = particles.iter().map(|p| p.weight).sum::<f64>().max(1e-300);
+    let m = mean.translation.vector;
+    let mut cov = nalgebra::Matrix3::zeros();
+    for p in particles {
+        let d = p.pose.translation.vector - m;
+        cov += d * d.transpose() * (p.weight / w);
+    }
+    let cov = cov + nalgebra::Matrix3::identity() * 1e-12;
+    let inv = cov.try_inverse().unwrap_or_else(nalgebra::Matrix3::zeros);
+    let quantile = |mut v: Vec<(f64, f64)>| {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut acc = 0.0;
+        for (x, wt) in &v {
+            acc += wt / w;
+            if acc >= level {
+                return *x;
+            }
+        }
+        v.last().map_or(0.0, |x| x.0)
+    };
+    let r = quantile(
+        particles
+            .iter()
+            .map(|p| {
+                let d = p.pose.translation.vector - m;
+                (d.dot(&(inv * d)).max(0.0).sqrt(), p.weight)
+            })
+            .collect(),
+    );
+    let theta = quantile(
+        particles.iter().map(|p| (symmetry.rotation_distance(&p.pose.rotation, &mean.rotation), p.weight)).collect(),
+    );
+    let ball = 4.0 / 3.0 * std::f64::consts::PI;
+    (ball * r.powi(3) * cov.determinant().max(0.0).sqrt(), ball * theta.powi(3))
+}

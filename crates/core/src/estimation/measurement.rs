@@ -100,7 +100,10 @@ impl PointNoise {
 pub struct MeasurementModel<'a> {
     model: &'a ObjectModel,
     points: &'a [Vector3<f64>],
-    viewpoint: Option<Vector3<f64>>,
+    /// The sensor position of each run of consecutive measurements: (end of the run, viewpoint),
+    /// the runs in order and covering every point (one run for one sensor; a point's run
+    /// is its measurement set's, see [`Self::with_viewpoints`]).
+    views: Vec<(usize, Option<Vector3<f64>>)>,
     inv_var: Vector3<f64>,
     /// 1/σ² when C = σ²I (the default), so that eᵀC⁻¹e = |dl − x|²/σ² in the model frame.
     isotropic: Option<f64>,
@@ -125,7 +128,52 @@ impl<'a> MeasurementModel<'a> {
         let inv_var =
             Vector3::new(1.0 / (sigma[0] * sigma[0]), 1.0 / (sigma[1] * sigma[1]), 1.0 / (sigma[2] * sigma[2]));
         let isotropic = (inv_var.x == inv_var.y && inv_var.y == inv_var.z).then_some(inv_var.x);
-        Self { model, points, viewpoint, inv_var, isotropic, keep, cap: None, noise: None }
+        let views = vec![(points.len(), viewpoint)];
+        Self { model, points, views, inv_var, isotropic, keep, cap: None, noise: None }
+    }
+
+    /// Each measurement with its own sensor position (`viewpoints[i]` for `points[i]`; `None`
+    /// for touch): measurements fused from several views. Consecutive measurements of one
+    /// viewpoint form a run, evaluated together (one facing list per pose and run), so sets
+    /// should be kept contiguous.
+    pub fn with_viewpoints(mut self, viewpoints: &[Option<Vector3<f64>>]) -> Self {
+        debug_assert_eq!(viewpoints.len(), self.points.len());
+        self.views.clear();
+        for (i, v) in viewpoints.iter().enumerate() {
+            match self.views.last_mut() {
+                Some((end, last)) if last == v => *end = i + 1,
+                _ => self.views.push((i + 1, *v)),
+            }
+        }
+        if self.views.is_empty() {
+            self.views.push((0, None));
+        }
+        self
+    }
+
+    /// The runs of measurements sharing a viewpoint: (index range, viewpoint).
+    fn runs(&self) -> impl Iterator<Item = (std::ops::Range<usize>, Option<Vector3<f64>>)> + '_ {
+        let mut start = 0;
+        self.views.iter().map(move |&(end, v)| {
+            let r = start..end;
+            start = end;
+            (r, v)
+        })
+    }
+
+    /// The sensor position of measurement `i` (world), `None` without the visibility constraint.
+    pub fn viewpoint_of(&self, i: usize) -> Option<Vector3<f64>> {
+        self.views.iter().find(|(end, _)| i < *end).and_then(|v| v.1)
+    }
+
+    /// The object model.
+    pub fn model(&self) -> &'a ObjectModel {
+        self.model
+    }
+
+    /// The measurements (world frame).
+    pub fn points(&self) -> &'a [Vector3<f64>] {
+        self.points
     }
 
     /// Each measurement with its own noise (`noise[i]` for `points[i]`) instead of the common
@@ -216,7 +264,28 @@ impl<'a> MeasurementModel<'a> {
         let r = x.rotation.to_rotation_matrix().into_inner();
         let rt = r.transpose();
         let t = x.translation.vector;
-        let view = self.viewpoint.map(|v| rt * (v - t));
+        for (run, viewpoint) in self.runs() {
+            let view = viewpoint.map(|v| rt * (v - t));
+            self.run_terms(run, &r, &rt, &t, view, scratch, tolerance);
+        }
+    }
+
+    /// The terms of the measurements `run` (one viewpoint, `view` in the model frame) at the
+    /// pose whose rotation is `r` (`rt` its transpose) and translation `t`, appended to
+    /// `scratch.terms`.
+    #[allow(clippy::too_many_arguments)]
+    fn run_terms(
+        &self,
+        run: std::ops::Range<usize>,
+        r: &nalgebra::Matrix3<f64>,
+        rt: &nalgebra::Matrix3<f64>,
+        t: &Vector3<f64>,
+        view: Option<Vector3<f64>>,
+        scratch: &mut Scratch,
+        tolerance: f64,
+    ) {
+        let points = &self.points[run.clone()];
+        let first = run.start;
         match (&self.model.shape, self.isotropic) {
             (Shape::Mesh(m), _) => {
                 // Small meshes: list the triangles facing the sensor once per pose and scan that
@@ -239,14 +308,16 @@ impl<'a> MeasurementModel<'a> {
                 // The query only for the facing list: making it builds the mesh's candidate grid on
                 // first use, which the tree path never reads.
                 if !use_list {
-                    for (i, d) in self.points.iter().enumerate() {
+                    for (i, d) in points.iter().enumerate() {
+                        let i = first + i;
                         let dl = rt * (d - t);
-                        let term = self.tree_term(i, m, &r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
+                        let term = self.tree_term(i, m, r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
                         scratch.terms.push(term);
                     }
                 } else {
                     let query = MeshQuery { facing: Some(&scratch.facing), tolerance, ..MeshQuery::default() };
-                    for (i, d) in self.points.iter().enumerate() {
+                    for (i, d) in points.iter().enumerate() {
+                        let i = first + i;
                         let dl = rt * (d - t);
                         let found = m.closest(&dl, &MeshQuery { hint: seed(scratch.hints[i]), ..query });
                         // C = σ²I: the squared distance alone (the same value as below).
@@ -255,7 +326,7 @@ impl<'a> MeasurementModel<'a> {
                             scratch.terms.push(c.dist2 * w);
                             continue;
                         }
-                        let term = self.answer_term(i, m, &r, &dl, view.as_ref(), found, &mut scratch.hints[i]);
+                        let term = self.answer_term(i, m, r, &dl, view.as_ref(), found, &mut scratch.hints[i]);
                         scratch.terms.push(term);
                     }
                 }
@@ -266,7 +337,7 @@ impl<'a> MeasurementModel<'a> {
                 use crate::geometry::primitives::{box_visible_dist2, box_visible_sides};
                 // No viewpoint, or one inside the box: the plain closest point (both sides).
                 let sides = view.map(|v| box_visible_sides(half, &v)).filter(|s| s.iter().any(|&x| x != 0.0));
-                for d in self.points {
+                for d in points {
                     let dl = rt * (d - t);
                     let d2 = sides.as_ref().and_then(|s| box_visible_dist2(half, &dl, s)).unwrap_or_else(|| {
                         let x = crate::geometry::primitives::box_closest(half, &dl, None).expect("a box has a surface");
@@ -276,10 +347,11 @@ impl<'a> MeasurementModel<'a> {
                 }
             }
             _ => {
-                for (i, d) in self.points.iter().enumerate() {
+                for (i, d) in points.iter().enumerate() {
+                    let i = first + i;
                     let dl = rt * (d - t);
                     let sp = self.model.closest_visible_point(&dl, view.as_ref());
-                    scratch.terms.push(self.term(i, &r, &dl, &(dl - sp.point), view.as_ref()));
+                    scratch.terms.push(self.term(i, r, &dl, &(dl - sp.point), view.as_ref()));
                 }
             }
         }
@@ -350,18 +422,23 @@ impl<'a> MeasurementModel<'a> {
                 let r = x.rotation.to_rotation_matrix().into_inner();
                 let rt = r.transpose();
                 let t = x.translation.vector;
-                (r, rt, t, self.viewpoint.map(|v| rt * (v - t)))
+                (r, rt, t)
             })
             .collect();
         let n = self.points.len();
         scratch.hints.resize(n, u32::MAX);
         scratch.terms.clear();
         scratch.terms.resize(n * poses.len(), 0.0);
-        for (i, d) in self.points.iter().enumerate() {
-            for (j, (r, rt, t, view)) in frames.iter().enumerate() {
-                let dl = rt * (d - t);
-                scratch.terms[j * n + i] =
-                    self.tree_term(i, m, r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
+        for (run, viewpoint) in self.runs() {
+            let views: Vec<Option<Vector3<f64>>> =
+                frames.iter().map(|(_, rt, t)| viewpoint.map(|v| rt * (v - t))).collect();
+            for i in run {
+                let d = &self.points[i];
+                for (j, ((r, rt, t), view)) in frames.iter().zip(&views).enumerate() {
+                    let dl = rt * (d - t);
+                    scratch.terms[j * n + i] =
+                        self.tree_term(i, m, r, &dl, view.as_ref(), &mut scratch.hints[i], tolerance);
+                }
             }
         }
         (0..poses.len()).map(|j| self.combine(&mut scratch.terms[j * n..(j + 1) * n])).collect()

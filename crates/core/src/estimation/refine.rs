@@ -15,7 +15,6 @@
 //! particle it started from; it never leaves the basin the filter chose.
 
 use super::measurement::{MeasurementModel, Scratch};
-use crate::geometry::ObjectModel;
 use crate::math::{pose, Pose};
 use nalgebra::{Matrix6, Point3, UnitQuaternion, Vector3, Vector6};
 
@@ -23,20 +22,13 @@ use nalgebra::{Matrix6, Point3, UnitQuaternion, Vector3, Vector6};
 const MAX_STEPS: usize = 40;
 
 /// Descends from `start` to a local minimum of `mm`'s trimmed potential; returns the pose and its
-/// potential (exact distances). `model`, `points` and `view` must be those of `mm`.
-pub fn refine_mode(
-    mm: &MeasurementModel,
-    model: &ObjectModel,
-    points: &[Vector3<f64>],
-    view: Option<Vector3<f64>>,
-    start: &Pose,
-    start_potential: f64,
-) -> (Pose, f64) {
+/// potential (exact distances), on `mm`'s measurements, viewpoints and noise.
+pub fn refine_mode(mm: &MeasurementModel, start: &Pose, start_potential: f64) -> (Pose, f64) {
     let mut scratch = Scratch::default();
     let (mut x, mut u) = (*start, start_potential);
     let (keep, within) = (mm.kept(), mm.cap_distance_sq());
     for _ in 0..MAX_STEPS {
-        let Some(step) = gauss_newton_step(mm, model, points, view, &x, keep, within) else { break };
+        let Some(step) = gauss_newton_step(mm, &x, keep, within) else { break };
         let (mut improved, mut scale) = (false, 1.0);
         for _ in 0..5 {
             let s = pose(
@@ -68,17 +60,24 @@ type Pair = (f64, Vector3<f64>, Vector3<f64>, Vector3<f64>, f64);
 /// One linearised point-to-plane step on the `keep` closest pairs at pose `x` — with a capped
 /// potential, on the pairs closer than the cap (`within`, m²; at least six), the only ones whose
 /// terms a small step changes.
-fn gauss_newton_step(
-    mm: &MeasurementModel,
-    model: &ObjectModel,
-    points: &[Vector3<f64>],
-    view: Option<Vector3<f64>>,
-    x: &Pose,
-    keep: usize,
-    within: Option<f64>,
-) -> Option<Pose> {
+fn gauss_newton_step(mm: &MeasurementModel, x: &Pose, keep: usize, within: Option<f64>) -> Option<Pose> {
+    let (model, points) = (mm.model(), mm.points());
     let inv = x.inverse();
-    let view_local = view.map(|v| (inv * Point3::from(v)).coords);
+    // Each measurement's viewpoint in the model frame (one per run of a measurement set).
+    // (a viewpoint, world, and the same in the model frame), the last one met.
+    type Seen = (Option<Vector3<f64>>, Option<Vector3<f64>>);
+    let mut last: Option<Seen> = None;
+    let mut view_local = |i: usize| {
+        let v = mm.viewpoint_of(i);
+        match last {
+            Some((w, local)) if w == v => local,
+            _ => {
+                let local = v.map(|v| (inv * Point3::from(v)).coords);
+                last = Some((v, local));
+                local
+            }
+        }
+    };
     // (squared distance, surface point, its normal, measurement), world frame.
     // With each measurement's own noise, pairs are ranked and weighed in its units, and the cap
     // is the model's (in those units) rather than the distance `within`.
@@ -87,7 +86,7 @@ fn gauss_newton_step(
         .enumerate()
         .map(|(i, d)| {
             let local = (inv * Point3::from(*d)).coords;
-            let sp = model.closest_visible_point(&local, view_local.as_ref());
+            let sp = model.closest_visible_point(&local, view_local(i).as_ref());
             let p = (x * Point3::from(sp.point)).coords;
             let n = x.rotation * sp.normal;
             match mm.point_noise(i) {

@@ -2,19 +2,20 @@
 //!
 //! A set is one sensor's cloud in the world frame (metres, after its unit's scale), the noise
 //! model that says how far each point may lie from the surface, and the viewpoint the visible-
-//! surface constraint reads (none for touch). A scene's cloud stage builds its measurements as a
-//! set: the simulated stereo view, a stereo pair of images, a cloud file (with the covariances a
-//! PLY may carry). `posegrasp estimate` and the held-out runner hand the filter the same parts
-//! (points, covariances, viewpoint) through `scaling_series_with_noise`. The filter weighs one
-//! set today ([`super::scaling_series::scaling_series_set`]); the design holds several (each with
-//! its own noise model and viewpoint) without a second one.
+//! surface constraint reads (none for touch). A scene's cloud stage builds its measurements as
+//! sets: view 0 (the simulated stereo view, a stereo pair of images, or a cloud file with the
+//! covariances a PLY may carry) and each further view of `[[views]]` (the rig moved, or a cloud
+//! file); `posegrasp estimate` one set per `--cloud`. The filter weighs every set in one
+//! likelihood ([`super::scaling_series::scaling_series_sets`]), each point with its own set's
+//! noise and viewpoint.
 //!
 //! Noise models (Eq. 5's Cᵢ): a stereo point's covariance is the pixel noise of its two image
 //! coordinates pushed through the triangulation (first order, by finite differences,
 //! [`crate::perception::StereoRig::triangulation_covariance`]): long along the viewing ray, its depth
 //! σ growing as z²·σ_d/(f·b). A PLY's `cov_*` properties give each point's covariance directly.
-//! A set without either (a plain cloud file, touch) has the filter's common
-//! `filter.noise_sigma_m`, as has every set when `filter.noise_model = "common"` (the paper).
+//! A set given a σ (`views[k].noise_sigma_m`, `estimate --cloud 'F;sigma=S'`) has σ²I. A set
+//! without any (a plain cloud file, touch) has the filter's common `filter.noise_sigma_m`, as
+//! has every set when `filter.noise_model = "common"` (the paper).
 
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
@@ -28,6 +29,9 @@ pub enum SensorNoise {
     Stereo { pixel_noise_px: f64 },
     /// Each point's covariance as the cloud file gives it (PLY `cov_*`).
     File,
+    /// One standard deviation (m) for every point of the set, given with it (a tactile set, a
+    /// plain cloud file of a known sensor).
+    Isotropic { sigma_m: f64 },
     /// None known: the filter's `noise_sigma_m`.
     Common,
 }

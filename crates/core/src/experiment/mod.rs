@@ -46,8 +46,8 @@ pub use params::{ExperimentParams, Strategy, Vary};
 
 use crate::analysis::{pose_error, Decision};
 use crate::control::Control;
-use crate::estimation::SensorNoise;
 use crate::estimation::{icp, IcpVariant, Particle};
+use crate::estimation::{MeasurementSet, SensorNoise};
 use crate::geometry::Symmetry;
 use crate::grasp::first_single_pose_grasp;
 use crate::math::{derive_seed, Pose};
@@ -285,24 +285,28 @@ fn trial_pipeline(
         record.points = c.points().len();
     }
     let c = state.cloud.as_ref().expect("computed above");
-    if let (SensorNoise::Stereo { pixel_noise_px }, Some(cov)) = (&c.set.noise, &c.set.covariance) {
-        // The covariances the filter is given follow the pixel noise it is told: J·Jᵀ·σ².
-        if *pixel_noise_px != told_pixel_noise_px && *pixel_noise_px > 0.0 && told_pixel_noise_px > 0.0 {
+    // The covariances the filter is given follow the pixel noise it is told: J·Jᵀ·σ².
+    let told = |set: &MeasurementSet| match (&set.noise, &set.covariance) {
+        (SensorNoise::Stereo { pixel_noise_px }, Some(cov))
+            if *pixel_noise_px != told_pixel_noise_px && *pixel_noise_px > 0.0 && told_pixel_noise_px > 0.0 =>
+        {
             let k = (told_pixel_noise_px / pixel_noise_px).powi(2);
-            let mut set = c.set.clone();
+            let mut set = set.clone();
             set.covariance = Some(cov.iter().map(|m| m * k).collect());
             set.noise = SensorNoise::Stereo { pixel_noise_px: told_pixel_noise_px };
-            let mut report = c.report.clone();
-            report.sets = vec![set.summary()];
-            state.cloud = Some(Arc::new(CloudArtifact { report, set, images: c.images.clone() }));
+            set
         }
-    }
-    if *camera != Pose::identity() {
-        let c = state.cloud.as_ref().expect("computed above");
-        let set = c.set.transformed(camera);
+        _ => set.clone(),
+    };
+    let sets: Vec<MeasurementSet> = c.sets.iter().map(told).collect();
+    // A camera's calibration error moves every set it measured.
+    let sets: Vec<MeasurementSet> =
+        if *camera != Pose::identity() { sets.iter().map(|s| s.transformed(camera)).collect() } else { sets };
+    if sets != c.sets {
         let mut report = c.report.clone();
-        report.points = set.points.iter().map(|p| [p.x, p.y, p.z]).collect();
-        state.cloud = Some(Arc::new(CloudArtifact { report, set, images: c.images.clone() }));
+        report.sets = sets.iter().map(MeasurementSet::summary).collect();
+        report.points = sets.iter().flat_map(|s| s.points.iter().map(|p| [p.x, p.y, p.z])).collect();
+        state.cloud = Some(Arc::new(CloudArtifact::new(report, sets, c.images.clone())));
     }
     state.run_all(&ctl).map_err(|e| crate::report::chain(&e))?;
     let (est, an, grasp, icps) = (

@@ -27,7 +27,7 @@ use super::{
 };
 use crate::analysis::Analysis;
 use crate::control::Control;
-use crate::estimation::scaling_series::scaling_series_set;
+use crate::estimation::scaling_series::{refine_with_sets, scaling_series_sets};
 use crate::estimation::Estimate;
 use crate::estimation::{EstimationError, MeasurementSet};
 use crate::grasp::GraspReport;
@@ -135,7 +135,7 @@ pub struct Section {
 
 /// Every section of the scene file and the stages its edit invalidates: the one table the stage
 /// graph, the workbench's panel (in this order) and the generated scene-format page read.
-pub const SECTIONS: [Section; 14] = {
+pub const SECTIONS: [Section; 15] = {
     const fn s(key: &'static str, title: Option<&'static str>, first: Option<Stage>, rebuild: Rebuild) -> Section {
         Section { key, title, first_stage: first, rebuild }
     }
@@ -147,6 +147,7 @@ pub const SECTIONS: [Section; 14] = {
         s("object", Some("Object"), Some(Stage::Cloud), Scene),
         s("cameras", Some("Cameras"), Some(Stage::Cloud), Scene),
         s("table", Some("Table"), Some(Stage::Cloud), Scene),
+        s("views", Some("Further views"), Some(Stage::Cloud), Scene),
         s("filter", Some("Filter (Scaling Series)"), Some(Stage::Estimation), Parameters),
         s("analysis", Some("Analysis"), Some(Stage::Analysis), Parameters),
         s("icp", Some("ICP baseline"), Some(Stage::Icp), Parameters),
@@ -168,10 +169,15 @@ pub fn section(key: &str) -> Option<&'static Section> {
 pub struct CloudArtifact {
     /// As reported (source, points, outlier flags, error against the truth).
     pub report: SensorReport,
-    /// The measurements: the points (world frame) with their noise model and viewpoint.
-    pub set: MeasurementSet,
-    /// `source = "images"`: the pair, its masks and matches.
+    /// The measurement sets: view 0, then each further view — their points (world frame) with
+    /// their noise model and viewpoint.
+    pub sets: Vec<MeasurementSet>,
+    /// `source = "images"`: view 0's pair, its masks and matches.
     pub images: Option<Arc<super::images::ImageCloud>>,
+    /// Every set's points in order.
+    points: Vec<Vector3<f64>>,
+    /// Their covariances, when every set gives them.
+    covariance: Option<Vec<nalgebra::Matrix3<f64>>>,
 }
 
 /// Every stage's artifact of one run, the scene they were computed from, and how often and how
@@ -198,7 +204,39 @@ pub struct RunState {
 impl CloudArtifact {
     /// The measured points, world frame.
     pub fn points(&self) -> &[Vector3<f64>] {
-        &self.set.points
+        &self.points
+    }
+
+    /// The artifact of `sets` (at least one) with their report and view 0's images.
+    pub fn new(
+        report: SensorReport,
+        sets: Vec<MeasurementSet>,
+        images: Option<Arc<super::images::ImageCloud>>,
+    ) -> Self {
+        let points = sets.iter().flat_map(|s| s.points.iter().copied()).collect();
+        let covariance = sets.iter().map(|s| s.covariance.clone()).collect::<Option<Vec<_>>>().map(|c| c.concat());
+        Self { report, sets, images, points, covariance }
+    }
+
+    /// The first view's set (the scene's `[cameras]`, or its cloud file).
+    pub fn first(&self) -> &MeasurementSet {
+        &self.sets[0]
+    }
+
+    /// Each point's noise covariance, in the order of [`Self::points`], when every set gives them.
+    pub fn covariance(&self) -> Option<&[nalgebra::Matrix3<f64>]> {
+        self.covariance.as_deref()
+    }
+
+    /// The artifact with one more set (its points flagged by `outlier`).
+    pub fn with_set(&self, set: MeasurementSet, outlier: Vec<bool>) -> Self {
+        let mut report = self.report.clone();
+        report.points.extend(set.points.iter().map(|p| [p.x, p.y, p.z]));
+        report.outlier.extend(outlier);
+        report.sets.push(set.summary());
+        let mut sets = self.sets.clone();
+        sets.push(set);
+        Self::new(report, sets, self.images.clone())
     }
 }
 
@@ -243,6 +281,43 @@ impl RunState {
                 Stage::Planning => self.planning = None,
             }
         }
+    }
+
+    /// Adds a further view to the scene (appended to `[[views]]`, validated as the file's are)
+    /// and its measurement set to the cloud, and — when the estimate is computed — refines it
+    /// with every set from its own particles ([`refine_with_sets`]) instead of starting again;
+    /// the stages after the estimate are invalidated. The cloud must be computed.
+    pub fn add_view(&mut self, spec: crate::scene::ViewSpec, ctl: &Control) -> Result<(), PipelineError> {
+        let cloud =
+            self.cloud.clone().ok_or(PipelineError::MissingInput { stage: Stage::Cloud, input: Stage::Cloud })?;
+        let scene = self.scene.clone();
+        let k = scene.views.len();
+        let view = crate::scene::resolve_view(&scene.file, k, &spec, &scene.dir, &scene.model, &scene.true_pose)
+            .map_err(PipelineError::param(Stage::Cloud))?;
+        let t = Instant::now();
+        let (set, outlier) = super::acquire_view(&scene, k + 1, &view)?;
+        let mut next = (*scene).clone();
+        next.file.views.push(spec);
+        next.views.push(view);
+        self.scene = Arc::new(next);
+        let cloud = Arc::new(cloud.with_set(set, outlier));
+        self.wall_ms[Stage::Cloud.index()] += ms_since(t);
+        let prior = self.estimate.clone();
+        self.invalidate(Stage::Cloud);
+        self.cloud = Some(cloud.clone());
+        if let Some(prior) = prior {
+            let t = Instant::now();
+            let f = &self.scene.file;
+            let seed = derive_seed(f.seed, super::stage_seed::FILTER, (k + 1) as u64);
+            let progress = |n: usize, total: usize| ctl.progress(n as f64 / total.max(1) as f64, "adding a view");
+            ctl.enter(Stage::Estimation.name());
+            let est = refine_with_sets(&prior, &cloud.sets, &self.scene.model, &f.filter, seed, &progress, ctl)
+                .map_err(|e| set_error(e, &cloud.sets, Stage::Estimation))?;
+            self.estimate = Some(Arc::new(est));
+            self.wall_ms[Stage::Estimation.index()] = ms_since(t);
+            self.executions[Stage::Estimation.index()] += 1;
+        }
+        Ok(())
     }
 
     /// Replaces the scene's parameters and invalidates what they change (see the module docs).
@@ -313,9 +388,9 @@ impl RunState {
         ctl.enter(stage.name());
         match stage {
             Stage::Cloud => {
-                let (report, set, images) = acquire_cloud_with(&scene, self.captures.as_ref())?;
+                let (report, sets, images) = acquire_cloud_with(&scene, self.captures.as_ref())?;
                 self.invalidate(Stage::Cloud);
-                self.cloud = Some(Arc::new(CloudArtifact { report, set, images: images.map(Arc::new) }));
+                self.cloud = Some(Arc::new(CloudArtifact::new(report, sets, images.map(Arc::new))));
             }
             Stage::Estimation => {
                 let cloud = self.cloud.clone().ok_or(need(Stage::Cloud))?;
@@ -323,15 +398,8 @@ impl RunState {
                 let progress = |n: usize, total: usize| {
                     ctl.progress(n as f64 / total.max(1) as f64, &format!("iteration {n}/{}", total.saturating_sub(1)))
                 };
-                let est = scaling_series_set(&cloud.set, &scene.model, &f.filter, seed, &progress, ctl).map_err(
-                    |e| match e {
-                        // The set's own data is at fault: name its file.
-                        EstimationError::BadCovariance { .. } | EstimationError::CovarianceCount { .. } => {
-                            PipelineError::Set { set: cloud.set.source.clone(), error: e }
-                        }
-                        e => PipelineError::from_estimation(e, stage),
-                    },
-                )?;
+                let est = scaling_series_sets(&cloud.sets, &scene.model, &f.filter, seed, &progress, ctl)
+                    .map_err(|e| set_error(e, &cloud.sets, stage))?;
                 self.invalidate(Stage::Estimation);
                 self.estimate = Some(Arc::new(est));
             }
@@ -408,6 +476,18 @@ impl RunState {
             chosen_grasp,
             wall_ms: self.wall_ms.iter().sum(),
         })
+    }
+}
+
+/// A filter error as the pipeline reports it: a set's own bad data names the set's source.
+pub(crate) fn set_error(e: EstimationError, sets: &[MeasurementSet], stage: Stage) -> PipelineError {
+    let source = |k: usize| sets.get(k).map_or_else(|| format!("measurement set {k}"), |s| s.source.clone());
+    match e {
+        EstimationError::BadCovariance { .. } | EstimationError::CovarianceCount { .. } => {
+            PipelineError::Set { set: source(0), error: e }
+        }
+        EstimationError::Set { set, source: inner } => PipelineError::Set { set: source(set), error: *inner },
+        e => PipelineError::from_estimation(e, stage),
     }
 }
 

@@ -154,6 +154,9 @@ pub struct EstimationReport {
     pub filter_params: ScalingSeriesParams,
     pub analysis_params: AnalysisParams,
     pub iterations: Vec<IterationStats>,
+    /// The measurement sets estimated from (`estimate`; `run` lists them under `sensor.sets`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sets: Vec<SetSummary>,
 }
 
 fn v3(v: &Vector3<f64>) -> [f64; 3] {
@@ -196,6 +199,26 @@ pub fn estimate_and_analyse_with_noise(
         progress,
     )?;
     let an = analyse_estimate(&est, cloud, model, filter, analysis).map_err(PipelineError::param(Stage::Analysis))?;
+    Ok((est, an))
+}
+
+/// Runs stages 3–4 (filter and analysis) on several measurement sets weighed together (each
+/// point with its own set's noise and viewpoint); a set's bad data names its source.
+pub fn estimate_and_analyse_sets(
+    sets: &[MeasurementSet],
+    model: &ObjectModel,
+    filter: &ScalingSeriesParams,
+    analysis: &AnalysisParams,
+    seed: u64,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<(Estimate, Analysis), PipelineError> {
+    analysis.validate().map_err(PipelineError::param(Stage::Analysis))?;
+    let seed = derive_seed(seed, stage_seed::FILTER, 0);
+    let ctl = crate::control::Control::default();
+    let est = crate::estimation::scaling_series::scaling_series_sets(sets, model, filter, seed, progress, &ctl)
+        .map_err(|e| graph::set_error(e, sets, Stage::Estimation))?;
+    let cloud: Vec<Vector3<f64>> = sets.iter().flat_map(|s| s.points.iter().copied()).collect();
+    let an = analyse_estimate(&est, &cloud, model, filter, analysis).map_err(PipelineError::param(Stage::Analysis))?;
     Ok((est, an))
 }
 
@@ -275,6 +298,7 @@ pub fn estimation_report(
         filter_params: filter.clone(),
         analysis_params: analysis.clone(),
         iterations: est.iterations.clone(),
+        sets: Vec::new(),
     }
 }
 
@@ -291,9 +315,12 @@ pub struct SensorReport {
     /// `source = "images"`: the segmentation and matching counts.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub perception: Option<images::PerceptionReport>,
-    /// The measurement sets the cloud is made of (one today), each with its noise model and
-    /// viewpoint.
+    /// The measurement sets the cloud is made of (view 0, then each further view), each with
+    /// its noise model and viewpoint; `points` and `outlier` list every set's points in order.
     pub sets: Vec<SetSummary>,
+    /// Further views left out (e.g. one that sees nothing of the object), and why.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 impl SensorReport {
@@ -396,11 +423,98 @@ pub fn acquire_cloud(scene: &Scene) -> Result<SensorReport, PipelineError> {
     acquire_cloud_with(scene, None).map(|(r, _, _)| r)
 }
 
-/// Acquires the scene's cloud as a measurement set — from its file (with the covariances a PLY
-/// carries), from the simulated stereo sensor or from a stereo pair of images (recorded, or
-/// rendered by `captures`), the stereo points with the rig's triangulation of
-/// `sensor.pixel_noise_px` — returned with its report and the perceived images.
+/// Acquires the scene's measurement sets: view 0 ([`acquire_first_view`]) and each further
+/// view of `[[views]]` ([`acquire_view`]), returned with their report (every set's points in
+/// order) and view 0's perceived images. A further view that sees nothing of the object is left
+/// out with a warning in the report; the others are used.
 pub fn acquire_cloud_with(
+    scene: &Scene,
+    captures: Option<&images::Captures>,
+) -> Result<(SensorReport, Vec<MeasurementSet>, Option<images::ImageCloud>), PipelineError> {
+    let t = Instant::now();
+    let (mut report, first, images) = acquire_first_view(scene, captures)?;
+    let mut sets = vec![first];
+    for (k, view) in scene.views.iter().enumerate() {
+        match acquire_view(scene, k + 1, view) {
+            Ok((set, outlier)) => {
+                report.points.extend(set.points.iter().map(v3));
+                report.outlier.extend(outlier);
+                report.sets.push(set.summary());
+                sets.push(set);
+            }
+            Err(PipelineError::Sensor(e)) => report.warnings.push(format!("views[{k}] is left out: {e}")),
+            Err(e) => return Err(e),
+        }
+    }
+    report.wall_ms = ms_since(t);
+    Ok((report, sets, images))
+}
+
+/// The measurement set of further view `index` (≥ 1) of the scene, with its outlier flags: the
+/// scene's rig moved (simulated as view 0 is, from its own random stream) or a recorded cloud.
+pub fn acquire_view(
+    scene: &Scene,
+    index: usize,
+    view: &crate::scene::SceneView,
+) -> Result<(MeasurementSet, Vec<bool>), PipelineError> {
+    match view {
+        crate::scene::SceneView::Simulated { rig } => simulate_view(scene, rig, index),
+        crate::scene::SceneView::Cloud { path, viewpoint, scale, sigma_m } => {
+            let (points, cov) = cloud_io::load_cloud_with_covariance(path)?;
+            let points: Vec<Vector3<f64>> = points.into_iter().map(|p| p * *scale).collect();
+            let source = path.display().to_string();
+            let mut set = match (cov, sigma_m) {
+                (Some(c), _) => {
+                    let c = c.into_iter().map(|m| m * (scale * scale)).collect();
+                    MeasurementSet::with_covariance(source, points, c, SensorNoise::File, *viewpoint)
+                }
+                (None, Some(s)) => {
+                    let c = vec![Matrix3::identity() * (s * s); points.len()];
+                    MeasurementSet::with_covariance(
+                        source,
+                        points,
+                        c,
+                        SensorNoise::Isotropic { sigma_m: *s },
+                        *viewpoint,
+                    )
+                }
+                (None, None) => MeasurementSet::common(source, points, *viewpoint),
+            };
+            set.scale = *scale;
+            let n = set.points.len();
+            Ok((set, vec![false; n]))
+        }
+    }
+}
+
+/// The scene's simulated stereo sensor seen through `rig` (the object at its true pose), from
+/// the random stream of view `index` (view 0 is the scene's `[cameras]`): a measurement set with
+/// the rig's triangulation of `sensor.pixel_noise_px`, and the outlier flags.
+pub fn simulate_view(
+    scene: &Scene,
+    rig: &crate::perception::StereoRig,
+    index: usize,
+) -> Result<(MeasurementSet, Vec<bool>), PipelineError> {
+    let sensor = &scene.file.sensor;
+    let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(scene.file.seed, stage_seed::SENSOR, index as u64));
+    let sim = simulate_stereo_cloud(&scene.model, &scene.true_pose, rig, scene.table_top(), sensor, &mut rng)?;
+    let view = Some(rig.viewpoint());
+    let source = format!("simulated_stereo_view_{index}");
+    let set = if sensor.pixel_noise_px > 0.0 {
+        let cov = sim.covariances(rig, sensor.pixel_noise_px);
+        let noise = SensorNoise::Stereo { pixel_noise_px: sensor.pixel_noise_px };
+        MeasurementSet::with_covariance(source, sim.points, cov, noise, view)
+    } else {
+        MeasurementSet::common(source, sim.points, view)
+    };
+    Ok((set, sim.outlier))
+}
+
+/// Acquires the scene's first view (`[cameras]` and `[sensor]`) as a measurement set — from its
+/// file (with the covariances a PLY carries), from the simulated stereo sensor or from a stereo
+/// pair of images (recorded, or rendered by `captures`), the stereo points with the rig's
+/// triangulation of `sensor.pixel_noise_px` — returned with its report and the perceived images.
+pub fn acquire_first_view(
     scene: &Scene,
     captures: Option<&images::Captures>,
 ) -> Result<(SensorReport, MeasurementSet, Option<images::ImageCloud>), PipelineError> {
@@ -436,6 +550,7 @@ pub fn acquire_cloud_with(
             wall_ms: ms_since(t),
             perception: None,
             sets: vec![set.summary()],
+            warnings: Vec::new(),
         };
         return Ok((report, set, None));
     }
@@ -458,6 +573,7 @@ pub fn acquire_cloud_with(
             rms_error_m: rms,
             wall_ms: ms_since(t),
             sets: vec![set.summary()],
+            warnings: Vec::new(),
         };
         return Ok((report, set, Some(ic)));
     }
@@ -480,6 +596,7 @@ pub fn acquire_cloud_with(
         wall_ms: ms_since(t),
         perception: None,
         sets: vec![set.summary()],
+        warnings: Vec::new(),
     };
     Ok((report, set, None))
 }

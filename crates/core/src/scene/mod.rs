@@ -19,7 +19,9 @@ use std::sync::Arc;
 
 pub mod docs;
 mod render;
+mod views;
 pub use render::{Backend, ParticleStyle, RenderSpec};
+pub use views::{check_rig_position, moved_rig, resolve_view, SceneView, ViewSpec};
 
 /// A scene file as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -41,6 +43,10 @@ pub struct SceneFile {
     /// `[sensor]`: how the point cloud is made (simulated stereo, rendered images or a file).
     #[serde(default)]
     pub sensor: SensorParams,
+    /// `[[views]]`: further measurement sets beside the `[cameras]` view — the rig moved to
+    /// another pose, or a recorded cloud — all weighed in one distribution.
+    #[serde(default)]
+    pub views: Vec<ViewSpec>,
     /// `[filter]`: the Scaling Series particle filter (paper Alg. 1).
     #[serde(default)]
     pub filter: ScalingSeriesParams,
@@ -334,6 +340,8 @@ pub struct Scene {
     pub rig: StereoRig,
     /// Cloud file to use instead of the simulated sensor, resolved.
     pub cloud_path: Option<PathBuf>,
+    /// The further views (`[[views]]`), resolved.
+    pub views: Vec<SceneView>,
     /// The directory the scene's relative paths are resolved against.
     pub dir: PathBuf,
     /// Robot, chain and hand for grasp ranking.
@@ -451,6 +459,7 @@ impl Scene {
         })?;
         validate_stage_parameters(&file).map_err(invalid)?;
         let cloud_path = file.sensor.cloud.as_ref().map(|c| dir.join(c));
+        let views = views::resolve_views(&file, dir, &model, &true_pose).map_err(invalid)?;
         let grasp_setup = build_grasp_setup(&file, dir).map_err(|e| match e {
             SetupError::Param(p) => invalid(p),
             SetupError::Robot(r) => SceneError::Robot { path: here.clone(), source: Box::new(r) },
@@ -464,6 +473,7 @@ impl Scene {
             true_pose,
             rig,
             cloud_path,
+            views,
             dir: dir.to_path_buf(),
         })
     }

@@ -111,6 +111,31 @@
 //! passes over isolated points ([`reduce_cloud`]; documented cost control for depth cameras: fewer
 //! measurements give a wider, conservative posterior).
 //!
+//! *Several measurement sets* ([`scaling_series_sets`]). The sets are independent given the
+//! pose, so the likelihood is the product of theirs: the potential is the sum of every point's
+//! term, each with its own set's noise (Cᵢ, or the set's σ) and viewpoint (Eq. 4's facing and
+//! occlusion from its own sensor; none for touch). The farthest-point reduction and the
+//! search's first k₀ points run over the union; the points of a set are then kept together
+//! (the measurement model evaluates a run of one viewpoint at once). The schedule follows the
+//! median σ of the union.
+//!
+//! *Adding a view to a finished estimate* ([`refine_with_sets`]). The fused posterior
+//! p(x | D₁, D₂) ∝ p(D₂ | x)·p(x | D₁) is negligible wherever p(x | D₁) is, and the prior's
+//! final particles are an even cover of the region where p(x | D₁) holds its weight (the last
+//! cover of its search, and the modes its global check and mode search kept). So the search
+//! starts there instead of V₀: the prior's particles are weighed by the fused likelihood of
+//! the first k₀ points at T = 1 and `max_neighbourhoods` of them resampled as the first
+//! centres; the position radius restarts at three times the prior's position spread (largest
+//! standard deviation) and shrinks on the schedule's rate to the terminal radius (at least
+//! three iterations), annealing as the schedule does, so that a basin a few σ outside the
+//! prior's cover is still reached; the orientation radius stays at the prior's last one. The
+//! global check, the mode search, the final cover and the polish then run as in a fresh
+//! estimate, on every set. What is reused: the prior's particles (where to search) — never its
+//! weights, which the fused likelihood recomputes. Measured on box_front with a side view
+//! (20 seeds, `tests/fusion.rs`): the mean pose of the refined and of the at-once estimate
+//! differ by a median of 0.5 mm and 1.1°, two at-once runs with different seeds by 0.8 mm and
+//! 0.9°; the refinement takes 15–29 iterations instead of 42.
+//!
 //! Determinism: each neighbourhood draws from its own ChaCha stream seeded by (seed, iteration,
 //! centre index); its draws are evaluated in order, right after they are drawn, in a per-thread
 //! scratch whose hints are forgotten first (so the mesh queries' hints, which may change a
@@ -133,7 +158,7 @@ mod cloud;
 mod params;
 
 pub use cloud::{barycentre, cloud_radius, farthest_point_subset, reduce_cloud, reduce_cloud_indices, validate_cloud};
-pub use params::{NoiseChoice, ScalingSeriesParams};
+pub use params::{NoiseChoice, ScalingSeriesParams, MIN_SIGMA_M};
 
 /// One weighted pose hypothesis.
 #[derive(Debug, Clone, PartialEq)]
@@ -242,11 +267,20 @@ pub enum EstimationError {
     BadCovariance { index: usize, reason: String },
     #[error("{given} noise covariances for a cloud of {points} points: one per point")]
     CovarianceCount { given: usize, points: usize },
+    #[error("measurement set {set}")]
+    Set {
+        set: usize,
+        #[source]
+        source: Box<EstimationError>,
+    },
     #[error("cancelled")]
     Cancelled,
     #[error(transparent)]
     Param(#[from] ParamError),
 }
+
+/// Fewest iterations when a view is added to a finished estimate ([`refine_with_sets`]).
+const REFINE_ITERATIONS: usize = 3;
 
 /// Draws of distinct basins per iteration from which the mode search descends (`refine_mode`).
 const MODE_STARTS_PER_ITERATION: usize = 3;
@@ -408,20 +442,14 @@ fn normalised_weights(potentials: &[f64], temperature: f64) -> Vec<f64> {
     w
 }
 
-/// Each start descended to a mode of `mm`'s likelihood on `points` ([`super::refine::refine_mode`]),
-/// in parallel, in the starts' order.
-fn descend_all(
-    mm: &MeasurementModel,
-    model: &ObjectModel,
-    points: &[Vector3<f64>],
-    view: Option<Vector3<f64>>,
-    starts: &[Pose],
-) -> Vec<(Pose, f64)> {
+/// Each start descended to a mode of `mm`'s likelihood ([`super::refine::refine_mode`]), in
+/// parallel, in the starts' order.
+fn descend_all(mm: &MeasurementModel, starts: &[Pose]) -> Vec<(Pose, f64)> {
     starts
         .par_iter()
         .map(|x| {
             let u = mm.potential(x, &mut Scratch::default());
-            super::refine::refine_mode(mm, model, points, view, x, u)
+            super::refine::refine_mode(mm, x, u)
         })
         .collect()
 }
@@ -497,7 +525,8 @@ pub fn scaling_series_with_noise(
             p(n, total)
         }
     };
-    run_with(cloud, covariance, model, viewpoint, params, seed, &report, &Control::default())
+    let input = Input::single(cloud, covariance, viewpoint);
+    run_with(&input, model, params, seed, &report, &Control::default(), None)
 }
 
 /// The filter on one measurement set (its points, its noise model as `params.noise_model`
@@ -511,7 +540,117 @@ pub fn scaling_series_set(
     progress: &(dyn Fn(usize, usize) + Sync),
     ctl: &Control,
 ) -> Result<Estimate, EstimationError> {
-    run_with(&set.points, set.covariance.as_deref(), model, set.viewpoint, params, seed, progress, ctl)
+    scaling_series_sets(std::slice::from_ref(set), model, params, seed, progress, ctl)
+}
+
+/// The filter on several measurement sets at once — one likelihood, the product of each set's
+/// (the sum of their potentials), each point weighed with its own set's noise and viewpoint.
+/// Sets without covariances have the common `noise_sigma_m` (as a covariance σ²I when another
+/// set gives covariances).
+pub fn scaling_series_sets(
+    sets: &[super::MeasurementSet],
+    model: &ObjectModel,
+    params: &ScalingSeriesParams,
+    seed: u64,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    ctl: &Control,
+) -> Result<Estimate, EstimationError> {
+    let input = Input::of_sets(sets, params)?;
+    run_with(&input, model, params, seed, progress, ctl, None)
+}
+
+/// The distribution of a finished estimate refined by more measurement sets: `sets` are all the
+/// sets (those `prior` was estimated from and the new ones), weighed together as
+/// [`scaling_series_sets`] does; the search starts from `prior`'s final particles instead of the
+/// whole initial region (see the module docs, *adding a view*).
+pub fn refine_with_sets(
+    prior: &Estimate,
+    sets: &[super::MeasurementSet],
+    model: &ObjectModel,
+    params: &ScalingSeriesParams,
+    seed: u64,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    ctl: &Control,
+) -> Result<Estimate, EstimationError> {
+    let input = Input::of_sets(sets, params)?;
+    run_with(&input, model, params, seed, progress, ctl, Some(prior))
+}
+
+/// The filter's measurements: every set's points in order, each point's covariance (where a set
+/// gives them), viewpoint and set.
+struct Input<'a> {
+    cloud: std::borrow::Cow<'a, [Vector3<f64>]>,
+    covariance: Option<std::borrow::Cow<'a, [nalgebra::Matrix3<f64>]>>,
+    viewpoints: Vec<Option<Vector3<f64>>>,
+    set_of: Vec<u32>,
+}
+
+impl<'a> Input<'a> {
+    fn single(
+        cloud: &'a [Vector3<f64>],
+        covariance: Option<&'a [nalgebra::Matrix3<f64>]>,
+        viewpoint: Option<Vector3<f64>>,
+    ) -> Self {
+        Self {
+            cloud: cloud.into(),
+            covariance: covariance.map(Into::into),
+            viewpoints: vec![viewpoint; cloud.len()],
+            set_of: vec![0; cloud.len()],
+        }
+    }
+
+    fn of_sets(sets: &'a [super::MeasurementSet], params: &ScalingSeriesParams) -> Result<Self, EstimationError> {
+        if let [set] = sets {
+            let mut one = Self::single(&set.points, set.covariance.as_deref(), set.viewpoint);
+            one.covariance = set.covariance.as_deref().map(Into::into);
+            return Ok(one);
+        }
+        if sets.is_empty() {
+            return Err(EstimationError::EmptyCloud);
+        }
+        for (k, s) in sets.iter().enumerate() {
+            if let Some(c) = &s.covariance {
+                if c.len() != s.points.len() {
+                    return Err(EstimationError::Set {
+                        set: k,
+                        source: Box::new(EstimationError::CovarianceCount { given: c.len(), points: s.points.len() }),
+                    });
+                }
+            }
+        }
+        let common = nalgebra::Matrix3::from_diagonal(&Vector3::from(params.noise_sigma_m.map(|s| s * s)));
+        let any_cov = sets.iter().any(|s| s.covariance.is_some());
+        Ok(Self {
+            cloud: sets.iter().flat_map(|s| s.points.iter().copied()).collect::<Vec<_>>().into(),
+            covariance: any_cov.then(|| {
+                sets.iter()
+                    .flat_map(|s| match &s.covariance {
+                        Some(c) => c.clone(),
+                        None => vec![common; s.points.len()],
+                    })
+                    .collect::<Vec<_>>()
+                    .into()
+            }),
+            viewpoints: sets.iter().flat_map(|s| std::iter::repeat_n(s.viewpoint, s.points.len())).collect(),
+            set_of: sets.iter().enumerate().flat_map(|(k, s)| std::iter::repeat_n(k as u32, s.points.len())).collect(),
+        })
+    }
+
+    /// The set of the point at `index` of the concatenated cloud.
+    fn set_at(&self, index: usize) -> u32 {
+        self.set_of.get(index).copied().unwrap_or(0)
+    }
+}
+
+/// `indices` with the points of each measurement set together (stably, by set), separately
+/// before and after `split`: the measurement model evaluates a run of one viewpoint at once,
+/// and the search's first `split` measurements stay the same points.
+fn grouped_by_set(mut indices: Vec<usize>, split: usize, input: &Input) -> Vec<usize> {
+    let split = split.min(indices.len());
+    let (a, b) = indices.split_at_mut(split);
+    a.sort_by_key(|&i| input.set_of[i]);
+    b.sort_by_key(|&i| input.set_of[i]);
+    indices
 }
 
 /// Each covariance checked: finite, symmetric and positive definite, with a standard deviation
@@ -551,11 +690,12 @@ fn checked_noise(c: &[nalgebra::Matrix3<f64>], points: usize) -> Result<Vec<Poin
 /// The noise σ (m) the schedule is tied to with each point's own noise: the median over the
 /// points of the standard deviation along the viewing ray (along which a visible surface's
 /// normal mostly lies), or of √(trace/3) without a viewpoint.
-fn schedule_sigma(cloud: &[Vector3<f64>], noise: &[PointNoise], view: Option<Vector3<f64>>) -> f64 {
+fn schedule_sigma(cloud: &[Vector3<f64>], noise: &[PointNoise], views: &[Option<Vector3<f64>>]) -> f64 {
     let mut s: Vec<f64> = cloud
         .iter()
         .zip(noise)
-        .map(|(p, n)| match view.and_then(|v| (p - v).try_normalize(1e-12)) {
+        .zip(views)
+        .map(|((p, n), view)| match view.and_then(|v| (p - v).try_normalize(1e-12)) {
             Some(ray) => n.variance_along(&ray).sqrt(),
             None => (n.covariance.trace() / 3.0).sqrt(),
         })
@@ -564,53 +704,88 @@ fn schedule_sigma(cloud: &[Vector3<f64>], noise: &[PointNoise], view: Option<Vec
     s[s.len() / 2]
 }
 
-#[allow(clippy::too_many_arguments)]
-/// The filter on `cloud` with each point's `covariance` where given and `params.noise_model`
-/// allows it (checked point by point), the common `noise_sigma_m` otherwise.
+/// The filter on `input` with each point's covariance where given and `params.noise_model`
+/// allows it (checked point by point), the common `noise_sigma_m` otherwise; from the whole
+/// initial region, or from `prior`'s final particles.
 fn run_with(
-    cloud: &[Vector3<f64>],
-    covariance: Option<&[nalgebra::Matrix3<f64>]>,
+    input: &Input,
     model: &ObjectModel,
-    viewpoint: Option<Vector3<f64>>,
     params: &ScalingSeriesParams,
     seed: u64,
     progress: &(dyn Fn(usize, usize) + Sync),
     ctl: &Control,
+    prior: Option<&Estimate>,
 ) -> Result<Estimate, EstimationError> {
     let start = std::time::Instant::now();
     params.validate()?;
-    let noise = match covariance {
-        Some(c) if params.noise_model == NoiseChoice::Sensor => Some(checked_noise(c, cloud.len())?),
+    let cloud: &[Vector3<f64>] = &input.cloud;
+    let several = input.set_of.last().is_some_and(|&k| k > 0);
+    // A point's error names its set and its index there when there are several sets.
+    let in_set = |e: EstimationError| -> EstimationError {
+        let local = |index: usize| {
+            let set = input.set_at(index);
+            (set as usize, index - input.set_of.iter().position(|&k| k == set).unwrap_or(0))
+        };
+        match e {
+            EstimationError::BadCovariance { index, reason } if several => {
+                let (set, index) = local(index);
+                EstimationError::Set { set, source: Box::new(EstimationError::BadCovariance { index, reason }) }
+            }
+            EstimationError::NonFinite { index } if several => {
+                let (set, index) = local(index);
+                EstimationError::Set { set, source: Box::new(EstimationError::NonFinite { index }) }
+            }
+            EstimationError::OutOfRange { index, value } if several => {
+                let (set, index) = local(index);
+                EstimationError::Set { set, source: Box::new(EstimationError::OutOfRange { index, value }) }
+            }
+            e => e,
+        }
+    };
+    let noise = match &input.covariance {
+        Some(c) if params.noise_model == NoiseChoice::Sensor => Some(checked_noise(c, cloud.len()).map_err(in_set)?),
         _ => None,
     };
     let noise = noise.as_deref();
+    let no_views = vec![None; cloud.len()];
+    let viewpoints: &[Option<Vector3<f64>>] = if params.visibility { &input.viewpoints } else { &no_views };
     // With each point's own noise, the schedule follows its typical σ.
     let mut tied = params.clone();
     if let Some(n) = noise {
-        let v = if params.visibility { viewpoint } else { None };
-        tied.noise_sigma_m = [schedule_sigma(cloud, n, v).max(params::MIN_SIGMA_M); 3];
+        tied.noise_sigma_m = [schedule_sigma(cloud, n, viewpoints).max(params::MIN_SIGMA_M); 3];
     }
     let params = &tied.tied_to_noise();
-    validate_cloud(cloud)?;
-    if viewpoint.is_some_and(|v| !v.iter().all(|c| c.is_finite())) {
-        return Err(EstimationError::BadViewpoint);
+    validate_cloud(cloud).map_err(in_set)?;
+    for (k, v) in input.viewpoints.iter().enumerate() {
+        if v.is_some_and(|v| !v.iter().all(|c| c.is_finite())) {
+            return Err(match several {
+                true => EstimationError::Set {
+                    set: input.set_at(k) as usize,
+                    source: Box::new(EstimationError::BadViewpoint),
+                },
+                false => EstimationError::BadViewpoint,
+            });
+        }
     }
     let model_m = model.shape.extent_radius();
     let spread_m = cloud_radius(cloud);
     if spread_m > MAX_CLOUD_TO_MODEL * model_m {
         return Err(EstimationError::TooWide { spread_m, model_m });
     }
-    let kept_points = reduce_cloud_indices(cloud, params.max_points);
+    // The search weighs the first k₀ measurements, the final weighting all (`search_points`).
+    let reduced = reduce_cloud_indices(cloud, params.max_points);
+    let used = search_count(reduced.len(), params.search_points);
+    let kept_points = grouped_by_set(reduced, used, input);
     let points: Vec<Vector3<f64>> = kept_points.iter().map(|&i| cloud[i]).collect();
     let points_noise: Option<Vec<PointNoise>> = noise.map(|n| kept_points.iter().map(|&i| n[i]).collect());
-    let view = if params.visibility { viewpoint } else { None };
+    let points_views: Vec<Option<Vector3<f64>>> = kept_points.iter().map(|&i| viewpoints[i]).collect();
+    let view = points_views.first().copied().flatten();
     let model_of = |k: usize| {
         MeasurementModel::new(model, &points[..k], view, params.noise_sigma_m, params.inlier_fraction)
+            .with_viewpoints(&points_views[..k])
             .with_cap(params.outlier_cap_sigma)
             .with_point_noise(points_noise.as_deref().map(|n| &n[..k]))
     };
-    // The search weighs the first k₀ measurements, the final weighting all (`search_points`).
-    let used = search_count(points.len(), params.search_points);
     let mm = model_of(used);
     let m = params.particles_per_neighbourhood;
     // The cover of the δ-neighbourhoods of `centres`, each neighbourhood's draws weighed in
@@ -637,13 +812,39 @@ fn run_with(
     let mut stats = Vec::with_capacity(params.iterations);
     let lever = model.shape.bounding_radius();
     // Schedule positions of the two radii: the cover of iteration n samples δ(level) and weighs
-    // at T(δ(level + 1)); the orientation radius may lag behind the position radius.
+    // at T(δ(level + 1)); the orientation radius may lag behind the position radius. Both stop
+    // at the terminal radius (level N).
     let (mut level_pos, mut level_rot) = (0, 0);
+    let last = params.iterations;
+    // The iterations to run, and the index of the first one's random streams.
+    let (mut rounds, mut first_stream, mut refining) = (params.iterations, 1, false);
+    if let Some(prior) = prior {
+        // Adding a view (see the module docs): the prior's final particles, an even cover of the
+        // region holding its posterior, weighed by the fused likelihood at T = 1, are resampled
+        // into the first centres; the search continues at the terminal position radius and at
+        // the prior's last orientation radius, shrinking that one as the schedule would.
+        let poses: Vec<Pose> = prior.particles.iter().map(|p| p.pose).collect();
+        let us: Vec<f64> =
+            poses.par_chunks(64).flat_map_iter(|c| mm.potentials_within(c, &mut Scratch::default(), 0.0)).collect();
+        let k = poses.len().min(params.max_neighbourhoods);
+        centres = prune(&normalised_weights(&us, 1.0), k, &mut prune_rng).into_iter().map(|i| poses[i]).collect();
+        // Position: from a radius of three times the prior's spread, annealed to the end as the
+        // schedule would (a basin the prior's cover left a few σ away is found again);
+        // orientation: the prior's last radius, held.
+        let w: Vec<f64> = prior.particles.iter().map(|p| p.weight).collect();
+        let pos: Vec<Vector3<f64>> = poses.iter().map(|p| p.translation.vector).collect();
+        let spread_m = crate::math::weighted_pca(&pos, &w).std[0];
+        level_pos = params.position_level(3.0 * spread_m);
+        level_rot = prior.iterations.last().map_or(last, |s| params.rotation_level(s.delta_rot_deg.to_radians()));
+        rounds = REFINE_ITERATIONS.max(last - level_pos);
+        first_stream = last + 2;
+        refining = true;
+    }
     // Each iteration's best draws of distinct basins: the starts of the mode search before the
     // final cover.
     let mut iteration_bests: Vec<Pose> = Vec::with_capacity(params.iterations);
-    let at = |lp: usize, lr: usize| Delta { pos: params.delta(lp).pos, rot: params.delta(lr).rot };
-    for n in 1..=params.iterations {
+    let at = |lp: usize, lr: usize| Delta { pos: params.delta(lp.min(last)).pos, rot: params.delta(lr.min(last)).rot };
+    for n in 1..=rounds {
         let t_iter = std::time::Instant::now();
         let d_prev = at(level_pos, level_rot);
         let d_n = at(level_pos + 1, level_rot + 1);
@@ -665,7 +866,7 @@ fn run_with(
         // A capped potential resolves no farther than the neighbourhoods it weighs: the cap
         // grows to the iteration's position radius (see `MeasurementModel::widen_cap`).
         let mm_n = mm.widen_cap(d_prev.pos);
-        let (particles, potentials) = cover_and_weigh(&mm_n, &centres, d_prev, n, tolerance);
+        let (particles, potentials) = cover_and_weigh(&mm_n, &centres, d_prev, first_stream + n - 1, tolerance);
         if ctl.cancelled() {
             return Err(EstimationError::Cancelled);
         }
@@ -702,14 +903,14 @@ fn run_with(
             wall_ms: t_iter.elapsed().as_secs_f64() * 1e3,
         });
         centres = kept_poses;
-        level_pos += 1;
-        if !hold {
-            level_rot += 1;
+        level_pos = (level_pos + 1).min(last);
+        if !hold && !refining {
+            level_rot = (level_rot + 1).min(last);
         }
         if ctl.cancelled() {
             return Err(EstimationError::Cancelled);
         }
-        progress(n, params.iterations);
+        progress(n, rounds);
     }
     let final_model = model_of(points.len());
     // The modes reached by descent, for the report (`Estimate::modes`).
@@ -744,7 +945,7 @@ fn run_with(
             )
             .take(params.global_starts)
             .collect();
-        let modes = descend_all(&final_model, model, &points, view, &starts);
+        let modes = descend_all(&final_model, &starts);
         let kept: Vec<Pose> = modes.iter().filter(|m| m.1 <= us[ib] + MODE_POTENTIAL_RANGE).map(|m| m.0).collect();
         reached.extend(modes.iter().map(|m| m.0));
         centres.extend(super::refine::distinct_poses(&kept, 1e-3, 1f64.to_radians()));
@@ -757,7 +958,7 @@ fn run_with(
         // last centres, so that the final cover holds every basin the search visited, weighed at
         // T = 1.
         let starts = super::refine::distinct_poses(&iteration_bests, 0.005, 5f64.to_radians());
-        let modes = descend_all(&final_model, model, &points, view, &starts);
+        let modes = descend_all(&final_model, &starts);
         // Only modes that can carry weight at T = 1: within 2·ln(1000) of the best potential
         // (a likelihood ratio above 1/1000).
         let u_best = modes.iter().map(|m| m.1).fold(f64::INFINITY, f64::min);
@@ -778,7 +979,7 @@ fn run_with(
         let starts = super::refine::distinct_starts(&final_poses, &potentials, POLISH_STARTS);
         let polished: Vec<(Pose, f64)> = starts
             .par_iter()
-            .map(|&i| super::refine::refine_mode(&final_model, model, &points, view, &final_poses[i], potentials[i]))
+            .map(|&i| super::refine::refine_mode(&final_model, &final_poses[i], potentials[i]))
             .collect();
         if let Some(&(x, u)) = polished.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
             if u <= potentials[best] {
@@ -792,12 +993,17 @@ fn run_with(
     // of the modes reached before; the best, when it improves on the heaviest particle there,
     // takes its place (with its potential on the used points).
     let mut polished_best = None;
-    let evidence_idx =
-        if params.polish_all_points { reduce_cloud_indices(cloud, params::EVIDENCE_POINTS) } else { Vec::new() };
+    let evidence_idx = if params.polish_all_points {
+        grouped_by_set(reduce_cloud_indices(cloud, params::EVIDENCE_POINTS), 0, input)
+    } else {
+        Vec::new()
+    };
     let evidence_points: Vec<Vector3<f64>> = evidence_idx.iter().map(|&i| cloud[i]).collect();
     let evidence_noise: Option<Vec<PointNoise>> = noise.map(|n| evidence_idx.iter().map(|&i| n[i]).collect());
+    let evidence_views: Vec<Option<Vector3<f64>>> = evidence_idx.iter().map(|&i| viewpoints[i]).collect();
     let all = params.polish_all_points.then(|| {
         MeasurementModel::new(model, &evidence_points, view, params.noise_sigma_m, params.inlier_fraction)
+            .with_viewpoints(&evidence_views)
             .with_cap(params.evidence_cap())
             .with_point_noise(evidence_noise.as_deref())
     });
@@ -815,10 +1021,8 @@ fn run_with(
             .collect();
         starts.extend(reached.iter().take(POLISH_STARTS).map(|m| m.pose));
         let starts = super::refine::distinct_poses(&starts, 1e-3, 1f64.to_radians());
-        let polished: Vec<Mode> = descend_all(all, model, &evidence_points, view, &starts)
-            .into_iter()
-            .map(|(pose, potential)| Mode { pose, potential })
-            .collect();
+        let polished: Vec<Mode> =
+            descend_all(all, &starts).into_iter().map(|(pose, potential)| Mode { pose, potential }).collect();
         let u_best = all.potential(&final_poses[best], &mut Scratch::default());
         if let Some(m) = polished.iter().min_by(|a, b| a.potential.total_cmp(&b.potential)) {
             if m.potential < u_best {

@@ -240,6 +240,26 @@ impl ScalingSeriesParams {
         p
     }
 
+    /// The schedule level whose orientation radius is closest to `rot` (radians), in [0, N].
+    pub(super) fn rotation_level(&self, rot: f64) -> usize {
+        self.level(rot, self.initial_radius_deg.to_radians(), self.final_radius_deg.to_radians())
+    }
+
+    /// The schedule level whose position radius is closest to `pos` (m), in [0, N].
+    pub(super) fn position_level(&self, pos: f64) -> usize {
+        self.level(pos, self.initial_radius_m, self.final_radius_m)
+    }
+
+    /// The level n in [0, N] where r₀·(r₁/r₀)^(n/N) is closest to `r` (logarithmically).
+    fn level(&self, r: f64, r0: f64, r1: f64) -> usize {
+        let level = self.iterations as f64 * (r / r0).ln() / (r1 / r0).ln();
+        if level.is_finite() {
+            (level.round().max(0.0) as usize).min(self.iterations)
+        } else {
+            self.iterations
+        }
+    }
+
     pub(super) fn delta(&self, n: usize) -> Delta {
         let s = n as f64 / self.iterations as f64;
         let d0 = Delta { pos: self.initial_radius_m, rot: self.initial_radius_deg.to_radians() };
