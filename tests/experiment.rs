@@ -93,7 +93,7 @@ fn perfect_data_grasps_succeed_and_the_oracle_is_the_ceiling() {
     eprintln!("{}", posegrasp::experiment::summary::table(&s));
     assert!(rate(Strategy::Distribution) >= 0.95, "distribution {}", rate(Strategy::Distribution));
     assert!(rate(Strategy::IcpPointToPoint) >= 0.95, "ICP point-to-point {}", rate(Strategy::IcpPointToPoint));
-    for st in Strategy::ALL {
+    for st in Strategy::ONE_VIEW {
         assert!(rate(Strategy::Oracle) >= rate(st), "oracle {} < {} {}", rate(Strategy::Oracle), st.name(), rate(st));
     }
     // The true pose varied: every trial has its own.
@@ -232,7 +232,7 @@ fn slices_merged_equal_one_parallel_run_bit_for_bit() {
     // Paths were planned and checked against the true object.
     assert!(summary["paths"][0]["planned"].as_u64().unwrap() >= 4, "{}", summary["paths"]);
     let csv = std::fs::read_to_string(whole.join("trials.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 6 * Strategy::ALL.len());
+    assert_eq!(csv.lines().count(), 1 + 6 * Strategy::ONE_VIEW.len());
     // A missing slice is refused, naming the missing trials; `--partial` summarises what is there.
     let out = exe()
         .args(["experiment", "merge"])
@@ -434,4 +434,37 @@ fn run_writes_the_stage_plots_as_figures_for_papers_with_their_labels_as_text() 
     assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("--dpi applies to --format png"));
     assert!(!bad.exists(), "refused before anything ran");
     let _ = std::fs::remove_dir_all(&d);
+}
+
+/// With `views`, the two-view strategies run: the next best view taken exactly when the verdict
+/// says observe_again (the control likewise), ICP on two clouds whenever a usable view exists,
+/// and the summary compares the next best view with one view, its control and two-view ICP.
+#[test]
+fn the_two_view_strategies_take_a_view_when_the_verdict_asks_for_one() {
+    let sc = scene("box_front.toml");
+    let params = ExperimentParams { trials: 6, planning: false, icp_points: vec![], views: true, ..Default::default() };
+    let records: Vec<_> = run_trials(&sc, &params, 0..6, true, None, &|_| {}).into_iter().map(|r| r.0).collect();
+    let s = posegrasp::experiment::summary::summarise("box_front", sc.file.seed, "box", &params, &records);
+    assert!(s.failed_trials.is_empty(), "{:?}", s.failed_trials);
+    assert_eq!(s.strategies.len(), Strategy::ALL.len());
+    for r in &records {
+        let o = |st: Strategy| r.strategies.iter().find(|o| o.strategy == st).expect("ran");
+        let asked = r.decision == Some(posegrasp::analysis::Decision::ObserveAgain);
+        for st in [Strategy::DistributionNbv, Strategy::DistributionRandomView] {
+            assert_eq!(o(st).views, asked as usize, "trial {} {}", r.index, st.name());
+            if !asked {
+                assert_eq!(o(st).success, o(Strategy::Distribution).success);
+            }
+        }
+        assert_eq!(o(Strategy::IcpTwoViews).views, 1);
+    }
+    let pairs: Vec<(Strategy, Strategy)> = s.comparisons.iter().map(|c| (c.better, c.than)).collect();
+    for than in [Strategy::Distribution, Strategy::DistributionRandomView, Strategy::IcpTwoViews] {
+        assert!(pairs.contains(&(Strategy::DistributionNbv, than)), "{pairs:?}");
+    }
+    let nbv = s.strategies.iter().find(|x| x.strategy == Strategy::DistributionNbv).unwrap();
+    assert_eq!(
+        nbv.extra_views,
+        records.iter().filter(|r| r.decision == Some(posegrasp::analysis::Decision::ObserveAgain)).count()
+    );
 }

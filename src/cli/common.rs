@@ -86,16 +86,29 @@ pub(crate) fn run_state(
     sc: &Scene,
     backend: Option<posegrasp::render::Backend>,
 ) -> Result<(pipeline::RunState, pipeline::RunReport)> {
+    run_state_with_views(sc, backend, 0).map(|(s, r, _)| (s, r))
+}
+
+/// [`run_state`] with the `--views` policy: up to `views` next best views taken while the
+/// verdict says "observe again" ([`pipeline::RunState::observe_until_confident`]), each round
+/// returned.
+pub(crate) fn run_state_with_views(
+    sc: &Scene,
+    backend: Option<posegrasp::render::Backend>,
+    views: usize,
+) -> Result<(pipeline::RunState, pipeline::RunReport, Vec<pipeline::ViewRound>)> {
     let captures = if pipeline::images::needs_captures(sc) {
         Some(posegrasp::render::views::RenderedCaptures::shared(&render_context(sc, backend)?))
     } else {
         None
     };
     let (pb, ctl) = stage_progress(sc);
-    let state = pipeline::run_scene_state(sc, &ctl, captures)?;
+    let mut state = pipeline::RunState::new(sc.clone());
+    state.captures = captures;
+    let rounds = state.observe_until_confident(views, &ctl)?;
     pb.finish_and_clear();
     let report = state.report().context("the run left a stage uncomputed")?;
-    Ok((state, report))
+    Ok((state, report, rounds))
 }
 
 /// An offscreen context on the backend asked for, else the scene's, else `WGPU_BACKEND`'s.

@@ -62,6 +62,11 @@ pub(crate) struct ExperimentRun {
     /// Skip the reach planning (and the path checks).
     #[arg(long)]
     pub(crate) no_planning: bool,
+    /// Also run the strategies that take a second view: distribution_nbv (the next best view
+    /// when the verdict is observe_again), distribution_random_view (its control) and
+    /// icp_two_views (experiment.views).
+    #[arg(long)]
+    pub(crate) views: bool,
     /// Roots searched for the robot's and hand's `package://name/…` meshes, before the scene's
     /// `robot.package_path` (repeatable).
     #[arg(long = "package-path")]
@@ -114,6 +119,9 @@ pub(crate) fn run(cli: ExperimentCli) -> Result<()> {
     }
     if a.no_planning {
         params.planning = false;
+    }
+    if a.views {
+        params.views = true;
     }
     if !exp_sets.is_empty() {
         let mut v = toml::Table::new();

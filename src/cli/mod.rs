@@ -11,6 +11,7 @@ mod experiment;
 mod grasp;
 mod gui;
 mod heldout;
+mod nbv;
 mod render;
 mod robot;
 mod run;
@@ -56,6 +57,9 @@ pub(crate) enum Command {
     /// published meshes, depth, stereo and tactile clouds, 0–20 % false matches): search misses,
     /// errors and verdicts against each case's truth, into --out (cases.csv, summary.json).
     Heldout(heldout::HeldoutCli),
+    /// Score candidate views by how much each is expected to raise the best grasp's success
+    /// (the next best view when the verdict is "observe again"), best first, into --out (JSON).
+    Nbv(nbv::NbvArgs),
     /// Perceive a stereo pair (paper §5.1): segment the object, match features along epipolar
     /// lines, triangulate; writes the cloud (PLY, XYZ by extension) for `posegrasp estimate`.
     Stereo(stereo::StereoArgs),
@@ -75,6 +79,7 @@ impl Command {
             Command::Grasp(a) => grasp::run(a),
             Command::Experiment(a) => experiment::run(a),
             Command::Heldout(a) => heldout::run(a),
+            Command::Nbv(a) => nbv::run(a),
             Command::Stereo(a) => stereo::run(a),
             Command::Bench(a) => bench::run(a),
         }

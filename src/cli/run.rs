@@ -1,7 +1,7 @@
 //! `posegrasp run SCENE --out DIR`: every stage headless; report.json, particles.csv, cloud.xyz
 //! and the figures into the folder, a summary on the terminal.
 
-use super::common::{apply_sets, load_scene, render_context, run_state, PlotArgs};
+use super::common::{apply_sets, load_scene, render_context, run_state_with_views, PlotArgs};
 use anyhow::{Context, Result};
 use posegrasp::geometry::cloud_io;
 use posegrasp::pipeline;
@@ -35,6 +35,11 @@ pub(crate) struct RunArgs {
     /// scene's `robot.package_path` (repeatable).
     #[arg(long = "package-path")]
     package_path: Vec<PathBuf>,
+    /// Take up to N next best views while the verdict says "observe again": the rig moved to
+    /// the best-scored candidate of `[nbv]`, simulated, added to the estimate; each round is
+    /// written to views.json.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u64).range(0..=20))]
+    views: u64,
 }
 
 /// The standard figure set of a run.
@@ -132,7 +137,17 @@ pub(crate) fn run(a: RunArgs) -> Result<()> {
     apply_sets(&mut sc, &a.set)?;
     let out = &a.out;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
-    let (state, report) = run_state(&sc, a.backend)?;
+    let (state, report, rounds) = run_state_with_views(&sc, a.backend, a.views as usize)?;
+    if a.views > 0 {
+        for (k, r) in rounds.iter().enumerate() {
+            eprintln!("view round {}: verdict {}", k + 1, r.verdict);
+            super::nbv::say(&r.nbv);
+        }
+        if rounds.is_empty() {
+            eprintln!("views: none taken (the verdict did not say observe_again)");
+        }
+        pipeline::write_json(&out.join("views.json"), &rounds)?;
+    }
     let (est, an) = (state.estimate.clone().context("estimate")?, state.analysis.clone().context("analysis")?);
     let images = state.cloud.as_ref().and_then(|c| c.images.clone());
     if let Some(p) = &report.sensor.perception {

@@ -70,6 +70,7 @@ pub mod geometry;
 pub mod grasp;
 pub mod heldout;
 pub mod math;
+pub mod nbv;
 pub mod params;
 pub mod perception;
 pub mod pipeline;

@@ -103,6 +103,13 @@ pub struct StrategyOutcome {
     /// before and after), to replay it in another simulator; `null` when none was feasible.
     #[serde(default)]
     pub replay: Option<crate::grasp::GraspReplay>,
+    /// Views taken beyond the first (the two-view strategies: 1 when they took one).
+    #[serde(default)]
+    pub views: usize,
+    /// The verdict on the distribution the grasp was chosen over (after the extra view, for the
+    /// strategies that took one); `null` for the single-pose strategies.
+    #[serde(default)]
+    pub decision: Option<Decision>,
 }
 
 /// A planned path checked against the true object.
@@ -257,7 +264,7 @@ pub fn run_trial(
     record.icp_sweep = icp_sweep(scene, params, &camera, seed);
     // The filter is told the scene's pixel noise, not the trial's (`--vary noise`).
     let told = base.file.sensor.pixel_noise_px;
-    if let Err(e) = trial_pipeline(scene, &camera, &base_err, told, seed, captures, &mut record) {
+    if let Err(e) = trial_pipeline(scene, &camera, &base_err, told, seed, captures, params.views, &mut record) {
         record.error = Some(e);
         record.strategies.clear();
         record.paths.clear();
@@ -274,6 +281,7 @@ fn trial_pipeline(
     told_pixel_noise_px: f64,
     seed: u64,
     captures: Option<&crate::pipeline::images::Captures>,
+    views: bool,
     record: &mut TrialRecord,
 ) -> Result<(), String> {
     let ctl = Control::default();
@@ -298,10 +306,16 @@ fn trial_pipeline(
         }
         _ => set.clone(),
     };
-    let sets: Vec<MeasurementSet> = c.sets.iter().map(told).collect();
     // A camera's calibration error moves every set it measured.
-    let sets: Vec<MeasurementSet> =
-        if *camera != Pose::identity() { sets.iter().map(|s| s.transformed(camera)).collect() } else { sets };
+    let measured = |set: &MeasurementSet| {
+        let set = told(set);
+        if *camera != Pose::identity() {
+            set.transformed(camera)
+        } else {
+            set
+        }
+    };
+    let sets: Vec<MeasurementSet> = c.sets.iter().map(measured).collect();
     if sets != c.sets {
         let mut report = c.report.clone();
         report.sets = sets.iter().map(MeasurementSet::summary).collect();
@@ -337,41 +351,26 @@ fn trial_pipeline(
     .map_err(|e| crate::report::chain(&e))?;
     let planned = state.planning.as_ref().and_then(|p| (**p).as_ref());
     let ml = est.particles[est.most_likely].pose;
-    for s in Strategy::ALL {
-        let pose = match s {
-            Strategy::Distribution | Strategy::MostLikely => ml,
-            Strategy::IcpPointToPlane => icp_pose(&icps, IcpVariant::PointToPlane),
-            Strategy::IcpPointToPoint => icp_pose(&icps, IcpVariant::PointToPoint),
-            Strategy::Oracle => truth_for_robot,
-        };
-        // The candidate executed, its predicted success and its approach direction.
-        let chosen: Option<(usize, f64, [f64; 3], Pose)> = if s == Strategy::Distribution {
-            let c = match planned.and_then(|p| p.grasp_candidate) {
-                Some(c) => Some(c),
-                None => choose_in_order(&true_field, &grasp, &ranked(&grasp), &f.planning).0,
-            };
-            c.map(|c| {
-                let r = &grasp.candidates[c];
-                (c, r.score, r.candidate.approach, r.candidate.pose)
-            })
-        } else {
-            let gseed = derive_seed(seed, STRATEGY_SEED, s as u64);
-            let ties = derive_seed(gseed, 1, 0);
-            first_single_pose_grasp(
-                &scene.grasp_setup,
-                model,
-                &pose,
-                &f.grasp,
-                gseed,
-                |i| derive_seed(ties, i as u64, 0),
-                |c| check_approach(&true_field, c, &f.planning).is_ok(),
-            )
-            .map_err(|e| format!("{}: {e:?}", s.name()))?
-            .map(|(k, r)| (k, r.score, r.candidate.approach, r.candidate.pose))
-        };
-        // The distribution's pose error is its mean's.
-        let planned_on = if s == Strategy::Distribution { an.mean } else { pose };
-        let (ep, er) = pose_error(&planned_on, &truth, &model.symmetry);
+    // A grasp chosen by `s` on a single pose (the first of its candidates with a feasible
+    // approach at the true object).
+    let single_pose = |s: Strategy, pose: &Pose| -> Result<Option<Chosen>, String> {
+        let gseed = derive_seed(seed, STRATEGY_SEED, s as u64);
+        let ties = derive_seed(gseed, 1, 0);
+        Ok(first_single_pose_grasp(
+            &scene.grasp_setup,
+            model,
+            pose,
+            &f.grasp,
+            gseed,
+            |i| derive_seed(ties, i as u64, 0),
+            |c| check_approach(&true_field, c, &f.planning).is_ok(),
+        )
+        .map_err(|e| format!("{}: {e:?}", s.name()))?
+        .map(|(k, r)| (k, r.score, r.candidate.approach, r.candidate.pose)))
+    };
+    // The chosen grasp closed on the true pose; `planned_on` is the pose the strategy planned on.
+    let execute = |s: Strategy, chosen: Option<Chosen>, planned_on: &Pose| -> Result<StrategyOutcome, String> {
+        let (ep, er) = pose_error(planned_on, &truth, &model.symmetry);
         let mut out = StrategyOutcome {
             strategy: s,
             candidate: chosen.map(|c| c.0),
@@ -382,6 +381,8 @@ fn trial_pipeline(
             position_error_m: ep,
             rotation_error_deg: er.to_degrees(),
             replay: None,
+            views: 0,
+            decision: None,
         };
         if let Some((_, _, _, hand)) = chosen {
             let palm = base_err * hand;
@@ -391,6 +392,91 @@ fn trial_pipeline(
             out.success = o.success;
             out.reason = o.reason;
         }
+        Ok(out)
+    };
+    // The grasp over a distribution's ranking: the first in rank order with a feasible approach.
+    let over = |grasp: &crate::grasp::GraspReport| -> Option<Chosen> {
+        choose_in_order(&true_field, grasp, &ranked(grasp), &f.planning).0.map(|c| {
+            let r = &grasp.candidates[c];
+            (c, r.score, r.candidate.approach, r.candidate.pose)
+        })
+    };
+    for s in Strategy::ONE_VIEW {
+        let pose = match s {
+            Strategy::IcpPointToPlane => icp_pose(&icps, IcpVariant::PointToPlane),
+            Strategy::IcpPointToPoint => icp_pose(&icps, IcpVariant::PointToPoint),
+            Strategy::Oracle => truth_for_robot,
+            _ => ml,
+        };
+        let chosen = if s == Strategy::Distribution {
+            match planned.and_then(|p| p.grasp_candidate) {
+                Some(c) => {
+                    let r = &grasp.candidates[c];
+                    Some((c, r.score, r.candidate.approach, r.candidate.pose))
+                }
+                None => over(&grasp),
+            }
+        } else {
+            single_pose(s, &pose)?
+        };
+        // The distribution's pose error is its mean's.
+        let planned_on = if s == Strategy::Distribution { an.mean } else { pose };
+        let mut out = execute(s, chosen, &planned_on)?;
+        if s == Strategy::Distribution {
+            out.decision = Some(an.verdict.decision);
+        }
+        record.strategies.push(out);
+    }
+    if views {
+        // The candidates scored once for the first view's distribution: the best for
+        // `distribution_nbv` and `icp_two_views`, one drawn among the usable for the control.
+        let nbv = state.next_best_views().map_err(|e| crate::report::chain(&e))?;
+        let best = nbv.best.map(|b| nbv.views[b].clone());
+        let usable: Vec<&crate::nbv::ScoredView> = nbv.views.iter().filter(|v| v.usable).collect();
+        let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, STRATEGY_SEED, 100));
+        let random = (!usable.is_empty()).then(|| usable[rng.random_range(0..usable.len())].clone());
+        let spec = |v: &crate::nbv::ScoredView| crate::scene::ViewSpec {
+            position: Some(v.position),
+            look_at: Some(v.look_at),
+            ..Default::default()
+        };
+        let first = record.strategies.iter().find(|o| o.strategy == Strategy::Distribution).cloned();
+        for (s, view) in [(Strategy::DistributionNbv, &best), (Strategy::DistributionRandomView, &random)] {
+            let out = match view {
+                Some(v) if an.verdict.decision == Decision::ObserveAgain => {
+                    let mut two = state.clone();
+                    two.add_view_measured(spec(v), &ctl, &measured).map_err(|e| crate::report::chain(&e))?;
+                    two.run_until(Stage::Analysis, &ctl).map_err(|e| crate::report::chain(&e))?;
+                    two.run_until(Stage::Grasp, &ctl).map_err(|e| crate::report::chain(&e))?;
+                    let (an2, grasp2) = (two.analysis.clone().expect("run"), two.grasp.clone().expect("run"));
+                    let mut out = execute(s, over(&grasp2), &an2.mean)?;
+                    out.views = 1;
+                    out.decision = Some(an2.verdict.decision);
+                    out
+                }
+                // No view asked for (or none usable): the first view's grasp.
+                _ => match &first {
+                    Some(o) => StrategyOutcome { strategy: s, ..o.clone() },
+                    None => execute(s, None, &an.mean)?,
+                },
+            };
+            record.strategies.push(out);
+        }
+        // ICP on both clouds, the second from the best view (whatever the verdict).
+        let mut cloud: Vec<Vector3<f64>> = state.cloud.as_ref().expect("computed").points().to_vec();
+        let mut taken = 0;
+        if let Some(v) = &best {
+            let k = scene.views.len() + 1;
+            let view = crate::scene::resolve_view(&scene.file, k - 1, &spec(v), &scene.dir, model, &truth)
+                .map_err(|e| e.to_string())?;
+            let (set, _) = crate::pipeline::acquire_view(scene, k, &view).map_err(|e| crate::report::chain(&e))?;
+            cloud.extend(measured(&set).points);
+            taken = 1;
+        }
+        let init = crate::estimation::icp::barycentre_guess(&cloud);
+        let r = icp(&cloud, model, &init, IcpVariant::PointToPlane, &f.icp).map_err(|e| e.to_string())?;
+        let mut out = execute(Strategy::IcpTwoViews, single_pose(Strategy::IcpTwoViews, &r.pose)?, &r.pose)?;
+        out.views = taken;
         record.strategies.push(out);
     }
     if let Some(p) = planned {
@@ -399,6 +485,9 @@ fn trial_pipeline(
     }
     Ok(())
 }
+
+/// A chosen grasp: its candidate index, predicted success, approach direction and palm pose.
+type Chosen = (usize, f64, [f64; 3], Pose);
 
 fn icp_pose(icps: &[crate::pipeline::IcpReport], v: IcpVariant) -> Pose {
     icps.iter().find(|r| r.result.variant == v).map(|r| r.result.pose).expect("both variants run")

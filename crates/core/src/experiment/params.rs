@@ -63,16 +63,42 @@ pub enum Strategy {
     IcpPointToPoint,
     /// The true pose (the ceiling).
     Oracle,
+    /// `distribution`, but when the verdict is "observe again" the best-scored next view is
+    /// taken first (the rig moved, simulated at the truth), the distribution refined, the grasps
+    /// re-ranked.
+    DistributionNbv,
+    /// The control of `distribution_nbv`: a view drawn at random from the same scored candidates
+    /// (among the usable ones) instead of the best.
+    DistributionRandomView,
+    /// Point-to-plane ICP on both clouds: the first view and `distribution_nbv`'s best view
+    /// (taken whatever the verdict), the fair single-estimate peer.
+    IcpTwoViews,
 }
 
 impl Strategy {
-    pub const ALL: [Strategy; 5] = [
+    pub const ALL: [Strategy; 8] = [
+        Strategy::Distribution,
+        Strategy::MostLikely,
+        Strategy::IcpPointToPlane,
+        Strategy::IcpPointToPoint,
+        Strategy::Oracle,
+        Strategy::DistributionNbv,
+        Strategy::DistributionRandomView,
+        Strategy::IcpTwoViews,
+    ];
+
+    /// The strategies of one view (every trial runs them).
+    pub const ONE_VIEW: [Strategy; 5] = [
         Strategy::Distribution,
         Strategy::MostLikely,
         Strategy::IcpPointToPlane,
         Strategy::IcpPointToPoint,
         Strategy::Oracle,
     ];
+
+    /// The strategies that take a second view (with `experiment.views`).
+    pub const TWO_VIEWS: [Strategy; 3] =
+        [Strategy::DistributionNbv, Strategy::DistributionRandomView, Strategy::IcpTwoViews];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -81,6 +107,9 @@ impl Strategy {
             Strategy::IcpPointToPlane => "icp_point_to_plane",
             Strategy::IcpPointToPoint => "icp_point_to_point",
             Strategy::Oracle => "oracle",
+            Strategy::DistributionNbv => "distribution_nbv",
+            Strategy::DistributionRandomView => "distribution_random_view",
+            Strategy::IcpTwoViews => "icp_two_views",
         }
     }
 }
@@ -115,6 +144,9 @@ pub struct ExperimentParams {
     pub icp_failure_deg: f64,
     /// Plan the reach (T-RRT and RRT-Connect) and check both paths against the true object.
     pub planning: bool,
+    /// Also run the strategies that take a second view (`distribution_nbv`,
+    /// `distribution_random_view`, `icp_two_views`; the scene's `[nbv]` candidates).
+    pub views: bool,
 }
 
 impl Default for ExperimentParams {
@@ -133,6 +165,7 @@ impl Default for ExperimentParams {
             icp_failure_m: 0.01,
             icp_failure_deg: 10.0,
             planning: true,
+            views: false,
         }
     }
 }

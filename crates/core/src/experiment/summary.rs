@@ -78,6 +78,13 @@ pub struct StrategySummary {
     pub mean_predicted: f64,
     /// Failures by kind (the closing simulation's reasons, numbers removed).
     pub failures: BTreeMap<String, usize>,
+    /// Views taken beyond the first, over all trials.
+    #[serde(default)]
+    pub extra_views: usize,
+    /// The verdicts on the distributions the grasps were chosen over (after the extra view for
+    /// the two-view strategies), by decision; empty for the single-pose strategies.
+    #[serde(default)]
+    pub decisions: BTreeMap<String, usize>,
 }
 
 /// Success of each strategy among the trials with one verdict.
@@ -193,8 +200,15 @@ pub fn summarise(
     let ok: Vec<&TrialRecord> = records.iter().filter(|r| r.error.is_none()).collect();
     let failed_trials = records.iter().filter_map(|r| r.error.clone().map(|e| (r.index, e))).collect();
     let outcome = |r: &TrialRecord, s: Strategy| r.strategies.iter().find(|o| o.strategy == s).map(|o| o.success);
-    let strategies = Strategy::ALL
+    // The strategies the trials ran (the two-view ones with `experiment.views`).
+    let ran: Vec<Strategy> = Strategy::ALL
         .into_iter()
+        .filter(|s| ok.iter().any(|r| r.strategies.iter().any(|o| o.strategy == *s)))
+        .collect();
+    let ran = if ran.is_empty() { Strategy::ONE_VIEW.to_vec() } else { ran };
+    let strategies = ran
+        .iter()
+        .copied()
         .map(|s| {
             let outs: Vec<_> = ok.iter().filter_map(|r| r.strategies.iter().find(|o| o.strategy == s)).collect();
             let mut failures = BTreeMap::new();
@@ -204,11 +218,17 @@ pub fn summarise(
             }
             let mean_predicted =
                 if outs.is_empty() { 0.0 } else { outs.iter().map(|o| o.predicted).sum::<f64>() / outs.len() as f64 };
+            let mut decisions = BTreeMap::new();
+            for d in outs.iter().filter_map(|o| o.decision) {
+                *decisions.entry(d.as_str().to_string()).or_insert(0) += 1;
+            }
             StrategySummary {
                 strategy: s,
                 success: Rate::new(outs.iter().filter(|o| o.success).count(), outs.len()),
                 mean_predicted,
                 failures,
+                extra_views: outs.iter().map(|o| o.views).sum(),
+                decisions,
             }
         })
         .collect::<Vec<_>>();
@@ -220,8 +240,9 @@ pub fn summarise(
         .into_iter()
         .map(|d| {
             let these: Vec<&&TrialRecord> = ok.iter().filter(|r| r.decision == Some(d)).collect();
-            let strategies = Strategy::ALL
-                .into_iter()
+            let strategies = ran
+                .iter()
+                .copied()
                 .map(|s| {
                     let o: Vec<bool> = these.iter().filter_map(|r| outcome(r, s)).collect();
                     (s.name().to_string(), Rate::new(o.iter().filter(|&&b| b).count(), o.len()))
@@ -239,8 +260,8 @@ pub fn summarise(
                 _ => {}
             }
         }
-        let ra = &strategies[a as usize].success;
-        let rb = &strategies[b as usize].success;
+        let rate = |s: Strategy| strategies.iter().find(|x| x.strategy == s).map(|x| x.success.clone());
+        let (ra, rb) = (rate(a).unwrap_or_else(|| Rate::new(0, 0)), rate(b).unwrap_or_else(|| Rate::new(0, 0)));
         Comparison {
             better: a,
             than: b,
@@ -251,10 +272,19 @@ pub fn summarise(
             intervals_disjoint: ra.ci95[0] > rb.ci95[1] || rb.ci95[0] > ra.ci95[1],
         }
     };
-    let comparisons = [Strategy::MostLikely, Strategy::IcpPointToPlane, Strategy::IcpPointToPoint]
-        .into_iter()
-        .map(|s| compare(Strategy::Distribution, s))
-        .collect();
+    let mut pairs: Vec<(Strategy, Strategy)> =
+        [Strategy::MostLikely, Strategy::IcpPointToPlane, Strategy::IcpPointToPoint]
+            .into_iter()
+            .map(|s| (Strategy::Distribution, s))
+            .collect();
+    if ran.contains(&Strategy::DistributionNbv) {
+        // The next best view against one view, its random control and ICP on the same two views.
+        pairs.extend(
+            [Strategy::Distribution, Strategy::DistributionRandomView, Strategy::IcpTwoViews]
+                .map(|s| (Strategy::DistributionNbv, s)),
+        );
+    }
+    let comparisons = pairs.into_iter().map(|(a, b)| compare(a, b)).collect();
     let calibration = LEVELS
         .iter()
         .map(|&level| {
@@ -321,11 +351,11 @@ pub fn table(s: &Summary) -> String {
     let pct = |r: &Rate| format!("{:5.1} % [{:4.1}, {:5.1}]", 100.0 * r.rate, 100.0 * r.ci95[0], 100.0 * r.ci95[1]);
     let _ =
         writeln!(t, "{}: {} trials ({} failed before a grasp was chosen)", s.scene, s.trials, s.failed_trials.len());
-    let _ = writeln!(t, "{:<20} {:>9}  {:<26} {:>10}", "strategy", "success", "rate [95 % Wilson]", "predicted");
+    let _ = writeln!(t, "{:<24} {:>9}  {:<26} {:>10}", "strategy", "success", "rate [95 % Wilson]", "predicted");
     for st in &s.strategies {
         let _ = writeln!(
             t,
-            "{:<20} {:>4}/{:<4}  {:<26} {:>9.1} %",
+            "{:<24} {:>4}/{:<4}  {:<26} {:>9.1} %",
             st.strategy.name(),
             st.success.successes,
             st.success.trials,

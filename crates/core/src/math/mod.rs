@@ -239,6 +239,8 @@ pub mod stage_seed {
     pub const FILTER: u64 = 3;
     pub const GRASP: u64 = 5;
     pub const PLANNING: u64 = 6;
+    /// The next best view's surface samples (`nbv`).
+    pub const NBV: u64 = 7;
 }
 
 /// SplitMix64 finaliser: derives independent, reproducible seeds for parallel tasks, so results

@@ -135,7 +135,7 @@ pub struct Section {
 
 /// Every section of the scene file and the stages its edit invalidates: the one table the stage
 /// graph, the workbench's panel (in this order) and the generated scene-format page read.
-pub const SECTIONS: [Section; 15] = {
+pub const SECTIONS: [Section; 16] = {
     const fn s(key: &'static str, title: Option<&'static str>, first: Option<Stage>, rebuild: Rebuild) -> Section {
         Section { key, title, first_stage: first, rebuild }
     }
@@ -155,6 +155,7 @@ pub const SECTIONS: [Section; 15] = {
         s("hand", Some("Hand"), Some(Stage::Grasp), GraspSetup),
         s("grasp", Some("Grasp ranking"), Some(Stage::Grasp), Parameters),
         s("planning", Some("Planning"), Some(Stage::Planning), Parameters),
+        s("nbv", Some("Next best view"), None, Parameters),
         s("render", None, None, Parameters),
     ]
 };
@@ -162,6 +163,15 @@ pub const SECTIONS: [Section; 15] = {
 /// The entry of [`SECTIONS`] for `key`.
 pub fn section(key: &str) -> Option<&'static Section> {
     SECTIONS.iter().find(|s| s.key == key)
+}
+
+/// One round of [`RunState::observe_until_confident`]: the verdict that asked for a view, the
+/// views scored, and the one taken (none when no candidate was usable).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ViewRound {
+    pub verdict: crate::analysis::Decision,
+    pub nbv: crate::nbv::NbvReport,
+    pub taken: Option<crate::nbv::ScoredView>,
 }
 
 /// The cloud stage's artifact.
@@ -288,6 +298,17 @@ impl RunState {
     /// with every set from its own particles ([`refine_with_sets`]) instead of starting again;
     /// the stages after the estimate are invalidated. The cloud must be computed.
     pub fn add_view(&mut self, spec: crate::scene::ViewSpec, ctl: &Control) -> Result<(), PipelineError> {
+        self.add_view_measured(spec, ctl, &|s: &MeasurementSet| s.clone())
+    }
+
+    /// [`Self::add_view`] with the acquired set passed through `measured` first (an
+    /// experiment's camera error and told noise).
+    pub fn add_view_measured(
+        &mut self,
+        spec: crate::scene::ViewSpec,
+        ctl: &Control,
+        measured: &dyn Fn(&MeasurementSet) -> MeasurementSet,
+    ) -> Result<(), PipelineError> {
         let cloud =
             self.cloud.clone().ok_or(PipelineError::MissingInput { stage: Stage::Cloud, input: Stage::Cloud })?;
         let scene = self.scene.clone();
@@ -296,6 +317,7 @@ impl RunState {
             .map_err(PipelineError::param(Stage::Cloud))?;
         let t = Instant::now();
         let (set, outlier) = super::acquire_view(&scene, k + 1, &view)?;
+        let set = measured(&set);
         let mut next = (*scene).clone();
         next.file.views.push(spec);
         next.views.push(view);
@@ -318,6 +340,51 @@ impl RunState {
             self.executions[Stage::Estimation.index()] += 1;
         }
         Ok(())
+    }
+
+    /// The candidate views scored for today's distribution and grasps ([`crate::nbv`]); the
+    /// estimate, its analysis and the grasps must be computed.
+    pub fn next_best_views(&self) -> Result<crate::nbv::NbvReport, PipelineError> {
+        let need = |input| PipelineError::MissingInput { stage: Stage::Grasp, input };
+        let est = self.estimate.as_ref().ok_or(need(Stage::Estimation))?;
+        let an = self.analysis.as_ref().ok_or(need(Stage::Analysis))?;
+        let grasp = self.grasp.as_ref().ok_or(need(Stage::Grasp))?;
+        crate::nbv::score_views(&self.scene, &est.particles, an, grasp, &self.scene.file.nbv)
+            .map_err(PipelineError::param(Stage::Grasp))
+    }
+
+    /// The `--views` policy: while the verdict is "observe again" and fewer than `max_views`
+    /// views were added, score the candidate views, add the best usable one ([`Self::add_view`])
+    /// and re-run up to the grasps; then every stage. Returns each round.
+    pub fn observe_until_confident(
+        &mut self,
+        max_views: usize,
+        ctl: &Control,
+    ) -> Result<Vec<ViewRound>, PipelineError> {
+        let mut rounds = Vec::new();
+        for _ in 0..max_views {
+            self.run_until(Stage::Analysis, ctl)?;
+            self.run_until(Stage::Grasp, ctl)?;
+            let verdict = self.analysis.as_ref().map(|a| a.verdict.decision).expect("run above");
+            if verdict != crate::analysis::Decision::ObserveAgain {
+                break;
+            }
+            let nbv = self.next_best_views()?;
+            let taken = nbv.best.map(|b| nbv.views[b].clone());
+            let Some(view) = &taken else {
+                rounds.push(ViewRound { verdict, nbv, taken: None });
+                break;
+            };
+            let spec = crate::scene::ViewSpec {
+                position: Some(view.position),
+                look_at: Some(view.look_at),
+                ..Default::default()
+            };
+            rounds.push(ViewRound { verdict, nbv, taken });
+            self.add_view(spec, ctl)?;
+        }
+        self.run_all(ctl)?;
+        Ok(rounds)
     }
 
     /// Replaces the scene's parameters and invalidates what they change (see the module docs).

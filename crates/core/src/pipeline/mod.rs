@@ -10,7 +10,7 @@ pub mod graph;
 pub mod images;
 pub mod plots;
 
-pub use graph::{section, CloudArtifact, Rebuild, RunState, Section, Stage, SECTIONS};
+pub use graph::{section, CloudArtifact, Rebuild, RunState, Section, Stage, ViewRound, SECTIONS};
 
 use crate::analysis::{analyse, pose_error, Analysis, AnalysisParams, Cluster, Verdict};
 use crate::estimation::icp::barycentre_guess;
@@ -96,7 +96,7 @@ impl PipelineError {
 }
 
 /// A particle as reported.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct ParticleJson {
     pub pose: PoseJson,
     pub weight: f64,

@@ -68,6 +68,9 @@ pub struct SceneFile {
     /// `[planning]`: the reach (T-RRT on the Eq. 10 cost, and the RRT-Connect baseline).
     #[serde(default)]
     pub planning: crate::planning::PlanningParams,
+    /// `[nbv]`: the candidate views and how the next best view is scored.
+    #[serde(default)]
+    pub nbv: crate::nbv::NbvParams,
     /// `[render]`: the figures `run` writes and the graphics backend.
     #[serde(default)]
     pub render: RenderSpec,
@@ -372,6 +375,7 @@ pub fn validate_stage_parameters(file: &SceneFile) -> Result<(), ParamError> {
     file.icp.validate()?;
     file.grasp.validate()?;
     file.planning.validate()?;
+    file.nbv.validate()?;
     file.render.validate()
 }
 
