@@ -468,3 +468,31 @@ fn the_two_view_strategies_take_a_view_when_the_verdict_asks_for_one() {
         records.iter().filter(|r| r.decision == Some(posegrasp::analysis::Decision::ObserveAgain)).count()
     );
 }
+
+/// With `touch`, a failed first grasp is followed by a second attempt: the blind control takes the
+/// next grasp of the same ranking, the touch strategy re-estimates with the contacts first; a
+/// first grasp that succeeds is both strategies' outcome.
+#[test]
+fn the_regrasp_strategies_grasp_again_only_after_a_failure() {
+    let mut sc = scene("box_front.toml");
+    sc.file.sensor.points = 8;
+    let params = ExperimentParams { trials: 8, planning: false, icp_points: vec![], touch: true, ..Default::default() };
+    let records: Vec<_> = run_trials(&sc, &params, 0..8, true, None, &|_| {}).into_iter().map(|r| r.0).collect();
+    let s = posegrasp::experiment::summary::summarise("box_front", sc.file.seed, "box", &params, &records);
+    assert!(s.failed_trials.is_empty(), "{:?}", s.failed_trials);
+    for r in &records {
+        let o = |st: Strategy| r.strategies.iter().find(|o| o.strategy == st).expect("ran");
+        let first = o(Strategy::Distribution);
+        for st in [Strategy::TouchRegrasp, Strategy::BlindRegrasp] {
+            if first.success {
+                assert!(o(st).success && o(st).touches == 0, "trial {} {}", r.index, st.name());
+            } else if first.candidate.is_none() {
+                // No feasible first grasp: no attempt, nothing to try again.
+                assert!(!o(st).success && o(st).touches == 0, "trial {} {}", r.index, st.name());
+            } else {
+                assert_eq!(o(st).touches, 1, "trial {} {}", r.index, st.name());
+            }
+        }
+    }
+    assert!(s.comparisons.iter().any(|c| c.better == Strategy::TouchRegrasp && c.than == Strategy::BlindRegrasp));
+}

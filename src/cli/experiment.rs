@@ -67,6 +67,11 @@ pub(crate) struct ExperimentRun {
     /// icp_two_views (experiment.views).
     #[arg(long)]
     pub(crate) views: bool,
+    /// Also run the strategies that grasp again after a failed grasp: touch_regrasp (the
+    /// attempt's contacts re-estimate the pose) and blind_regrasp (the next grasp of the same
+    /// ranking) (experiment.touch).
+    #[arg(long)]
+    pub(crate) touch: bool,
     /// Roots searched for the robot's and hand's `package://name/…` meshes, before the scene's
     /// `robot.package_path` (repeatable).
     #[arg(long = "package-path")]
@@ -122,6 +127,9 @@ pub(crate) fn run(cli: ExperimentCli) -> Result<()> {
     }
     if a.views {
         params.views = true;
+    }
+    if a.touch {
+        params.touch = true;
     }
     if !exp_sets.is_empty() {
         let mut v = toml::Table::new();

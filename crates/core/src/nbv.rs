@@ -290,7 +290,11 @@ pub fn score_views(
     let truth_weight: f64 = truths.iter().map(|&i| weights[i]).sum::<f64>().max(1e-300);
     let centre = analysis.mean.translation.vector;
     let most_likely = hyps[0].pose;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(crate::math::derive_seed(scene.file.seed, crate::math::stage_seed::NBV, 0));
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(crate::math::derive_seed(
+        scene.file.seed,
+        crate::math::stage_seed::NBV,
+        0,
+    ));
     let samples: Vec<crate::geometry::SurfacePoint> =
         (0..SURFACE_SAMPLES).map(|_| scene.model.shape.sample_surface(&mut rng)).collect();
     let n = scene.file.sensor.points.max(3);

@@ -5,7 +5,9 @@ mod common;
 
 use posegrasp_core::analysis::{analyse, credible_region_volumes};
 use posegrasp_core::control::Control;
+use posegrasp_core::estimation::measurement::{PointNoise, Scratch};
 use posegrasp_core::estimation::scaling_series::scaling_series_sets;
+use posegrasp_core::estimation::MeasurementModel;
 use posegrasp_core::pipeline::{RunState, Stage};
 use posegrasp_core::scene::{Scene, ViewSpec};
 
@@ -177,4 +179,48 @@ fn a_bad_covariance_in_a_further_set_names_that_set() {
     let e = state.run_until(Stage::Estimation, &Control::default()).unwrap_err();
     let text = posegrasp_core::report::chain(&e);
     assert!(text.contains("bad.ply") && text.contains("point 1") && text.contains("positive definite"), "{text}");
+}
+
+/// A grasp attempt's contacts lie on the true surface and, as a touch measurement with the
+/// hand's `touch_noise_m`, the truth explains them as the noise model says (mean term ≤ 1 per
+/// point); the set joins the cloud's and the estimate is refined with it.
+#[test]
+fn a_grasp_attempts_contacts_are_a_measurement_the_truth_explains() {
+    let mut tried = 0;
+    for seed in 0..6 {
+        let mut scene = box_front(seed);
+        scene.file.sensor.points = 8;
+        let mut state = RunState::new(scene.clone());
+        state.run_until(Stage::Analysis, &Control::default()).unwrap();
+        state.run_until(Stage::Grasp, &Control::default()).unwrap();
+        let grasp = state.grasp.clone().unwrap();
+        let Some(best) = grasp.best else { continue };
+        let f = &scene.file;
+        let palm = grasp.candidates[best].candidate.pose;
+        let o = scene.grasp_setup.hand.close(&palm, &scene.model, &scene.true_pose, &f.grasp.hand).unwrap();
+        let Some(touch) = o.touch_set(f.grasp.hand.touch_noise_m) else { continue };
+        assert_eq!(touch.viewpoint, None);
+        // On the surface where the object is once the hand has closed.
+        for p in &touch.points {
+            let local = o.object_pose.inverse_transform_point(&nalgebra::Point3::from(*p)).coords;
+            let d = scene.model.signed_distance_value(&local).abs();
+            assert!(d <= f.grasp.hand.contact_tolerance_m + 1e-6, "seed {seed}: a contact {d} m off the surface");
+        }
+        // The truth's terms: each contact's squared distance in units of its σ (the push moves the
+        // object by less than a millimetre here).
+        let noise: Vec<PointNoise> = touch.covariance.as_ref().unwrap().iter().map(|c| PointNoise::new(*c)).collect();
+        let mm = MeasurementModel::new(&scene.model, &touch.points, None, f.filter.noise_sigma_m, 1.0)
+            .with_point_noise(Some(&noise));
+        let u = mm.potential(&scene.true_pose, &mut Scratch::default());
+        assert!(u / touch.points.len() as f64 <= 1.0, "seed {seed}: mean term {}", u / touch.points.len() as f64);
+        let n = touch.points.len();
+        let runs = state.executions;
+        state.add_measurement(touch, vec![false; n], &Control::default()).unwrap();
+        let c = state.cloud.as_ref().unwrap();
+        assert_eq!((c.sets.len(), c.report.sets.len(), c.points().len()), (2, 2, 8 + n));
+        assert_eq!(state.executions[1], runs[1] + 1, "the estimate refined");
+        assert!(state.analysis.is_none() && state.grasp.is_none());
+        tried += 1;
+    }
+    assert!(tried >= 4, "{tried} seeds gave contacts");
 }

@@ -106,6 +106,9 @@ pub struct StrategyOutcome {
     /// Views taken beyond the first (the two-view strategies: 1 when they took one).
     #[serde(default)]
     pub views: usize,
+    /// Grasp attempts before the one scored (the regrasp strategies: 1 after a failed first).
+    #[serde(default)]
+    pub touches: usize,
     /// The verdict on the distribution the grasp was chosen over (after the extra view, for the
     /// strategies that took one); `null` for the single-pose strategies.
     #[serde(default)]
@@ -264,7 +267,9 @@ pub fn run_trial(
     record.icp_sweep = icp_sweep(scene, params, &camera, seed);
     // The filter is told the scene's pixel noise, not the trial's (`--vary noise`).
     let told = base.file.sensor.pixel_noise_px;
-    if let Err(e) = trial_pipeline(scene, &camera, &base_err, told, seed, captures, params.views, &mut record) {
+    if let Err(e) =
+        trial_pipeline(scene, &camera, &base_err, told, seed, captures, params.views, params.touch, &mut record)
+    {
         record.error = Some(e);
         record.strategies.clear();
         record.paths.clear();
@@ -282,6 +287,7 @@ fn trial_pipeline(
     seed: u64,
     captures: Option<&crate::pipeline::images::Captures>,
     views: bool,
+    touch: bool,
     record: &mut TrialRecord,
 ) -> Result<(), String> {
     let ctl = Control::default();
@@ -369,7 +375,10 @@ fn trial_pipeline(
         .map(|(k, r)| (k, r.score, r.candidate.approach, r.candidate.pose)))
     };
     // The chosen grasp closed on the true pose; `planned_on` is the pose the strategy planned on.
-    let execute = |s: Strategy, chosen: Option<Chosen>, planned_on: &Pose| -> Result<StrategyOutcome, String> {
+    let execute_with = |s: Strategy,
+                        chosen: Option<Chosen>,
+                        planned_on: &Pose|
+     -> Result<(StrategyOutcome, Option<crate::grasp::GraspOutcome>), String> {
         let (ep, er) = pose_error(planned_on, &truth, &model.symmetry);
         let mut out = StrategyOutcome {
             strategy: s,
@@ -382,25 +391,32 @@ fn trial_pipeline(
             rotation_error_deg: er.to_degrees(),
             replay: None,
             views: 0,
+            touches: 0,
             decision: None,
         };
+        let mut closed = None;
         if let Some((_, _, _, hand)) = chosen {
             let palm = base_err * hand;
             let h = &scene.grasp_setup.hand;
             let o = h.close(&palm, model, &truth, &f.grasp.hand).map_err(|e| crate::report::chain(&e))?;
             out.replay = Some(crate::grasp::GraspReplay::new(h, &palm, &truth, &o));
             out.success = o.success;
-            out.reason = o.reason;
+            out.reason = o.reason.clone();
+            closed = Some(o);
         }
-        Ok(out)
+        Ok((out, closed))
     };
+    let execute =
+        |s: Strategy, chosen: Option<Chosen>, planned_on: &Pose| execute_with(s, chosen, planned_on).map(|r| r.0);
     // The grasp over a distribution's ranking: the first in rank order with a feasible approach.
-    let over = |grasp: &crate::grasp::GraspReport| -> Option<Chosen> {
-        choose_in_order(&true_field, grasp, &ranked(grasp), &f.planning).0.map(|c| {
+    let over_but = |grasp: &crate::grasp::GraspReport, skip: Option<usize>| -> Option<Chosen> {
+        let order: Vec<usize> = ranked(grasp).into_iter().filter(|&c| Some(c) != skip).collect();
+        choose_in_order(&true_field, grasp, &order, &f.planning).0.map(|c| {
             let r = &grasp.candidates[c];
             (c, r.score, r.candidate.approach, r.candidate.pose)
         })
     };
+    let over = |grasp: &crate::grasp::GraspReport| over_but(grasp, None);
     for s in Strategy::ONE_VIEW {
         let pose = match s {
             Strategy::IcpPointToPlane => icp_pose(&icps, IcpVariant::PointToPlane),
@@ -478,6 +494,51 @@ fn trial_pipeline(
         let mut out = execute(Strategy::IcpTwoViews, single_pose(Strategy::IcpTwoViews, &r.pose)?, &r.pose)?;
         out.views = taken;
         record.strategies.push(out);
+    }
+    if touch {
+        // The first attempt is the distribution's grasp; after a failure, the blind control tries
+        // the next of the same ranking, the touch strategy re-estimates with the contacts the
+        // attempt made and tries the new best.
+        let first_choice = match planned.and_then(|p| p.grasp_candidate) {
+            Some(c) => {
+                let r = &grasp.candidates[c];
+                Some((c, r.score, r.candidate.approach, r.candidate.pose))
+            }
+            None => over(&grasp),
+        };
+        let (first, closed) = execute_with(Strategy::Distribution, first_choice, &an.mean)?;
+        if first.success || first_choice.is_none() {
+            for s in [Strategy::TouchRegrasp, Strategy::BlindRegrasp] {
+                record.strategies.push(StrategyOutcome {
+                    strategy: s,
+                    decision: Some(an.verdict.decision),
+                    ..first.clone()
+                });
+            }
+        } else {
+            let mut blind = execute(Strategy::BlindRegrasp, over_but(&grasp, first_choice.map(|c| c.0)), &an.mean)?;
+            blind.touches = 1;
+            blind.decision = Some(an.verdict.decision);
+            let touched = closed.as_ref().and_then(|o| o.touch_set(f.grasp.hand.touch_noise_m));
+            let mut out = match touched {
+                Some(set) => {
+                    let mut again = state.clone();
+                    let n = set.points.len();
+                    again.add_measurement(set, vec![false; n], &ctl).map_err(|e| crate::report::chain(&e))?;
+                    again.run_until(Stage::Analysis, &ctl).map_err(|e| crate::report::chain(&e))?;
+                    again.run_until(Stage::Grasp, &ctl).map_err(|e| crate::report::chain(&e))?;
+                    let (an2, grasp2) = (again.analysis.clone().expect("run"), again.grasp.clone().expect("run"));
+                    let mut out = execute(Strategy::TouchRegrasp, over(&grasp2), &an2.mean)?;
+                    out.decision = Some(an2.verdict.decision);
+                    out
+                }
+                // Nothing touched: nothing to learn; the next grasp, as the control.
+                None => StrategyOutcome { strategy: Strategy::TouchRegrasp, ..blind.clone() },
+            };
+            out.touches = 1;
+            record.strategies.push(out);
+            record.strategies.push(blind);
+        }
     }
     if let Some(p) = planned {
         record.paths.push(path_outcome("trrt", Some(&p.result), &true_field));

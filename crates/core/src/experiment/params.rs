@@ -73,10 +73,17 @@ pub enum Strategy {
     /// Point-to-plane ICP on both clouds: the first view and `distribution_nbv`'s best view
     /// (taken whatever the verdict), the fair single-estimate peer.
     IcpTwoViews,
+    /// `distribution`, and after a failed grasp the contacts it made join the distribution as a
+    /// touch measurement (`grasp.hand.touch_noise_m`), which is refined and re-ranked, and the
+    /// new best grasp is executed.
+    TouchRegrasp,
+    /// The control of `touch_regrasp`: after a failed grasp, the next grasp of the same ranking,
+    /// without re-estimating.
+    BlindRegrasp,
 }
 
 impl Strategy {
-    pub const ALL: [Strategy; 8] = [
+    pub const ALL: [Strategy; 10] = [
         Strategy::Distribution,
         Strategy::MostLikely,
         Strategy::IcpPointToPlane,
@@ -85,6 +92,8 @@ impl Strategy {
         Strategy::DistributionNbv,
         Strategy::DistributionRandomView,
         Strategy::IcpTwoViews,
+        Strategy::TouchRegrasp,
+        Strategy::BlindRegrasp,
     ];
 
     /// The strategies of one view (every trial runs them).
@@ -110,6 +119,8 @@ impl Strategy {
             Strategy::DistributionNbv => "distribution_nbv",
             Strategy::DistributionRandomView => "distribution_random_view",
             Strategy::IcpTwoViews => "icp_two_views",
+            Strategy::TouchRegrasp => "touch_regrasp",
+            Strategy::BlindRegrasp => "blind_regrasp",
         }
     }
 }
@@ -147,6 +158,9 @@ pub struct ExperimentParams {
     /// Also run the strategies that take a second view (`distribution_nbv`,
     /// `distribution_random_view`, `icp_two_views`; the scene's `[nbv]` candidates).
     pub views: bool,
+    /// Also run the strategies that grasp again after a failure (`touch_regrasp`,
+    /// `blind_regrasp`).
+    pub touch: bool,
 }
 
 impl Default for ExperimentParams {
@@ -166,6 +180,7 @@ impl Default for ExperimentParams {
             icp_failure_deg: 10.0,
             planning: true,
             views: false,
+            touch: false,
         }
     }
 }

@@ -81,6 +81,9 @@ pub struct StrategySummary {
     /// Views taken beyond the first, over all trials.
     #[serde(default)]
     pub extra_views: usize,
+    /// Grasp attempts before the scored one, over all trials (the regrasp strategies).
+    #[serde(default)]
+    pub extra_attempts: usize,
     /// The verdicts on the distributions the grasps were chosen over (after the extra view for
     /// the two-view strategies), by decision; empty for the single-pose strategies.
     #[serde(default)]
@@ -228,6 +231,7 @@ pub fn summarise(
                 mean_predicted,
                 failures,
                 extra_views: outs.iter().map(|o| o.views).sum(),
+                extra_attempts: outs.iter().map(|o| o.touches).sum(),
                 decisions,
             }
         })
@@ -277,6 +281,9 @@ pub fn summarise(
             .into_iter()
             .map(|s| (Strategy::Distribution, s))
             .collect();
+    if ran.contains(&Strategy::TouchRegrasp) {
+        pairs.push((Strategy::TouchRegrasp, Strategy::BlindRegrasp));
+    }
     if ran.contains(&Strategy::DistributionNbv) {
         // The next best view against one view, its random control and ICP on the same two views.
         pairs.extend(

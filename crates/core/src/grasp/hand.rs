@@ -70,6 +70,10 @@ pub struct HandParams {
     pub sample_spacing_m: f64,
     /// The force-closure test of the contacts (friction, cone edges).
     pub force_closure: ForceClosureParams,
+    /// Standard deviation (m) of a contact point the hand reports when a grasp attempt's
+    /// contacts become a measurement (touch: the hand's contact sensing, or its fingers'
+    /// sampled geometry).
+    pub touch_noise_m: f64,
 }
 
 impl Default for HandParams {
@@ -83,6 +87,7 @@ impl Default for HandParams {
             max_contacts_per_finger: 6,
             sample_spacing_m: 0.004,
             force_closure: ForceClosureParams { epsilon: false, ..Default::default() },
+            touch_noise_m: 0.002,
         }
     }
 }
@@ -98,6 +103,7 @@ impl HandParams {
         }
         count_in_range("grasp.hand.max_contacts_per_finger", self.max_contacts_per_finger, 1, 1000)?;
         in_range_open_low("grasp.hand.sample_spacing_m", self.sample_spacing_m, 1e-4, 0.1)?;
+        in_range("grasp.hand.touch_noise_m", self.touch_noise_m, crate::estimation::scaling_series::MIN_SIGMA_M, 0.1)?;
         self.force_closure.validate()
     }
 }
@@ -145,6 +151,26 @@ pub struct FingerContact {
     pub contacts: Vec<Contact>,
     /// The other finger this one stopped on, instead of the object (then `contacts` is empty).
     pub touched_finger: Option<usize>,
+}
+
+impl GraspOutcome {
+    /// The attempt's contacts as a touch measurement: every finger's contact points (world), no
+    /// viewpoint, each with σ = `sigma_m`; `None` when no finger touched the object.
+    pub fn touch_set(&self, sigma_m: f64) -> Option<crate::estimation::MeasurementSet> {
+        let points: Vec<Vector3<f64>> =
+            self.fingers.iter().flatten().flat_map(|f| f.contacts.iter().map(|c| c.point)).collect();
+        if points.is_empty() {
+            return None;
+        }
+        let n = points.len();
+        Some(crate::estimation::MeasurementSet::with_covariance(
+            "touch",
+            points,
+            vec![nalgebra::Matrix3::identity() * (sigma_m * sigma_m); n],
+            crate::estimation::SensorNoise::Isotropic { sigma_m },
+            None,
+        ))
+    }
 }
 
 /// The outcome of closing the hand on one object pose.

@@ -309,8 +309,9 @@ impl RunState {
         ctl: &Control,
         measured: &dyn Fn(&MeasurementSet) -> MeasurementSet,
     ) -> Result<(), PipelineError> {
-        let cloud =
-            self.cloud.clone().ok_or(PipelineError::MissingInput { stage: Stage::Cloud, input: Stage::Cloud })?;
+        if self.cloud.is_none() {
+            return Err(PipelineError::MissingInput { stage: Stage::Cloud, input: Stage::Cloud });
+        }
         let scene = self.scene.clone();
         let k = scene.views.len();
         let view = crate::scene::resolve_view(&scene.file, k, &spec, &scene.dir, &scene.model, &scene.true_pose)
@@ -322,16 +323,32 @@ impl RunState {
         next.file.views.push(spec);
         next.views.push(view);
         self.scene = Arc::new(next);
-        let cloud = Arc::new(cloud.with_set(set, outlier));
         self.wall_ms[Stage::Cloud.index()] += ms_since(t);
+        self.add_measurement(set, outlier, ctl)
+    }
+
+    /// Adds a measurement set to the cloud (e.g. a grasp attempt's contacts, which the scene file
+    /// does not hold) and, when the estimate is computed, refines it with every set from its own
+    /// particles ([`refine_with_sets`]); the stages after the estimate are invalidated.
+    pub fn add_measurement(
+        &mut self,
+        set: MeasurementSet,
+        outlier: Vec<bool>,
+        ctl: &Control,
+    ) -> Result<(), PipelineError> {
+        let cloud =
+            self.cloud.clone().ok_or(PipelineError::MissingInput { stage: Stage::Cloud, input: Stage::Cloud })?;
+        let cloud = Arc::new(cloud.with_set(set, outlier));
+        let k = cloud.sets.len() - 1;
         let prior = self.estimate.clone();
         self.invalidate(Stage::Cloud);
         self.cloud = Some(cloud.clone());
         if let Some(prior) = prior {
             let t = Instant::now();
             let f = &self.scene.file;
-            let seed = derive_seed(f.seed, super::stage_seed::FILTER, (k + 1) as u64);
-            let progress = |n: usize, total: usize| ctl.progress(n as f64 / total.max(1) as f64, "adding a view");
+            let seed = derive_seed(f.seed, super::stage_seed::FILTER, k as u64);
+            let progress =
+                |n: usize, total: usize| ctl.progress(n as f64 / total.max(1) as f64, "adding a measurement set");
             ctl.enter(Stage::Estimation.name());
             let est = refine_with_sets(&prior, &cloud.sets, &self.scene.model, &f.filter, seed, &progress, ctl)
                 .map_err(|e| set_error(e, &cloud.sets, Stage::Estimation))?;
