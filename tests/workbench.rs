@@ -408,3 +408,26 @@ fn while_a_run_re_estimates_the_stereo_view_keeps_its_last_pictures() {
     wb.cancel();
     assert!(wb.wait_views(LONG));
 }
+
+/// "Score candidate views" then "take this view": the view joins the scene and the cloud, the
+/// estimate is refined (not re-run from the cloud) and the later stages re-run.
+#[test]
+fn taking_a_scored_view_adds_it_and_reruns_after_the_estimate() {
+    let mut sc = common::load("box_front");
+    sc.file.planning.enabled = false;
+    let mut wb = Workbench::new(sc, None, || {});
+    wb.start();
+    assert!(wb.wait_idle(LONG) && wb.last_error.is_none(), "{:?}", wb.last_error);
+    assert!(wb.take_view(0).is_err(), "nothing scored yet");
+    wb.score_views().expect("scores");
+    let r = wb.nbv_report().expect("scored").clone();
+    assert!(r.views[0].usable);
+    let clouds = wb.state.executions[0];
+    wb.take_view(0).expect("a usable view");
+    assert!(wb.nbv_report().is_none(), "the scores were for the distribution before the view");
+    assert!(wb.wait_idle(LONG) && wb.last_error.is_none(), "{:?}", wb.last_error);
+    assert_eq!(wb.state.executions[0], clouds, "the cloud is not acquired again");
+    assert_eq!(wb.state.cloud.as_ref().unwrap().sets.len(), 2);
+    assert_eq!(wb.state.scene.file.views[0].position, Some(r.views[0].position));
+    assert!(wb.state.has(Stage::Grasp));
+}

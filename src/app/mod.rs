@@ -156,6 +156,8 @@ pub struct Workbench {
     /// The window's time for its last frame (eframe's count: UI, tessellation, drawing; ms).
     pub window_frame_ms: Option<f64>,
     wake: Arc<dyn Fn() + Send + Sync>,
+    /// The candidate views last scored, and the artifacts' generation they were scored for.
+    nbv: Option<(u64, crate::nbv::NbvReport)>,
 }
 
 /// The fields' enum variants and validated ranges (see [`params_ui::FieldMeta::probe`]).
@@ -247,7 +249,36 @@ impl Workbench {
             stereo_ms: 0.0,
             window_frame_ms: None,
             view3d_last_ms: 0.0,
+            nbv: None,
         }
+    }
+
+    /// Scores the candidate views for the current distribution and grasps ([`crate::nbv`]).
+    pub fn score_views(&mut self) -> Result<(), String> {
+        let r = self.state.next_best_views().map_err(|e| crate::report::chain(&e))?;
+        self.nbv = Some((self.generation, r));
+        Ok(())
+    }
+
+    /// The views scored for the artifacts shown now, if any.
+    pub fn nbv_report(&self) -> Option<&crate::nbv::NbvReport> {
+        self.nbv.as_ref().filter(|(g, _)| *g == self.generation).map(|(_, r)| r)
+    }
+
+    /// Takes scored view `k`: the view joins the scene's `[[views]]` and the cloud, the estimate
+    /// is refined from its particles, and the stages after it re-run.
+    pub fn take_view(&mut self, k: usize) -> Result<(), String> {
+        let v = self.nbv_report().and_then(|r| r.views.get(k)).cloned().ok_or("no scored view to take")?;
+        let spec =
+            crate::scene::ViewSpec { position: Some(v.position), look_at: Some(v.look_at), ..Default::default() };
+        self.cancel();
+        let mut next = self.state.clone();
+        next.add_view(spec, &Control::default()).map_err(|e| crate::report::chain(&e))?;
+        self.state = next;
+        self.draft = serde_json::to_value(&self.state.scene.file).unwrap_or(Value::Null);
+        self.generation += 1;
+        self.start();
+        Ok(())
     }
 
     /// Whether a run is in progress.

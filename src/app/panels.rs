@@ -310,6 +310,11 @@ impl Workbench {
                 .on_hover_text("the last frame's time (UI, tessellation, drawing), the last 3-D repaint within it, and the stereo pictures' time on their own thread");
         }
         ui.separator();
+        egui::CollapsingHeader::new("Measurements and next best view")
+            .id_salt("nbv")
+            .default_open(false)
+            .show(ui, |ui| self.views_ui(ui));
+        ui.separator();
         egui::CollapsingHeader::new("Plots").default_open(false).show(ui, |ui| self.plots(ui));
         ui.separator();
         ui.heading("Grasps");
@@ -362,6 +367,85 @@ impl Workbench {
 
     /// The filter's per-iteration statistics, the weights' histogram, the sorted grasp scores
     /// and the Eq. 10 cost along both paths.
+    /// The measurement sets of the cloud, and the candidate views: score them, take one.
+    pub(super) fn views_ui(&mut self, ui: &mut egui::Ui) {
+        if let Some(c) = self.state.cloud.as_deref() {
+            egui::Grid::new("sets").striped(true).show(ui, |ui| {
+                ui.strong("set");
+                ui.strong("points");
+                ui.strong("noise");
+                ui.strong("viewpoint");
+                ui.end_row();
+                for s in &c.sets {
+                    ui.label(&s.source);
+                    ui.label(s.points.len().to_string());
+                    ui.label(match &s.noise {
+                        crate::estimation::SensorNoise::Stereo { pixel_noise_px } => {
+                            format!("stereo {pixel_noise_px} px")
+                        }
+                        crate::estimation::SensorNoise::File => "file covariances".into(),
+                        crate::estimation::SensorNoise::Isotropic { sigma_m } => format!("σ {:.1} mm", sigma_m * 1e3),
+                        crate::estimation::SensorNoise::Common => "filter σ".into(),
+                    });
+                    ui.label(
+                        s.viewpoint.map_or("none (touch)".into(), |v| format!("[{:.2}, {:.2}, {:.2}]", v.x, v.y, v.z)),
+                    );
+                    ui.end_row();
+                }
+            });
+            for w in &c.report.warnings {
+                ui.colored_label(egui::Color32::from_rgb(200, 120, 0), w);
+            }
+        }
+        let ready = self.state.has(Stage::Grasp) && self.state.has(Stage::Analysis) && self.running.is_none();
+        if ui
+            .add_enabled(ready, egui::Button::new("Score candidate views"))
+            .on_hover_text("the [nbv] candidates scored by the best grasp's expected success after each view")
+            .clicked()
+        {
+            if let Err(e) = self.score_views() {
+                self.last_error = Some(e);
+            }
+        }
+        let Some(r) = self.nbv_report().cloned() else { return };
+        ui.label(format!(
+            "{} views over {} hypotheses ({:.0} ms); the best grasp succeeds with {:.3} today",
+            r.views.len(),
+            r.hypotheses,
+            r.wall_ms,
+            r.current_success
+        ));
+        let mut take = None;
+        egui::Grid::new("nbv_views").striped(true).show(ui, |ui| {
+            ui.strong("rig at");
+            ui.strong("expected");
+            ui.strong("spread");
+            ui.strong("seen");
+            ui.end_row();
+            for (k, v) in r.views.iter().enumerate().take(8) {
+                ui.label(format!("[{:.2}, {:.2}, {:.2}]", v.position[0], v.position[1], v.position[2]));
+                ui.label(format!("{:.3} ({:+.3})", v.expected_success, v.gain));
+                ui.label(format!("{:.1} mm", v.expected_spread_m * 1e3));
+                ui.label(v.visible_points.to_string());
+                if ui.add_enabled(v.usable && self.running.is_none(), egui::Button::new("take this view")).clicked() {
+                    take = Some(k);
+                }
+                ui.end_row();
+            }
+        });
+        for f in &r.refused {
+            ui.label(format!(
+                "refused [{:.2}, {:.2}, {:.2}]: {}",
+                f.position[0], f.position[1], f.position[2], f.reason
+            ));
+        }
+        if let Some(k) = take {
+            if let Err(e) = self.take_view(k) {
+                self.last_error = Some(e);
+            }
+        }
+    }
+
     pub(super) fn plots(&self, ui: &mut egui::Ui) {
         use egui_plot::{Bar, BarChart, Legend, Line, Plot};
         let h = 140.0;
