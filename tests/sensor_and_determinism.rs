@@ -189,6 +189,34 @@ fn cli_run_and_estimate_write_the_documented_json() {
     let p = e["mean"]["position"].as_array().unwrap();
     let pos = Vector3::new(p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), p[2].as_f64().unwrap());
     assert!((pos - Vector3::new(0.30, 0.0, 0.06)).norm() < 0.02, "two-set estimate far from the box: {pos:?}");
+    // Views scored for that estimate (a real robot's distribution), from a candidate list.
+    let cands = d.join("cands.toml");
+    std::fs::write(&cands, "[[candidates]]\nposition = [0.3, -0.3, 0.25]\n[[candidates]]\nposition = [0.3, 0.0, -0.2]\n").unwrap();
+    let views = d.join("views.json");
+    let st = std::process::Command::new(exe)
+        .args(["nbv", scene_path("box_front").to_str().unwrap(), "--estimate", out2.to_str().unwrap()])
+        .args(["--candidates", cands.to_str().unwrap(), "--out", views.to_str().unwrap()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&views).unwrap()).unwrap();
+    assert_eq!(v["views"].as_array().unwrap().len(), 1);
+    assert_eq!(v["refused"].as_array().unwrap().len(), 1, "the camera below the table");
+    assert_eq!(v["best"], 0);
+    // run --views: box_front's own verdict asks to observe again; one view is taken.
+    let dv = d.join("with_views");
+    let st = std::process::Command::new(exe)
+        .args(["run", scene_path("box_front").to_str().unwrap(), "--views", "1", "--no-figures"])
+        .args(["--set", "planning.enabled=false", "--out", dv.to_str().unwrap()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let rounds: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dv.join("views.json")).unwrap()).unwrap();
+    assert_eq!(rounds.as_array().unwrap().len(), 1);
+    assert_eq!(rounds[0]["verdict"], "observe_again");
+    let rep: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dv.join("report.json")).unwrap()).unwrap();
+    assert_eq!(rep["sensor"]["sets"].as_array().unwrap().len(), 2);
+    assert_eq!(rep["parameters"]["views"].as_array().unwrap().len(), 1);
 }
 
 /// The core crate depends on no GPU or UI crate (so nothing in it can import one) and its

@@ -13,7 +13,7 @@
 //! cap). The truth hᵢ then gets the grasp the updated distribution would choose, and succeeds
 //! or not on hᵢ itself. Dᵢᵛ is the noise-free prediction: the model's surface samples at hᵢ that
 //! face both cameras, project into both images, lie above the table and are not hidden by the
-//! object itself, `sensor.points` of them spread by farthest-point order. Its potential under a
+//! object itself, `sensor.points` of them (at most 20) spread by farthest-point order. Its potential under a
 //! wrong hypothesis is the expected potential difference a noisy measurement would show (the
 //! noise adds the same expected term under every hypothesis), so wⱼ|ᵢ is the posterior at the
 //! expected evidence — optimistic about how much one view says (it does not average over
@@ -41,7 +41,7 @@ use crate::math::Pose;
 use crate::params::{count_in_range, in_range, ParamError};
 use crate::perception::StereoRig;
 use crate::scene::Scene;
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Point2, Point3, Vector3};
 use rand::SeedableRng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -160,6 +160,9 @@ pub struct NbvReport {
 /// The model's surface samples (model frame, with normals) a view's prediction picks from.
 const SURFACE_SAMPLES: usize = 600;
 
+/// Most measurements predicted per view and hypothesis.
+const PREDICTED_POINTS: usize = 20;
+
 /// The candidates of `params` about `centre` (world), each with its look-at point.
 pub fn candidate_views(scene: &Scene, params: &NbvParams, centre: &Vector3<f64>) -> Vec<(Vector3<f64>, Vector3<f64>)> {
     if !params.candidates.is_empty() {
@@ -199,22 +202,24 @@ pub fn candidate_views(scene: &Scene, params: &NbvParams, centre: &Vector3<f64>)
 /// What a view would measure of the object at `pose`: the surface samples that face both
 /// cameras, project into both images, lie above the table and are not hidden by the object,
 /// in farthest-point order (at most `n`), with each one's stereo covariance (`None` without
-/// pixel noise).
+/// pixel noise), and how many samples are visible (counted in full only when `count`; else a
+/// lower bound, the occlusion test stopping once `n` are found).
 fn predict(
     scene: &Scene,
     samples: &[crate::geometry::SurfacePoint],
     rig: &StereoRig,
     pose: &Pose,
     n: usize,
+    count: bool,
 ) -> (Vec<Vector3<f64>>, Vec<nalgebra::Matrix3<f64>>, usize) {
     let model = &scene.model;
     let cams = [rig.left, rig.right];
     let table = scene.table_top();
-    let convex = model.shape.is_convex();
     let inv = pose.inverse();
     let local_cams: Vec<Vector3<f64>> = cams.iter().map(|c| (inv * Point3::from(c.centre())).coords).collect();
-    let mut seen: Vec<(Vector3<f64>, nalgebra::Matrix3<f64>)> = Vec::new();
-    let sigma_px = scene.file.sensor.pixel_noise_px;
+    // The cheap tests first (table, facing, both images), then the ray casts of the occlusion
+    // test in farthest-point order until `n` visible samples are found.
+    let mut facing: Vec<(Vector3<f64>, Vector3<f64>, Point2<f64>, Point2<f64>)> = Vec::new();
     for sp in samples {
         let p = (pose * Point3::from(sp.point)).coords;
         if table.is_some_and(|z| p.z <= z + 1e-4) {
@@ -223,26 +228,45 @@ fn predict(
         if !local_cams.iter().all(|c| sp.normal.dot(&(c - sp.point)) > 0.0) {
             continue;
         }
-        if !convex {
-            let hidden = local_cams.iter().any(|o| {
-                let d = sp.point - o;
+        let (Some(pl), Some(pr)) = (cams[0].project(&p), cams[1].project(&p)) else { continue };
+        facing.push((p, sp.point, pl, pr));
+    }
+    let pts: Vec<Vector3<f64>> = facing.iter().map(|f| f.0).collect();
+    // Farthest-point order over the first 4n candidates (enough unless most are hidden), then the
+    // others in sample order.
+    let spread = crate::math::farthest_point_order(&pts, 0, (4 * n).min(pts.len()), |_| true);
+    let mut taken = vec![false; pts.len()];
+    spread.iter().for_each(|&i| taken[i] = true);
+    let order = spread.into_iter().chain((0..pts.len()).filter(|&i| !taken[i]));
+    let hidden = |local: &Vector3<f64>| {
+        !model.shape.is_convex()
+            && local_cams.iter().any(|o| {
+                let d = local - o;
                 let len = d.norm();
                 model.shape.ray_cast(o, &(d / len), len * (1.0 - 1e-6) - 1e-7).is_some()
-            });
-            if hidden {
-                continue;
-            }
+            })
+    };
+    let sigma_px = scene.file.sensor.pixel_noise_px;
+    let (mut out, mut cov, mut visible) = (Vec::new(), Vec::new(), 0);
+    for i in order {
+        if out.len() >= n && !count {
+            break;
         }
-        let (Some(pl), Some(pr)) = (cams[0].project(&p), cams[1].project(&p)) else { continue };
-        let cov =
-            if sigma_px > 0.0 { rig.triangulation_covariance(&pl, &pr, sigma_px) } else { nalgebra::Matrix3::zeros() };
-        seen.push((p, cov));
+        let (p, local, pl, pr) = &facing[i];
+        if hidden(local) {
+            continue;
+        }
+        visible += 1;
+        if out.len() < n {
+            out.push(*p);
+            cov.push(if sigma_px > 0.0 {
+                rig.triangulation_covariance(pl, pr, sigma_px)
+            } else {
+                nalgebra::Matrix3::zeros()
+            });
+        }
     }
-    let visible = seen.len();
-    let pts: Vec<Vector3<f64>> = seen.iter().map(|s| s.0).collect();
-    let order = crate::estimation::scaling_series::reduce_cloud_indices(&pts, n.max(1));
-    let order: Vec<usize> = order.into_iter().take(n).collect();
-    (order.iter().map(|&i| seen[i].0).collect(), order.iter().map(|&i| seen[i].1).collect(), visible)
+    (out, cov, visible)
 }
 
 /// Scores the candidate views of `params` for the distribution `particles` (analysed as
@@ -297,7 +321,9 @@ pub fn score_views(
     ));
     let samples: Vec<crate::geometry::SurfacePoint> =
         (0..SURFACE_SAMPLES).map(|_| scene.model.shape.sample_surface(&mut rng)).collect();
-    let n = scene.file.sensor.points.max(3);
+    // The view's predicted measurements: as many as the sensor gives, at most the search's
+    // PREDICTED_POINTS (spread by farthest-point order, they carry most of what more would say).
+    let n = scene.file.sensor.points.clamp(3, PREDICTED_POINTS);
     let f = &scene.file.filter;
     let poses: Vec<Pose> = hyps.iter().map(|h| h.pose).collect();
     let mut refused = Vec::new();
@@ -326,7 +352,7 @@ pub fn score_views(
             let mut scratch = Scratch::default();
             let (mut success, mut spread, mut visible) = (0.0, 0.0, 0);
             for &i in &truths {
-                let (pts, cov, seen) = predict(scene, &samples, rig, &poses[i], n);
+                let (pts, cov, seen) = predict(scene, &samples, rig, &poses[i], n, i == 0);
                 if i == 0 {
                     visible = seen;
                 }

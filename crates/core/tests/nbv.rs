@@ -141,3 +141,21 @@ fn the_views_policy_looks_again_until_the_verdict_is_confident() {
     }
     assert!(tried > 0, "no seed asked to observe again");
 }
+
+#[test]
+fn the_scores_and_an_added_view_do_not_depend_on_the_thread_count() {
+    let scene = box_front(4);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut state = ready(&scene);
+            let r = state.next_best_views().unwrap();
+            let v = &r.views[0];
+            let spec = ViewSpec { position: Some(v.position), look_at: Some(v.look_at), ..Default::default() };
+            state.add_view(spec, &Control::default()).unwrap();
+            let est = state.estimate.clone().unwrap();
+            (serde_json::to_string(&r.views).unwrap(), est.particles.iter().map(|p| p.weight.to_bits()).collect::<Vec<_>>())
+        })
+    };
+    assert_eq!(run(1), run(2));
+}
