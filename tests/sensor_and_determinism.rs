@@ -191,7 +191,11 @@ fn cli_run_and_estimate_write_the_documented_json() {
     assert!((pos - Vector3::new(0.30, 0.0, 0.06)).norm() < 0.02, "two-set estimate far from the box: {pos:?}");
     // Views scored for that estimate (a real robot's distribution), from a candidate list.
     let cands = d.join("cands.toml");
-    std::fs::write(&cands, "[[candidates]]\nposition = [0.3, -0.3, 0.25]\n[[candidates]]\nposition = [0.3, 0.0, -0.2]\n").unwrap();
+    std::fs::write(
+        &cands,
+        "[[candidates]]\nposition = [0.3, -0.3, 0.25]\n[[candidates]]\nposition = [0.3, 0.0, -0.2]\n",
+    )
+    .unwrap();
     let views = d.join("views.json");
     let st = std::process::Command::new(exe)
         .args(["nbv", scene_path("box_front").to_str().unwrap(), "--estimate", out2.to_str().unwrap()])
@@ -211,10 +215,12 @@ fn cli_run_and_estimate_write_the_documented_json() {
         .status()
         .unwrap();
     assert!(st.success());
-    let rounds: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dv.join("views.json")).unwrap()).unwrap();
+    let rounds: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dv.join("views.json")).unwrap()).unwrap();
     assert_eq!(rounds.as_array().unwrap().len(), 1);
     assert_eq!(rounds[0]["verdict"], "observe_again");
-    let rep: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dv.join("report.json")).unwrap()).unwrap();
+    let rep: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dv.join("report.json")).unwrap()).unwrap();
     assert_eq!(rep["sensor"]["sets"].as_array().unwrap().len(), 2);
     assert_eq!(rep["parameters"]["views"].as_array().unwrap().len(), 1);
 }

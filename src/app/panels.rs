@@ -365,8 +365,6 @@ impl Workbench {
         }
     }
 
-    /// The filter's per-iteration statistics, the weights' histogram, the sorted grasp scores
-    /// and the Eq. 10 cost along both paths.
     /// The measurement sets of the cloud, and the candidate views: score them, take one.
     pub(super) fn views_ui(&mut self, ui: &mut egui::Ui) {
         if let Some(c) = self.state.cloud.as_deref() {
@@ -446,6 +444,8 @@ impl Workbench {
         }
     }
 
+    /// The filter's per-iteration statistics, the weights' histogram, the sorted grasp scores
+    /// and the Eq. 10 cost along both paths.
     pub(super) fn plots(&self, ui: &mut egui::Ui) {
         use egui_plot::{Bar, BarChart, Legend, Line, Plot};
         let h = 140.0;

@@ -65,7 +65,8 @@ pub(crate) fn run(a: NbvArgs) -> Result<()> {
         }
         sc.file.nbv.candidates = file.candidates;
     }
-    sc.file.nbv.validate().with_context(|| format!("{}: [nbv]", a.scene.display()))?;
+    let source = a.candidates.as_ref().unwrap_or(&a.scene);
+    sc.file.nbv.validate().with_context(|| format!("{}: [nbv]", source.display()))?;
     let report: NbvReport = match &a.estimate {
         Some(path) => {
             let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
@@ -76,8 +77,15 @@ pub(crate) fn run(a: NbvArgs) -> Result<()> {
                 .iter()
                 .map(|p| posegrasp::estimation::Particle { pose: p.pose.to_pose(), weight: p.weight, potential: 0.0 })
                 .collect();
-            if particles.is_empty() || !particles.iter().all(|p| p.weight.is_finite() && p.weight >= 0.0) {
-                bail!("{}: particles must be non-empty with finite, non-negative weights", path.display());
+            let total: f64 = particles.iter().map(|p| p.weight).sum();
+            if particles.is_empty()
+                || !particles.iter().all(|p| p.weight.is_finite() && p.weight >= 0.0)
+                || total <= 0.0
+            {
+                bail!(
+                    "{}: particles must be non-empty with finite, non-negative weights summing above 0",
+                    path.display()
+                );
             }
             let f = &sc.file;
             let an = posegrasp::analysis::analyse(&particles, &sc.model.symmetry, &f.analysis)?;

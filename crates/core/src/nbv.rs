@@ -13,7 +13,8 @@
 //! cap). The truth hᵢ then gets the grasp the updated distribution would choose, and succeeds
 //! or not on hᵢ itself. Dᵢᵛ is the noise-free prediction: the model's surface samples at hᵢ that
 //! face both cameras, project into both images, lie above the table and are not hidden by the
-//! object itself, `sensor.points` of them (at most 20) spread by farthest-point order. Its potential under a
+//! object itself, `sensor.points` of them (3 to 20) spread by farthest-point order (the
+//! prediction ignores `sensor.texture_min/max`). Its potential under a
 //! wrong hypothesis is the expected potential difference a noisy measurement would show (the
 //! noise adds the same expected term under every hypothesis), so wⱼ|ᵢ is the posterior at the
 //! expected evidence — optimistic about how much one view says (it does not average over
@@ -28,8 +29,9 @@
 //! Candidates: `nbv.candidates` (positions, optional look-at points), or a view sphere about the
 //! distribution's mean position — `nbv.sphere_views` views on rings between
 //! `nbv.min_elevation_deg` and `nbv.max_elevation_deg`, at the `[cameras]` rig's distance from
-//! its look-at point — the rig moved there, looking at the mean. A candidate below the table or
-//! inside the object (at the most likely pose) is refused with its reason; one that sees fewer
+//! its look-at point — the rig moved there, looking at the mean. A candidate below the table,
+//! inside the object (at the most likely pose) or looking at its own position is refused with
+//! its reason; one that sees fewer
 //! than `nbv.min_points` surface samples at the most likely pose is scored but not usable.
 
 use crate::analysis::Analysis;
@@ -123,7 +125,7 @@ pub struct ScoredView {
     pub look_at: [f64; 3],
     /// Expected success of the best grasp after this view (V above), in [0, 1].
     pub expected_success: f64,
-    /// `expected_success` minus the best grasp's success today.
+    /// `expected_success` minus today's best grasp's success on the same truths.
     pub gain: f64,
     /// Expected position spread of the updated distribution (m; the tie-break).
     pub expected_spread_m: f64,
@@ -219,7 +221,9 @@ fn predict(
     let local_cams: Vec<Vector3<f64>> = cams.iter().map(|c| (inv * Point3::from(c.centre())).coords).collect();
     // The cheap tests first (table, facing, both images), then the ray casts of the occlusion
     // test in farthest-point order until `n` visible samples are found.
-    let mut facing: Vec<(Vector3<f64>, Vector3<f64>, Point2<f64>, Point2<f64>)> = Vec::new();
+    // (world point, model-frame point, left and right pixels) of each candidate sample.
+    type Seen = (Vector3<f64>, Vector3<f64>, Point2<f64>, Point2<f64>);
+    let mut facing: Vec<Seen> = Vec::new();
     for sp in samples {
         let p = (pose * Point3::from(sp.point)).coords;
         if table.is_some_and(|z| p.z <= z + 1e-4) {
@@ -309,11 +313,18 @@ pub fn score_views(
         best
     };
     let weights: Vec<f64> = hyps.iter().map(|h| h.weight).collect();
-    let current = value(&weights).0;
-    let truths: Vec<usize> = (0..hyps.len().min(params.truths)).collect();
+    let (current, today) = value(&weights);
+    // The heaviest hypotheses are the truths (merging may have reordered the weights).
+    let mut truths: Vec<usize> = (0..hyps.len()).collect();
+    truths.sort_by(|&a, &b| weights[b].total_cmp(&weights[a]).then(a.cmp(&b)));
+    truths.truncate(params.truths);
+    let heaviest = truths[0];
     let truth_weight: f64 = truths.iter().map(|&i| weights[i]).sum::<f64>().max(1e-300);
+    // Today's best grasp on the same truths: the baseline of each view's gain.
+    let today_on_truths: f64 =
+        truths.iter().map(|&i| weights[i] * today.map_or(0.0, |k| kept[k][i] as u8 as f64)).sum::<f64>() / truth_weight;
     let centre = analysis.mean.translation.vector;
-    let most_likely = hyps[0].pose;
+    let most_likely = hyps[heaviest].pose;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(crate::math::derive_seed(
         scene.file.seed,
         crate::math::stage_seed::NBV,
@@ -343,7 +354,8 @@ pub fn score_views(
                 });
         match checked {
             Ok(rig) => rigs.push((position, look, rig)),
-            Err(e) => refused.push(RefusedView { position: position.into(), reason: e.allowed }),
+            Err(e) => refused
+                .push(RefusedView { position: position.into(), reason: format!("{}: must be {}", e.field, e.allowed) }),
         }
     }
     let mut views: Vec<ScoredView> = rigs
@@ -352,8 +364,8 @@ pub fn score_views(
             let mut scratch = Scratch::default();
             let (mut success, mut spread, mut visible) = (0.0, 0.0, 0);
             for &i in &truths {
-                let (pts, cov, seen) = predict(scene, &samples, rig, &poses[i], n, i == 0);
-                if i == 0 {
+                let (pts, cov, seen) = predict(scene, &samples, rig, &poses[i], n, i == heaviest);
+                if i == heaviest {
                     visible = seen;
                 }
                 let wi = weights[i] / truth_weight;
@@ -387,15 +399,15 @@ pub fn score_views(
                 position: (*position).into(),
                 look_at: (*look).into(),
                 expected_success: success,
-                gain: success - current,
+                gain: success - today_on_truths,
                 expected_spread_m: spread,
                 visible_points: visible,
                 usable: visible >= params.min_points,
             }
         })
         .collect();
-    // Expected successes within one point of each other are a tie (the prediction is not that
-    // precise), which the expected spread breaks.
+    // Expected successes in the same whole percentage point are a tie (the prediction is not
+    // that precise), which the expected spread breaks.
     let points = |v: &ScoredView| (v.expected_success * 100.0).floor() as i64;
     views.sort_by(|a, b| {
         b.usable

@@ -154,7 +154,10 @@ fn the_scores_and_an_added_view_do_not_depend_on_the_thread_count() {
             let spec = ViewSpec { position: Some(v.position), look_at: Some(v.look_at), ..Default::default() };
             state.add_view(spec, &Control::default()).unwrap();
             let est = state.estimate.clone().unwrap();
-            (serde_json::to_string(&r.views).unwrap(), est.particles.iter().map(|p| p.weight.to_bits()).collect::<Vec<_>>())
+            (
+                serde_json::to_string(&r.views).unwrap(),
+                est.particles.iter().map(|p| p.weight.to_bits()).collect::<Vec<_>>(),
+            )
         })
     };
     assert_eq!(run(1), run(2));

@@ -459,9 +459,16 @@ fn trial_pipeline(
         let first = record.strategies.iter().find(|o| o.strategy == Strategy::Distribution).cloned();
         for (s, view) in [(Strategy::DistributionNbv, &best), (Strategy::DistributionRandomView, &random)] {
             let out = match view {
-                Some(v) if an.verdict.decision == Decision::ObserveAgain => {
+                Some(v) if an.verdict.decision == Decision::ObserveAgain => 'view: {
                     let mut two = state.clone();
-                    two.add_view_measured(spec(v), &ctl, &measured).map_err(|e| crate::report::chain(&e))?;
+                    match two.add_view_measured(spec(v), &ctl, &measured) {
+                        // The view sees nothing of the true object: no view taken.
+                        Err(crate::pipeline::PipelineError::Sensor(_)) => {
+                            let o = first.clone().map_or_else(|| execute(s, None, &an.mean), Ok)?;
+                            break 'view StrategyOutcome { strategy: s, ..o };
+                        }
+                        r => r.map_err(|e| crate::report::chain(&e))?,
+                    }
                     two.run_until(Stage::Analysis, &ctl).map_err(|e| crate::report::chain(&e))?;
                     two.run_until(Stage::Grasp, &ctl).map_err(|e| crate::report::chain(&e))?;
                     let (an2, grasp2) = (two.analysis.clone().expect("run"), two.grasp.clone().expect("run"));
@@ -485,9 +492,15 @@ fn trial_pipeline(
             let k = scene.views.len() + 1;
             let view = crate::scene::resolve_view(&scene.file, k - 1, &spec(v), &scene.dir, model, &truth)
                 .map_err(|e| e.to_string())?;
-            let (set, _) = crate::pipeline::acquire_view(scene, k, &view).map_err(|e| crate::report::chain(&e))?;
-            cloud.extend(measured(&set).points);
-            taken = 1;
+            match crate::pipeline::acquire_view(scene, k, &view) {
+                Ok((set, _)) => {
+                    cloud.extend(measured(&set).points);
+                    taken = 1;
+                }
+                // The view sees nothing of the true object: ICP on the first cloud.
+                Err(crate::pipeline::PipelineError::Sensor(_)) => {}
+                Err(e) => return Err(crate::report::chain(&e)),
+            }
         }
         let init = crate::estimation::icp::barycentre_guess(&cloud);
         let r = icp(&cloud, model, &init, IcpVariant::PointToPlane, &f.icp).map_err(|e| e.to_string())?;
@@ -519,7 +532,11 @@ fn trial_pipeline(
             let mut blind = execute(Strategy::BlindRegrasp, over_but(&grasp, first_choice.map(|c| c.0)), &an.mean)?;
             blind.touches = 1;
             blind.decision = Some(an.verdict.decision);
-            let touched = closed.as_ref().and_then(|o| o.touch_set(f.grasp.hand.touch_noise_m));
+            // The contacts where the robot believes its hand was: its base error moves them back.
+            let touched = closed
+                .as_ref()
+                .and_then(|o| o.touch_set(f.grasp.hand.touch_noise_m))
+                .map(|t| t.transformed(&base_err.inverse()));
             let mut out = match touched {
                 Some(set) => {
                     let mut again = state.clone();

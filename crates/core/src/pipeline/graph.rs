@@ -172,6 +172,9 @@ pub struct ViewRound {
     pub verdict: crate::analysis::Decision,
     pub nbv: crate::nbv::NbvReport,
     pub taken: Option<crate::nbv::ScoredView>,
+    /// Why no view was taken, when none was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub warning: Option<String>,
 }
 
 /// The cloud stage's artifact.
@@ -389,7 +392,7 @@ impl RunState {
             let nbv = self.next_best_views()?;
             let taken = nbv.best.map(|b| nbv.views[b].clone());
             let Some(view) = &taken else {
-                rounds.push(ViewRound { verdict, nbv, taken: None });
+                rounds.push(ViewRound { verdict, nbv, taken: None, warning: Some("no usable candidate view".into()) });
                 break;
             };
             let spec = crate::scene::ViewSpec {
@@ -397,8 +400,21 @@ impl RunState {
                 look_at: Some(view.look_at),
                 ..Default::default()
             };
-            rounds.push(ViewRound { verdict, nbv, taken });
-            self.add_view(spec, ctl)?;
+            match self.add_view(spec, ctl) {
+                Ok(()) => rounds.push(ViewRound { verdict, nbv, taken, warning: None }),
+                // The view sees nothing of the object (the prediction was wrong): the round is
+                // recorded with why, and the policy stops.
+                Err(PipelineError::Sensor(e)) => {
+                    rounds.push(ViewRound {
+                        verdict,
+                        nbv,
+                        taken: None,
+                        warning: Some(format!("the best view was not taken: {e}")),
+                    });
+                    break;
+                }
+                Err(e) => return Err(e),
+            }
         }
         self.run_all(ctl)?;
         Ok(rounds)

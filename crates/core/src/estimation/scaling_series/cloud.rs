@@ -96,6 +96,24 @@ pub fn reduce_cloud_indices(cloud: &[Vector3<f64>], k: usize) -> Vec<usize> {
     fps(cloud, k, |p| kth(p) <= limit)
 }
 
+/// Every point of `cloud` in farthest-point order from the point nearest the barycentre (a
+/// prefix of any length is spread over the whole cloud).
+pub fn spread_order(cloud: &[Vector3<f64>]) -> Vec<usize> {
+    if cloud.is_empty() {
+        return Vec::new();
+    }
+    let c = barycentre(cloud);
+    let first = (0..cloud.len())
+        .min_by(|&a, &b| (cloud[a] - c).norm_squared().total_cmp(&(cloud[b] - c).norm_squared()).then(a.cmp(&b)))
+        .unwrap_or(0);
+    let mut order = crate::math::farthest_point_order(cloud, first, cloud.len(), |_| true);
+    // Points that coincide with one taken end the order; they follow in input order.
+    let mut taken = vec![false; cloud.len()];
+    order.iter().for_each(|&i| taken[i] = true);
+    order.extend((0..cloud.len()).filter(|&i| !taken[i]));
+    order
+}
+
 /// Farthest-point sampling of up to `k` points from the point nearest the barycentre, taking only
 /// the points `accept` admits (each candidate is asked once, in farthest-point order).
 fn fps(cloud: &[Vector3<f64>], k: usize, accept: impl Fn(&Vector3<f64>) -> bool) -> Vec<usize> {

@@ -114,8 +114,9 @@
 //! *Several measurement sets* ([`scaling_series_sets`]). The sets are independent given the
 //! pose, so the likelihood is the product of theirs: the potential is the sum of every point's
 //! term, each with its own set's noise (Cᵢ, or the set's σ) and viewpoint (Eq. 4's facing and
-//! occlusion from its own sensor; none for touch). The farthest-point reduction and the
-//! search's first k₀ points run over the union; the points of a set are then kept together
+//! occlusion from its own sensor; none for touch). The farthest-point order (the reduction, and
+//! with several sets always) runs over the union, so the search's first k₀ points come from
+//! every set; the points of a set are then kept together
 //! (the measurement model evaluates a run of one viewpoint at once). The schedule follows the
 //! median σ of the union.
 //!
@@ -133,8 +134,11 @@
 //! estimate, on every set. What is reused: the prior's particles (where to search) — never its
 //! weights, which the fused likelihood recomputes. Measured on box_front with a side view
 //! (20 seeds, `tests/fusion.rs`): the mean pose of the refined and of the at-once estimate
-//! differ by a median of 0.5 mm and 1.1°, two at-once runs with different seeds by 0.8 mm and
-//! 0.9°; the refinement takes 15–29 iterations instead of 42.
+//! differ by a median of 0.1 mm and 0.34°, two at-once runs with different seeds by 0.1 mm and
+//! 0.37°; the 90 % position regions by a median factor of e^0.25 (at once vs at once: e^0.22),
+//! the orientation regions by e^0.52 — larger, since the refinement keeps the prior's
+//! orientation radius (e^0.21 between two at-once runs; shrinking it instead moved the mean
+//! orientation by 1.3°). The refinement takes 15–29 iterations instead of 42.
 //!
 //! Determinism: each neighbourhood draws from its own ChaCha stream seeded by (seed, iteration,
 //! centre index); its draws are evaluated in order, right after they are drawn, in a per-thread
@@ -157,7 +161,9 @@ use serde::Serialize;
 mod cloud;
 mod params;
 
-pub use cloud::{barycentre, cloud_radius, farthest_point_subset, reduce_cloud, reduce_cloud_indices, validate_cloud};
+pub use cloud::{
+    barycentre, cloud_radius, farthest_point_subset, reduce_cloud, reduce_cloud_indices, spread_order, validate_cloud,
+};
 pub use params::{NoiseChoice, ScalingSeriesParams, MIN_SIGMA_M};
 
 /// One weighted pose hypothesis.
@@ -773,7 +779,12 @@ fn run_with(
         return Err(EstimationError::TooWide { spread_m, model_m });
     }
     // The search weighs the first k₀ measurements, the final weighting all (`search_points`).
-    let reduced = reduce_cloud_indices(cloud, params.max_points);
+    // Several sets: the union in farthest-point order even when it is not reduced, so that the
+    // search's first k₀ measurements come from every set (one set keeps its input order).
+    let reduced = match reduce_cloud_indices(cloud, params.max_points) {
+        r if several && r.len() == cloud.len() => spread_order(cloud),
+        r => r,
+    };
     let used = search_count(reduced.len(), params.search_points);
     let kept_points = grouped_by_set(reduced, used, input);
     let points: Vec<Vector3<f64>> = kept_points.iter().map(|&i| cloud[i]).collect();
@@ -821,9 +832,12 @@ fn run_with(
     if let Some(prior) = prior {
         // Adding a view (see the module docs): the prior's final particles, an even cover of the
         // region holding its posterior, weighed by the fused likelihood at T = 1, are resampled
-        // into the first centres; the search continues at the terminal position radius and at
-        // the prior's last orientation radius, shrinking that one as the schedule would.
+        // into the first centres; the position radius restarts at three times the prior's spread,
+        // the orientation radius stays at the prior's last one.
         let poses: Vec<Pose> = prior.particles.iter().map(|p| p.pose).collect();
+        if poses.is_empty() {
+            return Err(EstimationError::EmptyCloud);
+        }
         let us: Vec<f64> =
             poses.par_chunks(64).flat_map_iter(|c| mm.potentials_within(c, &mut Scratch::default(), 0.0)).collect();
         let k = poses.len().min(params.max_neighbourhoods);
