@@ -37,7 +37,7 @@
 use crate::analysis::Analysis;
 use crate::estimation::measurement::{PointNoise, Scratch};
 use crate::estimation::{MeasurementModel, Particle};
-use crate::grasp::ranking::{representative_hypotheses, Hypothesis};
+use crate::grasp::ranking::Hypothesis;
 use crate::grasp::GraspReport;
 use crate::math::Pose;
 use crate::params::{count_in_range, in_range, ParamError};
@@ -284,14 +284,7 @@ pub fn score_views(
 ) -> Result<NbvReport, ParamError> {
     let start = std::time::Instant::now();
     params.validate()?;
-    let g = &scene.file.grasp;
-    let (hyps, _) = representative_hypotheses(
-        particles,
-        g.weight_share,
-        g.max_hypotheses,
-        g.merge_radius_m,
-        g.merge_radius_deg.to_radians(),
-    );
+    let (hyps, _) = scene.file.grasp.hypotheses(particles);
     if hyps.is_empty() {
         return Err(ParamError::new("nbv", "an empty distribution", "a distribution with particles"));
     }

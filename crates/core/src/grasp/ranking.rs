@@ -67,6 +67,18 @@ impl Default for GraspParams {
 }
 
 impl GraspParams {
+    /// The weighted hypotheses Eq. 7 scores over (the candidates' `outcomes` are on these, in
+    /// this order), and the particle weight they cover.
+    pub fn hypotheses(&self, particles: &[Particle]) -> (Vec<Hypothesis>, f64) {
+        representative_hypotheses(
+            particles,
+            self.weight_share,
+            self.max_hypotheses,
+            self.merge_radius_m,
+            self.merge_radius_deg.to_radians(),
+        )
+    }
+
     pub fn validate(&self) -> Result<(), ParamError> {
         count_in_range("grasp.rolls", self.rolls, 1, 64)?;
         in_range("grasp.offset_m", self.offset_m, 0.0, 1.0)?;
@@ -403,13 +415,7 @@ pub fn rank_grasps_ctl(
     let start = std::time::Instant::now();
     params.validate()?;
     let candidates = candidates_around(setup, object, most_likely, params);
-    let (hyps, covered) = representative_hypotheses(
-        particles,
-        params.weight_share,
-        params.max_hypotheses,
-        params.merge_radius_m,
-        params.merge_radius_deg.to_radians(),
-    );
+    let (hyps, covered) = params.hypotheses(particles);
     let robot_samples = arm_samples(setup);
     let total = candidates.len();
     let finished = std::sync::atomic::AtomicUsize::new(0);
