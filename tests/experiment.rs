@@ -446,7 +446,7 @@ fn the_two_view_strategies_take_a_view_when_the_verdict_asks_for_one() {
     let records: Vec<_> = run_trials(&sc, &params, 0..6, true, None, &|_| {}).into_iter().map(|r| r.0).collect();
     let s = posegrasp::experiment::summary::summarise("box_front", sc.file.seed, "box", &params, &records);
     assert!(s.failed_trials.is_empty(), "{:?}", s.failed_trials);
-    assert_eq!(s.strategies.len(), Strategy::ALL.len());
+    assert_eq!(s.strategies.len(), Strategy::ONE_VIEW.len() + Strategy::TWO_VIEWS.len());
     for r in &records {
         let o = |st: Strategy| r.strategies.iter().find(|o| o.strategy == st).expect("ran");
         let asked = r.decision == Some(posegrasp::analysis::Decision::ObserveAgain);
