@@ -6,8 +6,8 @@ use super::parse_vec3;
 use anyhow::{bail, Context, Result};
 use nalgebra::Vector3;
 use posegrasp::estimation::scaling_series::NoiseModel;
-use posegrasp::estimation::{MeasurementSet, SensorNoise};
-use posegrasp::geometry::{cloud_io, mesh_io, ObjectModel, Shape, Symmetry};
+use posegrasp::estimation::MeasurementSet;
+use posegrasp::geometry::{mesh_io, ObjectModel, Shape, Symmetry};
 use posegrasp::pipeline;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -118,8 +118,6 @@ fn parse_cloud_arg(s: &str) -> Result<CloudArg> {
 /// The measurement set of `arg`, the command's defaults where it gives none.
 fn load_set(arg: &CloudArg, a: &EstimateArgs) -> Result<MeasurementSet> {
     let scale = arg.scale.unwrap_or(a.cloud_scale);
-    let (pts, cov) = cloud_io::load_cloud_with_covariance(&arg.path)?;
-    let pts: Vec<Vector3<f64>> = pts.into_iter().map(|p| p * scale).collect();
     let viewpoint = match arg.viewpoint {
         Some(v) => v,
         None if a.no_visibility => None,
@@ -131,29 +129,7 @@ fn load_set(arg: &CloudArg, a: &EstimateArgs) -> Result<MeasurementSet> {
             ),
         },
     };
-    let source = arg.path.display().to_string();
-    let mut set = match (cov, arg.sigma_m) {
-        (Some(c), _) => MeasurementSet::with_covariance(
-            source,
-            pts,
-            c.into_iter().map(|m| m * (scale * scale)).collect(),
-            SensorNoise::File,
-            viewpoint,
-        ),
-        (None, Some(s)) => {
-            let n = pts.len();
-            MeasurementSet::with_covariance(
-                source,
-                pts,
-                vec![nalgebra::Matrix3::identity() * (s * s); n],
-                SensorNoise::Isotropic { sigma_m: s },
-                viewpoint,
-            )
-        }
-        (None, None) => MeasurementSet::common(source, pts, viewpoint),
-    };
-    set.scale = scale;
-    Ok(set)
+    Ok(MeasurementSet::from_cloud_file(&arg.path, scale, arg.sigma_m, viewpoint)?)
 }
 
 /// `posegrasp estimate …`.

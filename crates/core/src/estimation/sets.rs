@@ -70,6 +70,40 @@ impl MeasurementSet {
         Self { source: source.into(), points, covariance: Some(covariance), noise, viewpoint, scale: 1.0 }
     }
 
+    /// A set whose every point has the standard deviation `sigma_m` (covariance σ²I).
+    pub fn isotropic(
+        source: impl Into<String>,
+        points: Vec<Vector3<f64>>,
+        sigma_m: f64,
+        viewpoint: Option<Vector3<f64>>,
+    ) -> Self {
+        let c = vec![Matrix3::identity() * (sigma_m * sigma_m); points.len()];
+        Self::with_covariance(source, points, c, SensorNoise::Isotropic { sigma_m }, viewpoint)
+    }
+
+    /// A cloud file as a set: its points times `scale` (its unit to metres); a PLY's `cov_*`
+    /// (times scale²), else each point with `sigma_m` when given, else the common noise.
+    pub fn from_cloud_file(
+        path: &std::path::Path,
+        scale: f64,
+        sigma_m: Option<f64>,
+        viewpoint: Option<Vector3<f64>>,
+    ) -> Result<Self, crate::geometry::mesh_io::FileError> {
+        let (points, cov) = crate::geometry::cloud_io::load_cloud_with_covariance(path)?;
+        let points: Vec<Vector3<f64>> = points.into_iter().map(|p| p * scale).collect();
+        let source = path.display().to_string();
+        let mut set = match (cov, sigma_m) {
+            (Some(c), _) => {
+                let c = c.into_iter().map(|m| m * (scale * scale)).collect();
+                Self::with_covariance(source, points, c, SensorNoise::File, viewpoint)
+            }
+            (None, Some(s)) => Self::isotropic(source, points, s, viewpoint),
+            (None, None) => Self::common(source, points, viewpoint),
+        };
+        set.scale = scale;
+        Ok(set)
+    }
+
     /// The set seen through a rigid change of frame `t` (e.g. a camera's calibration error):
     /// points moved, covariances rotated; the viewpoint stays where the sensor is believed to be.
     pub fn transformed(&self, t: &crate::math::Pose) -> Self {

@@ -162,14 +162,7 @@ impl GraspOutcome {
         if points.is_empty() {
             return None;
         }
-        let n = points.len();
-        Some(crate::estimation::MeasurementSet::with_covariance(
-            "touch",
-            points,
-            vec![nalgebra::Matrix3::identity() * (sigma_m * sigma_m); n],
-            crate::estimation::SensorNoise::Isotropic { sigma_m },
-            None,
-        ))
+        Some(crate::estimation::MeasurementSet::isotropic("touch", points, sigma_m, None))
     }
 }
 

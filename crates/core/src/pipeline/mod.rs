@@ -19,7 +19,7 @@ use crate::estimation::{
     icp, Estimate, EstimationError, IcpParams, IcpResult, IcpVariant, IterationStats, MeasurementSet,
     ScalingSeriesParams, SensorNoise,
 };
-use crate::geometry::{cloud_io, mesh_io::FileError, ObjectModel};
+use crate::geometry::{mesh_io::FileError, ObjectModel};
 use crate::math::{derive_seed, Pose};
 use crate::params::ParamError;
 use crate::perception::stereo_sim::{simulate_stereo_cloud, SensorError};
@@ -460,27 +460,7 @@ pub fn acquire_view(
     match view {
         crate::scene::SceneView::Simulated { rig } => simulate_view(scene, rig, index),
         crate::scene::SceneView::Cloud { path, viewpoint, scale, sigma_m } => {
-            let (points, cov) = cloud_io::load_cloud_with_covariance(path)?;
-            let points: Vec<Vector3<f64>> = points.into_iter().map(|p| p * *scale).collect();
-            let source = path.display().to_string();
-            let mut set = match (cov, sigma_m) {
-                (Some(c), _) => {
-                    let c = c.into_iter().map(|m| m * (scale * scale)).collect();
-                    MeasurementSet::with_covariance(source, points, c, SensorNoise::File, *viewpoint)
-                }
-                (None, Some(s)) => {
-                    let c = vec![Matrix3::identity() * (s * s); points.len()];
-                    MeasurementSet::with_covariance(
-                        source,
-                        points,
-                        c,
-                        SensorNoise::Isotropic { sigma_m: *s },
-                        *viewpoint,
-                    )
-                }
-                (None, None) => MeasurementSet::common(source, points, *viewpoint),
-            };
-            set.scale = *scale;
+            let set = MeasurementSet::from_cloud_file(path, *scale, *sigma_m, *viewpoint)?;
             let n = set.points.len();
             Ok((set, vec![false; n]))
         }
@@ -530,20 +510,9 @@ pub fn acquire_first_view(
         }
     };
     if let Some(path) = &scene.cloud_path {
-        let scale = sensor.cloud_scale;
-        let (points, cov) = cloud_io::load_cloud_with_covariance(path)?;
-        let points: Vec<Vector3<f64>> = points.into_iter().map(|p| p * scale).collect();
-        let source = path.display().to_string();
-        let mut set = match cov {
-            Some(c) => {
-                let c = c.into_iter().map(|m| m * (scale * scale)).collect();
-                MeasurementSet::with_covariance(source.clone(), points, c, SensorNoise::File, view)
-            }
-            None => MeasurementSet::common(source.clone(), points, view),
-        };
-        set.scale = scale;
+        let set = MeasurementSet::from_cloud_file(path, sensor.cloud_scale, None, view)?;
         let report = SensorReport {
-            source,
+            source: set.source.clone(),
             outlier: vec![false; set.points.len()],
             points: set.points.iter().map(v3).collect(),
             rms_error_m: None,
