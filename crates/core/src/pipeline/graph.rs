@@ -244,9 +244,7 @@ impl CloudArtifact {
     /// The artifact with one more set (its points flagged by `outlier`).
     pub fn with_set(&self, set: MeasurementSet, outlier: Vec<bool>) -> Self {
         let mut report = self.report.clone();
-        report.points.extend(set.points.iter().map(|p| [p.x, p.y, p.z]));
-        report.outlier.extend(outlier);
-        report.sets.push(set.summary());
+        report.push_set(&set, outlier);
         let mut sets = self.sets.clone();
         sets.push(set);
         Self::new(report, sets, self.images.clone())

@@ -324,6 +324,13 @@ pub struct SensorReport {
 }
 
 impl SensorReport {
+    /// Lists one more measurement set: its points, their outlier flags and its summary.
+    pub fn push_set(&mut self, set: &MeasurementSet, outlier: Vec<bool>) {
+        self.points.extend(set.points.iter().map(v3));
+        self.outlier.extend(outlier);
+        self.sets.push(set.summary());
+    }
+
     /// The measured points as vectors.
     pub fn cloud(&self) -> Vec<Vector3<f64>> {
         self.points.iter().map(|p| Vector3::from(*p)).collect()
@@ -437,9 +444,7 @@ pub fn acquire_cloud_with(
     for (k, view) in scene.views.iter().enumerate() {
         match acquire_view(scene, k + 1, view) {
             Ok((set, outlier)) => {
-                report.points.extend(set.points.iter().map(v3));
-                report.outlier.extend(outlier);
-                report.sets.push(set.summary());
+                report.push_set(&set, outlier);
                 sets.push(set);
             }
             Err(PipelineError::Sensor(e)) => report.warnings.push(format!("views[{k}] is left out: {e}")),
