@@ -116,7 +116,7 @@ fn a_second_view_sharpens_the_distribution_and_adding_it_later_gives_the_same() 
     // Within the filter's own run-to-run spread: the medians over seeds of the differences
     // at most 1.5 times those between two runs at once (or the 1 mm, 1°, 20 %). The
     // orientation region is the exception: the refinement keeps the prior's orientation radius,
-    // coarser than two views reach at once, and its 90 % region is larger (median ×1.7 on these
+    // coarser than two views reach at once, and its 90 % region is larger (median ×1.6 on these
     // seeds); bounded here at ×2.
     for (k, floor) in [(0, 1e-3), (1, 1.0), (2, 1.2f64.ln()), (3, 2f64.ln())] {
         let abs = |v: &Vec<f64>| v.iter().map(|x| x.abs()).collect::<Vec<f64>>();

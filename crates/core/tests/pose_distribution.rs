@@ -342,3 +342,63 @@ fn an_upright_mug_seen_from_above_is_not_estimated_upside_down() {
     }
     assert!(upright >= 5, "upright (tilt < 15°, base within 1 cm) in {upright} of 6 seeds");
 }
+
+#[test]
+fn a_dense_depth_cloud_is_used_point_by_point() {
+    // A depth camera's 10,000 points of the tuning set's 902-triangle bunny (14 cm tall) about
+    // 0.55 m away, 1 mm of noise along each ray and 0.1 mm across it (each point's covariance
+    // given): the cloud is not reduced to the 64 points the particles are weighed on and left
+    // there — the most likely pose is polished on every point, and must lie within 0.6 mm and 1°
+    // of the truth (the accuracy of Open3D's FPFH + RANSAC + ICP on such a cloud) for each of two
+    // seeds.
+    use posegrasp_core::estimation::scaling_series::{scaling_series_with_noise, ScalingSeriesParams};
+    use posegrasp_core::geometry::{mesh_io::load_mesh, ObjectModel, Shape};
+    use rand::{Rng, SeedableRng};
+    use rand_distr::{Distribution, StandardNormal};
+    let bunny = std::path::Path::new(posegrasp_core::ROOT).join("tests/data/tuning/bunny.obj");
+    let model = ObjectModel::new(Shape::Mesh(std::sync::Arc::new(load_mesh(&bunny, 0.07).expect("the bunny"))));
+    let Shape::Mesh(mesh) = &model.shape else { unreachable!() };
+    assert_eq!(mesh.triangles.len(), 902);
+    let view = Vector3::new(0.1, -0.45, 0.3);
+    let (sigma, lateral) = (0.001, 0.0001);
+    for seed in 0..2u64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let truth = posegrasp_core::math::pose(
+            Vector3::new(rng.random_range(-0.02..0.02), rng.random_range(-0.02..0.02), 0.06),
+            posegrasp_core::math::sample_rotation_in_ball(&mut rng, std::f64::consts::PI),
+        );
+        let view_model = truth.inverse_transform_point(&nalgebra::Point3::from(view)).coords;
+        let (mut cloud, mut covariance) = (Vec::new(), Vec::new());
+        while cloud.len() < 10_000 {
+            let s = model.shape.sample_surface(&mut rng);
+            // Seen: facing the camera and the first surface its ray meets.
+            let d = s.point - view_model;
+            let len = d.norm();
+            let seen = s.normal.dot(&d) < 0.0
+                && model.shape.ray_cast(&view_model, &(d / len), len * (1.0 - 1e-6)).is_none_or(|t| t > len - 1e-6);
+            if !seen {
+                continue;
+            }
+            let p = (truth * nalgebra::Point3::from(s.point)).coords;
+            let u = (p - view).normalize();
+            let a = u.cross(&Vector3::x()).normalize();
+            let b = u.cross(&a);
+            let n = |rng: &mut rand_chacha::ChaCha8Rng| -> f64 { StandardNormal.sample(rng) };
+            cloud.push(p + u * (sigma * n(&mut rng)) + a * (lateral * n(&mut rng)) + b * (lateral * n(&mut rng)));
+            covariance.push(
+                nalgebra::Matrix3::identity() * lateral * lateral
+                    + u * u.transpose() * (sigma * sigma - lateral * lateral),
+            );
+        }
+        let params = ScalingSeriesParams::default();
+        let est = scaling_series_with_noise(&cloud, Some(&covariance), &model, Some(view), &params, seed, None)
+            .expect("valid input");
+        let ml = est.particles[est.most_likely].pose;
+        let (e_m, e_deg) = (
+            (ml.translation.vector - truth.translation.vector).norm(),
+            ml.rotation.angle_to(&truth.rotation).to_degrees(),
+        );
+        eprintln!("dense depth cloud, seed {seed}: most likely {:.3} mm, {e_deg:.3}°", e_m * 1e3);
+        assert!(e_m <= 0.0006 && e_deg <= 1.0, "seed {seed}: {:.3} mm, {e_deg:.3}°", e_m * 1e3);
+    }
+}

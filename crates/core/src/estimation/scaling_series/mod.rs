@@ -84,13 +84,16 @@
 //! counts (see [`super::measurement`]; meshes only: the primitives' faces are handled exactly
 //! by the closest-point term's plane inside a face, and their ray casts are not implemented).
 //!
-//! *Global check* (our addition, `global_starts`, 48 by default). Before the final cover, the
+//! *Global check* (our addition, `global_starts`, 200 by default). Before the final cover, the
 //! best centre is turned by the 24 rotations of a cube about the object's own centre (a one-sided
 //! cloud's turned object stays behind the seen surface) and about the cloud's barycentre, and
-//! beyond 48 by random rotations; each start is descended to a mode of the final likelihood
+//! beyond 48 by rotations spread evenly over SO(3) about the object's centre (a super-Fibonacci
+//! spiral on the unit quaternions, Alexa 2022: a low-discrepancy set whose k-th element does not
+//! depend on the seed — a mug turned about its own axis so that the handle lies elsewhere is
+//! not a cube rotation); each start is descended to a mode of the final likelihood
 //! ([`super::refine`]), and the modes within 2·ln 1000 of the best centre's potential join the
-//! centres: a flipped or quarter-turned basin the search never visited is weighed at T = 1 like
-//! the others.
+//! centres: a flipped or turned basin the search never visited is weighed at T = 1 like the
+//! others. The count was chosen on the tuning set (`docs/heldout.md`, fourth round).
 //!
 //! *Evidence and polish on every point* (our additions, `evidence_cap_sigma`,
 //! `polish_all_points`, on by default). The trimmed likelihood drops a fifth of the points for
@@ -130,14 +133,15 @@
 //! standard deviation) and shrinks on the schedule's rate to the terminal radius (at least
 //! three iterations), annealing as the schedule does, so that a basin a few σ outside the
 //! prior's cover is still reached; the orientation radius stays at the prior's last one. The
-//! global check, the mode search, the final cover and the polish then run as in a fresh
+//! global check (the cube's 48 turns only: the prior's particles already hold the modes its
+//! own check kept), the mode search, the final cover and the polish then run as in a fresh
 //! estimate, on every set. What is reused: the prior's particles (where to search) — never its
 //! weights, which the fused likelihood recomputes. Measured on box_front with a side view
 //! (20 seeds, `tests/fusion.rs`): the mean pose of the refined and of the at-once estimate
-//! differ by a median of 0.1 mm and 0.34°, two at-once runs with different seeds by 0.1 mm and
-//! 0.37°; the 90 % position regions by a median factor of e^0.25 (at once vs at once: e^0.22),
-//! the orientation regions by e^0.52 — larger, since the refinement keeps the prior's
-//! orientation radius (e^0.21 between two at-once runs; shrinking it instead moved the mean
+//! differ by a median of 0.1 mm and 0.27°, two at-once runs with different seeds by 0.1 mm and
+//! 0.35°; the 90 % position regions by a median factor of e^0.18 (at once vs at once: e^0.17),
+//! the orientation regions by e^0.45 — larger, since the refinement keeps the prior's
+//! orientation radius (e^0.18 between two at-once runs; shrinking it instead moved the mean
 //! orientation by 1.3°). The refinement takes 15–29 iterations instead of 42.
 //!
 //! Determinism: each neighbourhood draws from its own ChaCha stream seeded by (seed, iteration,
@@ -377,6 +381,26 @@ fn cover_map<S, T: Send>(
         })
         .collect();
     per_centre
+}
+
+/// `n` rotations spread evenly over SO(3): the super-Fibonacci spiral on the unit quaternions
+/// (Alexa 2022, "Super-Fibonacci spirals: fast, low-discrepancy sampling of SO(3)").
+fn super_fibonacci(n: usize) -> Vec<UnitQuaternion<f64>> {
+    let phi = std::f64::consts::SQRT_2;
+    let psi = 1.533_751_168_755_204_3;
+    (0..n)
+        .map(|i| {
+            let s = i as f64 + 0.5;
+            let (r, big_r) = ((s / n as f64).sqrt(), (1.0 - s / n as f64).sqrt());
+            let (a, b) = (std::f64::consts::TAU * s / phi, std::f64::consts::TAU * s / psi);
+            UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                big_r * b.cos(),
+                r * a.sin(),
+                r * a.cos(),
+                big_r * b.sin(),
+            ))
+        })
+        .collect()
 }
 
 /// The 24 rotations that map the cube onto itself (signed permutation matrices of determinant 1).
@@ -929,7 +953,10 @@ fn run_with(
     let final_model = model_of(points.len());
     // The modes reached by descent, for the report (`Estimate::modes`).
     let mut reached: Vec<Pose> = Vec::new();
-    if params.global_starts > 0 && !centres.is_empty() {
+    // Refining a prior: its particles already hold the modes its own global check kept, and the
+    // fused posterior is negligible where the prior is; the cube's turns alone are checked again.
+    let global_starts = if refining { params.global_starts.min(48) } else { params.global_starts };
+    if global_starts > 0 && !centres.is_empty() {
         // Basins the search may never have visited (`global_starts`): the best centre turned
         // by the cube's 24 rotations (see below), each descended to a mode of the final
         // likelihood; the modes that can carry weight at T = 1 join the last centres.
@@ -938,12 +965,11 @@ fn run_with(
         // The cube's turns about the object's own principal axes and centre (a one-sided
         // cloud's turned object stays behind the seen surface; an upside-down object is a half
         // turn about one of its own axes), then about the world axes through the cloud's
-        // barycentre, then random turns about the object's centre.
+        // barycentre, then turns spread evenly over SO(3) about the object's centre.
         let best = centres[ib];
         let (centre_m, axes) = model_frame(model);
         let centre_w = best * nalgebra::Point3::from(centre_m);
         let bary = barycentre(&points);
-        let mut rng = ChaCha8Rng::seed_from_u64(derive_seed(seed, 0, u64::MAX - 1));
         let cube = cube_rotations();
         let about_centre = |g: &UnitQuaternion<f64>| {
             let r = best.rotation * axes * g * axes.inverse();
@@ -953,11 +979,8 @@ fn run_with(
             .iter()
             .map(about_centre)
             .chain(cube.iter().map(|g| pose(bary + g * (best.translation.vector - bary), g * best.rotation)))
-            .chain(
-                (0..params.global_starts.saturating_sub(2 * cube.len()))
-                    .map(|_| about_centre(&crate::math::sample_rotation_in_ball(&mut rng, std::f64::consts::PI))),
-            )
-            .take(params.global_starts)
+            .chain(super_fibonacci(global_starts.saturating_sub(2 * cube.len())).iter().map(about_centre))
+            .take(global_starts)
             .collect();
         let modes = descend_all(&final_model, &starts);
         let kept: Vec<Pose> = modes.iter().filter(|m| m.1 <= us[ib] + MODE_POTENTIAL_RANGE).map(|m| m.0).collect();

@@ -91,10 +91,12 @@ pub struct ScalingSeriesParams {
     pub evidence_cap_sigma: f64,
     /// Starts of the global check before the final cover: the search's best centre turned by
     /// the 24 rotations of a cube (flips and quarter turns) about the object's own centre and,
-    /// from the 25th start, about the cloud's barycentre, then (beyond 48) by random rotations;
-    /// each is descended to a mode of the final likelihood, and the modes that can carry weight
-    /// join the final cover, so that a basin the search never visited still gets its weight at
-    /// T = 1 and a chance to be the most likely pose. 0: off.
+    /// from the 25th start, about the cloud's barycentre, then (beyond 48) by rotations spread
+    /// evenly over SO(3) about the object's centre (a super-Fibonacci spiral); each is descended
+    /// to a mode of the final likelihood, and the modes that can carry weight join the final
+    /// cover, so that a basin the search never visited still gets its weight at T = 1 and a
+    /// chance to be the most likely pose. Chosen on the tuning set (48, 100 and 200: 32, 28 and
+    /// 23 search misses of 160). 0: off.
     pub global_starts: usize,
 }
 
@@ -143,7 +145,7 @@ impl Default for ScalingSeriesParams {
             noise_schedule: true,
             polish_all_points: true,
             evidence_cap_sigma: 5.0,
-            global_starts: 48,
+            global_starts: 200,
         }
     }
 }

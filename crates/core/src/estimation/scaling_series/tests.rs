@@ -204,3 +204,47 @@ fn the_cube_has_24_distinct_rotations() {
         assert!(m.iter().all(|v| v.abs() < 1e-12 || (v.abs() - 1.0).abs() < 1e-12));
     }
 }
+
+/// The largest angle (degrees) from any of `probes` to its nearest rotation of `set`: the set's
+/// covering radius, estimated.
+fn covering_radius_deg(set: &[UnitQuaternion<f64>], probes: &[UnitQuaternion<f64>]) -> f64 {
+    probes
+        .iter()
+        .map(|p| set.iter().map(|q| p.angle_to(q)).fold(f64::INFINITY, f64::min))
+        .fold(0.0, f64::max)
+        .to_degrees()
+}
+
+#[test]
+fn super_fibonacci_rotations_cover_so3_more_evenly_than_random_ones() {
+    // The global check's turns beyond the cube's: n rotations whose largest gap is smaller than
+    // that of n uniformly random rotations, over seeds (ground truth: a dense random probe set).
+    let n = 152;
+    let set = super_fibonacci(n);
+    assert_eq!(set.len(), n);
+    assert!(set.iter().all(|q| (q.coords.norm() - 1.0).abs() < 1e-12));
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let probes: Vec<UnitQuaternion<f64>> =
+        (0..4000).map(|_| crate::math::sample_rotation_in_ball(&mut rng, std::f64::consts::PI)).collect();
+    let fib = covering_radius_deg(&set, &probes);
+    let random: Vec<f64> = (0..10)
+        .map(|seed| {
+            let mut rng = ChaCha8Rng::seed_from_u64(100 + seed);
+            let r: Vec<UnitQuaternion<f64>> =
+                (0..n).map(|_| crate::math::sample_rotation_in_ball(&mut rng, std::f64::consts::PI)).collect();
+            covering_radius_deg(&r, &probes)
+        })
+        .collect();
+    let best_random = random.iter().copied().fold(f64::INFINITY, f64::min);
+    eprintln!("covering radius: super-Fibonacci {fib:.1}°, random {random:.1?}");
+    assert!(fib < best_random, "super-Fibonacci {fib:.1}° vs the best of 10 random sets {best_random:.1}°");
+    // n balls of radius θ cover SO(3) only if n·(θ − sin θ)/π ≥ 1: θ ≥ 28.6° for n = 152.
+    assert!(fib < 45.0, "covering radius {fib:.1}°");
+    // Distinct: no two closer than a tenth of the mean spacing.
+    let min_gap = (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+        .map(|(i, j)| set[i].angle_to(&set[j]))
+        .fold(f64::INFINITY, f64::min)
+        .to_degrees();
+    assert!(min_gap > 3.0, "two rotations {min_gap:.2}° apart");
+}
