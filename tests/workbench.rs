@@ -355,11 +355,11 @@ fn a_click_in_the_3d_view_picks_the_grasp_or_particle_under_it() {
 
 #[test]
 fn a_new_run_shows_its_own_first_stage_before_the_workers_first_report() {
-    use posegrasp::app::worker::{Update, Worker};
+    use posegrasp::app::worker::{Task, Update, Worker};
     let worker = Worker::start(|| {});
     let mut state = posegrasp::pipeline::RunState::new(common::load("box_front"));
     let control = worker.control(|| {});
-    worker.submit(state.clone(), 1, &control);
+    worker.submit(state.clone(), 1, &control, Task::Stages);
     // The whole run: its last report is the planning's.
     loop {
         match worker.updates.recv_timeout(LONG).expect("the run reports") {
@@ -367,11 +367,12 @@ fn a_new_run_shows_its_own_first_stage_before_the_workers_first_report() {
             Update::Done { .. } => break,
             Update::Failed { stage, message, .. } => panic!("{stage}: {message}"),
             Update::Cancelled { stage, .. } => panic!("{stage}: cancelled"),
+            Update::Views { .. } | Update::ViewsStopped { .. } => panic!("no views were asked for"),
         }
     }
     assert_eq!(worker.progress.lock().unwrap().stage, "planning");
     state.invalidate(Stage::Estimation);
-    worker.submit(state, 2, &control);
+    worker.submit(state, 2, &control, Task::Stages);
     // At once (the filter takes tens of milliseconds): the new run's stage, not the last one's.
     assert_eq!(worker.progress.lock().unwrap().stage, "estimation");
 }
@@ -419,7 +420,14 @@ fn taking_a_scored_view_adds_it_and_reruns_after_the_estimate() {
     wb.start();
     assert!(wb.wait_idle(LONG) && wb.last_error.is_none(), "{:?}", wb.last_error);
     assert!(wb.take_view(0).is_err(), "nothing scored yet");
-    wb.score_views().expect("scores");
+    // Scoring runs on the worker: a cancel leaves nothing scored, and the window is not held.
+    wb.score_views().expect("starts");
+    assert!(wb.is_running() && wb.score_views().is_err(), "one job at a time");
+    wb.cancel();
+    assert!(wb.wait_idle(LONG));
+    assert!(wb.nbv_report().is_none(), "a cancelled scoring leaves no scores");
+    wb.score_views().expect("starts");
+    assert!(wb.wait_idle(LONG) && wb.last_error.is_none(), "{:?}", wb.last_error);
     let r = wb.nbv_report().expect("scored").clone();
     assert!(r.views[0].usable);
     let clouds = wb.state.executions[0];

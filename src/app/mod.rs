@@ -158,6 +158,8 @@ pub struct Workbench {
     wake: Arc<dyn Fn() + Send + Sync>,
     /// The candidate views last scored, and the artifacts' generation they were scored for.
     nbv: Option<(u64, crate::nbv::NbvReport)>,
+    /// The scoring job on the worker, and the generation it scores.
+    scoring: Option<(u64, u64)>,
 }
 
 /// The fields' enum variants and validated ranges (see [`params_ui::FieldMeta::probe`]).
@@ -250,13 +252,29 @@ impl Workbench {
             window_frame_ms: None,
             view3d_last_ms: 0.0,
             nbv: None,
+            scoring: None,
         }
     }
 
-    /// Scores the candidate views for the current distribution and grasps ([`crate::nbv`]).
+    /// Starts scoring the candidate views for the current distribution and grasps
+    /// ([`crate::nbv`]) on the worker: the progress shows as a run's, Cancel stops it, and
+    /// [`Self::nbv_report`] holds the scores when it is done — unless the artifacts changed
+    /// meanwhile (an edit cancels it).
     pub fn score_views(&mut self) -> Result<(), String> {
-        let r = self.state.next_best_views().map_err(|e| crate::report::chain(&e))?;
-        self.nbv = Some((self.generation, r));
+        if self.running.is_some() {
+            return Err("scoring views: wait for the run to finish (or cancel it)".into());
+        }
+        if !(self.state.has(Stage::Analysis) && self.state.has(Stage::Grasp)) {
+            return Err("scoring views: the distribution and the grasps are not computed yet".into());
+        }
+        let id = self.next_id;
+        self.next_id += 1;
+        let wake = self.worker_wake();
+        let control = self.worker.control(wake);
+        self.worker.submit(self.state.clone(), id, &control, worker::Task::ScoreViews);
+        self.running = Some(Running { id, control, started: Instant::now() });
+        self.scoring = Some((id, self.generation));
+        self.last_error = None;
         Ok(())
     }
 
@@ -357,7 +375,7 @@ impl Workbench {
         self.next_id += 1;
         let wake = self.worker_wake();
         let control = self.worker.control(wake);
-        self.worker.submit(self.state.clone(), id, &control);
+        self.worker.submit(self.state.clone(), id, &control, worker::Task::Stages);
         self.running = Some(Running { id, control, started: Instant::now() });
         self.last_error = None;
         if self.cancel_message.take().is_some_and(|m| self.message.as_ref() == Some(&m)) {
@@ -416,6 +434,22 @@ impl Workbench {
                 worker::Update::Failed { id, stage, message } if Some(id) == current => {
                     self.running = None;
                     self.last_error = Some(format!("{stage} failed: {message}"));
+                    changed = true;
+                }
+                worker::Update::Views { id, report } if Some(id) == current => {
+                    self.running = None;
+                    if let Some((_, generation)) = self.scoring.take().filter(|(job, _)| *job == id) {
+                        self.nbv = Some((generation, *report));
+                    }
+                    changed = true;
+                }
+                worker::Update::ViewsStopped { id, cancelled, message } if Some(id) == current => {
+                    self.running = None;
+                    self.scoring = None;
+                    match cancelled {
+                        true => self.cancelled("scoring views: cancelled".into()),
+                        false => self.last_error = Some(format!("scoring views failed: {message}")),
+                    }
                     changed = true;
                 }
                 _ => {}

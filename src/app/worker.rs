@@ -8,7 +8,8 @@
 //! stage ends the job; the artifacts already sent stay valid. The stages run on the worker's own
 //! thread pool at a lower scheduling priority than the UI ([`lower_priority`]): on a machine
 //! with few cores the window keeps drawing while a stage uses them all (results do not depend
-//! on the pool).
+//! on the pool). Scoring the candidate views ([`Task::ScoreViews`]) runs there the same way, one
+//! job at a time with the stages, and can be cancelled likewise.
 
 use crate::control::Control;
 use crate::pipeline::{RunState, Stage};
@@ -34,12 +35,22 @@ pub struct Progress {
     pub label: String,
 }
 
+/// What a job computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Task {
+    /// The stages the state is missing, in order.
+    Stages,
+    /// The candidate views of the state's distribution and grasps ([`crate::nbv`]).
+    ScoreViews,
+}
+
 /// A run to do.
 pub struct Job {
     pub state: RunState,
     pub control: Control,
     /// Identifies the job in its updates.
     pub id: u64,
+    pub task: Task,
 }
 
 /// What the worker sends back.
@@ -52,6 +63,10 @@ pub enum Update {
     Cancelled { id: u64, stage: Stage },
     /// `stage` failed with `message`.
     Failed { id: u64, stage: Stage, message: String },
+    /// The candidate views are scored.
+    Views { id: u64, report: Box<crate::nbv::NbvReport> },
+    /// Scoring the views stopped: cancelled, or failed with `message`.
+    ViewsStopped { id: u64, cancelled: bool, message: String },
 }
 
 /// The worker thread and its channels.
@@ -88,13 +103,17 @@ impl Worker {
         Self { jobs, updates, progress }
     }
 
-    /// Starts `state`'s missing stages under `control`; its progress goes to [`Worker::progress`].
-    pub fn submit(&self, state: RunState, id: u64, control: &Control) {
+    /// Starts `task` on `state` under `control`; its progress goes to [`Worker::progress`].
+    pub fn submit(&self, state: RunState, id: u64, control: &Control, task: Task) {
         // Until the worker's first report, the progress is the new run's, not the last one's.
-        if let (Ok(mut p), Some(first)) = (self.progress.lock(), Stage::ALL.into_iter().find(|s| !state.has(*s))) {
-            *p = Progress { stage: first.name().to_string(), fraction: 0.0, label: "queued".into() };
+        let first = match task {
+            Task::Stages => Stage::ALL.into_iter().find(|s| !state.has(*s)).map(|s| s.name()),
+            Task::ScoreViews => Some(NBV_STAGE),
+        };
+        if let (Ok(mut p), Some(first)) = (self.progress.lock(), first) {
+            *p = Progress { stage: first.to_string(), fraction: 0.0, label: "queued".into() };
         }
-        let _ = self.jobs.send(Job { state, control: control.clone(), id });
+        let _ = self.jobs.send(Job { state, control: control.clone(), id, task });
     }
 
     /// A control whose reports go to this worker's progress and wake the UI.
@@ -117,8 +136,20 @@ impl Worker {
     }
 }
 
+/// The name the scoring of the candidate views reports its progress under.
+pub const NBV_STAGE: &str = "next best view";
+
 fn run_job(job: Job, tx: &Sender<Update>, wake: &(dyn Fn() + Send + Sync)) {
-    let Job { mut state, control, id } = job;
+    let Job { mut state, control, id, task } = job;
+    if task == Task::ScoreViews {
+        control.enter(NBV_STAGE);
+        let _ = tx.send(match state.next_best_views_with(&control) {
+            Ok(r) => Update::Views { id, report: Box::new(r) },
+            Err(e) => Update::ViewsStopped { id, cancelled: e.is_cancelled(), message: crate::report::chain(&e) },
+        });
+        wake();
+        return;
+    }
     for stage in Stage::ALL {
         if state.has(stage) {
             continue;

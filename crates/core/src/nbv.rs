@@ -35,6 +35,7 @@
 //! than `nbv.min_points` surface samples at the most likely pose is scored but not usable.
 
 use crate::analysis::Analysis;
+use crate::control::Control;
 use crate::estimation::measurement::{PointNoise, Scratch};
 use crate::estimation::{MeasurementModel, Particle};
 use crate::grasp::ranking::Hypothesis;
@@ -282,6 +283,20 @@ pub fn score_views(
     grasp: &GraspReport,
     params: &NbvParams,
 ) -> Result<NbvReport, ParamError> {
+    let r = score_views_with(scene, particles, analysis, grasp, params, &Control::default())?;
+    Ok(r.expect("a control nobody holds is never cancelled"))
+}
+
+/// [`score_views`] under a [`Control`]: the fraction of the candidate views scored goes to its
+/// progress, and a cancellation, checked before each view, gives `Ok(None)`.
+pub fn score_views_with(
+    scene: &Scene,
+    particles: &[Particle],
+    analysis: &Analysis,
+    grasp: &GraspReport,
+    params: &NbvParams,
+    ctl: &Control,
+) -> Result<Option<NbvReport>, ParamError> {
     let start = std::time::Instant::now();
     params.validate()?;
     let (hyps, _) = scene.file.grasp.hypotheses(particles);
@@ -351,9 +366,13 @@ pub fn score_views(
                 .push(RefusedView { position: position.into(), reason: format!("{}: must be {}", e.field, e.allowed) }),
         }
     }
-    let mut views: Vec<ScoredView> = rigs
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let scored: Option<Vec<ScoredView>> = rigs
         .par_iter()
         .map(|(position, look, rig)| {
+            if ctl.cancelled() {
+                return None;
+            }
             let mut scratch = Scratch::default();
             let (mut success, mut spread, mut visible) = (0.0, 0.0, 0);
             for &i in &truths {
@@ -388,7 +407,9 @@ pub fn score_views(
                 success += wi * value(&post).1.map_or(0.0, |k| kept[k][i] as u8 as f64);
                 spread += wi * spread_about(&hyps, &post, i);
             }
-            ScoredView {
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            ctl.progress(k as f64 / rigs.len() as f64, &format!("view {k} of {}", rigs.len()));
+            Some(ScoredView {
                 position: (*position).into(),
                 look_at: (*look).into(),
                 expected_success: success,
@@ -396,9 +417,10 @@ pub fn score_views(
                 expected_spread_m: spread,
                 visible_points: visible,
                 usable: visible >= params.min_points,
-            }
+            })
         })
         .collect();
+    let Some(mut views) = scored.filter(|_| !ctl.cancelled()) else { return Ok(None) };
     // Expected successes in the same whole percentage point are a tie (the prediction is not
     // that precise), which the expected spread breaks.
     let points = |v: &ScoredView| (v.expected_success * 100.0).floor() as i64;
@@ -409,7 +431,7 @@ pub fn score_views(
             .then(a.expected_spread_m.total_cmp(&b.expected_spread_m))
     });
     let best = views.first().filter(|v| v.usable).map(|_| 0);
-    Ok(NbvReport {
+    Ok(Some(NbvReport {
         current_success: current,
         hypotheses: hyps.len(),
         truths: truths.len(),
@@ -417,7 +439,7 @@ pub fn score_views(
         best,
         refused,
         wall_ms: start.elapsed().as_secs_f64() * 1e3,
-    })
+    }))
 }
 
 /// (Σⱼ wⱼ·|tⱼ − tᵢ|²)^½: the spread of the distribution `w` about hypothesis `i` (m).

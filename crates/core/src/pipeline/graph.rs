@@ -363,12 +363,19 @@ impl RunState {
     /// The candidate views scored for today's distribution and grasps ([`crate::nbv`]); the
     /// estimate, its analysis and the grasps must be computed.
     pub fn next_best_views(&self) -> Result<crate::nbv::NbvReport, PipelineError> {
+        self.next_best_views_with(&Control::default())
+    }
+
+    /// [`Self::next_best_views`] under `ctl` (progress per view; a cancellation is
+    /// `PipelineError::Cancelled(Stage::Grasp)`, the stage whose artifacts the scores are of).
+    pub fn next_best_views_with(&self, ctl: &Control) -> Result<crate::nbv::NbvReport, PipelineError> {
         let need = |input| PipelineError::MissingInput { stage: Stage::Grasp, input };
         let est = self.estimate.as_ref().ok_or(need(Stage::Estimation))?;
         let an = self.analysis.as_ref().ok_or(need(Stage::Analysis))?;
         let grasp = self.grasp.as_ref().ok_or(need(Stage::Grasp))?;
-        crate::nbv::score_views(&self.scene, &est.particles, an, grasp, &self.scene.file.nbv)
-            .map_err(PipelineError::param(Stage::Grasp))
+        crate::nbv::score_views_with(&self.scene, &est.particles, an, grasp, &self.scene.file.nbv, ctl)
+            .map_err(PipelineError::param(Stage::Grasp))?
+            .ok_or(PipelineError::Cancelled(Stage::Grasp))
     }
 
     /// The `--views` policy: while the verdict is "observe again" and fewer than `max_views`
