@@ -176,7 +176,6 @@ def dense_case(index, mesh_name, rng, out_dir, points=10_000, sigma=0.001):
 
 
 def rotation_matrix_to_wxyz(m):
-    q = np.empty(4)
     tr = np.trace(m)
     if tr > 0:
         s = math.sqrt(tr + 1.0) * 2
@@ -314,7 +313,13 @@ def main():
         sys.exit(f"--voxel-fractions {a.voxel_fractions}: each must lie in (0, 0.5]")
     methods = ["posegrasp"] + [f"open3d_{f:g}" for f in fractions]
     o3d.utility.set_verbosity_level(o3d.utility.VerbosityLevel.Error)
-    os.makedirs(a.out, exist_ok=True)
+    try:
+        os.makedirs(a.out, exist_ok=True)
+        probe = os.path.join(a.out, ".compare_open3d-write-test")
+        open(probe, "w").close()
+        os.remove(probe)
+    except OSError as e:
+        sys.exit(f"--out {a.out}: cannot write into it ({e.strerror})")
     stems = []
     if a.sparse_cases > 0:
         hd = os.path.join(a.out, "heldout")

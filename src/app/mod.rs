@@ -267,15 +267,21 @@ impl Workbench {
         if !(self.state.has(Stage::Analysis) && self.state.has(Stage::Grasp)) {
             return Err("scoring views: the distribution and the grasps are not computed yet".into());
         }
+        let id = self.submit(worker::Task::ScoreViews);
+        self.scoring = Some((id, self.generation));
+        Ok(())
+    }
+
+    /// Sends `task` on a copy of the state to the worker as the running job; returns its id.
+    fn submit(&mut self, task: worker::Task) -> u64 {
         let id = self.next_id;
         self.next_id += 1;
         let wake = self.worker_wake();
         let control = self.worker.control(wake);
-        self.worker.submit(self.state.clone(), id, &control, worker::Task::ScoreViews);
+        self.worker.submit(self.state.clone(), id, &control, task);
         self.running = Some(Running { id, control, started: Instant::now() });
-        self.scoring = Some((id, self.generation));
         self.last_error = None;
-        Ok(())
+        id
     }
 
     /// The views scored for the artifacts shown now, if any.
@@ -371,13 +377,7 @@ impl Workbench {
             return;
         }
         self.cancel();
-        let id = self.next_id;
-        self.next_id += 1;
-        let wake = self.worker_wake();
-        let control = self.worker.control(wake);
-        self.worker.submit(self.state.clone(), id, &control, worker::Task::Stages);
-        self.running = Some(Running { id, control, started: Instant::now() });
-        self.last_error = None;
+        self.submit(worker::Task::Stages);
         if self.cancel_message.take().is_some_and(|m| self.message.as_ref() == Some(&m)) {
             self.message = None;
         }
