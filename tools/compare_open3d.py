@@ -18,6 +18,10 @@ Cases:
   every pixel that meets the mesh a point, noise 1 mm along the ray (each point's covariance is
   written beside it, as a depth camera's driver would give it), 10,000 points drawn from them.
 
+posegrasp runs with its defaults (it is not told a case's outlier rate); Open3D's RANSAC runs in
+parallel and is not repeatable run to run, whatever its seed; Open3D's time includes reading the
+PLY with a small Python parser.
+
 Errors are those of ``posegrasp heldout``: the model origin's distance and the rotation angle
 (modulo the declared symmetry axis, if any) between the estimate and the truth.
 
@@ -48,7 +52,7 @@ except ImportError as e:  # pragma: no cover - depends on the machine
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 HELDOUT_MESHES = os.path.join(ROOT, "tests", "data", "heldout", "pybullet_random_urdfs")
-# The held-out meshes for the dense clouds (300–1,100 triangles) and the scale the held-out set
+# The held-out meshes for the dense clouds (270–1,100 triangles) and the scale the held-out set
 # uses for pybullet's random objects (0.015: objects 5–15 cm across).
 DENSE_MESHES = ["505", "042", "301", "190", "145", "000", "909", "027"]
 DENSE_SCALE = 0.015

@@ -281,6 +281,9 @@ impl Workbench {
         self.worker.submit(self.state.clone(), id, &control, task);
         self.running = Some(Running { id, control, started: Instant::now() });
         self.last_error = None;
+        if self.cancel_message.take().is_some_and(|m| self.message.as_ref() == Some(&m)) {
+            self.message = None;
+        }
         id
     }
 
@@ -378,9 +381,6 @@ impl Workbench {
         }
         self.cancel();
         self.submit(worker::Task::Stages);
-        if self.cancel_message.take().is_some_and(|m| self.message.as_ref() == Some(&m)) {
-            self.message = None;
-        }
         self.dirty_since = None;
     }
 
@@ -405,6 +405,7 @@ impl Workbench {
         if let Some(r) = self.running.take() {
             r.control.cancel();
         }
+        self.scoring = None;
     }
 
     /// Takes the worker's updates; returns whether anything changed.
@@ -443,6 +444,8 @@ impl Workbench {
                     }
                     changed = true;
                 }
+                // A cancel from the UI forgets the job first (`cancel`), so only failures — or a
+                // cancellation from elsewhere — arrive here.
                 worker::Update::ViewsStopped { id, cancelled, message } if Some(id) == current => {
                     self.running = None;
                     self.scoring = None;

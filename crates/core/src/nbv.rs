@@ -366,7 +366,8 @@ pub fn score_views_with(
                 .push(RefusedView { position: position.into(), reason: format!("{}: must be {}", e.field, e.allowed) }),
         }
     }
-    let done = std::sync::atomic::AtomicUsize::new(0);
+    // Views scored so far; counted and reported under the lock so that the reports rise.
+    let done = std::sync::Mutex::new(0usize);
     let scored: Option<Vec<ScoredView>> = rigs
         .par_iter()
         .map(|(position, look, rig)| {
@@ -407,8 +408,10 @@ pub fn score_views_with(
                 success += wi * value(&post).1.map_or(0.0, |k| kept[k][i] as u8 as f64);
                 spread += wi * spread_about(&hyps, &post, i);
             }
-            let k = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            ctl.progress(k as f64 / rigs.len() as f64, &format!("view {k} of {}", rigs.len()));
+            if let Ok(mut k) = done.lock() {
+                *k += 1;
+                ctl.progress(*k as f64 / rigs.len() as f64, &format!("view {k} of {}", rigs.len()));
+            }
             Some(ScoredView {
                 position: (*position).into(),
                 look_at: (*look).into(),

@@ -120,6 +120,22 @@ fn bad_candidates_are_refused_with_their_reason_and_blind_ones_are_not_usable() 
     assert_eq!(r.views.len(), 2);
     assert!(r.views[0].usable && r.views[0].position == [0.3, 0.3, 0.25]);
     assert!(!r.views[1].usable && r.views[1].visible_points == 0);
+    // Under a control: the reports rise to the last view, and a cancelled control scores nothing.
+    let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+    let sink = seen.clone();
+    let ctl = Control::with_progress(move |_, f, label| sink.lock().unwrap().push((f, label.to_string())));
+    let again = state.next_best_views_with(&ctl).expect("scores");
+    let key = |r: &posegrasp_core::nbv::NbvReport| -> Vec<([f64; 3], f64)> {
+        r.views.iter().map(|v| (v.position, v.expected_success)).collect()
+    };
+    assert_eq!(key(&again), key(&r), "the same scores under a control");
+    let seen = seen.lock().unwrap().clone();
+    assert!(seen.windows(2).all(|w| w[0].0 <= w[1].0), "{seen:?}");
+    assert_eq!(seen.last().map(|s| s.1.as_str()), Some("view 2 of 2"), "{seen:?}");
+    let cancelled = Control::default();
+    cancelled.cancel();
+    let e = state.next_best_views_with(&cancelled).expect_err("cancelled");
+    assert!(e.is_cancelled(), "{e}");
 }
 
 #[test]

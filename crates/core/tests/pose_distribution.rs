@@ -345,9 +345,9 @@ fn an_upright_mug_seen_from_above_is_not_estimated_upside_down() {
 
 #[test]
 fn a_dense_depth_cloud_is_used_point_by_point() {
-    // A depth camera's 10,000 points of the tuning set's 902-triangle bunny (14 cm tall) about
-    // 0.55 m away, 1 mm of noise along each ray and 0.1 mm across it (each point's covariance
-    // given): the cloud is not reduced to the 64 points the particles are weighed on and left
+    // 10,000 points drawn on the visible surface of the tuning set's 902-triangle bunny (14 cm
+    // tall) about 0.55 m from a depth camera, with its noise: 1 mm along each ray and 0.1 mm
+    // across it (each point's covariance given): the cloud is not reduced to the 64 points the particles are weighed on and left
     // there — the most likely pose is polished on every point, and must lie within 0.6 mm and 1°
     // of the truth (the accuracy of Open3D's FPFH + RANSAC + ICP on such a cloud) for each of two
     // seeds.

@@ -133,8 +133,8 @@
 //! standard deviation) and shrinks on the schedule's rate to the terminal radius (at least
 //! three iterations), annealing as the schedule does, so that a basin a few σ outside the
 //! prior's cover is still reached; the orientation radius stays at the prior's last one. The
-//! global check (the cube's 48 turns only: the prior's particles already hold the modes its
-//! own check kept), the mode search, the final cover and the polish then run as in a fresh
+//! global check (its first 48 starts only, the cube's 24 rotations about both centres: the
+//! prior's particles already hold the modes its own check kept), the mode search, the final cover and the polish then run as in a fresh
 //! estimate, on every set. What is reused: the prior's particles (where to search) — never its
 //! weights, which the fused likelihood recomputes. Measured on box_front with a side view
 //! (20 seeds, `tests/fusion.rs`): the mean pose of the refined and of the at-once estimate
@@ -954,12 +954,13 @@ fn run_with(
     // The modes reached by descent, for the report (`Estimate::modes`).
     let mut reached: Vec<Pose> = Vec::new();
     // Refining a prior: its particles already hold the modes its own global check kept, and the
-    // fused posterior is negligible where the prior is; the cube's turns alone are checked again.
+    // fused posterior is negligible where the prior is; the cube's turns (the first 48 starts)
+    // alone are checked again.
     let global_starts = if refining { params.global_starts.min(48) } else { params.global_starts };
     if global_starts > 0 && !centres.is_empty() {
         // Basins the search may never have visited (`global_starts`): the best centre turned
-        // by the cube's 24 rotations (see below), each descended to a mode of the final
-        // likelihood; the modes that can carry weight at T = 1 join the last centres.
+        // (the turns below), each descended to a mode of the final likelihood; the modes that
+        // can carry weight at T = 1 join the last centres.
         let us: Vec<f64> = centres.par_iter().map(|x| final_model.potential(x, &mut Scratch::default())).collect();
         let ib = (0..us.len()).min_by(|&a, &b| us[a].total_cmp(&us[b])).unwrap_or(0);
         // The cube's turns about the object's own principal axes and centre (a one-sided

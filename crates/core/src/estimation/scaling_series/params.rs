@@ -95,8 +95,9 @@ pub struct ScalingSeriesParams {
     /// evenly over SO(3) about the object's centre (a super-Fibonacci spiral); each is descended
     /// to a mode of the final likelihood, and the modes that can carry weight join the final
     /// cover, so that a basin the search never visited still gets its weight at T = 1 and a
-    /// chance to be the most likely pose. Chosen on the tuning set (48, 100 and 200: 32, 28 and
-    /// 23 search misses of 160). 0: off.
+    /// chance to be the most likely pose. Refining a finished estimate with a further view uses
+    /// the first 48 only. Chosen on the tuning set (`docs/heldout.md`, fourth round: 48, 100, 200
+    /// and 400 starts gave 32, 28, 23 and 27 search misses of 160). 0: off.
     pub global_starts: usize,
 }
 
