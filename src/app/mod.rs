@@ -158,8 +158,8 @@ pub struct Workbench {
     wake: Arc<dyn Fn() + Send + Sync>,
     /// The candidate views last scored, and the artifacts' generation they were scored for.
     nbv: Option<(u64, crate::nbv::NbvReport)>,
-    /// The scoring job on the worker, and the generation it scores.
-    scoring: Option<(u64, u64)>,
+    /// The artifacts' generation the scoring job on the worker scores.
+    scoring: Option<u64>,
 }
 
 /// The fields' enum variants and validated ranges (see [`params_ui::FieldMeta::probe`]).
@@ -267,13 +267,13 @@ impl Workbench {
         if !(self.state.has(Stage::Analysis) && self.state.has(Stage::Grasp)) {
             return Err("scoring views: the distribution and the grasps are not computed yet".into());
         }
-        let id = self.submit(worker::Task::ScoreViews);
-        self.scoring = Some((id, self.generation));
+        self.submit(worker::Task::ScoreViews);
+        self.scoring = Some(self.generation);
         Ok(())
     }
 
-    /// Sends `task` on a copy of the state to the worker as the running job; returns its id.
-    fn submit(&mut self, task: worker::Task) -> u64 {
+    /// Sends `task` on a copy of the state to the worker as the running job.
+    fn submit(&mut self, task: worker::Task) {
         let id = self.next_id;
         self.next_id += 1;
         let wake = self.worker_wake();
@@ -284,7 +284,6 @@ impl Workbench {
         if self.cancel_message.take().is_some_and(|m| self.message.as_ref() == Some(&m)) {
             self.message = None;
         }
-        id
     }
 
     /// The views scored for the artifacts shown now, if any.
@@ -439,7 +438,7 @@ impl Workbench {
                 }
                 worker::Update::Views { id, report } if Some(id) == current => {
                     self.running = None;
-                    if let Some((_, generation)) = self.scoring.take().filter(|(job, _)| *job == id) {
+                    if let Some(generation) = self.scoring.take() {
                         self.nbv = Some((generation, *report));
                     }
                     changed = true;

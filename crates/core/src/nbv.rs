@@ -384,7 +384,7 @@ pub fn score_views_with(
                 let wi = weights[i] / truth_weight;
                 if pts.len() < 3 {
                     // Nothing seen: the distribution stays as it is.
-                    success += wi * value(&weights).1.map_or(0.0, |k| kept[k][i] as u8 as f64);
+                    success += wi * today.map_or(0.0, |k| kept[k][i] as u8 as f64);
                     spread += wi * spread_about(&hyps, &weights, i);
                     continue;
                 }

@@ -134,9 +134,10 @@
 //! three iterations), annealing as the schedule does, so that a basin a few σ outside the
 //! prior's cover is still reached; the orientation radius stays at the prior's last one. The
 //! global check (its first 48 starts only, the cube's 24 rotations about both centres: the
-//! prior's particles already hold the modes its own check kept), the mode search, the final cover and the polish then run as in a fresh
-//! estimate, on every set. What is reused: the prior's particles (where to search) — never its
-//! weights, which the fused likelihood recomputes. Measured on box_front with a side view
+//! prior's particles already hold the modes its own check kept), the mode search, the final
+//! cover and the polish then run as in a fresh estimate, on every set. What is reused: the
+//! prior's particles (where to search) — never its weights, which the fused likelihood
+//! recomputes. Measured on box_front with a side view
 //! (20 seeds, `tests/fusion.rs`): the mean pose of the refined and of the at-once estimate
 //! differ by a median of 0.1 mm and 0.27°, two at-once runs with different seeds by 0.1 mm and
 //! 0.35°; the 90 % position regions by a median factor of e^0.18 (at once vs at once: e^0.17),
@@ -291,6 +292,10 @@ pub enum EstimationError {
 
 /// Fewest iterations when a view is added to a finished estimate ([`refine_with_sets`]).
 const REFINE_ITERATIONS: usize = 3;
+
+/// Starts of the global check that are the cube's turns: its 24 rotations about the object's
+/// own centre, then about the cloud's barycentre.
+const CUBE_STARTS: usize = 48;
 
 /// Draws of distinct basins per iteration from which the mode search descends (`refine_mode`).
 const MODE_STARTS_PER_ITERATION: usize = 3;
@@ -956,7 +961,7 @@ fn run_with(
     // Refining a prior: its particles already hold the modes its own global check kept, and the
     // fused posterior is negligible where the prior is; the cube's turns (the first 48 starts)
     // alone are checked again.
-    let global_starts = if refining { params.global_starts.min(48) } else { params.global_starts };
+    let global_starts = if refining { params.global_starts.min(CUBE_STARTS) } else { params.global_starts };
     if global_starts > 0 && !centres.is_empty() {
         // Basins the search may never have visited (`global_starts`): the best centre turned
         // (the turns below), each descended to a mode of the final likelihood; the modes that
@@ -972,6 +977,7 @@ fn run_with(
         let centre_w = best * nalgebra::Point3::from(centre_m);
         let bary = barycentre(&points);
         let cube = cube_rotations();
+        debug_assert_eq!(2 * cube.len(), CUBE_STARTS);
         let about_centre = |g: &UnitQuaternion<f64>| {
             let r = best.rotation * axes * g * axes.inverse();
             pose(centre_w.coords - r * centre_m, r)
@@ -980,7 +986,7 @@ fn run_with(
             .iter()
             .map(about_centre)
             .chain(cube.iter().map(|g| pose(bary + g * (best.translation.vector - bary), g * best.rotation)))
-            .chain(super_fibonacci(global_starts.saturating_sub(2 * cube.len())).iter().map(about_centre))
+            .chain(super_fibonacci(global_starts.saturating_sub(CUBE_STARTS)).iter().map(about_centre))
             .take(global_starts)
             .collect();
         let modes = descend_all(&final_model, &starts);
