@@ -138,6 +138,13 @@ pub(super) fn panda_mug(b: &mut Bench) -> Result<()> {
                 posegrasp::estimation::Particle { pose: p, weight: 1.0 / 200.0, potential: 0.0 }
             })
             .collect();
+        // The mug's convex parts are computed once per mesh (in a run, while the filter works):
+        // timed apart from the ranking.
+        let t = Instant::now();
+        if let posegrasp::geometry::Shape::Mesh(m) = &sc.model.shape {
+            posegrasp::robot::collision::mesh_parts(m);
+        }
+        eprintln!("convex parts of the panda_mug mesh (once per mesh): {:.0} ms", t.elapsed().as_secs_f64() * 1e3);
         let t = Instant::now();
         let grasp =
             posegrasp::grasp::rank_grasps(&sc.grasp_setup, &sc.model, &particles, &sc.true_pose, &sc.file.grasp, 1)?;

@@ -12,6 +12,11 @@
 //! min over unit directions u of maxᵢ u·wᵢ; it is estimated by minimising that support function
 //! from 2,048 fixed pseudo-random directions refined by a local search, which converges to ε from
 //! above (report it as an estimate; it is 0 when the grasp is not closed).
+//!
+//! Where only the verdict counts (the grasp ranking's closings), [`force_closure_verdict`] first
+//! looks for a certificate — strictly positive weights in the wrenches' null space, by
+//! alternating projections from the uniform weights — and leaves to the LP only the grasps it
+//! cannot certify; its verdict is the LP's.
 
 use crate::params::{count_in_range, in_range, ParamError};
 use nalgebra::{Unit, Vector3, Vector6};
@@ -95,16 +100,53 @@ pub fn contact_wrenches(
     out
 }
 
-/// Decides force closure of `contacts` on an object whose centre (of mass) is `centre`.
+/// Decides force closure of `contacts` on an object whose centre (of mass) is `centre`, with the
+/// LP's margin t* (and ε when `params.epsilon`).
 pub fn force_closure(
     contacts: &[Contact],
     centre: &Vector3<f64>,
     params: &ForceClosureParams,
 ) -> Result<ForceClosure, ParamError> {
-    params.validate()?;
     let open = ForceClosure { closed: false, epsilon: 0.0, margin: 0.0 };
+    let Some(w) = spanning_wrenches(contacts, centre, params)? else { return Ok(open) };
+    let margin = interior_margin(&w);
+    if margin <= MIN_MARGIN {
+        return Ok(ForceClosure { closed: false, epsilon: 0.0, margin: margin.max(0.0) });
+    }
+    Ok(ForceClosure { closed: true, epsilon: if params.epsilon { ferrari_canny(&w) } else { 0.0 }, margin })
+}
+
+/// The verdict of [`force_closure`] alone, sooner: a grasp whose wrenches have a strictly
+/// positive null-space combination near the uniform one ([`projected_weights`]) is closed
+/// without the LP, which decides the others. The reported `margin` is then that combination's
+/// smallest weight, a lower bound on the LP's t*; ε is not estimated.
+pub fn force_closure_verdict(
+    contacts: &[Contact],
+    centre: &Vector3<f64>,
+    params: &ForceClosureParams,
+) -> Result<ForceClosure, ParamError> {
+    let open = ForceClosure { closed: false, epsilon: 0.0, margin: 0.0 };
+    let Some(w) = spanning_wrenches(contacts, centre, params)? else { return Ok(open) };
+    if let Some(margin) = projected_weights(&w) {
+        return Ok(ForceClosure { closed: true, epsilon: 0.0, margin });
+    }
+    let margin = interior_margin(&w);
+    Ok(ForceClosure { closed: margin > MIN_MARGIN, epsilon: 0.0, margin: margin.max(0.0) })
+}
+
+/// The LP margin above which the origin counts as strictly inside the wrenches' hull.
+const MIN_MARGIN: f64 = 1e-9;
+
+/// The contact wrenches when they affinely span R⁶ (`None`: fewer than two contacts, or rank
+/// deficient — not closed).
+fn spanning_wrenches(
+    contacts: &[Contact],
+    centre: &Vector3<f64>,
+    params: &ForceClosureParams,
+) -> Result<Option<Vec<Vector6<f64>>>, ParamError> {
+    params.validate()?;
     if contacts.len() < 2 {
-        return Ok(open);
+        return Ok(None);
     }
     let rho = params
         .torque_scale_m
@@ -118,15 +160,48 @@ pub fn force_closure(
     let scatter: nalgebra::Matrix6<f64> = w.iter().map(|x| (x - mean) * (x - mean).transpose()).sum();
     let ev = scatter.symmetric_eigenvalues();
     let scale = ev.max().max(1e-24);
-    if ev.iter().filter(|&&e| e > 1e-18 * scale).count() < 6 {
-        return Ok(open);
-    }
-    let margin = interior_margin(&w);
-    if margin <= 1e-9 {
-        return Ok(ForceClosure { closed: false, epsilon: 0.0, margin: margin.max(0.0) });
-    }
-    Ok(ForceClosure { closed: true, epsilon: if params.epsilon { ferrari_canny(&w) } else { 0.0 }, margin })
+    Ok((ev.iter().filter(|&&e| e > 1e-18 * scale).count() == 6).then_some(w))
 }
+
+/// A certificate of closure: weights λ in the null space of the 6 × n wrench matrix W with every
+/// λᵢ > 0, so that 0 = Σ(λᵢ/Σλ)wᵢ with strictly positive convex weights and (the wrenches spanning
+/// R⁶) the origin is interior, the LP's t* being at least min λᵢ/Σλ. They are sought by
+/// alternating projections: the uniform weights 1/n projected onto the null space,
+/// λ ← λ − Wᵀ(WWᵀ)⁻¹Wλ, then, while some weight is below 1/(20n), those raised to it and the
+/// result projected again, at most [`CERTIFICATE_ROUNDS`] times. Returns the bound when it is at
+/// least 10⁻⁶ (a thousand times the LP's threshold) and the residual |Wλ| is at rounding level;
+/// `None` leaves the verdict to the LP.
+fn projected_weights(w: &[Vector6<f64>]) -> Option<f64> {
+    let n = w.len() as f64;
+    let gram: nalgebra::Matrix6<f64> = w.iter().map(|x| x * x.transpose()).sum();
+    let chol = gram.cholesky()?;
+    let project = |lambda: &mut [f64]| {
+        let wl: Vector6<f64> = w.iter().zip(lambda.iter()).map(|(x, l)| x * *l).sum();
+        let y = chol.solve(&wl);
+        lambda.iter_mut().zip(w).for_each(|(l, x)| *l -= x.dot(&y));
+    };
+    let floor = 0.05 / n;
+    let mut lambda = vec![1.0 / n; w.len()];
+    project(&mut lambda);
+    for _ in 0..CERTIFICATE_ROUNDS {
+        if lambda.iter().all(|&l| l >= floor) {
+            break;
+        }
+        lambda.iter_mut().for_each(|l| *l = l.max(floor));
+        project(&mut lambda);
+    }
+    let total: f64 = lambda.iter().sum();
+    let smallest = lambda.iter().copied().fold(f64::INFINITY, f64::min);
+    if total.is_nan() || total <= 0.0 || smallest / total < 1e-6 {
+        return None;
+    }
+    let residual: Vector6<f64> = w.iter().zip(&lambda).map(|(x, l)| x * (*l / total)).sum();
+    let scale = w.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    (residual.norm() <= 1e-9 * scale).then_some(smallest / total)
+}
+
+/// Most rounds of [`projected_weights`]'s alternating projections.
+const CERTIFICATE_ROUNDS: usize = 100;
 
 /// max t s.t. Σλᵢwᵢ = 0, Σλᵢ = 1, λᵢ ≥ t (t ≤ 1/n); −1 when infeasible. Solved with
 /// λᵢ = t + μᵢ, μᵢ ≥ 0, so that the lower bounds are variable bounds and the program has only the
@@ -235,6 +310,46 @@ mod tests {
         assert!(
             !force_closure(&skew, &centre, &ForceClosureParams { friction: 0.3, ..Default::default() }).unwrap().closed
         );
+    }
+
+    #[test]
+    fn the_verdict_without_the_lp_is_the_lps_verdict() {
+        // Random grasps on a 6 × 4 × 10 cm box: two to four pads, each on a random face at a
+        // random place, its normal tilted up to 40° off the face's, friction 0.2-1. The verdict
+        // must be the LP's on every one, its margin no larger than the LP's t*, and the
+        // certificate must decide most closed grasps (else it saves nothing).
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let half = Vector3::new(0.03, 0.02, 0.05);
+        let (mut closed, mut certified, mut open) = (0, 0, 0);
+        for _ in 0..3000 {
+            let mut contacts = Vec::new();
+            for _ in 0..rng.random_range(2..=4) {
+                let axis = rng.random_range(0..3);
+                let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
+                let mut p = Vector3::from_fn(|k, _| rng.random_range(-half[k]..half[k]) * 0.8);
+                p[axis] = sign * half[axis];
+                let mut n = Vector3::zeros();
+                n[axis] = -sign;
+                let tilt = Vector3::from_fn(|_, _| rng.random_range(-0.6..0.6));
+                let n = (n + tilt - n * n.dot(&tilt)).normalize();
+                contacts.extend(pad([p.x, p.y, p.z], [n.x, n.y, n.z]));
+            }
+            let params = ForceClosureParams { friction: rng.random_range(0.2..1.0), ..Default::default() };
+            let centre = Vector3::zeros();
+            let lp = force_closure(&contacts, &centre, &params).unwrap();
+            let fast = force_closure_verdict(&contacts, &centre, &params).unwrap();
+            assert_eq!(lp.closed, fast.closed, "{contacts:?} {params:?}");
+            assert!(fast.margin <= lp.margin + 1e-9, "{} > {}", fast.margin, lp.margin);
+            if lp.closed {
+                closed += 1;
+                let w = spanning_wrenches(&contacts, &centre, &params).unwrap().unwrap();
+                certified += usize::from(projected_weights(&w).is_some());
+            } else {
+                open += 1;
+            }
+        }
+        assert!(closed > 300 && open > 300, "{closed} closed, {open} open");
+        assert!(certified * 2 > closed, "{certified} of {closed} certified");
     }
 
     #[test]

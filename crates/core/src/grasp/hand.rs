@@ -38,7 +38,7 @@
 //! there without object contact, and the grasp fails saying which finger it touched. Pairs of
 //! fingers that already touch in the open hand (side-by-side fingers) are not counted.
 
-use super::force_closure::{force_closure, Contact, ForceClosure, ForceClosureParams};
+use super::force_closure::{force_closure, force_closure_verdict, Contact, ForceClosure, ForceClosureParams};
 use crate::geometry::ObjectModel;
 use crate::math::Pose;
 use crate::params::{count_in_range, in_range, in_range_open_low, ParamError};
@@ -141,6 +141,9 @@ pub struct HandModel {
     stroke: Vec<f64>,
     /// The widest gap between two fingers of the open hand (m; ∞ with one finger).
     opening: f64,
+    /// Per finger, whether its closing is one rigid translation: its root joint slides and no
+    /// other joint of it moves, so every sample moves by the same vector.
+    translates: Vec<bool>,
 }
 
 /// One finger's contact.
@@ -384,6 +387,14 @@ impl HandModel {
         let speed = fingers.iter().map(|f| Self::speed_bound(&robot, f, &q_open, &q_closed, &samples)).collect();
         let bounds = samples.iter().map(|ss| crate::math::bounding_sphere(ss)).collect();
         let groups = Self::coupled_groups(&robot, &fingers);
+        let translates = fingers
+            .iter()
+            .map(|f| {
+                let (root, rest) = f.joints.split_first().expect("a finger has its root joint");
+                robot.joints[*root].kind == crate::robot::JointKind::Prismatic
+                    && rest.iter().all(|&k| q_open[k] == q_closed[k])
+            })
+            .collect();
         let (open, shut) = (
             robot.forward_from(palm, &Pose::identity(), &q_open),
             robot.forward_from(palm, &Pose::identity(), &q_closed),
@@ -414,6 +425,7 @@ impl HandModel {
             groups,
             stroke,
             opening: f64::INFINITY,
+            translates,
         };
         let mut gaps = Vec::new();
         for f in 0..hand.fingers.len() {
@@ -503,7 +515,9 @@ impl HandModel {
     }
 
     /// Signed distance, surface point and normal (world) of the samples of `links` within
-    /// `within` of the object's surface (or inside it).
+    /// `within` of the object's surface (or inside it). `outside`: no sample is deeper inside
+    /// than `within` (see [`Self::contacts_of`]), so a mesh's search is bounded by `within` and a
+    /// far sample is rejected near the top of its tree.
     fn signed_samples(
         &self,
         links: &[usize],
@@ -511,21 +525,31 @@ impl HandModel {
         object: &ObjectModel,
         object_pose: &Pose,
         within: f64,
+        outside: bool,
     ) -> Vec<(f64, Vector3<f64>, Vector3<f64>)> {
         let mut out = Vec::new();
         let bounds = mesh_bounds(object);
         for &l in links {
             let Some(lp) = poses[l] else { continue };
             let (rot, t) = link_to_object(&lp, object_pose);
+            let mut hint = None;
             for s in &self.samples[l] {
                 let local = rot * s + t;
                 // The closest point (and its normal) only for the samples near enough to count
-                // (one query for a mesh; the closed form first for the primitives). A sample
-                // deep inside counts too (a pusher turning into the object), so no bound here.
+                // (one query for a mesh; the closed form first for the primitives). Unless
+                // `outside`, a sample deep inside counts too (a pusher turning into the object),
+                // so a mesh's search is not bounded.
                 if box_gap(&bounds, &local) > within {
                     continue;
                 }
                 let (d, sp) = match &object.shape {
+                    crate::geometry::Shape::Mesh(_) if outside => {
+                        let Some((d, sp, token)) = object.signed_distance_within(&local, within, hint) else {
+                            continue;
+                        };
+                        hint = token.or(hint);
+                        (d, sp)
+                    }
                     crate::geometry::Shape::Mesh(_) => object.signed_distance(&local),
                     _ if object.signed_distance_value(&local) > within => continue,
                     _ => object.signed_distance(&local),
@@ -577,7 +601,8 @@ impl HandModel {
             return None;
         }
         let centre = object_pose.inverse_transform_point(&(lp * Point3::from(self.bounds[l].0))).coords;
-        (object.signed_distance_value(&centre) > 0.0).then_some(lower)
+        // Outside the mesh's bounding box is outside the object, without a search.
+        (box_gap(&mesh_bounds(object), &centre) > 0.0 || object.signed_distance_value(&centre) > 0.0).then_some(lower)
     }
 
     /// Whether a sample of `links` is inside the object; a link whose samples' bounding sphere
@@ -737,6 +762,11 @@ impl HandModel {
     }
 
     /// The contacts of finger `f` at link poses `poses` with the object at `object_pose`.
+    /// `outside`: every sample of the finger is outside the object, or within the contact
+    /// tolerance of its surface — true where the finger was advanced conservatively onto an
+    /// object that no earlier group moved, and for a pusher that translates rigidly with the
+    /// object it pushes (their relative placement is the one at its touch); a pusher that turns
+    /// may reach into the object.
     fn contacts_of(
         &self,
         f: usize,
@@ -744,10 +774,11 @@ impl HandModel {
         object: &ObjectModel,
         object_pose: &Pose,
         params: &HandParams,
+        outside: bool,
     ) -> Vec<Contact> {
-        let mut near =
-            self.signed_samples(&self.fingers[f].links, poses, object, object_pose, params.contact_tolerance_m);
-        near.retain(|s| s.0 <= params.contact_tolerance_m);
+        let tolerance = params.contact_tolerance_m;
+        let mut near = self.signed_samples(&self.fingers[f].links, poses, object, object_pose, tolerance, outside);
+        near.retain(|s| s.0 <= tolerance);
         near.sort_by(|a, b| a.0.total_cmp(&b.0));
         spread_out(&near, params.max_contacts_per_finger)
             .iter()
@@ -956,7 +987,12 @@ impl HandModel {
         for (m, &f) in group.iter().enumerate() {
             fingers[f] = touched[m].map(|(tm, other)| FingerContact {
                 t: tm,
-                contacts: if other.is_none() { self.contacts_of(f, &poses, object, &obj, params) } else { vec![] },
+                contacts: if other.is_none() {
+                    let outside = bounded && pusher.is_none_or(|p| p.0 != m || self.translates[f]);
+                    self.contacts_of(f, &poses, object, &obj, params, outside)
+                } else {
+                    vec![]
+                },
                 touched_finger: other,
             });
         }
@@ -970,6 +1006,30 @@ impl HandModel {
         object: &ObjectModel,
         object_pose: &Pose,
         params: &HandParams,
+    ) -> Result<GraspOutcome, ParamError> {
+        self.close_with(hand_pose, object, object_pose, params, false)
+    }
+
+    /// [`Self::close`] for a verdict: the same success and reason, with the force-closure test
+    /// stopped at its first certificate ([`force_closure_verdict`]), so the outcome's margin is a
+    /// lower bound. The grasp ranking's closings, which keep only the verdicts, use it.
+    pub fn close_verdict(
+        &self,
+        hand_pose: &Pose,
+        object: &ObjectModel,
+        object_pose: &Pose,
+        params: &HandParams,
+    ) -> Result<GraspOutcome, ParamError> {
+        self.close_with(hand_pose, object, object_pose, params, true)
+    }
+
+    fn close_with(
+        &self,
+        hand_pose: &Pose,
+        object: &ObjectModel,
+        object_pose: &Pose,
+        params: &HandParams,
+        verdict: bool,
     ) -> Result<GraspOutcome, ParamError> {
         params.validate()?;
         let n = self.fingers.len();
@@ -1007,7 +1067,7 @@ impl HandModel {
                 fingers[f] = hit.map(|(t, other)| {
                     let contacts = if other.is_none() {
                         let poses = self.robot.forward_from(self.palm, hand_pose, &self.config_group(&[f], t, &stops));
-                        self.contacts_of(f, &poses, object, &obj, params)
+                        self.contacts_of(f, &poses, object, &obj, params, push == 0.0)
                     } else {
                         vec![]
                     };
@@ -1069,7 +1129,8 @@ impl HandModel {
             return Ok(fail(reason, fingers, obj, push, &stops));
         }
         let contacts: Vec<Contact> = fingers.iter().flatten().flat_map(|c| c.contacts.iter().copied()).collect();
-        let fc = force_closure(&contacts, &obj.translation.vector, &params.force_closure)?;
+        let test = if verdict { force_closure_verdict } else { force_closure };
+        let fc = test(&contacts, &obj.translation.vector, &params.force_closure)?;
         let closed = fc.closed;
         Ok(GraspOutcome {
             success: closed,

@@ -9,7 +9,9 @@ pub mod ranking;
 pub mod replay;
 
 pub use candidates::{candidate_poses, Candidate, HandFrame};
-pub use force_closure::{contact_wrenches, force_closure, Contact, ForceClosure, ForceClosureParams};
+pub use force_closure::{
+    contact_wrenches, force_closure, force_closure_verdict, Contact, ForceClosure, ForceClosureParams,
+};
 pub use hand::{Finger, FingerContact, GraspOutcome, HandModel, HandParams};
 pub use ranking::{first_single_pose_grasp, rank_grasps, rank_grasps_ctl, GraspParams, GraspReport, GraspSetup};
 pub use replay::GraspReplay;

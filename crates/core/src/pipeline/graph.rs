@@ -499,6 +499,9 @@ impl RunState {
             }
             Stage::Estimation => {
                 let cloud = self.cloud.clone().ok_or(need(Stage::Cloud))?;
+                // The grasp and planning stages read a mesh object's convex parts: they are
+                // computed while the filter runs.
+                crate::robot::collision::prepare_parts(&scene.model);
                 let seed = derive_seed(f.seed, super::stage_seed::FILTER, 0);
                 let progress = |n: usize, total: usize| {
                     ctl.progress(n as f64 / total.max(1) as f64, &format!("iteration {n}/{}", total.saturating_sub(1)))

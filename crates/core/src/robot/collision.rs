@@ -170,9 +170,11 @@ pub fn mesh_parts(m: &Arc<crate::geometry::TriMesh>) -> SharedShape {
     use std::sync::{Mutex, OnceLock, Weak};
     type ByAddress = HashMap<usize, (Weak<crate::geometry::TriMesh>, SharedShape)>;
     // By the mesh's address (checked against a weak reference, so a freed mesh's address
-    // reused by another is not mistaken for it), then by its content.
+    // reused by another is not mistaken for it), then by its content. A content entry is made
+    // before its decomposition runs, so a second caller waits for the first one's result
+    // instead of computing it again.
     static BY_ADDRESS: OnceLock<Mutex<ByAddress>> = OnceLock::new();
-    static BY_CONTENT: OnceLock<Mutex<HashMap<u64, SharedShape>>> = OnceLock::new();
+    static BY_CONTENT: OnceLock<Mutex<HashMap<u64, Arc<OnceLock<SharedShape>>>>> = OnceLock::new();
     let address = Arc::as_ptr(m) as usize;
     let by_address = BY_ADDRESS.get_or_init(Default::default);
     if let Some((w, s)) = by_address.lock().unwrap_or_else(|e| e.into_inner()).get(&address) {
@@ -187,16 +189,26 @@ pub fn mesh_parts(m: &Arc<crate::geometry::TriMesh>) -> SharedShape {
     m.triangles.hash(&mut h);
     let key = h.finish();
     let cache = BY_CONTENT.get_or_init(Default::default);
-    let known = cache.lock().unwrap_or_else(|e| e.into_inner()).get(&key).cloned();
-    let shape = known.unwrap_or_else(|| {
-        let shape = decompose(m);
-        cache.lock().unwrap_or_else(|e| e.into_inner()).insert(key, shape.clone());
-        shape
-    });
+    let entry = cache.lock().unwrap_or_else(|e| e.into_inner()).entry(key).or_default().clone();
+    let shape = entry.get_or_init(|| decompose(m)).clone();
     let mut by_address = by_address.lock().unwrap_or_else(|e| e.into_inner());
     by_address.retain(|_, (w, _)| w.strong_count() > 0);
     by_address.insert(address, (Arc::downgrade(m), shape.clone()));
     shape
+}
+
+/// Starts computing a mesh object's convex parts ([`mesh_parts`]) on a thread of its own, so
+/// that the grasp and planning stages, which need them, find them ready; the pipeline calls it
+/// when the estimate starts. Nothing for the primitives.
+pub fn prepare_parts(model: &ObjectModel) {
+    if let Shape::Mesh(m) = &model.shape {
+        let m = m.clone();
+        // The parts are cached by content: a thread that cannot start leaves the work to the
+        // first stage that asks.
+        let _ = std::thread::Builder::new().name("mesh parts".into()).spawn(move || {
+            mesh_parts(&m);
+        });
+    }
 }
 
 /// V-HACD's parts of a mesh, reduced (see [`mesh_parts`]).
