@@ -13,7 +13,7 @@
 //! from 2,048 fixed pseudo-random directions refined by a local search, which converges to ε from
 //! above (report it as an estimate; it is 0 when the grasp is not closed).
 //!
-//! Where only the verdict counts (the grasp ranking's closings), [`force_closure_verdict`] first
+//! Where only the verdict counts (the grasp ranking's closings), [`force_closure_with`] first
 //! looks for a certificate — strictly positive weights in the wrenches' null space, by
 //! alternating projections from the uniform weights — and leaves to the LP only the grasps it
 //! cannot certify; its verdict is the LP's.
@@ -107,31 +107,32 @@ pub fn force_closure(
     centre: &Vector3<f64>,
     params: &ForceClosureParams,
 ) -> Result<ForceClosure, ParamError> {
+    force_closure_with(contacts, centre, params, false)
+}
+
+/// [`force_closure`]; with `verdict_only`, sooner: a grasp whose wrenches have a strictly
+/// positive null-space combination ([`projected_weights`]) is closed without the LP, which
+/// decides the others — the same verdict, but the reported `margin` is then that combination's
+/// smallest weight, a lower bound on the LP's t*, and ε is not estimated.
+pub fn force_closure_with(
+    contacts: &[Contact],
+    centre: &Vector3<f64>,
+    params: &ForceClosureParams,
+    verdict_only: bool,
+) -> Result<ForceClosure, ParamError> {
     let open = ForceClosure { closed: false, epsilon: 0.0, margin: 0.0 };
     let Some(w) = spanning_wrenches(contacts, centre, params)? else { return Ok(open) };
+    if verdict_only {
+        if let Some(margin) = projected_weights(&w) {
+            return Ok(ForceClosure { closed: true, epsilon: 0.0, margin });
+        }
+    }
     let margin = interior_margin(&w);
     if margin <= MIN_MARGIN {
         return Ok(ForceClosure { closed: false, epsilon: 0.0, margin: margin.max(0.0) });
     }
-    Ok(ForceClosure { closed: true, epsilon: if params.epsilon { ferrari_canny(&w) } else { 0.0 }, margin })
-}
-
-/// The verdict of [`force_closure`] alone, sooner: a grasp whose wrenches have a strictly
-/// positive null-space combination near the uniform one ([`projected_weights`]) is closed
-/// without the LP, which decides the others. The reported `margin` is then that combination's
-/// smallest weight, a lower bound on the LP's t*; ε is not estimated.
-pub fn force_closure_verdict(
-    contacts: &[Contact],
-    centre: &Vector3<f64>,
-    params: &ForceClosureParams,
-) -> Result<ForceClosure, ParamError> {
-    let open = ForceClosure { closed: false, epsilon: 0.0, margin: 0.0 };
-    let Some(w) = spanning_wrenches(contacts, centre, params)? else { return Ok(open) };
-    if let Some(margin) = projected_weights(&w) {
-        return Ok(ForceClosure { closed: true, epsilon: 0.0, margin });
-    }
-    let margin = interior_margin(&w);
-    Ok(ForceClosure { closed: margin > MIN_MARGIN, epsilon: 0.0, margin: margin.max(0.0) })
+    let epsilon = if params.epsilon && !verdict_only { ferrari_canny(&w) } else { 0.0 };
+    Ok(ForceClosure { closed: true, epsilon, margin })
 }
 
 /// The LP margin above which the origin counts as strictly inside the wrenches' hull.
@@ -337,7 +338,7 @@ mod tests {
             let params = ForceClosureParams { friction: rng.random_range(0.2..1.0), ..Default::default() };
             let centre = Vector3::zeros();
             let lp = force_closure(&contacts, &centre, &params).unwrap();
-            let fast = force_closure_verdict(&contacts, &centre, &params).unwrap();
+            let fast = force_closure_with(&contacts, &centre, &params, true).unwrap();
             assert_eq!(lp.closed, fast.closed, "{contacts:?} {params:?}");
             assert!(fast.margin <= lp.margin + 1e-9, "{} > {}", fast.margin, lp.margin);
             if lp.closed {

@@ -38,7 +38,7 @@
 //! there without object contact, and the grasp fails saying which finger it touched. Pairs of
 //! fingers that already touch in the open hand (side-by-side fingers) are not counted.
 
-use super::force_closure::{force_closure, force_closure_verdict, Contact, ForceClosure, ForceClosureParams};
+use super::force_closure::{force_closure_with, Contact, ForceClosure, ForceClosureParams};
 use crate::geometry::ObjectModel;
 use crate::math::Pose;
 use crate::params::{count_in_range, in_range, in_range_open_low, ParamError};
@@ -1010,26 +1010,16 @@ impl HandModel {
         self.close_with(hand_pose, object, object_pose, params, false)
     }
 
-    /// [`Self::close`] for a verdict: the same success and reason, with the force-closure test
-    /// stopped at its first certificate ([`force_closure_verdict`]), so the outcome's margin is a
+    /// [`Self::close`]; with `verdict_only`, the same success and reason, the force-closure test
+    /// stopped at its first certificate ([`force_closure_with`]), so the outcome's margin is a
     /// lower bound. The grasp ranking's closings, which keep only the verdicts, use it.
-    pub fn close_verdict(
+    pub fn close_with(
         &self,
         hand_pose: &Pose,
         object: &ObjectModel,
         object_pose: &Pose,
         params: &HandParams,
-    ) -> Result<GraspOutcome, ParamError> {
-        self.close_with(hand_pose, object, object_pose, params, true)
-    }
-
-    fn close_with(
-        &self,
-        hand_pose: &Pose,
-        object: &ObjectModel,
-        object_pose: &Pose,
-        params: &HandParams,
-        verdict: bool,
+        verdict_only: bool,
     ) -> Result<GraspOutcome, ParamError> {
         params.validate()?;
         let n = self.fingers.len();
@@ -1129,8 +1119,7 @@ impl HandModel {
             return Ok(fail(reason, fingers, obj, push, &stops));
         }
         let contacts: Vec<Contact> = fingers.iter().flatten().flat_map(|c| c.contacts.iter().copied()).collect();
-        let test = if verdict { force_closure_verdict } else { force_closure };
-        let fc = test(&contacts, &obj.translation.vector, &params.force_closure)?;
+        let fc = force_closure_with(&contacts, &obj.translation.vector, &params.force_closure, verdict_only)?;
         let closed = fc.closed;
         Ok(GraspOutcome {
             success: closed,

@@ -10,7 +10,7 @@ pub mod replay;
 
 pub use candidates::{candidate_poses, Candidate, HandFrame};
 pub use force_closure::{
-    contact_wrenches, force_closure, force_closure_verdict, Contact, ForceClosure, ForceClosureParams,
+    contact_wrenches, force_closure, force_closure_with, Contact, ForceClosure, ForceClosureParams,
 };
 pub use hand::{Finger, FingerContact, GraspOutcome, HandModel, HandParams};
 pub use ranking::{first_single_pose_grasp, rank_grasps, rank_grasps_ctl, GraspParams, GraspReport, GraspSetup};

@@ -330,7 +330,7 @@ pub fn first_single_pose_grasp(
     let candidates = candidates_around(setup, object, pose, params);
     let (outcomes, reasons): (Vec<bool>, Vec<Option<String>>) = candidates
         .par_iter()
-        .map(|c| setup.hand.close_verdict(&c.pose, object, pose, &params.hand).map(|o| (o.success, o.reason)))
+        .map(|c| setup.hand.close_with(&c.pose, object, pose, &params.hand, true).map(|o| (o.success, o.reason)))
         .collect::<Result<Vec<_>, _>>()?
         .into_iter()
         .unzip();
@@ -371,7 +371,7 @@ pub fn cannot_grasp_at(
     let candidates = candidates_around(setup, object, pose, params);
     let outcomes: Vec<super::GraspOutcome> = candidates
         .par_iter()
-        .map(|c| setup.hand.close_verdict(&c.pose, object, pose, &params.hand))
+        .map(|c| setup.hand.close_with(&c.pose, object, pose, &params.hand, true))
         .collect::<Result<_, _>>()?;
     if outcomes.iter().any(|o| o.success) {
         return Ok(None);
@@ -452,7 +452,7 @@ pub fn rank_grasps_ctl(
             let mut outcomes = Vec::with_capacity(hyps.len());
             let mut failures = Vec::with_capacity(hyps.len());
             for h in &hyps {
-                let out = setup.hand.close_verdict(&cand.pose, object, &h.pose, &params.hand)?;
+                let out = setup.hand.close_with(&cand.pose, object, &h.pose, &params.hand, true)?;
                 if out.success {
                     score += h.weight;
                 }
