@@ -431,6 +431,14 @@ fn taking_a_scored_view_adds_it_and_reruns_after_the_estimate() {
     let r = wb.nbv_report().expect("scored").clone();
     assert!(r.views[0].usable);
     let clouds = wb.state.executions[0];
+    // The view is measured on the worker; a cancel before its estimate arrives keeps the state
+    // as it was, the scores included.
+    wb.take_view(0).expect("a usable view");
+    assert!(wb.is_running() && wb.nbv_report().is_none(), "measured on the worker");
+    wb.cancel();
+    assert!(wb.wait_idle(LONG));
+    assert_eq!(wb.state.cloud.as_ref().unwrap().sets.len(), 1);
+    assert!(wb.state.scene.file.views.is_empty() && wb.nbv_report().is_some());
     wb.take_view(0).expect("a usable view");
     assert!(wb.nbv_report().is_none(), "the scores were for the distribution before the view");
     assert!(wb.wait_idle(LONG) && wb.last_error.is_none(), "{:?}", wb.last_error);

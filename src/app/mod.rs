@@ -160,6 +160,9 @@ pub struct Workbench {
     nbv: Option<(u64, crate::nbv::NbvReport)>,
     /// The artifacts' generation the scoring job on the worker scores.
     scoring: Option<u64>,
+    /// The scene with a view taken ([`Self::take_view`]) while the worker measures it: its
+    /// updates are taken although their scene is not the one shown yet.
+    pending_scene: Option<Arc<Scene>>,
 }
 
 /// The fields' enum variants and validated ranges (see [`params_ui::FieldMeta::probe`]).
@@ -180,6 +183,13 @@ pub fn probe_fields(draft: &Value) -> params_ui::FieldMeta {
 /// an edit re-runs), from the graph's table.
 fn panel_sections() -> impl Iterator<Item = (&'static str, &'static str, Stage)> {
     crate::pipeline::SECTIONS.iter().filter_map(|s| Some((s.title?, s.key, s.first_stage?)))
+}
+
+impl Drop for Workbench {
+    /// Cancels the running job, so that dropping the worker (which waits for it) is quick.
+    fn drop(&mut self) {
+        self.cancel();
+    }
 }
 
 impl Workbench {
@@ -253,6 +263,7 @@ impl Workbench {
             view3d_last_ms: 0.0,
             nbv: None,
             scoring: None,
+            pending_scene: None,
         }
     }
 
@@ -267,18 +278,19 @@ impl Workbench {
         if !(self.state.has(Stage::Analysis) && self.state.has(Stage::Grasp)) {
             return Err("scoring views: the distribution and the grasps are not computed yet".into());
         }
-        self.submit(worker::Task::ScoreViews);
+        self.submit(self.state.clone(), worker::Task::ScoreViews);
         self.scoring = Some(self.generation);
         Ok(())
     }
 
-    /// Sends `task` on a copy of the state to the worker as the running job.
-    fn submit(&mut self, task: worker::Task) {
+    /// Sends `task` on `state` (a copy of the state, or the state to adopt) to the worker as the
+    /// running job.
+    fn submit(&mut self, state: RunState, task: worker::Task) {
         let id = self.next_id;
         self.next_id += 1;
         let wake = self.worker_wake();
         let control = self.worker.control(wake);
-        self.worker.submit(self.state.clone(), id, &control, task);
+        self.worker.submit(state, id, &control, task);
         self.running = Some(Running { id, control, started: Instant::now() });
         self.last_error = None;
         if self.cancel_message.take().is_some_and(|m| self.message.as_ref() == Some(&m)) {
@@ -286,24 +298,28 @@ impl Workbench {
         }
     }
 
-    /// The views scored for the artifacts shown now, if any.
+    /// The views scored for the artifacts shown now, if any (none while a view taken is being
+    /// measured: the scores were for the distribution before it).
     pub fn nbv_report(&self) -> Option<&crate::nbv::NbvReport> {
-        self.nbv.as_ref().filter(|(g, _)| *g == self.generation).map(|(_, r)| r)
+        let shown = self.pending_scene.is_none();
+        self.nbv.as_ref().filter(|(g, _)| shown && *g == self.generation).map(|(_, r)| r)
     }
 
     /// Takes scored view `k`: the view joins the scene's `[[views]]` and the cloud, the estimate
     /// is refined from its particles, and the stages after it re-run.
+    /// The view is measured and the estimate refined on the worker (progress, Cancel); the
+    /// workbench shows the state before it until the refined estimate arrives, then adopts the
+    /// scene with the view.
     pub fn take_view(&mut self, k: usize) -> Result<(), String> {
         let v = self.nbv_report().and_then(|r| r.views.get(k)).cloned().ok_or("no scored view to take")?;
         let spec =
             crate::scene::ViewSpec { position: Some(v.position), look_at: Some(v.look_at), ..Default::default() };
-        self.cancel();
         let mut next = self.state.clone();
-        next.add_view(spec, &Control::default()).map_err(|e| crate::report::chain(&e))?;
-        self.state = next;
-        self.draft = serde_json::to_value(&self.state.scene.file).unwrap_or(Value::Null);
-        self.generation += 1;
-        self.start();
+        next.push_view(spec).map_err(|e| crate::report::chain(&e))?;
+        self.cancel();
+        self.pending_scene = Some(next.scene.clone());
+        self.submit(next, worker::Task::MeasureView);
+        self.dirty_since = None;
         Ok(())
     }
 
@@ -379,7 +395,7 @@ impl Workbench {
             return;
         }
         self.cancel();
-        self.submit(worker::Task::Stages);
+        self.submit(self.state.clone(), worker::Task::Stages);
         self.dirty_since = None;
     }
 
@@ -405,6 +421,7 @@ impl Workbench {
             r.control.cancel();
         }
         self.scoring = None;
+        self.pending_scene = None;
     }
 
     /// Takes the worker's updates; returns whether anything changed.
@@ -415,8 +432,14 @@ impl Workbench {
             match u {
                 // Keep the scene being edited; take the artifacts.
                 worker::Update::Stage { id, stage, state, ms }
-                    if Some(id) == current && Arc::ptr_eq(&state.scene, &self.state.scene) =>
+                    if Some(id) == current
+                        && (Arc::ptr_eq(&state.scene, &self.state.scene)
+                            || self.pending_scene.as_ref().is_some_and(|p| Arc::ptr_eq(p, &state.scene))) =>
                 {
+                    // A view taken on the worker: its scene becomes the one edited.
+                    if self.pending_scene.take().is_some() {
+                        self.draft = serde_json::to_value(&state.scene.file).unwrap_or(Value::Null);
+                    }
                     self.state = *state;
                     self.stage_ms[stage as usize] = Some(ms);
                     self.generation += 1;
@@ -424,15 +447,18 @@ impl Workbench {
                 }
                 worker::Update::Done { id } if Some(id) == current => {
                     self.running = None;
+                    self.pending_scene = None;
                     changed = true;
                 }
                 worker::Update::Cancelled { id, stage } if Some(id) == current => {
                     self.running = None;
+                    self.pending_scene = None;
                     self.cancelled(format!("{stage}: cancelled"));
                     changed = true;
                 }
                 worker::Update::Failed { id, stage, message } if Some(id) == current => {
                     self.running = None;
+                    self.pending_scene = None;
                     self.last_error = Some(format!("{stage} failed: {message}"));
                     changed = true;
                 }

@@ -32,8 +32,21 @@ pub struct Painted {
 
 /// The painter thread and its channels.
 pub struct StereoPainter {
-    requests: Sender<Request>,
+    /// `None` once dropping: the thread's loop ends when the channel closes.
+    requests: Option<Sender<Request>>,
     pub painted: Receiver<Painted>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Drop for StereoPainter {
+    /// Closes the requests and waits for the painter to finish the picture in hand, so that no
+    /// rendering is under way when the process exits (the GL driver's teardown would meet it).
+    fn drop(&mut self) {
+        self.requests = None;
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
 }
 
 /// What the drawable geometry depends on (the figures are rebuilt when it changes).
@@ -66,7 +79,7 @@ impl StereoPainter {
     pub fn start(ctx: &'static RenderContext, wake: Arc<dyn Fn() + Send + Sync>) -> Self {
         let (requests, incoming) = channel::<Request>();
         let (done, painted) = channel();
-        std::thread::Builder::new()
+        let thread = std::thread::Builder::new()
             .name("posegrasp stereo view".into())
             .spawn(move || {
                 super::worker::lower_priority();
@@ -85,14 +98,14 @@ impl StereoPainter {
                     wake();
                 }
             })
-            .map(|_| ())
-            .unwrap_or_else(|e| eprintln!("the stereo view's painter could not start: {e}"));
-        Self { requests, painted }
+            .map_err(|e| eprintln!("the stereo view's painter could not start: {e}"))
+            .ok();
+        Self { requests: Some(requests), painted, thread }
     }
 
     /// Asks for the pictures of `state` with `layers` (tagged `id`); false if the painter is gone.
     pub fn request(&self, id: u64, state: &RunState, layers: Layers) -> bool {
-        self.requests.send(Request { id, state: state.clone(), layers }).is_ok()
+        self.requests.as_ref().is_some_and(|r| r.send(Request { id, state: state.clone(), layers }).is_ok())
     }
 }
 

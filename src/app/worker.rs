@@ -9,7 +9,9 @@
 //! thread pool at a lower scheduling priority than the UI ([`lower_priority`]): on a machine
 //! with few cores the window keeps drawing while a stage uses them all (results do not depend
 //! on the pool). Scoring the candidate views ([`Task::ScoreViews`]) runs there the same way, one
-//! job at a time with the stages, and can be cancelled likewise.
+//! job at a time with the stages, and can be cancelled likewise; so does measuring a view the UI
+//! has added to the scene ([`Task::MeasureView`]), whose state the UI adopts with its first
+//! update.
 
 use crate::control::Control;
 use crate::pipeline::{RunState, Stage};
@@ -42,6 +44,9 @@ pub enum Task {
     Stages,
     /// The candidate views of the state's distribution and grasps ([`crate::nbv`]).
     ScoreViews,
+    /// The scene's last view, already pushed ([`RunState::push_view`]), measured and added to
+    /// the cloud and the estimate ([`RunState::measure_view`]); then the missing stages.
+    MeasureView,
 }
 
 /// A run to do.
@@ -71,9 +76,22 @@ pub enum Update {
 
 /// The worker thread and its channels.
 pub struct Worker {
-    jobs: Sender<Job>,
+    /// `None` once dropping: the thread's loop ends when the channel closes.
+    jobs: Option<Sender<Job>>,
     pub updates: Receiver<Update>,
     pub progress: Arc<Mutex<Progress>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Drop for Worker {
+    /// Closes the jobs and waits for the job in hand (the workbench cancels it first), so that
+    /// no stage is running — rendering captures, for one — when the process exits.
+    fn drop(&mut self) {
+        self.jobs = None;
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
 }
 
 impl Worker {
@@ -97,10 +115,8 @@ impl Worker {
                 }
             }
         });
-        if let Err(e) = spawned {
-            eprintln!("the workbench's worker thread could not start: {e}");
-        }
-        Self { jobs, updates, progress }
+        let thread = spawned.map_err(|e| eprintln!("the workbench's worker thread could not start: {e}")).ok();
+        Self { jobs: Some(jobs), updates, progress, thread }
     }
 
     /// Starts `task` on `state` under `control`; its progress goes to [`Worker::progress`].
@@ -109,11 +125,14 @@ impl Worker {
         let first = match task {
             Task::Stages => Stage::ALL.into_iter().find(|s| !state.has(*s)).map(|s| s.name()),
             Task::ScoreViews => Some(NBV_STAGE),
+            Task::MeasureView => Some(Stage::Cloud.name()),
         };
         if let (Ok(mut p), Some(first)) = (self.progress.lock(), first) {
             *p = Progress { stage: first.to_string(), fraction: 0.0, label: "queued".into() };
         }
-        let _ = self.jobs.send(Job { state, control: control.clone(), id, task });
+        if let Some(jobs) = &self.jobs {
+            let _ = jobs.send(Job { state, control: control.clone(), id, task });
+        }
     }
 
     /// A control whose reports go to this worker's progress and wake the UI.
@@ -149,6 +168,26 @@ fn run_job(job: Job, tx: &Sender<Update>, wake: &(dyn Fn() + Send + Sync)) {
         });
         wake();
         return;
+    }
+    if task == Task::MeasureView {
+        control.enter(Stage::Cloud.name());
+        let t = Instant::now();
+        match state.measure_view(&control, &|s| s.clone()) {
+            Ok(()) => {
+                let ms = t.elapsed().as_secs_f64() * 1e3;
+                let _ = tx.send(Update::Stage { id, stage: Stage::Estimation, state: Box::new(state.clone()), ms });
+            }
+            Err(e) => {
+                // Only the refinement of the estimate checks for a cancel.
+                let _ = tx.send(match e.is_cancelled() {
+                    true => Update::Cancelled { id, stage: Stage::Estimation },
+                    false => Update::Failed { id, stage: Stage::Cloud, message: crate::report::chain(&e) },
+                });
+                wake();
+                return;
+            }
+        }
+        wake();
     }
     for stage in Stage::ALL {
         if state.has(stage) {

@@ -310,6 +310,15 @@ impl RunState {
         ctl: &Control,
         measured: &dyn Fn(&MeasurementSet) -> MeasurementSet,
     ) -> Result<(), PipelineError> {
+        self.push_view(spec)?;
+        self.measure_view(ctl, measured)
+    }
+
+    /// The first half of [`Self::add_view`]: the view appended to the scene (`[[views]]`,
+    /// validated as the file's are), not yet measured — the cloud lacks its set until
+    /// [`Self::measure_view`]. Quick: the workbench takes it on the UI thread, so that a bad view
+    /// is refused at once, and leaves the measurement to its worker.
+    pub fn push_view(&mut self, spec: crate::scene::ViewSpec) -> Result<(), PipelineError> {
         if self.cloud.is_none() {
             return Err(PipelineError::MissingInput { stage: Stage::Cloud, input: Stage::Cloud });
         }
@@ -317,13 +326,30 @@ impl RunState {
         let k = scene.views.len();
         let view = crate::scene::resolve_view(&scene.file, k, &spec, &scene.dir, &scene.model, &scene.true_pose)
             .map_err(PipelineError::param(Stage::Cloud))?;
-        let t = Instant::now();
-        let (set, outlier) = super::acquire_view(&scene, k + 1, &view)?;
-        let set = measured(&set);
         let mut next = (*scene).clone();
         next.file.views.push(spec);
         next.views.push(view);
         self.scene = Arc::new(next);
+        Ok(())
+    }
+
+    /// The second half of [`Self::add_view`]: the scene's last view, pushed by
+    /// [`Self::push_view`], measured (its set passed through `measured`) and added to the cloud
+    /// and the estimate ([`Self::add_measurement`]).
+    pub fn measure_view(
+        &mut self,
+        ctl: &Control,
+        measured: &dyn Fn(&MeasurementSet) -> MeasurementSet,
+    ) -> Result<(), PipelineError> {
+        let missing = PipelineError::MissingInput { stage: Stage::Cloud, input: Stage::Cloud };
+        if self.cloud.is_none() {
+            return Err(missing);
+        }
+        let scene = self.scene.clone();
+        let view = scene.views.last().ok_or(missing)?;
+        let t = Instant::now();
+        let (set, outlier) = super::acquire_view(&scene, scene.views.len(), view)?;
+        let set = measured(&set);
         self.wall_ms[Stage::Cloud.index()] += ms_since(t);
         self.add_measurement(set, outlier, ctl)
     }

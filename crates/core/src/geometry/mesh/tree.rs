@@ -432,17 +432,23 @@ impl TriMesh {
         let inv_d = dir.map(|c| if c.abs() > 1e-300 { 1.0 / c } else { 1e300_f64.copysign(c) });
         let mut best = tmax;
         let mut hit = false;
-        let mut stack: Vec<u32> = vec![0];
-        while let Some(ni) = stack.pop() {
+        // The tree is balanced (median splits): depth ≤ log2(n) + 1, and a depth-first walk
+        // holds at most one pending sibling per level.
+        let mut stack = [0u32; 64];
+        let mut top = 1usize;
+        while top > 0 {
+            top -= 1;
+            let ni = stack[top];
             let node = &self.nodes[ni as usize];
             if !node.aabb().ray_hit(origin, &inv_d, best) {
                 continue;
             }
             if node.count > 0 {
+                // The leaf's triangles are contiguous in leaf order, with their corners.
                 let s = node.start_or_right as usize;
-                for &t in &self.order[s..s + node.count as usize] {
-                    let [a, b, c] = self.corners(t as usize);
-                    if let Some(tt) = ray_triangle(origin, dir, &a, &b, &c) {
+                for lt in &self.leaf_tris[s..s + node.count as usize] {
+                    let [a, b, c] = &lt.corners;
+                    if let Some(tt) = ray_triangle(origin, dir, a, b, c) {
                         if tt > 1e-9 && tt < best {
                             best = tt;
                             hit = true;
@@ -450,8 +456,9 @@ impl TriMesh {
                     }
                 }
             } else {
-                stack.push(ni + 1);
-                stack.push(node.start_or_right);
+                stack[top] = ni + 1;
+                stack[top + 1] = node.start_or_right;
+                top += 2;
             }
         }
         hit.then_some(best)
