@@ -1132,3 +1132,49 @@ impl HandModel {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::pose;
+    use nalgebra::UnitQuaternion;
+    use rand::{Rng, SeedableRng};
+
+    /// The contacts' search bounded by the tolerance ([`HandModel::contacts_of`] with `outside`)
+    /// finds what the unbounded one finds where its premise holds: the Panda's coupled, sliding
+    /// fingers closing on the bundled mug (a closed mesh, normals outward) from the ranking's 144
+    /// candidates, the mug moved up to 1 cm and 10° from where they were built.
+    #[test]
+    fn the_bounded_contact_search_finds_the_unbounded_ones_contacts() {
+        let scene =
+            crate::scene::Scene::load(&std::path::Path::new(crate::ROOT).join("scenes/panda_mug.toml")).unwrap();
+        let (setup, object, params) = (&scene.grasp_setup, &scene.model, &scene.file.grasp);
+        let hand = &setup.hand;
+        assert!(hand.translates.iter().all(|&t| t), "the Panda's fingers slide");
+        let candidates = crate::grasp::ranking::candidates_around(setup, object, &scene.true_pose, params);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let (mut fingers, mut contacts) = (0, 0);
+        for c in &candidates {
+            for _ in 0..3 {
+                let dt = Vector3::from_fn(|_, _| rng.random_range(-0.01..0.01));
+                let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                let turn =
+                    UnitQuaternion::from_scaled_axis(axis.normalize() * rng.random_range(0.0..10f64.to_radians()));
+                let truth = scene.true_pose;
+                let object_pose = pose(truth.translation.vector + dt, turn * truth.rotation);
+                let out = hand.close(&c.pose, object, &object_pose, &params.hand).unwrap();
+                let poses = hand.robot.forward_from(hand.palm, &c.pose, &out.q_final);
+                for (f, fc) in out.fingers.iter().enumerate() {
+                    let Some(fc) = fc.as_ref().filter(|fc| fc.touched_finger.is_none()) else { continue };
+                    let bounded = hand.contacts_of(f, &poses, object, &out.object_pose, &params.hand, true);
+                    let full = hand.contacts_of(f, &poses, object, &out.object_pose, &params.hand, false);
+                    assert_eq!(bounded, full, "candidate {c:?}, finger {f}");
+                    assert_eq!(bounded, fc.contacts);
+                    fingers += 1;
+                    contacts += bounded.len();
+                }
+            }
+        }
+        assert!(fingers > 100 && contacts > 300, "{fingers} fingers touched, {contacts} contacts");
+    }
+}
