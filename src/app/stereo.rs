@@ -8,11 +8,12 @@
 //! a request is in flight the previous pictures stay on screen; requests that arrive meanwhile
 //! collapse into the newest.
 
+use super::worker::Fed;
 use super::Layers;
 use crate::pipeline::RunState;
 use crate::render::views::{Eye, Figures, StereoBase};
 use crate::render::RenderContext;
-use std::sync::mpsc::{channel, Receiver, Sender};
+use std::sync::mpsc::{channel, Receiver};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -32,21 +33,9 @@ pub struct Painted {
 
 /// The painter thread and its channels.
 pub struct StereoPainter {
-    /// `None` once dropping: the thread's loop ends when the channel closes.
-    requests: Option<Sender<Request>>,
+    /// Joined when dropped, after the picture in hand.
+    requests: Fed<Request>,
     pub painted: Receiver<Painted>,
-    thread: Option<std::thread::JoinHandle<()>>,
-}
-
-impl Drop for StereoPainter {
-    /// Closes the requests and waits for the painter to finish the picture in hand, so that no
-    /// rendering is under way when the process exits (the GL driver's teardown would meet it).
-    fn drop(&mut self) {
-        self.requests = None;
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
-    }
 }
 
 /// What the drawable geometry depends on (the figures are rebuilt when it changes).
@@ -77,11 +66,9 @@ fn same_base(a: &(String, Images), b: &(String, Images)) -> bool {
 impl StereoPainter {
     /// Starts the painter on `ctx`'s device; `wake` is called after each painted request.
     pub fn start(ctx: &'static RenderContext, wake: Arc<dyn Fn() + Send + Sync>) -> Self {
-        let (requests, incoming) = channel::<Request>();
         let (done, painted) = channel();
-        let thread = std::thread::Builder::new()
-            .name("posegrasp stereo view".into())
-            .spawn(move || {
+        let requests =
+            Fed::spawn("posegrasp stereo view", "the stereo view's painter", move |incoming: Receiver<Request>| {
                 super::worker::lower_priority();
                 let mut figures: Option<(String, Figures<'static>)> = None;
                 let mut bases: Option<((String, Images), [StereoBase; 2])> = None;
@@ -97,15 +84,13 @@ impl StereoPainter {
                     }
                     wake();
                 }
-            })
-            .map_err(|e| eprintln!("the stereo view's painter could not start: {e}"))
-            .ok();
-        Self { requests: Some(requests), painted, thread }
+            });
+        Self { requests, painted }
     }
 
     /// Asks for the pictures of `state` with `layers` (tagged `id`); false if the painter is gone.
     pub fn request(&self, id: u64, state: &RunState, layers: Layers) -> bool {
-        self.requests.as_ref().is_some_and(|r| r.send(Request { id, state: state.clone(), layers }).is_ok())
+        self.requests.send(Request { id, state: state.clone(), layers })
     }
 }
 

@@ -74,35 +74,60 @@ pub enum Update {
     ViewsStopped { id: u64, cancelled: bool, message: String },
 }
 
-/// The worker thread and its channels.
-pub struct Worker {
-    /// `None` once dropping: the thread's loop ends when the channel closes.
-    jobs: Option<Sender<Job>>,
-    pub updates: Receiver<Update>,
-    pub progress: Arc<Mutex<Progress>>,
+/// A thread that takes its work from a channel, joined when dropped: the channel is closed
+/// (the thread's receiving loop ends) and the work in hand is waited for, so that nothing the
+/// thread does — rendering on the GL driver, for one — is still under way when the process
+/// exits and the driver tears down. The workbench's worker and its stereo painter are two.
+pub struct Fed<T> {
+    /// `None` once dropping.
+    tx: Option<Sender<T>>,
     thread: Option<std::thread::JoinHandle<()>>,
 }
 
-impl Drop for Worker {
-    /// Closes the jobs and waits for the job in hand (the workbench cancels it first), so that
-    /// no stage is running — rendering captures, for one — when the process exits.
+impl<T: Send + 'static> Fed<T> {
+    /// Starts thread `name` on `body`, which receives the work; `what` names it in the message
+    /// printed if it cannot start (then the work sent is dropped).
+    pub fn spawn(name: &str, what: &str, body: impl FnOnce(Receiver<T>) + Send + 'static) -> Self {
+        let (tx, rx) = channel::<T>();
+        let thread = std::thread::Builder::new()
+            .name(name.into())
+            .spawn(move || body(rx))
+            .map_err(|e| eprintln!("{what} could not start: {e}"))
+            .ok();
+        Self { tx: Some(tx), thread }
+    }
+
+    /// Sends `work`; false if the thread is gone.
+    pub fn send(&self, work: T) -> bool {
+        self.tx.as_ref().is_some_and(|tx| tx.send(work).is_ok())
+    }
+}
+
+impl<T> Drop for Fed<T> {
     fn drop(&mut self) {
-        self.jobs = None;
+        self.tx = None;
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
     }
 }
 
+/// The worker thread and its channels.
+pub struct Worker {
+    /// Joined when dropped, after the job in hand (the workbench cancels it first).
+    jobs: Fed<Job>,
+    pub updates: Receiver<Update>,
+    pub progress: Arc<Mutex<Progress>>,
+}
+
 impl Worker {
     /// Starts the thread; `wake` is called after each update and progress report (the UI's
     /// repaint request).
     pub fn start(wake: impl Fn() + Send + Sync + 'static) -> Self {
-        let (jobs, rx) = channel::<Job>();
         let (tx, updates) = channel();
         let progress = Arc::new(Mutex::new(Progress::default()));
         let wake = Arc::new(wake);
-        let spawned = std::thread::Builder::new().name("posegrasp-worker".into()).spawn(move || {
+        let jobs = Fed::spawn("posegrasp-worker", "the workbench's worker thread", move |rx: Receiver<Job>| {
             lower_priority();
             let pool = rayon::ThreadPoolBuilder::new()
                 .thread_name(|i| format!("posegrasp-stage-{i}"))
@@ -115,8 +140,7 @@ impl Worker {
                 }
             }
         });
-        let thread = spawned.map_err(|e| eprintln!("the workbench's worker thread could not start: {e}")).ok();
-        Self { jobs: Some(jobs), updates, progress, thread }
+        Self { jobs, updates, progress }
     }
 
     /// Starts `task` on `state` under `control`; its progress goes to [`Worker::progress`].
@@ -130,9 +154,7 @@ impl Worker {
         if let (Ok(mut p), Some(first)) = (self.progress.lock(), first) {
             *p = Progress { stage: first.to_string(), fraction: 0.0, label: "queued".into() };
         }
-        if let Some(jobs) = &self.jobs {
-            let _ = jobs.send(Job { state, control: control.clone(), id, task });
-        }
+        self.jobs.send(Job { state, control: control.clone(), id, task });
     }
 
     /// A control whose reports go to this worker's progress and wake the UI.
