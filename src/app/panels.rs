@@ -259,6 +259,11 @@ impl Workbench {
                 if let Some(est) = self.state.estimate.as_deref() {
                     let set = self.state.cloud.as_deref().map(|c| &c.first().noise);
                     ui.label(format!("noise: {}", noise_words(&est.noise, set)));
+                    if let Some(w) = est.outlier_weight {
+                        ui.label(format!("false matches (estimated): {:.1} %", w * 100.0)).on_hover_text(
+                            "the share ε of the evidence mixture at the most likely pose (filter.evidence_mixture)",
+                        );
+                    }
                 }
                 if let Some(f) = &v.fit {
                     ui.label(format!("fit ratio {:.2} (kept RMS {:.1} mm)", f.ratio, f.kept_rms_m * 1e3));

@@ -176,8 +176,10 @@ pub(crate) fn run(a: EstimateArgs) -> Result<()> {
             None => format!("σ = {sigma_m:?} m"),
         },
     };
+    let outliers =
+        est.outlier_weight.map_or(String::new(), |w| format!("; false matches estimated at {:.1} %", w * 100.0));
     eprintln!(
-        "{} set(s), {} points; {} particles, {} clusters, {:.0} ms; noise: {noise}; verdict: {}{}; wrote {}",
+        "{} set(s), {} points; {} particles, {} clusters, {:.0} ms; noise: {noise}{outliers}; verdict: {}{}; wrote {}",
         sets.len(),
         sets.iter().map(|s| s.points.len()).sum::<usize>(),
         est.particles.len(),

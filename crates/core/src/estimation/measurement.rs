@@ -10,7 +10,10 @@
 //! (80 %) of the terms, the paper's outlier ("median") filter; with `filter.outlier_cap_sigma`
 //! = c every term counts, capped at c² (a truncated quadratic: an outlier costs c² under every
 //! hypothesis, while evidence in fewer than a fifth of the points, which the trimming drops for
-//! free, still weighs). The likelihood is
+//! free, still weighs); with an [`OutlierMixture`] (the evidence likelihood's default) each
+//! measurement is a surface point moved by its noise or, with probability ε, a false match
+//! spread uniformly over the cloud's region, and ε is estimated with the pose (the profile
+//! likelihood, ε ≤ 0.5). The likelihood is
 //! exp(−½·potential/T) with the annealing temperature T (Eq. 5); the constant of Eq. 4 cancels on
 //! normalisation.
 //!
@@ -112,6 +115,120 @@ pub struct MeasurementModel<'a> {
     cap: Option<f64>,
     /// Each measurement's own noise, replacing `inv_var` when given.
     noise: Option<&'a [PointNoise]>,
+    /// The Gaussian + uniform-outlier mixture instead of the trimming or the cap, when set.
+    mixture: Option<OutlierMixture>,
+}
+
+/// The Gaussian + uniform-outlier mixture of the evidence likelihood: a measurement is a point
+/// of the visible surface moved by its noise, or with probability ε a false match spread
+/// uniformly over the region the cloud occupies. Per measurement, relative to the inlier
+/// density's peak, the likelihood is (1 − ε)·e^{−tᵢ/2} + ε·κ, with tᵢ = eᵢᵀCᵢ⁻¹eᵢ and
+/// κ = √(2π)·s·A / V: s the noise along the normal, A the area the sensor sees (half the
+/// model's for one view, all of it for touch), V the outlier region's volume. The potential is
+/// −2 Σᵢ ln((1 − ε)e^{−tᵢ/2} + εκ), with ε the value in [0, `max_weight`] that minimises it at
+/// the pose (the profile likelihood: the outlier weight is estimated with the pose; it is 0 for
+/// a clean cloud, where the potential is Σ tᵢ, every point weighing fully).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutlierMixture {
+    /// κ: the outlier density over the inlier density's peak.
+    pub kappa: f64,
+    /// The largest outlier weight ε the estimate may take.
+    pub max_weight: f64,
+}
+
+impl OutlierMixture {
+    /// The mixture for a cloud `points` of `model` with the noise `sigma_m` along the normal
+    /// (one value for every point), a share `seen` of them seen from a viewpoint (half the
+    /// surface faces it) and the others touched (the whole surface). V is the cloud's axis-aligned bounding box, each side at
+    /// least the model's diameter (a uniform density over the region the points span, never
+    /// thinner than the object).
+    pub fn for_cloud(model: &ObjectModel, points: &[Vector3<f64>], sigma_m: f64, seen: f64, max_weight: f64) -> Self {
+        let diameter = 2.0 * model.shape.extent_radius();
+        let (lo, hi) =
+            points.iter().fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), p| {
+                (lo.inf(p), hi.sup(p))
+            });
+        let side = |k: usize| if points.is_empty() { diameter } else { (hi[k] - lo[k]).max(diameter) };
+        let volume = (side(0) * side(1) * side(2)).max(1e-30);
+        let area = model.shape.area() * (1.0 - 0.5 * seen.clamp(0.0, 1.0));
+        let kappa = (std::f64::consts::TAU.sqrt() * sigma_m * area / volume).clamp(1e-300, 1.0);
+        Self { kappa, max_weight }
+    }
+
+    /// The outlier weight ε ∈ [0, `max_weight`] that minimises the potential of `terms`, and
+    /// the potential there. The log-likelihood is concave in ε, so its derivative
+    /// Σ (κ − aᵢ)/((1 − ε)aᵢ + εκ), aᵢ = e^{−tᵢ/2}, decreases: ε = 0 when it is ≤ 0 there,
+    /// `max_weight` when it is ≥ 0 there, else its root by safeguarded Newton steps.
+    pub fn profile(&self, terms: &[f64]) -> (f64, f64) {
+        let eps = self.weight(terms);
+        (eps, self.potential(terms, eps))
+    }
+
+    /// The estimated outlier weight of [`Self::profile`].
+    pub fn weight(&self, terms: &[f64]) -> f64 {
+        let k = self.kappa;
+        let slope = |e: f64| -> (f64, f64) {
+            terms.iter().fold((0.0, 0.0), |(g, h), &t| {
+                let a = (-0.5 * t).exp();
+                let d = (1.0 - e) * a + e * k;
+                let q = (k - a) / d;
+                (g + q, h - q * q)
+            })
+        };
+        if terms.is_empty() || self.max_weight <= 0.0 {
+            return 0.0;
+        }
+        let (g0, _) = slope(0.0);
+        if g0 <= 0.0 {
+            return 0.0;
+        }
+        let (gm, _) = slope(self.max_weight);
+        if gm >= 0.0 {
+            return self.max_weight;
+        }
+        let (mut lo, mut hi) = (0.0, self.max_weight);
+        let mut e = 0.5 * self.max_weight;
+        for _ in 0..100 {
+            let (g, h) = slope(e);
+            if g > 0.0 {
+                lo = e;
+            } else {
+                hi = e;
+            }
+            let newton = if h < 0.0 { e - g / h } else { f64::NAN };
+            let next = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if (next - e).abs() <= 1e-12 * self.max_weight || hi - lo <= 1e-12 * self.max_weight {
+                return next;
+            }
+            e = next;
+        }
+        e
+    }
+
+    /// −2 Σᵢ ln((1 − ε)e^{−tᵢ/2} + εκ) (exactly Σ tᵢ for ε = 0).
+    pub fn potential(&self, terms: &[f64], eps: f64) -> f64 {
+        let (li, lo) = ((1.0 - eps).ln(), (eps * self.kappa).ln());
+        terms.iter().map(|&t| -2.0 * ln_add_exp(li - 0.5 * t, lo)).sum()
+    }
+
+    /// The share of measurement `t`'s likelihood that its inlier part holds at weight `eps`
+    /// (its weight in a Gauss–Newton step on the mixture).
+    pub fn inlier_share(&self, t: f64, eps: f64) -> f64 {
+        if eps <= 0.0 {
+            return 1.0;
+        }
+        let a = (1.0 - eps) * (-0.5 * t).exp();
+        a / (a + eps * self.kappa)
+    }
+}
+
+/// ln(eᵃ + eᵇ) without overflow (−∞ when both are).
+fn ln_add_exp(a: f64, b: f64) -> f64 {
+    let m = a.max(b);
+    if m == f64::NEG_INFINITY {
+        return m;
+    }
+    m + ((a - m).exp() + (b - m).exp()).ln()
 }
 
 impl<'a> MeasurementModel<'a> {
@@ -129,7 +246,7 @@ impl<'a> MeasurementModel<'a> {
             Vector3::new(1.0 / (sigma[0] * sigma[0]), 1.0 / (sigma[1] * sigma[1]), 1.0 / (sigma[2] * sigma[2]));
         let isotropic = (inv_var.x == inv_var.y && inv_var.y == inv_var.z).then_some(inv_var.x);
         let views = vec![(points.len(), viewpoint)];
-        Self { model, points, views, inv_var, isotropic, keep, cap: None, noise: None }
+        Self { model, points, views, inv_var, isotropic, keep, cap: None, noise: None, mixture: None }
     }
 
     /// Each measurement with its own sensor position (`viewpoints[i]` for `points[i]`; `None`
@@ -210,6 +327,41 @@ impl<'a> MeasurementModel<'a> {
         self
     }
 
+    /// Weighs every measurement by the Gaussian + uniform-outlier mixture `mixture` (its outlier
+    /// weight estimated at each pose, see [`OutlierMixture`]) instead of trimming or capping.
+    pub fn with_mixture(mut self, mixture: Option<OutlierMixture>) -> Self {
+        if mixture.is_some() {
+            self.cap = None;
+            self.keep = self.points.len().max(1);
+        }
+        self.mixture = mixture;
+        self
+    }
+
+    /// The model weighing its measurements as the evidence likelihood `evidence` says (call it
+    /// after [`Self::with_point_noise`]: the mixture's σ is the model's common one, the median
+    /// of the points' own). The mixture's area is the visible half of the model for the points
+    /// seen from a viewpoint and all of it for touch, in their shares.
+    pub fn with_evidence(self, evidence: crate::estimation::scaling_series::Evidence) -> Self {
+        use crate::estimation::scaling_series::Evidence;
+        match evidence {
+            Evidence::Trimmed => self.with_cap(None),
+            Evidence::Capped(c) => self.with_cap(Some(c)),
+            Evidence::Mixture { max_weight } => {
+                let n = self.points.len().max(1) as f64;
+                let seen = self.runs().filter(|(_, v)| v.is_some()).map(|(r, _)| r.len()).sum::<usize>() as f64 / n;
+                let sigma = (1.0 / self.mean_inverse_variance()).sqrt();
+                let mix = OutlierMixture::for_cloud(self.model, self.points, sigma, seen, max_weight);
+                self.with_mixture(Some(mix))
+            }
+        }
+    }
+
+    /// The outlier mixture, when it replaces the trimming.
+    pub fn mixture(&self) -> Option<&OutlierMixture> {
+        self.mixture.as_ref()
+    }
+
     /// The model with its cap (when it has one) raised to a distance of at least `radius_m`:
     /// the search's coarse iterations weigh neighbourhoods `radius_m` wide, where a cap of a few
     /// σ would make every far-off hypothesis cost the same and leave the search no slope to
@@ -234,13 +386,22 @@ impl<'a> MeasurementModel<'a> {
         self.cap.map(|c| c * mean_var)
     }
 
+    /// The mean over the axes of 1/σ² of the common noise (m⁻²).
+    pub fn mean_inverse_variance(&self) -> f64 {
+        self.inv_var.sum() / 3.0
+    }
+
     /// Number of measurements kept by the trimmed potential (all of them with a cap).
     pub fn kept(&self) -> usize {
         self.keep
     }
 
-    /// The potential from the terms of one pose: the trimmed sum, or the capped sum.
+    /// The potential from the terms of one pose: the trimmed sum, the capped sum, or the
+    /// mixture's profile potential.
     fn combine(&self, terms: &mut [f64]) -> f64 {
+        if let Some(m) = &self.mixture {
+            return m.profile(terms).1;
+        }
         match self.cap {
             Some(c) => terms.iter().map(|t| t.min(c)).sum(),
             None => trimmed_sum(terms, self.keep),
@@ -907,5 +1068,88 @@ mod tests {
         let mut s = Scratch::default();
         assert_eq!(m.kept(), 8);
         assert!(m.potential(&Pose::identity(), &mut s) < 1e-18);
+    }
+
+    /// Terms of `n` residuals in σ units: a share `eps` of false matches uniform over ±L/2
+    /// (L = √(2π)/κ, the 1-D density the mixture's κ stands for), the others N(0, 1).
+    fn mixture_terms(n: usize, eps: f64, kappa: f64, seed: u64) -> Vec<f64> {
+        use rand::Rng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let half = 0.5 * std::f64::consts::TAU.sqrt() / kappa;
+        (0..n)
+            .map(|_| {
+                let r: f64 = if rng.random::<f64>() < eps {
+                    rng.random_range(-half..half)
+                } else {
+                    rand_distr::Distribution::sample(&rand_distr::StandardNormal, &mut rng)
+                };
+                r * r
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_mixture_estimates_the_share_of_false_matches() {
+        let mix = OutlierMixture { kappa: 0.02, max_weight: 0.5 };
+        for eps in [0.0, 0.05, 0.2, 0.4] {
+            let mut errs = Vec::new();
+            for seed in 0..40 {
+                let terms = mixture_terms(1000, eps, mix.kappa, seed);
+                let (w, u) = mix.profile(&terms);
+                assert!((0.0..=0.5).contains(&w));
+                // The profile is the potential's minimum over ε.
+                for k in 0..=50 {
+                    let e = k as f64 / 100.0;
+                    assert!(u <= mix.potential(&terms, e) + 1e-9 * u.abs().max(1.0), "eps {eps} seed {seed} e {e}");
+                }
+                errs.push(w - eps);
+            }
+            let mean = errs.iter().sum::<f64>() / errs.len() as f64;
+            let rms = (errs.iter().map(|e| e * e).sum::<f64>() / errs.len() as f64).sqrt();
+            // The MLE's standard error at N = 1000 is below 0.02 here; a biased estimator fails.
+            assert!(mean.abs() < 0.01, "eps {eps}: mean error {mean}");
+            assert!(rms < 0.03, "eps {eps}: rms error {rms}");
+        }
+        // Every point far off: the weight stops at its bound; none: exactly the quadratic.
+        let far = vec![1e4; 50];
+        assert_eq!(mix.weight(&far), 0.5);
+        let near = [0.1, 0.5, 1.0, 0.2];
+        assert_eq!(mix.weight(&near), 0.0);
+        assert!((mix.profile(&near).1 - near.iter().sum::<f64>()).abs() < 1e-12);
+        // Terms beyond exp's range are finite at any positive weight.
+        assert!(mix.potential(&[1e6, 1.0], 0.1).is_finite());
+        assert_eq!(mix.weight(&[]), 0.0);
+    }
+
+    #[test]
+    fn the_mixture_charges_a_false_match_what_its_rate_says() {
+        // One point 20σ off among 99 on the surface: with the mixture its cost is bounded by
+        // −2 ln(εκ) instead of 400, and the estimated weight is about 1 %.
+        let model = ObjectModel::new(Shape::Sphere { radius: 0.05 });
+        let mut pts: Vec<Vector3<f64>> = (0..99)
+            .map(|i| {
+                let (a, b) = (i as f64 * 2.4, (i as f64 / 99.0) * std::f64::consts::PI);
+                Vector3::new(b.sin() * a.cos(), b.sin() * a.sin(), b.cos()) * 0.05
+            })
+            .collect();
+        pts.push(Vector3::new(0.05 + 0.1, 0.0, 0.0));
+        let plain = MeasurementModel::new(&model, &pts, None, [0.005; 3], 1.0);
+        let mixed =
+            plain.clone().with_evidence(crate::estimation::scaling_series::Evidence::Mixture { max_weight: 0.5 });
+        let mut s = Scratch::default();
+        let x = Pose::identity();
+        assert!((plain.potential(&x, &mut s) - 400.0).abs() < 1e-6);
+        let mix = *mixed.mixture().unwrap();
+        mixed.terms(&x, &mut s);
+        let w = mix.weight(&s.terms);
+        assert!((w - 0.01).abs() < 0.005, "weight {w}");
+        let u = mixed.potential(&x, &mut s);
+        // The false match costs −2 ln(εκ), each inlier −2 ln(1 − ε + εκ).
+        let want = -2.0 * (w * mix.kappa).ln() - 2.0 * 99.0 * (1.0 - w + w * mix.kappa).ln();
+        assert!((u - want).abs() < 0.1 && u < 20.0, "potential {u} vs {want}");
+        // The box of the cloud is 0.2 × 0.1 × 0.1 m (each side at least the model's diameter),
+        // the visible area the whole sphere's (no viewpoint).
+        let kappa = std::f64::consts::TAU.sqrt() * 0.005 * 4.0 * std::f64::consts::PI * 0.0025 / (0.2 * 0.1 * 0.1);
+        assert!((mix.kappa / kappa - 1.0).abs() < 0.02, "{} vs {kappa}", mix.kappa);
     }
 }

@@ -8,7 +8,9 @@
 //! the trimmed potential of Eq. 6 descend to the mode: each step pairs every measurement with its
 //! closest (visible, Eq. 4) surface point at the current pose, keeps the `inlier_fraction` best
 //! pairs (the same trimming as the likelihood; with `outlier_cap_sigma`, the pairs within the
-//! cap), and solves the linearised point-to-plane least
+//! cap; with the outlier mixture, every pair weighed by the share of its likelihood the inlier
+//! part holds at the outlier weight estimated from the pairs — iteratively reweighted least
+//! squares), and solves the linearised point-to-plane least
 //! squares for a rigid update (6×6 normal equations). A step is taken only when the exact trimmed
 //! potential decreases (else it is halved, at most four times); the descent stops when no step
 //! helps or the update is below 1 µm and 1e-4°. The result is a local optimum no worse than the
@@ -61,6 +63,24 @@ type Pair = (f64, Vector3<f64>, Vector3<f64>, Vector3<f64>, f64);
 /// potential, on the pairs closer than the cap (`within`, m²; at least six), the only ones whose
 /// terms a small step changes.
 fn gauss_newton_step(mm: &MeasurementModel, x: &Pose, keep: usize, within: Option<f64>) -> Option<Pose> {
+    let (mut a, b, centre) = normal_equations(mm, x, keep, within)?;
+    a += Matrix6::identity() * (1e-9 * (a.trace() + 1e-12));
+    let sol = a.cholesky()?.solve(&b);
+    let omega = Vector3::new(sol[0], sol[1], sol[2]);
+    let t = Vector3::new(sol[3], sol[4], sol[5]);
+    let rot = UnitQuaternion::from_scaled_axis(omega);
+    // Rotate about `centre`: p ↦ R(p − c) + c + t.
+    Some(pose(centre + t - rot * centre, rot))
+}
+
+/// The normal equations A·δ = b of the linearised point-to-plane least squares at `x` (see
+/// [`gauss_newton_step`]), and the centre the rotation turns about.
+fn normal_equations(
+    mm: &MeasurementModel,
+    x: &Pose,
+    keep: usize,
+    within: Option<f64>,
+) -> Option<(Matrix6<f64>, Vector6<f64>, Vector3<f64>)> {
     let (model, points) = (mm.model(), mm.points());
     let inv = x.inverse();
     // Each measurement's viewpoint in the model frame (one per run of a measurement set).
@@ -98,13 +118,30 @@ fn gauss_newton_step(mm: &MeasurementModel, x: &Pose, keep: usize, within: Optio
             }
         })
         .collect();
-    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let limit = match (within, mm.point_noise(0).is_some()) {
-        (Some(_), true) => mm.cap(),
-        (w, _) => w,
-    };
-    let keep = limit.map_or(keep, |w| pairs.iter().filter(|p| p.0 < w).count());
-    pairs.truncate(keep.max(6).min(pairs.len()));
+    if let Some(mix) = mm.mixture() {
+        // The mixture: every pair, weighed by the share of its likelihood its inlier part holds
+        // at the outlier weight estimated from the pairs (iteratively reweighted least squares;
+        // the weight is the potential's derivative in the pair's term).
+        // Terms in noise units (a common σ: the squared distance over σ²).
+        let unit = if mm.point_noise(0).is_some() { 1.0 } else { mm.mean_inverse_variance() };
+        let terms: Vec<f64> = pairs.iter().map(|p| p.0 * unit).collect();
+        let eps = mix.weight(&terms);
+        for (p, t) in pairs.iter_mut().zip(&terms) {
+            p.4 *= mix.inlier_share(*t, eps);
+        }
+        pairs.retain(|p| p.4 > 0.0);
+        if pairs.len() < 6 {
+            return None;
+        }
+    } else {
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let limit = match (within, mm.point_noise(0).is_some()) {
+            (Some(_), true) => mm.cap(),
+            (w, _) => w,
+        };
+        let keep = limit.map_or(keep, |w| pairs.iter().filter(|p| p.0 < w).count());
+        pairs.truncate(keep.max(6).min(pairs.len()));
+    }
     let centre = pairs.iter().map(|p| p.1).sum::<Vector3<f64>>() / pairs.len() as f64;
     let mut a = Matrix6::zeros();
     let mut b = Vector6::zeros();
@@ -116,13 +153,7 @@ fn gauss_newton_step(mm: &MeasurementModel, x: &Pose, keep: usize, within: Optio
         a += j * j.transpose() * *w;
         b -= j * (r * w);
     }
-    a += Matrix6::identity() * (1e-9 * (a.trace() + 1e-12));
-    let sol = a.cholesky()?.solve(&b);
-    let omega = Vector3::new(sol[0], sol[1], sol[2]);
-    let t = Vector3::new(sol[3], sol[4], sol[5]);
-    let rot = UnitQuaternion::from_scaled_axis(omega);
-    // Rotate about `centre`: p ↦ R(p − c) + c + t.
-    Some(pose(centre + t - rot * centre, rot))
+    Some((a, b, centre))
 }
 
 /// The poses of `poses` that lie more than `pos` (m) or `rot` (radians) from every earlier one

@@ -505,6 +505,12 @@ pub struct CaseResult {
     /// whole cloud): negative when the search missed the filter's own best fit, positive when
     /// the filter's likelihood prefers a pose the reference model does not.
     pub own_potential_gap: f64,
+    /// The verdict's spreads: the largest position standard deviation (m) and the first and
+    /// second orientation ones (degrees), and the estimated share of false matches.
+    pub position_std_m: f64,
+    pub rotation_std_1_deg: f64,
+    pub rotation_std_2_deg: f64,
+    pub outlier_weight: f64,
     pub wall_ms: f64,
     /// Why the filter could not run, if it could not.
     pub error: Option<String>,
@@ -558,6 +564,10 @@ pub fn evaluate(
         competing_error_m: f64::NAN,
         competing_error_deg: f64::NAN,
         own_potential_gap: f64::NAN,
+        position_std_m: f64::NAN,
+        rotation_std_1_deg: f64::NAN,
+        rotation_std_2_deg: f64::NAN,
+        outlier_weight: f64::NAN,
         wall_ms: 0.0,
         error: None,
     };
@@ -593,10 +603,20 @@ pub fn evaluate(
             r.decision = an.verdict.decision;
             r.confident_wrong = r.decision == Decision::Grasp && (e > 0.01 || r.error_deg > 10.0);
             r.fit_ratio = an.verdict.fit.map_or(f64::NAN, |f| f.ratio);
+            r.position_std_m = an.verdict.position_std_m;
+            r.rotation_std_1_deg = an.verdict.rotation_std_1_deg;
+            r.rotation_std_2_deg = an.verdict.rotation_std_2_deg;
+            r.outlier_weight = est.outlier_weight.unwrap_or(f64::NAN);
             let noise: Option<Vec<PointNoise>> = covariance.map(|c| c.iter().map(|m| PointNoise::new(*m)).collect());
             // The likelihood the filter chose its most likely pose on: the evidence with the
             // polish on every point, else the search's own (on the whole cloud).
-            let cap = if filter.polish_all_points { filter.evidence_cap() } else { filter.outlier_cap_sigma };
+            let evidence = if filter.polish_all_points {
+                filter.evidence()
+            } else {
+                filter.outlier_cap_sigma.map_or(crate::estimation::scaling_series::Evidence::Trimmed, |c| {
+                    crate::estimation::scaling_series::Evidence::Capped(c)
+                })
+            };
             let own = MeasurementModel::new(
                 &case.model,
                 &case.cloud,
@@ -604,8 +624,8 @@ pub fn evaluate(
                 filter.noise_sigma_m,
                 filter.inlier_fraction,
             )
-            .with_cap(cap)
-            .with_point_noise(noise.as_deref());
+            .with_point_noise(noise.as_deref())
+            .with_evidence(evidence);
             let mut scratch = Scratch::default();
             r.own_potential_gap = own.potential(&case.truth, &mut scratch) - own.potential(&ml, &mut scratch);
             if let Some(c) = an.verdict.competing_modes.first() {
@@ -689,11 +709,11 @@ pub fn summaries(results: &[CaseResult]) -> Vec<Summary> {
 /// The results as CSV (one row per case).
 pub fn results_csv(results: &[CaseResult]) -> String {
     let mut s = String::from(
-        "index,object,kind,points,outlier_rate,noise_sigma_m,resting,error_m,error_deg,mean_error_m,mean_error_deg,ll_truth,ll_estimate,search_miss,decision,confident_wrong,fit_ratio,competing_gap,competing_error_m,competing_error_deg,own_potential_gap,wall_ms,error\n",
+        "index,object,kind,points,outlier_rate,noise_sigma_m,resting,error_m,error_deg,mean_error_m,mean_error_deg,ll_truth,ll_estimate,search_miss,decision,confident_wrong,fit_ratio,competing_gap,competing_error_m,competing_error_deg,own_potential_gap,position_std_m,rotation_std_1_deg,rotation_std_2_deg,outlier_weight,wall_ms,error\n",
     );
     for r in results {
         s.push_str(&format!(
-            "{},{},{},{},{},{:.3e},{},{:.5},{:.3},{:.5},{:.3},{:.3},{:.3},{},{},{},{:.3},{:.3},{:.5},{:.3},{:.3},{:.1},{}\n",
+            "{},{},{},{},{},{:.3e},{},{:.5},{:.3},{:.5},{:.3},{:.3},{:.3},{},{},{},{:.3},{:.3},{:.5},{:.3},{:.3},{:.5},{:.3},{:.3},{:.4},{:.1},{}\n",
             r.index,
             r.object,
             r.kind.as_str(),
@@ -715,6 +735,10 @@ pub fn results_csv(results: &[CaseResult]) -> String {
             r.competing_error_m,
             r.competing_error_deg,
             r.own_potential_gap,
+            r.position_std_m,
+            r.rotation_std_1_deg,
+            r.rotation_std_2_deg,
+            r.outlier_weight,
             r.wall_ms,
             r.error.as_deref().unwrap_or("").replace(',', ";"),
         ));

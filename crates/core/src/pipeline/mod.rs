@@ -134,6 +134,10 @@ pub struct PrincipalAxesJson {
 pub struct EstimationReport {
     /// The measurement noise the filter used.
     pub noise: crate::estimation::scaling_series::NoiseModel,
+    /// The share of false matches the evidence likelihood estimates at the most likely pose
+    /// (`filter.evidence_mixture`; at most `filter.max_outlier_weight`); null with another
+    /// evidence likelihood.
+    pub outlier_weight: Option<f64>,
     pub most_likely: PoseJson,
     pub mean: PoseJson,
     pub particles: Vec<ParticleJson>,
@@ -271,6 +275,7 @@ pub fn estimation_report(
     let pa = &an.principal_axes;
     EstimationReport {
         noise: est.noise.clone(),
+        outlier_weight: est.outlier_weight,
         most_likely: PoseJson::from(&est.particles[est.most_likely].pose),
         mean: PoseJson::from(&an.mean),
         particles: est

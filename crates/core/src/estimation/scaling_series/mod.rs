@@ -95,13 +95,18 @@
 //! centres: a flipped or turned basin the search never visited is weighed at T = 1 like the
 //! others. The count was chosen on the tuning set (`docs/heldout.md`, fourth round).
 //!
-//! *Evidence and polish on every point* (our additions, `evidence_cap_sigma`,
+//! *Evidence and polish on every point* (our additions, `evidence_mixture`,
 //! `polish_all_points`, on by default). The trimmed likelihood drops a fifth of the points for
 //! free under every hypothesis, so a wrong basin that explains four fifths of the cloud can beat
 //! the truth on it. The modes the search reached (the global check's, each iteration's best
 //! basins', the final set's best of distinct basins) are therefore weighed on the *evidence*: every
-//! measurement (up to 10,000), each term capped at c² = 5² (a truncated quadratic: a false match
-//! costs c² under every hypothesis, and no point is dropped for free). The best modes are
+//! measurement (up to 10,000) under a Gaussian + uniform-outlier mixture
+//! ([`super::measurement::OutlierMixture`], `evidence_mixture`): a measurement is a visible-surface
+//! point moved by its noise, or with probability ε a false match uniform over the cloud's box;
+//! ε ∈ [0, `max_outlier_weight`] is estimated at each pose (the profile likelihood; reported as
+//! [`Estimate::outlier_weight`]). A clean cloud gets ε = 0 and every point's full quadratic term;
+//! a false match costs −2 ln(εκ), what the estimated rate says. (Without the mixture: each term
+//! capped at c² = `evidence_cap_sigma`², a truncated quadratic.) The best modes are
 //! descended on it, and the best result is the most likely pose. The search itself keeps the
 //! trimmed likelihood, which a far-off hypothesis can follow; the particle weights stay those of
 //! the reduced cloud at T = 1, a conservative spread. [`Estimate::modes`] lists the distinct
@@ -169,7 +174,7 @@ mod params;
 pub use cloud::{
     barycentre, cloud_radius, farthest_point_subset, reduce_cloud, reduce_cloud_indices, spread_order, validate_cloud,
 };
-pub use params::{NoiseChoice, ScalingSeriesParams, MIN_SIGMA_M};
+pub use params::{Evidence, NoiseChoice, ScalingSeriesParams, MIN_SIGMA_M};
 
 /// One weighted pose hypothesis.
 #[derive(Debug, Clone, PartialEq)]
@@ -253,6 +258,9 @@ pub struct Estimate {
     pub most_likely_terms: Vec<f64>,
     /// How many of them the trimmed likelihood keeps.
     pub kept_terms: usize,
+    /// The share of false matches the evidence mixture estimates at the most likely pose
+    /// (`filter.evidence_mixture`); `None` with another evidence likelihood.
+    pub outlier_weight: Option<f64>,
     /// Wall time of the filter (ms).
     pub wall_ms: f64,
 }
@@ -1048,8 +1056,8 @@ fn run_with(
     let all = params.polish_all_points.then(|| {
         MeasurementModel::new(model, &evidence_points, view, params.noise_sigma_m, params.inlier_fraction)
             .with_viewpoints(&evidence_views)
-            .with_cap(params.evidence_cap())
             .with_point_noise(evidence_noise.as_deref())
+            .with_evidence(params.evidence())
     });
     let evidence = all.as_ref().unwrap_or(&final_model);
     let mut reached: Vec<Mode> = reached
@@ -1093,6 +1101,13 @@ fn run_with(
     let mut scratch = Scratch::default();
     final_model.terms(&particles[most_likely].pose, &mut scratch);
     let ml = particles[most_likely].pose;
+    let outlier_weight = all.as_ref().and_then(|a| {
+        a.mixture().map(|mix| {
+            let mut s = Scratch::default();
+            a.terms(&ml, &mut s);
+            mix.weight(&s.terms)
+        })
+    });
     reached.push(Mode { pose: ml, potential: evidence.potential(&ml, &mut Scratch::default()) });
     reached.sort_by(|a, b| a.potential.total_cmp(&b.potential));
     // The most likely pose first, then each distinct mode once (1 mm and 1° apart).
@@ -1115,6 +1130,7 @@ fn run_with(
         most_likely,
         most_likely_terms: scratch.terms,
         kept_terms: final_model.kept(),
+        outlier_weight,
         points_used: points,
         iterations: stats,
         wall_ms: start.elapsed().as_secs_f64() * 1e3,

@@ -74,7 +74,7 @@ pub struct ScalingSeriesParams {
     pub noise_schedule: bool,
     /// Polish the most likely particle on every measurement of the cloud (up to
     /// [`EVIDENCE_POINTS`], farthest-point reduced beyond): Gauss–Newton descent on the evidence
-    /// likelihood (`evidence_cap_sigma`) over those points (not only the `max_points` the
+    /// likelihood (`evidence_mixture`, or `evidence_cap_sigma`) over those points (not only the `max_points` the
     /// particles are weighed with), from the best particles of distinct basins of the final set
     /// and from the best modes the search reached; the best result becomes the most likely pose
     /// when it explains the cloud better. A dense cloud's mode is then as precise as its points
@@ -87,8 +87,22 @@ pub struct ScalingSeriesParams {
     /// under every hypothesis, so a wrong basin that explains four fifths of the cloud can beat
     /// the truth on it, which the capped terms do not allow. Chosen on the tuning set (2.5, 3.5,
     /// 5 and 8: 38, 37, 36 and 45 search misses of 160). 0: the search's own likelihood.
-    /// Ignored with `outlier_cap_sigma`, whose cap then serves both.
+    /// Ignored with `outlier_cap_sigma`, whose cap then serves both, and with
+    /// `evidence_mixture`, whose mixture replaces the cap.
     pub evidence_cap_sigma: f64,
+    /// The evidence likelihood as a Gaussian + uniform-outlier mixture instead of capped terms:
+    /// a measurement is a visible-surface point moved by its noise, or with probability ε a
+    /// false match spread uniformly over the region the cloud spans; ε is estimated with each
+    /// pose (at most `max_outlier_weight`) and reported with the estimate. A clean cloud's every
+    /// point then weighs fully, and a cloud with false matches pays for them what their rate
+    /// says, not a fixed cap. Chosen on the tuning set (`docs/heldout.md`, fifth round: 21
+    /// search misses of 160 against the cap's 23, 3 confident wrong answers against 5). Off:
+    /// terms capped at `evidence_cap_sigma`. Not used when
+    /// `evidence_cap_sigma` is 0 (the search's own likelihood) or `outlier_cap_sigma` is set.
+    pub evidence_mixture: bool,
+    /// The largest outlier weight ε the evidence mixture may estimate (a share of the
+    /// measurements), in (0, 0.5]: beyond half, "outliers" would be the cloud's main part.
+    pub max_outlier_weight: f64,
     /// Starts of the global check before the final cover: the search's best centre turned by
     /// the 24 rotations of a cube (flips and quarter turns) about the object's own centre and,
     /// from the 25th start, about the cloud's barycentre, then (beyond 48) by rotations spread
@@ -99,6 +113,17 @@ pub struct ScalingSeriesParams {
     /// the first 48 only. Chosen on the tuning set (`docs/heldout.md`, fourth round: 48, 100, 200
     /// and 400 starts gave 32, 28, 23 and 27 search misses of 160). 0: off.
     pub global_starts: usize,
+}
+
+/// How the evidence likelihood treats the measurements (see [`ScalingSeriesParams::evidence`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Evidence {
+    /// The search's trimmed likelihood (`inlier_fraction`).
+    Trimmed,
+    /// Every term capped at this many σ, squared.
+    Capped(f64),
+    /// The Gaussian + uniform-outlier mixture, its weight estimated up to `max_weight`.
+    Mixture { max_weight: f64 },
 }
 
 /// Which noise the filter weighs each point with (`filter.noise_model`).
@@ -146,6 +171,8 @@ impl Default for ScalingSeriesParams {
             noise_schedule: true,
             polish_all_points: true,
             evidence_cap_sigma: 5.0,
+            evidence_mixture: true,
+            max_outlier_weight: 0.5,
             global_starts: 200,
         }
     }
@@ -194,6 +221,7 @@ impl ScalingSeriesParams {
                 },
             )?;
         }
+        in_range_open_low("filter.max_outlier_weight", self.max_outlier_weight, 0.0, 0.5)?;
         crate::params::in_range("filter.distance_tolerance", self.distance_tolerance, 0.0, 1.0)?;
         count_in_range("filter.max_neighbourhoods", self.max_neighbourhoods, 1, 1_000_000)?;
         count_in_range("filter.max_points", self.max_points, 3, 10_000_000)?;
@@ -214,11 +242,17 @@ impl ScalingSeriesParams {
         Ok(())
     }
 
-    /// The cap (σ units) of the evidence likelihood's terms: `outlier_cap_sigma` when set (it
-    /// then serves the search and the evidence), else `evidence_cap_sigma` (`None` for 0: the
-    /// search's own trimmed likelihood).
-    pub fn evidence_cap(&self) -> Option<f64> {
-        self.outlier_cap_sigma.or((self.evidence_cap_sigma > 0.0).then_some(self.evidence_cap_sigma))
+    /// The evidence likelihood: `outlier_cap_sigma`'s cap when set (it then serves the search
+    /// and the evidence), the search's own trimmed likelihood when `evidence_cap_sigma` is 0,
+    /// else the outlier mixture (`evidence_mixture`) or the terms capped at
+    /// `evidence_cap_sigma`.
+    pub fn evidence(&self) -> Evidence {
+        match self.outlier_cap_sigma {
+            Some(c) => Evidence::Capped(c),
+            None if self.evidence_cap_sigma <= 0.0 => Evidence::Trimmed,
+            None if self.evidence_mixture => Evidence::Mixture { max_weight: self.max_outlier_weight },
+            None => Evidence::Capped(self.evidence_cap_sigma),
+        }
     }
 
     /// Whether the mode search and polish run (`refine_mode`, or its default).

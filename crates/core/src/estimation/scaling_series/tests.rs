@@ -248,3 +248,45 @@ fn super_fibonacci_rotations_cover_so3_more_evenly_than_random_ones() {
         .to_degrees();
     assert!(min_gap > 3.0, "two rotations {min_gap:.2}° apart");
 }
+
+/// A box seen on its visible faces with 1 mm of noise, with and without a fifth of the points
+/// replaced by false matches spread over a cube about it: the evidence mixture estimates the
+/// share of false matches (0 on the clean clouds) and the most likely pose stays on the truth.
+#[test]
+fn the_evidence_mixture_estimates_the_share_of_false_matches_and_keeps_the_pose() {
+    use rand::Rng;
+    let model = ObjectModel::new(crate::geometry::Shape::Box { half: Vector3::new(0.02, 0.03, 0.05) });
+    let truth = pose(Vector3::new(0.3, 0.05, 0.05), UnitQuaternion::from_euler_angles(0.2, -0.1, 0.7));
+    let view = Vector3::new(0.0, 0.0, 0.4);
+    let p = ScalingSeriesParams { noise_sigma_m: [0.001; 3], ..Default::default() };
+    for (rate, seeds) in [(0.0, 0..4u64), (0.2, 4..10u64)] {
+        for seed in seeds {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let eye = truth.inverse_transform_point(&nalgebra::Point3::from(view)).coords;
+            let n = 120;
+            let false_matches = (n as f64 * rate) as usize;
+            let mut cloud = Vec::new();
+            while cloud.len() < n - false_matches {
+                let sp = model.shape.sample_surface(&mut rng);
+                if sp.normal.dot(&(eye - sp.point)) > 0.0 {
+                    let noise = Vector3::from_fn(|_, _| {
+                        0.001 * rand_distr::Distribution::<f64>::sample(&rand_distr::StandardNormal, &mut rng)
+                    });
+                    cloud.push((truth * nalgebra::Point3::from(sp.point)).coords + noise);
+                }
+            }
+            let centre = truth.translation.vector;
+            for _ in 0..false_matches {
+                cloud.push(centre + Vector3::from_fn(|_, _| rng.random_range(-0.08..0.08)));
+            }
+            let est = scaling_series(&cloud, &model, Some(view), &p, seed, None).unwrap();
+            let w = est.outlier_weight.expect("the mixture is the default evidence");
+            let x = est.particles[est.most_likely].pose;
+            let (e, a) = crate::analysis::pose_error(&x, &truth, &model.symmetry);
+            assert!(e < 0.002 && a.to_degrees() < 2.0, "rate {rate} seed {seed}: {e} m, {}°", a.to_degrees());
+            // Some false matches fall on or near the box and count as its points.
+            let want = if rate == 0.0 { 0.0..=0.02 } else { 0.12..=0.22 };
+            assert!(want.contains(&w), "rate {rate} seed {seed}: estimated {w}");
+        }
+    }
+}
