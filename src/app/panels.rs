@@ -266,7 +266,11 @@ impl Workbench {
                     }
                 }
                 if let Some(f) = &v.fit {
-                    ui.label(format!("fit ratio {:.2} (kept RMS {:.1} mm)", f.ratio, f.kept_rms_m * 1e3));
+                    let widened =
+                        self.state.estimate.as_deref().filter(|e| e.noise_scale > 1.0).map_or(String::new(), |e| {
+                            format!("; particles weighed at T = {:.2}", e.noise_scale.powi(2))
+                        });
+                    ui.label(format!("fit ratio {:.2} (kept RMS {:.1} mm{widened})", f.ratio, f.kept_rms_m * 1e3));
                 }
                 for r in &v.reasons {
                     ui.label(format!("• {r}"));

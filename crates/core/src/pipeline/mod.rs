@@ -138,6 +138,9 @@ pub struct EstimationReport {
     /// (`filter.evidence_mixture`; at most `filter.max_outlier_weight`); null with another
     /// evidence likelihood.
     pub outlier_weight: Option<f64>,
+    /// The factor ρ ≥ 1 by which the residuals at the most likely pose exceed the noise model,
+    /// the final weights taken at T = ρ² (`filter.scale_noise_to_fit`; 1 without it).
+    pub noise_scale: f64,
     pub most_likely: PoseJson,
     pub mean: PoseJson,
     pub particles: Vec<ParticleJson>,
@@ -235,11 +238,8 @@ pub fn analyse_estimate(
     analysis: &AnalysisParams,
 ) -> Result<Analysis, ParamError> {
     let mut an = analyse(&est.particles, &model.symmetry, analysis)?;
-    // With capped terms nothing is trimmed; the check then trims as the paper's filter would.
-    let (fraction, kept) = match filter.outlier_cap_sigma {
-        Some(_) => (0.8, ((est.most_likely_terms.len() as f64 * 0.8).ceil() as usize).max(1)),
-        None => (filter.inlier_fraction, est.kept_terms),
-    };
+    let (fraction, kept) =
+        crate::estimation::scaling_series::fit_trimming(filter, est.most_likely_terms.len(), est.kept_terms);
     let fit = crate::analysis::fit_check(
         &est.most_likely_terms,
         kept,
@@ -276,6 +276,7 @@ pub fn estimation_report(
     EstimationReport {
         noise: est.noise.clone(),
         outlier_weight: est.outlier_weight,
+        noise_scale: est.noise_scale,
         most_likely: PoseJson::from(&est.particles[est.most_likely].pose),
         mean: PoseJson::from(&an.mean),
         particles: est

@@ -112,8 +112,11 @@
 //! the reduced cloud at T = 1, a conservative spread. [`Estimate::modes`] lists the distinct
 //! modes with their evidence, for the analysis's competing-mode test.
 //!
-//! Finally VN is covered once more and weighted at T = 1 with all measurements: the result is
-//! the weighted particle set (with the mode search, its heaviest particle is then replaced by the
+//! Finally VN is covered once more and weighted at T = 1 with all measurements (at T = ρ² when
+//! the residuals at the most likely pose exceed the noise model by ρ > 1, `scale_noise_to_fit`:
+//! the fit test's ratio, at most 3 — a plug-in estimate of a noise scale the sensor's model
+//! understates, which widens the set and never narrows it): the result is the weighted particle
+//! set (with the mode search, its heaviest particle is then replaced by the
 //! best of the descents from the best draws of four distinct basins of the set, and the weights
 //! recomputed). Clouds larger than `max_points` are first reduced by farthest-point sampling that
 //! passes over isolated points ([`reduce_cloud`]; documented cost control for depth cameras: fewer
@@ -261,8 +264,21 @@ pub struct Estimate {
     /// The share of false matches the evidence mixture estimates at the most likely pose
     /// (`filter.evidence_mixture`); `None` with another evidence likelihood.
     pub outlier_weight: Option<f64>,
+    /// The factor ρ ≥ 1 by which the residuals at the most likely pose exceed the noise model
+    /// (`filter.scale_noise_to_fit`; 1 without it): the final weights are taken at T = ρ².
+    pub noise_scale: f64,
     /// Wall time of the filter (ms).
     pub wall_ms: f64,
+}
+
+/// The trimming of the fit test for `n` terms of which the search's model keeps `kept`: the
+/// fraction and the count kept. With capped terms nothing is trimmed; the test then trims as
+/// the paper's filter would (80 %).
+pub fn fit_trimming(params: &ScalingSeriesParams, n: usize, kept: usize) -> (f64, usize) {
+    match params.outlier_cap_sigma {
+        Some(_) => (0.8, ((n as f64 * 0.8).ceil() as usize).max(1)),
+        None => (params.inlier_fraction, kept),
+    }
 }
 
 /// Why the filter cannot run.
@@ -1085,21 +1101,29 @@ fn run_with(
         }
         reached.extend(polished);
     }
-    let weights = normalised_weights(&potentials, 1.0);
+    // The polished mode is the most likely pose (the whole cloud's evidence); else the heaviest
+    // particle, the one of least potential (ties: the first).
+    let most_likely = polished_best
+        .unwrap_or_else(|| (0..potentials.len()).min_by(|&a, &b| potentials[a].total_cmp(&potentials[b])).unwrap_or(0));
+    let mut scratch = Scratch::default();
+    if let Some(x) = final_poses.get(most_likely) {
+        final_model.terms(x, &mut scratch);
+    }
+    // The noise the residuals show (`scale_noise_to_fit`): the final weights at T = ρ², ρ the
+    // fit ratio at the most likely pose, at least 1 and at most the fit test's 3.
+    let noise_scale = if params.scale_noise_to_fit && !scratch.terms.is_empty() {
+        let (fraction, kept) = fit_trimming(params, scratch.terms.len(), final_model.kept());
+        crate::analysis::fit_check(&scratch.terms, kept, fraction, params.noise_sigma_m, 0.0, 0.0).ratio.clamp(1.0, 3.0)
+    } else {
+        1.0
+    };
+    let weights = normalised_weights(&potentials, noise_scale * noise_scale);
     let particles: Vec<Particle> = final_poses
         .into_iter()
         .zip(weights)
         .zip(potentials)
         .map(|((pose, weight), potential)| Particle { pose, weight, potential })
         .collect();
-    // The polished mode is the most likely pose (the whole cloud's evidence); else the heaviest.
-    let most_likely = polished_best.unwrap_or_else(|| {
-        (0..particles.len())
-            .max_by(|&a, &b| particles[a].weight.total_cmp(&particles[b].weight).then(b.cmp(&a)))
-            .unwrap_or(0)
-    });
-    let mut scratch = Scratch::default();
-    final_model.terms(&particles[most_likely].pose, &mut scratch);
     let ml = particles[most_likely].pose;
     let outlier_weight = all.as_ref().and_then(|a| {
         a.mixture().map(|mix| {
@@ -1131,6 +1155,7 @@ fn run_with(
         most_likely_terms: scratch.terms,
         kept_terms: final_model.kept(),
         outlier_weight,
+        noise_scale,
         points_used: points,
         iterations: stats,
         wall_ms: start.elapsed().as_secs_f64() * 1e3,

@@ -103,6 +103,12 @@ pub struct ScalingSeriesParams {
     /// The largest outlier weight ε the evidence mixture may estimate (a share of the
     /// measurements), in (0, 0.5]: beyond half, "outliers" would be the cloud's main part.
     pub max_outlier_weight: f64,
+    /// Weigh the final particle set at T = ρ² instead of 1, ρ the fit ratio at the most likely
+    /// pose (the kept residuals' RMS over the noise model's, as the fit test computes it),
+    /// clamped to [1, 3]: when the residuals say the noise is larger than the sensor's model
+    /// claims, the distribution widens by that factor (σ → ρσ; a plug-in estimate of an unknown
+    /// noise scale); it never narrows. Beyond 3 the verdict is `no_fit` anyway.
+    pub scale_noise_to_fit: bool,
     /// Starts of the global check before the final cover: the search's best centre turned by
     /// the 24 rotations of a cube (flips and quarter turns) about the object's own centre and,
     /// from the 25th start, about the cloud's barycentre, then (beyond 48) by rotations spread
@@ -173,6 +179,7 @@ impl Default for ScalingSeriesParams {
             evidence_cap_sigma: 5.0,
             evidence_mixture: true,
             max_outlier_weight: 0.5,
+            scale_noise_to_fit: true,
             global_starts: 200,
         }
     }
@@ -182,7 +189,7 @@ impl ScalingSeriesParams {
     /// The paper's filter (`preset = "paper"`): σ = 5 mm for every point (the common noise,
     /// whatever the sensor says), 80 % trimming and the fixed schedule
     /// of Appendix A, without the noise-tied schedule, the evidence likelihood, the polish on
-    /// every point and the global check. The cost controls that the bundled scenes' claims were
+    /// every point, the global check and the noise scaled to the fit. The cost controls that the bundled scenes' claims were
     /// measured with stay (`max_points`, `search_points`, `distance_tolerance`,
     /// `hold_when_scattered`).
     pub fn paper() -> Self {
@@ -192,6 +199,7 @@ impl ScalingSeriesParams {
             polish_all_points: false,
             evidence_cap_sigma: 0.0,
             global_starts: 0,
+            scale_noise_to_fit: false,
             ..Self::default()
         }
     }

@@ -290,3 +290,45 @@ fn the_evidence_mixture_estimates_the_share_of_false_matches_and_keeps_the_pose(
         }
     }
 }
+
+/// A cloud noisier than the filter is told: the residuals at the most likely pose say by how
+/// much (ρ ≈ 2 for twice the noise), and the final weights at T = ρ² give a wider set than the
+/// weights at T = 1; told the true noise, ρ stays 1.
+#[test]
+fn the_final_weights_follow_the_noise_the_residuals_show() {
+    let model = ObjectModel::new(crate::geometry::Shape::Box { half: Vector3::new(0.02, 0.03, 0.05) });
+    let truth = pose(Vector3::new(0.3, 0.05, 0.05), UnitQuaternion::from_euler_angles(0.2, -0.1, 0.7));
+    let view = Vector3::new(0.0, 0.0, 0.4);
+    let told = ScalingSeriesParams { noise_sigma_m: [0.002; 3], ..Default::default() };
+    let off = ScalingSeriesParams { scale_noise_to_fit: false, ..told.clone() };
+    let spread = |est: &Estimate| {
+        let m = est.particles[est.most_likely].pose.translation.vector;
+        est.particles.iter().map(|p| p.weight * (p.pose.translation.vector - m).norm_squared()).sum::<f64>().sqrt()
+    };
+    let (mut wider, mut runs) = (0, 0);
+    for seed in 0..6u64 {
+        for (sigma, want) in [(0.002, 1.0..=1.3), (0.004, 1.6..=2.5)] {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let eye = truth.inverse_transform_point(&nalgebra::Point3::from(view)).coords;
+            let mut cloud = Vec::new();
+            while cloud.len() < 60 {
+                let sp = model.shape.sample_surface(&mut rng);
+                if sp.normal.dot(&(eye - sp.point)) > 0.0 {
+                    let noise = Vector3::from_fn(|_, _| {
+                        sigma * rand_distr::Distribution::<f64>::sample(&rand_distr::StandardNormal, &mut rng)
+                    });
+                    cloud.push((truth * nalgebra::Point3::from(sp.point)).coords + noise);
+                }
+            }
+            let est = scaling_series(&cloud, &model, Some(view), &told, seed, None).unwrap();
+            assert!(want.contains(&est.noise_scale), "σ {sigma} seed {seed}: ρ = {}", est.noise_scale);
+            if sigma > 0.002 {
+                let plain = scaling_series(&cloud, &model, Some(view), &off, seed, None).unwrap();
+                assert_eq!(plain.noise_scale, 1.0);
+                runs += 1;
+                wider += usize::from(spread(&est) > 1.2 * spread(&plain));
+            }
+        }
+    }
+    assert!(wider >= runs - 1, "the set widened in {wider} of {runs} runs");
+}
