@@ -249,6 +249,30 @@ fn super_fibonacci_rotations_cover_so3_more_evenly_than_random_ones() {
     assert!(min_gap > 3.0, "two rotations {min_gap:.2}° apart");
 }
 
+/// `n` points drawn on the faces of `model` at `truth` that face `view`, each moved by
+/// isotropic noise of σ `sigma`.
+fn seen_face_cloud(
+    model: &ObjectModel,
+    truth: &Pose,
+    view: &Vector3<f64>,
+    n: usize,
+    sigma: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Vector3<f64>> {
+    let eye = truth.inverse_transform_point(&nalgebra::Point3::from(*view)).coords;
+    let mut cloud = Vec::with_capacity(n);
+    while cloud.len() < n {
+        let sp = model.shape.sample_surface(rng);
+        if sp.normal.dot(&(eye - sp.point)) > 0.0 {
+            let noise = Vector3::from_fn(|_, _| {
+                sigma * rand_distr::Distribution::<f64>::sample(&rand_distr::StandardNormal, rng)
+            });
+            cloud.push((truth * nalgebra::Point3::from(sp.point)).coords + noise);
+        }
+    }
+    cloud
+}
+
 /// A box seen on its visible faces with 1 mm of noise, with and without a fifth of the points
 /// replaced by false matches spread over a cube about it: the evidence mixture estimates the
 /// share of false matches (0 on the clean clouds) and the most likely pose stays on the truth.
@@ -262,19 +286,9 @@ fn the_evidence_mixture_estimates_the_share_of_false_matches_and_keeps_the_pose(
     for (rate, seeds) in [(0.0, 0..4u64), (0.2, 4..10u64)] {
         for seed in seeds {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let eye = truth.inverse_transform_point(&nalgebra::Point3::from(view)).coords;
             let n = 120;
             let false_matches = (n as f64 * rate) as usize;
-            let mut cloud = Vec::new();
-            while cloud.len() < n - false_matches {
-                let sp = model.shape.sample_surface(&mut rng);
-                if sp.normal.dot(&(eye - sp.point)) > 0.0 {
-                    let noise = Vector3::from_fn(|_, _| {
-                        0.001 * rand_distr::Distribution::<f64>::sample(&rand_distr::StandardNormal, &mut rng)
-                    });
-                    cloud.push((truth * nalgebra::Point3::from(sp.point)).coords + noise);
-                }
-            }
+            let mut cloud = seen_face_cloud(&model, &truth, &view, n - false_matches, 0.001, &mut rng);
             let centre = truth.translation.vector;
             for _ in 0..false_matches {
                 cloud.push(centre + Vector3::from_fn(|_, _| rng.random_range(-0.08..0.08)));
@@ -309,17 +323,7 @@ fn the_final_weights_follow_the_noise_the_residuals_show() {
     for seed in 0..6u64 {
         for (sigma, want) in [(0.002, 1.0..=1.3), (0.004, 1.6..=2.5)] {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let eye = truth.inverse_transform_point(&nalgebra::Point3::from(view)).coords;
-            let mut cloud = Vec::new();
-            while cloud.len() < 60 {
-                let sp = model.shape.sample_surface(&mut rng);
-                if sp.normal.dot(&(eye - sp.point)) > 0.0 {
-                    let noise = Vector3::from_fn(|_, _| {
-                        sigma * rand_distr::Distribution::<f64>::sample(&rand_distr::StandardNormal, &mut rng)
-                    });
-                    cloud.push((truth * nalgebra::Point3::from(sp.point)).coords + noise);
-                }
-            }
+            let cloud = seen_face_cloud(&model, &truth, &view, 60, sigma, &mut rng);
             let est = scaling_series(&cloud, &model, Some(view), &told, seed, None).unwrap();
             assert!(want.contains(&est.noise_scale), "σ {sigma} seed {seed}: ρ = {}", est.noise_scale);
             if sigma > 0.002 {
