@@ -144,10 +144,7 @@ impl OutlierMixture {
     /// thinner than the object).
     pub fn for_cloud(model: &ObjectModel, points: &[Vector3<f64>], sigma_m: f64, seen: f64, max_weight: f64) -> Self {
         let diameter = 2.0 * model.shape.extent_radius();
-        let (lo, hi) =
-            points.iter().fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), p| {
-                (lo.inf(p), hi.sup(p))
-            });
+        let (lo, hi) = crate::math::bounds(points);
         let side = |k: usize| if points.is_empty() { diameter } else { (hi[k] - lo[k]).max(diameter) };
         let volume = (side(0) * side(1) * side(2)).max(1e-30);
         let area = model.shape.area() * (1.0 - 0.5 * seen.clamp(0.0, 1.0));
@@ -208,7 +205,7 @@ impl OutlierMixture {
     /// −2 Σᵢ ln((1 − ε)e^{−tᵢ/2} + εκ) (exactly Σ tᵢ for ε = 0).
     pub fn potential(&self, terms: &[f64], eps: f64) -> f64 {
         let (li, lo) = ((1.0 - eps).ln(), (eps * self.kappa).ln());
-        terms.iter().map(|&t| -2.0 * ln_add_exp(li - 0.5 * t, lo)).sum()
+        terms.iter().map(|&t| -2.0 * crate::math::ln_add_exp(li - 0.5 * t, lo)).sum()
     }
 
     /// The share of measurement `t`'s likelihood that its inlier part holds at weight `eps`
@@ -220,15 +217,6 @@ impl OutlierMixture {
         let a = (1.0 - eps) * (-0.5 * t).exp();
         a / (a + eps * self.kappa)
     }
-}
-
-/// ln(eᵃ + eᵇ) without overflow (−∞ when both are).
-fn ln_add_exp(a: f64, b: f64) -> f64 {
-    let m = a.max(b);
-    if m == f64::NEG_INFINITY {
-        return m;
-    }
-    m + ((a - m).exp() + (b - m).exp()).ln()
 }
 
 impl<'a> MeasurementModel<'a> {
@@ -675,6 +663,22 @@ impl<'a> MeasurementModel<'a> {
         let b = u.cross(&a);
         let step = 2.0 * sigma;
         [a, -a, b, -b].iter().all(|o| blocked(&(x + o * step)))
+    }
+
+    /// The potential at `x` (as [`Self::potential`]) and, with the outlier mixture, the outlier
+    /// weight estimated there, from one evaluation of the terms.
+    pub fn potential_and_outlier_weight(&self, x: &Pose, scratch: &mut Scratch) -> (f64, Option<f64>) {
+        self.terms(x, scratch);
+        let mut terms = std::mem::take(&mut scratch.terms);
+        let out = match &self.mixture {
+            Some(m) => {
+                let (w, u) = m.profile(&terms);
+                (u, Some(w))
+            }
+            None => (self.combine(&mut terms), None),
+        };
+        scratch.terms = terms;
+        out
     }
 
     /// Trimmed data potential (Eq. 6 over the best `inlier_fraction` of the measurements).

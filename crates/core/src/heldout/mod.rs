@@ -409,7 +409,7 @@ pub fn reference_log_likelihood(case: &Case, x: &Pose) -> f64 {
         .into_iter()
         .map(|(m2, s)| {
             let log_in = (1.0 - eps).ln() - 0.5 * m2 - s.ln() - 0.5 * std::f64::consts::TAU.ln() - area.ln();
-            ln_add_exp(log_in, log_out)
+            crate::math::ln_add_exp(log_in, log_out)
         })
         .sum()
 }
@@ -459,14 +459,6 @@ fn mahalanobis_to_surface(
         }
     }
     best
-}
-
-fn ln_add_exp(a: f64, b: f64) -> f64 {
-    let m = a.max(b);
-    if m == f64::NEG_INFINITY {
-        return m;
-    }
-    m + ((a - m).exp() + (b - m).exp()).ln()
 }
 
 /// What the filter did on one case.
@@ -610,13 +602,7 @@ pub fn evaluate(
             let noise: Option<Vec<PointNoise>> = covariance.map(|c| c.iter().map(|m| PointNoise::new(*m)).collect());
             // The likelihood the filter chose its most likely pose on: the evidence with the
             // polish on every point, else the search's own (on the whole cloud).
-            let evidence = if filter.polish_all_points {
-                filter.evidence()
-            } else {
-                filter.outlier_cap_sigma.map_or(crate::estimation::scaling_series::Evidence::Trimmed, |c| {
-                    crate::estimation::scaling_series::Evidence::Capped(c)
-                })
-            };
+            let evidence = if filter.polish_all_points { filter.evidence() } else { filter.search_likelihood() };
             let own = MeasurementModel::new(
                 &case.model,
                 &case.cloud,

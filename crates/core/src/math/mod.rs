@@ -178,6 +178,22 @@ pub fn farthest_point_order(
     out
 }
 
+/// ln(eᵃ + eᵇ) without overflow (−∞ when both are).
+pub fn ln_add_exp(a: f64, b: f64) -> f64 {
+    let m = a.max(b);
+    if m == f64::NEG_INFINITY {
+        return m;
+    }
+    m + ((a - m).exp() + (b - m).exp()).ln()
+}
+
+/// The axis-aligned bounding box of points: its lowest and highest corner (+∞ and −∞ for none).
+pub fn bounds<'a>(points: impl IntoIterator<Item = &'a Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
+    points.into_iter().fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), p| {
+        (lo.inf(p), hi.sup(p))
+    })
+}
+
 /// A sphere around points: their centroid and the largest distance to it (zero for none).
 pub fn bounding_sphere(points: &[Vector3<f64>]) -> (Vector3<f64>, f64) {
     if points.is_empty() {

@@ -1125,14 +1125,8 @@ fn run_with(
         .map(|((pose, weight), potential)| Particle { pose, weight, potential })
         .collect();
     let ml = particles[most_likely].pose;
-    let outlier_weight = all.as_ref().and_then(|a| {
-        a.mixture().map(|mix| {
-            let mut s = Scratch::default();
-            a.terms(&ml, &mut s);
-            mix.weight(&s.terms)
-        })
-    });
-    reached.push(Mode { pose: ml, potential: evidence.potential(&ml, &mut Scratch::default()) });
+    let (ml_evidence, outlier_weight) = evidence.potential_and_outlier_weight(&ml, &mut Scratch::default());
+    reached.push(Mode { pose: ml, potential: ml_evidence });
     reached.sort_by(|a, b| a.potential.total_cmp(&b.potential));
     // The most likely pose first, then each distinct mode once (1 mm and 1° apart).
     let mut modes: Vec<Mode> = Vec::with_capacity(reached.len());

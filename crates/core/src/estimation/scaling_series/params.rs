@@ -250,16 +250,22 @@ impl ScalingSeriesParams {
         Ok(())
     }
 
+    /// The search's own likelihood: terms capped at `outlier_cap_sigma` when set, else trimmed.
+    pub fn search_likelihood(&self) -> Evidence {
+        self.outlier_cap_sigma.map_or(Evidence::Trimmed, Evidence::Capped)
+    }
+
     /// The evidence likelihood: `outlier_cap_sigma`'s cap when set (it then serves the search
     /// and the evidence), the search's own trimmed likelihood when `evidence_cap_sigma` is 0,
     /// else the outlier mixture (`evidence_mixture`) or the terms capped at
     /// `evidence_cap_sigma`.
     pub fn evidence(&self) -> Evidence {
-        match self.outlier_cap_sigma {
-            Some(c) => Evidence::Capped(c),
-            None if self.evidence_cap_sigma <= 0.0 => Evidence::Trimmed,
-            None if self.evidence_mixture => Evidence::Mixture { max_weight: self.max_outlier_weight },
-            None => Evidence::Capped(self.evidence_cap_sigma),
+        if self.outlier_cap_sigma.is_some() || self.evidence_cap_sigma <= 0.0 {
+            self.search_likelihood()
+        } else if self.evidence_mixture {
+            Evidence::Mixture { max_weight: self.max_outlier_weight }
+        } else {
+            Evidence::Capped(self.evidence_cap_sigma)
         }
     }
 

@@ -243,12 +243,7 @@ impl TriMesh {
             grid: std::sync::OnceLock::new(),
             vertex_extremes: (Vector3::zeros(), Vector3::zeros()),
         };
-        mesh.vertex_extremes = mesh
-            .vertices
-            .iter()
-            .fold((Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY)), |(lo, hi), v| {
-                (lo.inf(v), hi.sup(v))
-            });
+        mesh.vertex_extremes = crate::math::bounds(&mesh.vertices);
         mesh.build_bvh();
         mesh.build_scan_blocks();
         Ok(mesh)
